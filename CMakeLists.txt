@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.25)
+project(rwpbench VERSION 0.1.0 LANGUAGES CXX)
+
+# ---------------------------------------------------------------------------
+# Options
+# ---------------------------------------------------------------------------
+set(RWP_REAL "double" CACHE STRING "Scalar type of core/ (double on the host, float like the Teensy)")
+set_property(CACHE RWP_REAL PROPERTY STRINGS double float)
+option(RWP_WERROR "Treat warnings as errors" OFF)
+option(RWP_BUILD_TESTS "Build the googletest suites" ON)
+option(RWP_BUILD_BENCH "Build the Google Benchmark executables" ON)
+option(RWP_BUILD_QT "Build the Qt parts (device/, ui/, app GUI, plotting)" ON)
+option(RWP_BUILD_FIRMWARE_QEMU "Cross-build the firmware for QEMU mps2-an386 (needs arm-none-eabi-gcc)" ON)
+option(RWP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(RWP_TSAN "Build with ThreadSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+# Every executable of every layer lands in <build>/bin (build/bin for the default preset).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+include(RwpWarnings)
+
+if(RWP_SANITIZE)
+    add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+    add_link_options(-fsanitize=address,undefined)
+endif()
+if(RWP_TSAN)
+    add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=thread)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+if(RWP_BUILD_QT)
+    find_package(Qt6 REQUIRED COMPONENTS Core Gui Widgets SerialPort PrintSupport Test)
+    find_package(QCustomPlotQt6 REQUIRED)
+    set(CMAKE_AUTOMOC ON)
+endif()
+
+# ---------------------------------------------------------------------------
+# Layers: one target per layer, dependencies strictly downward
+#   rwp_core      core/      C++17 + Eigen, no Qt
+#   rwp_firmware  firmware/  portable firmware application (+ host SIL, QEMU image)
+#   rwp_device    device/    Qt Core + SerialPort
+#   rwp_ui        ui/        Qt Widgets + QCustomPlot
+#   rwpsim, rwpbench  app/
+# ---------------------------------------------------------------------------
+add_subdirectory(core)
+foreach(layer firmware device ui app)
+    if(EXISTS ${CMAKE_SOURCE_DIR}/${layer}/CMakeLists.txt)
+        add_subdirectory(${layer})
+    endif()
+endforeach()
+
+if(RWP_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()
+if(RWP_BUILD_BENCH AND EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
+    add_subdirectory(bench)
+endif()
