@@ -44,7 +44,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 if(RWP_BUILD_QT)
     find_package(Qt6 REQUIRED COMPONENTS Core Gui Widgets SerialPort PrintSupport Test)
     find_package(QCustomPlotQt6 REQUIRED)
-    set(CMAKE_AUTOMOC ON)
+    # AUTOMOC is switched on per directory (device/, ui/, app/), never for core/ or firmware/
 endif()
 
 # ---------------------------------------------------------------------------

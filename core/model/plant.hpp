@@ -89,3 +89,58 @@ struct LinearModel {
 [[nodiscard]] inline ReducedState reduce(const FullState& x) { return {x(0), x(1), x(3)}; }
 
 } // namespace rwp::model
+
+namespace rwp::model {
+
+/// Name of the first physically meaningless parameter (non-finite, or not > 0 where it must be;
+/// K_e may be 0), or nullptr when all are valid. Allocation-free so the firmware can use it.
+[[nodiscard]] inline const char* firstInvalidParam(const PlantParams& p) {
+    struct Entry {
+        const char* name;
+        double value;
+        bool mayBeZero;
+    };
+    const Entry entries[] = {{"m_p", p.m_p, false}, {"m_r", p.m_r, false},
+                             {"J_p", p.J_p, false}, {"J_r", p.J_r, false},
+                             {"l_p", p.l_p, false}, {"l_cp", p.l_cp, false},
+                             {"g", p.g, false},     {"K_m", p.K_m, false},
+                             {"K_e", p.K_e, true},  {"R_m", p.R_m, false},
+                             {"V_supply", p.V_supply, false}};
+    for (const Entry& e : entries) {
+        const bool ok = std::isfinite(e.value) && (e.mayBeZero ? e.value >= 0.0 : e.value > 0.0);
+        if (!ok) {
+            return e.name;
+        }
+    }
+    return nullptr;
+}
+
+/// Pointer to the named parameter (for command-line and scenario overrides), nullptr if unknown.
+[[nodiscard]] inline double* paramByName(PlantParams& p, const char* name) {
+    struct Entry {
+        const char* name;
+        double* value;
+    };
+    const Entry entries[] = {{"m_p", &p.m_p}, {"m_r", &p.m_r}, {"J_p", &p.J_p},
+                             {"J_r", &p.J_r}, {"l_p", &p.l_p}, {"l_cp", &p.l_cp},
+                             {"g", &p.g},     {"K_m", &p.K_m}, {"K_e", &p.K_e},
+                             {"R_m", &p.R_m}, {"V_supply", &p.V_supply}};
+    for (const Entry& e : entries) {
+        const char* a = e.name;
+        const char* b = name;
+        while (*a != '\0' && *a == *b) {
+            ++a;
+            ++b;
+        }
+        if (*a == '\0' && *b == '\0') {
+            return e.value;
+        }
+    }
+    return nullptr;
+}
+
+/// Names accepted by paramByName(), in declaration order.
+inline constexpr const char* kPlantParamNames[] = {"m_p", "m_r", "J_p", "J_r", "l_p", "l_cp",
+                                                   "g",   "K_m", "K_e", "R_m", "V_supply"};
+
+} // namespace rwp::model

@@ -1,0 +1,208 @@
+#pragma once
+/// Hildreth's quadratic programming procedure (C. Hildreth, 1957, ref. [39] of the paper) for the
+/// safety-filter QP of eqs. (19) and (39):
+///
+///     u* = argmin_u  u'u - 2 u_nom' u    s.t.  A u <= b,
+///
+/// i.e. the point of the polyhedron {A u <= b} closest to u_nom in the Euclidean norm.
+///
+/// Method: the dual  min_{lambda >= 0} 1/2 lambda' P lambda + lambda' d  with P = A A' / 2 and
+/// d = b - A u_nom is solved by projected Gauss-Seidel (one coordinate per constraint per sweep);
+/// the primal is recovered as u = u_nom - A' lambda / 2. Rows are first scaled to unit norm, so
+/// the tolerance and the reported violation are in units of u and P has a unit diagonal / 2.
+///
+/// Guarantees: no heap, no exceptions, bounded work (maxIterations sweeps of NC rows).
+///  - Solved: the dual change of the last sweep was <= tol; every row then holds to ~tol.
+///    If u_nom is already feasible it is returned unchanged with iterations = 0.
+///  - Infeasible: a zero row with b < 0, or (scalar u) max lower bound > min upper bound + tol.
+///    For m > 1 inputs inconsistency is not detected exactly; it shows as IterationLimit.
+///  - NonFinite: NaN/Inf in u_nom, A or b; u = 0.
+///  - IterationLimit: u is the last iterate (callers should not apply it as is).
+
+#include "core/control/types.hpp"
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+namespace rwp::control {
+
+/// Result of a QP with an m-dimensional input.
+template <typename S, int NU> struct QpResultN {
+    Eigen::Matrix<S, NU, 1> u = Eigen::Matrix<S, NU, 1>::Zero(); ///< solution (see status)
+    int iterations = 0;                  ///< Gauss-Seidel sweeps performed (0: u_nom feasible)
+    QpStatus status = QpStatus::Solved;  ///< outcome
+    std::uint32_t activeMask = 0;        ///< bit i set when constraint row i is active (lambda_i > 0)
+    S maxViolation = S(0);               ///< max_i (a_i u - b_i) / |a_i| over nonzero rows [units of u]
+    [[nodiscard]] bool active() const { return activeMask != 0U; }
+};
+
+/// Result of a QP with a scalar input (the paper's case, u = duty).
+template <typename S> struct QpResult {
+    S u = S(0);                          ///< solution [units of u_nom] (see status)
+    int iterations = 0;                  ///< Gauss-Seidel sweeps performed (0: u_nom feasible)
+    QpStatus status = QpStatus::Solved;  ///< outcome
+    std::uint32_t activeMask = 0;        ///< bit i set when constraint row i is active
+    S maxViolation = S(0);               ///< max_i (a_i u - b_i) / |a_i| over nonzero rows
+    [[nodiscard]] bool active() const { return activeMask != 0U; }
+};
+
+/// Hildreth's procedure for  min u'u - 2 u_nom'u  s.t.  A u <= b  with NU inputs, NC <= 32 rows.
+/// @param uNom nominal input (unconstrained optimum)
+/// @param A constraint matrix (NC x NU)
+/// @param b constraint bounds (NC)
+/// @param maxIter maximum number of sweeps (>= 1; smaller values are treated as 1)
+/// @param tol convergence tolerance on the dual change per sweep [units of u], > 0
+/// Context: real-time safe (no heap, no exceptions, bounded time).
+template <typename S, int NU, int NC>
+[[nodiscard]] QpResultN<S, NU> solveHildrethN(const Eigen::Matrix<S, NU, 1>& uNom,
+                                              const Eigen::Matrix<S, NC, NU>& A,
+                                              const Eigen::Matrix<S, NC, 1>& b, int maxIter,
+                                              S tol) {
+    static_assert(NU >= 1 && NC >= 1 && NC <= 32, "fixed sizes: 1 <= NC <= 32");
+    using VecU = Eigen::Matrix<S, NU, 1>;
+    QpResultN<S, NU> r;
+    if (!allFinite(uNom) || !allFinite(A) || !allFinite(b) || !isFinite(tol)) {
+        r.u = VecU::Zero();
+        r.status = QpStatus::NonFinite;
+        return r;
+    }
+    if (maxIter < 1) {
+        maxIter = 1;
+    }
+
+    // Row scaling to unit norm; zero rows are either trivially true (dropped) or inconsistent.
+    Eigen::Matrix<S, NC, NU> An = A;
+    Eigen::Matrix<S, NC, 1> bn = b;
+    bool use[static_cast<std::size_t>(NC)];
+    bool nominalFeasible = true;
+    for (int i = 0; i < NC; ++i) {
+        const S n = A.row(i).norm();
+        const S bi = (n > S(0)) ? b(i) / n : S(0);
+        if (!(n > S(0)) || !isFinite(bi)) {
+            use[i] = false;
+            if (b(i) < S(0)) {
+                r.u = uNom;
+                r.status = QpStatus::Infeasible;
+                return r;
+            }
+            continue;
+        }
+        use[i] = true;
+        An.row(i) = A.row(i) / n;
+        bn(i) = bi;
+        if (An.row(i).dot(uNom) - bn(i) > S(0)) {
+            nominalFeasible = false;
+        }
+    }
+    if (nominalFeasible) {
+        r.u = uNom;
+        r.maxViolation = S(0);
+        for (int i = 0; i < NC; ++i) {
+            if (use[i]) {
+                const S v = An.row(i).dot(uNom) - bn(i);
+                r.maxViolation = (i == 0 || v > r.maxViolation) ? v : r.maxViolation;
+            }
+        }
+        return r;
+    }
+
+    if constexpr (NU == 1) {
+        // Scalar input: the feasible set is an interval [lo, hi]; detect inconsistency exactly.
+        S lo = -std::numeric_limits<S>::infinity();
+        S hi = std::numeric_limits<S>::infinity();
+        for (int i = 0; i < NC; ++i) {
+            if (!use[i]) {
+                continue;
+            }
+            if (An(i, 0) > S(0)) {
+                hi = (bn(i) < hi) ? bn(i) : hi; // u <= b_i
+            } else {
+                lo = (-bn(i) > lo) ? -bn(i) : lo; // -u <= b_i  <=>  u >= -b_i
+            }
+        }
+        if (lo - hi > tol) {
+            r.u = uNom;
+            r.status = QpStatus::Infeasible;
+            return r;
+        }
+    }
+
+    // Projected Gauss-Seidel on the dual. v = A' lambda, primal u = u_nom - v / 2.
+    S lambda[static_cast<std::size_t>(NC)];
+    for (int i = 0; i < NC; ++i) {
+        lambda[i] = S(0);
+    }
+    VecU v = VecU::Zero();
+    bool converged = false;
+    int it = 0;
+    while (it < maxIter) {
+        ++it;
+        S maxDelta = S(0);
+        for (int i = 0; i < NC; ++i) {
+            if (!use[i]) {
+                continue;
+            }
+            // residual of row i at the current primal; P_ii = 1/2 after scaling
+            const S residual = An.row(i).dot(uNom - v / S(2)) - bn(i);
+            S next = lambda[i] + S(2) * residual;
+            next = next > S(0) ? next : S(0);
+            const S delta = next - lambda[i];
+            if (delta != S(0)) {
+                v += An.row(i).transpose() * delta;
+                lambda[i] = next;
+            }
+            const S ad = std::fabs(delta);
+            maxDelta = ad > maxDelta ? ad : maxDelta;
+        }
+        if (maxDelta <= tol) {
+            converged = true;
+            break;
+        }
+    }
+    r.u = uNom - v / S(2);
+    r.iterations = it;
+    r.status = converged ? QpStatus::Solved : QpStatus::IterationLimit;
+    bool first = true;
+    for (int i = 0; i < NC; ++i) {
+        if (!use[i]) {
+            continue;
+        }
+        if (lambda[i] > S(0)) {
+            r.activeMask |= (std::uint32_t{1} << static_cast<unsigned>(i));
+        }
+        const S viol = An.row(i).dot(r.u) - bn(i);
+        r.maxViolation = (first || viol > r.maxViolation) ? viol : r.maxViolation;
+        first = false;
+    }
+    if (!allFinite(r.u)) { // overflow inside the iteration: never hand out a NaN
+        r.u = Eigen::Matrix<S, NU, 1>::Zero();
+        r.status = QpStatus::NonFinite;
+    }
+    return r;
+}
+
+/// Hildreth's procedure for a scalar input u (the paper's case): min u^2 - 2 u_nom u s.t. a u <= b.
+/// @param uNom nominal input [duty]
+/// @param a constraint coefficients (NC rows)
+/// @param b constraint bounds (NC rows)
+/// @param maxIter maximum number of sweeps
+/// @param tol convergence tolerance [units of u]
+/// Context: real-time safe (no heap, no exceptions, bounded time).
+template <typename S, int NC>
+[[nodiscard]] QpResult<S> solveHildreth(S uNom, const Eigen::Matrix<S, NC, 1>& a,
+                                        const Eigen::Matrix<S, NC, 1>& b, int maxIter, S tol) {
+    Eigen::Matrix<S, 1, 1> un;
+    un(0) = uNom;
+    const QpResultN<S, 1> rn = solveHildrethN<S, 1, NC>(un, a, b, maxIter, tol);
+    QpResult<S> r;
+    r.u = rn.u(0);
+    r.iterations = rn.iterations;
+    r.status = rn.status;
+    r.activeMask = rn.activeMask;
+    r.maxViolation = rn.maxViolation;
+    return r;
+}
+
+} // namespace rwp::control

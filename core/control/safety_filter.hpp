@@ -1,0 +1,236 @@
+#pragma once
+/// The control law of the paper: nominal LQR (eq. 31 or eq. 36) followed by a CBF safety filter,
+/// either continuous (eqs. 15-19, 32) or discrete (eqs. 26-27, 37-39), solved with Hildreth's
+/// procedure with the input bounds |u| <= u_max as two extra constraint rows.
+///
+/// Real-time safe: no heap, no exceptions, no I/O, no clock. step() and filter() may be called
+/// from interrupt context; their inputs may be NaN/Inf (the result is then the documented
+/// fallback u = 0 with status NonFinite, never a NaN).
+///
+/// Fallback (result.fallback = true) when the QP cannot be solved:
+///  - NonFinite (NaN/Inf state, reference or problem data): u = 0 exactly.
+///  - Infeasible or IterationLimit: the saturated input that best increases the barrier, i.e. the
+///    bound that minimizes the left-hand side a_cbf u of the barrier row: u = -u_max sign(a_cbf).
+///    If a_cbf = 0 (u has no effect on the barrier) it is the saturated nominal input.
+
+#include "core/control/hildreth.hpp"
+#include "core/control/saturation.hpp"
+#include "core/control/types.hpp"
+
+namespace rwp::control {
+
+/// Parameters of the control law. All physical quantities in the units of eq. (9):
+/// angles [rad], rates [rad/s], input u [duty, -1..1].
+template <typename S> struct FilterConfig {
+    Mode mode = Mode::LqrOnly;             ///< which safety filter
+    Nominal nominal = Nominal::Continuous; ///< which nominal LQR computes u_nom
+    bool cbfEnabled = true;                ///< false: nominal (saturated) only, whatever the mode
+
+    S gamma = S(55);           ///< continuous CBF rate, alpha_cbf(h) = gamma h [1/s], > 0
+    S c1 = S(0.5);             ///< eq. (32) scale [-], > 0
+    S c2 = S(0.001);           ///< eq. (32) velocity weight [s^2], > 0
+    S alphaMax = S(0.087);     ///< safe-set half-width [rad], > 0
+    S gammaD = S(0.25);        ///< discrete CBF rate [-], in (0, 1]
+    S uMax = S(1);             ///< input bound |u| <= uMax [duty], > 0
+
+    Vec3<S> K = Vec3<S>::Zero();  ///< continuous LQR gain, eq. (30) [duty/state]
+    S k1 = S(0);                  ///< reference gain, eq. (31) [duty/rad]
+    Vec3<S> Kd = Vec3<S>::Zero(); ///< discrete LQR gain, eq. (35)
+    S kd1 = S(0);                 ///< reference gain, eq. (36) [duty/rad]
+
+    Mat3<S> A = Mat3<S>::Zero(); ///< continuous linear model x_dot = A x + B u, eq. (9)
+    Vec3<S> B = Vec3<S>::Zero();
+    Mat3<S> G = Mat3<S>::Zero(); ///< discrete model x_{k+1} = G x_k + H u_k, eq. (21), at the
+    Vec3<S> H = Vec3<S>::Zero(); ///< controller period
+
+    int maxIterations = 50;              ///< Hildreth sweeps, >= 1
+    S tolerance = static_cast<S>(1e-6);  ///< Hildreth tolerance [duty], > 0
+
+    /// Name of the first invalid field, or nullptr when the configuration is valid.
+    [[nodiscard]] const char* firstInvalidField() const {
+        if (!(gamma > S(0)) || !isFinite(gamma)) return "gamma";
+        if (!(c1 > S(0)) || !isFinite(c1)) return "c1";
+        if (!(c2 > S(0)) || !isFinite(c2)) return "c2";
+        if (!(alphaMax > S(0)) || !isFinite(alphaMax)) return "alpha_max";
+        if (!(gammaD > S(0)) || !(gammaD <= S(1))) return "gamma_d";
+        if (!(uMax > S(0)) || !isFinite(uMax)) return "u_max";
+        if (!allFinite(K) || !isFinite(k1)) return "K";
+        if (!allFinite(Kd) || !isFinite(kd1)) return "Kd";
+        if (!allFinite(A) || !allFinite(B)) return "A";
+        if (!allFinite(G) || !allFinite(H)) return "G";
+        if (maxIterations < 1) return "max_iterations";
+        if (!(tolerance > S(0)) || !isFinite(tolerance)) return "tolerance";
+        return nullptr;
+    }
+};
+
+/// One barrier constraint row a u <= b (before the input bounds are appended).
+template <typename S> struct CbfRow {
+    S a = S(0);       ///< A_cbf [barrier-rate/duty]
+    S b = S(0);       ///< b_cbf
+    S barrier = S(0); ///< h(x) of eq. (32) or B_dk of eq. (37)
+};
+
+/// Everything the GUI, the telemetry and the CSV need from one control step.
+template <typename S> struct FilterResult {
+    S u = S(0);        ///< applied input [duty], always finite, |u| <= uMax
+    S uNom = S(0);     ///< nominal LQR input before filtering [duty] (0 if non-finite)
+    S barrier = S(0);  ///< h(x) (continuous) or B_dk (discrete) at this state (0 if non-finite)
+    bool active = false;    ///< the barrier constraint was active at the solution
+    bool saturated = false; ///< an input bound was active (or the nominal input was clipped)
+    bool fallback = false;  ///< the QP could not be solved; u is the documented fallback
+    int iterations = 0;     ///< Hildreth sweeps (0: the nominal input was already admissible)
+    QpStatus status = QpStatus::Solved;
+};
+
+/// Nominal LQR + CBF-QP safety filter. Cheap to copy; step() is const and re-entrant.
+template <typename S> class SafetyController {
+public:
+    SafetyController() = default;
+    explicit SafetyController(const FilterConfig<S>& cfg) : m_cfg(cfg) {}
+
+    /// Replace the whole configuration (apply at a tick boundary).
+    void configure(const FilterConfig<S>& cfg) { m_cfg = cfg; }
+    /// Switch the barrier constraint on or off (e.g. at cbf_start_s).
+    void setCbfEnabled(bool on) { m_cfg.cbfEnabled = on; }
+    [[nodiscard]] const FilterConfig<S>& config() const { return m_cfg; }
+
+    /// One control step: nominal LQR then the safety filter of the configured mode.
+    /// @param x reduced state [alpha rad, alpha_dot rad/s, theta_dot rad/s] (may be non-finite)
+    /// @param alphaRef pendulum angle reference [rad]
+    /// Context: real-time (interrupt) safe.
+    [[nodiscard]] FilterResult<S> step(const Vec3<S>& x, S alphaRef) const {
+        if (!allFinite(x) || !isFinite(alphaRef)) {
+            return nonFinite(x);
+        }
+        return filter(x, nominal(x, alphaRef));
+    }
+
+    /// Nominal input: eq. (31) u = -K x + k1 alpha_ref, or eq. (36) u = -K_d x + k_d1 alpha_ref.
+    [[nodiscard]] S nominal(const Vec3<S>& x, S alphaRef) const {
+        if (m_cfg.nominal == Nominal::Discrete) {
+            return -m_cfg.Kd.dot(x) + m_cfg.kd1 * alphaRef; // eq. (36)
+        }
+        return -m_cfg.K.dot(x) + m_cfg.k1 * alphaRef; // eq. (31)
+    }
+
+    /// Safety filter alone: the admissible input closest to uNom (eq. 19 / eq. 39).
+    /// Context: real-time (interrupt) safe.
+    [[nodiscard]] FilterResult<S> filter(const Vec3<S>& x, S uNom) const {
+        if (!allFinite(x) || !isFinite(uNom)) {
+            return nonFinite(x);
+        }
+        FilterResult<S> r;
+        r.uNom = uNom;
+        const bool discrete = usesDiscreteBarrier();
+        const CbfRow<S> row = discrete ? discreteConstraint(x) : continuousConstraint(x);
+        r.barrier = isFinite(row.barrier) ? row.barrier : S(0);
+
+        if (m_cfg.mode == Mode::LqrOnly || !m_cfg.cbfEnabled) {
+            r.u = saturate(uNom, m_cfg.uMax);
+            r.saturated = (r.u != uNom);
+            r.status = QpStatus::Solved;
+            return r;
+        }
+
+        // Barrier row plus the input bounds u <= uMax and -u <= uMax.
+        Eigen::Matrix<S, 3, 1> a;
+        Eigen::Matrix<S, 3, 1> b;
+        a << row.a, S(1), S(-1);
+        b << row.b, m_cfg.uMax, m_cfg.uMax;
+        const QpResult<S> qp = solveHildreth<S, 3>(uNom, a, b, m_cfg.maxIterations, m_cfg.tolerance);
+        r.iterations = qp.iterations;
+        r.status = qp.status;
+        switch (qp.status) {
+        case QpStatus::Solved:
+            r.u = saturate(qp.u, m_cfg.uMax); // clip the <= tol bound overshoot
+            r.active = (qp.activeMask & 1U) != 0U;
+            r.saturated = (qp.activeMask & 6U) != 0U;
+            break;
+        case QpStatus::NonFinite:
+            r.u = S(0);
+            r.fallback = true;
+            break;
+        case QpStatus::Infeasible:
+        case QpStatus::IterationLimit:
+            r.u = fallbackInput(row.a, uNom);
+            r.active = true;
+            r.saturated = true;
+            r.fallback = true;
+            break;
+        }
+        return r;
+    }
+
+    /// Continuous CBF of eq. (32) and its QP row of eq. (19) on the linear model (9):
+    /// h = c1 (alpha_max^2 - alpha^2 - c2 alpha_dot^2), A_cbf = -L_g h, b_cbf = L_f h + gamma h.
+    [[nodiscard]] CbfRow<S> continuousConstraint(const Vec3<S>& x) const {
+        const S c1 = m_cfg.c1;
+        const S am = m_cfg.alphaMax;
+        CbfRow<S> row;
+        row.barrier = c1 * (am * am - x(0) * x(0) - m_cfg.c2 * x(1) * x(1)); // eq. (32)
+        Vec3<S> grad;
+        grad << S(-2) * c1 * x(0), S(-2) * c1 * m_cfg.c2 * x(1), S(0);
+        const S lfh = grad.dot(m_cfg.A * x); // L_f h with f(x) = A x
+        const S lgh = grad.dot(m_cfg.B);     // L_g h with g(x) = B
+        row.a = -lgh;                        // eq. (19)
+        row.b = lfh + m_cfg.gamma * row.barrier;
+        return row;
+    }
+
+    /// Discrete CBF of eq. (37) and its QP row derived from eq. (27) with (38):
+    /// B_{k+1}(x,u) - B_k + gamma_d B_k >= 0,  B_{k+1} = alpha_max - s (G_1 x + H_1 u),
+    /// s = +1 for alpha_k >= 0 and -1 otherwise  =>  s H_1 u <= alpha_max - s G_1 x - (1 - gamma_d) B_k.
+    /// (The printed eq. (40) has the sign of the gamma_d B_k term wrong for alpha_k >= 0.)
+    [[nodiscard]] CbfRow<S> discreteConstraint(const Vec3<S>& x) const {
+        const S s = x(0) >= S(0) ? S(1) : S(-1);
+        CbfRow<S> row;
+        row.barrier = m_cfg.alphaMax - s * x(0); // eq. (37)
+        const S alphaFree = m_cfg.G.row(0).dot(x); // alpha_{k+1} with u_k = 0
+        row.a = s * m_cfg.H(0);
+        row.b = m_cfg.alphaMax - s * alphaFree - (S(1) - m_cfg.gammaD) * row.barrier;
+        return row;
+    }
+
+    /// Barrier value of the active barrier kind (for telemetry in LqrOnly too).
+    [[nodiscard]] S barrier(const Vec3<S>& x) const {
+        return usesDiscreteBarrier() ? discreteConstraint(x).barrier
+                                     : continuousConstraint(x).barrier;
+    }
+
+    /// The discrete barrier B_dk is reported/enforced in LqrDiscreteCbf, and in LqrOnly with the
+    /// discrete nominal; otherwise the continuous h(x).
+    [[nodiscard]] bool usesDiscreteBarrier() const {
+        return m_cfg.mode == Mode::LqrDiscreteCbf ||
+               (m_cfg.mode == Mode::LqrOnly && m_cfg.nominal == Nominal::Discrete);
+    }
+
+private:
+    [[nodiscard]] S fallbackInput(S aCbf, S uNom) const {
+        if (aCbf > S(0)) {
+            return -m_cfg.uMax;
+        }
+        if (aCbf < S(0)) {
+            return m_cfg.uMax;
+        }
+        return saturate(uNom, m_cfg.uMax);
+    }
+
+    [[nodiscard]] FilterResult<S> nonFinite(const Vec3<S>& x) const {
+        FilterResult<S> r;
+        r.u = S(0);
+        r.uNom = S(0);
+        r.barrier = S(0);
+        if (allFinite(x)) {
+            const S bval = barrier(x);
+            r.barrier = isFinite(bval) ? bval : S(0);
+        }
+        r.status = QpStatus::NonFinite;
+        r.fallback = true;
+        return r;
+    }
+
+    FilterConfig<S> m_cfg{};
+};
+
+} // namespace rwp::control

@@ -1,0 +1,82 @@
+#pragma once
+/// Common types of the real-time control layer (core/control).
+///
+/// Everything in core/control is header-only, templated on the scalar S (float on the Teensy 3.2,
+/// double on the host), uses fixed-size Eigen only, never allocates, never throws, does no I/O and
+/// reads no clock. Every step function is safe to call from interrupt context and accepts NaN/Inf
+/// inputs (they are reported, never propagated to the output).
+
+#include <Eigen/Core>
+
+#include <cmath>
+#include <cstdint>
+
+namespace rwp::control {
+
+/// Reduced state of eq. (9): [alpha, alpha_dot, theta_dot] ([rad, rad/s, rad/s]).
+template <typename S> using Vec3 = Eigen::Matrix<S, 3, 1>;
+template <typename S> using Mat3 = Eigen::Matrix<S, 3, 3>;
+
+/// Which safety filter runs on top of the nominal LQR.
+enum class Mode : std::uint8_t {
+    LqrOnly = 0,          ///< nominal LQR (saturated), no barrier constraint
+    LqrContinuousCbf = 1, ///< continuous CBF of eq. (32) with the QP of eq. (19)
+    LqrDiscreteCbf = 2,   ///< discrete CBF of eq. (37) with the QP of eqs. (27)/(38)/(39)
+};
+
+/// Which nominal controller computes u_nom.
+enum class Nominal : std::uint8_t {
+    Continuous = 0, ///< u = -K x + k_1 alpha_ref, eq. (31)
+    Discrete = 1,   ///< u_k = -K_d x_k + k_d1 alpha_ref, eq. (36)
+};
+
+/// Outcome of a QP solve. An inactive constraint set is still Solved (with active = false).
+enum class QpStatus : std::uint8_t {
+    Solved = 0,         ///< converged; every constraint holds to the tolerance
+    IterationLimit = 1, ///< maxIterations sweeps without convergence
+    Infeasible = 2,     ///< the constraints are inconsistent (no u satisfies all of them)
+    NonFinite = 3,      ///< NaN or Inf in the problem data
+};
+
+/// Short lower-case name, for logs and CSV headers (static storage, never null).
+[[nodiscard]] constexpr const char* toString(Mode m) {
+    switch (m) {
+    case Mode::LqrOnly:
+        return "lqr";
+    case Mode::LqrContinuousCbf:
+        return "lqr+ccbf";
+    case Mode::LqrDiscreteCbf:
+        return "lqr+dcbf";
+    }
+    return "?";
+}
+
+/// Short lower-case name (static storage, never null).
+[[nodiscard]] constexpr const char* toString(QpStatus s) {
+    switch (s) {
+    case QpStatus::Solved:
+        return "solved";
+    case QpStatus::IterationLimit:
+        return "iteration_limit";
+    case QpStatus::Infeasible:
+        return "infeasible";
+    case QpStatus::NonFinite:
+        return "non_finite";
+    }
+    return "?";
+}
+
+/// True when v is neither NaN nor +-Inf.
+template <typename S> [[nodiscard]] inline bool isFinite(S v) { return std::isfinite(v); }
+
+/// True when every entry of m is finite.
+template <typename Derived> [[nodiscard]] inline bool allFinite(const Eigen::MatrixBase<Derived>& m) {
+    for (Eigen::Index i = 0; i < m.size(); ++i) {
+        if (!std::isfinite(m.coeff(i))) {
+            return false;
+        }
+    }
+    return true;
+}
+
+} // namespace rwp::control
