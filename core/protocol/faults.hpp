@@ -1,0 +1,66 @@
+#pragma once
+/// Fault flags, supervisor states and command result codes: the one list shared by the
+/// firmware supervisor, the wire (TELEMETRY.fault_flags, COMMAND_ACK) and the host.
+
+#include <cstdint>
+
+namespace rwp::protocol {
+
+/// Bits of the u32 fault word. A bit stays set (latched) until CLEAR_FAULT succeeds.
+namespace fault {
+inline constexpr std::uint32_t kLinkLost = 1u << 0;         ///< no valid host frame for link_timeout
+inline constexpr std::uint32_t kPendulumFallen = 1u << 1;   ///< |alpha| > fallen_alpha
+inline constexpr std::uint32_t kWheelOverspeed = 1u << 2;   ///< |theta_dot| > wheel_overspeed
+inline constexpr std::uint32_t kNonFiniteState = 1u << 3;   ///< NaN/Inf in the measured state
+inline constexpr std::uint32_t kNonFiniteCommand = 1u << 4; ///< NaN/Inf in u_nom or u
+inline constexpr std::uint32_t kWatchdog = 1u << 5;         ///< reset by the hardware watchdog
+inline constexpr std::uint32_t kLoopOverrun = 1u << 6;      ///< control step exceeded its period
+/// All bits defined by this protocol version; others are reserved and sent as 0.
+inline constexpr std::uint32_t kAllDefined = (1u << 7) - 1u;
+/// Names for logs and the GUI, indexed by bit number.
+inline constexpr const char* kNames[] = {"link_lost",     "pendulum_fallen",     "wheel_overspeed",
+                                         "nonfinite_state", "nonfinite_command", "watchdog",
+                                         "loop_overrun"};
+inline constexpr unsigned kCount = sizeof(kNames) / sizeof(kNames[0]);
+static_assert(kAllDefined == (1u << kCount) - 1u, "one name per fault bit");
+} // namespace fault
+
+/// Supervisor state (TELEMETRY.supervisor_state, COMMAND_ACK.state).
+enum class SupervisorState : std::uint8_t {
+    Disarmed = 0,     ///< output exactly 0; may arm when the link is healthy and no fault
+    Armed = 1,        ///< controller output applied
+    FaultLatched = 2, ///< output exactly 0 until CLEAR_FAULT succeeds (then Disarmed)
+};
+inline constexpr std::uint8_t kSupervisorStateCount = 3;
+
+/// Control mode (parameter "mode", MODE_SET, TELEMETRY.mode). Mirrors rwp::control::Mode.
+enum class ControlMode : std::uint8_t {
+    LqrOnly = 0,
+    LqrContinuousCbf = 1,
+    LqrDiscreteCbf = 2,
+};
+inline constexpr std::uint8_t kControlModeCount = 3;
+
+/// Status of the safety-filter QP (TELEMETRY.qp_status). Mirrors rwp::control::QpStatus.
+enum class QpStatus : std::uint8_t {
+    Solved = 0,
+    IterationLimit = 1,
+    Infeasible = 2,
+    NonFinite = 3,
+};
+inline constexpr std::uint8_t kQpStatusCount = 4;
+
+/// Result of ARM / DISARM / CLEAR_FAULT / MODE_SET / REFERENCE_PROGRAM (COMMAND_ACK.result).
+enum class CommandResult : std::uint8_t {
+    Ok = 0,
+    LinkNotHealthy = 1,   ///< ARM refused: no valid link for >= 500 ms yet
+    FaultLatched = 2,     ///< ARM refused: a fault is latched (send CLEAR_FAULT first)
+    FaultActive = 3,      ///< CLEAR_FAULT refused: the fault condition is still present
+    NotAllowedInState = 4,///< command not valid in the current supervisor state
+    InvalidArgument = 5,  ///< e.g. mode out of range, malformed reference program
+    Busy = 6,             ///< a previous change is still waiting for its tick
+    Unsupported = 7,      ///< known message that this firmware does not implement
+};
+inline constexpr std::uint8_t kCommandResultCount = 8;
+
+} // namespace rwp::protocol

@@ -1,0 +1,478 @@
+#pragma once
+/// Message ids, the message table (direction, payload layout and length limits) and one struct
+/// with encodePayload()/decodePayload() per message. Layouts are little-endian, packed, with
+/// explicit offsets (docs/protocol.md); floats are IEEE-754 binary32.
+///
+/// Each table row carries its layout as a canonical string ("u16 token;f32 value"). The
+/// length limits are computed from these strings at compile time, the schema hash covers
+/// them, static_asserts tie them to the hand-written codecs, and the docs are printed from them.
+
+#include "core/protocol/faults.hpp"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+namespace rwp::protocol {
+
+/// Message id (first byte of every frame body). 0x00 is never a valid id.
+enum class MsgId : std::uint8_t {
+    Invalid = 0x00,
+    Hello = 0x01,             ///< host -> fw: start of the handshake
+    Identity = 0x02,          ///< fw -> host: answer to HELLO
+    Heartbeat = 0x03,         ///< both: liveness and round-trip time
+    Log = 0x04,               ///< fw -> host: text event
+    Telemetry = 0x10,         ///< fw -> host: one control tick
+    StatsRequest = 0x11,      ///< host -> fw
+    Stats = 0x12,             ///< fw -> host: link counters
+    ParamGet = 0x20,          ///< host -> fw
+    ParamSet = 0x21,          ///< host -> fw: one value, applied at the next tick
+    ParamValue = 0x22,        ///< fw -> host: value in force (answer to GET and SET)
+    ParamBatch = 0x23,        ///< host -> fw: up to 32 values, all-or-nothing at one tick
+    ParamBatchAck = 0x24,     ///< fw -> host
+    ParamHashRequest = 0x25,  ///< host -> fw
+    ParamHash = 0x26,         ///< fw -> host: hash of all values in force
+    ModeSet = 0x30,           ///< host -> fw
+    ReferenceProgram = 0x31,  ///< host -> fw: pulse list and periodic pulse
+    Arm = 0x32,               ///< host -> fw
+    Disarm = 0x33,            ///< host -> fw
+    ClearFault = 0x34,        ///< host -> fw
+    CommandAck = 0x35,        ///< fw -> host: answer to MODE_SET, REFERENCE_PROGRAM, ARM, ...
+};
+
+/// Who sends a message.
+enum class Direction : std::uint8_t { HostToFirmware = 1, FirmwareToHost = 2, Both = 3 };
+
+/// Size of a canonical layout string: fields "T name" separated by ';', T one of u8 u16 u32
+/// u64 f32 or cN (N chars). Returns 0 on a malformed string (caught by static_assert).
+[[nodiscard]] constexpr std::size_t layoutSize(const char* layout) {
+    std::size_t total = 0;
+    const char* p = layout;
+    while (*p != '\0') {
+        while (*p == ' ' || *p == ';') {
+            ++p;
+        }
+        if (*p == '\0') {
+            break;
+        }
+        const char kind = *p++;
+        std::size_t n = 0;
+        while (*p >= '0' && *p <= '9') {
+            n = n * 10 + static_cast<std::size_t>(*p - '0');
+            ++p;
+        }
+        if (kind == 'u' || kind == 'f') {
+            if (n != 8 && n != 16 && n != 32 && n != 64) {
+                return 0;
+            }
+            total += n / 8;
+        } else if (kind == 'c') {
+            total += n;
+        } else {
+            return 0;
+        }
+        if (*p != ' ') {
+            return 0;
+        }
+        while (*p != ';' && *p != '\0') { // field name
+            ++p;
+        }
+    }
+    return total;
+}
+
+/// One row of the message table.
+struct MessageInfo {
+    MsgId id;
+    const char* name;            ///< canonical upper-case name (docs, logs)
+    Direction direction;
+    const char* layout;          ///< fixed part
+    const char* element;         ///< repeated element ("" if none)
+    std::uint8_t maxElements;    ///< repeat limit (0 if none)
+    std::uint16_t minPayload;    ///< = layoutSize(layout)
+    std::uint16_t maxPayload;    ///< = min + maxElements * layoutSize(element)
+};
+
+namespace detail {
+constexpr MessageInfo msg(MsgId id, const char* name, Direction d, const char* layout,
+                          const char* element = "", std::uint8_t maxElements = 0) {
+    return MessageInfo{id,
+                       name,
+                       d,
+                       layout,
+                       element,
+                       maxElements,
+                       static_cast<std::uint16_t>(layoutSize(layout)),
+                       static_cast<std::uint16_t>(layoutSize(layout) +
+                                                  maxElements * layoutSize(element))};
+}
+} // namespace detail
+
+inline constexpr std::uint8_t kMaxLogText = 48;       ///< LOG text bytes
+inline constexpr std::uint8_t kMaxBatchEntries = 32;  ///< PARAM_BATCH entries
+inline constexpr std::uint8_t kMaxPulses = 16;        ///< REFERENCE_PROGRAM pulses
+inline constexpr std::size_t kNameLength = 16;        ///< IDENTITY.name bytes
+
+/// The message table, ordered by id.
+inline constexpr std::array<MessageInfo, 20> kMessageTable = {{
+    detail::msg(MsgId::Hello, "HELLO", Direction::HostToFirmware,
+                "u16 protocol_version;u32 nonce"),
+    detail::msg(MsgId::Identity, "IDENTITY", Direction::FirmwareToHost,
+                "c16 name;u8 fw_major;u8 fw_minor;u8 fw_patch;u8 target;u16 protocol_version;"
+                "u16 param_count;u32 schema_hash;u32 nonce;u32 param_hash"),
+    detail::msg(MsgId::Heartbeat, "HEARTBEAT", Direction::Both, "u32 time_us;u32 echo_us"),
+    detail::msg(MsgId::Log, "LOG", Direction::FirmwareToHost,
+                "u8 level;u8 reserved;u16 code;u32 tick", "c1 text", kMaxLogText),
+    detail::msg(MsgId::Telemetry, "TELEMETRY", Direction::FirmwareToHost,
+                "u32 tick;u64 time_us;f32 alpha;f32 alpha_dot;f32 theta;f32 theta_dot;"
+                "f32 alpha_ref;f32 u;f32 u_nom;f32 barrier;u32 fault_flags;u16 loop_time_us;"
+                "u16 loop_time_max_us;u16 param_epoch;u8 mode;u8 flags;u8 qp_iterations;"
+                "u8 qp_status;u8 supervisor_state;u8 reserved"),
+    detail::msg(MsgId::StatsRequest, "STATS_REQUEST", Direction::HostToFirmware, "u16 token"),
+    detail::msg(MsgId::Stats, "STATS", Direction::FirmwareToHost,
+                "u32 frames_sent;u32 tx_dropped;u32 rx_ok;u32 rx_bad_crc;u32 rx_bad_length;"
+                "u32 rx_unknown_id;u32 rx_overflow;u32 rx_cobs_error;u32 rx_seq_lost;"
+                "u32 loop_overruns;u32 tick;u16 telemetry_decimation;u16 token"),
+    detail::msg(MsgId::ParamGet, "PARAM_GET", Direction::HostToFirmware, "u16 id;u16 token"),
+    detail::msg(MsgId::ParamSet, "PARAM_SET", Direction::HostToFirmware,
+                "u16 id;u16 token;f32 value"),
+    detail::msg(MsgId::ParamValue, "PARAM_VALUE", Direction::FirmwareToHost,
+                "u16 id;u16 token;f32 value;u8 status;u8 reserved;u16 param_epoch;u32 tick"),
+    detail::msg(MsgId::ParamBatch, "PARAM_BATCH", Direction::HostToFirmware,
+                "u16 token;u8 count;u8 reserved", "u16 id;f32 value", kMaxBatchEntries),
+    detail::msg(MsgId::ParamBatchAck, "PARAM_BATCH_ACK", Direction::FirmwareToHost,
+                "u16 token;u8 status;u8 failed_index;u16 failed_id;u16 param_epoch;u32 tick;"
+                "u32 param_hash"),
+    detail::msg(MsgId::ParamHashRequest, "PARAM_HASH_REQUEST", Direction::HostToFirmware,
+                "u16 token"),
+    detail::msg(MsgId::ParamHash, "PARAM_HASH", Direction::FirmwareToHost,
+                "u16 token;u16 param_count;u16 param_epoch;u16 reserved;u32 param_hash;"
+                "u32 schema_hash"),
+    detail::msg(MsgId::ModeSet, "MODE_SET", Direction::HostToFirmware,
+                "u16 token;u8 mode;u8 reserved"),
+    detail::msg(MsgId::ReferenceProgram, "REFERENCE_PROGRAM", Direction::HostToFirmware,
+                "u16 token;u8 pulse_count;u8 flags;f32 periodic_start;f32 periodic_period;"
+                "f32 periodic_width;f32 periodic_amplitude",
+                "f32 start;f32 width;f32 amplitude", kMaxPulses),
+    detail::msg(MsgId::Arm, "ARM", Direction::HostToFirmware, "u16 token"),
+    detail::msg(MsgId::Disarm, "DISARM", Direction::HostToFirmware, "u16 token"),
+    detail::msg(MsgId::ClearFault, "CLEAR_FAULT", Direction::HostToFirmware,
+                "u16 token;u16 reserved;u32 mask"),
+    detail::msg(MsgId::CommandAck, "COMMAND_ACK", Direction::FirmwareToHost,
+                "u16 token;u8 command;u8 result;u32 fault_flags;u32 tick;u8 state;u8 mode;"
+                "u16 reserved"),
+}};
+
+/// Largest payload of any message [bytes].
+[[nodiscard]] constexpr std::size_t computeMaxPayload() {
+    std::size_t m = 0;
+    for (const MessageInfo& i : kMessageTable) {
+        m = i.maxPayload > m ? i.maxPayload : m;
+    }
+    return m;
+}
+inline constexpr std::size_t kMaxPayload = computeMaxPayload();
+
+/// Table row of an id byte, or nullptr for an unknown id.
+[[nodiscard]] constexpr const MessageInfo* findMessage(std::uint8_t id) {
+    for (const MessageInfo& i : kMessageTable) {
+        if (static_cast<std::uint8_t>(i.id) == id) {
+            return &i;
+        }
+    }
+    return nullptr;
+}
+[[nodiscard]] constexpr const MessageInfo* findMessage(MsgId id) {
+    return findMessage(static_cast<std::uint8_t>(id));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Message structs. Reserved bytes are sent as 0 and ignored on receipt. Decoders check the exact
+// length (and count fields against it) and refuse enum values outside their range.
+// ---------------------------------------------------------------------------------------------
+
+/// Where a firmware image runs (IDENTITY.target).
+enum class FirmwareTarget : std::uint8_t {
+    Unknown = 0,
+    Teensy31 = 1,    ///< the real board
+    QemuMps2 = 2,    ///< QEMU mps2-an386 with the virtual plant
+    HostSil = 3,     ///< Linux software-in-the-loop
+    Simulated = 4,   ///< in-process SimulatedLink of the desktop app
+};
+inline constexpr std::uint8_t kFirmwareTargetCount = 5;
+
+/// HELLO: the host asks who is there. Frozen across protocol versions (with IDENTITY).
+struct HelloMsg {
+    static constexpr MsgId kId = MsgId::Hello;
+    std::uint16_t protocolVersion = 0; ///< the host's kProtocolVersion
+    std::uint32_t nonce = 0;           ///< echoed in IDENTITY
+};
+
+/// IDENTITY: answer to HELLO, sent whatever HELLO.protocol_version says.
+struct IdentityMsg {
+    static constexpr MsgId kId = MsgId::Identity;
+    std::array<char, kNameLength> name{}; ///< ASCII, NUL-padded, not necessarily terminated
+    std::uint8_t fwMajor = 0;
+    std::uint8_t fwMinor = 0;
+    std::uint8_t fwPatch = 0;
+    FirmwareTarget target = FirmwareTarget::Unknown;
+    std::uint16_t protocolVersion = 0;
+    std::uint16_t paramCount = 0;
+    std::uint32_t schemaHash = 0;
+    std::uint32_t nonce = 0;     ///< HELLO.nonce
+    std::uint32_t paramHash = 0; ///< values hash in force
+    /// Copies up to 16 chars of a NUL-terminated string, NUL-padding the rest.
+    void setName(const char* s);
+};
+
+/// HEARTBEAT: host -> fw at >= 10 Hz keeps the link healthy; fw -> host answers each one.
+struct HeartbeatMsg {
+    static constexpr MsgId kId = MsgId::Heartbeat;
+    std::uint32_t timeUs = 0; ///< sender's clock [us], wrapping
+    std::uint32_t echoUs = 0; ///< last time_us received from the peer (0 if none) [us]
+};
+
+enum class LogLevel : std::uint8_t { Debug = 0, Info = 1, Warning = 2, Error = 3 };
+inline constexpr std::uint8_t kLogLevelCount = 4;
+
+/// LOG: an event with a numeric code and a short text (not NUL-terminated on the wire).
+struct LogMsg {
+    static constexpr MsgId kId = MsgId::Log;
+    LogLevel level = LogLevel::Info;
+    std::uint16_t code = 0;
+    std::uint32_t tick = 0;
+    std::uint8_t textLength = 0; ///< 0..48
+    std::array<char, kMaxLogText> text{};
+    /// Copies up to 48 chars of a NUL-terminated string.
+    void setText(const char* s);
+};
+
+/// TELEMETRY.flags bits.
+namespace telemetry_flag {
+inline constexpr std::uint8_t kConstraintActive = 1u << 0; ///< the CBF constraint is active
+inline constexpr std::uint8_t kCbfEnabled = 1u << 1;       ///< a CBF mode, after its start delay
+inline constexpr std::uint8_t kReferenceActive = 1u << 2;  ///< a reference program is running
+} // namespace telemetry_flag
+
+/// TELEMETRY: one control tick (sent every telemetry_decimation ticks).
+struct TelemetryMsg {
+    static constexpr MsgId kId = MsgId::Telemetry;
+    std::uint32_t tick = 0;       ///< control tick counter since boot
+    std::uint64_t timeUs = 0;     ///< firmware clock at the sensor sample [us]
+    float alpha = 0.0f;           ///< pendulum angle from upright [rad]
+    float alphaDot = 0.0f;        ///< [rad/s]
+    float theta = 0.0f;           ///< wheel angle relative to the pendulum [rad]
+    float thetaDot = 0.0f;        ///< [rad/s]
+    float alphaRef = 0.0f;        ///< [rad]
+    float u = 0.0f;               ///< applied command [duty, -1..1]
+    float uNom = 0.0f;            ///< nominal LQR command [duty]
+    float barrier = 0.0f;         ///< h(x) (mode 1) or B_d (mode 2); 0 in mode 0
+    std::uint32_t faultFlags = 0; ///< fault:: bits
+    std::uint16_t loopTimeUs = 0;    ///< duration of this control step [us], saturating
+    std::uint16_t loopTimeMaxUs = 0; ///< maximum since boot or the last CLEAR_FAULT [us]
+    std::uint16_t paramEpoch = 0;    ///< count of applied parameter changes (wrapping)
+    ControlMode mode = ControlMode::LqrOnly;
+    std::uint8_t flags = 0;          ///< telemetry_flag bits
+    std::uint8_t qpIterations = 0;
+    QpStatus qpStatus = QpStatus::Solved;
+    SupervisorState supervisorState = SupervisorState::Disarmed;
+    [[nodiscard]] bool constraintActive() const {
+        return (flags & telemetry_flag::kConstraintActive) != 0;
+    }
+};
+
+/// STATS_REQUEST: ask for one STATS frame.
+struct StatsRequestMsg {
+    static constexpr MsgId kId = MsgId::StatsRequest;
+    std::uint16_t token = 0;
+};
+
+/// STATS: firmware-side link counters (answer to STATS_REQUEST, or unsolicited with token 0).
+struct StatsMsg {
+    static constexpr MsgId kId = MsgId::Stats;
+    std::uint32_t framesSent = 0;
+    std::uint32_t txDropped = 0;    ///< frames dropped whole for lack of transmit buffer
+    std::uint32_t rxOk = 0;
+    std::uint32_t rxBadCrc = 0;
+    std::uint32_t rxBadLength = 0;  ///< bad length and runts
+    std::uint32_t rxUnknownId = 0;
+    std::uint32_t rxOverflow = 0;
+    std::uint32_t rxCobsError = 0;
+    std::uint32_t rxSeqLost = 0;    ///< host frames missing by sequence gap
+    std::uint32_t loopOverruns = 0;
+    std::uint32_t tick = 0;
+    std::uint16_t telemetryDecimation = 0;
+    std::uint16_t token = 0;
+};
+
+struct ParamGetMsg {
+    static constexpr MsgId kId = MsgId::ParamGet;
+    std::uint16_t id = 0;
+    std::uint16_t token = 0; ///< echoed in PARAM_VALUE
+};
+
+struct ParamSetMsg {
+    static constexpr MsgId kId = MsgId::ParamSet;
+    std::uint16_t id = 0;
+    std::uint16_t token = 0; ///< echoed in PARAM_VALUE
+    float value = 0.0f;
+};
+
+/// PARAM_VALUE: the value in force after a GET or SET (a refused SET reports the old value).
+struct ParamValueMsg {
+    static constexpr MsgId kId = MsgId::ParamValue;
+    std::uint16_t id = 0;
+    std::uint16_t token = 0;
+    float value = 0.0f;
+    std::uint8_t status = 0;       ///< ParamStatus (raw: UnknownId has no value)
+    std::uint16_t paramEpoch = 0;  ///< epoch after this write
+    std::uint32_t tick = 0;        ///< first tick computed with this value (SET ok), else now
+};
+
+struct ParamBatchEntry {
+    std::uint16_t id = 0;
+    float value = 0.0f;
+};
+
+/// PARAM_BATCH: all entries are validated first; either all are applied at one control tick or
+/// none is (a mode switch with its gains and barrier settings in one frame).
+struct ParamBatchMsg {
+    static constexpr MsgId kId = MsgId::ParamBatch;
+    std::uint16_t token = 0;
+    std::uint8_t count = 0; ///< 1..32
+    std::array<ParamBatchEntry, kMaxBatchEntries> entries{};
+};
+
+struct ParamBatchAckMsg {
+    static constexpr MsgId kId = MsgId::ParamBatchAck;
+    std::uint16_t token = 0;
+    std::uint8_t status = 0;          ///< ParamStatus of the first failing entry, or Ok
+    std::uint8_t failedIndex = 0xFF;  ///< index of that entry, 0xFF if none
+    std::uint16_t failedId = 0;       ///< its id, 0 if none
+    std::uint16_t paramEpoch = 0;
+    std::uint32_t tick = 0;           ///< tick at which the batch took effect (ok), else now
+    std::uint32_t paramHash = 0;      ///< values hash in force after the batch
+};
+
+struct ParamHashRequestMsg {
+    static constexpr MsgId kId = MsgId::ParamHashRequest;
+    std::uint16_t token = 0;
+};
+
+struct ParamHashMsg {
+    static constexpr MsgId kId = MsgId::ParamHash;
+    std::uint16_t token = 0;
+    std::uint16_t paramCount = 0;
+    std::uint16_t paramEpoch = 0;
+    std::uint32_t paramHash = 0;
+    std::uint32_t schemaHash = 0;
+};
+
+/// MODE_SET: shorthand for writing parameter "mode"; answered by COMMAND_ACK.
+struct ModeSetMsg {
+    static constexpr MsgId kId = MsgId::ModeSet;
+    std::uint16_t token = 0;
+    ControlMode mode = ControlMode::LqrOnly;
+};
+
+/// One rectangular pulse of alpha_ref: amplitude on [start, start + width).
+struct Pulse {
+    float start = 0.0f;     ///< [s] from the tick the program takes effect
+    float width = 0.0f;     ///< [s]
+    float amplitude = 0.0f; ///< [rad]
+};
+
+/// REFERENCE_PROGRAM.flags bits.
+namespace reference_flag {
+inline constexpr std::uint8_t kPeriodicEnabled = 1u << 0;
+} // namespace reference_flag
+
+/// REFERENCE_PROGRAM: alpha_ref(t) = sum of the pulses active at t, plus, if enabled, the
+/// periodic pulse: amplitude when t >= start and (t - start) mod period < width. t = 0 at the
+/// tick at which the program takes effect (COMMAND_ACK.tick). An empty, disabled program
+/// sets alpha_ref = 0.
+struct ReferenceProgramMsg {
+    static constexpr MsgId kId = MsgId::ReferenceProgram;
+    std::uint16_t token = 0;
+    std::uint8_t pulseCount = 0; ///< 0..16
+    std::uint8_t flags = 0;      ///< reference_flag bits
+    float periodicStart = 0.0f;  ///< [s]
+    float periodicPeriod = 0.0f; ///< [s], > 0 when enabled
+    float periodicWidth = 0.0f;  ///< [s], 0..period
+    float periodicAmplitude = 0.0f; ///< [rad]
+    std::array<Pulse, kMaxPulses> pulses{};
+};
+
+/// Largest |amplitude| a reference program may ask for [rad].
+inline constexpr float kMaxReferenceAmplitude = 0.5f;
+/// Largest start, width or period of a reference program [s].
+inline constexpr float kMaxReferenceTime = 3600.0f;
+
+/// Semantic check of a reference program (finite, times in [0, 3600] s, period > 0 and
+/// width <= period when the periodic pulse is enabled, |amplitude| <= 0.5 rad).
+[[nodiscard]] CommandResult validateReferenceProgram(const ReferenceProgramMsg& m);
+
+/// Reference value of a program at time t since it took effect [rad].
+[[nodiscard]] float evaluateReference(const ReferenceProgramMsg& m, float t);
+
+struct ArmMsg {
+    static constexpr MsgId kId = MsgId::Arm;
+    std::uint16_t token = 0;
+};
+
+struct DisarmMsg {
+    static constexpr MsgId kId = MsgId::Disarm;
+    std::uint16_t token = 0;
+};
+
+struct ClearFaultMsg {
+    static constexpr MsgId kId = MsgId::ClearFault;
+    std::uint16_t token = 0;
+    std::uint32_t mask = 0xFFFFFFFFu; ///< fault bits to clear
+};
+
+struct CommandAckMsg {
+    static constexpr MsgId kId = MsgId::CommandAck;
+    std::uint16_t token = 0;
+    MsgId command = MsgId::Invalid; ///< id of the acknowledged message
+    CommandResult result = CommandResult::Ok;
+    std::uint32_t faultFlags = 0;   ///< after the command
+    std::uint32_t tick = 0;         ///< tick at which it took effect (ok), else now
+    SupervisorState state = SupervisorState::Disarmed;
+    ControlMode mode = ControlMode::LqrOnly;
+};
+
+// encodePayload(): writes the payload (not the frame) into out; returns its length, or 0 if it
+// does not fit or a count field is out of range. No message has an empty payload.
+// decodePayload(): true if the bytes are a valid payload of that message (exact length, counts
+// consistent with the length, enums in range); out is fully written only on success.
+#define RWP_PROTOCOL_CODEC(Type)                                                                   \
+    [[nodiscard]] std::size_t encodePayload(const Type& m, std::uint8_t* out,                      \
+                                            std::size_t capacity);                                 \
+    [[nodiscard]] bool decodePayload(const std::uint8_t* data, std::size_t n, Type& out);
+RWP_PROTOCOL_CODEC(HelloMsg)
+RWP_PROTOCOL_CODEC(IdentityMsg)
+RWP_PROTOCOL_CODEC(HeartbeatMsg)
+RWP_PROTOCOL_CODEC(LogMsg)
+RWP_PROTOCOL_CODEC(TelemetryMsg)
+RWP_PROTOCOL_CODEC(StatsRequestMsg)
+RWP_PROTOCOL_CODEC(StatsMsg)
+RWP_PROTOCOL_CODEC(ParamGetMsg)
+RWP_PROTOCOL_CODEC(ParamSetMsg)
+RWP_PROTOCOL_CODEC(ParamValueMsg)
+RWP_PROTOCOL_CODEC(ParamBatchMsg)
+RWP_PROTOCOL_CODEC(ParamBatchAckMsg)
+RWP_PROTOCOL_CODEC(ParamHashRequestMsg)
+RWP_PROTOCOL_CODEC(ParamHashMsg)
+RWP_PROTOCOL_CODEC(ModeSetMsg)
+RWP_PROTOCOL_CODEC(ReferenceProgramMsg)
+RWP_PROTOCOL_CODEC(ArmMsg)
+RWP_PROTOCOL_CODEC(DisarmMsg)
+RWP_PROTOCOL_CODEC(ClearFaultMsg)
+RWP_PROTOCOL_CODEC(CommandAckMsg)
+#undef RWP_PROTOCOL_CODEC
+
+/// Canonical name of an id ("TELEMETRY"), "?" if unknown.
+[[nodiscard]] const char* messageName(MsgId id);
+
+} // namespace rwp::protocol

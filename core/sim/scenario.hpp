@@ -1,0 +1,126 @@
+#pragma once
+/// Scenarios of the batch simulator (host only): what to simulate, as data. Loaded from JSON
+/// files in resources/scenarios/ (format in docs/scenarios.md) and overridden key by key with
+/// `rwpsim run --set key=value`. Every error names the key (and the file line when it came from
+/// a file).
+
+#include "core/control/types.hpp"
+#include "core/model/plant.hpp"
+#include "core/sim/plant.hpp"
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace rwp::sim {
+
+/// A bad scenario key or value; what() names the key.
+class ScenarioError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+/// One reference pulse.
+struct PulseSpec {
+    double startS = 0.0;       ///< [s]
+    double widthS = 0.2;       ///< [s]
+    double amplitudeRad = 0.0; ///< [rad]
+};
+
+/// Periodic reference: pulse n starts at startS + n periodS, sign alternates if alternate.
+struct PeriodicSpec {
+    double periodS = 2.0;
+    double widthS = 0.2;
+    double amplitudeRad = 0.14;
+    double startS = 2.0;
+    bool alternate = true;
+    int count = 0; ///< 0 = unbounded
+};
+
+enum class GainSource : std::uint8_t { Paper, Designed };
+enum class VelocitySource : std::uint8_t { BackwardEuler, Exact };
+enum class ReferenceKind : std::uint8_t { None, Pulses, Periodic };
+
+/// Everything one simulation run needs. Defaults are the common settings of the paper's
+/// simulations (Section V) with the continuous LQR.
+struct Scenario {
+    std::string name = "custom";
+    std::string description;
+
+    double durationS = 10.0;          ///< [s]
+    double controllerPeriodS = 0.001; ///< [s] (continuous-time designs: 1 kHz)
+    double maxPlantStepS = 0.001;     ///< RK4 step bound [s]; the step divides the period
+
+    control::Mode mode = control::Mode::LqrOnly;
+    bool nominalAuto = true; ///< nominal from the mode (discrete for lqr+dcbf, else continuous)
+    control::Nominal nominal = control::Nominal::Continuous;
+    GainSource gains = GainSource::Paper;
+
+    double gamma = 55.0;
+    double c1 = 0.5;
+    double c2 = 0.001;
+    double alphaMax = 0.087; ///< [rad]
+    double gammaD = 0.25;
+    double uMax = 1.0;       ///< [duty]
+    double cbfStartS = 0.5;  ///< barrier constraint switched on at this time [s]
+    int maxIterations = 50;
+    double tolerance = 1e-6;
+
+    /// Initial full state [alpha, alpha_dot, theta, theta_dot].
+    model::FullState x0 = (model::FullState() << 0.069, 0.0, 0.0, 0.0).finished();
+
+    ReferenceKind referenceKind = ReferenceKind::Pulses;
+    std::vector<PulseSpec> pulses = {
+        {2.0, 0.2, 0.14}, {4.0, 0.2, -0.14}, {6.0, 0.2, 0.14}, {8.0, 0.2, -0.14}};
+    PeriodicSpec periodic;
+
+    SensorModel sensor = SensorModel::UniformNoise;
+    double pendulumCountsPerRev = 2048.0;
+    double wheelCountsPerRev = 237.6;
+    VelocitySource velocity = VelocitySource::BackwardEuler;
+    double deadZone = 0.13; ///< [duty]
+
+    model::PlantParams plant;      ///< the simulated (true) plant
+    model::PlantParams modelPlant; ///< the controller's model (design, CBF Lie derivatives)
+
+    std::uint64_t seed = 1;
+
+    /// The effective nominal controller.
+    [[nodiscard]] control::Nominal effectiveNominal() const;
+};
+
+/// Exact full-state measurement (no noise, exact velocities) and no dead zone; saturation stays.
+void makeIdeal(Scenario& s);
+
+/// Apply one "key=value" override (the keys of docs/scenarios.md, e.g. "cbf.gamma", "plant.m_p",
+/// "mode", "ideal"). Throws ScenarioError naming the key.
+void setOption(Scenario& s, const std::string& key, const std::string& value);
+
+/// Check consistency (positive periods, gamma_d in (0,1], ...). Throws ScenarioError naming the key.
+void validate(const Scenario& s);
+
+/// Parse a scenario JSON text; keys missing from the file keep the defaults of Scenario.
+/// @param sourceName file name for the error messages ("<file>:<line>: key 'x': ...")
+[[nodiscard]] Scenario parseScenario(const std::string& jsonText, const std::string& sourceName);
+
+/// Load a scenario by file path, or by name from the scenario directories (see
+/// scenarioSearchPath()): NAME resolves to <dir>/NAME.json.
+[[nodiscard]] Scenario loadScenario(const std::string& nameOrPath,
+                                    const std::vector<std::string>& searchDirs);
+
+/// Resolve NAME or path to an existing file, or throw ScenarioError listing where it looked.
+[[nodiscard]] std::string resolveScenarioFile(const std::string& nameOrPath,
+                                              const std::vector<std::string>& searchDirs);
+
+/// Names of the *.json scenarios in the given directories (sorted, unique).
+[[nodiscard]] std::vector<std::string> listScenarios(const std::vector<std::string>& searchDirs);
+
+/// All keys accepted by setOption(), for --help.
+[[nodiscard]] std::vector<std::string> optionKeys();
+
+[[nodiscard]] const char* toString(SensorModel m);
+[[nodiscard]] const char* toString(VelocitySource v);
+[[nodiscard]] const char* toString(GainSource g);
+
+} // namespace rwp::sim

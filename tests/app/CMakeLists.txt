@@ -1,0 +1,8 @@
+# Black-box tests of the command-line tools (run the built executables; nothing links the app).
+find_program(RWP_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT RWP_PYTHON3)
+    find_program(RWP_PYTHON3 NAMES python3 REQUIRED)
+endif()
+add_test(NAME rwpsim_design_cli
+    COMMAND ${RWP_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_rwpsim_design.py $<TARGET_FILE:rwpsim>)
+set_tests_properties(rwpsim_design_cli PROPERTIES TIMEOUT 60 LABELS app)
