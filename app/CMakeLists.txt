@@ -1,5 +1,4 @@
 # rwpsim: command-line design/simulation tool. Each sub-command lives in its own cmd_*.cpp.
-set(CMAKE_AUTOMOC ON)
 file(GLOB RWPSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/rwpsim/*.cpp)
 add_executable(rwpsim ${RWPSIM_SOURCES})
 target_link_libraries(rwpsim PRIVATE rwp::core)
