@@ -1,5 +1,5 @@
 #pragma once
-/// Fault flags, supervisor states and command result codes: the one list shared by the
+/// Fault flags, supervisor states, command and parameter result codes: the one list shared by the
 /// firmware supervisor, the wire (TELEMETRY.fault_flags, COMMAND_ACK) and the host.
 
 #include <cstdint>
@@ -62,5 +62,18 @@ enum class CommandResult : std::uint8_t {
     Unsupported = 7,      ///< known message that this firmware does not implement
 };
 inline constexpr std::uint8_t kCommandResultCount = 8;
+
+/// Outcome of a parameter write (PARAM_VALUE.status, PARAM_BATCH_ACK.status).
+enum class ParamStatus : std::uint8_t {
+    Ok = 0,
+    UnknownId = 1,
+    OutOfRange = 2,        ///< finite but outside [min, max]
+    NonFinite = 3,         ///< NaN or +-Inf
+    NotAllowedInState = 4, ///< kRequiresDisarmed parameter while Armed
+    NotIntegral = 5,       ///< integer parameter with a fractional value
+    Busy = 6,              ///< a previous change has not reached its tick yet
+    BadBatch = 7,          ///< batch empty, too long, or the same id twice
+};
+inline constexpr std::uint8_t kParamStatusCount = 8;
 
 } // namespace rwp::protocol

@@ -324,7 +324,7 @@ struct ParamValueMsg {
     std::uint16_t id = 0;
     std::uint16_t token = 0;
     float value = 0.0f;
-    std::uint8_t status = 0;       ///< ParamStatus (raw: UnknownId has no value)
+    ParamStatus status = ParamStatus::Ok; ///< Ok, or why the write was refused
     std::uint16_t paramEpoch = 0;  ///< epoch after this write
     std::uint32_t tick = 0;        ///< first tick computed with this value (SET ok), else now
 };
@@ -346,7 +346,7 @@ struct ParamBatchMsg {
 struct ParamBatchAckMsg {
     static constexpr MsgId kId = MsgId::ParamBatchAck;
     std::uint16_t token = 0;
-    std::uint8_t status = 0;          ///< ParamStatus of the first failing entry, or Ok
+    ParamStatus status = ParamStatus::Ok; ///< of the first failing entry, or Ok
     std::uint8_t failedIndex = 0xFF;  ///< index of that entry, 0xFF if none
     std::uint16_t failedId = 0;       ///< its id, 0 if none
     std::uint16_t paramEpoch = 0;

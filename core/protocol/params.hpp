@@ -71,19 +71,6 @@ inline constexpr std::uint8_t kInteger = 1u << 0;          ///< value must be in
 inline constexpr std::uint8_t kRequiresDisarmed = 1u << 1; ///< refused unless Disarmed/FaultLatched
 } // namespace param_flag
 
-/// Outcome of a parameter write (PARAM_VALUE.status, PARAM_BATCH_ACK.status).
-enum class ParamStatus : std::uint8_t {
-    Ok = 0,
-    UnknownId = 1,
-    OutOfRange = 2,        ///< finite but outside [min, max]
-    NonFinite = 3,         ///< NaN or +-Inf
-    NotAllowedInState = 4, ///< kRequiresDisarmed parameter while Armed
-    NotIntegral = 5,       ///< integer parameter with a fractional value
-    Busy = 6,              ///< a previous change has not reached its tick yet
-    BadBatch = 7,          ///< batch empty, too long, or the same id twice
-};
-inline constexpr std::uint8_t kParamStatusCount = 8;
-
 /// One row of the table.
 struct ParamInfo {
     ParamId id;
