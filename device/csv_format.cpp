@@ -1,0 +1,382 @@
+#include "device/csv_format.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <system_error>
+
+namespace rwp::device {
+namespace {
+
+void appendNumber(std::string& out, double v) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof(buf), v); // shortest round-trip form
+    out.append(buf, r.ptr);
+}
+
+void appendNumber(std::string& out, float v) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+    out.append(buf, r.ptr);
+}
+
+void appendNumber(std::string& out, std::uint64_t v) {
+    char buf[24];
+    const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+    out.append(buf, r.ptr);
+}
+
+std::string_view trim(std::string_view s) {
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) {
+        s.remove_prefix(1);
+    }
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) {
+        s.remove_suffix(1);
+    }
+    return s;
+}
+
+bool parseDouble(std::string_view s, double& v) {
+    s = trim(s);
+    if (s.empty()) {
+        return false;
+    }
+    if (s.front() == '+') {
+        s.remove_prefix(1);
+    }
+    const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+    return r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+bool parseFloat(std::string_view s, float& v) {
+    double d = 0.0;
+    if (!parseDouble(s, d)) {
+        return false;
+    }
+    v = static_cast<float>(d);
+    return true;
+}
+
+bool parseUnsigned(std::string_view s, std::uint64_t& v) {
+    s = trim(s);
+    if (s.empty()) {
+        return false;
+    }
+    const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+    return r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+/// "key=value" -> (key, value); false without '='.
+bool splitKeyValue(std::string_view s, std::string_view& key, std::string_view& value) {
+    const std::size_t eq = s.find('=');
+    if (eq == std::string_view::npos) {
+        return false;
+    }
+    key = trim(s.substr(0, eq));
+    value = trim(s.substr(eq + 1));
+    return !key.empty();
+}
+
+const char* kColumnNames[kCsvColumns] = {
+    "t_s",   "alpha_rad", "alpha_dot_rad_s", "theta_rad",  "theta_dot_rad_s",
+    "alpha_ref_rad", "u_duty", "u_nom_duty", "voltage_V", "barrier",
+    "mode",  "cbf_active", "qp_iterations", "qp_status", "faults"};
+
+} // namespace
+
+void appendCsvRow(std::string& out, const Sample& s, double supplyVoltage) {
+    appendNumber(out, s.t_s);
+    out.push_back(',');
+    const float fields[] = {s.alpha, s.alphaDot, s.theta, s.thetaDot, s.alphaRef, s.u, s.uNom};
+    for (float f : fields) {
+        appendNumber(out, f);
+        out.push_back(',');
+    }
+    appendNumber(out, static_cast<float>(static_cast<double>(s.u) * supplyVoltage));
+    out.push_back(',');
+    appendNumber(out, s.barrier);
+    out.push_back(',');
+    appendNumber(out, std::uint64_t{static_cast<std::uint8_t>(s.mode)});
+    out.push_back(',');
+    out.push_back(s.cbfActive ? '1' : '0');
+    out.push_back(',');
+    appendNumber(out, std::uint64_t{s.qpIterations});
+    out.push_back(',');
+    appendNumber(out, std::uint64_t{static_cast<std::uint8_t>(s.qpStatus)});
+    out.push_back(',');
+    appendNumber(out, std::uint64_t{s.faults});
+    out.push_back('\n');
+}
+
+void appendCsvGap(std::string& out, double t_s, std::uint64_t dropped) {
+    out += "# gap t_s=";
+    appendNumber(out, t_s);
+    out += " dropped=";
+    appendNumber(out, dropped);
+    out.push_back('\n');
+    appendNumber(out, t_s);
+    out.append(kCsvColumns - 1, ',');
+    out.push_back('\n');
+}
+
+void appendCsvParam(std::string& out, double t_s, const std::string& name, float value) {
+    out += "# param t_s=";
+    appendNumber(out, t_s);
+    out.push_back(' ');
+    out += name;
+    out.push_back('=');
+    appendNumber(out, value);
+    out.push_back('\n');
+}
+
+std::string Recording::meta(const std::string& key) const {
+    for (const auto& kv : metadata) {
+        if (kv.first == key) {
+            return kv.second;
+        }
+    }
+    return {};
+}
+
+double Recording::supplyVoltage() const {
+    double v = 0.0;
+    const std::string s = meta("supply_voltage_V");
+    if (!s.empty() && parseDouble(s, v) && v > 0.0) {
+        return v;
+    }
+    return kDefaultSupplyVoltage;
+}
+
+std::string CsvError::toString(const std::string& file) const {
+    std::string o;
+    if (!file.empty()) {
+        o = file + ":";
+    }
+    return o + std::to_string(line) + ": " + message;
+}
+
+namespace {
+
+bool fail(CsvError& err, std::size_t line, std::string msg) {
+    err.line = line;
+    err.message = std::move(msg);
+    return false;
+}
+
+/// Parses a data row into s; gap rows set isGap. Returns an error message or "" if fine.
+std::string parseRow(std::string_view line, Sample& s, bool& isGap) {
+    std::string_view fields[kCsvColumns];
+    std::size_t n = 0;
+    std::size_t start = 0;
+    for (std::size_t i = 0; i <= line.size(); ++i) {
+        if (i == line.size() || line[i] == ',') {
+            if (n == kCsvColumns) {
+                return "too many columns (expected " + std::to_string(kCsvColumns) + ")";
+            }
+            fields[n++] = line.substr(start, i - start);
+            start = i + 1;
+        }
+    }
+    if (n != kCsvColumns) {
+        return "expected " + std::to_string(kCsvColumns) + " columns, found " + std::to_string(n);
+    }
+    if (!parseDouble(fields[0], s.t_s) || !std::isfinite(s.t_s)) {
+        return "column t_s: not a finite number: '" + std::string(fields[0]) + "'";
+    }
+    bool allEmpty = true;
+    for (std::size_t i = 1; i < kCsvColumns; ++i) {
+        allEmpty = allEmpty && trim(fields[i]).empty();
+    }
+    if (allEmpty) {
+        isGap = true;
+        return {};
+    }
+    isGap = false;
+    float* floats[] = {&s.alpha, &s.alphaDot, &s.theta, &s.thetaDot, &s.alphaRef, &s.u, &s.uNom};
+    for (std::size_t i = 0; i < 7; ++i) {
+        if (!parseFloat(fields[i + 1], *floats[i])) {
+            return std::string("column ") + kColumnNames[i + 1] + ": not a number: '" +
+                   std::string(fields[i + 1]) + "'";
+        }
+    }
+    float volts = 0.0f;
+    if (!parseFloat(fields[8], volts)) {
+        return "column voltage_V: not a number: '" + std::string(fields[8]) + "'";
+    }
+    if (!parseFloat(fields[9], s.barrier)) {
+        return "column barrier: not a number: '" + std::string(fields[9]) + "'";
+    }
+    std::uint64_t v = 0;
+    if (!parseUnsigned(fields[10], v) || v >= protocol::kControlModeCount) {
+        return "column mode: not 0, 1 or 2: '" + std::string(fields[10]) + "'";
+    }
+    s.mode = static_cast<protocol::ControlMode>(v);
+    if (!parseUnsigned(fields[11], v) || v > 1) {
+        return "column cbf_active: not 0 or 1: '" + std::string(fields[11]) + "'";
+    }
+    s.cbfActive = v == 1;
+    if (!parseUnsigned(fields[12], v) || v > 255) {
+        return "column qp_iterations: not an integer 0..255: '" + std::string(fields[12]) + "'";
+    }
+    s.qpIterations = static_cast<std::uint8_t>(v);
+    if (!parseUnsigned(fields[13], v) || v >= protocol::kQpStatusCount) {
+        return "column qp_status: not 0..3: '" + std::string(fields[13]) + "'";
+    }
+    s.qpStatus = static_cast<protocol::QpStatus>(v);
+    if (!parseUnsigned(fields[14], v) || v > 0xFFFFFFFFull) {
+        return "column faults: not an unsigned 32-bit integer: '" + std::string(fields[14]) + "'";
+    }
+    s.faults = static_cast<std::uint32_t>(v);
+    s.supervisor = s.faults != 0 ? protocol::SupervisorState::FaultLatched
+                                 : protocol::SupervisorState::Armed;
+    return {};
+}
+
+} // namespace
+
+bool parseRecording(const std::string& content, Recording& out, CsvError& err,
+                    bool allowTruncatedTail) {
+    out = Recording{};
+    if (content.empty()) {
+        return fail(err, 1, "empty file (no header row)");
+    }
+    bool haveHeader = false;
+    bool pendingGap = false;
+    double lastT = -std::numeric_limits<double>::infinity();
+    std::size_t lineNo = 0;
+    std::size_t pos = 0;
+    while (pos < content.size()) {
+        ++lineNo;
+        const std::size_t nl = content.find('\n', pos);
+        const bool terminated = nl != std::string::npos;
+        std::string_view line(content.data() + pos, (terminated ? nl : content.size()) - pos);
+        pos = terminated ? nl + 1 : content.size();
+        if (!terminated && allowTruncatedTail) {
+            out.truncatedLastLine = true; // a killed writer: the final line may be cut anywhere
+            break;
+        }
+        if (!line.empty() && line.back() == '\r') {
+            line.remove_suffix(1);
+        }
+        if (line.empty()) {
+            continue;
+        }
+        if (line.front() == '#') {
+            std::string_view body = trim(line.substr(1));
+            std::string_view key;
+            std::string_view value;
+            if (body.rfind("param_initial ", 0) == 0) {
+                if (!splitKeyValue(body.substr(14), key, value)) {
+                    return fail(err, lineNo, "param_initial line without name=value");
+                }
+                float f = 0.0f;
+                if (!parseFloat(value, f)) {
+                    return fail(err, lineNo, "param_initial " + std::string(key) +
+                                                 ": not a number: '" + std::string(value) + "'");
+                }
+                out.initialParams.emplace_back(std::string(key), f);
+            } else if (body.rfind("param ", 0) == 0) {
+                if (!haveHeader) {
+                    return fail(err, lineNo, "'# param' line before the header row");
+                }
+                // "param t_s=<t> <name>=<value>"
+                std::string_view rest = trim(body.substr(6));
+                const std::size_t sp = rest.find(' ');
+                std::string_view k1;
+                std::string_view v1;
+                if (sp == std::string_view::npos || !splitKeyValue(rest.substr(0, sp), k1, v1) ||
+                    k1 != "t_s" || !splitKeyValue(rest.substr(sp + 1), key, value)) {
+                    return fail(err, lineNo, "malformed '# param' line (expected "
+                                             "'# param t_s=<s> <name>=<value>')");
+                }
+                ParamEvent ev;
+                if (!parseDouble(v1, ev.t_s) || !parseFloat(value, ev.value)) {
+                    return fail(err, lineNo, "'# param' line: t_s or value is not a number");
+                }
+                ev.name = std::string(key);
+                ev.beforeSample = out.samples.size();
+                out.params.push_back(std::move(ev));
+            } else if (body.rfind("gap ", 0) == 0) {
+                if (!haveHeader) {
+                    return fail(err, lineNo, "'# gap' line before the header row");
+                }
+                GapEvent g;
+                std::string_view rest = trim(body.substr(4));
+                const std::size_t sp = rest.find(' ');
+                std::string_view k1;
+                std::string_view v1;
+                std::uint64_t dropped = 0;
+                if (sp == std::string_view::npos || !splitKeyValue(rest.substr(0, sp), k1, v1) ||
+                    !splitKeyValue(rest.substr(sp + 1), key, value) || k1 != "t_s" ||
+                    key != "dropped" || !parseDouble(v1, g.t_s) || !parseUnsigned(value, dropped)) {
+                    return fail(err, lineNo, "malformed '# gap' line (expected "
+                                             "'# gap t_s=<s> dropped=<n>')");
+                }
+                g.dropped = dropped;
+                g.beforeSample = out.samples.size();
+                out.gaps.push_back(g);
+                pendingGap = true;
+            } else if (!haveHeader && body != "rwp-recording 1" && splitKeyValue(body, key, value)) {
+                out.metadata.emplace_back(std::string(key), std::string(value));
+            }
+            continue; // any other comment is ignored
+        }
+        if (!haveHeader) {
+            if (line != kCsvHeader) {
+                return fail(err, lineNo, std::string("expected the header row '") + kCsvHeader +
+                                             "', found '" + std::string(line.substr(0, 80)) + "'");
+            }
+            haveHeader = true;
+            continue;
+        }
+        Sample s;
+        bool isGap = false;
+        const std::string msg = parseRow(line, s, isGap);
+        if (!msg.empty()) {
+            return fail(err, lineNo, msg);
+        }
+        if (s.t_s < lastT) {
+            return fail(err, lineNo, "t_s goes backwards (" + std::to_string(s.t_s) + " after " +
+                                         std::to_string(lastT) + ")");
+        }
+        lastT = s.t_s;
+        if (isGap) {
+            pendingGap = true;
+            continue;
+        }
+        s.gap = pendingGap;
+        pendingGap = false;
+        out.samples.push_back(s);
+    }
+    if (!haveHeader) {
+        return fail(err, lineNo == 0 ? 1 : lineNo, "no header row");
+    }
+    return true;
+}
+
+bool parseRecordingFile(const std::string& path, Recording& out, CsvError& err,
+                        bool allowTruncatedTail) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (f == nullptr) {
+        err.line = 0;
+        err.message = "cannot open file";
+        return false;
+    }
+    std::string content;
+    char buf[65536];
+    std::size_t n = 0;
+    while ((n = std::fread(buf, 1, sizeof(buf), f)) > 0) {
+        content.append(buf, n);
+    }
+    const bool readError = std::ferror(f) != 0;
+    std::fclose(f);
+    if (readError) {
+        err.line = 0;
+        err.message = "read error";
+        return false;
+    }
+    return parseRecording(content, out, err, allowTruncatedTail);
+}
+
+} // namespace rwp::device

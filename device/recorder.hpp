@@ -1,0 +1,130 @@
+#pragma once
+/// Recorder: writes telemetry to CSV (csv_format.hpp) from a writer thread, losing nothing
+/// silently.
+///  - writes NAME.csv.part, flushed to the OS at least every flushIntervalMs (100 ms) and
+///    fsync'd at least every syncIntervalMs (1 s); stop() renames it to NAME.csv;
+///  - append() never blocks: it puts samples into a bounded queue; on overflow the samples are
+///    dropped and an explicit gap row (with the count) is written where they were missing;
+///  - parameter changes (noteParam, or attach() to a Link) are written as '# param' lines in
+///    order, before the first sample at or after the time they took effect: samples are held
+///    back holdbackMs before they are written, so a readback that arrives after the samples of
+///    its tick still lands at the right place.
+/// A killed recorder leaves a NAME.csv.part that parses, has its header, lacks at most the last
+/// second, and has at most its final line cut.
+
+#include "device/link.hpp"
+
+#include <QObject>
+#include <QString>
+#include <QVector>
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+namespace rwp::device {
+
+/// What goes into the '#' lines at the top of a recording.
+struct RecordingMetadata {
+    QString appVersion;          ///< default: this build's version
+    QString firmware;            ///< FirmwareIdentity::summary()
+    QString firmwareVersion;     ///< "0.1.0"
+    int protocolVersion = 0;
+    std::uint32_t schemaHash = 0;
+    std::uint32_t paramHash = 0;
+    QString mode;                ///< "lqr", "lqr+ccbf", "lqr+dcbf"
+    QString linkKind;            ///< "serial", "simulated", "replay"
+    QString linkDescription;
+    double supplyVoltage = kDefaultSupplyVoltage; ///< for voltage_V [V]
+    ParamTable params;           ///< every parameter value at the start
+    QVector<QPair<QString, QString>> extra; ///< anything else, written as "# key=value"
+    /// Everything a Link knows (identity, params, mode, kind).
+    [[nodiscard]] static RecordingMetadata fromLink(const Link& link);
+};
+
+struct RecorderOptions {
+    int flushIntervalMs = 100;   ///< fflush at least this often [ms]
+    int syncIntervalMs = 1000;   ///< fsync at least this often [ms]
+    int holdbackMs = 150;        ///< samples wait this long for late parameter readbacks [ms]
+    std::size_t queueCapacity = 200000; ///< samples in the queue (200 s at 1 kHz)
+};
+
+class Recorder final : public QObject {
+    Q_OBJECT
+public:
+    explicit Recorder(const RecorderOptions& options = {}, QObject* parent = nullptr);
+    ~Recorder() override; ///< stops (and renames) a running recording
+
+    /// Create NAME.csv.part (path must end in ".csv") and start the writer thread.
+    /// @return false with *error if the file cannot be created or a recording is running
+    bool start(const QString& path, const RecordingMetadata& metadata, QString* error = nullptr);
+    /// Write everything queued, fsync, close, rename NAME.csv.part -> NAME.csv.
+    /// @return false with *error if writing or renaming failed
+    bool stop(QString* error = nullptr);
+    [[nodiscard]] bool isRecording() const;
+
+    /// Follow a link: its samplesReady and paramValueChanged go into the file (disconnects the
+    /// previous link). The link must live in this Recorder's thread.
+    void attach(Link* link);
+    void detach();
+
+    /// Thread-safe, never blocks on I/O.
+    void append(const SampleBatch& batch);
+    void append(const Sample& s);
+    /// A parameter took effect at source time t_s [s] (thread-safe).
+    void noteParam(double t_s, std::uint16_t id, float value);
+
+    /// NAME.csv (the final name).
+    [[nodiscard]] QString path() const;
+    /// The file being written now (NAME.csv.part while recording).
+    [[nodiscard]] QString currentFilePath() const;
+    [[nodiscard]] std::uint64_t samplesWritten() const { return m_samplesWritten.load(); }
+    [[nodiscard]] std::uint64_t samplesDropped() const { return m_samplesDropped.load(); }
+    [[nodiscard]] std::uint64_t gapRows() const { return m_gapRows.load(); }
+    [[nodiscard]] std::uint64_t bytesWritten() const { return m_bytesWritten.load(); }
+
+signals:
+    /// A write error (disk full, ...); the recording stops writing.
+    void writeError(const QString& message);
+
+private:
+    struct Item {
+        enum class Kind : std::uint8_t { SampleItem, Param, Gap } kind = Kind::SampleItem;
+        Sample sample{};
+        double t_s = 0.0;
+        std::uint16_t id = 0;
+        float value = 0.0f;
+        std::uint64_t dropped = 0;
+    };
+    void writerLoop();
+    void pushLocked(Item&& item);
+
+    RecorderOptions m_options;
+    QString m_path;
+    int m_fd = -1;
+    std::thread m_thread;
+    mutable std::mutex m_mutex;
+    std::condition_variable m_cv;
+    std::deque<Item> m_queue;        ///< guarded by m_mutex
+    std::size_t m_queuedSamples = 0; ///< guarded by m_mutex
+    std::uint64_t m_pendingDropped = 0; ///< guarded by m_mutex
+    double m_firstDroppedT = 0.0;       ///< guarded by m_mutex
+    bool m_stopRequested = false;       ///< guarded by m_mutex
+    bool m_recording = false;           ///< guarded by m_mutex
+    std::string m_writeError;           ///< guarded by m_mutex
+    double m_supplyVoltage = kDefaultSupplyVoltage;
+    std::atomic<std::uint64_t> m_samplesWritten{0};
+    std::atomic<std::uint64_t> m_samplesDropped{0};
+    std::atomic<std::uint64_t> m_gapRows{0};
+    std::atomic<std::uint64_t> m_bytesWritten{0};
+    QMetaObject::Connection m_samplesConn;
+    QMetaObject::Connection m_paramConn;
+};
+
+} // namespace rwp::device

@@ -1,0 +1,44 @@
+#pragma once
+/// The telemetry record every link produces (one per firmware TELEMETRY frame, one per simulated
+/// control tick, one per CSV row on replay). Plain C++ (no Qt), so the CSV format code and the
+/// benchmarks can use it without a QObject.
+///
+/// "Source owns time": t_s is the firmware's (or the simulated plant's) clock at the sensor
+/// sample. The host never re-stamps a sample.
+
+#include "core/protocol/faults.hpp"
+
+#include <cstdint>
+
+namespace rwp::device {
+
+/// One control tick as seen by the host.
+struct Sample {
+    double t_s = 0.0;            ///< source time at the sensor sample [s] (TELEMETRY.time_us)
+    std::uint32_t tick = 0;      ///< source control-tick counter
+    float alpha = 0.0f;          ///< pendulum angle from upright [rad]
+    float alphaDot = 0.0f;       ///< [rad/s]
+    float theta = 0.0f;          ///< wheel angle relative to the pendulum [rad]
+    float thetaDot = 0.0f;       ///< [rad/s]
+    float alphaRef = 0.0f;       ///< reference [rad]
+    float u = 0.0f;              ///< applied (filtered) command [duty, -1..1]
+    float uNom = 0.0f;           ///< nominal LQR command [duty]
+    float barrier = 0.0f;        ///< h(x) in mode 1, B_d in mode 2 (also reported in mode 0) [-]
+    std::uint32_t faults = 0;    ///< protocol::fault bits
+    std::uint16_t loopTimeUs = 0;    ///< duration of this control step [us]
+    std::uint16_t loopTimeMaxUs = 0; ///< maximum since boot / last clear [us]
+    std::uint16_t paramEpoch = 0;    ///< count of applied parameter changes (wrapping)
+    protocol::ControlMode mode = protocol::ControlMode::LqrOnly;
+    protocol::QpStatus qpStatus = protocol::QpStatus::Solved;
+    protocol::SupervisorState supervisor = protocol::SupervisorState::Disarmed;
+    std::uint8_t qpIterations = 0;
+    bool cbfActive = false;      ///< the barrier constraint was active (the filter changed u)
+    bool cbfEnabled = false;     ///< a CBF mode, past its start delay
+    bool referenceActive = false; ///< a reference program is running
+    bool gap = false;            ///< marker: samples are missing just before this one (replay)
+};
+
+/// Supply voltage used for the voltage_V column when nothing else is known [V].
+inline constexpr double kDefaultSupplyVoltage = 12.0;
+
+} // namespace rwp::device
