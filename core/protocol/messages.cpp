@@ -1,5 +1,6 @@
 #include "core/protocol/messages.hpp"
 
+#include "core/protocol/control_bridge.hpp"
 #include "core/protocol/wire.hpp"
 
 namespace rwp::protocol {
@@ -47,18 +48,18 @@ static_assert(info(MsgId::ParamBatchAck).maxPayload == 16);
 static_assert(info(MsgId::ParamHashRequest).maxPayload == 2);
 static_assert(info(MsgId::ParamHash).maxPayload == 16);
 static_assert(info(MsgId::ModeSet).maxPayload == 4);
-static_assert(info(MsgId::ReferenceProgram).minPayload == 20 &&
-              info(MsgId::ReferenceProgram).maxPayload == 212);
+static_assert(info(MsgId::ReferenceProgram).minPayload == 24 &&
+              info(MsgId::ReferenceProgram).maxPayload == 216);
 static_assert(info(MsgId::Arm).maxPayload == 2);
 static_assert(info(MsgId::Disarm).maxPayload == 2);
 static_assert(info(MsgId::ClearFault).maxPayload == 8);
 static_assert(info(MsgId::CommandAck).maxPayload == 16);
-static_assert(kMaxPayload == 212);
+static_assert(kMaxPayload == 216);
 
 constexpr std::size_t kLogHeader = 8;
 constexpr std::size_t kBatchHeader = 4;
 constexpr std::size_t kBatchEntry = 6;
-constexpr std::size_t kReferenceHeader = 20;
+constexpr std::size_t kReferenceHeader = 24;
 constexpr std::size_t kPulseSize = 12;
 
 template <MsgId Id>
@@ -574,6 +575,8 @@ std::size_t encodePayload(const ReferenceProgramMsg& m, std::uint8_t* out, std::
     w.u16(m.token);
     w.u8(m.pulseCount);
     w.u8(m.flags);
+    w.u16(m.periodicCount);
+    w.u16(0);
     w.f32(m.periodicStart);
     w.f32(m.periodicPeriod);
     w.f32(m.periodicWidth);
@@ -599,6 +602,8 @@ bool decodePayload(const std::uint8_t* data, std::size_t n, ReferenceProgramMsg&
         n != kReferenceHeader + static_cast<std::size_t>(m.pulseCount) * kPulseSize) {
         return false;
     }
+    m.periodicCount = r.u16();
+    (void)r.u16();
     m.periodicStart = r.f32();
     m.periodicPeriod = r.f32();
     m.periodicWidth = r.f32();
@@ -616,51 +621,36 @@ bool decodePayload(const std::uint8_t* data, std::size_t n, ReferenceProgramMsg&
 }
 
 CommandResult validateReferenceProgram(const ReferenceProgramMsg& m) {
-    if (m.pulseCount > kMaxPulses) {
+    const bool periodic = (m.flags & reference_flag::kPeriodic) != 0;
+    if (m.pulseCount > kMaxPulses || (m.flags & ~reference_flag::kAllDefined) != 0 ||
+        (periodic && m.pulseCount != 0)) {
         return CommandResult::InvalidArgument;
     }
     auto timeOk = [](float t) { return isFiniteNonNegative(t) && t <= kMaxReferenceTime; };
+    auto widthOk = [&](float w) { return timeOk(w) && w > 0.0f; };
     auto ampOk = [](float a) {
         return isFiniteFloat(a) && a <= kMaxReferenceAmplitude && a >= -kMaxReferenceAmplitude;
     };
     for (std::size_t i = 0; i < m.pulseCount; ++i) {
         const Pulse& p = m.pulses[i];
-        if (!timeOk(p.start) || !timeOk(p.width) || !ampOk(p.amplitude)) {
+        if (!timeOk(p.start) || !widthOk(p.width) || !ampOk(p.amplitude)) {
             return CommandResult::InvalidArgument;
         }
     }
-    if ((m.flags & reference_flag::kPeriodicEnabled) != 0) {
-        if (!timeOk(m.periodicStart) || !timeOk(m.periodicPeriod) || !timeOk(m.periodicWidth) ||
-            !ampOk(m.periodicAmplitude) || !(m.periodicPeriod > 0.0f) ||
-            m.periodicWidth > m.periodicPeriod) {
-            return CommandResult::InvalidArgument;
-        }
-    }
-    if ((m.flags & ~reference_flag::kPeriodicEnabled) != 0) {
-        return CommandResult::InvalidArgument; // reserved flag bits
+    if (periodic && (!timeOk(m.periodicStart) || !timeOk(m.periodicPeriod) ||
+                     !widthOk(m.periodicWidth) || !ampOk(m.periodicAmplitude) ||
+                     !(m.periodicPeriod > m.periodicWidth))) {
+        return CommandResult::InvalidArgument;
     }
     return CommandResult::Ok;
 }
 
 float evaluateReference(const ReferenceProgramMsg& m, float t) {
-    float ref = 0.0f;
-    const std::size_t count = m.pulseCount <= kMaxPulses ? m.pulseCount : kMaxPulses;
-    for (std::size_t i = 0; i < count; ++i) {
-        const Pulse& p = m.pulses[i];
-        if (t >= p.start && t < p.start + p.width) {
-            ref += p.amplitude;
-        }
+    control::Reference<float, kMaxPulses> r;
+    if (toReference(m, r) != CommandResult::Ok) {
+        return 0.0f;
     }
-    if ((m.flags & reference_flag::kPeriodicEnabled) != 0 && m.periodicPeriod > 0.0f &&
-        t >= m.periodicStart) {
-        const float since = t - m.periodicStart;
-        const float cycles = static_cast<float>(static_cast<std::uint32_t>(since / m.periodicPeriod));
-        const float phase = since - cycles * m.periodicPeriod;
-        if (phase < m.periodicWidth) {
-            ref += m.periodicAmplitude;
-        }
-    }
-    return ref;
+    return r.value(t);
 }
 
 // --- ARM / DISARM / CLEAR_FAULT / COMMAND_ACK ----------------------------------------------------

@@ -151,8 +151,9 @@ inline constexpr std::array<MessageInfo, 20> kMessageTable = {{
     detail::msg(MsgId::ModeSet, "MODE_SET", Direction::HostToFirmware,
                 "u16 token;u8 mode;u8 reserved"),
     detail::msg(MsgId::ReferenceProgram, "REFERENCE_PROGRAM", Direction::HostToFirmware,
-                "u16 token;u8 pulse_count;u8 flags;f32 periodic_start;f32 periodic_period;"
-                "f32 periodic_width;f32 periodic_amplitude",
+                "u16 token;u8 pulse_count;u8 flags;u16 periodic_count;u16 reserved;"
+                "f32 periodic_start;f32 periodic_period;f32 periodic_width;"
+                "f32 periodic_amplitude",
                 "f32 start;f32 width;f32 amplitude", kMaxPulses),
     detail::msg(MsgId::Arm, "ARM", Direction::HostToFirmware, "u16 token"),
     detail::msg(MsgId::Disarm, "DISARM", Direction::HostToFirmware, "u16 token"),
@@ -378,28 +379,35 @@ struct ModeSetMsg {
 /// One rectangular pulse of alpha_ref: amplitude on [start, start + width).
 struct Pulse {
     float start = 0.0f;     ///< [s] from the tick the program takes effect
-    float width = 0.0f;     ///< [s]
+    float width = 0.0f;     ///< [s], > 0
     float amplitude = 0.0f; ///< [rad]
 };
 
 /// REFERENCE_PROGRAM.flags bits.
 namespace reference_flag {
-inline constexpr std::uint8_t kPeriodicEnabled = 1u << 0;
+inline constexpr std::uint8_t kPeriodic = 1u << 0;  ///< use the periodic form (pulse_count = 0)
+inline constexpr std::uint8_t kAlternate = 1u << 1; ///< periodic: odd pulses have -amplitude
+inline constexpr std::uint8_t kAllDefined = kPeriodic | kAlternate;
+inline constexpr std::uint8_t kPeriodicEnabled = kPeriodic; ///< older name of kPeriodic
 } // namespace reference_flag
 
-/// REFERENCE_PROGRAM: alpha_ref(t) = sum of the pulses active at t, plus, if enabled, the
-/// periodic pulse: amplitude when t >= start and (t - start) mod period < width. t = 0 at the
-/// tick at which the program takes effect (COMMAND_ACK.tick). An empty, disabled program
-/// sets alpha_ref = 0.
+/// REFERENCE_PROGRAM: the alpha_ref program, one of (mirrors rwp::control::Reference)
+///  - zero:     pulse_count = 0, kPeriodic clear;
+///  - train:    pulse_count = 1..16 pulses, overlapping pulses add up;
+///  - periodic: kPeriodic set, pulse_count = 0; pulse n = 0, 1, ... starts at
+///              start + n period, lasts width, amplitude * (-1 if kAlternate and n odd);
+///              periodic_count pulses (0 = unbounded).
+/// t = 0 at the tick at which the program takes effect (COMMAND_ACK.tick).
 struct ReferenceProgramMsg {
     static constexpr MsgId kId = MsgId::ReferenceProgram;
     std::uint16_t token = 0;
-    std::uint8_t pulseCount = 0; ///< 0..16
-    std::uint8_t flags = 0;      ///< reference_flag bits
-    float periodicStart = 0.0f;  ///< [s]
-    float periodicPeriod = 0.0f; ///< [s], > 0 when enabled
-    float periodicWidth = 0.0f;  ///< [s], 0..period
-    float periodicAmplitude = 0.0f; ///< [rad]
+    std::uint8_t pulseCount = 0;     ///< 0..16
+    std::uint8_t flags = 0;          ///< reference_flag bits
+    std::uint16_t periodicCount = 0; ///< number of periodic pulses, 0 = unbounded
+    float periodicStart = 0.0f;      ///< first pulse [s]
+    float periodicPeriod = 0.0f;     ///< [s], > width
+    float periodicWidth = 0.0f;      ///< [s], > 0
+    float periodicAmplitude = 0.0f;  ///< [rad]
     std::array<Pulse, kMaxPulses> pulses{};
 };
 
@@ -408,11 +416,14 @@ inline constexpr float kMaxReferenceAmplitude = 0.5f;
 /// Largest start, width or period of a reference program [s].
 inline constexpr float kMaxReferenceTime = 3600.0f;
 
-/// Semantic check of a reference program (finite, times in [0, 3600] s, period > 0 and
-/// width <= period when the periodic pulse is enabled, |amplitude| <= 0.5 rad).
+/// Semantic check of a reference program: pulse list and periodic form not both, no reserved
+/// flag, all values finite, times in [0, 3600] s, widths > 0, period > width,
+/// |amplitude| <= 0.5 rad. InvalidArgument or Ok.
 [[nodiscard]] CommandResult validateReferenceProgram(const ReferenceProgramMsg& m);
 
-/// Reference value of a program at time t since it took effect [rad].
+/// alpha_ref of a (validated) program at t seconds after it took effect [rad], with the
+/// semantics of rwp::control::Reference. Convenience for tests and hosts: a control loop should
+/// convert the program once with toReference() (control_bridge.hpp) and evaluate that.
 [[nodiscard]] float evaluateReference(const ReferenceProgramMsg& m, float t);
 
 struct ArmMsg {
