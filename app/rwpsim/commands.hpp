@@ -9,5 +9,8 @@ namespace rwpsim {
 using Args = std::vector<std::string>;
 
 int cmdDesign(const Args& args);
+int cmdRun(const Args& args);        // cmd_run.cpp
+int cmdSweep(const Args& args);      // cmd_sweep.cpp
+int cmdMontecarlo(const Args& args); // cmd_montecarlo.cpp
 
 } // namespace rwpsim

@@ -20,6 +20,9 @@ struct Command {
 // Sub-command table: add an entry per cmd_*.cpp.
 const Command kCommands[] = {
     {"design", rwpsim::cmdDesign, "print A, B, K, G, H, K_d of the paper's design (--json)"},
+    {"run", rwpsim::cmdRun, "simulate one scenario: metrics, --csv log, --plot figure, --json"},
+    {"sweep", rwpsim::cmdSweep, "one scenario parameter over a range (e.g. gamma): safety table"},
+    {"montecarlo", rwpsim::cmdMontecarlo, "N randomized runs on all cores: fraction safe, worst margin"},
 };
 
 void printUsage(std::FILE* out) {

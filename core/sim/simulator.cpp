@@ -1,0 +1,207 @@
+#include "core/sim/simulator.hpp"
+
+#include "core/control/estimator.hpp"
+#include "core/control/reference.hpp"
+#include "core/design/pendulum_design.hpp"
+#include "core/model/paper.hpp"
+
+#include <cmath>
+
+namespace rwp::sim {
+
+namespace {
+using Real = rwp::Real;
+} // namespace
+
+control::FilterConfig<double> buildFilterConfig(const Scenario& s) {
+    design::PendulumDesignInputs in;
+    in.plant = s.modelPlant;
+    in.Ts = s.controllerPeriodS;
+    const design::PendulumDesign d = design::designPendulum(in);
+
+    control::FilterConfig<double> c;
+    c.mode = s.mode;
+    c.nominal = s.effectiveNominal();
+    c.cbfEnabled = s.mode != control::Mode::LqrOnly;
+    c.gamma = s.gamma;
+    c.c1 = s.c1;
+    c.c2 = s.c2;
+    c.alphaMax = s.alphaMax;
+    c.gammaD = s.gammaD;
+    c.uMax = s.uMax;
+    c.A = d.A;
+    c.B = d.B;
+    c.G = d.G;
+    c.H = d.H;
+    if (s.gains == GainSource::Paper) {
+        for (int i = 0; i < 3; ++i) {
+            c.K(i) = model::paper::kK[static_cast<std::size_t>(i)];
+            c.Kd(i) = model::paper::kKd[static_cast<std::size_t>(i)];
+        }
+        c.k1 = model::paper::kK1; // eq. (31)
+        c.kd1 = model::paper::kKd1; // eq. (36)
+    } else {
+        c.K = d.K.transpose();
+        c.Kd = d.Kd.transpose();
+        c.k1 = d.K(0);   // k_1 = K_1 (eq. 31)
+        c.kd1 = d.Kd(0); // k_d1 = K_d1 (eq. 36)
+    }
+    c.maxIterations = s.maxIterations;
+    c.tolerance = s.tolerance;
+    if (const char* bad = c.firstInvalidField()) {
+        throw ScenarioError(std::string("filter configuration: invalid ") + bad);
+    }
+    return c;
+}
+
+const char* csvHeader() {
+    return "t,alpha,alpha_dot,theta,theta_dot,alpha_hat,alpha_dot_hat,theta_dot_hat,alpha_ref,"
+           "u,u_nom,u_applied,barrier,barrier_hat,iterations,status,mode,cbf_on,active,fallback";
+}
+
+RunResult simulate(const Scenario& s, const control::FilterConfig<double>& cfg,
+                   const RunOptions& opt) {
+    RunResult out;
+    Metrics& m = out.metrics;
+    m.alphaMax = s.alphaMax;
+    m.cbfStartS = s.cbfStartS;
+    m.minBarrier = HUGE_VAL;
+
+    const double Ts = s.controllerPeriodS;
+    const auto nSteps = static_cast<long long>(std::llround(s.durationS / Ts));
+    const int nSub = substepsFor(Ts, s.maxPlantStepS);
+    const double h = Ts / static_cast<double>(nSub);
+
+    // The real-time controller in the build's scalar; a double twin for the true barrier.
+    control::SafetyController<Real> ctrl(castConfig<Real>(cfg));
+    const control::SafetyController<double> truth(cfg);
+    control::BackwardEulerEstimator<Real> est(static_cast<Real>(Ts));
+
+    control::Reference<Real> ref;
+    if (s.referenceKind == ReferenceKind::Pulses) {
+        control::PulseTrain<Real> train;
+        for (const PulseSpec& p : s.pulses) {
+            (void)train.add(static_cast<Real>(p.startS), static_cast<Real>(p.widthS),
+                            static_cast<Real>(p.amplitudeRad));
+        }
+        ref.setTrain(train);
+    } else if (s.referenceKind == ReferenceKind::Periodic) {
+        control::PeriodicPulses<Real> pp;
+        pp.period = static_cast<Real>(s.periodic.periodS);
+        pp.width = static_cast<Real>(s.periodic.widthS);
+        pp.amplitude = static_cast<Real>(s.periodic.amplitudeRad);
+        pp.start = static_cast<Real>(s.periodic.startS);
+        pp.alternate = s.periodic.alternate;
+        pp.count = s.periodic.count;
+        ref.setPeriodic(pp);
+    }
+
+    VirtualPlant plant(s.plant, s.x0, s.seed);
+    plant.pendulumEncoder = Encoder{s.pendulumCountsPerRev, s.sensor};
+    plant.wheelEncoder = Encoder{s.wheelCountsPerRev, s.sensor};
+    plant.actuator = Actuator{s.uMax, s.deadZone};
+
+    if (opt.keepLog) {
+        out.log.reserve(static_cast<std::size_t>(nSteps * nSub + 1));
+    }
+
+    long long stepsAfterStart = 0;
+    long long activeAfterStart = 0;
+    Sample smp;
+    smp.mode = s.mode;
+
+    auto record = [&](double t, const model::FullState& x) {
+        const model::ReducedState xr = model::reduce(x);
+        const double barrier = truth.barrier(xr);
+        if (t >= s.cbfStartS) {
+            const double a = std::fabs(x(0));
+            m.maxAbsAlpha = a > m.maxAbsAlpha ? a : m.maxAbsAlpha;
+            if (a > s.alphaMax) {
+                ++m.safetyViolations;
+            }
+            m.minBarrier = barrier < m.minBarrier ? barrier : m.minBarrier;
+        }
+        ++m.samples;
+        if (opt.keepLog) {
+            smp.t = t;
+            smp.alpha = x(0);
+            smp.alphaDot = x(1);
+            smp.theta = x(2);
+            smp.thetaDot = x(3);
+            smp.barrier = barrier;
+            out.log.push_back(smp);
+        }
+    };
+
+    for (long long k = 0; k < nSteps; ++k) {
+        const double tk = static_cast<double>(k) * Ts;
+        const model::FullState& x = plant.state();
+
+        // 1-2. measurement and state estimate
+        double alphaMeas = 0.0;
+        double thetaMeas = 0.0;
+        plant.measure(alphaMeas, thetaMeas);
+        control::Vec3<Real> xhat;
+        if (s.velocity == VelocitySource::BackwardEuler) {
+            xhat = est.update(static_cast<Real>(alphaMeas), static_cast<Real>(thetaMeas));
+        } else {
+            xhat << static_cast<Real>(alphaMeas), static_cast<Real>(x(1)), static_cast<Real>(x(3));
+        }
+
+        // 3-4. control law
+        const bool cbfOn = s.mode != control::Mode::LqrOnly && tk >= s.cbfStartS;
+        ctrl.setCbfEnabled(cbfOn);
+        const Real aref = ref.value(static_cast<Real>(tk));
+        const control::FilterResult<Real> r = ctrl.step(xhat, aref);
+
+        const double u = static_cast<double>(r.u);
+        m.maxAbsU = std::fabs(u) > m.maxAbsU ? std::fabs(u) : m.maxAbsU;
+        m.maxQpIterations = r.iterations > m.maxQpIterations ? r.iterations : m.maxQpIterations;
+        if (r.fallback) {
+            ++m.fallbacks;
+        }
+        if (tk >= s.cbfStartS) {
+            ++stepsAfterStart;
+            if (r.active) {
+                ++activeAfterStart;
+            }
+        }
+        ++m.steps;
+
+        smp.alphaHat = static_cast<double>(xhat(0));
+        smp.alphaDotHat = static_cast<double>(xhat(1));
+        smp.thetaDotHat = static_cast<double>(xhat(2));
+        smp.alphaRef = static_cast<double>(aref);
+        smp.u = u;
+        smp.uNom = static_cast<double>(r.uNom);
+        smp.uApplied = plant.actuator.apply(u);
+        smp.barrierHat = static_cast<double>(r.barrier);
+        smp.iterations = r.iterations;
+        smp.status = r.status;
+        smp.cbfOn = cbfOn;
+        smp.active = r.active;
+        smp.fallback = r.fallback;
+
+        // 5. ZOH over the period, one sample per plant step
+        for (int j = 0; j < nSub; ++j) {
+            record(tk + static_cast<double>(j) * h, plant.state());
+            (void)plant.advance(u, h, 1);
+        }
+    }
+    record(static_cast<double>(nSteps) * Ts, plant.state());
+    m.finalAlpha = plant.state()(0);
+    m.qpActiveFraction = stepsAfterStart > 0 ? static_cast<double>(activeAfterStart) /
+                                                   static_cast<double>(stepsAfterStart)
+                                             : 0.0;
+    if (m.minBarrier == HUGE_VAL) {
+        m.minBarrier = 0.0;
+    }
+    return out;
+}
+
+RunResult simulate(const Scenario& s, const RunOptions& opt) {
+    validate(s);
+    return simulate(s, buildFilterConfig(s), opt);
+}
+
+} // namespace rwp::sim
