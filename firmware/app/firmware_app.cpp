@@ -1,0 +1,622 @@
+#include "firmware/app/firmware_app.hpp"
+
+#include "core/protocol/control_bridge.hpp"
+#include "core/protocol/version.hpp"
+#include "core/protocol/wire.hpp"
+#include "firmware/app/version.hpp"
+
+namespace rwp::fw {
+
+using protocol::CommandResult;
+using protocol::ControlMode;
+using protocol::MsgId;
+using protocol::ParamId;
+using protocol::ParamStatus;
+using protocol::SupervisorState;
+namespace fault = protocol::fault;
+
+namespace {
+
+constexpr float kTwoPi = 6.28318530717958647692f;
+
+[[nodiscard]] std::uint16_t saturateU16(std::uint32_t v) {
+    return v > 0xFFFFU ? std::uint16_t{0xFFFF} : static_cast<std::uint16_t>(v);
+}
+
+/// Dead-zone compensation: push a non-zero command out of the actuator's dead zone.
+[[nodiscard]] float compensateDeadZone(float u, float comp, float uMax) {
+    if (!(comp > 0.0f) || u == 0.0f) {
+        return u;
+    }
+    const float v = u > 0.0f ? u + comp : u - comp;
+    return v > uMax ? uMax : (v < -uMax ? -uMax : v);
+}
+
+} // namespace
+
+FirmwareApp::FirmwareApp(Hal& hal, const FirmwareConfig& config)
+    : m_hal(hal), m_fwConfig(config), m_pendulumRadPerCount(kTwoPi / config.pendulumCountsPerRev),
+      m_wheelRadPerCount(kTwoPi / config.wheelCountsPerRev) {}
+
+void FirmwareApp::begin() {
+    m_committed = protocol::ParamSet{};
+    m_proposed = m_committed;
+    RuntimeConfig cfg;
+    // The defaults of the parameter table always build; if they did not, the filter stays at
+    // its (all-zero gains) default and the supervisor still holds the output at 0.
+    if (m_builder.build(m_committed, cfg) == ParamStatus::Ok) {
+        m_cfg = cfg;
+    }
+    m_controller.configure(m_cfg.filter);
+    m_periodUs.store(m_cfg.periodUs, std::memory_order_relaxed);
+    m_prevIntervalUs = m_cfg.periodUs;
+    m_supervisor.report(m_fwConfig.bootFaults);
+    m_lastMicros = m_hal.micros();
+    m_timeUs = m_lastMicros; // low 32 bits of TELEMETRY.time_us == HAL micros() at the sample
+    m_lastPollSeenUs = m_lastMicros;
+    m_hal.writeMotor(0.0f);
+}
+
+// =============================================================================================
+// tick(): interrupt context
+// =============================================================================================
+
+void FirmwareApp::tick() {
+    const std::uint32_t startUs = m_hal.micros();
+    m_timeUs += static_cast<std::uint32_t>(startUs - m_lastMicros);
+    m_lastMicros = startUs;
+    const std::uint32_t intervalUs = m_prevIntervalUs; // the period that scheduled this tick
+    ++m_tick;
+
+    // 1. Sensors -> reduced state [alpha, alpha_dot, theta_dot] (backward Euler, Section V).
+    //    Differences are taken on the raw counts modulo 2^32, so the wheel angle never loses
+    //    precision however long it turns; theta itself is only reported.
+    const EncoderSample enc = m_hal.readEncoders();
+    StepSnapshot s;
+    if (enc.valid) {
+        s.alpha = static_cast<float>(enc.pendulum) * m_pendulumRadPerCount;
+        s.theta = static_cast<float>(enc.wheel) * m_wheelRadPerCount;
+        if (m_havePrevSample && intervalUs > 0U) {
+            const float invDt = 1.0e6f / static_cast<float>(intervalUs);
+            const auto dp = static_cast<std::int32_t>(static_cast<std::uint32_t>(enc.pendulum) -
+                                                      static_cast<std::uint32_t>(m_prevPendulum));
+            const auto dw = static_cast<std::int32_t>(static_cast<std::uint32_t>(enc.wheel) -
+                                                      static_cast<std::uint32_t>(m_prevWheel));
+            s.alphaDot = static_cast<float>(dp) * m_pendulumRadPerCount * invDt;
+            s.thetaDot = static_cast<float>(dw) * m_wheelRadPerCount * invDt;
+        }
+        m_prevPendulum = enc.pendulum;
+        m_prevWheel = enc.wheel;
+        m_havePrevSample = true;
+    } else {
+        // Unreadable encoders: a non-finite state, which the filter and the supervisor reject.
+        // The next valid sample restarts the differences.
+        s.alpha = s.alphaDot = s.theta = s.thetaDot = __builtin_nanf("");
+        m_havePrevSample = false;
+    }
+    std::uint32_t conditions = stateConditions(s.alpha, s.alphaDot, s.thetaDot, m_cfg.limits);
+
+    // 2. Link health from the time of the last valid host frame.
+    const std::uint32_t frames = m_rxFrames.load(std::memory_order_acquire);
+    m_link.update(startUs, frames != 0U, m_lastRxUs.load(std::memory_order_acquire), m_cfg.limits);
+
+    // 3. A request from poll() takes effect at this tick, before the control step uses it.
+    if (m_mail.load(std::memory_order_acquire) == kMailPosted) {
+        applyRequest(m_request, conditions);
+        m_mail.store(kMailDone, std::memory_order_release);
+        conditions = stateConditions(s.alpha, s.alphaDot, s.thetaDot, m_cfg.limits);
+    }
+
+    // 4. Reference and CBF schedule.
+    if (m_referenceActive) {
+        const float t = static_cast<float>(m_timeUs - m_referenceStartUs) * 1.0e-6f;
+        s.alphaRef = m_reference.value(t);
+    }
+    const bool cbfMode = m_cfg.mode != ControlMode::LqrOnly;
+    const bool cbfOn =
+        cbfMode && (!m_supervisor.armed() ||
+                    static_cast<float>(m_timeUs - m_armedAtUs) * 1.0e-6f >= m_cfg.cbfStartDelayS);
+    if (cbfOn != m_controller.config().cbfEnabled) {
+        m_controller.setCbfEnabled(cbfOn);
+    }
+
+    // 5. Control law: nominal LQR + CBF-QP safety filter (core/control), float.
+    control::Vec3<float> x;
+    x << s.alpha, s.alphaDot, s.thetaDot;
+    s.result = m_controller.step(x, s.alphaRef);
+    float command = s.result.u;
+    if (s.result.status == control::QpStatus::NonFinite && conditions == 0U) {
+        // finite state but the filter met non-finite data: treat as a bad command
+        command = __builtin_nanf("");
+    }
+    command = compensateDeadZone(command, m_cfg.deadZoneComp, m_cfg.filter.uMax);
+
+    // 6. Supervisor, then the motor: exactly 0 unless armed and healthy.
+    s.output = m_supervisor.gate(conditions, command, m_link.alive());
+    m_hal.writeMotor(s.output);
+
+    // 7. Loop time (sensor read to motor write).
+    const std::uint32_t loopUs = m_hal.micros() - startUs;
+    if (loopUs > m_loopMaxUs) {
+        m_loopMaxUs = loopUs;
+    }
+    if (loopUs > intervalUs) {
+        ++m_loopOverruns;
+        m_supervisor.report(fault::kLoopOverrun);
+    }
+    m_last = s;
+
+    // 8. Telemetry every telemetry_decimation ticks; never blocks.
+    if (m_telemetryCountdown <= 1U) {
+        m_telemetryCountdown = m_cfg.telemetryDecimation;
+        sendTelemetry(s, saturateU16(loopUs));
+    } else {
+        --m_telemetryCountdown;
+    }
+
+    // 9. Watchdog: only while the main loop is alive too.
+    const std::uint32_t polls = m_pollCounter.load(std::memory_order_relaxed);
+    if (polls != m_lastPollSeen) {
+        m_lastPollSeen = polls;
+        m_lastPollSeenUs = startUs;
+    }
+    if (startUs - m_lastPollSeenUs <= kPollWatchdogUs) {
+        m_hal.kickWatchdog();
+    }
+    m_prevIntervalUs = m_periodUs.load(std::memory_order_relaxed);
+}
+
+void FirmwareApp::applyRequest(Request& r, std::uint32_t conditions) {
+    r.result = CommandResult::Ok;
+    switch (r.kind) {
+    case RequestKind::Config: {
+        const bool decimationChanged = r.config.telemetryDecimation != m_cfg.telemetryDecimation;
+        m_cfg = r.config;
+        const bool cbf = m_controller.config().cbfEnabled;
+        m_controller.configure(m_cfg.filter);
+        m_controller.setCbfEnabled(cbf); // re-evaluated by the step below
+        m_periodUs.store(m_cfg.periodUs, std::memory_order_relaxed);
+        if (decimationChanged) {
+            m_telemetryCountdown = 0;
+        }
+        m_paramEpoch.store(static_cast<std::uint16_t>(m_paramEpoch.load() + 1U),
+                           std::memory_order_relaxed);
+        break;
+    }
+    case RequestKind::Arm: {
+        r.result = m_supervisor.arm(m_link.healthy(), conditions);
+        if (r.result == CommandResult::Ok) {
+            m_armedAtUs = m_timeUs;
+        }
+        break;
+    }
+    case RequestKind::Disarm:
+        r.result = m_supervisor.disarm();
+        break;
+    case RequestKind::ClearFault:
+        r.result = m_supervisor.clearFault(r.mask, conditions);
+        if (r.result == CommandResult::Ok) {
+            m_loopMaxUs = 0;
+        }
+        break;
+    case RequestKind::Reference:
+        m_reference = r.reference;
+        m_referenceActive = r.reference.kind() != ReferenceT::Kind::Zero;
+        m_referenceStartUs = m_timeUs;
+        break;
+    case RequestKind::None:
+        break;
+    }
+    r.tick = m_tick;
+    r.epoch = m_paramEpoch.load(std::memory_order_relaxed);
+    r.faults = m_supervisor.faults();
+    r.state = m_supervisor.state();
+    r.mode = m_cfg.mode;
+}
+
+void FirmwareApp::sendTelemetry(const StepSnapshot& s, std::uint16_t loopUs) {
+    protocol::TelemetryMsg t;
+    t.tick = m_tick;
+    t.timeUs = m_timeUs;
+    t.alpha = s.alpha;
+    t.alphaDot = s.alphaDot;
+    t.theta = s.theta;
+    t.thetaDot = s.thetaDot;
+    t.alphaRef = s.alphaRef;
+    t.u = s.output;
+    t.uNom = s.result.uNom;
+    t.barrier = m_cfg.mode == ControlMode::LqrOnly ? 0.0f : s.result.barrier;
+    t.faultFlags = m_supervisor.faults();
+    t.loopTimeUs = loopUs;
+    t.loopTimeMaxUs = saturateU16(m_loopMaxUs);
+    t.paramEpoch = m_paramEpoch.load(std::memory_order_relaxed);
+    t.mode = m_cfg.mode;
+    std::uint8_t flags = 0;
+    if (s.result.active) {
+        flags |= protocol::telemetry_flag::kConstraintActive;
+    }
+    if (m_controller.config().cbfEnabled && m_cfg.mode != ControlMode::LqrOnly) {
+        flags |= protocol::telemetry_flag::kCbfEnabled;
+    }
+    if (m_referenceActive) {
+        flags |= protocol::telemetry_flag::kReferenceActive;
+    }
+    t.flags = flags;
+    t.qpIterations = static_cast<std::uint8_t>(s.result.iterations > 255 ? 255 : s.result.iterations);
+    t.qpStatus = static_cast<protocol::QpStatus>(static_cast<std::uint8_t>(s.result.status));
+    t.supervisorState = m_supervisor.state();
+    std::uint8_t payload[64];
+    const std::size_t n = protocol::encodePayload(t, payload, sizeof payload);
+    static_cast<void>(queueFrame(MsgId::Telemetry, payload, n, m_tickTx, sizeof m_tickTx));
+}
+
+bool FirmwareApp::queueFrame(MsgId id, const std::uint8_t* payload, std::size_t len,
+                             std::uint8_t* scratch, std::size_t scratchSize) {
+    if (len == 0U) {
+        return false;
+    }
+    const std::size_t n =
+        protocol::encodeFrame(id, m_txSeq.peek(), payload, len, scratch, scratchSize);
+    if (n == 0U || n > m_hal.serialTxSpace() || !m_hal.serialWrite(scratch, n)) {
+        ++m_txDropped; // whole frame dropped; its sequence number is not consumed
+        return false;
+    }
+    m_txSeq.advance();
+    ++m_framesSent;
+    return true;
+}
+
+// =============================================================================================
+// poll(): thread context
+// =============================================================================================
+
+template <typename Msg> void FirmwareApp::sendFromPoll(const Msg& m) {
+    const std::size_t n = protocol::encodePayload(m, m_payload, sizeof m_payload);
+    CriticalSection lock(m_hal);
+    static_cast<void>(queueFrame(Msg::kId, m_payload, n, m_pollTx, sizeof m_pollTx));
+}
+
+void FirmwareApp::poll() {
+    m_pollCounter.fetch_add(1U, std::memory_order_relaxed);
+    for (;;) {
+        const std::uint8_t mail = m_mail.load(std::memory_order_acquire);
+        if (mail == kMailDone) {
+            finishRequest();
+            m_mail.store(kMailEmpty, std::memory_order_release);
+        } else if (mail == kMailPosted) {
+            return; // the next tick takes it; keep the remaining bytes for later
+        }
+        if (m_rxPos == m_rxLen) {
+            m_rxLen = m_hal.serialRead(m_rxBuf, sizeof m_rxBuf);
+            m_rxPos = 0;
+            if (m_rxLen == 0U) {
+                return;
+            }
+        }
+        while (m_rxPos < m_rxLen) {
+            if (m_decoder.pushByte(m_rxBuf[m_rxPos++])) {
+                handleFrame(m_decoder.frame());
+                if (m_mail.load(std::memory_order_acquire) != kMailEmpty) {
+                    break; // one request in flight at a time
+                }
+            }
+        }
+    }
+}
+
+void FirmwareApp::handleFrame(const protocol::FrameView& f) {
+    const protocol::MessageInfo* info = protocol::findMessage(f.id);
+    if (info == nullptr || info->direction == protocol::Direction::FirmwareToHost) {
+        return; // not a host frame (e.g. an echo of our own output): not proof of a live host
+    }
+    m_lastRxUs.store(m_hal.micros(), std::memory_order_release);
+    m_rxFrames.fetch_add(1U, std::memory_order_acq_rel);
+    static_cast<void>(m_rxSeq.update(f.seq));
+
+    const std::uint8_t* p = f.payload;
+    const std::size_t n = f.length;
+    const std::uint32_t nowTick = m_tick;
+    switch (f.id) {
+    case MsgId::Hello: {
+        protocol::HelloMsg m;
+        if (!protocol::decodePayload(p, n, m)) {
+            return;
+        }
+        protocol::IdentityMsg id;
+        id.setName(m_fwConfig.name);
+        id.fwMajor = kFirmwareMajor;
+        id.fwMinor = kFirmwareMinor;
+        id.fwPatch = kFirmwarePatch;
+        id.target = m_fwConfig.target;
+        id.protocolVersion = m_fwConfig.protocolVersion != 0U ? m_fwConfig.protocolVersion
+                                                                : protocol::kProtocolVersion;
+        id.paramCount = static_cast<std::uint16_t>(protocol::kParamCount);
+        id.schemaHash = protocol::kSchemaHash;
+        id.nonce = m.nonce;
+        id.paramHash = m_committed.hash();
+        sendFromPoll(id);
+        return;
+    }
+    case MsgId::Heartbeat: {
+        protocol::HeartbeatMsg m;
+        if (!protocol::decodePayload(p, n, m)) {
+            return;
+        }
+        protocol::HeartbeatMsg reply;
+        reply.timeUs = m_hal.micros();
+        reply.echoUs = m.timeUs;
+        sendFromPoll(reply);
+        return;
+    }
+    case MsgId::StatsRequest: {
+        protocol::StatsRequestMsg m;
+        if (!protocol::decodePayload(p, n, m)) {
+            return;
+        }
+        const protocol::DecoderStats& d = m_decoder.stats();
+        protocol::StatsMsg st;
+        {
+            CriticalSection lock(m_hal); // consistent tx counters
+            st.framesSent = m_framesSent;
+            st.txDropped = m_txDropped;
+        }
+        st.rxOk = d.framesOk;
+        st.rxBadCrc = d.badCrc;
+        st.rxBadLength = d.badLength + d.runts;
+        st.rxUnknownId = d.unknownId;
+        st.rxOverflow = d.overflows;
+        st.rxCobsError = d.cobsErrors;
+        st.rxSeqLost = m_rxSeq.lost();
+        st.loopOverruns = m_loopOverruns;
+        st.tick = nowTick;
+        st.telemetryDecimation = static_cast<std::uint16_t>(m_cfg.telemetryDecimation);
+        st.token = m.token;
+        sendFromPoll(st);
+        return;
+    }
+    case MsgId::ParamGet: {
+        protocol::ParamGetMsg m;
+        if (!protocol::decodePayload(p, n, m)) {
+            return;
+        }
+        const bool known = protocol::findParam(m.id) != nullptr;
+        sendParamValue(m.id, m.token, known ? ParamStatus::Ok : ParamStatus::UnknownId, nowTick);
+        return;
+    }
+    case MsgId::ParamSet: {
+        protocol::ParamSetMsg m;
+        if (protocol::decodePayload(p, n, m)) {
+            handleParamSet(m);
+        }
+        return;
+    }
+    case MsgId::ParamBatch: {
+        protocol::ParamBatchMsg m;
+        if (protocol::decodePayload(p, n, m)) {
+            handleParamBatch(m);
+        } else {
+            protocol::ParamBatchAckMsg ack;
+            ack.status = ParamStatus::BadBatch;
+            ack.paramEpoch = m_paramEpoch.load();
+            ack.tick = nowTick;
+            ack.paramHash = m_committed.hash();
+            sendFromPoll(ack);
+        }
+        return;
+    }
+    case MsgId::ParamHashRequest: {
+        protocol::ParamHashRequestMsg m;
+        if (!protocol::decodePayload(p, n, m)) {
+            return;
+        }
+        protocol::ParamHashMsg h;
+        h.token = m.token;
+        h.paramCount = static_cast<std::uint16_t>(protocol::kParamCount);
+        h.paramEpoch = m_paramEpoch.load();
+        h.paramHash = m_committed.hash();
+        h.schemaHash = protocol::kSchemaHash;
+        sendFromPoll(h);
+        return;
+    }
+    case MsgId::ModeSet: {
+        protocol::ModeSetMsg m;
+        if (protocol::decodePayload(p, n, m)) {
+            handleModeSet(m);
+        } else {
+            // Token is the first field; a mode out of range fails the decode.
+            const std::uint16_t token = n >= 2U ? static_cast<std::uint16_t>(p[0] | (p[1] << 8)) : 0U;
+            sendCommandAck(MsgId::ModeSet, token, CommandResult::InvalidArgument, nowTick);
+        }
+        return;
+    }
+    case MsgId::ReferenceProgram: {
+        protocol::ReferenceProgramMsg m;
+        const std::uint16_t token = n >= 2U ? static_cast<std::uint16_t>(p[0] | (p[1] << 8)) : 0U;
+        if (!protocol::decodePayload(p, n, m)) {
+            sendCommandAck(MsgId::ReferenceProgram, token, CommandResult::InvalidArgument, nowTick);
+            return;
+        }
+        const CommandResult v = protocol::toReference(m, m_request.reference);
+        if (v != CommandResult::Ok) {
+            sendCommandAck(MsgId::ReferenceProgram, token, v, nowTick);
+            return;
+        }
+        m_request.kind = RequestKind::Reference;
+        m_request.replyTo = MsgId::ReferenceProgram;
+        m_request.token = m.token;
+        postRequest();
+        return;
+    }
+    case MsgId::Arm:
+    case MsgId::Disarm: {
+        protocol::ArmMsg m; // same layout as DISARM
+        if (n < 2U) {
+            return;
+        }
+        m.token = static_cast<std::uint16_t>(p[0] | (p[1] << 8));
+        m_request.kind = f.id == MsgId::Arm ? RequestKind::Arm : RequestKind::Disarm;
+        m_request.replyTo = f.id;
+        m_request.token = m.token;
+        postRequest();
+        return;
+    }
+    case MsgId::ClearFault: {
+        protocol::ClearFaultMsg m;
+        if (!protocol::decodePayload(p, n, m)) {
+            return;
+        }
+        m_request.kind = RequestKind::ClearFault;
+        m_request.replyTo = MsgId::ClearFault;
+        m_request.token = m.token;
+        m_request.mask = m.mask;
+        postRequest();
+        return;
+    }
+    default:
+        return; // known, host-allowed, but nothing to do (e.g. a LOG echoed back)
+    }
+}
+
+void FirmwareApp::postRequest() { m_mail.store(kMailPosted, std::memory_order_release); }
+
+void FirmwareApp::handleParamSet(const protocol::ParamSetMsg& m) {
+    const ParamStatus v = protocol::validateParamWrite(m.id, m.value, m_supervisor.state());
+    if (v != ParamStatus::Ok) {
+        sendParamValue(m.id, m.token, v, m_tick); // refused: the old value is reported
+        return;
+    }
+    m_proposed = m_committed;
+    static_cast<void>(m_proposed.set(m.id, m.value));
+    const ParamStatus b = m_builder.build(m_proposed, m_request.config);
+    if (b != ParamStatus::Ok) {
+        sendParamValue(m.id, m.token, b, m_tick);
+        return;
+    }
+    m_request.kind = RequestKind::Config;
+    m_request.replyTo = MsgId::ParamSet;
+    m_request.token = m.token;
+    m_request.paramId = m.id;
+    postRequest();
+}
+
+void FirmwareApp::handleParamBatch(const protocol::ParamBatchMsg& m) {
+    protocol::ParamBatchAckMsg ack;
+    ack.token = m.token;
+    ack.tick = m_tick;
+    ack.paramEpoch = m_paramEpoch.load();
+    m_proposed = m_committed;
+    ParamStatus status = ParamStatus::Ok;
+    std::uint8_t failed = 0xFF;
+    if (m.count == 0U || m.count > protocol::kMaxBatchEntries) {
+        status = ParamStatus::BadBatch;
+    }
+    for (std::uint8_t i = 0; status == ParamStatus::Ok && i < m.count; ++i) {
+        const protocol::ParamBatchEntry& e = m.entries[i];
+        for (std::uint8_t j = 0; j < i; ++j) {
+            if (m.entries[j].id == e.id) {
+                status = ParamStatus::BadBatch;
+            }
+        }
+        if (status == ParamStatus::Ok) {
+            status = protocol::validateParamWrite(e.id, e.value, m_supervisor.state());
+        }
+        if (status == ParamStatus::Ok) {
+            static_cast<void>(m_proposed.set(e.id, e.value));
+        } else {
+            failed = i;
+        }
+    }
+    if (status == ParamStatus::Ok) {
+        status = m_builder.build(m_proposed, m_request.config);
+    }
+    if (status != ParamStatus::Ok) {
+        ack.status = status;
+        ack.failedIndex = failed;
+        ack.failedId = failed < m.count ? m.entries[failed].id : std::uint16_t{0};
+        ack.paramHash = m_committed.hash();
+        sendFromPoll(ack);
+        return;
+    }
+    m_request.kind = RequestKind::Config;
+    m_request.replyTo = MsgId::ParamBatch;
+    m_request.token = m.token;
+    postRequest();
+}
+
+void FirmwareApp::handleModeSet(const protocol::ModeSetMsg& m) {
+    const auto id = static_cast<std::uint16_t>(ParamId::Mode);
+    const float value = static_cast<float>(static_cast<std::uint8_t>(m.mode));
+    const ParamStatus v = protocol::validateParamWrite(id, value, m_supervisor.state());
+    m_proposed = m_committed;
+    static_cast<void>(m_proposed.set(id, value));
+    if (v != ParamStatus::Ok || m_builder.build(m_proposed, m_request.config) != ParamStatus::Ok) {
+        sendCommandAck(MsgId::ModeSet, m.token, CommandResult::InvalidArgument, m_tick);
+        return;
+    }
+    m_request.kind = RequestKind::Config;
+    m_request.replyTo = MsgId::ModeSet;
+    m_request.token = m.token;
+    postRequest();
+}
+
+void FirmwareApp::finishRequest() {
+    const Request& r = m_request;
+    if (r.kind == RequestKind::Config) {
+        m_committed = m_proposed; // the tick has applied exactly this set
+    }
+    switch (r.replyTo) {
+    case MsgId::ParamSet:
+        sendParamValue(r.paramId, r.token, ParamStatus::Ok, r.tick);
+        break;
+    case MsgId::ParamBatch: {
+        protocol::ParamBatchAckMsg ack;
+        ack.token = r.token;
+        ack.status = ParamStatus::Ok;
+        ack.paramEpoch = r.epoch;
+        ack.tick = r.tick;
+        ack.paramHash = m_committed.hash();
+        sendFromPoll(ack);
+        break;
+    }
+    default: {
+        protocol::CommandAckMsg ack;
+        ack.token = r.token;
+        ack.command = r.replyTo;
+        ack.result = r.result;
+        ack.faultFlags = r.faults;
+        ack.tick = r.tick;
+        ack.state = r.state;
+        ack.mode = r.mode;
+        sendFromPoll(ack);
+        break;
+    }
+    }
+    m_request.kind = RequestKind::None;
+}
+
+void FirmwareApp::sendParamValue(std::uint16_t id, std::uint16_t token, ParamStatus status,
+                                 std::uint32_t tick) {
+    protocol::ParamValueMsg v;
+    v.id = id;
+    v.token = token;
+    v.value = protocol::findParam(id) != nullptr ? m_committed.get(static_cast<ParamId>(id)) : 0.0f;
+    v.status = status;
+    v.paramEpoch = m_paramEpoch.load();
+    v.tick = tick;
+    sendFromPoll(v);
+}
+
+void FirmwareApp::sendCommandAck(MsgId command, std::uint16_t token, CommandResult result,
+                                 std::uint32_t tick) {
+    protocol::CommandAckMsg ack;
+    ack.token = token;
+    ack.command = command;
+    ack.result = result;
+    ack.faultFlags = m_supervisor.faults();
+    ack.tick = tick;
+    ack.state = m_supervisor.state();
+    ack.mode = m_cfg.mode;
+    sendFromPoll(ack);
+}
+
+} // namespace rwp::fw

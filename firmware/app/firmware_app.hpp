@@ -1,0 +1,190 @@
+#pragma once
+/// The portable firmware application: one class over the HAL (firmware/hal/hal.hpp), compiled
+/// unchanged for the Teensy 3.2, for QEMU mps2-an386 and for the Linux SIL binary.
+///
+/// Two entry points, driven by the target's main:
+///  - tick(): the control task, called by the control timer every tickPeriodUs() [us]
+///    (control_period in modes 0/1, Ts in mode 2). Runs in INTERRUPT CONTEXT. Applies a pending
+///    parameter/command request (atomically, at the start of the tick), reads the encoders,
+///    estimates velocities (backward Euler, eq. of Section V), runs the core/control safety
+///    filter in float, runs the supervisor, writes the motor, queues telemetry, kicks the
+///    watchdog. Sensor values may be invalid (NaN state): that latches a fault and outputs 0.
+///  - poll(): the background task, called from the main loop as often as possible. Runs in
+///    THREAD CONTEXT (preempted by tick()). Decodes host frames, answers queries directly,
+///    validates parameter writes and commands and hands them to the next tick through a
+///    one-slot mailbox, then answers with the value actually in force.
+///
+/// No heap, no exceptions, no RTTI; all buffers are members (the object is meant to be a
+/// static). Telemetry never blocks: a frame that does not fit into the HAL's transmit buffer is
+/// dropped whole and counted (STATS.tx_dropped), the sequence number is not consumed.
+
+#include "core/control/reference.hpp"
+#include "core/control/safety_filter.hpp"
+#include "core/protocol/frame.hpp"
+#include "core/protocol/messages.hpp"
+#include "core/protocol/params.hpp"
+#include "firmware/app/runtime_config.hpp"
+#include "firmware/app/supervisor.hpp"
+#include "firmware/hal/hal.hpp"
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+
+namespace rwp::fw {
+
+/// Target-specific constants given at construction.
+struct FirmwareConfig {
+    const char* name = "rwp-fw";                                       ///< IDENTITY.name
+    protocol::FirmwareTarget target = protocol::FirmwareTarget::Unknown; ///< IDENTITY.target
+    std::uint16_t protocolVersion = 0; ///< IDENTITY.protocol_version; 0 = this build's version
+    float pendulumCountsPerRev = 2048.0f; ///< [counts/rev] (Section V)
+    float wheelCountsPerRev = 237.6f;     ///< [counts/rev] (Section V)
+    std::uint32_t bootFaults = 0;         ///< fault bits to report from boot (e.g. watchdog)
+};
+
+/// Snapshot of the last control step (for tests, the benchmark and the SIL log).
+struct StepSnapshot {
+    float alpha = 0.0f, alphaDot = 0.0f, theta = 0.0f, thetaDot = 0.0f; ///< [rad, rad/s]
+    float alphaRef = 0.0f; ///< [rad]
+    float output = 0.0f;   ///< duty written to the HAL [duty]
+    control::FilterResult<float> result{};
+};
+
+class FirmwareApp {
+public:
+    /// Minimum time the host link must be healthy before ARM is accepted [us].
+    static constexpr std::uint32_t kLinkHealthyUs = 500000;
+    /// The main loop must have run within this time for the tick to kick the watchdog [us].
+    static constexpr std::uint32_t kPollWatchdogUs = 100000;
+
+    FirmwareApp(Hal& hal, const FirmwareConfig& config);
+
+    /// Initialize (defaults of the parameter table). Thread context, before the timer starts.
+    void begin();
+
+    /// Control task. INTERRUPT CONTEXT; sensor input may be invalid (-> NaN state -> fault).
+    void tick();
+
+    /// Background task. THREAD CONTEXT; never blocks.
+    void poll();
+
+    /// Period at which the target must call tick() from now on [us]. Read after every tick;
+    /// it changes only when a parameter change (mode, control_period, Ts) takes effect.
+    [[nodiscard]] std::uint32_t tickPeriodUs() const {
+        return m_periodUs.load(std::memory_order_relaxed);
+    }
+
+    // --- queries (any context; values are snapshots) -----------------------------------------
+    [[nodiscard]] protocol::SupervisorState supervisorState() const { return m_supervisor.state(); }
+    [[nodiscard]] std::uint32_t faults() const { return m_supervisor.faults(); }
+    [[nodiscard]] std::uint32_t tickCount() const { return m_tick; }
+    [[nodiscard]] const StepSnapshot& lastStep() const { return m_last; }
+    [[nodiscard]] std::uint32_t framesSent() const { return m_framesSent; }
+    [[nodiscard]] std::uint32_t txDropped() const { return m_txDropped; }
+    [[nodiscard]] std::uint32_t loopTimeMaxUs() const { return m_loopMaxUs; }
+    [[nodiscard]] const protocol::DecoderStats& rxStats() const { return m_decoder.stats(); }
+    /// Parameter values in force (poll's committed copy; thread context).
+    [[nodiscard]] const protocol::ParamSet& params() const { return m_committed; }
+    [[nodiscard]] const RuntimeConfig& runtimeConfig() const { return m_cfg; }
+
+private:
+    using ReferenceT = control::Reference<float, protocol::kMaxPulses>;
+    enum class RequestKind : std::uint8_t { None, Config, Arm, Disarm, ClearFault, Reference };
+    enum MailState : std::uint8_t { kMailEmpty = 0, kMailPosted = 1, kMailDone = 2 };
+
+    /// One request from poll() to tick(); the result fields are written by the tick.
+    struct Request {
+        RequestKind kind = RequestKind::None;
+        protocol::MsgId replyTo = protocol::MsgId::Invalid;
+        std::uint16_t token = 0;
+        std::uint16_t paramId = 0;
+        std::uint32_t mask = 0;
+        RuntimeConfig config{};
+        ReferenceT reference{};
+        // results
+        protocol::CommandResult result = protocol::CommandResult::Ok;
+        std::uint32_t tick = 0;
+        std::uint16_t epoch = 0;
+        std::uint32_t faults = 0;
+        protocol::SupervisorState state = protocol::SupervisorState::Disarmed;
+        protocol::ControlMode mode = protocol::ControlMode::LqrOnly;
+    };
+
+    // tick() helpers (interrupt context)
+    void applyRequest(Request& r, std::uint32_t conditions);
+    void sendTelemetry(const StepSnapshot& s, std::uint16_t loopUs);
+    // poll() helpers (thread context)
+    void handleFrame(const protocol::FrameView& f);
+    void finishRequest();
+    void postRequest();
+    void handleParamSet(const protocol::ParamSetMsg& m);
+    void handleParamBatch(const protocol::ParamBatchMsg& m);
+    void handleModeSet(const protocol::ModeSetMsg& m);
+    void sendParamValue(std::uint16_t id, std::uint16_t token, protocol::ParamStatus status,
+                        std::uint32_t tick);
+    void sendCommandAck(protocol::MsgId command, std::uint16_t token,
+                        protocol::CommandResult result, std::uint32_t tick);
+    /// Encode and queue from thread context (masks the tick while it holds the sequence).
+    template <typename Msg> void sendFromPoll(const Msg& m);
+    /// Encode a payload into a frame and queue it whole or count it as dropped.
+    /// Caller must own the transmit side (tick context, or the critical section).
+    bool queueFrame(protocol::MsgId id, const std::uint8_t* payload, std::size_t len,
+                    std::uint8_t* scratch, std::size_t scratchSize);
+
+    Hal& m_hal;
+    FirmwareConfig m_fwConfig;
+    float m_pendulumRadPerCount;
+    float m_wheelRadPerCount;
+
+    // ---- tick-owned state ----
+    RuntimeConfig m_cfg{};
+    control::SafetyController<float> m_controller{};
+    Supervisor m_supervisor{};
+    LinkMonitor m_link{};
+    StepSnapshot m_last{};
+    std::uint32_t m_tick = 0;
+    std::uint64_t m_timeUs = 0;
+    std::uint32_t m_lastMicros = 0;
+    std::uint32_t m_prevIntervalUs = 0; ///< period used to schedule the tick that just came
+    std::int32_t m_prevPendulum = 0;
+    std::int32_t m_prevWheel = 0;
+    bool m_havePrevSample = false;
+    std::uint64_t m_armedAtUs = 0;
+    ReferenceT m_reference{};
+    bool m_referenceActive = false;
+    std::uint64_t m_referenceStartUs = 0;
+    std::uint32_t m_telemetryCountdown = 0;
+    std::uint32_t m_loopMaxUs = 0;
+    std::uint32_t m_loopOverruns = 0;
+    std::uint32_t m_lastPollSeen = 0;
+    std::uint32_t m_lastPollSeenUs = 0;
+    std::uint8_t m_tickTx[protocol::kMaxWireFrame] = {};
+
+    // ---- shared between tick() and poll() ----
+    Request m_request{};
+    std::atomic<std::uint8_t> m_mail{kMailEmpty};
+    std::atomic<std::uint32_t> m_lastRxUs{0};
+    std::atomic<std::uint32_t> m_rxFrames{0};
+    std::atomic<std::uint32_t> m_pollCounter{0};
+    std::atomic<std::uint32_t> m_periodUs{1000};
+    std::atomic<std::uint16_t> m_paramEpoch{0};
+    // transmit side: written in tick, or in poll under the critical section
+    protocol::SeqCounter m_txSeq{};
+    std::uint32_t m_framesSent = 0;
+    std::uint32_t m_txDropped = 0;
+
+    // ---- poll-owned state ----
+    protocol::FrameDecoder m_decoder{};
+    protocol::SeqTracker m_rxSeq{};
+    ConfigBuilder m_builder{};
+    protocol::ParamSet m_committed{};
+    protocol::ParamSet m_proposed{};
+    std::uint8_t m_rxBuf[64] = {};
+    std::size_t m_rxPos = 0;
+    std::size_t m_rxLen = 0;
+    std::uint8_t m_pollTx[protocol::kMaxWireFrame] = {};
+    std::uint8_t m_payload[protocol::kMaxPayload] = {};
+};
+
+} // namespace rwp::fw

@@ -1,0 +1,100 @@
+#include "firmware/app/runtime_config.hpp"
+
+#include "core/model/plant.hpp"
+#include "firmware/app/zoh.hpp"
+
+namespace rwp::fw {
+
+using protocol::ParamId;
+using protocol::ParamStatus;
+
+ConfigBuilder::ConfigBuilder() {
+    const model::LinearModel lm = model::linearize(model::PlantParams{}); // eq. (9) / (28)
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            m_A64[i][j] = lm.A(i, j);
+            m_A(i, j) = static_cast<float>(lm.A(i, j));
+        }
+        m_B64[i] = lm.B(i);
+        m_B(i) = static_cast<float>(lm.B(i));
+    }
+    m_G.setZero();
+    m_H.setZero();
+}
+
+std::uint32_t ConfigBuilder::periodToUs(float seconds) {
+    const float us = seconds * 1.0e6f + 0.5f;
+    return us < 1.0f ? 1U : static_cast<std::uint32_t>(us);
+}
+
+ParamStatus ConfigBuilder::build(const protocol::ParamSet& p, RuntimeConfig& out) {
+    const float ts = p.get(ParamId::Ts);
+    if (ts != m_cachedTs) {
+        // Discretize in double: this runs rarely and G, H feed the discrete barrier directly.
+        Eigen::Matrix3d a;
+        Eigen::Vector3d b;
+        for (int i = 0; i < 3; ++i) {
+            for (int j = 0; j < 3; ++j) {
+                a(i, j) = m_A64[i][j];
+            }
+            b(i) = m_B64[i];
+        }
+        const DiscreteModel3<double> d = zohDiscretize<double>(a, b, static_cast<double>(ts));
+        m_G = d.G.cast<float>();
+        m_H = d.H.cast<float>();
+        m_cachedTs = ts;
+    }
+
+    RuntimeConfig c;
+    const auto modeValue = static_cast<std::uint8_t>(p.get(ParamId::Mode));
+    c.mode = static_cast<protocol::ControlMode>(modeValue);
+    control::FilterConfig<float>& f = c.filter;
+    switch (c.mode) {
+    case protocol::ControlMode::LqrOnly:
+        f.mode = control::Mode::LqrOnly;
+        f.nominal = control::Nominal::Continuous;
+        break;
+    case protocol::ControlMode::LqrContinuousCbf:
+        f.mode = control::Mode::LqrContinuousCbf;
+        f.nominal = control::Nominal::Continuous;
+        break;
+    case protocol::ControlMode::LqrDiscreteCbf:
+        f.mode = control::Mode::LqrDiscreteCbf;
+        f.nominal = control::Nominal::Discrete;
+        break;
+    }
+    f.cbfEnabled = false; // switched on by the tick after cbf_start_delay
+    f.gamma = p.get(ParamId::Gamma);
+    f.c1 = p.get(ParamId::C1);
+    f.c2 = p.get(ParamId::C2);
+    f.alphaMax = p.get(ParamId::AlphaMax);
+    f.gammaD = p.get(ParamId::GammaD);
+    f.uMax = p.get(ParamId::UMax);
+    f.K << p.get(ParamId::K1), p.get(ParamId::K2), p.get(ParamId::K3);
+    f.k1 = p.get(ParamId::KRef);
+    f.Kd << p.get(ParamId::Kd1), p.get(ParamId::Kd2), p.get(ParamId::Kd3);
+    f.kd1 = p.get(ParamId::KdRef);
+    f.A = m_A;
+    f.B = m_B;
+    f.G = m_G;
+    f.H = m_H;
+    f.maxIterations = static_cast<int>(p.get(ParamId::QpMaxIterations));
+    f.tolerance = p.get(ParamId::QpTolerance);
+    if (f.firstInvalidField() != nullptr) {
+        return ParamStatus::OutOfRange;
+    }
+
+    c.periodUs = periodToUs(c.mode == protocol::ControlMode::LqrDiscreteCbf
+                                ? ts
+                                : p.get(ParamId::ControlPeriod));
+    c.telemetryDecimation = static_cast<std::uint32_t>(p.get(ParamId::TelemetryDecimation));
+    c.cbfStartDelayS = p.get(ParamId::CbfStartDelay);
+    c.deadZoneComp = p.get(ParamId::DeadZoneComp);
+    c.limits.fallenAlpha = p.get(ParamId::FallenAlpha);
+    c.limits.wheelOverspeed = p.get(ParamId::WheelOverspeed);
+    c.limits.linkTimeoutUs = periodToUs(p.get(ParamId::LinkTimeout));
+    out = c;
+    return ParamStatus::Ok;
+}
+
+} // namespace rwp::fw

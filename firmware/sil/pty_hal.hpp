@@ -1,0 +1,75 @@
+#pragma once
+/// HAL of the Linux software-in-the-loop binary: the serial port is the master side of a
+/// pseudo-terminal (the client opens /dev/pts/N like a Teensy's /dev/ttyACM0), the encoders and
+/// the motor are the VirtualRig. Single-threaded: the SIL main loop calls tick() and poll()
+/// itself, so the critical section is empty.
+
+#include "firmware/hal/byte_ring.hpp"
+#include "firmware/hal/hal.hpp"
+#include "firmware/rig/virtual_rig.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace rwp::fw::sil {
+
+class PtyHal final : public Hal {
+public:
+    static constexpr std::size_t kTxBufferSize = 8192; ///< fixed transmit buffer [bytes]
+
+    PtyHal(VirtualRig& rig, double speed);
+    ~PtyHal();
+    PtyHal(const PtyHal&) = delete;
+    PtyHal& operator=(const PtyHal&) = delete;
+
+    /// Create the PTY (posix_openpt, grantpt, unlockpt, raw mode). @return false on failure
+    [[nodiscard]] bool open();
+    /// Path of the slave side (/dev/pts/N).
+    [[nodiscard]] const std::string& slavePath() const { return m_slavePath; }
+    [[nodiscard]] int masterFd() const { return m_master; }
+
+    /// Write queued bytes to the PTY without blocking. While no client has the slave open, the
+    /// bytes are discarded (a cable nobody listens to); when a client opens it, stale bytes of
+    /// a previous client are flushed first.
+    void flushTx();
+    /// Whether a client currently has the slave side open (as of the last read attempt).
+    [[nodiscard]] bool clientPresent() const { return m_clientPresent; }
+
+    /// Microseconds since the watchdog was last kicked (virtual time).
+    [[nodiscard]] std::uint64_t sinceWatchdogKickUs() const;
+    /// Virtual time since start [us] (real time x speed).
+    [[nodiscard]] std::uint64_t nowUs() const;
+
+    // Hal
+    [[nodiscard]] EncoderSample readEncoders() override { return m_rig.sample(); }
+    void writeMotor(float duty) override { m_rig.setDuty(duty); }
+    [[nodiscard]] std::size_t serialRead(std::uint8_t* buf, std::size_t max) override;
+    [[nodiscard]] std::size_t serialTxSpace() const override { return m_tx.space(); }
+    [[nodiscard]] bool serialWrite(const std::uint8_t* data, std::size_t n) override {
+        return m_tx.pushAll(data, n);
+    }
+    [[nodiscard]] std::uint32_t micros() const override {
+        return static_cast<std::uint32_t>(nowUs() & 0xFFFFFFFFULL);
+    }
+    void kickWatchdog() override { m_lastKickUs = nowUs(); }
+    [[nodiscard]] std::uint32_t enterCritical() override { return 0; }
+    void exitCritical(std::uint32_t /*state*/) override {}
+
+private:
+    void setClientPresent(bool present);
+
+    VirtualRig& m_rig;
+    double m_speed;
+    int m_master = -1;
+    std::string m_slavePath;
+    bool m_clientPresent = false;
+    std::uint64_t m_startNs = 0;
+    std::uint64_t m_lastKickUs = 0;
+    ByteRing<kTxBufferSize> m_tx;
+};
+
+/// Monotonic clock [ns].
+[[nodiscard]] std::uint64_t monotonicNs();
+
+} // namespace rwp::fw::sil

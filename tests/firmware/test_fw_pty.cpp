@@ -1,0 +1,306 @@
+/// Integration tests over a REAL PTY against a firmware process (rwp-fw-sil, or rwp-fw-qemu
+/// when built with RWP_FW_UNDER_TEST="rwp-fw-qemu"): handshake, parameter readback, refused
+/// writes keep the old value, arm refused without a healthy link, link-loss failsafe within
+/// link_timeout + one tick that stays latched.
+
+#include "fw_client.hpp"
+
+#include "core/protocol/params.hpp"
+#include "core/protocol/version.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <thread>
+
+#ifndef RWP_FW_UNDER_TEST
+#define RWP_FW_UNDER_TEST "rwp-fw-sil"
+#endif
+
+namespace {
+
+using namespace std::chrono_literals;
+using rwp::fwtest::FirmwareProcess;
+using rwp::fwtest::FwClient;
+namespace proto = rwp::protocol;
+
+constexpr std::uint32_t kLinkTimeoutUs = 200000; // parameter default, 200 ms
+constexpr std::uint32_t kTickUs = 1000;          // control_period default, 1 kHz
+
+std::string binary() { return std::string(RWP_BINARY_DIR) + "/bin/" + RWP_FW_UNDER_TEST; }
+
+class FirmwarePty : public ::testing::Test {
+public:
+    void SetUp() override { startFirmware({}); }
+
+    void startFirmware(const std::vector<std::string>& extra) {
+        std::vector<std::string> argv = {binary()};
+        argv.insert(argv.end(), extra.begin(), extra.end());
+        ASSERT_TRUE(m_fw.start(argv, 20s)) << m_fw.error();
+        ASSERT_TRUE(m_client.open(m_fw.serialPath())) << m_fw.serialPath();
+    }
+
+    proto::ParamValueMsg setParam(proto::ParamId id, float value, std::uint16_t token) {
+        proto::ParamSetMsg m;
+        m.id = static_cast<std::uint16_t>(id);
+        m.token = token;
+        m.value = value;
+        EXPECT_TRUE(m_client.send(m));
+        auto r = m_client.waitFor<proto::ParamValueMsg>(
+            2s, [&](const proto::ParamValueMsg& v) { return v.token == token; });
+        EXPECT_TRUE(r.has_value()) << "no PARAM_VALUE for token " << token;
+        return r.value_or(proto::ParamValueMsg{});
+    }
+
+    proto::ParamValueMsg getParam(std::uint16_t id, std::uint16_t token) {
+        proto::ParamGetMsg m;
+        m.id = id;
+        m.token = token;
+        EXPECT_TRUE(m_client.send(m));
+        auto r = m_client.waitFor<proto::ParamValueMsg>(
+            2s, [&](const proto::ParamValueMsg& v) { return v.token == token; });
+        EXPECT_TRUE(r.has_value());
+        return r.value_or(proto::ParamValueMsg{});
+    }
+
+    proto::CommandAckMsg command(proto::MsgId id, std::uint16_t token) {
+        bool ok = false;
+        if (id == proto::MsgId::Arm) {
+            ok = m_client.send(proto::ArmMsg{token});
+        } else if (id == proto::MsgId::Disarm) {
+            ok = m_client.send(proto::DisarmMsg{token});
+        } else {
+            proto::ClearFaultMsg c;
+            c.token = token;
+            ok = m_client.send(c);
+        }
+        EXPECT_TRUE(ok);
+        auto r = m_client.waitFor<proto::CommandAckMsg>(
+            2s, [&](const proto::CommandAckMsg& a) { return a.token == token; });
+        EXPECT_TRUE(r.has_value()) << "no COMMAND_ACK for token " << token;
+        return r.value_or(proto::CommandAckMsg{});
+    }
+
+    FirmwareProcess m_fw;
+    FwClient m_client;
+};
+
+TEST_F(FirmwarePty, HandshakeReportsIdentityAndVersions) {
+    auto id = m_client.handshake(10s);
+    ASSERT_TRUE(id.has_value());
+    EXPECT_EQ(id->protocolVersion, proto::kProtocolVersion);
+    EXPECT_EQ(id->schemaHash, proto::kSchemaHash);
+    EXPECT_EQ(id->paramCount, proto::kParamCount);
+    EXPECT_EQ(proto::checkCompatible(*id).result, proto::Compatibility::Compatible);
+    const std::string name(id->name.data(), strnlen(id->name.data(), id->name.size()));
+    EXPECT_EQ(name.rfind("rwp-fw", 0), 0U) << name;
+    EXPECT_EQ(id->paramHash, proto::ParamSet{}.hash()); // defaults in force at boot
+    // Telemetry streams at 1 kHz by default.
+    m_client.pump(300ms);
+    EXPECT_GT(m_client.telemetry().size(), 100U);
+}
+
+TEST_F(FirmwarePty, ProtocolVersionOverrideIsReportedAsMismatch) {
+    m_fw.stop();
+    m_client.close();
+    startFirmware({"--protocol-version", "7"});
+    auto id = m_client.handshake(10s);
+    ASSERT_TRUE(id.has_value());
+    EXPECT_EQ(id->protocolVersion, 7);
+    const auto report = proto::checkCompatible(*id);
+    EXPECT_EQ(report.result, proto::Compatibility::ProtocolMismatch);
+    EXPECT_EQ(report.firmwareProtocol, 7);
+}
+
+TEST_F(FirmwarePty, ParameterWriteIsAnsweredWithTheValueInForce) {
+    ASSERT_TRUE(m_client.handshake(10s));
+    const auto v = setParam(proto::ParamId::Gamma, 12.5f, 101);
+    EXPECT_EQ(v.status, proto::ParamStatus::Ok);
+    EXPECT_EQ(v.id, static_cast<std::uint16_t>(proto::ParamId::Gamma));
+    EXPECT_FLOAT_EQ(v.value, 12.5f);
+    const auto g = getParam(static_cast<std::uint16_t>(proto::ParamId::Gamma), 102);
+    EXPECT_EQ(g.status, proto::ParamStatus::Ok);
+    EXPECT_FLOAT_EQ(g.value, 12.5f);
+    // Telemetry computed from the tick the SET reported carries the new epoch.
+    m_client.clearTelemetry();
+    m_client.pump(100ms);
+    ASSERT_FALSE(m_client.telemetry().empty());
+    for (const auto& t : m_client.telemetry()) {
+        if (t.tick >= v.tick) {
+            EXPECT_EQ(t.paramEpoch, v.paramEpoch);
+        }
+    }
+}
+
+TEST_F(FirmwarePty, OutOfRangeNanAndUnknownParametersAreRefusedAndOldValueKept) {
+    ASSERT_TRUE(m_client.handshake(10s));
+    const float before = getParam(static_cast<std::uint16_t>(proto::ParamId::AlphaMax), 1).value;
+    EXPECT_FLOAT_EQ(before, 0.087f);
+
+    const auto range = setParam(proto::ParamId::AlphaMax, 5.0f, 2); // max 0.5 rad
+    EXPECT_EQ(range.status, proto::ParamStatus::OutOfRange);
+    EXPECT_FLOAT_EQ(range.value, before);
+
+    const auto nan = setParam(proto::ParamId::AlphaMax, std::numeric_limits<float>::quiet_NaN(), 3);
+    EXPECT_EQ(nan.status, proto::ParamStatus::NonFinite);
+    EXPECT_FLOAT_EQ(nan.value, before);
+
+    const auto inf = setParam(proto::ParamId::AlphaMax, std::numeric_limits<float>::infinity(), 4);
+    EXPECT_EQ(inf.status, proto::ParamStatus::NonFinite);
+
+    proto::ParamSetMsg unknown;
+    unknown.id = 999;
+    unknown.token = 5;
+    unknown.value = 1.0f;
+    ASSERT_TRUE(m_client.send(unknown));
+    auto u = m_client.waitFor<proto::ParamValueMsg>(
+        2s, [](const proto::ParamValueMsg& v) { return v.token == 5; });
+    ASSERT_TRUE(u.has_value());
+    EXPECT_EQ(u->status, proto::ParamStatus::UnknownId);
+
+    EXPECT_FLOAT_EQ(getParam(static_cast<std::uint16_t>(proto::ParamId::AlphaMax), 6).value, before);
+    proto::ParamHashRequestMsg hr;
+    hr.token = 7;
+    ASSERT_TRUE(m_client.send(hr));
+    auto h = m_client.waitFor<proto::ParamHashMsg>(2s);
+    ASSERT_TRUE(h.has_value());
+    EXPECT_EQ(h->paramHash, proto::ParamSet{}.hash()); // nothing changed
+}
+
+TEST_F(FirmwarePty, ArmWithoutHealthyLinkIsRefused) {
+    // The very first host frames: the link is alive but not yet 500 ms old.
+    auto id = m_client.handshake(10s);
+    ASSERT_TRUE(id.has_value());
+    const auto ack = command(proto::MsgId::Arm, 11);
+    EXPECT_EQ(ack.result, proto::CommandResult::LinkNotHealthy);
+    EXPECT_EQ(ack.state, proto::SupervisorState::Disarmed);
+    // After 600 ms of heartbeats it is accepted.
+    ASSERT_TRUE(m_client.heartbeatFor(600ms).has_value());
+    const auto ack2 = command(proto::MsgId::Arm, 12);
+    EXPECT_EQ(ack2.result, proto::CommandResult::Ok);
+    EXPECT_EQ(ack2.state, proto::SupervisorState::Armed);
+    EXPECT_EQ(command(proto::MsgId::Disarm, 13).state, proto::SupervisorState::Disarmed);
+}
+
+TEST_F(FirmwarePty, FailsafeFiresWithinTimeoutPlusOneTickAndStaysLatched) {
+    // Ideal plant held exactly upright: the pendulum does not fall once the output is cut, so
+    // the test can also show that a new ARM works after CLEAR_FAULT.
+    m_fw.stop();
+    m_client.close();
+    startFirmware({"--ideal", "--alpha0", "0"});
+    ASSERT_TRUE(m_client.handshake(10s));
+    ASSERT_TRUE(m_client.heartbeatFor(700ms).has_value());
+    ASSERT_EQ(command(proto::MsgId::Arm, 21).result, proto::CommandResult::Ok);
+    // The last host frame: a heartbeat; its reply carries the firmware clock at receipt.
+    auto last = m_client.heartbeatFor(30ms, 30ms);
+    ASSERT_TRUE(last.has_value());
+    const std::uint32_t lastRxUs = last->timeUs;
+    m_client.clearTelemetry();
+    m_client.pump(600ms); // host silent, still reading
+
+    const auto& tel = m_client.telemetry();
+    ASSERT_GT(tel.size(), 100U);
+    std::size_t trip = tel.size();
+    for (std::size_t i = 0; i < tel.size(); ++i) {
+        if ((tel[i].faultFlags & proto::fault::kLinkLost) != 0U) {
+            trip = i;
+            break;
+        }
+    }
+    ASSERT_LT(trip, tel.size()) << "link_lost never latched";
+    ASSERT_GT(trip, 0U);
+    const auto gapAt = [&](std::size_t i) {
+        return static_cast<std::uint32_t>(tel[i].timeUs) - lastRxUs;
+    };
+    // The tick before the trip was still within the timeout and armed, the trip tick is the
+    // first beyond it, and it is at most one tick (plus the tick's own scheduling) later.
+    EXPECT_LE(gapAt(trip - 1), kLinkTimeoutUs);
+    EXPECT_EQ(tel[trip - 1].supervisorState, proto::SupervisorState::Armed);
+    EXPECT_GT(gapAt(trip), kLinkTimeoutUs);
+    EXPECT_LE(gapAt(trip), kLinkTimeoutUs + kTickUs + (tel[trip].timeUs - tel[trip - 1].timeUs > kTickUs
+                                                        ? static_cast<std::uint32_t>(tel[trip].timeUs - tel[trip - 1].timeUs) - kTickUs
+                                                        : 0U))
+        << "failsafe late";
+    RecordProperty("failsafe_latency_us", static_cast<int>(gapAt(trip)));
+    std::printf("failsafe: last host frame at %u us, tripped at %u us (gap %u us, tick %u us)\n",
+                lastRxUs, static_cast<std::uint32_t>(tel[trip].timeUs), gapAt(trip),
+                static_cast<std::uint32_t>(tel[trip].timeUs - tel[trip - 1].timeUs));
+    for (std::size_t i = trip; i < tel.size(); ++i) {
+        EXPECT_EQ(tel[i].u, 0.0f);
+        EXPECT_EQ(tel[i].supervisorState, proto::SupervisorState::FaultLatched);
+        EXPECT_NE(tel[i].faultFlags & proto::fault::kLinkLost, 0U);
+    }
+
+    // The host comes back: still latched, ARM refused until CLEAR_FAULT, then a new ARM works.
+    ASSERT_TRUE(m_client.heartbeatFor(600ms).has_value());
+    m_client.clearTelemetry();
+    m_client.pump(50ms);
+    ASSERT_FALSE(m_client.telemetry().empty());
+    EXPECT_EQ(m_client.telemetry().back().supervisorState, proto::SupervisorState::FaultLatched);
+    EXPECT_EQ(command(proto::MsgId::Arm, 22).result, proto::CommandResult::FaultLatched);
+    const auto cleared = command(proto::MsgId::ClearFault, 23);
+    ASSERT_EQ(cleared.result, proto::CommandResult::Ok);
+    EXPECT_EQ(cleared.state, proto::SupervisorState::Disarmed);
+    EXPECT_EQ(cleared.faultFlags & proto::fault::kLinkLost, 0U);
+    ASSERT_TRUE(m_client.heartbeatFor(100ms).has_value());
+    EXPECT_EQ(command(proto::MsgId::Arm, 24).result, proto::CommandResult::Ok);
+}
+
+/// Arm, then run each mode for 1.5 s; the pendulum must stay up, without faults, within
+/// alphaBound over the last 0.75 s of each mode.
+void balanceInEveryMode(FirmwarePty& t, FwClient& client, float alphaBound) {
+    ASSERT_TRUE(client.handshake(10s));
+    ASSERT_TRUE(client.heartbeatFor(600ms).has_value());
+    client.send(proto::ArmMsg{31});
+    auto armed = client.waitFor<proto::CommandAckMsg>(
+        2s, [](const proto::CommandAckMsg& a) { return a.token == 31; });
+    ASSERT_TRUE(armed.has_value());
+    ASSERT_EQ(armed->result, proto::CommandResult::Ok);
+    static_cast<void>(t);
+    for (int mode = 0; mode < 3; ++mode) {
+        if (mode > 0) {
+            proto::ModeSetMsg ms;
+            ms.token = static_cast<std::uint16_t>(40 + mode);
+            ms.mode = static_cast<proto::ControlMode>(mode);
+            ASSERT_TRUE(client.send(ms));
+            auto ack = client.waitFor<proto::CommandAckMsg>(
+                2s, [&](const proto::CommandAckMsg& a) { return a.token == ms.token; });
+            ASSERT_TRUE(ack.has_value());
+            EXPECT_EQ(ack->result, proto::CommandResult::Ok);
+            EXPECT_EQ(ack->mode, ms.mode);
+        }
+        client.clearTelemetry();
+        ASSERT_TRUE(client.heartbeatFor(1500ms).has_value());
+        const auto& tel = client.telemetry();
+        ASSERT_GT(tel.size(), 20U);
+        float amax = 0.0f;
+        float wmax = 0.0f;
+        for (std::size_t i = tel.size() / 2; i < tel.size(); ++i) {
+            amax = std::fmax(amax, std::fabs(tel[i].alpha));
+            wmax = std::fmax(wmax, std::fabs(tel[i].thetaDot));
+            EXPECT_EQ(tel[i].supervisorState, proto::SupervisorState::Armed) << "mode " << mode;
+            EXPECT_EQ(tel[i].faultFlags & ~proto::fault::kLoopOverrun, 0U) << "mode " << mode;
+            EXPECT_EQ(static_cast<int>(tel[i].mode), mode);
+        }
+        std::printf("mode %d: last %zu samples: |alpha| max %.4f rad, |theta_dot| max %.1f rad/s\n",
+                    mode, tel.size() / 2, static_cast<double>(amax), static_cast<double>(wmax));
+        EXPECT_LT(amax, alphaBound) << "mode " << mode;
+    }
+}
+
+TEST_F(FirmwarePty, ArmedLqrBalancesTheRealisticPendulumInEveryMode) {
+    // Realistic plant: dead zone 0.13 and 2048 / 237.6 counts/rev. With backward-Euler
+    // velocities at 1 kHz the continuous modes settle into a limit cycle of a few 0.01 rad
+    // (quantized alpha_dot through K2, and the dead zone); it must stay well inside the limit.
+    balanceInEveryMode(*this, m_client, 0.15f);
+}
+
+TEST_F(FirmwarePty, ArmedLqrBalancesTheIdealPendulumInEveryMode) {
+    m_fw.stop();
+    m_client.close();
+    startFirmware({"--ideal"});
+    balanceInEveryMode(*this, m_client, 0.01f);
+}
+
+} // namespace
