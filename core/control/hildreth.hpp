@@ -14,7 +14,7 @@
 /// Guarantees: no heap, no exceptions, bounded work (maxIterations sweeps of NC rows).
 ///  - Solved: the dual change of the last sweep was <= tol; every row then holds to ~tol.
 ///    If u_nom is already feasible it is returned unchanged with iterations = 0.
-///  - Infeasible: a zero row with b < 0, or (scalar u) max lower bound > min upper bound + tol.
+///  - Infeasible: a zero row with b < 0, or (scalar u) max lower bound > min upper bound.
 ///    For m > 1 inputs inconsistency is not detected exactly; it shows as IterationLimit.
 ///  - NonFinite: NaN/Inf in u_nom, A or b; u = 0.
 ///  - IterationLimit: u is the last iterate (callers should not apply it as is).
@@ -75,13 +75,15 @@ template <typename S, int NU, int NC>
     // Row scaling to unit norm; zero rows are either trivially true (dropped) or inconsistent.
     Eigen::Matrix<S, NC, NU> An = A;
     Eigen::Matrix<S, NC, 1> bn = b;
-    bool use[static_cast<std::size_t>(NC)];
+    bool use[static_cast<std::size_t>(NC)];   // row takes part in the iteration
+    bool valid[static_cast<std::size_t>(NC)]; // row is nonzero (counts for maxViolation)
     bool nominalFeasible = true;
     for (int i = 0; i < NC; ++i) {
         const S n = A.row(i).norm();
         const S bi = (n > S(0)) ? b(i) / n : S(0);
         if (!(n > S(0)) || !isFinite(bi)) {
             use[i] = false;
+            valid[i] = false;
             if (b(i) < S(0)) {
                 r.u = uNom;
                 r.status = QpStatus::Infeasible;
@@ -90,6 +92,7 @@ template <typename S, int NU, int NC>
             continue;
         }
         use[i] = true;
+        valid[i] = true;
         An.row(i) = A.row(i) / n;
         bn(i) = bi;
         if (An.row(i).dot(uNom) - bn(i) > S(0)) {
@@ -100,7 +103,7 @@ template <typename S, int NU, int NC>
         r.u = uNom;
         r.maxViolation = S(0);
         for (int i = 0; i < NC; ++i) {
-            if (use[i]) {
+            if (valid[i]) {
                 const S v = An.row(i).dot(uNom) - bn(i);
                 r.maxViolation = (i == 0 || v > r.maxViolation) ? v : r.maxViolation;
             }
@@ -110,22 +113,34 @@ template <typename S, int NU, int NC>
 
     if constexpr (NU == 1) {
         // Scalar input: the feasible set is an interval [lo, hi]; detect inconsistency exactly.
+        // Only the tightest upper and the tightest lower bound take part in the iteration:
+        // parallel rows are redundant and make Gauss-Seidel on the dual crawl (the multiplier
+        // moves from one parallel row to the other by 2 * gap per sweep).
         S lo = -std::numeric_limits<S>::infinity();
         S hi = std::numeric_limits<S>::infinity();
+        int iLo = -1;
+        int iHi = -1;
         for (int i = 0; i < NC; ++i) {
             if (!use[i]) {
                 continue;
             }
             if (An(i, 0) > S(0)) {
-                hi = (bn(i) < hi) ? bn(i) : hi; // u <= b_i
-            } else {
-                lo = (-bn(i) > lo) ? -bn(i) : lo; // -u <= b_i  <=>  u >= -b_i
+                if (bn(i) < hi) { // u <= b_i
+                    hi = bn(i);
+                    iHi = i;
+                }
+            } else if (-bn(i) > lo) { // -u <= b_i  <=>  u >= -b_i
+                lo = -bn(i);
+                iLo = i;
             }
         }
-        if (lo - hi > tol) {
+        if (lo > hi) { // a gap, however small, would make the dual diverge
             r.u = uNom;
             r.status = QpStatus::Infeasible;
             return r;
+        }
+        for (int i = 0; i < NC; ++i) {
+            use[i] = (i == iLo || i == iHi);
         }
     }
 
@@ -166,11 +181,11 @@ template <typename S, int NU, int NC>
     r.status = converged ? QpStatus::Solved : QpStatus::IterationLimit;
     bool first = true;
     for (int i = 0; i < NC; ++i) {
-        if (!use[i]) {
-            continue;
-        }
-        if (lambda[i] > S(0)) {
+        if (use[i] && lambda[i] > S(0)) {
             r.activeMask |= (std::uint32_t{1} << static_cast<unsigned>(i));
+        }
+        if (!valid[i]) {
+            continue;
         }
         const S viol = An.row(i).dot(r.u) - bn(i);
         r.maxViolation = (first || viol > r.maxViolation) ? viol : r.maxViolation;

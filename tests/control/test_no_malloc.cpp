@@ -1,0 +1,99 @@
+// The control step never allocates: Eigen's EIGEN_RUNTIME_NO_MALLOC check plus a counting global
+// operator new around every step function, in float and double, for every mode.
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+namespace {
+std::atomic<int> gEigenAssertFailures{0};
+std::atomic<bool> gCounting{false};
+std::atomic<long> gNewCalls{0};
+} // namespace
+
+// Release builds define NDEBUG, which would compile eigen_assert (and thus the no-malloc check)
+// out: route it to a counter so the check is active in every build type.
+#define eigen_assert(x)                                                                          \
+    do {                                                                                         \
+        if (!(x)) {                                                                              \
+            gEigenAssertFailures.fetch_add(1);                                                   \
+        }                                                                                        \
+    } while (false)
+#define EIGEN_RUNTIME_NO_MALLOC
+#include <Eigen/Core>
+
+#include "core/control/control.hpp"
+
+#include <gtest/gtest.h>
+
+void* operator new(std::size_t n) {
+    if (gCounting.load()) {
+        gNewCalls.fetch_add(1);
+    }
+    if (void* p = std::malloc(n == 0 ? 1 : n)) {
+        return p;
+    }
+    throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+struct NoMallocScope {
+    NoMallocScope() {
+        gEigenAssertFailures.store(0);
+        gNewCalls.store(0);
+        Eigen::internal::set_is_malloc_allowed(false);
+        gCounting.store(true);
+    }
+    ~NoMallocScope() {
+        gCounting.store(false);
+        Eigen::internal::set_is_malloc_allowed(true);
+    }
+};
+
+template <typename S> void runAllSteps() {
+    using rwp::control::Mode;
+    const auto train = rwp::control::paperPulseTrain<S>();
+    for (const Mode m : {Mode::LqrOnly, Mode::LqrContinuousCbf, Mode::LqrDiscreteCbf}) {
+        const rwp::control::SafetyController<S> ctrl(rwp::control::paperConfig<S>(m));
+        rwp::control::BackwardEulerEstimator<S> est(static_cast<S>(0.001));
+        S sum = S(0);
+        {
+            NoMallocScope guard;
+            for (int k = 0; k < 2000; ++k) {
+                const S t = static_cast<S>(k) * static_cast<S>(0.005);
+                const S alpha = static_cast<S>(0.09) * std::sin(t);
+                const rwp::control::Vec3<S> x = est.update(alpha, static_cast<S>(3) * t);
+                const auto r = ctrl.step(x, train.value(t));
+                sum += r.u;
+            }
+            const auto nan = std::numeric_limits<S>::quiet_NaN();
+            sum += ctrl.step(rwp::control::Vec3<S>(nan, S(0), S(0)), S(0)).u;
+        }
+        EXPECT_EQ(gEigenAssertFailures.load(), 0) << toString(m);
+        EXPECT_EQ(gNewCalls.load(), 0) << toString(m);
+        EXPECT_TRUE(std::isfinite(sum));
+    }
+}
+
+} // namespace
+
+TEST(NoMalloc, StepDoesNotAllocateDouble) { runAllSteps<double>(); }
+TEST(NoMalloc, StepDoesNotAllocateFloat) { runAllSteps<float>(); }
+
+TEST(NoMalloc, TheCheckItselfWorks) {
+    // Positive control: a dynamic Eigen matrix inside the scope must be caught by both checks.
+    {
+        NoMallocScope guard;
+        Eigen::MatrixXd m(8, 8);
+        m.setZero();
+        EXPECT_EQ(m.sum(), 0.0);
+        // through a volatile function pointer so the allocation cannot be elided
+        void* (*volatile allocate)(std::size_t) = &::operator new;
+        void* p = allocate(64);
+        ::operator delete(p);
+        EXPECT_GT(gEigenAssertFailures.load(), 0);
+        EXPECT_GT(gNewCalls.load(), 0);
+    }
+}
