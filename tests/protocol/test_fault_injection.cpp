@@ -141,9 +141,7 @@ void checkInjection(const char* label, double perByte, double maxCollateral) {
     const double collateral = static_cast<double>(r.intactLost) / static_cast<double>(r.intact);
     EXPECT_LE(collateral, maxCollateral);
     EXPECT_EQ(r.stats.framesOk, r.accepted);
-    // Every corrupted frame that was not accepted shows up in exactly one rejection counter or
-    // merged into a neighbour; the counters cannot be fewer than the frames they stand for
-    // divided by the worst merge, but must be non-zero when faults were injected.
+    // Corrupted frames were seen and counted as rejected, not silently lost.
     EXPECT_GT(r.stats.rejected(), 0u);
 }
 
