@@ -56,7 +56,11 @@ endif()
 #   rwpsim, rwpbench  app/
 # ---------------------------------------------------------------------------
 add_subdirectory(core)
-foreach(layer firmware device ui app)
+set(RWP_LAYERS firmware app)
+if(RWP_BUILD_QT)
+    set(RWP_LAYERS firmware device ui app) # device/ and ui/ need Qt
+endif()
+foreach(layer ${RWP_LAYERS})
     if(EXISTS ${CMAKE_SOURCE_DIR}/${layer}/CMakeLists.txt)
         add_subdirectory(${layer})
     endif()

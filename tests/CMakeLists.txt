@@ -24,7 +24,12 @@ add_test(NAME core_has_no_qt_or_arduino
     COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/core -P ${PROJECT_SOURCE_DIR}/cmake/CheckNoQt.cmake)
 
 file(GLOB children LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+set(RWP_QT_TEST_DIRS device ui) # only with RWP_BUILD_QT
 foreach(child ${children})
+    get_filename_component(child_name ${child} NAME)
+    if(NOT RWP_BUILD_QT AND child_name IN_LIST RWP_QT_TEST_DIRS)
+        continue()
+    endif()
     if(IS_DIRECTORY ${child} AND EXISTS ${child}/CMakeLists.txt)
         add_subdirectory(${child})
     endif()
