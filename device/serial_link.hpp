@@ -81,7 +81,6 @@ private slots:
 private:
     void startThread();
     void stopThread();
-    std::uint32_t command(Command c, std::uint32_t arg);
 
     SerialLinkOptions m_options;
     PortInfo m_port;

@@ -1,0 +1,412 @@
+#include "device/recorder.hpp"
+
+#include "core/control/types.hpp"
+#include "core/protocol/version.hpp"
+#include "device/csv_format.hpp"
+
+#include <QDateTime>
+#include <QFile>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <fcntl.h>
+#include <unistd.h>
+
+namespace rwp::device {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// write() all of buf; false with errno on failure.
+bool writeAll(int fd, const char* data, std::size_t n) {
+    while (n > 0) {
+        const ssize_t w = ::write(fd, data, n);
+        if (w < 0) {
+            if (errno == EINTR) {
+                continue;
+            }
+            return false;
+        }
+        data += w;
+        n -= static_cast<std::size_t>(w);
+    }
+    return true;
+}
+
+QString modeName(protocol::ControlMode m) {
+    return QString::fromLatin1(control::toString(static_cast<control::Mode>(m)));
+}
+
+QString hex32(std::uint32_t v) {
+    return QStringLiteral("0x%1").arg(v, 8, 16, QLatin1Char('0'));
+}
+
+} // namespace
+
+RecordingMetadata RecordingMetadata::fromLink(const Link& link) {
+    RecordingMetadata m;
+    const FirmwareIdentity id = link.identity();
+    m.firmware = id.summary();
+    m.firmwareVersion = id.valid ? id.versionString() : QString();
+    m.protocolVersion = id.valid ? id.protocolVersion : protocol::kProtocolVersion;
+    m.schemaHash = id.valid ? id.schemaHash : protocol::kSchemaHash;
+    m.params = link.paramValues();
+    m.paramHash = m.params.hash();
+    const std::optional<float> mode = m.params.value(protocol::ParamId::Mode);
+    m.mode = modeName(static_cast<protocol::ControlMode>(
+        static_cast<std::uint8_t>(mode.value_or(0.0f))));
+    m.linkKind = QString::fromLatin1(toString(link.kind()));
+    m.linkDescription = link.description();
+    return m;
+}
+
+Recorder::Recorder(const RecorderOptions& options, QObject* parent)
+    : QObject(parent), m_options(options) {
+    registerMetaTypes();
+}
+
+Recorder::~Recorder() {
+    detach();
+    if (isRecording()) {
+        (void)stop();
+    }
+}
+
+bool Recorder::start(const QString& path, const RecordingMetadata& md, QString* error) {
+    auto fail = [&](const QString& msg) {
+        if (error != nullptr) {
+            *error = msg;
+        }
+        return false;
+    };
+    if (isRecording()) {
+        return fail(QStringLiteral("a recording is already running"));
+    }
+    if (!path.endsWith(QStringLiteral(".csv"))) {
+        return fail(QStringLiteral("the file name must end in .csv: %1").arg(path));
+    }
+    const QByteArray part = QFile::encodeName(path + QStringLiteral(".part"));
+    const int fd = ::open(part.constData(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) {
+        return fail(QStringLiteral("cannot create %1: %2")
+                        .arg(QString::fromLocal8Bit(part), QString::fromLocal8Bit(std::strerror(errno))));
+    }
+    // Metadata and header, written and synced before the first sample: a file left by a killed
+    // recorder always has them.
+    std::string head;
+    head += kCsvMagic;
+    head += '\n';
+    auto kv = [&head](const QString& k, const QString& v) {
+        QString clean = v;
+        clean.replace(QLatin1Char('\n'), QLatin1Char(' '));
+        head += "# " + k.toStdString() + "=" + clean.toStdString() + "\n";
+    };
+    kv(QStringLiteral("app"), QStringLiteral("rwpbench"));
+    kv(QStringLiteral("app_version"),
+       md.appVersion.isEmpty() ? QStringLiteral(RWP_APP_VERSION) : md.appVersion);
+    kv(QStringLiteral("firmware"), md.firmware);
+    kv(QStringLiteral("firmware_version"), md.firmwareVersion);
+    kv(QStringLiteral("protocol_version"), QString::number(md.protocolVersion));
+    kv(QStringLiteral("schema_hash"), hex32(md.schemaHash));
+    kv(QStringLiteral("param_hash"), hex32(md.paramHash));
+    kv(QStringLiteral("mode"), md.mode);
+    kv(QStringLiteral("start_time"), QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs));
+    kv(QStringLiteral("link_kind"), md.linkKind);
+    kv(QStringLiteral("link"), md.linkDescription);
+    kv(QStringLiteral("supply_voltage_V"), QString::number(md.supplyVoltage));
+    for (const auto& e : md.extra) {
+        kv(e.first, e.second);
+    }
+    for (std::size_t i = 0; i < protocol::kParamCount; ++i) {
+        const protocol::ParamInfo& info = protocol::kParamTable[i];
+        std::string line = "# param_initial ";
+        line += info.name;
+        line += '=';
+        // shortest round-trip representation via the CSV writer's number format
+        std::string tmp;
+        appendCsvParam(tmp, 0.0, "x", md.params.values[i]);
+        line += tmp.substr(tmp.find("x=") + 2);
+        head += line;
+        if (!md.params.known[i]) {
+            head.pop_back();
+            head += " (default, not read back)\n";
+        }
+    }
+    head += kCsvHeader;
+    head += '\n';
+    if (!writeAll(fd, head.data(), head.size()) || ::fsync(fd) != 0) {
+        const QString msg = QString::fromLocal8Bit(std::strerror(errno));
+        ::close(fd);
+        return fail(QStringLiteral("cannot write %1: %2").arg(QString::fromLocal8Bit(part), msg));
+    }
+    {
+        const std::lock_guard<std::mutex> lock(m_mutex);
+        m_queue.clear();
+        m_queuedSamples = 0;
+        m_pendingDropped = 0;
+        m_stopRequested = false;
+        m_recording = true;
+        m_writeError.clear();
+    }
+    m_fd = fd;
+    m_path = path;
+    m_supplyVoltage = md.supplyVoltage;
+    m_samplesWritten = 0;
+    m_samplesDropped = 0;
+    m_gapRows = 0;
+    m_bytesWritten = head.size();
+    m_thread = std::thread([this] { writerLoop(); });
+    return true;
+}
+
+bool Recorder::stop(QString* error) {
+    {
+        const std::lock_guard<std::mutex> lock(m_mutex);
+        if (!m_recording) {
+            return true;
+        }
+        if (m_pendingDropped > 0) { // a gap at the very end
+            Item g;
+            g.kind = Item::Kind::Gap;
+            g.t_s = m_firstDroppedT;
+            g.dropped = m_pendingDropped;
+            m_pendingDropped = 0;
+            m_queue.push_back(g);
+        }
+        m_stopRequested = true;
+    }
+    m_cv.notify_all();
+    if (m_thread.joinable()) {
+        m_thread.join();
+    }
+    std::string err;
+    {
+        const std::lock_guard<std::mutex> lock(m_mutex);
+        m_recording = false;
+        err = m_writeError;
+    }
+    bool ok = err.empty();
+    if (::fsync(m_fd) != 0 && ok) {
+        err = std::strerror(errno);
+        ok = false;
+    }
+    ::close(m_fd);
+    m_fd = -1;
+    const QByteArray part = QFile::encodeName(m_path + QStringLiteral(".part"));
+    const QByteArray final = QFile::encodeName(m_path);
+    if (ok && ::rename(part.constData(), final.constData()) != 0) {
+        err = std::strerror(errno);
+        ok = false;
+    }
+    if (ok) {
+        // make the rename durable too
+        const QByteArray dir = QFile::encodeName(m_path.left(m_path.lastIndexOf(QLatin1Char('/')) + 1));
+        const int dfd = ::open(dir.isEmpty() ? "." : dir.constData(), O_RDONLY | O_DIRECTORY);
+        if (dfd >= 0) {
+            (void)::fsync(dfd);
+            ::close(dfd);
+        }
+    }
+    if (!ok && error != nullptr) {
+        *error = QString::fromStdString(err);
+    }
+    return ok;
+}
+
+bool Recorder::isRecording() const {
+    const std::lock_guard<std::mutex> lock(m_mutex);
+    return m_recording;
+}
+
+void Recorder::attach(Link* link) {
+    detach();
+    if (link == nullptr) {
+        return;
+    }
+    m_samplesConn = connect(link, &Link::samplesReady, this,
+                            [this](const SampleBatch& b) { append(b); });
+    m_paramConn = connect(link, &Link::paramValueChanged, this,
+                          [this](std::uint16_t id, float v, double t) {
+                              if (t >= 0.0) {
+                                  noteParam(t, id, v);
+                              }
+                          });
+}
+
+void Recorder::detach() {
+    disconnect(m_samplesConn);
+    disconnect(m_paramConn);
+}
+
+void Recorder::pushLocked(Item&& item) {
+    if (item.kind == Item::Kind::SampleItem) {
+        if (m_queuedSamples >= m_options.queueCapacity) {
+            if (m_pendingDropped == 0) {
+                m_firstDroppedT = item.sample.t_s;
+            }
+            ++m_pendingDropped;
+            ++m_samplesDropped;
+            return;
+        }
+        if (m_pendingDropped > 0) {
+            Item g;
+            g.kind = Item::Kind::Gap;
+            g.t_s = m_firstDroppedT;
+            g.dropped = m_pendingDropped;
+            m_pendingDropped = 0;
+            m_queue.push_back(g);
+        }
+        ++m_queuedSamples;
+    }
+    m_queue.push_back(std::move(item));
+}
+
+void Recorder::append(const SampleBatch& batch) {
+    {
+        const std::lock_guard<std::mutex> lock(m_mutex);
+        if (!m_recording || m_stopRequested) {
+            return;
+        }
+        for (const Sample& s : batch) {
+            Item it;
+            it.sample = s;
+            it.t_s = s.t_s;
+            pushLocked(std::move(it));
+        }
+    }
+    m_cv.notify_one();
+}
+
+void Recorder::append(const Sample& s) {
+    SampleBatch b;
+    b.push_back(s);
+    append(b);
+}
+
+void Recorder::noteParam(double t_s, std::uint16_t id, float value) {
+    {
+        const std::lock_guard<std::mutex> lock(m_mutex);
+        if (!m_recording || m_stopRequested) {
+            return;
+        }
+        Item it;
+        it.kind = Item::Kind::Param;
+        it.t_s = t_s;
+        it.id = id;
+        it.value = value;
+        m_queue.push_back(std::move(it));
+    }
+    m_cv.notify_one();
+}
+
+QString Recorder::path() const { return m_path; }
+
+QString Recorder::currentFilePath() const {
+    return isRecording() ? m_path + QStringLiteral(".part") : m_path;
+}
+
+void Recorder::writerLoop() {
+    struct Held {
+        Item item;
+        Clock::time_point arrived;
+    };
+    std::deque<Held> held;         // samples and gaps waiting out the hold-back
+    std::vector<Item> params;      // parameter events not written yet, by time
+    std::string buf;
+    buf.reserve(1 << 16);
+    const auto flushEvery = std::chrono::milliseconds(m_options.flushIntervalMs);
+    const auto syncEvery = std::chrono::milliseconds(m_options.syncIntervalMs);
+    const auto holdback = std::chrono::milliseconds(m_options.holdbackMs);
+    auto lastFlush = Clock::now();
+    auto lastSync = Clock::now();
+    bool failed = false;
+
+    auto writeParamLine = [&](const Item& p) {
+        const protocol::ParamInfo* info = protocol::findParam(p.id);
+        appendCsvParam(buf, p.t_s, info != nullptr ? info->name : ("id" + std::to_string(p.id)),
+                       p.value);
+    };
+    auto emitItem = [&](const Item& it) {
+        // parameter changes that took effect at or before this sample come first
+        while (!params.empty() && params.front().t_s <= it.t_s) {
+            writeParamLine(params.front());
+            params.erase(params.begin());
+        }
+        if (it.kind == Item::Kind::Gap) {
+            appendCsvGap(buf, it.t_s, it.dropped);
+            ++m_gapRows;
+        } else {
+            appendCsvRow(buf, it.sample, m_supplyVoltage);
+            ++m_samplesWritten;
+        }
+    };
+    auto flush = [&]() {
+        if (!buf.empty() && !failed) {
+            if (!writeAll(m_fd, buf.data(), buf.size())) {
+                failed = true;
+                const std::string msg = std::strerror(errno);
+                {
+                    const std::lock_guard<std::mutex> lock(m_mutex);
+                    m_writeError = msg;
+                }
+                QMetaObject::invokeMethod(
+                    this, [this, msg] { emit writeError(QString::fromStdString(msg)); },
+                    Qt::QueuedConnection);
+            } else {
+                m_bytesWritten += buf.size();
+            }
+        }
+        buf.clear();
+        lastFlush = Clock::now();
+    };
+
+    for (;;) {
+        std::deque<Item> incoming;
+        bool stopping = false;
+        {
+            std::unique_lock<std::mutex> lock(m_mutex);
+            m_cv.wait_for(lock, std::chrono::milliseconds(20),
+                          [this] { return m_stopRequested || !m_queue.empty(); });
+            incoming.swap(m_queue);
+            m_queuedSamples = 0;
+            stopping = m_stopRequested;
+        }
+        const auto now = Clock::now();
+        for (Item& it : incoming) {
+            if (it.kind == Item::Kind::Param) {
+                auto pos = params.begin();
+                while (pos != params.end() && pos->t_s <= it.t_s) {
+                    ++pos;
+                }
+                params.insert(pos, it);
+            } else {
+                held.push_back(Held{std::move(it), now});
+            }
+        }
+        while (!held.empty() && (stopping || now - held.front().arrived >= holdback)) {
+            emitItem(held.front().item);
+            held.pop_front();
+        }
+        if (stopping) {
+            for (const Item& p : params) {
+                writeParamLine(p);
+            }
+            params.clear();
+            flush();
+            return;
+        }
+        if (now - lastFlush >= flushEvery || buf.size() > (1u << 20)) {
+            flush();
+        }
+        if (now - lastSync >= syncEvery) {
+            if (!failed) {
+                (void)::fdatasync(m_fd);
+            }
+            lastSync = Clock::now();
+        }
+    }
+}
+
+} // namespace rwp::device

@@ -1,0 +1,18 @@
+#pragma once
+/// Words for the protocol's result codes (shared by the links; internal to device/).
+
+#include "core/protocol/faults.hpp"
+#include "core/protocol/params.hpp"
+
+#include <QString>
+
+namespace rwp::device {
+
+/// "ok", "refused: a fault is latched (clear it first)", ...
+[[nodiscard]] QString commandResultText(protocol::CommandResult r);
+/// "" for Ok, else e.g. "out of range [0.001, 1000] 1/s". info may be null.
+[[nodiscard]] QString paramStatusText(protocol::ParamStatus s, const protocol::ParamInfo* info);
+/// "pendulum_fallen, wheel_overspeed" ("none" for 0).
+[[nodiscard]] QString faultNames(std::uint32_t faults);
+
+} // namespace rwp::device
