@@ -1,5 +1,6 @@
 #include "firmware/app/firmware_app.hpp"
 
+#include "core/control/saturation.hpp"
 #include "core/protocol/control_bridge.hpp"
 #include "core/protocol/version.hpp"
 #include "core/protocol/wire.hpp"
@@ -77,7 +78,11 @@ void FirmwareApp::tick() {
         s.alpha = static_cast<float>(enc.pendulum) * m_pendulumRadPerCount;
         s.theta = static_cast<float>(enc.wheel) * m_wheelRadPerCount;
         if (m_havePrevSample && intervalUs > 0U) {
-            const float invDt = 1.0e6f / static_cast<float>(intervalUs);
+            if (intervalUs != m_invDtForUs) { // one division per period change, not per tick
+                m_invDtForUs = intervalUs;
+                m_invDt = 1.0e6f / static_cast<float>(intervalUs);
+            }
+            const float invDt = m_invDt;
             const auto dp = static_cast<std::int32_t>(static_cast<std::uint32_t>(enc.pendulum) -
                                                       static_cast<std::uint32_t>(m_prevPendulum));
             const auto dw = static_cast<std::int32_t>(static_cast<std::uint32_t>(enc.wheel) -
@@ -113,9 +118,8 @@ void FirmwareApp::tick() {
         s.alphaRef = m_reference.value(t);
     }
     const bool cbfMode = m_cfg.mode != ControlMode::LqrOnly;
-    const bool cbfOn =
-        cbfMode && (!m_supervisor.armed() ||
-                    static_cast<float>(m_timeUs - m_armedAtUs) * 1.0e-6f >= m_cfg.cbfStartDelayS);
+    const bool cbfOn = cbfMode && (!m_supervisor.armed() ||
+                                   m_timeUs - m_armedAtUs >= m_cfg.cbfStartDelayUs);
     if (cbfOn != m_controller.config().cbfEnabled) {
         m_controller.setCbfEnabled(cbfOn);
     }
@@ -123,7 +127,23 @@ void FirmwareApp::tick() {
     // 5. Control law: nominal LQR + CBF-QP safety filter (core/control), float.
     control::Vec3<float> x;
     x << s.alpha, s.alphaDot, s.thetaDot;
-    s.result = m_controller.step(x, s.alphaRef);
+    if (cbfMode) {
+        s.result = m_controller.step(x, s.alphaRef);
+    } else {
+        // LQR only: the nominal law and the saturation of core/control, without evaluating the
+        // (unused) barrier row, which costs as much as the LQR itself in soft float.
+        const bool finite = protocol::isFiniteFloat(s.alpha) && protocol::isFiniteFloat(s.alphaDot) &&
+                            protocol::isFiniteFloat(s.thetaDot) && protocol::isFiniteFloat(s.alphaRef);
+        s.result = control::FilterResult<float>{};
+        if (finite) {
+            s.result.uNom = m_controller.nominal(x, s.alphaRef); // eq. (31)
+            s.result.u = control::saturate(s.result.uNom, m_cfg.filter.uMax);
+            s.result.saturated = s.result.u != s.result.uNom;
+        } else {
+            s.result.status = control::QpStatus::NonFinite;
+            s.result.fallback = true;
+        }
+    }
     float command = s.result.u;
     if (s.result.status == control::QpStatus::NonFinite && conditions == 0U) {
         // finite state but the filter met non-finite data: treat as a bad command

@@ -150,6 +150,8 @@ private:
     std::int32_t m_prevPendulum = 0;
     std::int32_t m_prevWheel = 0;
     bool m_havePrevSample = false;
+    std::uint32_t m_invDtForUs = 0; ///< interval m_invDt was computed for [us]
+    float m_invDt = 0.0f;           ///< 1 / interval [1/s]
     std::uint64_t m_armedAtUs = 0;
     ReferenceT m_reference{};
     bool m_referenceActive = false;

@@ -88,7 +88,7 @@ ParamStatus ConfigBuilder::build(const protocol::ParamSet& p, RuntimeConfig& out
                                 ? ts
                                 : p.get(ParamId::ControlPeriod));
     c.telemetryDecimation = static_cast<std::uint32_t>(p.get(ParamId::TelemetryDecimation));
-    c.cbfStartDelayS = p.get(ParamId::CbfStartDelay);
+    c.cbfStartDelayUs = static_cast<std::uint64_t>(p.get(ParamId::CbfStartDelay) * 1.0e6f + 0.5f);
     c.deadZoneComp = p.get(ParamId::DeadZoneComp);
     c.limits.fallenAlpha = p.get(ParamId::FallenAlpha);
     c.limits.wheelOverspeed = p.get(ParamId::WheelOverspeed);

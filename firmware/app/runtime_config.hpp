@@ -16,7 +16,7 @@ struct RuntimeConfig {
     protocol::ControlMode mode = protocol::ControlMode::LqrOnly;
     std::uint32_t periodUs = 1000;           ///< control period of the mode [us]
     std::uint32_t telemetryDecimation = 1;   ///< one TELEMETRY every N ticks
-    float cbfStartDelayS = 0.0f;             ///< CBF acts this long after ARM [s]
+    std::uint64_t cbfStartDelayUs = 0;       ///< CBF acts this long after ARM [us]
     float deadZoneComp = 0.0f;               ///< added to |u| when u != 0 [duty]
     SupervisorLimits limits{};
 };

@@ -19,7 +19,7 @@ extern void (*__preinit_array_end[])();
 extern void (*__init_array_start[])();
 extern void (*__init_array_end[])();
 
-int main();
+int firmwareMain(); // defined by each image (C++ forbids calling main)
 
 void Reset_Handler();
 void Default_Handler();
@@ -83,7 +83,7 @@ extern "C" void Reset_Handler() {
     for (auto* f = __init_array_start; f < __init_array_end; ++f) {
         (*f)();
     }
-    rwp::fw::qemu::semihostExit(main());
+    rwp::fw::qemu::semihostExit(firmwareMain());
 }
 
 extern "C" void Default_Handler() {

@@ -1,0 +1,268 @@
+/// Benchmark image: instructions per control step of the FirmwareApp on the emulated
+/// Cortex-M4 (soft float), in each mode, under `qemu-system-arm -icount shift=0`.
+///
+/// Method: with -icount shift=0 QEMU advances virtual time by exactly 1 ns per executed
+/// instruction; SysTick counts the 25 MHz core clock of mps2-an386 in virtual time, so one
+/// SysTick count = 40 instructions. Each tick() is bracketed by two SysTick reads (the fixed
+/// cost of an empty bracket is measured and subtracted). The image calibrates the method with a
+/// loop of known instruction count first and prints both numbers.
+///
+/// A "step" is everything tick() does except telemetry: sensor processing, backward-Euler
+/// velocities, LQR, CBF row, Hildreth QP, supervisor, motor write, loop-time bookkeeping and
+/// the watchdog. It is measured with telemetry decimated away (telemetry_decimation = 1000),
+/// then again with a TELEMETRY frame (payload + CRC-32 + COBS) on every tick.
+
+#include "core/control/paper_config.hpp"
+#include "core/protocol/params.hpp"
+#include "firmware/app/firmware_app.hpp"
+#include "firmware/hal/fake_hal.hpp"
+#include "firmware/qemu/cortex_m.hpp"
+#include "firmware/qemu/semihosting.hpp"
+
+#include <cmath>
+
+namespace {
+
+using namespace rwp::fw;
+namespace proto = rwp::protocol;
+
+constexpr std::uint32_t kInsnsPerCount = 1000000000U / qemu::cm::kCoreClockHz; // 40
+constexpr int kTicks = 2000;
+
+FakeHal g_hal;
+FirmwareApp* g_app = nullptr;
+std::uint32_t g_now = 0;
+std::uint32_t g_hb = 0;
+
+inline std::uint32_t sysTickNow() { return qemu::cm::sysTick().value; }
+inline std::uint32_t elapsedCounts(std::uint32_t before, std::uint32_t after) {
+    return (before - after) & 0xFFFFFFU; // down-counter, 24 bit
+}
+
+void say(const char* s) { qemu::semihostWrite(s); }
+void sayInt(std::int64_t v) { qemu::semihostWriteInt(v); }
+
+/// Advance the fake clock by one period, keep the host link alive, run poll/tick/poll.
+void hostTick(bool measureNothing = true) {
+    static_cast<void>(measureNothing);
+    g_now += g_app->tickPeriodUs();
+    g_hal.nowUs = g_now;
+    if (g_now - g_hb >= 20000U) {
+        g_hb = g_now;
+        proto::HeartbeatMsg hb;
+        hb.timeUs = g_now;
+        static_cast<void>(g_hal.injectMessage(hb));
+    }
+    g_app->poll();
+    g_app->tick();
+    g_app->poll();
+    g_hal.discardTx();
+}
+
+void setParam(proto::ParamId id, float value) {
+    proto::ParamSetMsg m;
+    m.id = static_cast<std::uint16_t>(id);
+    m.value = value;
+    static_cast<void>(g_hal.injectMessage(m));
+    hostTick();
+    hostTick();
+}
+
+struct Stats {
+    std::uint32_t minI = 0xFFFFFFFFU;
+    std::uint32_t maxI = 0;
+    std::uint64_t sumI = 0;
+    int active = 0;
+    int maxIter = 0;
+};
+
+/// Run kTicks measured ticks on a trajectory that visits the barrier (alpha up to 0.085 rad).
+Stats measure(std::uint32_t overheadCounts) {
+    Stats s;
+    for (int k = 0; k < 5; ++k) { // warm-up: a decimation change sends one telemetry frame first
+        hostTick();
+    }
+    constexpr double kRadPerCount = 6.283185307179586 / 2048.0;
+    for (int k = 0; k < kTicks; ++k) {
+        const double alpha = 0.085 * std::sin(6.283185307179586 * k / 400.0);
+        g_hal.encoders.pendulum = static_cast<std::int32_t>(std::lround(alpha / kRadPerCount));
+        g_hal.encoders.wheel += (k % 3 == 0) ? 1 : 0;
+        g_now += g_app->tickPeriodUs();
+        g_hal.nowUs = g_now;
+        if (g_now - g_hb >= 20000U) {
+            g_hb = g_now;
+            proto::HeartbeatMsg hb;
+            hb.timeUs = g_now;
+            static_cast<void>(g_hal.injectMessage(hb));
+        }
+        g_app->poll();
+        const std::uint32_t before = sysTickNow();
+        g_app->tick();
+        const std::uint32_t after = sysTickNow();
+        g_app->poll();
+        g_hal.discardTx();
+        const std::uint32_t c = elapsedCounts(before, after);
+        const std::uint32_t counts = c > overheadCounts ? c - overheadCounts : 0U;
+        const std::uint32_t insns = counts * kInsnsPerCount;
+        s.minI = insns < s.minI ? insns : s.minI;
+        s.maxI = insns > s.maxI ? insns : s.maxI;
+        s.sumI += insns;
+        const auto& r = g_app->lastStep().result;
+        s.active += r.active ? 1 : 0;
+        s.maxIter = r.iterations > s.maxIter ? r.iterations : s.maxIter;
+    }
+    return s;
+}
+
+void report(const char* mode, const char* what, const Stats& s) {
+    say("bench: mode=");
+    say(mode);
+    say(" ");
+    say(what);
+    say(" insns/tick mean=");
+    sayInt(static_cast<std::int64_t>(s.sumI / kTicks));
+    say(" min=");
+    sayInt(s.minI);
+    say(" max=");
+    sayInt(s.maxI);
+    say(" (constraint active in ");
+    sayInt(s.active);
+    say("/");
+    sayInt(kTicks);
+    say(" ticks, max QP iterations ");
+    sayInt(s.maxIter);
+    say(")\n");
+}
+
+
+/// Instructions of one call of f (minimum over 8 runs, bracket cost removed).
+template <typename F> std::uint32_t costOf(std::uint32_t overhead, F&& f) {
+    std::uint32_t best = 0xFFFFFFFFU;
+    for (int i = 0; i < 8; ++i) {
+        const std::uint32_t a = sysTickNow();
+        f();
+        const std::uint32_t b = sysTickNow();
+        const std::uint32_t c = elapsedCounts(a, b);
+        best = c < best ? c : best;
+    }
+    return (best > overhead ? best - overhead : 0U) * kInsnsPerCount;
+}
+
+void sayCost(const char* what, std::uint32_t insns) {
+    say("bench: cost ");
+    say(what);
+    say(" = ");
+    sayInt(insns);
+    say(" instructions\n");
+}
+
+volatile float g_sink = 0.0f;
+volatile float g_in1 = 1.2345f;
+volatile float g_in2 = 0.987f;
+
+void componentCosts(std::uint32_t overhead) {
+    sayCost("float add", costOf(overhead, [] { g_sink = g_in1 + g_in2; }));
+    sayCost("float mul", costOf(overhead, [] { g_sink = g_in1 * g_in2; }));
+    sayCost("float div", costOf(overhead, [] { g_sink = g_in1 / g_in2; }));
+    sayCost("sqrtf", costOf(overhead, [] { g_sink = std::sqrt(static_cast<float>(g_in1)); }));
+    const char* names[3] = {"lqr", "lqr+ccbf", "lqr+dcbf"};
+    const rwp::control::Mode modes[3] = {rwp::control::Mode::LqrOnly,
+                                         rwp::control::Mode::LqrContinuousCbf,
+                                         rwp::control::Mode::LqrDiscreteCbf};
+    for (int m = 0; m < 3; ++m) {
+        const auto cfg = rwp::control::paperConfig<float>(modes[m]);
+        const rwp::control::SafetyController<float> ctl(cfg);
+        static rwp::control::Vec3<float> x;
+        x << 0.02f, 0.1f, 1.0f;
+        static rwp::control::Vec3<float> xb;
+        xb << 0.085f, 0.5f, 1.0f; // at the barrier, moving out
+        say("bench: controller.step mode=");
+        say(names[m]);
+        say(": inside ");
+        sayInt(costOf(overhead, [&] { g_sink = ctl.step(x, 0.0f).u; }));
+        say(", at barrier ");
+        sayInt(costOf(overhead, [&] { g_sink = ctl.step(xb, 0.14f).u; }));
+        say(" instructions\n");
+    }
+    const auto cfg = rwp::control::paperConfig<float>(rwp::control::Mode::LqrContinuousCbf);
+    const rwp::control::SafetyController<float> ctl(cfg);
+    static rwp::control::Vec3<float> x;
+    x << 0.02f, 0.1f, 1.0f;
+    sayCost("nominal()", costOf(overhead, [&] { g_sink = ctl.nominal(x, 0.0f); }));
+    sayCost("continuousConstraint()", costOf(overhead, [&] { g_sink = ctl.continuousConstraint(x).b; }));
+    sayCost("discreteConstraint()", costOf(overhead, [&] { g_sink = ctl.discreteConstraint(x).b; }));
+    sayCost("solveHildreth<3> (nominal feasible)", costOf(overhead, [&] {
+        Eigen::Matrix<float, 3, 1> a;
+        Eigen::Matrix<float, 3, 1> b;
+        a << 0.5f, 1.0f, -1.0f;
+        b << 2.0f, 1.0f, 1.0f;
+        g_sink = rwp::control::solveHildreth<float, 3>(0.3f, a, b, 50, 1e-5f).u;
+    }));
+}
+
+} // namespace
+
+extern "C" int firmwareMain() {
+    auto& st = qemu::cm::sysTick();
+    st.ctrl = 0;
+    st.load = 0xFFFFFFU;
+    st.value = 0;
+    st.ctrl = 0x5; // core clock, no interrupt, enabled
+
+    // Calibration 1: an empty bracket.
+    std::uint32_t overhead = 0xFFFFFFFFU;
+    for (int i = 0; i < 16; ++i) {
+        const std::uint32_t a = sysTickNow();
+        const std::uint32_t b = sysTickNow();
+        const std::uint32_t c = elapsedCounts(a, b);
+        overhead = c < overhead ? c : overhead;
+    }
+    // Calibration 2: a loop of exactly 2 instructions per iteration (subs + bne).
+    const std::uint32_t a = sysTickNow();
+    std::uint32_t n = 100000;
+    asm volatile("1: subs %0, %0, #1\n bne 1b" : "+r"(n) : : "cc");
+    const std::uint32_t b = sysTickNow();
+    say("bench: calibration: 200000-instruction loop measured as ");
+    sayInt(static_cast<std::int64_t>(elapsedCounts(a, b) - overhead) * kInsnsPerCount);
+    say(" instructions (1 SysTick count = ");
+    sayInt(kInsnsPerCount);
+    say(" instructions at -icount shift=0)\n");
+
+    componentCosts(overhead);
+    say("bench: sizeof(FirmwareApp) = ");
+    sayInt(static_cast<std::int64_t>(sizeof(FirmwareApp)));
+    say(" bytes\n");
+
+    static FirmwareApp app(g_hal, FirmwareConfig{});
+    g_app = &app;
+    app.begin();
+    for (int i = 0; i < 700; ++i) { // 700 ms of healthy link
+        hostTick();
+    }
+    static_cast<void>(g_hal.injectMessage(proto::ArmMsg{1}));
+    hostTick();
+    hostTick();
+    if (app.supervisorState() != proto::SupervisorState::Armed) {
+        say("bench: could not arm\n");
+        return 1;
+    }
+
+    const char* names[3] = {"lqr", "lqr+ccbf", "lqr+dcbf"};
+    for (int mode = 0; mode < 3; ++mode) {
+        setParam(proto::ParamId::Mode, static_cast<float>(mode));
+        setParam(proto::ParamId::TelemetryDecimation, 1000.0f);
+        const Stats step = measure(overhead);
+        report(names[mode], "step", step);
+        setParam(proto::ParamId::TelemetryDecimation, 1.0f);
+        const Stats withTelemetry = measure(overhead);
+        report(names[mode], "step+telemetry", withTelemetry);
+    }
+    if (app.supervisorState() != proto::SupervisorState::Armed) {
+        say("bench: supervisor left Armed during the run (faults ");
+        sayInt(app.faults());
+        say(")\n");
+        return 1;
+    }
+    say("bench: done\n");
+    return 0;
+}

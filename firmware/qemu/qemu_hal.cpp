@@ -1,0 +1,41 @@
+#include "firmware/qemu/qemu_hal.hpp"
+
+#include "firmware/qemu/cortex_m.hpp"
+
+namespace rwp::fw::qemu {
+namespace {
+constexpr std::uint32_t kTicksPerUs = cm::kCoreClockHz / 1000000U; // 25
+volatile std::uint32_t& icsr() { return *reinterpret_cast<volatile std::uint32_t*>(0xE000ED04U); }
+constexpr std::uint32_t kIcsrPendStSet = 1U << 26;
+} // namespace
+
+void QemuHal::startTimer(std::uint32_t periodUs) {
+    auto& st = cm::sysTick();
+    const std::uint32_t load = periodUs * kTicksPerUs - 1U;
+    st.ctrl = 0;
+    st.load = load > 0xFFFFFFU ? 0xFFFFFFU : load;
+    st.value = 0; // restart the period now
+    m_periodUs = periodUs;
+    st.ctrl = 0x7; // core clock, interrupt, enable
+}
+
+std::uint32_t QemuHal::micros() const {
+    const std::uint32_t primask = cm::disableIrq();
+    auto& st = cm::sysTick();
+    std::uint32_t base = m_baseUs;
+    std::uint32_t val = st.value;
+    if ((icsr() & kIcsrPendStSet) != 0U) {
+        // The counter wrapped but the handler has not run yet (we are masked): count it.
+        val = st.value;
+        base += m_periodUs;
+    }
+    const std::uint32_t load = st.load;
+    cm::restoreIrq(primask);
+    return base + (load - val) / kTicksPerUs;
+}
+
+std::uint32_t QemuHal::enterCritical() { return cm::disableIrq(); }
+
+void QemuHal::exitCritical(std::uint32_t state) { cm::restoreIrq(state); }
+
+} // namespace rwp::fw::qemu

@@ -1,0 +1,52 @@
+#pragma once
+/// HAL of the QEMU mps2-an386 image: UART0 (CMSDK APB UART, a host PTY under
+/// `qemu-system-arm -serial pty`) as the serial port, SysTick (25 MHz core clock) as the control
+/// timer and the microsecond clock, PRIMASK as the critical section, and the VirtualRig (core/sim
+/// plant) in place of the encoders and the motor driver.
+
+#include "firmware/hal/hal.hpp"
+#include "firmware/qemu/cmsdk_uart.hpp"
+#include "firmware/rig/virtual_rig.hpp"
+
+#include <cstdint>
+
+namespace rwp::fw::qemu {
+
+class QemuHal final : public Hal {
+public:
+    QemuHal(CmsdkUart& uart, VirtualRig& rig) : m_uart(uart), m_rig(rig) {}
+
+    /// Program SysTick for a tick every periodUs [us] and enable its interrupt.
+    /// Thread context at start-up, or from the SysTick handler to change the period.
+    void startTimer(std::uint32_t periodUs);
+
+    /// Start of the SysTick handler: account the elapsed period. Interrupt context.
+    void onTimerInterrupt() { m_baseUs += m_periodUs; }
+    [[nodiscard]] std::uint32_t periodUs() const { return m_periodUs; }
+    /// Virtual time since the last watchdog kick [us].
+    [[nodiscard]] std::uint32_t sinceKickUs() const { return micros() - m_lastKickUs; }
+
+    // Hal
+    [[nodiscard]] EncoderSample readEncoders() override { return m_rig.sample(); }
+    void writeMotor(float duty) override { m_rig.setDuty(duty); }
+    [[nodiscard]] std::size_t serialRead(std::uint8_t* buf, std::size_t max) override {
+        return m_uart.rx().popSome(buf, max);
+    }
+    [[nodiscard]] std::size_t serialTxSpace() const override { return m_uart.tx().space(); }
+    [[nodiscard]] bool serialWrite(const std::uint8_t* data, std::size_t n) override {
+        return m_uart.tx().pushAll(data, n);
+    }
+    [[nodiscard]] std::uint32_t micros() const override;
+    void kickWatchdog() override { m_lastKickUs = micros(); }
+    [[nodiscard]] std::uint32_t enterCritical() override;
+    void exitCritical(std::uint32_t state) override;
+
+private:
+    CmsdkUart& m_uart;
+    VirtualRig& m_rig;
+    volatile std::uint32_t m_baseUs = 0;   ///< micros() at the start of the current period
+    volatile std::uint32_t m_periodUs = 1000;
+    std::uint32_t m_lastKickUs = 0;
+};
+
+} // namespace rwp::fw::qemu
