@@ -28,11 +28,13 @@ void CmsdkUart::init() {
 }
 
 void CmsdkUart::onRxInterrupt() {
+    // Acknowledge first, then drain: a byte that lands after the last RXFULL check raises the
+    // interrupt again instead of being stranded with the interrupt already cleared.
+    regs().intStatus = kIntRx;
     while ((regs().state & kStateRxFull) != 0U) {
         // A full ring drops the byte: the frame decoder above resynchronises at the next 0x00.
         static_cast<void>(m_rx.push(static_cast<std::uint8_t>(regs().data & 0xFFU)));
     }
-    regs().intStatus = kIntRx;
 }
 
 void CmsdkUart::pumpTx() {

@@ -34,6 +34,13 @@ std::uint32_t QemuHal::micros() const {
     return base + (load - val) / kTicksPerUs;
 }
 
+std::uint32_t QemuHal::sinceKickUs() const {
+    const std::uint32_t primask = cm::disableIrq();
+    const std::uint32_t d = micros() - m_lastKickUs;
+    cm::restoreIrq(primask);
+    return d;
+}
+
 std::uint32_t QemuHal::enterCritical() { return cm::disableIrq(); }
 
 void QemuHal::exitCritical(std::uint32_t state) { cm::restoreIrq(state); }

@@ -23,8 +23,9 @@ public:
     /// Start of the SysTick handler: account the elapsed period. Interrupt context.
     void onTimerInterrupt() { m_baseUs += m_periodUs; }
     [[nodiscard]] std::uint32_t periodUs() const { return m_periodUs; }
-    /// Virtual time since the last watchdog kick [us].
-    [[nodiscard]] std::uint32_t sinceKickUs() const { return micros() - m_lastKickUs; }
+    /// Time since the last watchdog kick [us]. Thread context (masks the tick while it reads,
+    /// so a kick between the two reads cannot make the difference wrap).
+    [[nodiscard]] std::uint32_t sinceKickUs() const;
 
     // Hal
     [[nodiscard]] EncoderSample readEncoders() override { return m_rig.sample(); }
@@ -46,7 +47,7 @@ private:
     VirtualRig& m_rig;
     volatile std::uint32_t m_baseUs = 0;   ///< micros() at the start of the current period
     volatile std::uint32_t m_periodUs = 1000;
-    std::uint32_t m_lastKickUs = 0;
+    volatile std::uint32_t m_lastKickUs = 0;
 };
 
 } // namespace rwp::fw::qemu

@@ -101,6 +101,33 @@ TEST_F(FirmwarePty, HandshakeReportsIdentityAndVersions) {
     EXPECT_GT(m_client.telemetry().size(), 100U);
 }
 
+TEST_F(FirmwarePty, StreamsTelemetryAtOneKilohertzWithoutGapsOrDrops) {
+    ASSERT_TRUE(m_client.handshake(10s));
+    m_client.clearTelemetry();
+    const auto start = rwp::fwtest::Clock::now();
+    ASSERT_TRUE(m_client.heartbeatFor(2000ms).has_value());
+    const double seconds =
+        std::chrono::duration<double>(rwp::fwtest::Clock::now() - start).count();
+    const auto& tel = m_client.telemetry();
+    ASSERT_GT(tel.size(), 10U);
+    const double rate = static_cast<double>(tel.back().tick - tel.front().tick) /
+                        (static_cast<double>(tel.back().timeUs - tel.front().timeUs) * 1e-6);
+    std::printf("telemetry: %zu frames in %.2f s host time, %.1f ticks/s firmware time, "
+                "%u gaps\n",
+                tel.size(), seconds, rate, m_client.telemetrySeqGaps());
+    EXPECT_GT(static_cast<double>(tel.size()), 0.9 * seconds * 1000.0);
+    EXPECT_EQ(m_client.telemetrySeqGaps(), 0U);
+    proto::StatsRequestMsg sr;
+    sr.token = 77;
+    ASSERT_TRUE(m_client.send(sr));
+    auto st = m_client.waitFor<proto::StatsMsg>(2s, [](const proto::StatsMsg& m) { return m.token == 77; });
+    ASSERT_TRUE(st.has_value());
+    std::printf("stats: sent %u, tx dropped %u, rx ok %u, bad crc %u, overruns %u\n",
+                st->framesSent, st->txDropped, st->rxOk, st->rxBadCrc, st->loopOverruns);
+    EXPECT_EQ(st->rxBadCrc, 0U);
+    EXPECT_EQ(m_client.decoderStats().rejected(), 0U);
+}
+
 TEST_F(FirmwarePty, ProtocolVersionOverrideIsReportedAsMismatch) {
     m_fw.stop();
     m_client.close();

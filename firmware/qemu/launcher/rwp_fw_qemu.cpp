@@ -3,7 +3,14 @@
 /// connect to it exactly as to a Teensy on /dev/ttyACM0. Stays in the foreground; SIGTERM /
 /// SIGINT / SIGHUP stop QEMU, and QEMU also dies with this process (PR_SET_PDEATHSIG).
 ///
-/// Usage: rwp-fw-qemu [--elf PATH] [--qemu PATH] [--no-icount] [firmware options...]
+/// Usage: rwp-fw-qemu [--elf PATH] [--qemu PATH] [--icount] [firmware options...]
+///
+/// Clock: by default QEMU's virtual clock follows the host clock, so the 1 kHz SysTick and the
+/// link timeouts run in real time, as the desktop app expects. --icount adds
+/// `-icount shift=0` (1 instruction = 1 ns of virtual time, deterministic): measured here, the
+/// image with its soft-double virtual plant and byte-wise UART then reaches only ~0.6x real
+/// time, so link timeouts would stretch accordingly; the benchmark image uses icount, the
+/// interactive image does not.
 /// Firmware options (--ideal, --seed N, --alpha0 RAD, --protocol-version V, --exit-after S)
 /// are passed to the image as its semihosting command line (-append).
 /// Everything QEMU prints after the PTY line (semihosting console) goes to stderr.
@@ -52,7 +59,7 @@ std::string selfDir() {
 
 void usage() {
     std::fprintf(stderr,
-                 "usage: rwp-fw-qemu [--elf PATH] [--qemu PATH] [--no-icount]\n"
+                 "usage: rwp-fw-qemu [--elf PATH] [--qemu PATH] [--icount]\n"
                  "                   [--ideal] [--seed N] [--alpha0 RAD] [--protocol-version V]\n"
                  "                   [--exit-after S]\n");
 }
@@ -62,7 +69,7 @@ void usage() {
 int main(int argc, char** argv) {
     std::string elf = selfDir() + "/" + RWP_FW_QEMU_ELF;
     std::string qemu = "qemu-system-arm";
-    bool icount = true;
+    bool icount = false;
     std::string append;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -70,6 +77,8 @@ int main(int argc, char** argv) {
             elf = argv[++i];
         } else if (a == "--qemu" && i + 1 < argc) {
             qemu = argv[++i];
+        } else if (a == "--icount") {
+            icount = true;
         } else if (a == "--no-icount") {
             icount = false;
         } else if (a == "-h" || a == "--help") {
@@ -91,8 +100,7 @@ int main(int argc, char** argv) {
                                      "-serial", "pty", "-semihosting-config",
                                      "enable=on,target=native", "-kernel", elf};
     if (icount) {
-        // One instruction = 1 ns of virtual time; with sleep=on (the default) an idle guest
-        // (WFI between ticks) keeps virtual time in step with real time.
+        // One instruction = 1 ns of virtual time (deterministic, slower than real time here).
         args.insert(args.end(), {"-icount", "shift=0"});
     }
     if (!append.empty()) {
