@@ -164,7 +164,7 @@ int cmdSweep(const Args& args) {
     std::fflush(stdout);
     if (!plotPath.empty()) {
         plotSweep(param, values, metrics, plotPath,
-                  "sweep of " + param + " on " + base.name);
+                  "sweep of " + param + " on " + base.name, logSpacing);
     }
     return 0;
 }

@@ -201,7 +201,7 @@ void plotRun(const rwp::sim::Scenario& s, const rwp::sim::RunResult& r, const st
 
 void plotSweep(const std::string& param, const std::vector<double>& values,
                const std::vector<rwp::sim::Metrics>& metrics, const std::string& path,
-               const std::string& title) {
+               const std::string& title, bool logX) {
     if (!isPlotPath(path)) {
         throw std::runtime_error("--plot: file must end in .png or .pdf: " + path);
     }
@@ -233,9 +233,12 @@ void plotSweep(const std::string& param, const std::vector<double>& values,
     QCPGraph* g = addGraph(plot, ra, la, "max |alpha| (t >= cbf.start_s)", x, amax,
                            QPen(QColor(20, 80, 200), 1.6));
     g->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssCircle, 5));
+    // log scale: the interesting part is near alpha_max, a fallen pendulum is at ~5 rad
+    ra->axis(QCPAxis::atLeft)->setScaleType(QCPAxis::stLogarithmic);
+    ra->axis(QCPAxis::atLeft)->setTicker(QSharedPointer<QCPAxisTickerLog>(new QCPAxisTickerLog));
     ra->axis(QCPAxis::atLeft)->rescale();
     QCPRange yr = ra->axis(QCPAxis::atLeft)->range();
-    ra->axis(QCPAxis::atLeft)->setRange(yr.lower - 0.05 * yr.size(), yr.upper + 0.05 * yr.size());
+    ra->axis(QCPAxis::atLeft)->setRange(yr.lower / 1.3, yr.upper * 1.3);
 
     QCPAxisRect* rb = addRect(plot, 1, group, "QP active fraction", x0, x1, false);
     QCPLegend* lb = addLegend(rb);
@@ -256,6 +259,13 @@ void plotSweep(const std::string& param, const std::vector<double>& values,
     QCPRange cr = rc->axis(QCPAxis::atLeft)->range();
     rc->axis(QCPAxis::atLeft)->setRange(0.0, std::max(cr.upper * 1.1, 1.0));
 
+    if (logX) {
+        for (QCPAxisRect* rect : {ra, rb, rc}) {
+            rect->axis(QCPAxis::atBottom)->setScaleType(QCPAxis::stLogarithmic);
+            rect->axis(QCPAxis::atBottom)->setTicker(
+                QSharedPointer<QCPAxisTickerLog>(new QCPAxisTickerLog));
+        }
+    }
     addTitle(plot, title);
     save(plot, path, 760);
 }
@@ -268,7 +278,8 @@ void plotRun(const rwp::sim::Scenario&, const rwp::sim::RunResult&, const std::s
 }
 
 void plotSweep(const std::string&, const std::vector<double>&,
-               const std::vector<rwp::sim::Metrics>&, const std::string&, const std::string&) {
+               const std::vector<rwp::sim::Metrics>&, const std::string&, const std::string&,
+               bool) {
     throw std::runtime_error("--plot: this rwpsim was built without Qt (RWP_BUILD_QT=OFF)");
 }
 

@@ -15,10 +15,11 @@ namespace rwpsim {
 void plotRun(const rwp::sim::Scenario& s, const rwp::sim::RunResult& r, const std::string& path,
              const std::string& title);
 
-/// Sweep figure: max |alpha| (with alpha_max) and the QP-active fraction against the parameter.
+/// Sweep figure: max |alpha| (with alpha_max, log scale) and the QP-active fraction and the
+/// number of violating samples against the parameter (log x axis if logX).
 void plotSweep(const std::string& param, const std::vector<double>& values,
                const std::vector<rwp::sim::Metrics>& metrics, const std::string& path,
-               const std::string& title);
+               const std::string& title, bool logX);
 
 /// True when path ends in .png or .pdf (case-insensitive).
 [[nodiscard]] bool isPlotPath(const std::string& path);

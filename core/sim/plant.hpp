@@ -126,13 +126,21 @@ struct Encoder {
     /// Resolution 2 pi / countsPerRev [rad].
     [[nodiscard]] double resolution() const { return 2.0 * 3.14159265358979323846 / countsPerRev; }
 
+    /// One draw of the measurement noise U(-res/2, res/2) [rad].
+    [[nodiscard]] double drawNoise(Rng& rng) const { return (rng.uniform01() - 0.5) * resolution(); }
+
     /// Reading for the true angle [rad]. Draws exactly one random number in UniformNoise mode.
     [[nodiscard]] double measure(double angle, Rng& rng) const {
+        return model == SensorModel::UniformNoise ? angle + drawNoise(rng) : measureWith(angle, 0.0);
+    }
+
+    /// Reading with a given noise value (UniformNoise: angle + noise; other models ignore it).
+    [[nodiscard]] double measureWith(double angle, double noise) const {
         switch (model) {
         case SensorModel::Exact:
             return angle;
         case SensorModel::UniformNoise:
-            return angle + (rng.uniform01() - 0.5) * resolution();
+            return angle + noise;
         case SensorModel::Quantize: {
             const double res = resolution();
             return res * std::floor(angle / res);
@@ -188,9 +196,18 @@ public:
     [[nodiscard]] const model::PlantParams& params() const { return m_params; }
 
     /// Encoder readings [alpha, theta] [rad]; the pendulum is read before the wheel.
-    void measure(double& alpha, double& theta) {
-        alpha = pendulumEncoder.measure(m_x(0), m_rng);
-        theta = wheelEncoder.measure(m_x(2), m_rng);
+    /// @param redraw draw new noise values (one per encoder, pendulum first); false re-uses the
+    ///        previous ones (noise held over several samples, see sensors.noise_hold_s)
+    void measure(double& alpha, double& theta, bool redraw = true) {
+        if (redraw || !m_haveNoise) {
+            m_noise[0] = pendulumEncoder.model == SensorModel::UniformNoise
+                             ? pendulumEncoder.drawNoise(m_rng) : 0.0;
+            m_noise[1] = wheelEncoder.model == SensorModel::UniformNoise
+                             ? wheelEncoder.drawNoise(m_rng) : 0.0;
+            m_haveNoise = true;
+        }
+        alpha = pendulumEncoder.measureWith(m_x(0), m_noise[0]);
+        theta = wheelEncoder.measureWith(m_x(2), m_noise[1]);
     }
 
     /// Advance by n RK4 steps of h with the command u held (ZOH). @return the effective duty.
@@ -206,6 +223,8 @@ private:
     model::PlantParams m_params{};
     model::FullState m_x = model::FullState::Zero();
     Rng m_rng{1};
+    double m_noise[2] = {0.0, 0.0};
+    bool m_haveNoise = false;
 };
 
 } // namespace rwp::sim

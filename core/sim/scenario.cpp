@@ -322,6 +322,7 @@ const std::vector<Option>& options() {
                                                  {{"backward_euler", VelocitySource::BackwardEuler},
                                                   {"exact", VelocitySource::Exact}});
          }},
+        {"sensors.noise_hold_s", RWP_NUM(noiseHoldS)},
         {"actuator.dead_zone", RWP_NUM(deadZone)},
         {"seed",
          [](Scenario& s, const std::string& k, const OptValue& v) { s.seed = toSeed(k, v); }},
@@ -451,6 +452,9 @@ void validate(const Scenario& s) {
     }
     positive("sensors.pendulum_counts_per_rev", s.pendulumCountsPerRev);
     positive("sensors.wheel_counts_per_rev", s.wheelCountsPerRev);
+    if (!(s.noiseHoldS >= 0.0) || !std::isfinite(s.noiseHoldS)) {
+        bad("sensors.noise_hold_s", "must be finite and >= 0");
+    }
     if (!(s.deadZone >= 0.0) || !(s.deadZone < s.uMax)) {
         bad("actuator.dead_zone", "must be in [0, u_max)");
     }

@@ -79,6 +79,9 @@ struct Scenario {
     double pendulumCountsPerRev = 2048.0;
     double wheelCountsPerRev = 237.6;
     VelocitySource velocity = VelocitySource::BackwardEuler;
+    /// Noise held for this long before a new draw [s]; 0 = a new draw at every controller sample.
+    /// (The paper does not say; Simulink's Uniform Random Number block has its own sample time.)
+    double noiseHoldS = 0.0;
     double deadZone = 0.13; ///< [duty]
 
     model::PlantParams plant;      ///< the simulated (true) plant

@@ -71,6 +71,8 @@ RunResult simulate(const Scenario& s, const control::FilterConfig<double>& cfg,
     const auto nSteps = static_cast<long long>(std::llround(s.durationS / Ts));
     const int nSub = substepsFor(Ts, s.maxPlantStepS);
     const double h = Ts / static_cast<double>(nSub);
+    const long long noiseHoldSteps =
+        s.noiseHoldS > Ts ? static_cast<long long>(std::llround(s.noiseHoldS / Ts)) : 1;
 
     // The real-time controller in the build's scalar; a double twin for the true barrier.
     control::SafetyController<Real> ctrl(castConfig<Real>(cfg));
@@ -140,7 +142,7 @@ RunResult simulate(const Scenario& s, const control::FilterConfig<double>& cfg,
         // 1-2. measurement and state estimate
         double alphaMeas = 0.0;
         double thetaMeas = 0.0;
-        plant.measure(alphaMeas, thetaMeas);
+        plant.measure(alphaMeas, thetaMeas, k % noiseHoldSteps == 0);
         control::Vec3<Real> xhat;
         if (s.velocity == VelocitySource::BackwardEuler) {
             xhat = est.update(static_cast<Real>(alphaMeas), static_cast<Real>(thetaMeas));

@@ -5,7 +5,7 @@
 ///
 /// Loop, per controller period Ts (k = 0 .. N-1, N = round(duration / Ts)):
 ///   1. read the encoders (sensor model; pendulum then wheel, one random draw each in
-///      uniform_noise mode) at t_k = k Ts;
+///      uniform_noise mode, redrawn every sensors.noise_hold_s or every sample) at t_k = k Ts;
 ///   2. state estimate: backward-Euler velocities (Section V) or the exact state;
 ///   3. the barrier constraint is enabled iff t_k >= cbf.start_s;
 ///   4. result = SafetyController::step(x_hat, alpha_ref(t_k));
