@@ -1,2 +1,443 @@
+/// FirmwareApp over the FakeHal, in-process: supervisor rules, failsafe timing, fault outputs,
+/// parameter handling, and the never-blocking telemetry. Time step: the default control period.
+
+#include "firmware/app/firmware_app.hpp"
+#include "firmware/app/supervisor.hpp"
+#include "firmware/app/zoh.hpp"
+#include "firmware/hal/fake_hal.hpp"
+
+#include "core/control/paper_config.hpp"
+#include "core/model/plant.hpp"
+#include "core/protocol/version.hpp"
+
 #include <gtest/gtest.h>
-TEST(Placeholder, X) { EXPECT_TRUE(true); }
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <vector>
+
+namespace {
+
+using namespace rwp::fw;
+namespace proto = rwp::protocol;
+
+constexpr std::uint32_t kDtUs = 1000; // 1 kHz, control_period default
+constexpr std::uint32_t kLinkTimeoutUs = 200000;
+
+/// Decoded firmware output of one drain.
+struct Output {
+    std::vector<proto::TelemetryMsg> telemetry;
+    std::vector<proto::ParamValueMsg> paramValues;
+    std::vector<proto::CommandAckMsg> acks;
+    std::vector<proto::ParamBatchAckMsg> batchAcks;
+    std::vector<proto::IdentityMsg> identities;
+    std::vector<std::uint16_t> seqs;
+};
+
+class App : public ::testing::Test {
+protected:
+    void SetUp() override {
+        m_app = std::make_unique<FirmwareApp>(m_hal, FirmwareConfig{});
+        m_app->begin();
+    }
+
+    /// One control period: clock advances, poll, tick, poll, decode what was sent.
+    void step(bool heartbeat = false) {
+        m_now += m_app->tickPeriodUs();
+        m_hal.nowUs = m_now;
+        if (heartbeat && m_now - m_lastHb >= 20000U) {
+            m_lastHb = m_now;
+            proto::HeartbeatMsg hb;
+            hb.timeUs = m_now;
+            ASSERT_TRUE(m_hal.injectMessage(hb));
+        }
+        m_app->poll();
+        m_app->tick();
+        m_app->poll();
+        drain();
+    }
+    void run(std::uint32_t us, bool heartbeat) {
+        const std::uint32_t end = m_now + us;
+        while (m_now < end) {
+            step(heartbeat);
+        }
+    }
+    void drain() {
+        m_hal.drainTx([&](const proto::FrameView& f) {
+            m_out.seqs.push_back(f.seq);
+            switch (f.id) {
+            case proto::MsgId::Telemetry: {
+                proto::TelemetryMsg t;
+                ASSERT_TRUE(proto::decodePayload(f.payload, f.length, t));
+                m_out.telemetry.push_back(t);
+                break;
+            }
+            case proto::MsgId::ParamValue: {
+                proto::ParamValueMsg v;
+                ASSERT_TRUE(proto::decodePayload(f.payload, f.length, v));
+                m_out.paramValues.push_back(v);
+                break;
+            }
+            case proto::MsgId::CommandAck: {
+                proto::CommandAckMsg a;
+                ASSERT_TRUE(proto::decodePayload(f.payload, f.length, a));
+                m_out.acks.push_back(a);
+                break;
+            }
+            case proto::MsgId::ParamBatchAck: {
+                proto::ParamBatchAckMsg a;
+                ASSERT_TRUE(proto::decodePayload(f.payload, f.length, a));
+                m_out.batchAcks.push_back(a);
+                break;
+            }
+            case proto::MsgId::Identity: {
+                proto::IdentityMsg m;
+                ASSERT_TRUE(proto::decodePayload(f.payload, f.length, m));
+                m_out.identities.push_back(m);
+                break;
+            }
+            default:
+                break;
+            }
+        });
+    }
+    proto::CommandAckMsg sendArm(std::uint16_t token, bool heartbeat) {
+        EXPECT_TRUE(m_hal.injectMessage(proto::ArmMsg{token}));
+        for (int i = 0; i < 5; ++i) {
+            step(heartbeat);
+        }
+        EXPECT_FALSE(m_out.acks.empty());
+        return m_out.acks.empty() ? proto::CommandAckMsg{} : m_out.acks.back();
+    }
+    proto::ParamValueMsg sendParam(proto::ParamId id, float value, std::uint16_t token) {
+        proto::ParamSetMsg m;
+        m.id = static_cast<std::uint16_t>(id);
+        m.token = token;
+        m.value = value;
+        EXPECT_TRUE(m_hal.injectMessage(m));
+        for (int i = 0; i < 3; ++i) {
+            step(true);
+        }
+        for (const auto& v : m_out.paramValues) {
+            if (v.token == token) {
+                return v;
+            }
+        }
+        ADD_FAILURE() << "no PARAM_VALUE for token " << token;
+        return {};
+    }
+    void armHealthy() {
+        run(600000, true);
+        ASSERT_EQ(sendArm(1, true).result, proto::CommandResult::Ok);
+        ASSERT_EQ(m_app->supervisorState(), proto::SupervisorState::Armed);
+    }
+
+    FakeHal m_hal;
+    std::unique_ptr<FirmwareApp> m_app;
+    std::uint32_t m_now = 0;
+    std::uint32_t m_lastHb = 0;
+    Output m_out;
+};
+
+TEST_F(App, BootsDisarmedWithExactlyZeroOutput) {
+    run(50000, false);
+    EXPECT_EQ(m_app->supervisorState(), proto::SupervisorState::Disarmed);
+    EXPECT_EQ(m_hal.lastDuty, 0.0f);
+    m_hal.encoders.pendulum = 40; // the controller would act, but it is not armed
+    run(10000, true);
+    EXPECT_EQ(m_hal.lastDuty, 0.0f);
+    EXPECT_NE(m_app->lastStep().result.uNom, 0.0f);
+    EXPECT_EQ(m_hal.maxCriticalDepth, 1); // poll never nests critical sections
+}
+
+TEST_F(App, ArmRefusedWithoutALinkAndBeforeFiveHundredMilliseconds) {
+    run(10000, false);
+    // The ARM frame itself is the first host frame: alive, but not healthy.
+    EXPECT_EQ(sendArm(1, false).result, proto::CommandResult::LinkNotHealthy);
+    // 450 ms of heartbeats: still not 500 ms.
+    run(440000, true);
+    EXPECT_EQ(sendArm(2, true).result, proto::CommandResult::LinkNotHealthy);
+    EXPECT_EQ(m_app->supervisorState(), proto::SupervisorState::Disarmed);
+    run(60000, true);
+    EXPECT_EQ(sendArm(3, true).result, proto::CommandResult::Ok);
+    EXPECT_EQ(m_app->supervisorState(), proto::SupervisorState::Armed);
+}
+
+TEST_F(App, LinkGapResetsTheHealthyTimer) {
+    run(400000, true);
+    run(kLinkTimeoutUs + 20000, false); // gap longer than the timeout
+    run(300000, true);                  // only 300 ms since the link came back
+    EXPECT_EQ(sendArm(1, true).result, proto::CommandResult::LinkNotHealthy);
+}
+
+TEST_F(App, FailsafeWithinTimeoutPlusOneTickLatchedAndNeedsClearAndNewArm) {
+    armHealthy();
+    m_hal.encoders.pendulum = 10;
+    // Last host frame exactly now.
+    proto::HeartbeatMsg hb;
+    ASSERT_TRUE(m_hal.injectMessage(hb));
+    step(false);
+    const std::uint32_t lastRx = m_now;
+    std::uint32_t tripAt = 0;
+    float outputAtTrip = 1.0f;
+    for (int i = 0; i < 400 && tripAt == 0; ++i) {
+        step(false);
+        if ((m_app->faults() & proto::fault::kLinkLost) != 0U) {
+            tripAt = m_now;
+            outputAtTrip = m_hal.lastDuty;
+        } else {
+            EXPECT_EQ(m_app->supervisorState(), proto::SupervisorState::Armed);
+        }
+    }
+    ASSERT_NE(tripAt, 0U);
+    EXPECT_GT(tripAt - lastRx, kLinkTimeoutUs);
+    EXPECT_LE(tripAt - lastRx, kLinkTimeoutUs + kDtUs);
+    EXPECT_EQ(outputAtTrip, 0.0f);
+    EXPECT_EQ(m_app->supervisorState(), proto::SupervisorState::FaultLatched);
+
+    // The host returns: latched, output 0, ARM refused.
+    run(600000, true);
+    EXPECT_EQ(m_app->supervisorState(), proto::SupervisorState::FaultLatched);
+    EXPECT_EQ(m_hal.lastDuty, 0.0f);
+    EXPECT_EQ(sendArm(2, true).result, proto::CommandResult::FaultLatched);
+    proto::ClearFaultMsg clear;
+    clear.token = 3;
+    ASSERT_TRUE(m_hal.injectMessage(clear));
+    run(5000, true);
+    ASSERT_FALSE(m_out.acks.empty());
+    EXPECT_EQ(m_out.acks.back().result, proto::CommandResult::Ok);
+    EXPECT_EQ(m_app->supervisorState(), proto::SupervisorState::Disarmed); // not re-armed
+    EXPECT_EQ(m_hal.lastDuty, 0.0f);
+    EXPECT_EQ(sendArm(4, true).result, proto::CommandResult::Ok);
+}
+
+TEST_F(App, FallenPendulumCutsOutputAndLatches) {
+    armHealthy();
+    m_hal.encoders.pendulum = 50;
+    run(5000, true);
+    EXPECT_NE(m_hal.lastDuty, 0.0f);
+    // 0.5 rad = 163 counts of 2048/rev; 0.52 rad
+    m_hal.encoders.pendulum = 170;
+    step(true);
+    EXPECT_EQ(m_hal.lastDuty, 0.0f);
+    EXPECT_NE(m_app->faults() & proto::fault::kPendulumFallen, 0U);
+    EXPECT_EQ(m_app->supervisorState(), proto::SupervisorState::FaultLatched);
+    // CLEAR_FAULT refused while the pendulum is still down.
+    proto::ClearFaultMsg clear;
+    clear.token = 9;
+    ASSERT_TRUE(m_hal.injectMessage(clear));
+    run(3000, true);
+    ASSERT_FALSE(m_out.acks.empty());
+    EXPECT_EQ(m_out.acks.back().result, proto::CommandResult::FaultActive);
+    EXPECT_EQ(m_app->supervisorState(), proto::SupervisorState::FaultLatched);
+}
+
+TEST_F(App, WheelOverspeedCutsOutputAndLatches) {
+    armHealthy();
+    // 300 rad/s at 237.6 counts/rev and 1 ms: 11.3 counts per tick; go to 12 per tick.
+    for (int i = 0; i < 5; ++i) {
+        m_hal.encoders.wheel += 12;
+        step(true);
+    }
+    EXPECT_EQ(m_hal.lastDuty, 0.0f);
+    EXPECT_NE(m_app->faults() & proto::fault::kWheelOverspeed, 0U);
+    EXPECT_EQ(m_app->supervisorState(), proto::SupervisorState::FaultLatched);
+}
+
+TEST_F(App, NonFiniteStateCutsOutputAndLatches) {
+    armHealthy();
+    m_hal.encoders.pendulum = 30;
+    run(3000, true);
+    ASSERT_NE(m_hal.lastDuty, 0.0f);
+    m_hal.encoders.valid = false; // unreadable encoders -> NaN state
+    step(true);
+    EXPECT_EQ(m_hal.lastDuty, 0.0f);
+    EXPECT_TRUE(std::isnan(m_app->lastStep().alpha));
+    EXPECT_NE(m_app->faults() & proto::fault::kNonFiniteState, 0U);
+    EXPECT_EQ(m_app->supervisorState(), proto::SupervisorState::FaultLatched);
+    // Telemetry of that tick carries the NaN and the fault, with u exactly 0.
+    ASSERT_FALSE(m_out.telemetry.empty());
+    EXPECT_TRUE(std::isnan(m_out.telemetry.back().alpha));
+    EXPECT_EQ(m_out.telemetry.back().u, 0.0f);
+}
+
+TEST(Supervisor, NonFiniteCommandTripsWithExactlyZero) {
+    Supervisor s;
+    ASSERT_EQ(s.arm(true, 0U), proto::CommandResult::Ok);
+    EXPECT_EQ(s.gate(0U, 0.3f, true), 0.3f);
+    EXPECT_EQ(s.gate(0U, std::numeric_limits<float>::quiet_NaN(), true), 0.0f);
+    EXPECT_NE(s.faults() & proto::fault::kNonFiniteCommand, 0U);
+    EXPECT_EQ(s.state(), proto::SupervisorState::FaultLatched);
+    EXPECT_EQ(s.gate(0U, 0.3f, true), 0.0f); // stays latched
+    EXPECT_EQ(s.arm(true, 0U), proto::CommandResult::FaultLatched);
+    EXPECT_EQ(s.clearFault(0xFFFFFFFFu, 0U), proto::CommandResult::Ok);
+    EXPECT_EQ(s.state(), proto::SupervisorState::Disarmed);
+}
+
+TEST(Supervisor, StateConditionsAndNonTrippingReports) {
+    SupervisorLimits lim;
+    EXPECT_EQ(stateConditions(0.1f, 0.0f, 0.0f, lim), 0U);
+    EXPECT_EQ(stateConditions(-0.51f, 0.0f, 0.0f, lim), proto::fault::kPendulumFallen);
+    EXPECT_EQ(stateConditions(0.0f, 0.0f, 301.0f, lim), proto::fault::kWheelOverspeed);
+    EXPECT_EQ(stateConditions(0.0f, std::numeric_limits<float>::infinity(), 0.0f, lim),
+              proto::fault::kNonFiniteState);
+    Supervisor s;
+    ASSERT_EQ(s.arm(true, 0U), proto::CommandResult::Ok);
+    s.report(proto::fault::kLoopOverrun | proto::fault::kLinkLost); // link bit is not reportable
+    EXPECT_EQ(s.faults(), proto::fault::kLoopOverrun);
+    EXPECT_EQ(s.state(), proto::SupervisorState::Armed);
+}
+
+TEST_F(App, TelemetryThatDoesNotFitIsDroppedWholeAndCounted) {
+    run(5000, false);
+    ASSERT_EQ(m_hal.txQueued(), 0U);
+    const std::size_t telemetrySent = m_out.telemetry.size();
+    ASSERT_GT(telemetrySent, 0U);
+    const std::uint32_t droppedBefore = m_app->txDropped();
+    // Room for less than one telemetry frame: nothing may be written.
+    m_hal.txCapacity = 20;
+    for (int i = 0; i < 50; ++i) {
+        m_now += kDtUs;
+        m_hal.nowUs = m_now;
+        m_app->tick();
+        EXPECT_EQ(m_hal.txQueued(), 0U) << "a partial frame was written";
+    }
+    EXPECT_EQ(m_app->txDropped(), droppedBefore + 50U);
+    // Room for exactly one frame: one is sent, the rest dropped, never a fragment.
+    m_hal.txCapacity = 100;
+    for (int i = 0; i < 10; ++i) {
+        m_now += kDtUs;
+        m_hal.nowUs = m_now;
+        m_app->tick();
+    }
+    const std::size_t queued = m_hal.txQueued();
+    EXPECT_GT(queued, 0U);
+    EXPECT_LE(queued, 100U);
+    m_hal.txCapacity = FakeHal::kTxSize - 1;
+    drain();
+    EXPECT_EQ(m_hal.txDecoderStats().rejected(), 0U) << "fragments on the wire";
+    EXPECT_EQ(m_out.telemetry.size(), telemetrySent + 1U);
+    EXPECT_EQ(m_app->txDropped(), droppedBefore + 59U);
+    // Sequence numbers continue without a gap: dropped frames do not consume one.
+    for (std::size_t i = 1; i < m_out.seqs.size(); ++i) {
+        EXPECT_EQ(static_cast<std::uint16_t>(m_out.seqs[i] - m_out.seqs[i - 1]), 1U);
+    }
+}
+
+TEST_F(App, ParameterWritesAreValidatedAndAnsweredWithTheValueInForce) {
+    run(5000, true);
+    auto ok = sendParam(proto::ParamId::Gamma, 20.0f, 1);
+    EXPECT_EQ(ok.status, proto::ParamStatus::Ok);
+    EXPECT_FLOAT_EQ(ok.value, 20.0f);
+    EXPECT_FLOAT_EQ(m_app->runtimeConfig().filter.gamma, 20.0f);
+    EXPECT_EQ(ok.paramEpoch, 1U);
+
+    auto range = sendParam(proto::ParamId::Gamma, -3.0f, 2);
+    EXPECT_EQ(range.status, proto::ParamStatus::OutOfRange);
+    EXPECT_FLOAT_EQ(range.value, 20.0f);
+    auto nan = sendParam(proto::ParamId::Gamma, std::numeric_limits<float>::quiet_NaN(), 3);
+    EXPECT_EQ(nan.status, proto::ParamStatus::NonFinite);
+    EXPECT_FLOAT_EQ(nan.value, 20.0f);
+    proto::ParamSetMsg unknown;
+    unknown.id = 4242;
+    unknown.token = 4;
+    unknown.value = 1.0f;
+    ASSERT_TRUE(m_hal.injectMessage(unknown));
+    run(3000, true);
+    ASSERT_FALSE(m_out.paramValues.empty());
+    EXPECT_EQ(m_out.paramValues.back().status, proto::ParamStatus::UnknownId);
+    // u_max = 0 is inside the table's range but makes the filter invalid: refused.
+    auto zero = sendParam(proto::ParamId::UMax, 0.0f, 5);
+    EXPECT_EQ(zero.status, proto::ParamStatus::OutOfRange);
+    EXPECT_FLOAT_EQ(zero.value, 1.0f);
+    EXPECT_FLOAT_EQ(m_app->runtimeConfig().filter.gamma, 20.0f);
+    EXPECT_EQ(m_app->params().get(proto::ParamId::Gamma), 20.0f);
+}
+
+TEST_F(App, RequiresDisarmedParametersAreRefusedWhileArmed) {
+    armHealthy();
+    auto v = sendParam(proto::ParamId::ControlPeriod, 0.002f, 7);
+    EXPECT_EQ(v.status, proto::ParamStatus::NotAllowedInState);
+    EXPECT_FLOAT_EQ(v.value, 0.001f);
+    EXPECT_EQ(m_app->tickPeriodUs(), 1000U);
+}
+
+TEST_F(App, BatchIsAppliedAtOneTickOrNotAtAll) {
+    run(5000, true);
+    proto::ParamBatchMsg bad;
+    bad.token = 10;
+    bad.count = 3;
+    bad.entries[0] = {static_cast<std::uint16_t>(proto::ParamId::Mode), 2.0f};
+    bad.entries[1] = {static_cast<std::uint16_t>(proto::ParamId::GammaD), 0.1f};
+    bad.entries[2] = {static_cast<std::uint16_t>(proto::ParamId::AlphaMax), 9.0f}; // out of range
+    ASSERT_TRUE(m_hal.injectMessage(bad));
+    run(3000, true);
+    ASSERT_EQ(m_out.batchAcks.size(), 1U);
+    EXPECT_EQ(m_out.batchAcks[0].status, proto::ParamStatus::OutOfRange);
+    EXPECT_EQ(m_out.batchAcks[0].failedIndex, 2U);
+    EXPECT_EQ(m_app->runtimeConfig().mode, proto::ControlMode::LqrOnly); // nothing applied
+    EXPECT_FLOAT_EQ(m_app->runtimeConfig().filter.gammaD, 0.25f);
+
+    proto::ParamBatchMsg good = bad;
+    good.token = 11;
+    good.entries[2].value = 0.07f;
+    ASSERT_TRUE(m_hal.injectMessage(good));
+    run(3000, true);
+    ASSERT_EQ(m_out.batchAcks.size(), 2U);
+    const auto& ack = m_out.batchAcks[1];
+    EXPECT_EQ(ack.status, proto::ParamStatus::Ok);
+    EXPECT_EQ(ack.paramHash, m_app->params().hash());
+    // Every telemetry frame from ack.tick on has all three values; none before has any.
+    for (const auto& t : m_out.telemetry) {
+        if (t.tick >= ack.tick) {
+            EXPECT_EQ(t.mode, proto::ControlMode::LqrDiscreteCbf);
+            EXPECT_EQ(t.paramEpoch, ack.paramEpoch);
+        } else {
+            EXPECT_EQ(t.mode, proto::ControlMode::LqrOnly);
+        }
+    }
+    EXPECT_FLOAT_EQ(m_app->runtimeConfig().filter.gammaD, 0.1f);
+    EXPECT_FLOAT_EQ(m_app->runtimeConfig().filter.alphaMax, 0.07f);
+    EXPECT_EQ(m_app->tickPeriodUs(), 20000U); // discrete mode runs at Ts
+}
+
+TEST_F(App, HandshakeAnswersIdentity) {
+    proto::HelloMsg hello;
+    hello.protocolVersion = proto::kProtocolVersion;
+    hello.nonce = 0xABCD1234u;
+    ASSERT_TRUE(m_hal.injectMessage(hello));
+    step(false);
+    ASSERT_EQ(m_out.identities.size(), 1U);
+    const auto& id = m_out.identities[0];
+    EXPECT_EQ(id.nonce, 0xABCD1234u);
+    EXPECT_EQ(id.protocolVersion, proto::kProtocolVersion);
+    EXPECT_EQ(id.schemaHash, proto::kSchemaHash);
+    EXPECT_EQ(id.paramHash, proto::ParamSet{}.hash());
+}
+
+TEST_F(App, GarbageOnTheLineIsSkippedAndCounted) {
+    const std::uint8_t junk[] = {0x12, 0x34, 0x00, 0xFF, 0xFF, 0x01, 0x00, 0x05, 0x00};
+    ASSERT_TRUE(m_hal.injectBytes(junk, sizeof junk));
+    proto::HelloMsg hello;
+    hello.nonce = 5;
+    ASSERT_TRUE(m_hal.injectMessage(hello));
+    step(false);
+    EXPECT_EQ(m_out.identities.size(), 1U);
+    EXPECT_GE(m_app->rxStats().rejected(), 2U);
+}
+
+TEST(Zoh, MatchesPaperEq33) {
+    const auto lm = rwp::model::linearize(rwp::model::PlantParams{});
+    const auto d = zohDiscretize<double>(lm.A, lm.B, 0.02);
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            const double printed = rwp::control::paper::kG[i][j];
+            EXPECT_NEAR(d.G(i, j), printed, 2e-3 * std::fabs(printed) + 2e-4) << i << "," << j;
+        }
+        const double printedH = rwp::control::paper::kH[i];
+        EXPECT_NEAR(d.H(i), printedH, 5e-3 * std::fabs(printedH) + 2e-4) << i;
+    }
+}
+
+} // namespace
