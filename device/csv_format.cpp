@@ -1,5 +1,6 @@
 #include "device/csv_format.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -84,6 +85,18 @@ const char* kColumnNames[kCsvColumns] = {
     "mode",  "cbf_active", "qp_iterations", "qp_status", "faults"};
 
 } // namespace
+
+std::string formatCsvNumber(double v) {
+    std::string s;
+    appendNumber(s, v);
+    return s;
+}
+
+std::string formatCsvNumber(float v) {
+    std::string s;
+    appendNumber(s, v);
+    return s;
+}
 
 void appendCsvRow(std::string& out, const Sample& s, double supplyVoltage) {
     appendNumber(out, s.t_s);
@@ -243,6 +256,8 @@ bool parseRecording(const std::string& content, Recording& out, CsvError& err,
     }
     bool haveHeader = false;
     bool pendingGap = false;
+    bool restartPending = false;
+    double offset = 0.0;
     double lastT = -std::numeric_limits<double>::infinity();
     std::size_t lineNo = 0;
     std::size_t pos = 0;
@@ -294,6 +309,7 @@ bool parseRecording(const std::string& content, Recording& out, CsvError& err,
                 if (!parseDouble(v1, ev.t_s) || !parseFloat(value, ev.value)) {
                     return fail(err, lineNo, "'# param' line: t_s or value is not a number");
                 }
+                ev.t_s += offset;
                 ev.name = std::string(key);
                 ev.beforeSample = out.samples.size();
                 out.params.push_back(std::move(ev));
@@ -317,6 +333,8 @@ bool parseRecording(const std::string& content, Recording& out, CsvError& err,
                 g.beforeSample = out.samples.size();
                 out.gaps.push_back(g);
                 pendingGap = true;
+            } else if (body.rfind("source_restart", 0) == 0) {
+                restartPending = true;
             } else if (!haveHeader && body != "rwp-recording 1" && splitKeyValue(body, key, value)) {
                 out.metadata.emplace_back(std::string(key), std::string(value));
             }
@@ -336,6 +354,20 @@ bool parseRecording(const std::string& content, Recording& out, CsvError& err,
         if (!msg.empty()) {
             return fail(err, lineNo, msg);
         }
+        if (restartPending) {
+            restartPending = false;
+            if (std::isfinite(lastT) && s.t_s + offset <= lastT) {
+                // keep the recording's time increasing: continue one mean period later
+                double step = 0.001;
+                if (out.samples.size() >= 2) {
+                    const std::size_t n = out.samples.size();
+                    step = std::max(1e-6, out.samples[n - 1].t_s - out.samples[n - 2].t_s);
+                }
+                offset = lastT + step - s.t_s;
+                out.restarts.emplace_back(out.samples.size(), offset);
+            }
+        }
+        s.t_s += offset;
         if (s.t_s < lastT) {
             return fail(err, lineNo, "t_s goes backwards (" + std::to_string(s.t_s) + " after " +
                                          std::to_string(lastT) + ")");

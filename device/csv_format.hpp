@@ -11,6 +11,11 @@
 ///   # param t_s=2.345 name=value      a parameter change, before the first sample it affects
 ///   # gap t_s=3.1 dropped=120         the recorder's queue overflowed here ...
 ///   3.1,,,,,,,,,,,,,,                 ... and an empty row marks the hole (NaN in pandas)
+///   # source_restart previous_t_s=9.8 the source's clock restarted (a reconnected firmware):
+///   0.001,...                          t_s may go back only right after this line
+///
+/// On reading, the samples after a restart are shifted (Sample::t_s += offset) so that time
+/// keeps increasing in the Recording; Recording::restarts lists where.
 ///
 /// pandas.read_csv(path, comment='#') and MATLAB readtable(path, 'CommentStyle', '#') read it.
 
@@ -30,6 +35,10 @@ inline constexpr const char* kCsvHeader =
 inline constexpr std::size_t kCsvColumns = 15;
 /// First line of every recording.
 inline constexpr const char* kCsvMagic = "# rwp-recording 1";
+
+/// Shortest text that reads back to exactly v (std::to_chars).
+[[nodiscard]] std::string formatCsvNumber(double v);
+[[nodiscard]] std::string formatCsvNumber(float v);
 
 /// Appends one data row (with '\n') for a sample. voltage_V = u * supplyVoltage.
 void appendCsvRow(std::string& out, const Sample& s, double supplyVoltage);
@@ -60,6 +69,8 @@ struct Recording {
     std::vector<Sample> samples;
     std::vector<ParamEvent> params;
     std::vector<GapEvent> gaps;
+    /// Indices of the first sample after each source restart, and the offset added from there [s].
+    std::vector<std::pair<std::size_t, double>> restarts;
     bool truncatedLastLine = false; ///< the final line was cut (a killed recorder); it is ignored
     /// Metadata value or "" if absent.
     [[nodiscard]] std::string meta(const std::string& key) const;

@@ -116,6 +116,15 @@ bool Recorder::start(const QString& path, const RecordingMetadata& md, QString* 
     kv(QStringLiteral("link_kind"), md.linkKind);
     kv(QStringLiteral("link"), md.linkDescription);
     kv(QStringLiteral("supply_voltage_V"), QString::number(md.supplyVoltage));
+    {
+        int known = 0;
+        for (bool k : md.params.known) {
+            known += k ? 1 : 0;
+        }
+        // how many of the param_initial values below are readbacks (the rest are defaults)
+        kv(QStringLiteral("params_read_back"),
+           QStringLiteral("%1/%2").arg(known).arg(protocol::kParamCount));
+    }
     for (const auto& e : md.extra) {
         kv(e.first, e.second);
     }
@@ -125,14 +134,9 @@ bool Recorder::start(const QString& path, const RecordingMetadata& md, QString* 
         line += info.name;
         line += '=';
         // shortest round-trip representation via the CSV writer's number format
-        std::string tmp;
-        appendCsvParam(tmp, 0.0, "x", md.params.values[i]);
-        line += tmp.substr(tmp.find("x=") + 2);
+        line += formatCsvNumber(md.params.values[i]);
+        line += '\n';
         head += line;
-        if (!md.params.known[i]) {
-            head.pop_back();
-            head += " (default, not read back)\n";
-        }
     }
     head += kCsvHeader;
     head += '\n';
@@ -328,7 +332,24 @@ void Recorder::writerLoop() {
         appendCsvParam(buf, p.t_s, info != nullptr ? info->name : ("id" + std::to_string(p.id)),
                        p.value);
     };
+    double lastT = -1.0;
     auto emitItem = [&](const Item& it) {
+        if (lastT >= 0.0 && it.t_s < lastT) {
+            // the source restarted (a reconnected firmware counts from 0 again): say so, so
+            // that readers accept the jump back (csv_format.hpp "# source_restart")
+            buf += "# source_restart previous_t_s=";
+            buf += formatCsvNumber(lastT);
+            buf += '\n';
+            // parameter events of the previous source time base cannot be placed any more
+            for (const Item& p : params) {
+                if (p.t_s > lastT) {
+                    break;
+                }
+                writeParamLine(p);
+            }
+            params.clear();
+        }
+        lastT = it.t_s;
         // parameter changes that took effect at or before this sample come first
         while (!params.empty() && params.front().t_s <= it.t_s) {
             writeParamLine(params.front());

@@ -24,6 +24,33 @@ namespace rwp::device {
 
 using protocol::MsgId;
 
+Sample sampleFromTelemetry(const protocol::TelemetryMsg& m) {
+    Sample s;
+    s.t_s = static_cast<double>(m.timeUs) * 1e-6;
+    s.tick = m.tick;
+    s.alpha = m.alpha;
+    s.alphaDot = m.alphaDot;
+    s.theta = m.theta;
+    s.thetaDot = m.thetaDot;
+    s.alphaRef = m.alphaRef;
+    s.u = m.u;
+    s.uNom = m.uNom;
+    s.barrier = m.barrier;
+    s.faults = m.faultFlags;
+    s.loopTimeUs = m.loopTimeUs;
+    s.loopTimeMaxUs = m.loopTimeMaxUs;
+    s.paramEpoch = m.paramEpoch;
+    s.mode = m.mode;
+    s.qpStatus = m.qpStatus;
+    s.supervisor = m.supervisorState;
+    s.qpIterations = m.qpIterations;
+    s.cbfActive = (m.flags & protocol::telemetry_flag::kConstraintActive) != 0;
+    s.cbfEnabled = (m.flags & protocol::telemetry_flag::kCbfEnabled) != 0;
+    s.referenceActive = (m.flags & protocol::telemetry_flag::kReferenceActive) != 0;
+    return s;
+}
+
+
 /// Worker of a SerialLink. Lives in the link's QThread; its QSerialPort and timers are created
 /// in start() (connected to QThread::started) and destroyed in shutdown(), on that thread.
 class SerialWorker final : public QObject {
@@ -444,28 +471,7 @@ private:
     }
 
     void onTelemetry(const protocol::TelemetryMsg& m) {
-        Sample s;
-        s.t_s = static_cast<double>(m.timeUs) * 1e-6;
-        s.tick = m.tick;
-        s.alpha = m.alpha;
-        s.alphaDot = m.alphaDot;
-        s.theta = m.theta;
-        s.thetaDot = m.thetaDot;
-        s.alphaRef = m.alphaRef;
-        s.u = m.u;
-        s.uNom = m.uNom;
-        s.barrier = m.barrier;
-        s.faults = m.faultFlags;
-        s.loopTimeUs = m.loopTimeUs;
-        s.loopTimeMaxUs = m.loopTimeMaxUs;
-        s.paramEpoch = m.paramEpoch;
-        s.mode = m.mode;
-        s.qpStatus = m.qpStatus;
-        s.supervisor = m.supervisorState;
-        s.qpIterations = m.qpIterations;
-        s.cbfActive = (m.flags & protocol::telemetry_flag::kConstraintActive) != 0;
-        s.cbfEnabled = (m.flags & protocol::telemetry_flag::kCbfEnabled) != 0;
-        s.referenceActive = (m.flags & protocol::telemetry_flag::kReferenceActive) != 0;
+        const Sample s = sampleFromTelemetry(m);
         if (m_haveLastSample && s.tick != m_lastSample.tick) {
             const auto dticks = static_cast<std::int32_t>(s.tick - m_lastSample.tick);
             if (dticks > 0) {

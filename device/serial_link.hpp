@@ -25,6 +25,9 @@ namespace rwp::device {
 
 class SerialWorker;
 
+/// The Sample of a TELEMETRY frame (t_s = time_us / 1e6: the firmware's clock, not re-stamped).
+[[nodiscard]] Sample sampleFromTelemetry(const protocol::TelemetryMsg& m);
+
 /// Tunables of a SerialLink; the defaults are the documented behaviour.
 struct SerialLinkOptions {
     qint32 baudRate = 115200;       ///< ignored by USB CDC and PTYs, set anyway

@@ -10,7 +10,7 @@
 /// behave like a bad link.
 ///
 /// Default: the paper's scenario (alpha0 = 0.069 rad, continuous CBF, periodic +-0.14 rad
-/// pulses every 2 s, paper gains), armed at once, realistic sensors (encoder noise, dead zone).
+/// pulses every 2 s, paper gains), armed at once, ideal rig (see SimulatedLinkOptions::ideal).
 
 #include "core/model/plant.hpp"
 #include "device/link.hpp"
@@ -37,7 +37,11 @@ struct FaultInjection {
 struct SimulatedLinkOptions {
     model::PlantParams plant{};        ///< the simulated (true) plant
     model::FullState x0 = (model::FullState() << 0.069, 0.0, 0.0, 0.0).finished(); ///< [rad, rad/s, rad, rad/s]
-    bool ideal = false;                ///< exact sensors and velocities, no dead zone
+    /// Ideal rig (the demo default): fine encoders (2^20 / 2^16 counts per rev, like
+    /// rwp-fw-sil --ideal) and no dead zone. false: the real rig's 2048 / 237.6 counts per rev
+    /// and the 0.13 duty dead zone (then gamma = 55 does not keep |alpha| <= alpha_max at the
+    /// pulses: the backward-Euler velocities of a 2048-count encoder are too coarse).
+    bool ideal = true;
     double deadZone = 0.13;            ///< actuator dead zone [duty] (ignored when ideal)
     std::uint64_t seed = 1;            ///< sensor-noise seed
     protocol::ControlMode mode = protocol::ControlMode::LqrContinuousCbf;

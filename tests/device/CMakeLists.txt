@@ -1,0 +1,36 @@
+# device/ tests. Every executable has its own main (test_main.cpp) with a QCoreApplication.
+# Labels: (none) normal runs; slow = the 30 s stream; qemu = needs rwp-fw-qemu;
+# bench = benchmarks, excluded from normal runs (ctest -LE bench).
+set(CMAKE_AUTOMOC ON)
+
+set(RWP_DEVICE_TEST_MAIN ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp)
+
+rwp_add_gtest(rwp_device_tests
+    SOURCES ${RWP_DEVICE_TEST_MAIN} test_csv_recorder.cpp test_simulated_link.cpp test_replay.cpp
+    LIBS rwp_device)
+
+rwp_add_gtest(rwp_device_serial_tests
+    SOURCES ${RWP_DEVICE_TEST_MAIN} test_serial_sil.cpp test_trajectory.cpp
+    LIBS rwp_device)
+
+rwp_add_gtest(rwp_device_serial_slow_tests
+    SOURCES ${RWP_DEVICE_TEST_MAIN} test_serial_sil_slow.cpp
+    LIBS rwp_device LABELS slow TIMEOUT 120)
+
+rwp_add_gtest(rwp_device_qemu_tests
+    SOURCES ${RWP_DEVICE_TEST_MAIN} test_serial_qemu.cpp
+    LIBS rwp_device LABELS qemu TIMEOUT 180)
+
+# the recording process that the kill -9 test kills
+add_executable(rwp_device_record_tool record_tool.cpp)
+target_link_libraries(rwp_device_record_tool PRIVATE rwp_device)
+rwp_set_warnings(rwp_device_record_tool)
+
+rwp_add_gtest(rwp_device_kill9_tests
+    SOURCES ${RWP_DEVICE_TEST_MAIN} test_kill9.cpp
+    LIBS rwp_device TIMEOUT 240)
+add_dependencies(rwp_device_kill9_tests rwp_device_record_tool)
+
+rwp_add_gtest(rwp_device_bench
+    SOURCES ${RWP_DEVICE_TEST_MAIN} bench_device.cpp
+    LIBS rwp_device LABELS bench TIMEOUT 300)

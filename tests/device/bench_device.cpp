@@ -1,0 +1,105 @@
+// Benchmarks of the host side (label bench; not part of normal runs):
+//  1. decode + store throughput: COBS/CRC frame decoding, TELEMETRY decoding, Sample conversion
+//     and the bounded SampleStore, on one core [frames/s];
+//  2. end-to-end latency firmware tick -> sample available in the GUI (main) thread over the PTY
+//     with rwp-fw-sil (median, p99).
+#include "core/protocol/protocol.hpp"
+
+#include "device/sample_store.hpp"
+#include "serial_test_common.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+
+using namespace rwp::device;
+using namespace rwp::device::test;
+namespace proto = rwp::protocol;
+
+TEST(Bench, DecodeAndStoreThroughput) {
+    constexpr int kFrames = 200000;
+    std::vector<std::uint8_t> wire;
+    wire.reserve(static_cast<std::size_t>(kFrames) * 80);
+    std::uint8_t buf[proto::kMaxWireFrame];
+    for (int k = 0; k < kFrames; ++k) {
+        proto::TelemetryMsg m;
+        m.tick = static_cast<std::uint32_t>(k);
+        m.timeUs = static_cast<std::uint64_t>(k) * 1000u;
+        m.alpha = 0.01f * static_cast<float>(k % 100);
+        m.u = -0.3f;
+        m.barrier = 0.002f;
+        m.mode = proto::ControlMode::LqrContinuousCbf;
+        const std::size_t n = proto::encodeMessage(m, static_cast<std::uint16_t>(k), buf, sizeof buf);
+        ASSERT_GT(n, 0u);
+        wire.insert(wire.end(), buf, buf + n);
+    }
+    SampleStore store(600000);
+    proto::FrameDecoder dec;
+    proto::SeqTracker seq;
+    const auto t0 = std::chrono::steady_clock::now();
+    std::size_t got = 0;
+    // the same path as SerialWorker::onReadyRead: chunks as QSerialPort delivers them
+    constexpr std::size_t kChunk = 4096;
+    for (std::size_t off = 0; off < wire.size(); off += kChunk) {
+        const std::size_t n = std::min(kChunk, wire.size() - off);
+        dec.feed(wire.data() + off, n, [&](const proto::FrameView& f) {
+            (void)seq.update(f.seq);
+            proto::TelemetryMsg m;
+            if (proto::decodeMessage(f, m)) {
+                store.append(sampleFromTelemetry(m));
+                ++got;
+            }
+        });
+    }
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ASSERT_EQ(got, static_cast<std::size_t>(kFrames));
+    EXPECT_EQ(seq.lost(), 0u);
+    const double fps = kFrames / s;
+    std::printf("decode + store: %d frames (%.1f MB) in %.3f s = %.0f frames/s = %.0fx the 1 kHz "
+                "telemetry rate\n",
+                kFrames, static_cast<double>(wire.size()) / 1e6, s, fps, fps / 1000.0);
+    EXPECT_GE(fps, 50.0 * 1000.0) << "target: >= 50x 1 kHz on one core";
+}
+
+TEST(Bench, EndToEndLatencyOverPty) {
+    FirmwareProcess fw(binaryPath("rwp-fw-sil"));
+    RWP_REQUIRE_BINARY(fw);
+    timespec ts{};
+    ::clock_gettime(CLOCK_MONOTONIC, &ts);
+    const double spawnMono = static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+    ASSERT_TRUE(fw.start({QStringLiteral("--quiet")})) << fw.error().toStdString();
+    SerialLink link(fw.path());
+    std::vector<double> offsets; // host arrival (CLOCK_MONOTONIC) - firmware t_s, per sample
+    QObject::connect(&link, &Link::samplesReady, [&](const SampleBatch& b) {
+        timespec now{};
+        ::clock_gettime(CLOCK_MONOTONIC, &now);
+        const double t = static_cast<double>(now.tv_sec) + static_cast<double>(now.tv_nsec) * 1e-9;
+        for (const Sample& s : b) {
+            offsets.push_back(t - s.t_s);
+        }
+    });
+    link.open();
+    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Connected; }, 3000));
+    spin(500);
+    offsets.clear();
+    spin(10000);
+    link.close();
+    ASSERT_GT(offsets.size(), 9000u);
+    // The SIL's clock is CLOCK_MONOTONIC since its start: t_tick = start + t_s, so
+    // latency = offset - start. start is unknown but lies after our spawn time (upper bound for
+    // the latency) and the smallest offset is at least the minimum latency (>= 0): lower bound.
+    const double minOffset = *std::min_element(offsets.begin(), offsets.end());
+    std::vector<double> rel;
+    rel.reserve(offsets.size());
+    for (double o : offsets) {
+        rel.push_back((o - minOffset) * 1e3);
+    }
+    std::sort(rel.begin(), rel.end());
+    const double median = rel[rel.size() / 2];
+    const double p99 = rel[rel.size() * 99 / 100];
+    const double upperMin = (minOffset - spawnMono) * 1e3; // minimum latency <= this
+    std::printf("latency firmware tick -> GUI thread over the PTY, %zu samples: median %.3f ms, "
+                "p99 %.3f ms, max %.3f ms (above the minimum latency, which is <= %.3f ms)\n",
+                rel.size(), median, p99, rel.back(), upperMin);
+    EXPECT_LT(median, 5.0) << "target: median < 5 ms";
+}

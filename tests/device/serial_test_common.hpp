@@ -1,0 +1,54 @@
+#pragma once
+// Shared pieces of the SerialLink tests against real firmware processes over real PTYs.
+#include "device/serial_link.hpp"
+#include "device_test_util.hpp"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <vector>
+
+namespace rwp::device::test {
+
+/// Records what a link emits.
+struct LinkProbe {
+    explicit LinkProbe(Link& link) {
+        QObject::connect(&link, &Link::samplesReady, [this](const SampleBatch& b) {
+            samples.insert(samples.end(), b.begin(), b.end());
+            ++batches;
+        });
+        QObject::connect(&link, &Link::paramWriteFinished,
+                         [this](std::uint32_t id, const ParamWriteResult& r) { writes[id] = r; });
+        QObject::connect(&link, &Link::commandFinished,
+                         [this](std::uint32_t id, const CommandOutcome& o) { commands[id] = o; });
+        QObject::connect(&link, &Link::stateChanged, [this](LinkState s, const QString& why) {
+            states.emplace_back(s, why);
+            stateClock.emplace_back(clock.elapsed());
+        });
+        clock.start();
+    }
+    ParamWriteResult waitWrite(std::uint32_t id, int ms = 5000) {
+        EXPECT_TRUE(waitUntil([&] { return writes.count(id) != 0; }, ms)) << "no result " << id;
+        return writes.count(id) != 0 ? writes[id] : ParamWriteResult{};
+    }
+    CommandOutcome waitCommand(std::uint32_t id, int ms = 5000) {
+        EXPECT_TRUE(waitUntil([&] { return commands.count(id) != 0; }, ms)) << "no ack " << id;
+        return commands.count(id) != 0 ? commands[id] : CommandOutcome{};
+    }
+    std::vector<Sample> samples;
+    int batches = 0;
+    std::map<std::uint32_t, ParamWriteResult> writes;
+    std::map<std::uint32_t, CommandOutcome> commands;
+    std::vector<std::pair<LinkState, QString>> states;
+    std::vector<qint64> stateClock;
+    QElapsedTimer clock;
+};
+
+#define RWP_REQUIRE_BINARY(fw)                                                                     \
+    do {                                                                                           \
+        if (!(fw).exists()) {                                                                      \
+            GTEST_SKIP() << "firmware binary not built: " #fw " (build the firmware targets)";     \
+        }                                                                                          \
+    } while (0)
+
+} // namespace rwp::device::test

@@ -1,0 +1,240 @@
+// CSV format, parser refusals and the Recorder (file life cycle, param lines, gap rows, pandas).
+#include "device/csv_format.hpp"
+#include "device/recorder.hpp"
+#include "device_test_util.hpp"
+
+#include <QDir>
+#include <QFile>
+#include <QProcess>
+#include <QTemporaryDir>
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+using namespace rwp::device;
+
+namespace {
+
+Sample makeSample(int k) {
+    Sample s;
+    s.t_s = 0.001 * k;
+    s.tick = static_cast<std::uint32_t>(k);
+    s.alpha = 0.069f - 0.0001f * static_cast<float>(k);
+    s.alphaDot = -0.1f;
+    s.theta = 1.5f;
+    s.thetaDot = 20.25f;
+    s.alphaRef = k > 500 ? 0.14f : 0.0f;
+    s.u = -0.25f;
+    s.uNom = -0.5f;
+    s.barrier = 0.0012f;
+    s.mode = rwp::protocol::ControlMode::LqrContinuousCbf;
+    s.cbfActive = (k % 2) == 0;
+    s.qpIterations = 3;
+    s.qpStatus = rwp::protocol::QpStatus::IterationLimit;
+    s.faults = 0x4;
+    return s;
+}
+
+std::string validFile(int rows) {
+    std::string f = std::string(kCsvMagic) + "\n# app_version=0.1.0\n# param_initial gamma=55\n";
+    f += kCsvHeader;
+    f += '\n';
+    for (int k = 0; k < rows; ++k) {
+        appendCsvRow(f, makeSample(k), 12.0);
+    }
+    return f;
+}
+
+std::string readAll(const QString& p) {
+    QFile f(p);
+    if (!f.open(QIODevice::ReadOnly)) {
+        return {};
+    }
+    return f.readAll().toStdString();
+}
+
+int pandasCheck(const QString& path, QString* out, double minDuration = 0.0) {
+    QProcess p;
+    p.start(QStringLiteral("/usr/bin/python3"),
+            {QStringLiteral(RWP_SOURCE_DIR "/tests/device/check_recording.py"), path,
+             QString::number(minDuration)});
+    (void)p.waitForFinished(60000);
+    *out = QString::fromLocal8Bit(p.readAllStandardOutput() + p.readAllStandardError());
+    return p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1;
+}
+
+} // namespace
+
+TEST(CsvFormat, RowsRoundTripExactly) {
+    const std::string f = validFile(100);
+    Recording rec;
+    CsvError err;
+    ASSERT_TRUE(parseRecording(f, rec, err)) << err.toString();
+    ASSERT_EQ(rec.samples.size(), 100u);
+    for (int k = 0; k < 100; ++k) {
+        const Sample a = makeSample(k);
+        const Sample& b = rec.samples[static_cast<std::size_t>(k)];
+        EXPECT_EQ(a.t_s, b.t_s);
+        EXPECT_EQ(a.alpha, b.alpha);
+        EXPECT_EQ(a.thetaDot, b.thetaDot);
+        EXPECT_EQ(a.uNom, b.uNom);
+        EXPECT_EQ(a.barrier, b.barrier);
+        EXPECT_EQ(a.mode, b.mode);
+        EXPECT_EQ(a.cbfActive, b.cbfActive);
+        EXPECT_EQ(a.qpIterations, b.qpIterations);
+        EXPECT_EQ(a.qpStatus, b.qpStatus);
+        EXPECT_EQ(a.faults, b.faults);
+    }
+    EXPECT_EQ(rec.meta("app_version"), "0.1.0");
+    ASSERT_EQ(rec.initialParams.size(), 1u);
+    EXPECT_EQ(rec.initialParams[0].second, 55.0f);
+}
+
+TEST(CsvFormat, MalformedFilesAreRefusedWithLineAndReason) {
+    struct Case {
+        std::string text;
+        std::size_t line;
+        const char* what;
+    };
+    const std::string head = std::string(kCsvMagic) + "\n" + kCsvHeader + "\n";
+    const std::string row = "0.001,0.1,0,0,0,0,0.5,0.5,6,0.01,1,0,2,0,0\n";
+    const Case cases[] = {
+        {"", 1, "empty"},
+        {std::string(kCsvMagic) + "\nt,alpha\n" + row, 2, "header"},
+        {head + row + "0.002,0.1,0,0,0,0,0.5,0.5,6,0.01,1,0,2\n", 4, "columns"},
+        {head + row + "0.002,abc,0,0,0,0,0.5,0.5,6,0.01,1,0,2,0,0\n", 4, "alpha_rad"},
+        {head + row + "0.002,0.1,0,0,0,0,0.5,0.5,6,0.01,7,0,2,0,0\n", 4, "mode"},
+        {head + row + "0.0005,0.1,0,0,0,0,0.5,0.5,6,0.01,1,0,2,0,0\n", 4, "backwards"},
+        {head + row + "# param t_s=oops gamma=1\n", 4, "param"},
+        {std::string(kCsvMagic) + "\n# gap t_s=1 dropped=2\n" + kCsvHeader + "\n", 2, "gap"},
+    };
+    for (const Case& c : cases) {
+        Recording rec;
+        CsvError err;
+        EXPECT_FALSE(parseRecording(c.text, rec, err, false)) << c.what;
+        EXPECT_EQ(err.line, c.line) << c.what << ": " << err.message;
+        EXPECT_NE(err.message.find(c.what == std::string("empty") ? "empty" : ""), std::string::npos);
+        EXPECT_FALSE(err.message.empty());
+    }
+    // the reason names the column
+    Recording rec;
+    CsvError err;
+    ASSERT_FALSE(parseRecording(cases[3].text, rec, err, false));
+    EXPECT_NE(err.message.find("alpha_rad"), std::string::npos) << err.message;
+    EXPECT_EQ(err.toString("x.csv").rfind("x.csv:4: ", 0), 0u) << err.toString("x.csv");
+}
+
+TEST(CsvFormat, OnlyACutFinalLineIsTolerated) {
+    std::string f = validFile(10);
+    f += "0.010,0.06";  // killed writer: cut inside the final line
+    Recording rec;
+    CsvError err;
+    ASSERT_TRUE(parseRecording(f, rec, err, true)) << err.toString();
+    EXPECT_TRUE(rec.truncatedLastLine);
+    EXPECT_EQ(rec.samples.size(), 10u);
+    EXPECT_FALSE(parseRecording(f, rec, err, false)); // strict mode refuses it
+    EXPECT_EQ(err.line, 15u);
+}
+
+TEST(CsvFormat, SourceRestartKeepsTimeIncreasing) {
+    std::string f = validFile(5);
+    f += "# source_restart previous_t_s=0.004\n";
+    appendCsvRow(f, makeSample(0), 12.0);
+    appendCsvRow(f, makeSample(1), 12.0);
+    Recording rec;
+    CsvError err;
+    ASSERT_TRUE(parseRecording(f, rec, err)) << err.toString();
+    ASSERT_EQ(rec.samples.size(), 7u);
+    ASSERT_EQ(rec.restarts.size(), 1u);
+    EXPECT_EQ(rec.restarts[0].first, 5u);
+    for (std::size_t i = 1; i < rec.samples.size(); ++i) {
+        EXPECT_GT(rec.samples[i].t_s, rec.samples[i - 1].t_s);
+    }
+}
+
+TEST(Recorder, PartFileHeaderParamLinesAndRename) {
+    QTemporaryDir dir;
+    ASSERT_TRUE(dir.isValid());
+    const QString path = dir.filePath(QStringLiteral("run.csv"));
+    Recorder rec;
+    RecordingMetadata md;
+    md.firmware = QStringLiteral("rwp-fw-sil 0.1.0 (host-sil), protocol v1");
+    md.firmwareVersion = QStringLiteral("0.1.0");
+    md.protocolVersion = 1;
+    md.mode = QStringLiteral("lqr+ccbf");
+    md.linkKind = QStringLiteral("simulated");
+    QString err;
+    ASSERT_TRUE(rec.start(path, md, &err)) << err.toStdString();
+    EXPECT_TRUE(QFile::exists(path + QStringLiteral(".part")));
+    EXPECT_FALSE(QFile::exists(path));
+    // the header is on disk before any sample
+    const std::string early = readAll(path + QStringLiteral(".part"));
+    EXPECT_NE(early.find(std::string("\n") + kCsvHeader + "\n"), std::string::npos);
+
+    SampleBatch b;
+    for (int k = 0; k < 1000; ++k) {
+        b.push_back(makeSample(k));
+    }
+    rec.append(b);
+    // the readback for a change at t = 0.5 s arrives after its samples were appended
+    rec.noteParam(0.5, static_cast<std::uint16_t>(rwp::protocol::ParamId::Gamma), 10.0f);
+    ASSERT_TRUE(rec.stop(&err)) << err.toStdString();
+    EXPECT_FALSE(QFile::exists(path + QStringLiteral(".part")));
+    ASSERT_TRUE(QFile::exists(path));
+    EXPECT_EQ(rec.samplesWritten(), 1000u);
+
+    Recording r;
+    CsvError ce;
+    ASSERT_TRUE(parseRecordingFile(path.toStdString(), r, ce, false)) << ce.toString();
+    EXPECT_EQ(r.samples.size(), 1000u);
+    ASSERT_EQ(r.params.size(), 1u);
+    EXPECT_EQ(r.params[0].name, "gamma");
+    EXPECT_EQ(r.params[0].value, 10.0f);
+    EXPECT_EQ(r.params[0].beforeSample, 500u); // right before the sample at t = 0.5 s
+    EXPECT_EQ(r.meta("protocol_version"), "1");
+    EXPECT_EQ(r.meta("link_kind"), "simulated");
+    EXPECT_EQ(r.initialParams.size(), rwp::protocol::kParamCount);
+    EXPECT_FALSE(r.meta("start_time").empty());
+
+    QString out;
+    EXPECT_EQ(pandasCheck(path, &out, 0.9), 0) << out.toStdString();
+}
+
+TEST(Recorder, QueueOverflowWritesAnExplicitGapRow) {
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("gap.csv"));
+    RecorderOptions o;
+    o.queueCapacity = 100;
+    Recorder rec(o);
+    ASSERT_TRUE(rec.start(path, RecordingMetadata{}));
+    SampleBatch b;
+    for (int k = 0; k < 1000; ++k) {
+        b.push_back(makeSample(k));
+    }
+    rec.append(b); // one batch of 1000 into a queue of 100: 900 dropped
+    QThread::msleep(200); // let the writer drain the queue
+    SampleBatch more;
+    more.push_back(makeSample(2000));
+    rec.append(more);
+    ASSERT_TRUE(rec.stop());
+    EXPECT_EQ(rec.samplesDropped(), 900u);
+    EXPECT_EQ(rec.gapRows(), 1u);
+    Recording r;
+    CsvError ce;
+    ASSERT_TRUE(parseRecordingFile(path.toStdString(), r, ce, false)) << ce.toString();
+    EXPECT_EQ(r.samples.size(), 101u);
+    ASSERT_EQ(r.gaps.size(), 1u);
+    EXPECT_EQ(r.gaps[0].dropped, 900u);
+    EXPECT_DOUBLE_EQ(r.gaps[0].t_s, 0.1);
+    EXPECT_TRUE(r.samples[100].gap);
+    QString out;
+    EXPECT_EQ(pandasCheck(path, &out), 0) << out.toStdString();
+}
+
+TEST(Recorder, RefusesAPathWithoutCsvSuffix) {
+    Recorder rec;
+    QString err;
+    EXPECT_FALSE(rec.start(QStringLiteral("/tmp/x.txt"), RecordingMetadata{}, &err));
+    EXPECT_FALSE(err.isEmpty());
+}

@@ -1,0 +1,227 @@
+// SerialLink with the real QSerialPort over a real PTY against rwp-fw-sil.
+#include "core/protocol/version.hpp"
+#include "device/csv_format.hpp"
+#include "device/recorder.hpp"
+#include "serial_test_common.hpp"
+
+#include <QFile>
+#include <QTemporaryDir>
+
+#include <cmath>
+
+using namespace rwp::device;
+using namespace rwp::device::test;
+namespace proto = rwp::protocol;
+
+namespace {
+
+std::uint16_t pid(proto::ParamId id) { return static_cast<std::uint16_t>(id); }
+
+/// A valid value different from the default (inside the range, integral where required).
+float otherValue(const proto::ParamInfo& p) {
+    if (p.id == proto::ParamId::Mode) {
+        return 1.0f;
+    }
+    if (p.id == proto::ParamId::TelemetryDecimation) {
+        return 2.0f;
+    }
+    float v = p.defaultValue + 0.25f * (p.maxValue - p.defaultValue);
+    if (!(v > p.defaultValue)) {
+        v = p.defaultValue - 0.25f * (p.defaultValue - p.minValue);
+    }
+    if ((p.flags & proto::param_flag::kInteger) != 0) {
+        v = std::round(v);
+        if (v == p.defaultValue) {
+            v = p.defaultValue + 1.0f <= p.maxValue ? p.defaultValue + 1.0f : p.defaultValue - 1.0f;
+        }
+    }
+    return v;
+}
+
+} // namespace
+
+TEST(SerialLinkSil, HandshakeIdentityTelemetryAndRoundTrip) {
+    FirmwareProcess fw(binaryPath("rwp-fw-sil"));
+    RWP_REQUIRE_BINARY(fw);
+    ASSERT_TRUE(fw.start({QStringLiteral("--quiet")})) << fw.error().toStdString();
+    SerialLink link(fw.path());
+    LinkProbe probe(link);
+    link.open();
+    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Connected; }, 3000))
+        << link.stateReason().toStdString();
+    bool sawHandshaking = false;
+    for (const auto& s : probe.states) {
+        sawHandshaking = sawHandshaking || s.first == LinkState::Handshaking;
+    }
+    EXPECT_TRUE(sawHandshaking);
+    const FirmwareIdentity id = link.identity();
+    EXPECT_TRUE(id.valid);
+    EXPECT_EQ(id.name, QStringLiteral("rwp-fw-sil"));
+    EXPECT_EQ(id.target, proto::FirmwareTarget::HostSil);
+    EXPECT_EQ(id.protocolVersion, proto::kProtocolVersion);
+    EXPECT_EQ(id.schemaHash, proto::kSchemaHash);
+    ASSERT_TRUE(waitUntil([&] { return link.paramValues().complete(); }, 2000));
+    spin(1200);
+    ASSERT_GT(probe.samples.size(), 800u);
+    for (std::size_t i = 1; i < probe.samples.size(); ++i) {
+        ASSERT_GT(probe.samples[i].t_s, probe.samples[i - 1].t_s) << "source time increases";
+        ASSERT_EQ(probe.samples[i].tick, probe.samples[i - 1].tick + 1) << "no gap at " << i;
+    }
+    EXPECT_LT(static_cast<double>(probe.samples.size()) / probe.batches, 200.0);
+    const LinkStats st = link.stats();
+    EXPECT_GE(st.rttMs, 0.0) << "heartbeat echo gives a round-trip time";
+    EXPECT_LT(st.rttMs, 50.0);
+    EXPECT_GT(st.framesPerSecond, 800.0);
+    EXPECT_EQ(st.lostBySeqGap, 0u);
+    EXPECT_EQ(st.badFrames, 0u);
+    link.close();
+    EXPECT_EQ(link.state(), LinkState::Disconnected);
+}
+
+TEST(SerialLinkSil, ProtocolMismatchIsRefusedWithBothVersions) {
+    FirmwareProcess fw(binaryPath("rwp-fw-sil"));
+    RWP_REQUIRE_BINARY(fw);
+    ASSERT_TRUE(fw.start({QStringLiteral("--quiet"), QStringLiteral("--protocol-version"),
+                          QStringLiteral("7")}))
+        << fw.error().toStdString();
+    SerialLink link(fw.path());
+    link.open();
+    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::VersionMismatch; }, 3000))
+        << toString(link.state()) << ": " << link.stateReason().toStdString();
+    const QString why = link.stateReason();
+    EXPECT_TRUE(why.contains(QStringLiteral("v7"))) << why.toStdString();
+    EXPECT_TRUE(why.contains(QStringLiteral("v%1").arg(proto::kProtocolVersion))) << why.toStdString();
+    spin(700);
+    EXPECT_EQ(link.state(), LinkState::VersionMismatch) << "no reconnect loop to a refused firmware";
+    link.close();
+}
+
+TEST(SerialLinkSil, EveryParameterIsReadBackAndRefusalsSurface) {
+    FirmwareProcess fw(binaryPath("rwp-fw-sil"));
+    RWP_REQUIRE_BINARY(fw);
+    ASSERT_TRUE(fw.start({QStringLiteral("--quiet")})) << fw.error().toStdString();
+    SerialLink link(fw.path());
+    LinkProbe probe(link);
+    link.open();
+    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Connected; }, 3000));
+    for (const proto::ParamInfo& p : proto::kParamTable) {
+        const float v = otherValue(p);
+        ASSERT_EQ(proto::validateValue(p, v), proto::ParamStatus::Ok) << p.name << " " << v;
+        const ParamWriteResult r = probe.waitWrite(link.writeParams({{pid(p.id), v}}));
+        EXPECT_TRUE(r.ok) << p.name << "=" << v << ": " << r.message.toStdString();
+        ASSERT_EQ(r.results.size(), 1);
+        EXPECT_TRUE(r.results[0].haveInForce) << p.name;
+        EXPECT_EQ(r.results[0].inForce, v) << p.name;
+        EXPECT_EQ(link.paramValues().value(p.id).value_or(-12345.0f), v) << p.name;
+        // restore
+        const ParamWriteResult back = probe.waitWrite(link.writeParams({{pid(p.id), p.defaultValue}}));
+        EXPECT_TRUE(back.ok) << p.name << ": " << back.message.toStdString();
+    }
+    // refused by the firmware: the reason comes back, the old value stays
+    ParamWriteResult r = probe.waitWrite(link.writeParams({{pid(proto::ParamId::Gamma), -5.0f}}));
+    EXPECT_FALSE(r.ok);
+    EXPECT_FALSE(r.timedOut);
+    EXPECT_EQ(r.results.value(0).status, proto::ParamStatus::OutOfRange);
+    EXPECT_TRUE(r.results.value(0).error.contains(QStringLiteral("out of range")));
+    EXPECT_EQ(r.results.value(0).inForce, 55.0f);
+    r = probe.waitWrite(link.writeParams({{pid(proto::ParamId::C2), std::nanf("")}}));
+    EXPECT_EQ(r.results.value(0).status, proto::ParamStatus::NonFinite);
+    r = probe.waitWrite(link.writeParams({{4242, 1.0f}}));
+    EXPECT_EQ(r.results.value(0).status, proto::ParamStatus::UnknownId);
+    // a group is all-or-nothing
+    r = probe.waitWrite(link.writeParams({{pid(proto::ParamId::Gamma), 30.0f},
+                                          {pid(proto::ParamId::AlphaMax), 9.0f}}));
+    EXPECT_FALSE(r.ok);
+    EXPECT_EQ(r.results.value(1).status, proto::ParamStatus::OutOfRange);
+    EXPECT_EQ(r.results.value(0).inForce, 55.0f) << "gamma not applied with a refused alpha_max";
+    EXPECT_TRUE(r.message.contains(QStringLiteral("alpha_max"))) << r.message.toStdString();
+    link.close();
+}
+
+TEST(SerialLinkSil, CommandsArmDisarmModeReference) {
+    FirmwareProcess fw(binaryPath("rwp-fw-sil"));
+    RWP_REQUIRE_BINARY(fw);
+    ASSERT_TRUE(fw.start({QStringLiteral("--quiet")})) << fw.error().toStdString();
+    SerialLink link(fw.path());
+    LinkProbe probe(link);
+    link.open();
+    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Connected; }, 3000));
+    CommandOutcome o = probe.waitCommand(link.setMode(proto::ControlMode::LqrContinuousCbf));
+    EXPECT_TRUE(o.ok()) << o.message.toStdString();
+    EXPECT_EQ(o.mode, proto::ControlMode::LqrContinuousCbf);
+    o = probe.waitCommand(link.setReference(ReferenceProgram::paperPeriodic()));
+    EXPECT_TRUE(o.ok()) << o.message.toStdString();
+    spin(700); // the firmware arms only after a healthy link for 500 ms
+    o = probe.waitCommand(link.arm());
+    EXPECT_TRUE(o.ok()) << o.message.toStdString();
+    EXPECT_EQ(o.state, proto::SupervisorState::Armed);
+    spin(300);
+    ASSERT_FALSE(probe.samples.empty());
+    EXPECT_EQ(probe.samples.back().supervisor, proto::SupervisorState::Armed);
+    o = probe.waitCommand(link.disarm());
+    EXPECT_TRUE(o.ok()) << o.message.toStdString();
+    EXPECT_EQ(o.state, proto::SupervisorState::Disarmed);
+    link.close();
+}
+
+TEST(SerialLinkSil, KilledFirmwareIsLostQuicklyAndARestartReconnectsWhileRecording) {
+    FirmwareProcess fw1(binaryPath("rwp-fw-sil"));
+    RWP_REQUIRE_BINARY(fw1);
+    QTemporaryDir dir;
+    ASSERT_TRUE(dir.isValid());
+    // a stable path the test re-points at the restarted firmware's new PTY (like a udev symlink)
+    const QString stable = dir.filePath(QStringLiteral("rwp-fw"));
+    ASSERT_TRUE(fw1.start({QStringLiteral("--quiet")})) << fw1.error().toStdString();
+    ASSERT_TRUE(QFile::link(fw1.path(), stable));
+    SerialLink link(stable);
+    LinkProbe probe(link);
+    Recorder rec;
+    link.open();
+    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Connected; }, 3000));
+    const QString csv = dir.filePath(QStringLiteral("across.csv"));
+    ASSERT_TRUE(rec.start(csv, RecordingMetadata::fromLink(link)));
+    rec.attach(&link);
+    spin(1000);
+    const std::size_t before = probe.samples.size();
+    ASSERT_GT(before, 500u);
+
+    QElapsedTimer sinceKill;
+    fw1.kill9();
+    sinceKill.start();
+    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Lost ||
+                                       link.state() == LinkState::Connecting; }, 2000));
+    const qint64 lostAfter = sinceKill.elapsed();
+    std::printf("link lost %lld ms after kill -9 (%s)\n", static_cast<long long>(lostAfter),
+                qPrintable(link.stateReason()));
+    EXPECT_LE(lostAfter, 500) << "Lost within 500 ms";
+    bool sawLost = false;
+    for (const auto& s : probe.states) {
+        sawLost = sawLost || s.first == LinkState::Lost;
+    }
+    EXPECT_TRUE(sawLost);
+
+    FirmwareProcess fw2(binaryPath("rwp-fw-sil"));
+    ASSERT_TRUE(fw2.start({QStringLiteral("--quiet")})) << fw2.error().toStdString();
+    ASSERT_TRUE(QFile::remove(stable));
+    ASSERT_TRUE(QFile::link(fw2.path(), stable));
+    QElapsedTimer sinceRestart;
+    sinceRestart.start();
+    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Connected; }, 5000))
+        << link.stateReason().toStdString();
+    std::printf("reconnected %lld ms after the restart (new PTY %s)\n",
+                static_cast<long long>(sinceRestart.elapsed()), qPrintable(fw2.path()));
+    spin(1000);
+    EXPECT_GT(probe.samples.size(), before + 500) << "telemetry flows again";
+    EXPECT_EQ(link.stats().reconnects, 1u);
+    rec.detach();
+    ASSERT_TRUE(rec.stop());
+    Recording r;
+    CsvError err;
+    ASSERT_TRUE(parseRecordingFile(csv.toStdString(), r, err, false)) << err.toString();
+    EXPECT_EQ(r.restarts.size(), 1u) << "the firmware's clock restarted inside one recording";
+    EXPECT_GT(r.samples.size(), 1000u) << "the recording continued across the reconnect";
+    if (!r.restarts.empty()) {
+        EXPECT_GT(r.samples.size() - r.restarts[0].first, 500u);
+    }
+    link.close();
+}

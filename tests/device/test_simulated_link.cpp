@@ -1,0 +1,237 @@
+// SimulatedLink: the demo, firmware-equal validation and supervisor, teaching controls, faults.
+#include "core/protocol/version.hpp"
+#include "device/simulated_link.hpp"
+#include "device_test_util.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace rwp::device;
+using rwp::device::test::spin;
+using rwp::device::test::waitUntil;
+namespace proto = rwp::protocol;
+
+namespace {
+
+struct Collector {
+    explicit Collector(Link& link) {
+        QObject::connect(&link, &Link::samplesReady, [this](const SampleBatch& b) {
+            ++batches;
+            for (const Sample& s : b) {
+                samples.push_back(s);
+            }
+        });
+        QObject::connect(&link, &Link::paramWriteFinished,
+                         [this](std::uint32_t id, const ParamWriteResult& r) { writes[id] = r; });
+        QObject::connect(&link, &Link::commandFinished,
+                         [this](std::uint32_t id, const CommandOutcome& o) { commands[id] = o; });
+        QObject::connect(&link, &Link::stateChanged, [this](LinkState s, const QString& why) {
+            states.push_back(s);
+            reasons.push_back(why);
+        });
+    }
+    std::vector<Sample> samples;
+    int batches = 0;
+    std::map<std::uint32_t, ParamWriteResult> writes;
+    std::map<std::uint32_t, CommandOutcome> commands;
+    std::vector<LinkState> states;
+    QStringList reasons;
+
+    ParamWriteResult waitWrite(std::uint32_t id, int ms = 3000) {
+        EXPECT_TRUE(waitUntil([&] { return writes.count(id) != 0; }, ms)) << "no result " << id;
+        return writes.count(id) != 0 ? writes[id] : ParamWriteResult{};
+    }
+    CommandOutcome waitCommand(std::uint32_t id, int ms = 3000) {
+        EXPECT_TRUE(waitUntil([&] { return commands.count(id) != 0; }, ms)) << "no ack " << id;
+        return commands.count(id) != 0 ? commands[id] : CommandOutcome{};
+    }
+};
+
+std::uint16_t pid(proto::ParamId id) { return static_cast<std::uint16_t>(id); }
+
+} // namespace
+
+TEST(SimulatedLink, DemoRunsThePaperScenarioInRealTimeAndStaysSafe) {
+    SimulatedLink link; // the default demo
+    Collector c(link);
+    link.open();
+    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Connected; }, 2000));
+    EXPECT_TRUE(link.identity().valid);
+    EXPECT_EQ(link.identity().target, proto::FirmwareTarget::Simulated);
+    spin(3000);
+    link.close();
+    ASSERT_GT(c.samples.size(), 2500u); // ~1 kHz for 3 s
+    EXPECT_LT(c.samples.size(), 3300u);
+    EXPECT_LT(static_cast<double>(c.samples.size()) / c.batches, 100.0) << "batched, not per sample";
+    EXPECT_GT(static_cast<double>(c.samples.size()) / c.batches, 2.0) << "batched, not per sample";
+    EXPECT_NEAR(c.samples.front().alpha, 0.069f, 0.005f);
+    bool active = false;
+    bool pulse = false;
+    float maxAlpha = 0.0f;
+    for (std::size_t i = 1; i < c.samples.size(); ++i) {
+        const Sample& s = c.samples[i];
+        EXPECT_NEAR(s.t_s - c.samples[i - 1].t_s, 0.001, 1e-9) << "source time, 1 kHz";
+        EXPECT_EQ(s.mode, proto::ControlMode::LqrContinuousCbf);
+        EXPECT_EQ(s.supervisor, proto::SupervisorState::Armed);
+        active = active || s.cbfActive;
+        pulse = pulse || std::fabs(s.alphaRef) > 0.1f;
+        maxAlpha = std::max(maxAlpha, std::fabs(s.alpha));
+    }
+    EXPECT_TRUE(active) << "the CBF acts in the demo";
+    EXPECT_TRUE(pulse) << "the +-0.14 rad pulse reference runs (first pulse at 2 s)";
+    EXPECT_LT(maxAlpha, 0.087f + 0.005f) << "continuous CBF keeps |alpha| <= alpha_max";
+    const LinkStats st = link.stats();
+    EXPECT_GT(st.samples, 2500u);
+}
+
+TEST(SimulatedLink, ParametersAreValidatedLikeTheFirmwareAndReadBack) {
+    SimulatedLinkOptions o;
+    o.autoArm = false;
+    SimulatedLink link(o);
+    Collector c(link);
+    link.open();
+    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Connected; }, 2000));
+    ASSERT_TRUE(waitUntil([&] { return link.paramValues().complete(); }, 2000));
+
+    // accepted: value in force read back, cache and signal updated
+    const std::uint32_t ok = link.writeParams({{pid(proto::ParamId::Gamma), 12.5f},
+                                              {pid(proto::ParamId::C1), 0.75f}});
+    ParamWriteResult r = c.waitWrite(ok);
+    EXPECT_TRUE(r.ok) << r.message.toStdString();
+    ASSERT_EQ(r.results.size(), 2);
+    EXPECT_EQ(r.results[0].inForce, 12.5f);
+    EXPECT_EQ(r.results[1].inForce, 0.75f);
+    EXPECT_GE(r.appliedAt_s, 0.0);
+    EXPECT_EQ(link.paramValues().value(proto::ParamId::Gamma).value_or(0.0f), 12.5f);
+
+    // refused: out of range, with the reason; the whole group stays unapplied
+    const std::uint32_t bad = link.writeParams({{pid(proto::ParamId::Gamma), 20.0f},
+                                               {pid(proto::ParamId::C1), -1.0f}});
+    r = c.waitWrite(bad);
+    EXPECT_FALSE(r.ok);
+    ASSERT_EQ(r.results.size(), 2);
+    EXPECT_EQ(r.results[1].status, proto::ParamStatus::OutOfRange);
+    EXPECT_TRUE(r.results[1].error.contains(QStringLiteral("out of range"))) << r.results[1].error.toStdString();
+    EXPECT_EQ(r.results[0].status, proto::ParamStatus::BadBatch);
+    EXPECT_EQ(r.results[0].inForce, 12.5f) << "old value stays";
+    EXPECT_TRUE(r.message.contains(QStringLiteral("c1")));
+
+    // NaN, unknown id, non-integral integer
+    r = c.waitWrite(link.writeParams({{pid(proto::ParamId::Gamma), std::nanf("")}}));
+    EXPECT_EQ(r.results.value(0).status, proto::ParamStatus::NonFinite);
+    r = c.waitWrite(link.writeParams({{999, 1.0f}}));
+    EXPECT_EQ(r.results.value(0).status, proto::ParamStatus::UnknownId);
+    r = c.waitWrite(link.writeParams({{pid(proto::ParamId::TelemetryDecimation), 2.5f}}));
+    EXPECT_EQ(r.results.value(0).status, proto::ParamStatus::NotIntegral);
+
+    // a kRequiresDisarmed parameter is refused while armed
+    spin(600); // the simulated link is healthy after 500 ms
+    EXPECT_TRUE(c.waitCommand(link.arm()).ok());
+    r = c.waitWrite(link.writeParams({{pid(proto::ParamId::ControlPeriod), 0.002f}}));
+    EXPECT_EQ(r.results.value(0).status, proto::ParamStatus::NotAllowedInState);
+    EXPECT_TRUE(c.waitCommand(link.disarm()).ok());
+    r = c.waitWrite(link.writeParams({{pid(proto::ParamId::ControlPeriod), 0.002f}}));
+    EXPECT_TRUE(r.ok) << r.message.toStdString();
+    link.close();
+}
+
+TEST(SimulatedLink, SupervisorLatchesFaultsAndRefusesToArm) {
+    SimulatedLinkOptions o;
+    o.autoArm = true;
+    SimulatedLink link(o);
+    Collector c(link);
+    link.open();
+    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Connected; }, 2000));
+    spin(200);
+    // the pendulum is at ~0.069 rad: a fallen limit of 0.05 rad trips at once
+    ParamWriteResult r = c.waitWrite(link.writeParams({{pid(proto::ParamId::FallenAlpha), 0.05f}}));
+    ASSERT_TRUE(r.ok) << r.message.toStdString();
+    ASSERT_TRUE(waitUntil([&] {
+        return !c.samples.empty() && c.samples.back().supervisor == proto::SupervisorState::FaultLatched;
+    }, 2000)) << "max |alpha| seen " << (c.samples.empty() ? 0.0f : c.samples.back().alpha);
+    EXPECT_NE(c.samples.back().faults & proto::fault::kPendulumFallen, 0u);
+    EXPECT_EQ(c.samples.back().u, 0.0f) << "output exactly 0 when a fault is latched";
+    CommandOutcome a = c.waitCommand(link.arm());
+    EXPECT_EQ(a.result, proto::CommandResult::FaultLatched);
+    // restore the limit; the pendulum has fallen to the stop, so the condition is still present
+    EXPECT_TRUE(c.waitWrite(link.writeParams({{pid(proto::ParamId::FallenAlpha), 0.5f}})).ok);
+    spin(800);
+    CommandOutcome cl = c.waitCommand(link.clearFault());
+    EXPECT_EQ(cl.result, proto::CommandResult::FaultActive) << cl.message.toStdString();
+    link.resetPlant();
+    spin(50);
+    cl = c.waitCommand(link.clearFault());
+    EXPECT_TRUE(cl.ok()) << cl.message.toStdString();
+    EXPECT_EQ(cl.state, proto::SupervisorState::Disarmed);
+    a = c.waitCommand(link.arm());
+    EXPECT_TRUE(a.ok()) << a.message.toStdString();
+    EXPECT_EQ(a.state, proto::SupervisorState::Armed);
+    link.close();
+}
+
+TEST(SimulatedLink, PauseAndSingleStep) {
+    SimulatedLinkOptions o;
+    o.startPaused = true;
+    SimulatedLink link(o);
+    Collector c(link);
+    link.open();
+    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Connected; }, 2000));
+    spin(200);
+    EXPECT_TRUE(c.samples.empty()) << "paused: nothing runs";
+    link.step(5);
+    ASSERT_TRUE(waitUntil([&] { return c.samples.size() >= 5; }, 1000));
+    spin(100);
+    ASSERT_EQ(c.samples.size(), 5u);
+    EXPECT_EQ(c.samples[4].tick, 5u);
+    link.setSpeed(4.0);
+    link.resume();
+    spin(500);
+    link.close();
+    // 4x for 0.5 s: about 2000 ticks
+    EXPECT_GT(c.samples.size(), 1500u);
+    EXPECT_LT(c.samples.size(), 2600u);
+}
+
+TEST(SimulatedLink, SeededFaultInjectionDropsCorruptsAndStalls) {
+    SimulatedLinkOptions o;
+    o.faults.dropProbability = 0.1;
+    o.faults.corruptProbability = 0.05;
+    o.faults.seed = 7;
+    SimulatedLink link(o);
+    Collector c(link);
+    link.open();
+    spin(1500);
+    const LinkStats st = link.stats();
+    EXPECT_GT(st.lostBySeqGap, 60u);
+    EXPECT_GT(st.badFrames, 30u);
+    std::size_t gaps = 0;
+    for (std::size_t i = 1; i < c.samples.size(); ++i) {
+        gaps += c.samples[i].tick - c.samples[i - 1].tick - 1;
+    }
+    EXPECT_EQ(gaps, st.lostBySeqGap + st.badFrames) << "every missing tick is accounted for";
+
+    // a stall longer than the liveness timeout: Lost, then back without user action
+    FaultInjection f;
+    f.stallProbability = 1000.0; // certain at the next batch
+    f.stallMs = 400;
+    link.setFaultInjection(f);
+    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Lost; }, 2000));
+    f.stallProbability = 0.0;
+    link.setFaultInjection(f);
+    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Connected; }, 2000));
+    link.close();
+}
+
+TEST(SimulatedLink, FakeVersionMismatchNamesBothVersions) {
+    SimulatedLinkOptions o;
+    o.protocolVersion = 99;
+    SimulatedLink link(o);
+    link.open();
+    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::VersionMismatch; }, 2000));
+    const QString why = link.stateReason();
+    EXPECT_TRUE(why.contains(QStringLiteral("99"))) << why.toStdString();
+    EXPECT_TRUE(why.contains(QStringLiteral("v%1").arg(proto::kProtocolVersion))) << why.toStdString();
+    link.close();
+    EXPECT_EQ(link.state(), LinkState::Disconnected);
+}
