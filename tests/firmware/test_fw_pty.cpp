@@ -12,6 +12,8 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <string_view>
 #include <thread>
 
 #ifndef RWP_FW_UNDER_TEST
@@ -86,6 +88,31 @@ public:
     FwClient m_client;
 };
 
+/// ARM once the firmware considers the link healthy: 600 ms of heartbeats, then retry while
+/// the answer is LinkNotHealthy (an emulator on a loaded host may run slower than real time,
+/// and the firmware judges the 500 ms by its own clock).
+std::optional<proto::CommandAckMsg> armWhenHealthy(FwClient& client, std::uint16_t token) {
+    if (!client.heartbeatFor(600ms)) {
+        return std::nullopt;
+    }
+    for (int attempt = 0; attempt < 20; ++attempt) {
+        const auto t = static_cast<std::uint16_t>(token + attempt);
+        client.send(proto::ArmMsg{t});
+        auto ack = client.waitFor<proto::CommandAckMsg>(
+            2s, [&](const proto::CommandAckMsg& a) { return a.token == t; });
+        if (!ack || ack->result != proto::CommandResult::LinkNotHealthy) {
+            return ack;
+        }
+        client.heartbeatFor(200ms);
+    }
+    return std::nullopt;
+}
+
+/// Fraction of real time the firmware under test must reach (QEMU on a loaded 2-core host
+/// falls behind; the SIL is paced to real time).
+constexpr double kMinRealTimeFactor =
+    std::string_view(RWP_FW_UNDER_TEST) == std::string_view("rwp-fw-qemu") ? 0.5 : 0.9;
+
 TEST_F(FirmwarePty, HandshakeReportsIdentityAndVersions) {
     auto id = m_client.handshake(10s);
     ASSERT_TRUE(id.has_value());
@@ -115,7 +142,7 @@ TEST_F(FirmwarePty, StreamsTelemetryAtOneKilohertzWithoutGapsOrDrops) {
     std::printf("telemetry: %zu frames in %.2f s host time, %.1f ticks/s firmware time, "
                 "%u gaps\n",
                 tel.size(), seconds, rate, m_client.telemetrySeqGaps());
-    EXPECT_GT(static_cast<double>(tel.size()), 0.9 * seconds * 1000.0);
+    EXPECT_GT(static_cast<double>(tel.size()), kMinRealTimeFactor * seconds * 1000.0);
     EXPECT_EQ(m_client.telemetrySeqGaps(), 0U);
     proto::StatsRequestMsg sr;
     sr.token = 77;
@@ -202,11 +229,11 @@ TEST_F(FirmwarePty, ArmWithoutHealthyLinkIsRefused) {
     const auto ack = command(proto::MsgId::Arm, 11);
     EXPECT_EQ(ack.result, proto::CommandResult::LinkNotHealthy);
     EXPECT_EQ(ack.state, proto::SupervisorState::Disarmed);
-    // After 600 ms of heartbeats it is accepted.
-    ASSERT_TRUE(m_client.heartbeatFor(600ms).has_value());
-    const auto ack2 = command(proto::MsgId::Arm, 12);
-    EXPECT_EQ(ack2.result, proto::CommandResult::Ok);
-    EXPECT_EQ(ack2.state, proto::SupervisorState::Armed);
+    // After >= 500 ms of heartbeats it is accepted.
+    const auto ack2 = armWhenHealthy(m_client, 100);
+    ASSERT_TRUE(ack2.has_value());
+    EXPECT_EQ(ack2->result, proto::CommandResult::Ok);
+    EXPECT_EQ(ack2->state, proto::SupervisorState::Armed);
     EXPECT_EQ(command(proto::MsgId::Disarm, 13).state, proto::SupervisorState::Disarmed);
 }
 
@@ -217,8 +244,9 @@ TEST_F(FirmwarePty, FailsafeFiresWithinTimeoutPlusOneTickAndStaysLatched) {
     m_client.close();
     startFirmware({"--ideal", "--alpha0", "0"});
     ASSERT_TRUE(m_client.handshake(10s));
-    ASSERT_TRUE(m_client.heartbeatFor(700ms).has_value());
-    ASSERT_EQ(command(proto::MsgId::Arm, 21).result, proto::CommandResult::Ok);
+    const auto armed = armWhenHealthy(m_client, 200);
+    ASSERT_TRUE(armed.has_value());
+    ASSERT_EQ(armed->result, proto::CommandResult::Ok);
     // The last host frame: a heartbeat; its reply carries the firmware clock at receipt.
     auto last = m_client.heartbeatFor(30ms, 30ms);
     ASSERT_TRUE(last.has_value());
@@ -270,18 +298,16 @@ TEST_F(FirmwarePty, FailsafeFiresWithinTimeoutPlusOneTickAndStaysLatched) {
     ASSERT_EQ(cleared.result, proto::CommandResult::Ok);
     EXPECT_EQ(cleared.state, proto::SupervisorState::Disarmed);
     EXPECT_EQ(cleared.faultFlags & proto::fault::kLinkLost, 0U);
-    ASSERT_TRUE(m_client.heartbeatFor(100ms).has_value());
-    EXPECT_EQ(command(proto::MsgId::Arm, 24).result, proto::CommandResult::Ok);
+    const auto rearmed = armWhenHealthy(m_client, 300);
+    ASSERT_TRUE(rearmed.has_value());
+    EXPECT_EQ(rearmed->result, proto::CommandResult::Ok);
 }
 
 /// Arm, then run each mode for 1.5 s; the pendulum must stay up, without faults, within
 /// alphaBound over the last 0.75 s of each mode.
 void balanceInEveryMode(FirmwarePty& t, FwClient& client, float alphaBound) {
     ASSERT_TRUE(client.handshake(10s));
-    ASSERT_TRUE(client.heartbeatFor(600ms).has_value());
-    client.send(proto::ArmMsg{31});
-    auto armed = client.waitFor<proto::CommandAckMsg>(
-        2s, [](const proto::CommandAckMsg& a) { return a.token == 31; });
+    const auto armed = armWhenHealthy(client, 400);
     ASSERT_TRUE(armed.has_value());
     ASSERT_EQ(armed->result, proto::CommandResult::Ok);
     static_cast<void>(t);

@@ -1,0 +1,58 @@
+/// Teensy 3.2 entry points: setup() brings up the HAL and the application and starts the
+/// control timer; the IntervalTimer callback is the control tick (interrupt context); loop()
+/// is the background task (host frames, USB transmit drain).
+
+#include "firmware/app/firmware_app.hpp"
+#include "hal_teensy.hpp"
+#include "pins.hpp"
+
+#include <Arduino.h>
+#include <IntervalTimer.h>
+
+namespace {
+
+using namespace rwp::fw;
+
+teensy::TeensyHal g_hal;
+IntervalTimer g_controlTimer;
+FirmwareApp* g_app = nullptr;
+volatile std::uint32_t g_periodUs = 1000;
+
+FirmwareConfig makeConfig() {
+    FirmwareConfig c;
+    c.name = "rwp-fw-teensy31";
+    c.target = rwp::protocol::FirmwareTarget::Teensy31;
+    c.pendulumCountsPerRev = teensy::pins::kPendulumCountsPerRev;
+    c.wheelCountsPerRev = teensy::pins::kWheelCountsPerRev;
+    c.bootFaults = teensy::TeensyHal::resetByWatchdog() ? rwp::protocol::fault::kWatchdog : 0U;
+    return c;
+}
+
+/// Control tick. Interrupt context (IntervalTimer, PIT).
+void controlTick() {
+    g_app->tick();
+    const std::uint32_t next = g_app->tickPeriodUs();
+    if (next != g_periodUs) {
+        g_periodUs = next;
+        g_controlTimer.update(next); // takes effect from the next period
+    }
+}
+
+} // namespace
+
+void setup() {
+    Serial.begin(115200); // USB CDC: the baud rate is ignored
+    g_hal.begin();
+    static FirmwareApp app(g_hal, makeConfig());
+    g_app = &app;
+    app.begin();
+    g_periodUs = app.tickPeriodUs();
+    g_hal.enableWatchdog();
+    g_controlTimer.priority(64); // above USB (112): the control tick preempts USB handling
+    g_controlTimer.begin(controlTick, static_cast<unsigned int>(g_periodUs));
+}
+
+void loop() {
+    g_app->poll();
+    g_hal.drainTx();
+}
