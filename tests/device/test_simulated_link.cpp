@@ -209,7 +209,11 @@ TEST(SimulatedLink, SeededFaultInjectionDropsCorruptsAndStalls) {
     for (std::size_t i = 1; i < c.samples.size(); ++i) {
         gaps += c.samples[i].tick - c.samples[i - 1].tick - 1;
     }
-    EXPECT_EQ(gaps, st.lostBySeqGap + st.badFrames) << "every missing tick is accounted for";
+    // every missing tick is accounted for (frames dropped after the last delivered sample are
+    // counted but leave no gap yet: at most one pacing batch of 10 ms)
+    const std::uint64_t counted = st.lostBySeqGap + st.badFrames;
+    EXPECT_LE(gaps, counted);
+    EXPECT_GE(gaps + 10, counted);
 
     // a stall longer than the liveness timeout: Lost, then back without user action
     FaultInjection f;
