@@ -74,17 +74,20 @@ struct Stats {
     std::uint64_t sumI = 0;
     int active = 0;
     int maxIter = 0;
+    int excluded = 0;
+    [[nodiscard]] int count() const { return kTicks - excluded; }
 };
 
-/// Run kTicks measured ticks on a trajectory that visits the barrier (alpha up to 0.085 rad).
-Stats measure(std::uint32_t overheadCounts) {
+/// Run kTicks measured ticks on a trajectory that crosses the barrier (|alpha| up to 0.095 rad,
+/// alpha_max = 0.087 rad), so that the QP is active in some ticks of every CBF mode.
+Stats measure(std::uint32_t overheadCounts, bool excludeTelemetryTicks) {
     Stats s;
     for (int k = 0; k < 5; ++k) { // warm-up: a decimation change sends one telemetry frame first
         hostTick();
     }
     constexpr double kRadPerCount = 6.283185307179586 / 2048.0;
     for (int k = 0; k < kTicks; ++k) {
-        const double alpha = 0.085 * std::sin(6.283185307179586 * k / 400.0);
+        const double alpha = 0.095 * std::sin(6.283185307179586 * k / 400.0);
         g_hal.encoders.pendulum = static_cast<std::int32_t>(std::lround(alpha / kRadPerCount));
         g_hal.encoders.wheel += (k % 3 == 0) ? 1 : 0;
         g_now += g_app->tickPeriodUs();
@@ -96,11 +99,17 @@ Stats measure(std::uint32_t overheadCounts) {
             static_cast<void>(g_hal.injectMessage(hb));
         }
         g_app->poll();
+        g_hal.discardTx(); // replies of poll(); what is queued after tick() is telemetry
         const std::uint32_t before = sysTickNow();
         g_app->tick();
         const std::uint32_t after = sysTickNow();
+        const bool sentTelemetry = g_hal.txQueued() != 0U;
         g_app->poll();
         g_hal.discardTx();
+        if (excludeTelemetryTicks && sentTelemetry) {
+            ++s.excluded; // one telemetry frame every telemetry_decimation ticks
+            continue;
+        }
         const std::uint32_t c = elapsedCounts(before, after);
         const std::uint32_t counts = c > overheadCounts ? c - overheadCounts : 0U;
         const std::uint32_t insns = counts * kInsnsPerCount;
@@ -120,7 +129,7 @@ void report(const char* mode, const char* what, const Stats& s) {
     say(" ");
     say(what);
     say(" insns/tick mean=");
-    sayInt(static_cast<std::int64_t>(s.sumI / kTicks));
+    sayInt(static_cast<std::int64_t>(s.sumI / static_cast<std::uint64_t>(s.count())));
     say(" min=");
     sayInt(s.minI);
     say(" max=");
@@ -128,7 +137,7 @@ void report(const char* mode, const char* what, const Stats& s) {
     say(" (constraint active in ");
     sayInt(s.active);
     say("/");
-    sayInt(kTicks);
+    sayInt(s.count());
     say(" ticks, max QP iterations ");
     sayInt(s.maxIter);
     say(")\n");
@@ -251,10 +260,10 @@ extern "C" int firmwareMain() {
     for (int mode = 0; mode < 3; ++mode) {
         setParam(proto::ParamId::Mode, static_cast<float>(mode));
         setParam(proto::ParamId::TelemetryDecimation, 1000.0f);
-        const Stats step = measure(overhead);
+        const Stats step = measure(overhead, true);
         report(names[mode], "step", step);
         setParam(proto::ParamId::TelemetryDecimation, 1.0f);
-        const Stats withTelemetry = measure(overhead);
+        const Stats withTelemetry = measure(overhead, false);
         report(names[mode], "step+telemetry", withTelemetry);
     }
     if (app.supervisorState() != proto::SupervisorState::Armed) {
