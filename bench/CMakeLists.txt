@@ -14,3 +14,8 @@ target_link_libraries(bench_sim PRIVATE rwp_core_sim benchmark::benchmark
     benchmark::benchmark_main Threads::Threads)
 target_compile_definitions(bench_sim PRIVATE RWP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rwp_set_warnings(bench_sim)
+
+# GUI benchmark (drives the real main window; needs Qt and an X server, e.g. xvfb-run).
+if(RWP_BUILD_QT AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ui/CMakeLists.txt)
+    add_subdirectory(ui)
+endif()
