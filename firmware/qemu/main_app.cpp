@@ -114,8 +114,10 @@ extern "C" int firmwareMain() {
         if (exitAfterUs != 0U && g_virtualUs >= exitAfterUs) {
             return 0;
         }
-        if (g_hal->sinceKickUs() > 1000000U) {
-            qemu::semihostWrite("rwp-fw-qemu: watchdog not kicked for 1 s\n");
+        // Emulated watchdog. Generous (5 s, the Teensy's is 100 ms) because the QEMU process
+        // itself can be descheduled for longer than that on a loaded host.
+        if (g_hal->sinceKickUs() > 5000000U) {
+            qemu::semihostWrite("rwp-fw-qemu: watchdog not kicked for 5 s\n");
             return 4;
         }
         qemu::cm::waitForInterrupt();

@@ -97,8 +97,8 @@ int main(int argc, char** argv) {
         if (options.exitAfterS > 0.0 && virtualS >= options.exitAfterS) {
             break;
         }
-        if (hal.sinceWatchdogKickUs() > 1000000U) {
-            std::fprintf(stderr, "rwp-fw-sil: watchdog not kicked for 1 s, stopping\n");
+        if (hal.sinceWatchdogKickUs() > 5000000U) { // emulated watchdog, see docs/firmware.md
+            std::fprintf(stderr, "rwp-fw-sil: watchdog not kicked for 5 s, stopping\n");
             return 4;
         }
 

@@ -303,10 +303,21 @@ TEST_F(FirmwarePty, FailsafeFiresWithinTimeoutPlusOneTickAndStaysLatched) {
     EXPECT_EQ(rearmed->result, proto::CommandResult::Ok);
 }
 
-/// Arm, then run each mode for 1.5 s; the pendulum must stay up, without faults, within
-/// alphaBound over the last 0.75 s of each mode.
+/// Arm, then run each mode for 1.5 s of firmware time; the pendulum must stay up, without
+/// faults, within alphaBound over the last 0.75 s of each mode.
 void balanceInEveryMode(FirmwarePty& t, FwClient& client, float alphaBound) {
     ASSERT_TRUE(client.handshake(10s));
+    // Tolerate an emulator that is descheduled for a while on a loaded host: the longest link
+    // timeout the table allows (the failsafe itself is tested at the default 200 ms).
+    proto::ParamSetMsg lt;
+    lt.id = static_cast<std::uint16_t>(proto::ParamId::LinkTimeout);
+    lt.token = 399;
+    lt.value = 2.0f;
+    ASSERT_TRUE(client.send(lt));
+    auto ltv = client.waitFor<proto::ParamValueMsg>(
+        2s, [](const proto::ParamValueMsg& v) { return v.token == 399; });
+    ASSERT_TRUE(ltv.has_value());
+    ASSERT_EQ(ltv->status, proto::ParamStatus::Ok);
     const auto armed = armWhenHealthy(client, 400);
     ASSERT_TRUE(armed.has_value());
     ASSERT_EQ(armed->result, proto::CommandResult::Ok);
@@ -323,13 +334,24 @@ void balanceInEveryMode(FirmwarePty& t, FwClient& client, float alphaBound) {
             EXPECT_EQ(ack->result, proto::CommandResult::Ok);
             EXPECT_EQ(ack->mode, ms.mode);
         }
+        // 1.5 s of firmware time (an emulator on a loaded host may run slower than real time).
         client.clearTelemetry();
-        ASSERT_TRUE(client.heartbeatFor(1500ms).has_value());
+        const auto giveUp = rwp::fwtest::Clock::now() + 10s;
         const auto& tel = client.telemetry();
+        while (rwp::fwtest::Clock::now() < giveUp &&
+               (tel.size() < 2 || tel.back().timeUs - tel.front().timeUs < 1500000U)) {
+            client.heartbeatFor(100ms);
+        }
         ASSERT_GT(tel.size(), 20U);
+        ASSERT_GE(tel.back().timeUs - tel.front().timeUs, 1500000U) << "firmware stalled";
+        const std::uint64_t half = tel.front().timeUs + (tel.back().timeUs - tel.front().timeUs) / 2;
+        std::size_t firstHalf = 0;
+        while (tel[firstHalf].timeUs < half) {
+            ++firstHalf;
+        }
         float amax = 0.0f;
         float wmax = 0.0f;
-        for (std::size_t i = tel.size() / 2; i < tel.size(); ++i) {
+        for (std::size_t i = firstHalf; i < tel.size(); ++i) {
             amax = std::fmax(amax, std::fabs(tel[i].alpha));
             wmax = std::fmax(wmax, std::fabs(tel[i].thetaDot));
             EXPECT_EQ(tel[i].supervisorState, proto::SupervisorState::Armed) << "mode " << mode;
@@ -337,7 +359,7 @@ void balanceInEveryMode(FirmwarePty& t, FwClient& client, float alphaBound) {
             EXPECT_EQ(static_cast<int>(tel[i].mode), mode);
         }
         std::printf("mode %d: last %zu samples: |alpha| max %.4f rad, |theta_dot| max %.1f rad/s\n",
-                    mode, tel.size() / 2, static_cast<double>(amax), static_cast<double>(wmax));
+                    mode, tel.size() - firstHalf, static_cast<double>(amax), static_cast<double>(wmax));
         EXPECT_LT(amax, alphaBound) << "mode " << mode;
     }
 }
