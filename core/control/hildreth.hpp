@@ -13,7 +13,8 @@
 ///
 /// Guarantees: no heap, no exceptions, bounded work (maxIterations sweeps of NC rows).
 ///  - Solved: the dual change of the last sweep was <= tol; every row then holds to ~tol.
-///    If u_nom is already feasible it is returned unchanged with iterations = 0.
+///    If u_nom is already feasible it is returned unchanged with iterations = 0 (the scalar
+///    solver then skips the row scaling and reports maxViolation = 0).
 ///  - Infeasible: a zero row with b < 0, or (scalar u) max lower bound > min upper bound.
 ///    For m > 1 inputs inconsistency is not detected exactly; it shows as IterationLimit.
 ///  - NonFinite: NaN/Inf in u_nom, A or b; u = 0.
@@ -79,8 +80,15 @@ template <typename S, int NU, int NC>
     bool valid[static_cast<std::size_t>(NC)]; // row is nonzero (counts for maxViolation)
     bool nominalFeasible = true;
     for (int i = 0; i < NC; ++i) {
-        const S n = A.row(i).norm();
-        const S bi = (n > S(0)) ? b(i) / n : S(0);
+        // |a_i| for a scalar input (no square root: the Cortex-M4 of the Teensy has no FPU).
+        S n;
+        if constexpr (NU == 1) {
+            n = std::fabs(A(i, 0));
+        } else {
+            n = A.row(i).norm();
+        }
+        const bool unit = (n == S(1)); // the input-bound rows: no division needed
+        const S bi = unit ? b(i) : ((n > S(0)) ? b(i) / n : S(0));
         if (!(n > S(0)) || !isFinite(bi)) {
             use[i] = false;
             valid[i] = false;
@@ -93,7 +101,9 @@ template <typename S, int NU, int NC>
         }
         use[i] = true;
         valid[i] = true;
-        An.row(i) = A.row(i) / n;
+        if (!unit) {
+            An.row(i) = A.row(i) / n;
+        }
         bn(i) = bi;
         if (An.row(i).dot(uNom) - bn(i) > S(0)) {
             nominalFeasible = false;
@@ -199,24 +209,122 @@ template <typename S, int NU, int NC>
 }
 
 /// Hildreth's procedure for a scalar input u (the paper's case): min u^2 - 2 u_nom u s.t. a u <= b.
+///
+/// Same method and results as solveHildrethN<S, 1, NC>, written with plain scalars because it runs
+/// every tick on a Cortex-M4 without FPU: with one input every row is a bound on u, the rows are
+/// normalized by |a_i| (a division only where |a_i| != 1), only the tightest upper and lower bound
+/// take part in the Gauss-Seidel sweeps (parallel rows are redundant), and a nominal input that
+/// already satisfies every row is returned after one multiply-compare per row.
 /// @param uNom nominal input [duty]
 /// @param a constraint coefficients (NC rows)
 /// @param b constraint bounds (NC rows)
-/// @param maxIter maximum number of sweeps
-/// @param tol convergence tolerance [units of u]
+/// @param maxIter maximum number of sweeps (>= 1; smaller values are treated as 1)
+/// @param tol convergence tolerance on the dual change per sweep [units of u], > 0
 /// Context: real-time safe (no heap, no exceptions, bounded time).
 template <typename S, int NC>
 [[nodiscard]] QpResult<S> solveHildreth(S uNom, const Eigen::Matrix<S, NC, 1>& a,
                                         const Eigen::Matrix<S, NC, 1>& b, int maxIter, S tol) {
-    Eigen::Matrix<S, 1, 1> un;
-    un(0) = uNom;
-    const QpResultN<S, 1> rn = solveHildrethN<S, 1, NC>(un, a, b, maxIter, tol);
+    static_assert(NC >= 1 && NC <= 32, "fixed sizes: 1 <= NC <= 32");
     QpResult<S> r;
-    r.u = rn.u(0);
-    r.iterations = rn.iterations;
-    r.status = rn.status;
-    r.activeMask = rn.activeMask;
-    r.maxViolation = rn.maxViolation;
+    if (!isFinite(uNom) || !isFinite(tol) || !allFinite(a) || !allFinite(b)) {
+        r.u = S(0);
+        r.status = QpStatus::NonFinite;
+        return r;
+    }
+    // Fast path, the common case at a control tick: u_nom satisfies every row (no division).
+    bool feasible = true;
+    for (int i = 0; i < NC; ++i) {
+        feasible = feasible && (a(i) * uNom <= b(i));
+    }
+    if (feasible) {
+        r.u = uNom;
+        return r; // Solved, iterations 0, no active row, maxViolation reported as 0
+    }
+    if (maxIter < 1) {
+        maxIter = 1;
+    }
+
+    // Each row as a bound: u <= b_i / a_i (a_i > 0) or u >= b_i / a_i (a_i < 0); a zero row is
+    // trivially true (b_i >= 0) or inconsistent (b_i < 0).
+    S lo = -std::numeric_limits<S>::infinity();
+    S hi = std::numeric_limits<S>::infinity();
+    int iLo = -1;
+    int iHi = -1;
+    for (int i = 0; i < NC; ++i) {
+        const S ai = a(i);
+        if (ai == S(0)) {
+            if (b(i) < S(0)) {
+                r.u = uNom;
+                r.status = QpStatus::Infeasible;
+                return r;
+            }
+            continue;
+        }
+        const S bound = (ai == S(1)) ? b(i) : (ai == S(-1)) ? -b(i) : b(i) / ai;
+        if (!isFinite(bound)) { // |a_i| so small that the bound overflows: no effect on u
+            continue;
+        }
+        if (ai > S(0)) {
+            if (bound < hi) {
+                hi = bound;
+                iHi = i;
+            }
+        } else if (bound > lo) {
+            lo = bound;
+            iLo = i;
+        }
+    }
+    if (lo > hi) { // a gap, however small, would make the dual diverge
+        r.u = uNom;
+        r.status = QpStatus::Infeasible;
+        return r;
+    }
+
+    // Projected Gauss-Seidel on the dual of the two normalized rows  u <= hi  and  -u <= -lo:
+    // u = u_nom - (lambda_hi - lambda_lo) / 2, P_ii = 1/2.
+    S u = uNom;
+    S lambdaHi = S(0);
+    S lambdaLo = S(0);
+    bool converged = false;
+    int it = 0;
+    while (it < maxIter) {
+        ++it;
+        S maxDelta = S(0);
+        if (iHi >= 0) {
+            S next = lambdaHi + S(2) * (u - hi);
+            next = next > S(0) ? next : S(0);
+            const S delta = next - lambdaHi;
+            u -= S(0.5) * delta;
+            lambdaHi = next;
+            maxDelta = std::fabs(delta);
+        }
+        if (iLo >= 0) {
+            S next = lambdaLo + S(2) * (lo - u);
+            next = next > S(0) ? next : S(0);
+            const S delta = next - lambdaLo;
+            u += S(0.5) * delta;
+            lambdaLo = next;
+            const S ad = std::fabs(delta);
+            maxDelta = ad > maxDelta ? ad : maxDelta;
+        }
+        if (maxDelta <= tol) {
+            converged = true;
+            break;
+        }
+    }
+    r.u = u;
+    r.iterations = it;
+    r.status = converged ? QpStatus::Solved : QpStatus::IterationLimit;
+    if (iHi >= 0 && lambdaHi > S(0)) {
+        r.activeMask |= (std::uint32_t{1} << static_cast<unsigned>(iHi));
+    }
+    if (iLo >= 0 && lambdaLo > S(0)) {
+        r.activeMask |= (std::uint32_t{1} << static_cast<unsigned>(iLo));
+    }
+    // The tightest bounds carry the largest violation of all rows (in units of u).
+    const S vHi = (iHi >= 0) ? u - hi : -std::numeric_limits<S>::infinity();
+    const S vLo = (iLo >= 0) ? lo - u : -std::numeric_limits<S>::infinity();
+    r.maxViolation = vHi > vLo ? vHi : vLo;
     return r;
 }
 

@@ -169,10 +169,12 @@ public:
         const S am = m_cfg.alphaMax;
         CbfRow<S> row;
         row.barrier = c1 * (am * am - x(0) * x(0) - m_cfg.c2 * x(1) * x(1)); // eq. (32)
-        Vec3<S> grad;
-        grad << S(-2) * c1 * x(0), S(-2) * c1 * m_cfg.c2 * x(1), S(0);
-        const S lfh = grad.dot(m_cfg.A * x); // L_f h with f(x) = A x
-        const S lgh = grad.dot(m_cfg.B);     // L_g h with g(x) = B
+        // grad h = [-2 c1 alpha, -2 c1 c2 alpha_dot, 0]: only the first two rows of A and B
+        // enter the Lie derivatives (spelled out: every flop counts on a soft-float MCU).
+        const S g0 = S(-2) * c1 * x(0);
+        const S g1 = S(-2) * c1 * m_cfg.c2 * x(1);
+        const S lfh = g0 * m_cfg.A.row(0).dot(x) + g1 * m_cfg.A.row(1).dot(x); // L_f h, f = A x
+        const S lgh = g0 * m_cfg.B(0) + g1 * m_cfg.B(1);                       // L_g h, g = B
         row.a = -lgh;                        // eq. (19)
         row.b = lfh + m_cfg.gamma * row.barrier;
         return row;

@@ -10,6 +10,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <type_traits>
 
 namespace rwp::control {
 
@@ -67,12 +69,26 @@ enum class QpStatus : std::uint8_t {
 }
 
 /// True when v is neither NaN nor +-Inf.
-template <typename S> [[nodiscard]] inline bool isFinite(S v) { return std::isfinite(v); }
+/// Tests the exponent bits directly: on a soft-float MCU std::isfinite costs two library calls,
+/// this costs a few integer instructions (and is exact for every IEEE-754 value).
+template <typename S> [[nodiscard]] inline bool isFinite(S v) {
+    if constexpr (std::is_same_v<S, float> && sizeof(float) == 4) {
+        std::uint32_t bits = 0;
+        std::memcpy(&bits, &v, sizeof bits);
+        return (bits & 0x7F800000u) != 0x7F800000u;
+    } else if constexpr (std::is_same_v<S, double> && sizeof(double) == 8) {
+        std::uint64_t bits = 0;
+        std::memcpy(&bits, &v, sizeof bits);
+        return (bits & 0x7FF0000000000000ull) != 0x7FF0000000000000ull;
+    } else {
+        return std::isfinite(v);
+    }
+}
 
 /// True when every entry of m is finite.
 template <typename Derived> [[nodiscard]] inline bool allFinite(const Eigen::MatrixBase<Derived>& m) {
     for (Eigen::Index i = 0; i < m.size(); ++i) {
-        if (!std::isfinite(m.coeff(i))) {
+        if (!isFinite(m.coeff(i))) {
             return false;
         }
     }
