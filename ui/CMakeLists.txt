@@ -1,0 +1,22 @@
+# ui/: the rwpbench main window and its widgets (Qt Widgets + QCustomPlot).
+# Dependencies strictly downward: ui -> device -> core. Never QSerialPort here.
+set(CMAKE_AUTOMOC ON)
+set(CMAKE_AUTORCC ON)
+
+# SVG export needs Qt Svg (Debian: qt6-svg-dev); without it PNG and PDF remain.
+find_package(Qt6 QUIET COMPONENTS Svg)
+
+file(GLOB RWP_UI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB RWP_UI_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp)
+add_library(rwp_ui STATIC ${RWP_UI_SOURCES} ${RWP_UI_HEADERS}
+    ${PROJECT_SOURCE_DIR}/resources/rwpbench.qrc)
+target_include_directories(rwp_ui PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rwp_ui PUBLIC Qt6::Widgets Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6
+    rwp_device rwp_core_design)
+if(TARGET Qt6::Svg)
+    target_link_libraries(rwp_ui PUBLIC Qt6::Svg)
+    target_compile_definitions(rwp_ui PRIVATE RWP_HAVE_QT_SVG=1)
+endif()
+target_compile_definitions(rwp_ui PRIVATE RWP_APP_VERSION="${PROJECT_VERSION}")
+rwp_set_warnings(rwp_ui)
+add_library(rwp::ui ALIAS rwp_ui)

@@ -1,0 +1,553 @@
+#include "ui/control_panel.hpp"
+
+#include "core/design/pendulum_design.hpp"
+#include "core/model/paper.hpp"
+#include "ui/plain_words.hpp"
+
+#include <QButtonGroup>
+#include <QComboBox>
+#include <QFormLayout>
+#include <QGridLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QRadioButton>
+#include <QSettings>
+#include <QToolButton>
+#include <QVBoxLayout>
+
+#include <cmath>
+
+namespace rwp::ui {
+
+namespace {
+
+using protocol::ParamId;
+
+QLineEdit* weightEdit(QWidget* parent, double v, const QString& tip) {
+    auto* e = new QLineEdit(formatValue(v), parent);
+    e->setAlignment(Qt::AlignRight | Qt::AlignVCenter);
+    e->setToolTip(tip);
+    e->setMinimumWidth(50);
+    return e;
+}
+
+} // namespace
+
+ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
+    setObjectName(QStringLiteral("controlPanel"));
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(6, 4, 6, 6);
+    layout->setSpacing(2);
+
+    // Presets.
+    auto* presetRow = new QHBoxLayout;
+    presetRow->addWidget(new QLabel(QStringLiteral("Preset"), this));
+    m_presetCombo = new QComboBox(this);
+    m_presetCombo->setObjectName(QStringLiteral("presetCombo"));
+    m_presets = paperPresets();
+    for (int i = 0; i < m_presets.size(); ++i) {
+        m_presetCombo->addItem(m_presets[i].name);
+        m_presetCombo->setItemData(i, m_presets[i].description, Qt::ToolTipRole);
+    }
+    auto* load = new QPushButton(QStringLiteral("Load"), this);
+    load->setObjectName(QStringLiteral("loadPreset"));
+    load->setToolTip(QStringLiteral("Fill the fields with the preset (shown as edits; nothing is sent)"));
+    auto* applyAllButton = new QPushButton(QStringLiteral("Apply all"), this);
+    applyAllButton->setObjectName(QStringLiteral("applyAll"));
+    applyAllButton->setToolTip(QStringLiteral("Send every edited group, the selected mode and the reference (Ctrl+Return)"));
+    presetRow->addWidget(m_presetCombo, 1);
+    presetRow->addWidget(load);
+    presetRow->addWidget(applyAllButton);
+    layout->addLayout(presetRow);
+    connect(load, &QPushButton::clicked, this, [this] { (void)loadPreset(m_presetCombo->currentText()); });
+    connect(applyAllButton, &QPushButton::clicked, this, &ControlPanel::applyAll);
+
+    auto* legend = new QLabel(
+        QStringLiteral("<span style='background:#fff3c4'>&nbsp;edited&nbsp;</span> "
+                       "<span style='background:#e1f0ff'>&nbsp;waiting&nbsp;</span> "
+                       "<span style='background:#ffd6d6'>&nbsp;invalid&nbsp;</span> "
+                       "<span style='border:1px solid #c62828'>&nbsp;refused&nbsp;</span> "
+                       "white = in force"),
+        this);
+    legend->setObjectName(QStringLiteral("fieldLegend"));
+    QFont lf = legend->font();
+    lf.setPointSizeF(lf.pointSizeF() * 0.88);
+    legend->setFont(lf);
+    layout->addWidget(legend);
+
+    // Mode.
+    auto* modeBox = new QGroupBox(QStringLiteral("Control mode"), this);
+    auto* modeLayout = new QVBoxLayout(modeBox);
+    modeLayout->setContentsMargins(8, 6, 8, 6);
+    modeLayout->setSpacing(2);
+    m_modeGroup = new QButtonGroup(this);
+    const std::array<protocol::ControlMode, 3> modes = {protocol::ControlMode::LqrOnly,
+                                                        protocol::ControlMode::LqrContinuousCbf,
+                                                        protocol::ControlMode::LqrDiscreteCbf};
+    auto* modeRow = new QHBoxLayout;
+    for (std::size_t i = 0; i < modes.size(); ++i) {
+        const QString text = i == 0 ? QStringLiteral("LQR only")
+                             : i == 1 ? QStringLiteral("+ continuous CBF")
+                                      : QStringLiteral("+ discrete CBF");
+        auto* b = new QRadioButton(text, modeBox);
+        b->setObjectName(QStringLiteral("mode%1").arg(i));
+        b->setToolTip(QStringLiteral("%1 (Alt+%2): switches at once while running").arg(modeText(modes[i])).arg(i + 1));
+        m_modeGroup->addButton(b, static_cast<int>(i));
+        m_modeButtons[i] = b;
+        modeRow->addWidget(b);
+    }
+    modeRow->addStretch(1);
+    modeLayout->addLayout(modeRow);
+    m_modeLabel = new QLabel(QStringLiteral("in force: unknown"), modeBox);
+    m_modeLabel->setObjectName(QStringLiteral("modeLabel"));
+    modeLayout->addWidget(m_modeLabel);
+    layout->addWidget(modeBox);
+    connect(m_modeGroup, &QButtonGroup::idClicked, this, [this](int id) {
+        (void)requestMode(static_cast<protocol::ControlMode>(id));
+    });
+
+    // Safety filter.
+    m_cbf = new ParamGroupBox(QStringLiteral("Safety filter (CBF)"),
+                              {ParamId::Gamma, ParamId::C1, ParamId::C2, ParamId::AlphaMax,
+                               ParamId::GammaD, ParamId::CbfStartDelay},
+                              this);
+    m_cbf->setObjectName(QStringLiteral("cbfGroup"));
+    layout->addWidget(m_cbf);
+
+    // Gains.
+    m_gains = new ParamGroupBox(QStringLiteral("Gains"),
+                                {ParamId::K1, ParamId::K2, ParamId::K3, ParamId::KRef, ParamId::Kd1,
+                                 ParamId::Kd2, ParamId::Kd3, ParamId::KdRef},
+                                this);
+    m_gains->setObjectName(QStringLiteral("gainsGroup"));
+    m_gains->form()->insertRow(0, buildGainDesigner());
+    layout->addWidget(m_gains);
+
+    // Reference.
+    m_reference = new ReferenceEditor(this);
+    layout->addWidget(m_reference);
+
+    // Timing.
+    m_timing = new ParamGroupBox(QStringLiteral("Timing"),
+                                 {ParamId::ControlPeriod, ParamId::Ts, ParamId::TelemetryDecimation},
+                                 this);
+    m_timing->setObjectName(QStringLiteral("timingGroup"));
+    layout->addWidget(m_timing);
+
+    // Advanced (folded).
+    auto* advToggle = new QToolButton(this);
+    advToggle->setText(QStringLiteral("Limits and QP"));
+    advToggle->setCheckable(true);
+    advToggle->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+    advToggle->setArrowType(Qt::RightArrow);
+    advToggle->setAutoRaise(true);
+    layout->addWidget(advToggle);
+    m_advanced = new ParamGroupBox(QStringLiteral("Limits and QP"),
+                                   {ParamId::UMax, ParamId::DeadZoneComp, ParamId::FallenAlpha,
+                                    ParamId::WheelOverspeed, ParamId::LinkTimeout,
+                                    ParamId::QpMaxIterations, ParamId::QpTolerance},
+                                   this);
+    m_advanced->setObjectName(QStringLiteral("advancedGroup"));
+    m_advanced->setVisible(false);
+    layout->addWidget(m_advanced);
+    connect(advToggle, &QToolButton::toggled, this, [this, advToggle](bool on) {
+        m_advanced->setVisible(on);
+        advToggle->setArrowType(on ? Qt::DownArrow : Qt::RightArrow);
+    });
+    layout->addStretch(1);
+
+    for (ParamGroupBox* g : {m_cbf, m_gains, m_timing, m_advanced}) {
+        connect(g, &ParamGroupBox::applyFinished, this, [this, g](bool ok, const QString& text) {
+            emit message(QStringLiteral("%1: %2").arg(g->title(), text), !ok);
+        });
+    }
+    updateModeButtons();
+}
+
+QWidget* ControlPanel::buildGainDesigner() {
+    auto* w = new QWidget(this);
+    auto* v = new QVBoxLayout(w);
+    v->setContentsMargins(0, 0, 0, 4);
+    v->setSpacing(2);
+    auto* choice = new QHBoxLayout;
+    m_gainsPrinted = new QRadioButton(QStringLiteral("as printed (eqs. 30, 35)"), w);
+    m_gainsPrinted->setObjectName(QStringLiteral("gainsPrinted"));
+    m_gainsDesigned = new QRadioButton(QStringLiteral("designed from Q, R"), w);
+    m_gainsDesigned->setObjectName(QStringLiteral("gainsDesigned"));
+    m_gainsPrinted->setChecked(true);
+    choice->addWidget(m_gainsPrinted);
+    choice->addWidget(m_gainsDesigned);
+    choice->addStretch(1);
+    v->addLayout(choice);
+
+    auto* grid = new QGridLayout;
+    grid->setHorizontalSpacing(4);
+    grid->setVerticalSpacing(2);
+    namespace p = model::paper;
+    grid->addWidget(new QLabel(QStringLiteral("diag Q, R"), w), 0, 0);
+    grid->addWidget(new QLabel(QStringLiteral("diag Qd, Rd"), w), 1, 0);
+    const char* names[] = {"Q11 (alpha)", "Q22 (alpha_dot)", "Q33 (theta_dot)", "R"};
+    for (int i = 0; i < 4; ++i) {
+        const double q = i < 3 ? p::kQ[i] : p::kR;
+        const double qd = i < 3 ? p::kQd[i] : p::kRd;
+        m_q[static_cast<std::size_t>(i)] = weightEdit(w, q, QStringLiteral("continuous %1, eq. (29); > 0").arg(QString::fromLatin1(names[i])));
+        m_qd[static_cast<std::size_t>(i)] = weightEdit(w, qd, QStringLiteral("discrete %1, eq. (34); > 0").arg(QString::fromLatin1(names[i])));
+        m_q[static_cast<std::size_t>(i)]->setObjectName(QStringLiteral("designQ%1").arg(i));
+        m_qd[static_cast<std::size_t>(i)]->setObjectName(QStringLiteral("designQd%1").arg(i));
+        grid->addWidget(m_q[static_cast<std::size_t>(i)], 0, i + 1);
+        grid->addWidget(m_qd[static_cast<std::size_t>(i)], 1, i + 1);
+    }
+    v->addLayout(grid);
+    auto* row = new QHBoxLayout;
+    m_designLabel = new QLabel(w);
+    m_designLabel->setObjectName(QStringLiteral("designLabel"));
+    m_designLabel->setWordWrap(true);
+    m_designLabel->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    auto* design = new QPushButton(QStringLiteral("Fill gains"), w);
+    design->setObjectName(QStringLiteral("designGains"));
+    design->setToolTip(QStringLiteral("Compute K (CARE) and K_d (DARE at Ts) from the weights, or take the printed gains, and show them as edits"));
+    row->addWidget(m_designLabel, 1);
+    row->addWidget(design, 0, Qt::AlignTop);
+    v->addLayout(row);
+    auto enableWeights = [this] {
+        for (QLineEdit* e : m_q) e->setEnabled(m_gainsDesigned->isChecked());
+        for (QLineEdit* e : m_qd) e->setEnabled(m_gainsDesigned->isChecked());
+    };
+    connect(m_gainsDesigned, &QRadioButton::toggled, this, enableWeights);
+    enableWeights();
+    connect(design, &QPushButton::clicked, this, [this] { (void)designGains(); });
+    return w;
+}
+
+bool ControlPanel::designGains() {
+    Eigen::RowVector3d K;
+    Eigen::RowVector3d Kd;
+    if (m_gainsPrinted->isChecked()) {
+        K = design::paperK();
+        Kd = design::paperKd();
+    } else {
+        design::PendulumDesignInputs in;
+        double q[4];
+        double qd[4];
+        for (int i = 0; i < 4; ++i) {
+            if (!parseValue(m_q[static_cast<std::size_t>(i)]->text(), &q[i]) || !(q[i] > 0.0) ||
+                !parseValue(m_qd[static_cast<std::size_t>(i)]->text(), &qd[i]) || !(qd[i] > 0.0)) {
+                m_designLabel->setText(QStringLiteral("<span style='color:#b71c1c'>weights must be numbers > 0</span>"));
+                return false;
+            }
+        }
+        in.Q = Eigen::Vector3d(q[0], q[1], q[2]).asDiagonal();
+        in.R = q[3];
+        in.Qd = Eigen::Vector3d(qd[0], qd[1], qd[2]).asDiagonal();
+        in.Rd = qd[3];
+        const ParamField* ts = field(ParamId::Ts);
+        const std::optional<float> tsTyped = ts != nullptr ? ts->typedValue() : std::nullopt;
+        in.Ts = tsTyped ? static_cast<double>(*tsTyped) : static_cast<double>(valueInForce(ParamId::Ts));
+        try {
+            const design::PendulumDesign d = design::designPendulum(in);
+            K = d.K;
+            Kd = d.Kd;
+        } catch (const std::exception& e) {
+            m_designLabel->setText(QStringLiteral("<span style='color:#b71c1c'>design failed: %1</span>")
+                                       .arg(QString::fromUtf8(e.what()).toHtmlEscaped()));
+            return false;
+        }
+    }
+    const ParamId ids[] = {ParamId::K1, ParamId::K2, ParamId::K3};
+    const ParamId dids[] = {ParamId::Kd1, ParamId::Kd2, ParamId::Kd3};
+    for (int i = 0; i < 3; ++i) {
+        field(ids[i])->propose(static_cast<float>(K(i)));
+        field(dids[i])->propose(static_cast<float>(Kd(i)));
+    }
+    field(ParamId::KRef)->propose(static_cast<float>(K(0)));   // eq. (31): k1 = K1
+    field(ParamId::KdRef)->propose(static_cast<float>(Kd(0))); // eq. (36): kd1 = Kd1
+    m_designLabel->setText(QStringLiteral("K = [%1, %2, %3]<br>K<sub>d</sub> = [%4, %5, %6]")
+                               .arg(K(0), 0, 'f', 4).arg(K(1), 0, 'f', 4).arg(K(2), 0, 'f', 4)
+                               .arg(Kd(0), 0, 'f', 4).arg(Kd(1), 0, 'f', 4).arg(Kd(2), 0, 'f', 4));
+    return true;
+}
+
+void ControlPanel::setLink(device::Link* link) {
+    for (const QMetaObject::Connection& c : m_conns) {
+        disconnect(c);
+    }
+    m_conns.clear();
+    m_link = link;
+    m_modeRequest = 0;
+    m_modeKnown = false;
+    for (ParamGroupBox* g : {m_cbf, m_gains, m_timing, m_advanced}) {
+        g->setLink(link);
+    }
+    m_reference->setLink(link);
+    if (link != nullptr) {
+        m_conns << connect(link, &device::Link::paramValueChanged, this, &ControlPanel::onParamValueChanged);
+        m_conns << connect(link, &device::Link::commandFinished, this, &ControlPanel::onCommandFinished);
+        const device::ParamTable t = link->paramValues();
+        for (std::size_t i = 0; i < protocol::kParamCount; ++i) {
+            if (t.known[i]) {
+                onParamValueChanged(static_cast<std::uint16_t>(protocol::kParamTable[i].id), t.values[i], -1.0);
+            }
+        }
+    }
+    updateModeButtons();
+}
+
+void ControlPanel::setAngleUnit(AngleUnit u) {
+    m_unit = u;
+    for (ParamGroupBox* g : {m_cbf, m_gains, m_timing, m_advanced}) {
+        g->setAngleUnit(u);
+    }
+    m_reference->setAngleUnit(u);
+}
+
+ParamField* ControlPanel::field(protocol::ParamId id) const {
+    for (ParamGroupBox* g : {m_cbf, m_gains, m_timing, m_advanced}) {
+        if (ParamField* f = g->field(id)) {
+            return f;
+        }
+    }
+    return nullptr;
+}
+
+float ControlPanel::valueInForce(protocol::ParamId id) const {
+    if (const ParamField* f = field(id)) {
+        if (f->inForce()) {
+            return *f->inForce();
+        }
+    }
+    if (!(m_link == nullptr)) {
+        if (const std::optional<float> v = m_link->paramValues().value(id)) {
+            return *v;
+        }
+    }
+    const protocol::ParamInfo* info = protocol::findParam(id);
+    return info != nullptr ? info->defaultValue : 0.0f;
+}
+
+QRadioButton* ControlPanel::modeButton(protocol::ControlMode m) const {
+    const auto i = static_cast<std::size_t>(m);
+    return i < m_modeButtons.size() ? m_modeButtons[i] : nullptr;
+}
+
+void ControlPanel::onParamValueChanged(std::uint16_t id, float value, double /*t_s*/) {
+    const auto pid = static_cast<ParamId>(id);
+    if (pid == ParamId::Mode) {
+        noteMode(static_cast<protocol::ControlMode>(static_cast<int>(std::lround(value))));
+    }
+    if (ParamField* f = field(pid)) {
+        f->setInForce(value);
+    }
+    emit paramInForce(pid, value);
+}
+
+void ControlPanel::noteMode(protocol::ControlMode mode) {
+    if (m_modeKnown && mode == m_modeInForce) {
+        return;
+    }
+    m_modeKnown = true;
+    m_modeInForce = mode;
+    updateModeButtons();
+}
+
+void ControlPanel::updateModeButtons() {
+    const bool haveLink = !(m_link == nullptr);
+    for (QRadioButton* b : m_modeButtons) {
+        b->setEnabled(haveLink && m_modeRequest == 0);
+    }
+    if (m_modeRequest != 0) {
+        return;
+    }
+    if (m_modeProposed) {
+        m_modeLabel->setText(QStringLiteral("<span style='background:#fff3c4'>&nbsp;preset mode selected, not applied&nbsp;</span> in force: %1")
+                                 .arg(m_modeKnown ? modeText(m_modeInForce) : QStringLiteral("unknown")));
+        return;
+    }
+    if (m_modeKnown) {
+        m_modeButtons[static_cast<std::size_t>(m_modeInForce)]->setChecked(true);
+        m_modeLabel->setText(QStringLiteral("in force: <b>%1</b>").arg(modeText(m_modeInForce)));
+    } else {
+        m_modeLabel->setText(QStringLiteral("in force: unknown"));
+    }
+}
+
+bool ControlPanel::requestMode(protocol::ControlMode mode) {
+    if ((m_link == nullptr)) {
+        return false;
+    }
+    m_modeProposed = false;
+    m_modeButtons[static_cast<std::size_t>(mode)]->setChecked(true);
+    m_modeRequest = m_link->setMode(mode);
+    m_modeLabel->setText(QStringLiteral("<span style='background:#e1f0ff'>&nbsp;switching to %1...&nbsp;</span>").arg(modeText(mode)));
+    for (QRadioButton* b : m_modeButtons) {
+        b->setEnabled(false);
+    }
+    return true;
+}
+
+void ControlPanel::onCommandFinished(std::uint32_t id, const device::CommandOutcome& o) {
+    if (id != 0 && id == m_seqRequest && !(m_link == nullptr)) {
+        if (!o.ok()) {
+            m_seqStep = 0;
+            m_seqRequest = 0;
+            m_modeRequest = 0;
+            updateModeButtons();
+            emit message(QStringLiteral("mode switch stopped: %1 refused: %2")
+                             .arg(QString::fromLatin1(device::toString(o.command)), o.message), true);
+            return;
+        }
+        if (m_seqStep == 1) { // disarmed: switch
+            m_seqStep = 2;
+            m_seqRequest = m_link->setMode(m_seqMode);
+        } else if (m_seqStep == 2) { // switched: arm again
+            m_modeKnown = true;
+            m_modeInForce = o.mode;
+            m_seqStep = 3;
+            m_seqRequest = m_link->arm();
+        } else {
+            m_seqStep = 0;
+            m_seqRequest = 0;
+            m_modeRequest = 0;
+            emit message(QStringLiteral("mode: %1 (disarmed, switched, armed again)").arg(modeText(m_modeInForce)), false);
+            updateModeButtons();
+        }
+        return;
+    }
+    if (id == 0 || id != m_modeRequest) {
+        return;
+    }
+    if (!o.ok() && !o.timedOut && o.result == protocol::CommandResult::NotAllowedInState &&
+        o.state == protocol::SupervisorState::Armed && m_rearmPolicy != RearmPolicy::Never) {
+        const auto wanted = static_cast<protocol::ControlMode>(m_modeGroup->checkedId() >= 0 ? m_modeGroup->checkedId() : 0);
+        bool go = m_rearmPolicy == RearmPolicy::Always;
+        if (!go) {
+            go = QMessageBox::question(
+                     this, QStringLiteral("Switch mode"),
+                     QStringLiteral("%1 runs at another control period. The controller changes its period only "
+                                    "while disarmed.\n\nDisarm, switch and arm again? The motor is off for the few "
+                                    "milliseconds this takes.")
+                         .arg(modeText(wanted)),
+                     QMessageBox::Yes | QMessageBox::No, QMessageBox::No) == QMessageBox::Yes;
+        }
+        if (go && !(m_link == nullptr)) {
+            m_seqMode = wanted;
+            m_seqStep = 1;
+            m_seqRequest = m_link->disarm();
+            m_modeLabel->setText(QStringLiteral("<span style='background:#e1f0ff'>&nbsp;disarm, switch to %1, arm...&nbsp;</span>")
+                                     .arg(modeText(wanted)));
+            return;
+        }
+    }
+    m_modeRequest = 0;
+    if (o.ok()) {
+        m_modeKnown = true;
+        m_modeInForce = o.mode;
+        emit message(QStringLiteral("mode: %1").arg(modeText(o.mode)), false);
+        updateModeButtons();
+    } else {
+        updateModeButtons();
+        m_modeLabel->setText(m_modeLabel->text() +
+                             QStringLiteral("<br><span style='color:#b71c1c'>refused: %1</span>").arg(o.message.toHtmlEscaped()));
+        emit message(QStringLiteral("mode refused: %1").arg(o.message), true);
+    }
+}
+
+bool ControlPanel::loadPreset(const QString& name) {
+    for (const Preset& p : m_presets) {
+        if (p.name != name) {
+            continue;
+        }
+        for (const auto& [id, value] : p.values) {
+            if (ParamField* f = field(id)) {
+                f->propose(value);
+            }
+        }
+        m_reference->setProgram(p.reference);
+        m_referenceProposed = true;
+        m_modeProposed = p.mode != m_modeInForce || !m_modeKnown;
+        m_modeButtons[static_cast<std::size_t>(p.mode)]->setChecked(true);
+        m_gainsPrinted->setChecked(true);
+        m_presetCombo->setCurrentText(name);
+        updateModeButtons();
+        emit message(QStringLiteral("preset %1 loaded: review, then Apply all").arg(name), false);
+        return true;
+    }
+    return false;
+}
+
+void ControlPanel::applyAll() {
+    if ((m_link == nullptr)) {
+        emit message(QStringLiteral("not connected"), true);
+        return;
+    }
+    for (ParamGroupBox* g : {m_cbf, m_gains, m_timing, m_advanced}) {
+        if (g->canApply()) {
+            (void)g->apply();
+        }
+    }
+    const int checked = m_modeGroup->checkedId();
+    if (checked >= 0 && (m_modeProposed || !m_modeKnown || checked != static_cast<int>(m_modeInForce))) {
+        (void)requestMode(static_cast<protocol::ControlMode>(checked));
+    }
+    if (m_referenceProposed) {
+        m_referenceProposed = false;
+        (void)m_reference->send();
+    }
+}
+
+void ControlPanel::saveSettings(QSettings& s) const {
+    s.beginGroup(QStringLiteral("params"));
+    for (const protocol::ParamInfo& info : protocol::kParamTable) {
+        if (const ParamField* f = field(info.id)) {
+            if (f->inForce()) {
+                s.setValue(QString::fromLatin1(info.name), static_cast<double>(*f->inForce()));
+            }
+        }
+    }
+    s.endGroup();
+    s.beginGroup(QStringLiteral("design"));
+    for (std::size_t i = 0; i < m_q.size(); ++i) {
+        s.setValue(QStringLiteral("q%1").arg(i), m_q[i]->text());
+        s.setValue(QStringLiteral("qd%1").arg(i), m_qd[i]->text());
+    }
+    s.setValue(QStringLiteral("designed"), m_gainsDesigned->isChecked());
+    s.endGroup();
+    if (m_modeKnown) {
+        s.setValue(QStringLiteral("params/mode_in_force"), static_cast<int>(m_modeInForce));
+    }
+}
+
+bool ControlPanel::restoreLastParameterSet(QSettings& s) {
+    bool any = false;
+    s.beginGroup(QStringLiteral("params"));
+    for (const protocol::ParamInfo& info : protocol::kParamTable) {
+        const QString key = QString::fromLatin1(info.name);
+        if (!s.contains(key)) {
+            continue;
+        }
+        if (ParamField* f = field(info.id)) {
+            f->propose(static_cast<float>(s.value(key).toDouble()));
+            any = true;
+        }
+    }
+    s.endGroup();
+    return any;
+}
+
+void ControlPanel::restoreDesignWeights(QSettings& s) {
+    s.beginGroup(QStringLiteral("design"));
+    for (std::size_t i = 0; i < m_q.size(); ++i) {
+        if (s.contains(QStringLiteral("q%1").arg(i))) {
+            m_q[i]->setText(s.value(QStringLiteral("q%1").arg(i)).toString());
+            m_qd[i]->setText(s.value(QStringLiteral("qd%1").arg(i)).toString());
+        }
+    }
+    if (s.value(QStringLiteral("designed"), false).toBool()) {
+        m_gainsDesigned->setChecked(true);
+    }
+    s.endGroup();
+}
+
+} // namespace rwp::ui

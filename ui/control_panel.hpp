@@ -1,0 +1,122 @@
+#pragma once
+/// The control panel: presets, the control mode (switchable live), the safety-filter
+/// parameters, the gains (designed from Q, R with K shown, or as printed), timing, the
+/// reference program and the advanced limits. Every value goes through a ParamField
+/// (validated as typed, edited / pending / applied / refused visibly different) and is applied
+/// per group with the firmware's readback deciding.
+
+#include "core/protocol/faults.hpp"
+#include "device/link.hpp"
+#include "ui/param_field.hpp"
+#include "ui/param_group_box.hpp"
+#include "ui/presets.hpp"
+#include "ui/reference_editor.hpp"
+#include "ui/units.hpp"
+
+#include <QPointer>
+#include <QWidget>
+
+#include <array>
+#include <cstdint>
+
+class QButtonGroup;
+class QComboBox;
+class QLabel;
+class QLineEdit;
+class QPushButton;
+class QRadioButton;
+class QSettings;
+
+namespace rwp::ui {
+
+class ControlPanel final : public QWidget {
+    Q_OBJECT
+public:
+    explicit ControlPanel(QWidget* parent = nullptr);
+
+    void setLink(device::Link* link);
+    void setAngleUnit(AngleUnit u);
+
+    [[nodiscard]] ParamField* field(protocol::ParamId id) const;
+    [[nodiscard]] ParamGroupBox* cbfGroup() const { return m_cbf; }
+    [[nodiscard]] ParamGroupBox* gainsGroup() const { return m_gains; }
+    [[nodiscard]] ParamGroupBox* timingGroup() const { return m_timing; }
+    [[nodiscard]] ParamGroupBox* advancedGroup() const { return m_advanced; }
+    [[nodiscard]] ReferenceEditor* referenceEditor() const { return m_reference; }
+    [[nodiscard]] QRadioButton* modeButton(protocol::ControlMode m) const;
+    [[nodiscard]] QLabel* modeLabel() const { return m_modeLabel; }
+    [[nodiscard]] QComboBox* presetCombo() const { return m_presetCombo; }
+
+    /// Mode in force (telemetry / readback).
+    [[nodiscard]] protocol::ControlMode modeInForce() const { return m_modeInForce; }
+    /// Parameter in force [table unit] or the table default when unknown.
+    [[nodiscard]] float valueInForce(protocol::ParamId id) const;
+
+    /// Telemetry told us the current mode (called with each refresh).
+    void noteMode(protocol::ControlMode mode);
+
+    /// Save the parameter set in force, the reference and the design weights.
+    void saveSettings(QSettings& s) const;
+    /// Propose the saved parameter set (shown as edits, not sent). @return false if none
+    bool restoreLastParameterSet(QSettings& s);
+    void restoreDesignWeights(QSettings& s);
+
+    /// What to do when the firmware refuses a mode switch because it changes the control period
+    /// while armed (continuous 1 kHz <-> discrete Ts): ask, always or never disarm, switch and
+    /// re-arm (the motor is off for the few milliseconds the three commands take).
+    enum class RearmPolicy { Ask, Always, Never };
+    void setRearmPolicy(RearmPolicy p) { m_rearmPolicy = p; }
+
+public slots:
+    /// Switch the mode live. @return false if there is no link
+    bool requestMode(protocol::ControlMode mode);
+    /// Propose a preset's values, select its mode radio (not sent) and load its reference.
+    bool loadPreset(const QString& name);
+    /// Apply every group with edits, the preset's mode and its reference.
+    void applyAll();
+    /// Fill the gain fields from the design of Q, R (or the printed gains).
+    bool designGains();
+
+signals:
+    /// A parameter in force changed (readback) [table unit].
+    void paramInForce(protocol::ParamId id, float value);
+    /// A message for the log / status bar.
+    void message(const QString& text, bool error);
+
+private:
+    void onParamValueChanged(std::uint16_t id, float value, double t_s);
+    void onCommandFinished(std::uint32_t id, const device::CommandOutcome& o);
+    void updateModeButtons();
+    QWidget* buildGainDesigner();
+
+    device::Link* m_link = nullptr; ///< not owned (the main window owns it)
+    QVector<QMetaObject::Connection> m_conns;
+    AngleUnit m_unit = AngleUnit::Radian;
+    QComboBox* m_presetCombo = nullptr;
+    QVector<Preset> m_presets;
+    QButtonGroup* m_modeGroup = nullptr;
+    std::array<QRadioButton*, 3> m_modeButtons{};
+    QLabel* m_modeLabel = nullptr;
+    protocol::ControlMode m_modeInForce = protocol::ControlMode::LqrOnly;
+    bool m_modeKnown = false;
+    std::uint32_t m_modeRequest = 0;
+    bool m_modeProposed = false;
+    RearmPolicy m_rearmPolicy = RearmPolicy::Ask;
+    /// disarm -> set mode -> arm sequence after a refusal: step 0 idle, 1 disarm, 2 mode, 3 arm
+    int m_seqStep = 0;
+    std::uint32_t m_seqRequest = 0;
+    protocol::ControlMode m_seqMode = protocol::ControlMode::LqrOnly;
+    ParamGroupBox* m_cbf = nullptr;
+    ParamGroupBox* m_gains = nullptr;
+    ParamGroupBox* m_timing = nullptr;
+    ParamGroupBox* m_advanced = nullptr;
+    ReferenceEditor* m_reference = nullptr;
+    bool m_referenceProposed = false;
+    QRadioButton* m_gainsPrinted = nullptr;
+    QRadioButton* m_gainsDesigned = nullptr;
+    std::array<QLineEdit*, 4> m_q{};  ///< Q11, Q22, Q33, R
+    std::array<QLineEdit*, 4> m_qd{}; ///< Qd11, Qd22, Qd33, Rd
+    QLabel* m_designLabel = nullptr;
+};
+
+} // namespace rwp::ui

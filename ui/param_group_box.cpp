@@ -1,0 +1,227 @@
+#include "ui/param_group_box.hpp"
+
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QPushButton>
+
+namespace rwp::ui {
+
+ParamGroupBox::ParamGroupBox(const QString& title, const QVector<protocol::ParamId>& ids,
+                             QWidget* parent)
+    : QGroupBox(title, parent) {
+    auto* outer = new QVBoxLayout(this);
+    outer->setContentsMargins(8, 8, 8, 6);
+    outer->setSpacing(4);
+    m_form = new QFormLayout;
+    m_form->setLabelAlignment(Qt::AlignRight | Qt::AlignVCenter);
+    m_form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+    m_form->setHorizontalSpacing(8);
+    m_form->setVerticalSpacing(3);
+    outer->addLayout(m_form);
+    for (protocol::ParamId id : ids) {
+        const protocol::ParamInfo* info = protocol::findParam(id);
+        if (info == nullptr) {
+            continue;
+        }
+        auto* f = new ParamField(*info, this);
+        m_fields.push_back(f);
+        auto* label = new QLabel(this);
+        label->setObjectName(QStringLiteral("label_%1").arg(QString::fromLatin1(info->name)));
+        m_form->addRow(label, f);
+        connect(f, &ParamField::fieldStateChanged, this, &ParamGroupBox::updateButtons);
+        connect(f, &QLineEdit::textChanged, this, &ParamGroupBox::updateButtons);
+        connect(f, &QLineEdit::returnPressed, this, [this] {
+            if (canApply()) {
+                (void)apply();
+            }
+        });
+    }
+    auto* buttons = new QHBoxLayout;
+    m_message = new QLabel(this);
+    m_message->setObjectName(QStringLiteral("message"));
+    m_message->setWordWrap(true);
+    m_message->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    m_apply = new QPushButton(QStringLiteral("Apply"), this);
+    m_apply->setObjectName(QStringLiteral("apply"));
+    m_apply->setToolTip(QStringLiteral("Send the edited values of this group as one atomic write"));
+    m_revert = new QPushButton(QStringLiteral("Revert"), this);
+    m_revert->setObjectName(QStringLiteral("revert"));
+    m_revert->setToolTip(QStringLiteral("Drop the edits and show the values in force"));
+    buttons->addWidget(m_message, 1);
+    buttons->addWidget(m_revert);
+    buttons->addWidget(m_apply);
+    outer->addLayout(buttons);
+    connect(m_apply, &QPushButton::clicked, this, [this] { (void)apply(); });
+    connect(m_revert, &QPushButton::clicked, this, &ParamGroupBox::revert);
+    setAngleUnit(AngleUnit::Radian);
+    updateButtons();
+}
+
+ParamField* ParamGroupBox::field(protocol::ParamId id) const {
+    for (ParamField* f : m_fields) {
+        if (f->info().id == id) {
+            return f;
+        }
+    }
+    return nullptr;
+}
+
+void ParamGroupBox::setLink(device::Link* link) {
+    if (m_conn) {
+        disconnect(m_conn);
+    }
+    m_link = link;
+    m_request = 0;
+    m_sent.clear();
+    if (link != nullptr) {
+        m_conn = connect(link, &device::Link::paramWriteFinished, this,
+                         &ParamGroupBox::onWriteFinished);
+    }
+    for (ParamField* f : m_fields) {
+        if (f->state() == ParamField::State::Pending) {
+            f->markTimedOut(QStringLiteral("link changed before the readback"));
+        }
+    }
+    updateButtons();
+}
+
+void ParamGroupBox::setAngleUnit(AngleUnit u) {
+    for (int i = 0; i < m_fields.size(); ++i) {
+        ParamField* f = m_fields[i];
+        f->setAngleUnit(u);
+        auto* label = qobject_cast<QLabel*>(m_form->labelForField(f));
+        if (label != nullptr) {
+            const QString unit = f->displayUnit();
+            label->setText(unit == QLatin1String("-")
+                               ? QString::fromLatin1(f->info().name)
+                               : QStringLiteral("%1 [%2]").arg(QString::fromLatin1(f->info().name), unit));
+            label->setToolTip(f->toolTip());
+        }
+    }
+}
+
+bool ParamGroupBox::hasEdits() const {
+    for (const ParamField* f : m_fields) {
+        if (f->hasEdit()) {
+            return true;
+        }
+    }
+    return false;
+}
+
+bool ParamGroupBox::canApply() const {
+    if ((m_link == nullptr) || m_request != 0) {
+        return false;
+    }
+    bool any = false;
+    for (const ParamField* f : m_fields) {
+        if (f->state() == ParamField::State::Invalid) {
+            return false;
+        }
+        any = any || f->hasEdit();
+    }
+    return any;
+}
+
+bool ParamGroupBox::apply() {
+    if (!canApply()) {
+        if ((m_link == nullptr)) {
+            showMessage(QStringLiteral("not connected"), true);
+        }
+        return false;
+    }
+    device::ParamGroupWrite group;
+    m_sent.clear();
+    for (ParamField* f : m_fields) {
+        if (f->hasEdit()) {
+            group.push_back(device::ParamWrite{f->id(), *f->typedValue()});
+            m_sent.push_back(f);
+        }
+    }
+    for (ParamField* f : m_sent) {
+        f->markPending();
+    }
+    showMessage(QStringLiteral("sent, waiting for the readback..."), false);
+    m_request = m_link->writeParams(group);
+    updateButtons();
+    return true;
+}
+
+void ParamGroupBox::revert() {
+    for (ParamField* f : m_fields) {
+        if (f->state() != ParamField::State::Pending) {
+            f->revert();
+        }
+    }
+    m_message->clear();
+    updateButtons();
+}
+
+void ParamGroupBox::onWriteFinished(std::uint32_t requestId,
+                                    const device::ParamWriteResult& result) {
+    if (requestId != m_request || m_request == 0) {
+        return;
+    }
+    m_request = 0;
+    const QVector<ParamField*> sent = m_sent;
+    m_sent.clear();
+    if (result.timedOut) {
+        const QString msg = QStringLiteral("no answer from the firmware after %1 attempts")
+                                .arg(result.attempts);
+        for (ParamField* f : sent) {
+            f->markTimedOut(msg);
+        }
+        showMessage(msg, true);
+    } else {
+        QStringList refused;
+        for (const device::ParamResult& r : result.results) {
+            for (ParamField* f : sent) {
+                if (f->id() == r.id) {
+                    f->applyResult(r);
+                    if (f->state() == ParamField::State::Refused) {
+                        refused << QStringLiteral("%1: %2").arg(QString::fromLatin1(f->info().name),
+                                                               f->refusal());
+                    }
+                }
+            }
+        }
+        // Fields the result did not mention (should not happen): back to edited.
+        for (ParamField* f : sent) {
+            if (f->state() == ParamField::State::Pending) {
+                f->markTimedOut(QStringLiteral("no readback for this parameter"));
+            }
+        }
+        if (result.ok && refused.isEmpty()) {
+            showMessage(result.appliedAt_s >= 0.0
+                            ? QStringLiteral("applied at t = %1 s").arg(result.appliedAt_s, 0, 'f', 3)
+                            : QStringLiteral("applied"),
+                        false);
+        } else {
+            showMessage(QStringLiteral("refused: %1")
+                            .arg(refused.isEmpty() ? result.message : refused.join(QStringLiteral("; "))),
+                        true);
+        }
+    }
+    updateButtons();
+    emit applyFinished(result.ok, m_message->text());
+}
+
+void ParamGroupBox::showMessage(const QString& text, bool error) {
+    m_message->setText(text);
+    m_message->setProperty("error", error);
+    m_message->setStyleSheet(error ? QStringLiteral("color:#b71c1c;")
+                                   : QStringLiteral("color:#2e7d32;"));
+}
+
+void ParamGroupBox::updateButtons() {
+    m_apply->setEnabled(canApply());
+    bool anyEdit = false;
+    for (const ParamField* f : m_fields) {
+        anyEdit = anyEdit || f->state() == ParamField::State::Edited ||
+                  f->state() == ParamField::State::Invalid || f->state() == ParamField::State::Refused;
+    }
+    m_revert->setEnabled(anyEdit);
+}
+
+} // namespace rwp::ui

@@ -1,0 +1,68 @@
+#pragma once
+/// A titled group of ParamFields with Apply and Revert. Apply sends every edited field of the
+/// group as one atomic write (device::Link::writeParams); each field turns "applied" only when
+/// the firmware's readback matches, or shows the firmware's reason and keeps the value in force.
+
+#include "device/link.hpp"
+#include "ui/param_field.hpp"
+#include "ui/units.hpp"
+
+#include <QGroupBox>
+#include <QPointer>
+#include <QVector>
+
+#include <cstdint>
+
+class QFormLayout;
+class QLabel;
+class QPushButton;
+
+namespace rwp::ui {
+
+class ParamGroupBox final : public QGroupBox {
+    Q_OBJECT
+public:
+    ParamGroupBox(const QString& title, const QVector<protocol::ParamId>& ids,
+                  QWidget* parent = nullptr);
+
+    [[nodiscard]] const QVector<ParamField*>& fields() const { return m_fields; }
+    [[nodiscard]] ParamField* field(protocol::ParamId id) const;
+    [[nodiscard]] QPushButton* applyButton() const { return m_apply; }
+    [[nodiscard]] QLabel* messageLabel() const { return m_message; }
+    /// Extra rows (e.g. the gain designer) go into the form above the buttons.
+    [[nodiscard]] QFormLayout* form() const { return m_form; }
+
+    void setLink(device::Link* link);
+    void setAngleUnit(AngleUnit u);
+    /// True when at least one field holds a valid edit and none is invalid.
+    [[nodiscard]] bool canApply() const;
+    [[nodiscard]] bool hasEdits() const;
+    /// A write of this group is in flight.
+    [[nodiscard]] bool isPending() const { return m_request != 0; }
+
+public slots:
+    /// Sends the edited fields. @return false if nothing was sent
+    bool apply();
+    void revert();
+
+signals:
+    /// A write of this group finished (ok or not).
+    void applyFinished(bool ok, const QString& message);
+
+private:
+    void onWriteFinished(std::uint32_t requestId, const device::ParamWriteResult& result);
+    void updateButtons();
+    void showMessage(const QString& text, bool error);
+
+    QVector<ParamField*> m_fields;
+    QFormLayout* m_form = nullptr;
+    QPushButton* m_apply = nullptr;
+    QPushButton* m_revert = nullptr;
+    QLabel* m_message = nullptr;
+    device::Link* m_link = nullptr; ///< not owned (the main window owns it)
+    QMetaObject::Connection m_conn;
+    std::uint32_t m_request = 0;
+    QVector<ParamField*> m_sent;
+};
+
+} // namespace rwp::ui

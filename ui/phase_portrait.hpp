@@ -1,0 +1,61 @@
+#pragma once
+/// Phase portrait alpha vs alpha_dot: the safe set of the continuous barrier,
+/// h(x) = c1 (alpha_max^2 - alpha^2 - c2 alpha_dot^2) >= 0 (eq. 32), is the ellipse
+/// alpha^2 + c2 alpha_dot^2 <= alpha_max^2 drawn for the parameters in force; the discrete
+/// barrier's boundary B_d = 0 (eq. 37) is |alpha| = alpha_max. The live trajectory of the last
+/// few seconds (ending where the time plots end) is drawn on it, with the current state marked.
+
+#include "ui/plot_history.hpp"
+#include "ui/units.hpp"
+
+#include <QWidget>
+
+class QCPCurve;
+class QCPGraph;
+class QCPItemStraightLine;
+class QCPItemText;
+class QCustomPlot;
+
+namespace rwp::ui {
+
+class PhasePortrait final : public QWidget {
+    Q_OBJECT
+public:
+    explicit PhasePortrait(QWidget* parent = nullptr);
+
+    void setHistory(const PlotHistory* history) { m_history = history; m_dirty = true; }
+    void setAngleUnit(AngleUnit u);
+    /// Barrier parameters: alpha_max [rad], c2 [s^2].
+    void setBarrier(double alphaMax, double c2);
+    /// Trail length [s].
+    void setTrail(double seconds);
+    [[nodiscard]] double trail() const { return m_trail; }
+    /// Redraw the trajectory up to source time tEnd [s] if anything changed.
+    bool refresh(double tEnd, bool force = false);
+    [[nodiscard]] int trajectoryPointCount() const;
+    [[nodiscard]] QCustomPlot* plot() const { return m_plot; }
+    /// Points of the h = 0 boundary in display units (tests).
+    [[nodiscard]] int boundaryPointCount() const;
+    [[nodiscard]] double lastReplotMs() const { return m_lastReplotMs; }
+
+private:
+    void updateBoundary();
+
+    QCustomPlot* m_plot = nullptr;
+    QCPCurve* m_ellipse = nullptr;
+    QCPCurve* m_trajectory = nullptr;
+    QCPGraph* m_head = nullptr;
+    QCPItemStraightLine* m_discreteHigh = nullptr;
+    QCPItemStraightLine* m_discreteLow = nullptr;
+    QCPItemText* m_info = nullptr;
+    const PlotHistory* m_history = nullptr;
+    AngleUnit m_unit = AngleUnit::Radian;
+    double m_alphaMax = 0.087;
+    double m_c2 = 0.001;
+    double m_trail = 5.0;
+    double m_drawnEnd = -1.0;
+    bool m_dirty = true;
+    double m_lastReplotMs = 0.0;
+};
+
+} // namespace rwp::ui

@@ -1,0 +1,418 @@
+#include "ui/reference_editor.hpp"
+
+#include "core/control/reference.hpp"
+#include "core/protocol/control_bridge.hpp"
+
+#include <QCheckBox>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QRadioButton>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QVBoxLayout>
+#include <qcustomplot.h>
+
+#include <cmath>
+
+namespace rwp::ui {
+
+namespace {
+
+constexpr double kPreviewSeconds = 12.0;
+
+QLineEdit* numberEdit(QWidget* parent, const QString& tip) {
+    auto* e = new QLineEdit(parent);
+    e->setAlignment(Qt::AlignRight | Qt::AlignVCenter);
+    e->setToolTip(tip);
+    e->setMinimumWidth(60);
+    return e;
+}
+
+bool cellValue(const QTableWidget* t, int row, int col, double* v) {
+    const QTableWidgetItem* it = t->item(row, col);
+    return it != nullptr && parseValue(it->text(), v);
+}
+
+void markInvalid(QLineEdit* e, bool invalid) {
+    e->setProperty("fieldState", invalid ? QStringLiteral("invalid") : QStringLiteral("applied"));
+    e->setStyleSheet(invalid ? QStringLiteral("background:#ffd6d6;") : QString());
+}
+
+} // namespace
+
+ReferenceEditor::ReferenceEditor(QWidget* parent) : QGroupBox(QStringLiteral("Reference alpha_ref"), parent) {
+    setObjectName(QStringLiteral("referenceEditor"));
+    auto* outer = new QVBoxLayout(this);
+    outer->setContentsMargins(8, 8, 8, 6);
+    outer->setSpacing(4);
+
+    auto* modes = new QHBoxLayout;
+    m_listMode = new QRadioButton(QStringLiteral("Pulse list"), this);
+    m_listMode->setObjectName(QStringLiteral("referenceList"));
+    m_periodicMode = new QRadioButton(QStringLiteral("Periodic"), this);
+    m_periodicMode->setObjectName(QStringLiteral("referencePeriodic"));
+    m_periodicMode->setChecked(true);
+    modes->addWidget(m_listMode);
+    modes->addWidget(m_periodicMode);
+    modes->addStretch(1);
+    outer->addLayout(modes);
+
+    // Pulse list page.
+    m_listPage = new QWidget(this);
+    auto* listLayout = new QVBoxLayout(m_listPage);
+    listLayout->setContentsMargins(0, 0, 0, 0);
+    m_table = new QTableWidget(0, 3, m_listPage);
+    m_table->setObjectName(QStringLiteral("pulseTable"));
+    m_table->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+    m_table->verticalHeader()->setDefaultSectionSize(22);
+    m_table->setMinimumHeight(110);
+    m_table->setMaximumHeight(150);
+    m_table->setToolTip(QStringLiteral("Pulses of alpha_ref; overlapping pulses add up (at most %1)")
+                            .arg(protocol::kMaxPulses));
+    listLayout->addWidget(m_table);
+    auto* rowButtons = new QHBoxLayout;
+    auto* add = new QPushButton(QStringLiteral("Add"), m_listPage);
+    auto* remove = new QPushButton(QStringLiteral("Remove"), m_listPage);
+    auto* paper = new QPushButton(QStringLiteral("Paper pulses"), m_listPage);
+    paper->setToolTip(QStringLiteral("+0.14, -0.14, +0.14, -0.14 rad at 2, 4, 6, 8 s, 0.2 s wide"));
+    rowButtons->addWidget(add);
+    rowButtons->addWidget(remove);
+    rowButtons->addStretch(1);
+    rowButtons->addWidget(paper);
+    listLayout->addLayout(rowButtons);
+    outer->addWidget(m_listPage);
+    connect(add, &QPushButton::clicked, this, [this] {
+        double lastEnd = 1.0;
+        for (int r = 0; r < m_table->rowCount(); ++r) {
+            double s = 0.0;
+            double w = 0.0;
+            if (cellValue(m_table, r, 0, &s) && cellValue(m_table, r, 1, &w)) {
+                lastEnd = std::max(lastEnd, s + w);
+            }
+        }
+        addRow(std::ceil(lastEnd + 1.0), 0.2, 0.1);
+        onEdited();
+    });
+    connect(remove, &QPushButton::clicked, this, [this] {
+        const int r = m_table->currentRow() >= 0 ? m_table->currentRow() : m_table->rowCount() - 1;
+        if (r >= 0) {
+            m_table->removeRow(r);
+            onEdited();
+        }
+    });
+    connect(paper, &QPushButton::clicked, this,
+            [this] { setProgram(device::ReferenceProgram::paperPulses()); });
+    connect(m_table, &QTableWidget::itemChanged, this, [this] {
+        if (!m_updating) {
+            onEdited();
+        }
+    });
+
+    // Periodic page.
+    m_periodicPage = new QWidget(this);
+    auto* form = new QFormLayout(m_periodicPage);
+    form->setContentsMargins(0, 0, 0, 0);
+    form->setVerticalSpacing(3);
+    m_pStart = numberEdit(m_periodicPage, QStringLiteral("First pulse [s], 0 ... 3600"));
+    m_pPeriod = numberEdit(m_periodicPage, QStringLiteral("Period [s], > width"));
+    m_pWidth = numberEdit(m_periodicPage, QStringLiteral("Pulse width [s], > 0"));
+    m_pAmplitude = numberEdit(m_periodicPage, QStringLiteral("Amplitude, |a| <= 0.5 rad"));
+    m_pAlternate = new QCheckBox(QStringLiteral("alternate sign"), m_periodicPage);
+    m_pCount = new QSpinBox(m_periodicPage);
+    m_pCount->setRange(0, 65535);
+    m_pCount->setSpecialValueText(QStringLiteral("unbounded"));
+    m_pAmplitudeLabel = new QLabel(m_periodicPage);
+    auto* row1 = new QHBoxLayout;
+    row1->addWidget(m_pStart);
+    row1->addWidget(new QLabel(QStringLiteral("every [s]"), m_periodicPage));
+    row1->addWidget(m_pPeriod);
+    form->addRow(QStringLiteral("start [s]"), row1);
+    auto* row2 = new QHBoxLayout;
+    row2->addWidget(m_pWidth);
+    row2->addWidget(m_pAmplitudeLabel);
+    row2->addWidget(m_pAmplitude);
+    form->addRow(QStringLiteral("width [s]"), row2);
+    auto* row3 = new QHBoxLayout;
+    row3->addWidget(m_pAlternate);
+    row3->addStretch(1);
+    row3->addWidget(new QLabel(QStringLiteral("count"), m_periodicPage));
+    row3->addWidget(m_pCount);
+    form->addRow(QString(), row3);
+    outer->addWidget(m_periodicPage);
+    for (QLineEdit* e : {m_pStart, m_pPeriod, m_pWidth, m_pAmplitude}) {
+        connect(e, &QLineEdit::textEdited, this, &ReferenceEditor::onEdited);
+    }
+    connect(m_pAlternate, &QCheckBox::toggled, this, &ReferenceEditor::onEdited);
+    connect(m_pCount, &QSpinBox::valueChanged, this, &ReferenceEditor::onEdited);
+    connect(m_periodicMode, &QRadioButton::toggled, this, &ReferenceEditor::onEdited);
+
+    // Preview.
+    m_preview = new QCustomPlot(this);
+    m_preview->setObjectName(QStringLiteral("referencePreview"));
+    m_preview->setMinimumHeight(90);
+    m_preview->setMaximumHeight(110);
+    m_preview->addGraph();
+    m_preview->graph(0)->setPen(QPen(QColor(0xd3, 0x5c, 0x00), 1.5));
+    m_preview->xAxis->setRange(0.0, kPreviewSeconds);
+    m_preview->xAxis->setLabel(QStringLiteral("t [s] from Send"));
+    QFont small = font();
+    small.setPointSizeF(small.pointSizeF() * 0.85);
+    m_preview->xAxis->setTickLabelFont(small);
+    m_preview->yAxis->setTickLabelFont(small);
+    m_preview->xAxis->setLabelFont(small);
+    m_preview->yAxis->setLabelFont(small);
+    m_preview->axisRect()->setAutoMargins(QCP::msLeft | QCP::msBottom);
+    m_preview->axisRect()->setMargins(QMargins(0, 6, 8, 0));
+    outer->addWidget(m_preview);
+
+    auto* sendRow = new QHBoxLayout;
+    m_message = new QLabel(this);
+    m_message->setObjectName(QStringLiteral("referenceMessage"));
+    m_message->setWordWrap(true);
+    m_send = new QPushButton(QStringLiteral("Send reference"), this);
+    m_send->setObjectName(QStringLiteral("sendReference"));
+    m_send->setToolTip(QStringLiteral("Start this program now (t = 0 at the tick it takes effect)"));
+    sendRow->addWidget(m_message, 1);
+    sendRow->addWidget(m_send);
+    outer->addLayout(sendRow);
+    connect(m_send, &QPushButton::clicked, this, [this] { (void)send(); });
+
+    setProgram(device::ReferenceProgram::paperPeriodic());
+    setAngleUnit(AngleUnit::Radian);
+}
+
+void ReferenceEditor::setLink(device::Link* link) {
+    if (m_conn) {
+        disconnect(m_conn);
+    }
+    m_link = link;
+    m_request = 0;
+    if (link != nullptr) {
+        m_conn = connect(link, &device::Link::commandFinished, this,
+                         &ReferenceEditor::onCommandFinished);
+    }
+    onEdited();
+}
+
+void ReferenceEditor::addRow(double start, double width, double amplitudeRad) {
+    const bool was = m_updating;
+    m_updating = true;
+    const int r = m_table->rowCount();
+    m_table->insertRow(r);
+    m_table->setItem(r, 0, new QTableWidgetItem(formatValue(start)));
+    m_table->setItem(r, 1, new QTableWidgetItem(formatValue(width)));
+    m_table->setItem(r, 2, new QTableWidgetItem(formatValue(amplitudeRad * angleFactor(m_unit))));
+    for (int c = 0; c < 3; ++c) {
+        m_table->item(r, c)->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+    }
+    m_updating = was;
+}
+
+void ReferenceEditor::setAngleUnit(AngleUnit u) {
+    device::ReferenceProgram p;
+    const bool valid = program(&p);
+    m_unit = u;
+    m_table->setHorizontalHeaderLabels(
+        {QStringLiteral("start [s]"), QStringLiteral("width [s]"),
+         QStringLiteral("amplitude [%1]").arg(angleName(u))});
+    m_pAmplitudeLabel->setText(QStringLiteral("amplitude [%1]").arg(angleName(u)));
+    m_preview->yAxis->setLabel(QStringLiteral("alpha_ref [%1]").arg(angleName(u)));
+    if (valid) {
+        setProgram(p);
+    } else {
+        updatePreview();
+    }
+}
+
+bool ReferenceEditor::program(device::ReferenceProgram* out, QString* error) const {
+    device::ReferenceProgram p;
+    const double f = angleFactor(m_unit);
+    auto fail = [&](const QString& e) {
+        if (error != nullptr) {
+            *error = e;
+        }
+        return false;
+    };
+    if (m_periodicMode->isChecked()) {
+        double s = 0.0;
+        double per = 0.0;
+        double w = 0.0;
+        double a = 0.0;
+        if (!parseValue(m_pStart->text(), &s)) return fail(QStringLiteral("start is not a number"));
+        if (!parseValue(m_pPeriod->text(), &per)) return fail(QStringLiteral("period is not a number"));
+        if (!parseValue(m_pWidth->text(), &w)) return fail(QStringLiteral("width is not a number"));
+        if (!parseValue(m_pAmplitude->text(), &a)) return fail(QStringLiteral("amplitude is not a number"));
+        p.periodicEnabled = true;
+        p.periodicAlternate = m_pAlternate->isChecked();
+        p.periodicCount = static_cast<std::uint16_t>(m_pCount->value());
+        p.periodicStart = static_cast<float>(s);
+        p.periodicPeriod = static_cast<float>(per);
+        p.periodicWidth = static_cast<float>(w);
+        p.periodicAmplitude = static_cast<float>(a / f);
+    } else {
+        if (m_table->rowCount() > protocol::kMaxPulses) {
+            return fail(QStringLiteral("at most %1 pulses").arg(protocol::kMaxPulses));
+        }
+        for (int r = 0; r < m_table->rowCount(); ++r) {
+            double s = 0.0;
+            double w = 0.0;
+            double a = 0.0;
+            if (!cellValue(m_table, r, 0, &s) || !cellValue(m_table, r, 1, &w) ||
+                !cellValue(m_table, r, 2, &a)) {
+                return fail(QStringLiteral("row %1: not a number").arg(r + 1));
+            }
+            p.pulses.push_back(protocol::Pulse{static_cast<float>(s), static_cast<float>(w),
+                                               static_cast<float>(a / f)});
+        }
+    }
+    const protocol::ReferenceProgramMsg msg = p.toMessage();
+    if (protocol::validateReferenceProgram(msg) != protocol::CommandResult::Ok) {
+        // Name the first rule that fails, in the editor's words.
+        if (p.periodicEnabled) {
+            if (!(p.periodicWidth > 0.0f)) return fail(QStringLiteral("width must be > 0"));
+            if (!(p.periodicPeriod > p.periodicWidth)) return fail(QStringLiteral("period must be > width"));
+            if (std::fabs(p.periodicAmplitude) > protocol::kMaxReferenceAmplitude)
+                return fail(QStringLiteral("|amplitude| must be <= %1 %2")
+                                .arg(formatValue(static_cast<double>(protocol::kMaxReferenceAmplitude) * f), angleName(m_unit)));
+        } else {
+            for (int i = 0; i < p.pulses.size(); ++i) {
+                const protocol::Pulse& q = p.pulses[i];
+                if (!(q.width > 0.0f)) return fail(QStringLiteral("row %1: width must be > 0").arg(i + 1));
+                if (std::fabs(q.amplitude) > protocol::kMaxReferenceAmplitude)
+                    return fail(QStringLiteral("row %1: |amplitude| must be <= %2 %3").arg(i + 1)
+                                    .arg(formatValue(static_cast<double>(protocol::kMaxReferenceAmplitude) * f), angleName(m_unit)));
+            }
+        }
+        return fail(QStringLiteral("times must be within 0 ... %1 s").arg(static_cast<double>(protocol::kMaxReferenceTime)));
+    }
+    if (out != nullptr) {
+        *out = p;
+    }
+    return true;
+}
+
+void ReferenceEditor::setProgram(const device::ReferenceProgram& p) {
+    m_updating = true;
+    m_table->setRowCount(0);
+    for (const protocol::Pulse& q : p.pulses) {
+        addRow(static_cast<double>(q.start), static_cast<double>(q.width), static_cast<double>(q.amplitude));
+    }
+    const double f = angleFactor(m_unit);
+    const bool periodic = p.periodicEnabled;
+    const device::ReferenceProgram def = device::ReferenceProgram::paperPeriodic();
+    const device::ReferenceProgram& src = periodic ? p : def;
+    m_pStart->setText(formatValue(static_cast<double>(src.periodicStart)));
+    m_pPeriod->setText(formatValue(static_cast<double>(src.periodicPeriod)));
+    m_pWidth->setText(formatValue(static_cast<double>(src.periodicWidth)));
+    m_pAmplitude->setText(formatValue(static_cast<double>(src.periodicAmplitude) * f));
+    m_pAlternate->setChecked(src.periodicAlternate);
+    m_pCount->setValue(src.periodicCount);
+    m_periodicMode->setChecked(periodic);
+    m_listMode->setChecked(!periodic);
+    m_updating = false;
+    onEdited();
+}
+
+double ReferenceEditor::preview(double t) const {
+    device::ReferenceProgram p;
+    if (!program(&p)) {
+        return 0.0;
+    }
+    control::Reference<double, protocol::kMaxPulses> ref;
+    if (protocol::toReference(p.toMessage(), ref) != protocol::CommandResult::Ok) {
+        return 0.0;
+    }
+    return ref.value(t);
+}
+
+void ReferenceEditor::onEdited() {
+    if (m_updating) {
+        return;
+    }
+    m_listPage->setVisible(m_listMode->isChecked());
+    m_periodicPage->setVisible(m_periodicMode->isChecked());
+    QString error;
+    const bool ok = program(nullptr, &error);
+    if (m_periodicMode->isChecked()) {
+        double v = 0.0;
+        for (QLineEdit* e : {m_pStart, m_pPeriod, m_pWidth, m_pAmplitude}) {
+            markInvalid(e, !parseValue(e->text(), &v));
+        }
+    }
+    m_send->setEnabled(ok && !(m_link == nullptr) && m_request == 0);
+    if (!ok) {
+        m_message->setText(error);
+        m_message->setStyleSheet(QStringLiteral("color:#b71c1c;"));
+    } else if (m_request == 0) {
+        m_message->setText(QString());
+    }
+    updatePreview();
+}
+
+void ReferenceEditor::updatePreview() {
+    device::ReferenceProgram p;
+    QVector<double> t;
+    QVector<double> v;
+    const double f = angleFactor(m_unit);
+    if (program(&p)) {
+        control::Reference<double, protocol::kMaxPulses> ref;
+        if (protocol::toReference(p.toMessage(), ref) == protocol::CommandResult::Ok) {
+            constexpr int kN = 1200;
+            t.reserve(kN + 1);
+            v.reserve(kN + 1);
+            for (int i = 0; i <= kN; ++i) {
+                const double ti = kPreviewSeconds * static_cast<double>(i) / kN;
+                t.push_back(ti);
+                v.push_back(ref.value(ti) * f);
+            }
+        }
+    }
+    m_preview->graph(0)->setData(t, v, true);
+    m_preview->graph(0)->rescaleValueAxis(false, false);
+    const QCPRange r = m_preview->yAxis->range();
+    const double m = std::max({std::fabs(r.lower), std::fabs(r.upper), 0.05 * f});
+    m_preview->yAxis->setRange(-1.2 * m, 1.2 * m);
+    m_preview->replot();
+}
+
+bool ReferenceEditor::send() {
+    device::ReferenceProgram p;
+    QString error;
+    if (!program(&p, &error)) {
+        m_message->setText(error);
+        return false;
+    }
+    if ((m_link == nullptr)) {
+        m_message->setText(QStringLiteral("not connected"));
+        return false;
+    }
+    m_request = m_link->setReference(p);
+    m_send->setEnabled(false);
+    m_message->setStyleSheet(QString());
+    m_message->setText(QStringLiteral("sent..."));
+    return true;
+}
+
+void ReferenceEditor::onCommandFinished(std::uint32_t id, const device::CommandOutcome& o) {
+    if (id != m_request || m_request == 0) {
+        return;
+    }
+    m_request = 0;
+    const bool ok = o.ok();
+    m_message->setStyleSheet(ok ? QStringLiteral("color:#2e7d32;") : QStringLiteral("color:#b71c1c;"));
+    m_message->setText(ok ? (o.at_s >= 0.0 ? QStringLiteral("running since t = %1 s").arg(o.at_s, 0, 'f', 3)
+                                           : QStringLiteral("running"))
+                          : QStringLiteral("refused: %1").arg(o.message));
+    onEdited();
+    if (ok) {
+        m_message->setText(o.at_s >= 0.0 ? QStringLiteral("running since t = %1 s").arg(o.at_s, 0, 'f', 3)
+                                         : QStringLiteral("running"));
+    }
+    emit sent(ok, m_message->text());
+}
+
+} // namespace rwp::ui

@@ -1,0 +1,79 @@
+#pragma once
+/// Editor of the alpha_ref program: a table of pulses (start, width, amplitude) or the periodic
+/// form (start, period, width, amplitude, alternating sign, count), a preview of the resulting
+/// alpha_ref(t), and Send, which hands the program to the link (device::Link::setReference).
+/// Times in seconds, amplitudes in the display angle unit.
+
+#include "device/link.hpp"
+#include "ui/units.hpp"
+
+#include <QGroupBox>
+#include <QPointer>
+
+#include <cstdint>
+
+class QCheckBox;
+class QCustomPlot;
+class QLabel;
+class QLineEdit;
+class QPushButton;
+class QRadioButton;
+class QSpinBox;
+class QTableWidget;
+
+namespace rwp::ui {
+
+class ReferenceEditor final : public QGroupBox {
+    Q_OBJECT
+public:
+    explicit ReferenceEditor(QWidget* parent = nullptr);
+
+    void setLink(device::Link* link);
+    void setAngleUnit(AngleUnit u);
+
+    /// The program as edited [SI]. @return false (with *error) if a cell is invalid.
+    [[nodiscard]] bool program(device::ReferenceProgram* out, QString* error = nullptr) const;
+    void setProgram(const device::ReferenceProgram& p);
+    /// alpha_ref of the edited program at t [s] -> [rad] (what the preview shows).
+    [[nodiscard]] double preview(double t) const;
+
+    [[nodiscard]] QTableWidget* table() const { return m_table; }
+    [[nodiscard]] QPushButton* sendButton() const { return m_send; }
+    [[nodiscard]] QLabel* messageLabel() const { return m_message; }
+
+public slots:
+    /// Sends the program. @return false if it is invalid or there is no link
+    bool send();
+
+signals:
+    void sent(bool ok, const QString& message);
+
+private:
+    void addRow(double start, double width, double amplitudeRad);
+    void onEdited();
+    void updatePreview();
+    void onCommandFinished(std::uint32_t id, const device::CommandOutcome& o);
+
+    AngleUnit m_unit = AngleUnit::Radian;
+    QRadioButton* m_listMode = nullptr;
+    QRadioButton* m_periodicMode = nullptr;
+    QTableWidget* m_table = nullptr;
+    QWidget* m_listPage = nullptr;
+    QWidget* m_periodicPage = nullptr;
+    QLineEdit* m_pStart = nullptr;
+    QLineEdit* m_pPeriod = nullptr;
+    QLineEdit* m_pWidth = nullptr;
+    QLineEdit* m_pAmplitude = nullptr;
+    QLabel* m_pAmplitudeLabel = nullptr;
+    QCheckBox* m_pAlternate = nullptr;
+    QSpinBox* m_pCount = nullptr;
+    QCustomPlot* m_preview = nullptr;
+    QPushButton* m_send = nullptr;
+    QLabel* m_message = nullptr;
+    device::Link* m_link = nullptr; ///< not owned (the main window owns it)
+    QMetaObject::Connection m_conn;
+    std::uint32_t m_request = 0;
+    bool m_updating = false;
+};
+
+} // namespace rwp::ui
