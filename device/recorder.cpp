@@ -181,7 +181,6 @@ bool Recorder::stop(QString* error) {
         }
         m_stopRequested = true;
     }
-    m_cv.notify_all();
     if (m_thread.joinable()) {
         m_thread.join();
     }
@@ -280,7 +279,6 @@ void Recorder::append(const SampleBatch& batch) {
             pushLocked(std::move(it));
         }
     }
-    m_cv.notify_one();
 }
 
 void Recorder::append(const Sample& s) {
@@ -302,7 +300,6 @@ void Recorder::noteParam(double t_s, std::uint16_t id, float value) {
         it.value = value;
         m_queue.push_back(std::move(it));
     }
-    m_cv.notify_one();
 }
 
 QString Recorder::path() const { return m_path; }
@@ -386,10 +383,12 @@ void Recorder::writerLoop() {
     for (;;) {
         std::deque<Item> incoming;
         bool stopping = false;
+        // Poll every 10 ms instead of a timed condition-variable wait: libstdc++ implements timed
+        // waits with pthread_cond_clockwait, which this toolchain's ThreadSanitizer does not
+        // intercept (it then reports false races everywhere). 100 wake-ups per second cost nothing.
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
         {
-            std::unique_lock<std::mutex> lock(m_mutex);
-            m_cv.wait_for(lock, std::chrono::milliseconds(20),
-                          [this] { return m_stopRequested || !m_queue.empty(); });
+            const std::lock_guard<std::mutex> lock(m_mutex);
             incoming.swap(m_queue);
             m_queuedSamples = 0;
             stopping = m_stopRequested;

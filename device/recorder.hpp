@@ -19,7 +19,6 @@
 #include <QVector>
 
 #include <atomic>
-#include <condition_variable>
 #include <cstdint>
 #include <deque>
 #include <mutex>
@@ -110,7 +109,6 @@ private:
     int m_fd = -1;
     std::thread m_thread;
     mutable std::mutex m_mutex;
-    std::condition_variable m_cv;
     std::deque<Item> m_queue;        ///< guarded by m_mutex
     std::size_t m_queuedSamples = 0; ///< guarded by m_mutex
     std::uint64_t m_pendingDropped = 0; ///< guarded by m_mutex

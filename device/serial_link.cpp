@@ -3,6 +3,7 @@
 #include "core/protocol/protocol.hpp"
 
 #include "device/serial_link.hpp"
+#include "device/task_queue.hpp"
 #include "device/texts.hpp"
 
 #include <QDateTime>
@@ -56,6 +57,14 @@ Sample sampleFromTelemetry(const protocol::TelemetryMsg& m) {
 class SerialWorker final : public QObject {
     Q_OBJECT
 public:
+    /// Runs the closures the link posted (see task_queue.hpp).
+    Q_INVOKABLE void drainInbox() {
+        if (m_inbox != nullptr) {
+            m_inbox->runAll();
+        }
+    }
+    TaskQueue* m_inbox = nullptr;
+
     SerialWorker(const SerialLinkOptions& o, const PortInfo& port) : m_o(o), m_portInfo(port) {}
 
     void start() {
@@ -922,32 +931,55 @@ void SerialLink::setPortPath(const QString& path) {
     m_port.path = path;
     if (m_worker != nullptr) {
         SerialWorker* w = m_worker;
-        QMetaObject::invokeMethod(w, [w, path] { w->setPath(path); }, Qt::QueuedConnection);
+        m_toWorker->post([w, path] { w->setPath(path); }, w, "drainInbox");
     }
 }
 
 void SerialLink::startThread() {
     m_thread = new QThread();
     m_thread->setObjectName(QStringLiteral("rwp-serial"));
+    m_toWorker = std::make_unique<TaskQueue>();
+    m_toLink = std::make_unique<TaskQueue>();
     m_worker = new SerialWorker(m_options, m_port);
+    m_worker->m_inbox = m_toWorker.get();
     m_worker->moveToThread(m_thread);
     // the QSerialPort and the timers are created in the worker's thread, in start()
     connect(m_thread, &QThread::started, m_worker, &SerialWorker::start);
-    connect(m_worker, &SerialWorker::stateChanged, this, &SerialLink::onWorkerState,
-            Qt::QueuedConnection);
-    connect(m_worker, &SerialWorker::identity, this, &SerialLink::onWorkerIdentity,
-            Qt::QueuedConnection);
-    connect(m_worker, &SerialWorker::samples, this, &SerialLink::onWorkerSamples,
-            Qt::QueuedConnection);
-    connect(m_worker, &SerialWorker::stats, this, [this](const LinkStats& s) { setStats(s); },
-            Qt::QueuedConnection);
-    connect(m_worker, &SerialWorker::paramValue, this, &SerialLink::onWorkerParam,
-            Qt::QueuedConnection);
-    connect(m_worker, &SerialWorker::paramWriteDone, this, &SerialLink::onWorkerParamWrite,
-            Qt::QueuedConnection);
-    connect(m_worker, &SerialWorker::commandDone, this, &SerialLink::onWorkerCommand,
-            Qt::QueuedConnection);
-    connect(m_worker, &SerialWorker::log, this, &SerialLink::onWorkerLog, Qt::QueuedConnection);
+    // Worker signals run these lambdas in the worker thread (direct); they hand the payload over
+    // through m_toLink, which drainWorker() runs in this thread (task_queue.hpp).
+    TaskQueue* q = m_toLink.get();
+    connect(m_worker, &SerialWorker::stateChanged, m_worker,
+            [this, q](LinkState s, const QString& why) {
+                q->post([this, s, why] { onWorkerState(s, why); }, this, "drainWorker");
+            }, Qt::DirectConnection);
+    connect(m_worker, &SerialWorker::identity, m_worker,
+            [this, q](const FirmwareIdentity& i) {
+                q->post([this, i] { onWorkerIdentity(i); }, this, "drainWorker");
+            }, Qt::DirectConnection);
+    connect(m_worker, &SerialWorker::samples, m_worker,
+            [this, q](const SampleBatch& b) {
+                q->post([this, b] { onWorkerSamples(b); }, this, "drainWorker");
+            }, Qt::DirectConnection);
+    connect(m_worker, &SerialWorker::stats, m_worker,
+            [this, q](const LinkStats& st) {
+                q->post([this, st] { setStats(st); }, this, "drainWorker");
+            }, Qt::DirectConnection);
+    connect(m_worker, &SerialWorker::paramValue, m_worker,
+            [this, q](std::uint16_t pid, float value, std::uint16_t e, double t) {
+                q->post([this, pid, value, e, t] { onWorkerParam(pid, value, e, t); }, this, "drainWorker");
+            }, Qt::DirectConnection);
+    connect(m_worker, &SerialWorker::paramWriteDone, m_worker,
+            [this, q](std::uint32_t rid, const ParamWriteResult& r) {
+                q->post([this, rid, r] { onWorkerParamWrite(rid, r); }, this, "drainWorker");
+            }, Qt::DirectConnection);
+    connect(m_worker, &SerialWorker::commandDone, m_worker,
+            [this, q](std::uint32_t rid, const CommandOutcome& o) {
+                q->post([this, rid, o] { onWorkerCommand(rid, o); }, this, "drainWorker");
+            }, Qt::DirectConnection);
+    connect(m_worker, &SerialWorker::log, m_worker,
+            [this, q](int level, const QString& text) {
+                q->post([this, level, text] { onWorkerLog(level, text); }, this, "drainWorker");
+            }, Qt::DirectConnection);
     setState(LinkState::Connecting, QStringLiteral("opening %1").arg(m_port.path));
     m_thread->start();
 }
@@ -957,7 +989,7 @@ void SerialLink::stopThread() {
         return;
     }
     SerialWorker* w = m_worker;
-    QMetaObject::invokeMethod(w, [w] { w->shutdown(); }, Qt::QueuedConnection);
+    m_toWorker->post([w] { w->shutdown(); }, w, "drainInbox");
     if (!m_thread->wait(static_cast<unsigned long>(m_options.joinTimeoutMs))) {
         qWarning("SerialLink: worker thread did not stop within %d ms", m_options.joinTimeoutMs);
         m_thread->quit();
@@ -972,6 +1004,14 @@ void SerialLink::stopThread() {
     m_worker = nullptr;
     delete m_thread;
     m_thread = nullptr;
+    drainWorker(); // results still in flight (failed requests of close()) are delivered
+    m_toWorker->clear();
+}
+
+void SerialLink::drainWorker() {
+    if (m_toLink) {
+        m_toLink->runAll();
+    }
 }
 
 std::uint32_t SerialLink::writeParams(const ParamGroupWrite& group) {
@@ -985,20 +1025,19 @@ std::uint32_t SerialLink::writeParams(const ParamGroupWrite& group) {
         return id;
     }
     SerialWorker* w = m_worker;
-    QMetaObject::invokeMethod(w, [w, id, group] { w->writeParams(id, group); },
-                              Qt::QueuedConnection);
+    m_toWorker->post([w, id, group] { w->writeParams(id, group); }, w, "drainInbox");
     return id;
 }
 
 void SerialLink::refreshParams() {
     if (m_worker != nullptr) {
         SerialWorker* w = m_worker;
-        QMetaObject::invokeMethod(w, [w] { w->refresh(); }, Qt::QueuedConnection);
+        m_toWorker->post([w] { w->refresh(); }, w, "drainInbox");
     }
 }
 
 namespace {
-std::uint32_t serialCommand(SerialLink* self, SerialWorker* w, std::uint32_t id, Command c,
+std::uint32_t serialCommand(SerialLink* self, SerialWorker* w, TaskQueue* q, std::uint32_t id, Command c,
                             std::uint32_t arg, const ReferenceProgram& prog) {
     if (w == nullptr) {
         CommandOutcome o;
@@ -1010,27 +1049,26 @@ std::uint32_t serialCommand(SerialLink* self, SerialWorker* w, std::uint32_t id,
                                   Qt::QueuedConnection);
         return id;
     }
-    QMetaObject::invokeMethod(w, [w, id, c, arg, prog] { w->command(id, c, arg, prog); },
-                              Qt::QueuedConnection);
+    q->post([w, id, c, arg, prog] { w->command(id, c, arg, prog); }, w, "drainInbox");
     return id;
 }
 } // namespace
 
 std::uint32_t SerialLink::setMode(protocol::ControlMode mode) {
-    return serialCommand(this, m_worker, nextRequestId(), Command::SetMode,
+    return serialCommand(this, m_worker, m_toWorker.get(), nextRequestId(), Command::SetMode,
                          static_cast<std::uint32_t>(mode), {});
 }
 std::uint32_t SerialLink::setReference(const ReferenceProgram& program) {
-    return serialCommand(this, m_worker, nextRequestId(), Command::SetReference, 0, program);
+    return serialCommand(this, m_worker, m_toWorker.get(), nextRequestId(), Command::SetReference, 0, program);
 }
 std::uint32_t SerialLink::arm() {
-    return serialCommand(this, m_worker, nextRequestId(), Command::Arm, 0, {});
+    return serialCommand(this, m_worker, m_toWorker.get(), nextRequestId(), Command::Arm, 0, {});
 }
 std::uint32_t SerialLink::disarm() {
-    return serialCommand(this, m_worker, nextRequestId(), Command::Disarm, 0, {});
+    return serialCommand(this, m_worker, m_toWorker.get(), nextRequestId(), Command::Disarm, 0, {});
 }
 std::uint32_t SerialLink::clearFault(std::uint32_t mask) {
-    return serialCommand(this, m_worker, nextRequestId(), Command::ClearFault, mask, {});
+    return serialCommand(this, m_worker, m_toWorker.get(), nextRequestId(), Command::ClearFault, mask, {});
 }
 
 void SerialLink::onWorkerState(LinkState state, const QString& reason) {

@@ -21,9 +21,12 @@
 #include <QString>
 #include <QThread>
 
+#include <memory>
+
 namespace rwp::device {
 
 class SerialWorker;
+class TaskQueue;
 
 /// The Sample of a TELEMETRY frame (t_s = time_us / 1e6: the firmware's clock, not re-stamped).
 [[nodiscard]] Sample sampleFromTelemetry(const protocol::TelemetryMsg& m);
@@ -73,6 +76,8 @@ public:
     std::uint32_t clearFault(std::uint32_t mask = 0xFFFFFFFFu) override;
 
 private slots:
+    /// Runs what the worker posted (see task_queue.hpp).
+    void drainWorker();
     void onWorkerState(rwp::device::LinkState state, const QString& reason);
     void onWorkerIdentity(const rwp::device::FirmwareIdentity& identity);
     void onWorkerSamples(const rwp::device::SampleBatch& batch);
@@ -88,7 +93,9 @@ private:
     SerialLinkOptions m_options;
     PortInfo m_port;
     QThread* m_thread = nullptr;
-    SerialWorker* m_worker = nullptr; ///< lives in m_thread; created/destroyed there
+    SerialWorker* m_worker = nullptr;
+    std::unique_ptr<TaskQueue> m_toWorker; ///< link -> worker closures
+    std::unique_ptr<TaskQueue> m_toLink;   ///< worker -> link closures ///< lives in m_thread; created/destroyed there
 };
 
 } // namespace rwp::device

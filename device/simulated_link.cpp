@@ -4,6 +4,7 @@
 #include "core/design/design.hpp"
 #include "core/protocol/version.hpp"
 #include "core/sim/plant.hpp"
+#include "device/task_queue.hpp"
 #include "device/texts.hpp"
 
 #include <QElapsedTimer>
@@ -54,6 +55,14 @@ std::uint32_t periodToUs(float seconds) {
 class SimWorker final : public QObject {
     Q_OBJECT
 public:
+    /// Runs the closures the link posted (see task_queue.hpp).
+    Q_INVOKABLE void drainInbox() {
+        if (m_inbox != nullptr) {
+            m_inbox->runAll();
+        }
+    }
+    TaskQueue* m_inbox = nullptr;
+
     explicit SimWorker(const SimulatedLinkOptions& o) : m_o(o), m_rng(o.faults.seed ^ 0x5A5A5A5AULL) {}
 
     void start() {
@@ -793,19 +802,35 @@ void SimulatedLink::open() {
 
     m_thread = new QThread();
     m_thread->setObjectName(QStringLiteral("rwp-sim"));
+    m_toWorker = std::make_unique<TaskQueue>();
+    m_toLink = std::make_unique<TaskQueue>();
     m_worker = new SimWorker(m_options);
+    m_worker->m_inbox = m_toWorker.get();
     m_worker->moveToThread(m_thread);
     connect(m_thread, &QThread::started, m_worker, &SimWorker::start);
-    connect(m_worker, &SimWorker::stateChanged, this, &SimulatedLink::onWorkerState,
-            Qt::QueuedConnection);
-    connect(m_worker, &SimWorker::samples, this, &SimulatedLink::onWorkerSamples,
-            Qt::QueuedConnection);
-    connect(m_worker, &SimWorker::paramValue, this, &SimulatedLink::onWorkerParam,
-            Qt::QueuedConnection);
-    connect(m_worker, &SimWorker::paramWriteDone, this, &SimulatedLink::onWorkerParamWrite,
-            Qt::QueuedConnection);
-    connect(m_worker, &SimWorker::commandDone, this, &SimulatedLink::onWorkerCommand,
-            Qt::QueuedConnection);
+    // Worker signals run these lambdas in the worker thread (direct); they hand the payload over
+    // through m_toLink, which drainWorker() runs in this thread (task_queue.hpp).
+    TaskQueue* q = m_toLink.get();
+    connect(m_worker, &SimWorker::stateChanged, m_worker,
+            [this, q](LinkState s, const QString& why) {
+                q->post([this, s, why] { onWorkerState(s, why); }, this, "drainWorker");
+            }, Qt::DirectConnection);
+    connect(m_worker, &SimWorker::samples, m_worker,
+            [this, q](const SampleBatch& b, const LinkStats& st) {
+                q->post([this, b, st] { onWorkerSamples(b, st); }, this, "drainWorker");
+            }, Qt::DirectConnection);
+    connect(m_worker, &SimWorker::paramValue, m_worker,
+            [this, q](std::uint16_t pid, float value, std::uint16_t e, double t) {
+                q->post([this, pid, value, e, t] { onWorkerParam(pid, value, e, t); }, this, "drainWorker");
+            }, Qt::DirectConnection);
+    connect(m_worker, &SimWorker::paramWriteDone, m_worker,
+            [this, q](std::uint32_t rid, const ParamWriteResult& r) {
+                q->post([this, rid, r] { onWorkerParamWrite(rid, r); }, this, "drainWorker");
+            }, Qt::DirectConnection);
+    connect(m_worker, &SimWorker::commandDone, m_worker,
+            [this, q](std::uint32_t rid, const CommandOutcome& o) {
+                q->post([this, rid, o] { onWorkerCommand(rid, o); }, this, "drainWorker");
+            }, Qt::DirectConnection);
     if (id.protocolVersion == protocol::kProtocolVersion) {
         setIdentity(id);
     }
@@ -817,7 +842,7 @@ void SimulatedLink::close() {
         return;
     }
     SimWorker* w = m_worker;
-    QMetaObject::invokeMethod(w, [w] { w->shutdown(); }, Qt::QueuedConnection);
+    m_toWorker->post([w] { w->shutdown(); }, w, "drainInbox");
     if (!m_thread->wait(1000)) {
         qWarning("SimulatedLink: simulation thread did not stop within 1 s");
         m_thread->quit();
@@ -827,6 +852,8 @@ void SimulatedLink::close() {
     m_worker = nullptr;
     delete m_thread;
     m_thread = nullptr;
+    drainWorker(); // results still in flight (e.g. failed requests) are delivered
+    m_toWorker->clear();
     setState(LinkState::Disconnected, QStringLiteral("closed"));
 }
 
@@ -841,20 +868,19 @@ std::uint32_t SimulatedLink::writeParams(const ParamGroupWrite& group) {
         return id;
     }
     SimWorker* w = m_worker;
-    QMetaObject::invokeMethod(w, [w, id, group] { w->writeParams(id, group); },
-                              Qt::QueuedConnection);
+    m_toWorker->post([w, id, group] { w->writeParams(id, group); }, w, "drainInbox");
     return id;
 }
 
 void SimulatedLink::refreshParams() {
     if (m_worker != nullptr) {
         SimWorker* w = m_worker;
-        QMetaObject::invokeMethod(w, [w] { w->refresh(); }, Qt::QueuedConnection);
+        m_toWorker->post([w] { w->refresh(); }, w, "drainInbox");
     }
 }
 
 namespace {
-std::uint32_t simCommand(SimulatedLink* self, SimWorker* w, std::uint32_t id, Command c,
+std::uint32_t simCommand(SimulatedLink* self, SimWorker* w, TaskQueue* q, std::uint32_t id, Command c,
                          std::uint32_t arg, const ReferenceProgram& prog) {
     if (w == nullptr) {
         CommandOutcome o;
@@ -866,34 +892,33 @@ std::uint32_t simCommand(SimulatedLink* self, SimWorker* w, std::uint32_t id, Co
                                   Qt::QueuedConnection);
         return id;
     }
-    QMetaObject::invokeMethod(w, [w, id, c, arg, prog] { w->command(id, c, arg, prog); },
-                              Qt::QueuedConnection);
+    q->post([w, id, c, arg, prog] { w->command(id, c, arg, prog); }, w, "drainInbox");
     return id;
 }
 } // namespace
 
 std::uint32_t SimulatedLink::setMode(protocol::ControlMode mode) {
-    return simCommand(this, m_worker, nextRequestId(), Command::SetMode,
+    return simCommand(this, m_worker, m_toWorker.get(), nextRequestId(), Command::SetMode,
                       static_cast<std::uint32_t>(mode), {});
 }
 std::uint32_t SimulatedLink::setReference(const ReferenceProgram& program) {
-    return simCommand(this, m_worker, nextRequestId(), Command::SetReference, 0, program);
+    return simCommand(this, m_worker, m_toWorker.get(), nextRequestId(), Command::SetReference, 0, program);
 }
 std::uint32_t SimulatedLink::arm() {
-    return simCommand(this, m_worker, nextRequestId(), Command::Arm, 0, {});
+    return simCommand(this, m_worker, m_toWorker.get(), nextRequestId(), Command::Arm, 0, {});
 }
 std::uint32_t SimulatedLink::disarm() {
-    return simCommand(this, m_worker, nextRequestId(), Command::Disarm, 0, {});
+    return simCommand(this, m_worker, m_toWorker.get(), nextRequestId(), Command::Disarm, 0, {});
 }
 std::uint32_t SimulatedLink::clearFault(std::uint32_t mask) {
-    return simCommand(this, m_worker, nextRequestId(), Command::ClearFault, mask, {});
+    return simCommand(this, m_worker, m_toWorker.get(), nextRequestId(), Command::ClearFault, mask, {});
 }
 
 void SimulatedLink::setSpeed(double factor) {
     m_options.speed = factor;
     if (m_worker != nullptr) {
         SimWorker* w = m_worker;
-        QMetaObject::invokeMethod(w, [w, factor] { w->setSpeed(factor); }, Qt::QueuedConnection);
+        m_toWorker->post([w, factor] { w->setSpeed(factor); }, w, "drainInbox");
     }
 }
 
@@ -901,7 +926,7 @@ void SimulatedLink::pause() {
     m_paused = true;
     if (m_worker != nullptr) {
         SimWorker* w = m_worker;
-        QMetaObject::invokeMethod(w, [w] { w->setPaused(true); }, Qt::QueuedConnection);
+        m_toWorker->post([w] { w->setPaused(true); }, w, "drainInbox");
     }
 }
 
@@ -909,14 +934,14 @@ void SimulatedLink::resume() {
     m_paused = false;
     if (m_worker != nullptr) {
         SimWorker* w = m_worker;
-        QMetaObject::invokeMethod(w, [w] { w->setPaused(false); }, Qt::QueuedConnection);
+        m_toWorker->post([w] { w->setPaused(false); }, w, "drainInbox");
     }
 }
 
 void SimulatedLink::step(int ticks) {
     if (m_worker != nullptr && ticks > 0) {
         SimWorker* w = m_worker;
-        QMetaObject::invokeMethod(w, [w, ticks] { w->step(ticks); }, Qt::QueuedConnection);
+        m_toWorker->post([w, ticks] { w->step(ticks); }, w, "drainInbox");
     }
 }
 
@@ -927,7 +952,7 @@ void SimulatedLink::resetPlant() { resetPlant(m_options.x0); }
 void SimulatedLink::resetPlant(const model::FullState& x) {
     if (m_worker != nullptr) {
         SimWorker* w = m_worker;
-        QMetaObject::invokeMethod(w, [w, x] { w->resetPlant(x); }, Qt::QueuedConnection);
+        m_toWorker->post([w, x] { w->resetPlant(x); }, w, "drainInbox");
     }
 }
 
@@ -935,11 +960,20 @@ void SimulatedLink::setFaultInjection(const FaultInjection& f) {
     m_options.faults = f;
     if (m_worker != nullptr) {
         SimWorker* w = m_worker;
-        QMetaObject::invokeMethod(w, [w, f] { w->setFaults(f); }, Qt::QueuedConnection);
+        m_toWorker->post([w, f] { w->setFaults(f); }, w, "drainInbox");
+    }
+}
+
+void SimulatedLink::drainWorker() {
+    if (m_toLink) {
+        m_toLink->runAll();
     }
 }
 
 void SimulatedLink::onWorkerState(LinkState state, const QString& reason) {
+    if (m_worker == nullptr) {
+        return; // closed meanwhile
+    }
     setState(state, reason);
 }
 

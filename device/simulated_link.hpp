@@ -17,11 +17,14 @@
 
 #include <QThread>
 
+#include <memory>
+
 #include <cstdint>
 
 namespace rwp::device {
 
 class SimWorker;
+class TaskQueue;
 
 /// Seeded link faults. Probabilities are per telemetry frame.
 struct FaultInjection {
@@ -92,6 +95,8 @@ public:
     void setFaultInjection(const FaultInjection& f);
 
 private slots:
+    /// Runs what the worker posted (see task_queue.hpp).
+    void drainWorker();
     void onWorkerState(rwp::device::LinkState state, const QString& reason);
     void onWorkerSamples(const rwp::device::SampleBatch& batch, const rwp::device::LinkStats& stats);
     void onWorkerParam(std::uint16_t id, float value, std::uint16_t epoch, double t_s);
@@ -102,6 +107,8 @@ private:
     SimulatedLinkOptions m_options;
     QThread* m_thread = nullptr;
     SimWorker* m_worker = nullptr;
+    std::unique_ptr<TaskQueue> m_toWorker; ///< link -> worker closures
+    std::unique_ptr<TaskQueue> m_toLink;   ///< worker -> link closures
     bool m_paused = false;
 };
 

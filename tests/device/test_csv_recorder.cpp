@@ -5,12 +5,14 @@
 
 #include <QDir>
 #include <QFile>
-#include <QProcess>
 #include <QTemporaryDir>
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
+
+#include <sys/wait.h>
 
 using namespace rwp::device;
 
@@ -54,14 +56,24 @@ std::string readAll(const QString& p) {
     return f.readAll().toStdString();
 }
 
+/// Runs check_recording.py with Debian's python3 (pandas). popen (posix_spawn) rather than
+/// QProcess: Qt's clone()-based fork is invisible to ThreadSanitizer and corrupts its state.
 int pandasCheck(const QString& path, QString* out, double minDuration = 0.0) {
-    QProcess p;
-    p.start(QStringLiteral("/usr/bin/python3"),
-            {QStringLiteral(RWP_SOURCE_DIR "/tests/device/check_recording.py"), path,
-             QString::number(minDuration)});
-    (void)p.waitForFinished(60000);
-    *out = QString::fromLocal8Bit(p.readAllStandardOutput() + p.readAllStandardError());
-    return p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1;
+    const std::string cmd = "/usr/bin/python3 " RWP_SOURCE_DIR "/tests/device/check_recording.py '" +
+                            path.toStdString() + "' " + std::to_string(minDuration) + " 2>&1";
+    std::FILE* f = ::popen(cmd.c_str(), "r");
+    if (f == nullptr) {
+        return -1;
+    }
+    std::string text;
+    char buf[512];
+    std::size_t n = 0;
+    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
+        text.append(buf, n);
+    }
+    const int status = ::pclose(f);
+    *out = QString::fromStdString(text);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 } // namespace

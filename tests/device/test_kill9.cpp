@@ -5,12 +5,13 @@
 
 #include <QElapsedTimer>
 #include <QFile>
-#include <QProcess>
 #include <QTemporaryDir>
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <random>
+#include <string>
 
 using rwp::device::test::binaryPath;
 
@@ -23,21 +24,19 @@ TEST(RecorderKill9, EveryLeftFileIsReadableAndLacksAtMostTheLastSecond) {
     constexpr int kRuns = 12;
     for (int run = 0; run < kRuns; ++run) {
         const QString path = dir.filePath(QStringLiteral("kill%1.csv").arg(run));
-        QProcess p;
-        p.start(tool, {path});
-        ASSERT_TRUE(p.waitForStarted(5000));
+        rwp::device::test::ChildProcess p;
+        ASSERT_TRUE(p.start(tool, {path}));
+        std::string line;
+        ASSERT_TRUE(p.readLine(line, 10000)) << "record_tool did not start";
+        ASSERT_EQ(line.rfind("recording", 0), 0u) << line;
         QElapsedTimer sinceFirst;
-        QByteArray out;
-        while (!out.contains("recording")) {
-            ASSERT_TRUE(p.waitForReadyRead(5000)) << "record_tool did not start";
-            out += p.readAllStandardOutput();
-        }
         sinceFirst.start();
         const int wait = delayMs(rng);
         QThread::msleep(static_cast<unsigned long>(wait));
         const double recordedS = static_cast<double>(sinceFirst.elapsed()) * 1e-3;
-        p.kill(); // SIGKILL
-        ASSERT_TRUE(p.waitForFinished(5000));
+        p.signal(SIGKILL);
+        (void)p.wait(5000);
+        ASSERT_FALSE(p.running());
         const QString part = path + QStringLiteral(".part");
         ASSERT_TRUE(QFile::exists(part)) << "run " << run;
         // our own parser: only the final line may be cut
@@ -48,13 +47,19 @@ TEST(RecorderKill9, EveryLeftFileIsReadableAndLacksAtMostTheLastSecond) {
         ASSERT_FALSE(rec.samples.empty()) << "run " << run;
         const double have = rec.samples.back().t_s - rec.samples.front().t_s;
         // pandas (Debian python3-pandas, not the pyenv python on PATH)
-        QProcess py;
-        py.start(QStringLiteral("/usr/bin/python3"),
-                 {QStringLiteral(RWP_SOURCE_DIR "/tests/device/check_recording.py"), part,
-                  QString::number(recordedS - 1.0)});
-        ASSERT_TRUE(py.waitForFinished(60000));
-        const QString pyOut = QString::fromLocal8Bit(py.readAllStandardOutput() + py.readAllStandardError());
-        EXPECT_EQ(py.exitCode(), 0) << "run " << run << ": " << pyOut.toStdString();
+        const std::string cmd = "/usr/bin/python3 " RWP_SOURCE_DIR
+                                "/tests/device/check_recording.py '" + part.toStdString() + "' " +
+                                std::to_string(recordedS - 1.0) + " 2>&1";
+        std::FILE* py = ::popen(cmd.c_str(), "r");
+        ASSERT_NE(py, nullptr);
+        std::string pyOut;
+        char buf[512];
+        std::size_t n = 0;
+        while ((n = std::fread(buf, 1, sizeof buf, py)) > 0) {
+            pyOut.append(buf, n);
+        }
+        const int status = ::pclose(py);
+        EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "run " << run << ": " << pyOut;
         std::printf("kill -9 run %2d: after %.3f s, file has %.3f s (%zu samples, lacks %.3f s, cut "
                     "final line: %s)\n",
                     run, recordedS, have, rec.samples.size(), recordedS - have,
