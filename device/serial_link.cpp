@@ -103,6 +103,9 @@ public:
         delete m_reconnect;
         m_reconnect = nullptr;
         thread()->quit();
+        if (m_inbox != nullptr) {
+            m_inbox->sync(); // last access of this object in the worker thread
+        }
     }
 
     void setPath(const QString& path) {
@@ -342,8 +345,12 @@ private:
 
     void flushBatch() {
         if (!m_batch.isEmpty()) {
-            emit samples(m_batch);
-            m_batch.clear();
+            // hand the buffer over instead of sharing it: the worker never writes into memory
+            // the GUI thread may still be reading (Qt's detach check is a relaxed load)
+            SampleBatch out;
+            out.swap(m_batch);
+            m_batch.reserve(64);
+            emit samples(out);
         }
     }
 
@@ -1000,6 +1007,7 @@ void SerialLink::stopThread() {
             return;
         }
     }
+    m_toWorker->sync(); // pairs with the worker's last action (see TaskQueue::sync)
     delete m_worker;
     m_worker = nullptr;
     delete m_thread;

@@ -101,6 +101,9 @@ public:
             m_timer->stop();
         }
         thread()->quit();
+        if (m_inbox != nullptr) {
+            m_inbox->sync(); // last access of this object in the worker thread
+        }
     }
 
     void setSpeed(double f) {
@@ -848,6 +851,7 @@ void SimulatedLink::close() {
         m_thread->quit();
         (void)m_thread->wait(1000);
     }
+    m_toWorker->sync(); // pairs with the worker's last action (see TaskQueue::sync)
     delete m_worker; // its thread has finished: safe to delete from here
     m_worker = nullptr;
     delete m_thread;

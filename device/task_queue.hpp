@@ -55,6 +55,11 @@ public:
         }
     }
 
+    /// Lock and unlock the queue's mutex: the worker calls it as the very last thing it does, the
+    /// link after joining the thread, so that ThreadSanitizer sees the hand-back of the worker
+    /// object (QThread::wait() synchronizes inside Qt, which it cannot see).
+    void sync() { const std::lock_guard<std::mutex> lock(m_mutex); }
+
 private:
     std::mutex m_mutex;
     std::deque<std::function<void()>> m_tasks;

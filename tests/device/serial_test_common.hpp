@@ -35,6 +35,21 @@ struct LinkProbe {
         EXPECT_TRUE(waitUntil([&] { return commands.count(id) != 0; }, ms)) << "no ack " << id;
         return commands.count(id) != 0 ? commands[id] : CommandOutcome{};
     }
+    /// ARM, repeated while the firmware says the link has not been healthy for 500 ms yet (its
+    /// rule; a loaded host can delay heartbeats past the firmware's link timeout).
+    CommandOutcome armWhenHealthy(Link& link, int ms = 5000) {
+        QElapsedTimer t;
+        t.start();
+        CommandOutcome o;
+        do {
+            o = waitCommand(link.arm());
+            if (o.result != protocol::CommandResult::LinkNotHealthy) {
+                break;
+            }
+            spin(100);
+        } while (t.elapsed() < ms);
+        return o;
+    }
     std::vector<Sample> samples;
     int batches = 0;
     std::map<std::uint32_t, ParamWriteResult> writes;

@@ -152,7 +152,7 @@ TEST(SerialLinkSil, CommandsArmDisarmModeReference) {
     o = probe.waitCommand(link.setReference(ReferenceProgram::paperPeriodic()));
     EXPECT_TRUE(o.ok()) << o.message.toStdString();
     spin(700); // the firmware arms only after a healthy link for 500 ms
-    o = probe.waitCommand(link.arm());
+    o = probe.armWhenHealthy(link);
     EXPECT_TRUE(o.ok()) << o.message.toStdString();
     EXPECT_EQ(o.state, proto::SupervisorState::Armed);
     spin(300);

@@ -62,7 +62,11 @@ TEST(SimulatedLink, DemoRunsThePaperScenarioInRealTimeAndStaysSafe) {
     spin(3000);
     link.close();
     ASSERT_GT(c.samples.size(), 2500u); // ~1 kHz for 3 s
-    EXPECT_LT(c.samples.size(), 3300u);
+    const double span = c.samples.back().t_s - c.samples.front().t_s;
+    EXPECT_GT(span, 2.5);
+    EXPECT_LT(span, 3.8) << "paced to real time";
+    EXPECT_EQ(c.samples.size(), static_cast<std::size_t>(std::lround(span * 1000.0)) + 1)
+        << "every tick delivered";
     EXPECT_LT(static_cast<double>(c.samples.size()) / c.batches, 100.0) << "batched, not per sample";
     EXPECT_GT(static_cast<double>(c.samples.size()) / c.batches, 2.0) << "batched, not per sample";
     EXPECT_NEAR(c.samples.front().alpha, 0.069f, 0.005f);

@@ -38,7 +38,7 @@ TEST(Trajectory, SimulatedLinkMatchesTheSilFirmware) {
     ASSERT_TRUE(waitUntil([&] { return serial.state() == LinkState::Connected; }, 3000));
     EXPECT_TRUE(sp.waitCommand(serial.setMode(proto::ControlMode::LqrContinuousCbf)).ok());
     spin(700);
-    ASSERT_TRUE(sp.waitCommand(serial.arm()).ok());
+    ASSERT_TRUE(sp.armWhenHealthy(serial).ok());
     spin(static_cast<int>(kRunS * 1000) + 300);
     serial.close();
 
