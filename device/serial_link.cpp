@@ -1,8 +1,6 @@
-// core/protocol/cobs.hpp has a member named emit(), which Qt defines as a macro: include the
-// protocol before any Qt header.
-#include "core/protocol/protocol.hpp"
-
 #include "device/serial_link.hpp"
+
+#include "core/protocol/protocol.hpp"
 #include "device/task_queue.hpp"
 #include "device/texts.hpp"
 

@@ -8,7 +8,7 @@ CobsWriter::CobsWriter(std::uint8_t* out, std::size_t capacity) : m_out(out), m_
     }
 }
 
-void CobsWriter::emit(std::uint8_t b) {
+void CobsWriter::putByte(std::uint8_t b) {
     if (m_pos >= m_cap) {
         m_overflow = true;
         return;
@@ -25,7 +25,7 @@ void CobsWriter::put(std::uint8_t b) {
         // the next one lazily, so that a frame ending here gets no empty trailing block.
         m_out[m_codePos] = 0xFF;
         m_codePos = m_pos;
-        emit(0); // placeholder for the next code byte
+        putByte(0); // placeholder for the next code byte
         m_code = 1;
         if (m_overflow) {
             return;
@@ -34,10 +34,10 @@ void CobsWriter::put(std::uint8_t b) {
     if (b == 0) {
         m_out[m_codePos] = m_code;
         m_codePos = m_pos;
-        emit(0);
+        putByte(0);
         m_code = 1;
     } else {
-        emit(b);
+        putByte(b);
         ++m_code;
     }
 }
@@ -54,7 +54,7 @@ std::size_t CobsWriter::finish(bool withDelimiter) {
     }
     m_out[m_codePos] = m_code;
     if (withDelimiter) {
-        emit(kFrameDelimiter);
+        putByte(kFrameDelimiter);
     }
     return m_overflow ? 0 : m_pos;
 }

@@ -3,7 +3,7 @@
 /// The encoded form contains no 0x00 byte; frames are terminated by a single 0x00 delimiter.
 /// Blocks: a code byte c in 1..255 followed by c-1 non-zero data bytes; a block with c < 255
 /// stands for its data followed by one 0x00, except the last block of a frame. An encoder never
-/// emits an empty block after a final 255-block (254 non-zero bytes encode as FF + 254 bytes);
+/// writes an empty block after a final 255-block (254 non-zero bytes encode as FF + 254 bytes);
 /// the decoders here also accept that optional trailing 0x01 block.
 
 #include <cstddef>
@@ -29,7 +29,7 @@ public:
     [[nodiscard]] std::size_t finish(bool withDelimiter);
 
 private:
-    void emit(std::uint8_t b);
+    void putByte(std::uint8_t b);
     std::uint8_t* m_out;
     std::size_t m_cap;
     std::size_t m_codePos = 0;
