@@ -15,6 +15,7 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QComboBox>
+#include <QKeyEvent>
 #include <QDateTime>
 #include <QDir>
 #include <QDockWidget>
@@ -532,13 +533,12 @@ void MainWindow::buildMenus() {
     });
     auto* refreshShortcut = new QShortcut(QKeySequence(Qt::Key_F5), this);
     connect(refreshShortcut, &QShortcut::activated, this, &MainWindow::refreshPorts);
-    // Esc must work wherever the focus is (also in floating docks).
-    auto* esc = new QShortcut(QKeySequence(Qt::Key_Escape), this);
-    esc->setContext(Qt::ApplicationShortcut);
-    connect(esc, &QShortcut::activated, this, &MainWindow::emergencyStop);
+    // Esc must work wherever the focus is (text fields, floating docks): an application event
+    // filter sees the key before any widget or shortcut does (eventFilter below).
+    qApp->installEventFilter(this);
     for (QAction* a : control->actions()) {
         if (a->shortcut() == QKeySequence(Qt::Key_Escape)) {
-            a->setShortcut(QKeySequence()); // the QShortcut above owns Esc (no ambiguity)
+            a->setShortcut(QKeySequence());
             a->setText(QStringLiteral("STOP (disarm now)\tEsc"));
         }
     }
@@ -651,6 +651,7 @@ void MainWindow::setLink(device::Link* link) {
     });
     m_control->setLink(link);
     m_stack->setCurrentIndex(1);
+    m_plots->plot()->setFocus(); // Space, wheel and drag go to the plots by default
     log(QStringLiteral("link: %1").arg(link->description()));
     updateConnectionButtons();
     onIdentity(link->identity());
@@ -897,7 +898,11 @@ void MainWindow::updateSupervisor() {
         m_faultText->setStyleSheet(QStringLiteral("color:#b71c1c; font-weight:bold;"));
     }
     m_faultText->setToolTip(f.isEmpty() ? QStringLiteral("no fault") : f.join(QLatin1Char('\n')));
-    m_arm->setEnabled(m_arm->isEnabled() && m_supervisor != protocol::SupervisorState::Armed);
+    const bool commands = m_link != nullptr && m_link->kind() != device::LinkKind::Replay &&
+                          m_link->state() == device::LinkState::Connected;
+    m_arm->setEnabled(commands && m_supervisor != protocol::SupervisorState::Armed);
+    m_disarm->setEnabled(commands && m_supervisor == protocol::SupervisorState::Armed);
+    m_clear->setEnabled(commands && m_faults != 0);
 }
 
 // ------------------------------------------------------------------------------------------
@@ -1343,6 +1348,23 @@ void MainWindow::applyStartupOptions() {
             }
         });
     }
+}
+
+bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
+    if (event->type() == QEvent::KeyPress || event->type() == QEvent::ShortcutOverride) {
+        auto* k = static_cast<QKeyEvent*>(event);
+        auto* w = qobject_cast<QWidget*>(watched);
+        // only for this window and its docks (a dialog keeps Esc = cancel)
+        if (k->key() == Qt::Key_Escape && k->modifiers() == Qt::NoModifier && w != nullptr &&
+            (w == this || isAncestorOf(w)) && QApplication::activeModalWidget() == nullptr) {
+            if (event->type() == QEvent::KeyPress && !k->isAutoRepeat()) {
+                emergencyStop();
+            }
+            event->accept();
+            return event->type() == QEvent::KeyPress;
+        }
+    }
+    return QMainWindow::eventFilter(watched, event);
 }
 
 void MainWindow::closeEvent(QCloseEvent* e) {

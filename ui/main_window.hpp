@@ -124,6 +124,8 @@ signals:
 
 protected:
     void closeEvent(QCloseEvent* e) override;
+    /// Esc anywhere in this window (even in a text field) is STOP.
+    bool eventFilter(QObject* watched, QEvent* event) override;
 
 private:
     void buildUi();

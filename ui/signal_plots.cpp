@@ -77,6 +77,7 @@ SignalPlots::SignalPlots(QWidget* parent) : QWidget(parent) {
     layout->setContentsMargins(0, 0, 0, 0);
     m_plot = new QCustomPlot(this);
     m_plot->setObjectName(QStringLiteral("signalPlot"));
+    m_plot->setFocusPolicy(Qt::StrongFocus);
     layout->addWidget(m_plot);
     build();
 }

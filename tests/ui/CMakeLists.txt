@@ -1,0 +1,39 @@
+# GUI tests (QtTest) in a real X window: each run starts its own Xvfb through xvfb-run.
+# Label "gui"; the plain decimation test is label "ui".
+set(CMAKE_AUTOMOC ON)
+
+rwp_add_gtest(test_ui_plot_history
+    SOURCES test_plot_history.cpp
+    LIBS rwp_ui
+    LABELS ui)
+
+find_program(RWP_XVFB_RUN xvfb-run)
+
+add_executable(test_ui_main_window test_main_window.cpp)
+target_link_libraries(test_ui_main_window PRIVATE rwp_ui Qt6::Test)
+target_compile_definitions(test_ui_main_window PRIVATE RWP_BINARY_DIR="${PROJECT_BINARY_DIR}")
+rwp_set_warnings(test_ui_main_window)
+if(TARGET rwp-fw-sil)
+    add_dependencies(test_ui_main_window rwp-fw-sil)
+    target_compile_definitions(test_ui_main_window PRIVATE RWP_FW_SIL="$<TARGET_FILE:rwp-fw-sil>")
+endif()
+
+if(RWP_XVFB_RUN)
+    add_test(NAME ui_main_window
+        COMMAND ${RWP_XVFB_RUN} -a -s "-screen 0 1600x1000x24"
+                $<TARGET_FILE:test_ui_main_window> -platform xcb)
+    set_tests_properties(ui_main_window PROPERTIES LABELS gui TIMEOUT 300
+        ENVIRONMENT "RWP_NO_DIALOGS=1")
+    # Debian's python3 (python3-pandas), not a pyenv shim
+    find_program(RWP_UI_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+    if(RWP_UI_PYTHON3 AND TARGET rwpbench)
+        add_test(NAME ui_cli_record
+            COMMAND ${RWP_UI_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_record.py
+                    ${RWP_XVFB_RUN} $<TARGET_FILE:rwpbench>)
+        set_tests_properties(ui_cli_record PROPERTIES LABELS gui TIMEOUT 120)
+    endif()
+else()
+    message(STATUS "xvfb-run not found (Debian package xvfb): GUI tests not registered")
+endif()
+
+# The GUI benchmark lives in bench/ui (added by bench/CMakeLists.txt; not a test).

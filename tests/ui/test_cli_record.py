@@ -1,0 +1,35 @@
+#!/usr/bin/env python3
+"""`rwpbench --demo --record FILE.csv --quit-after SECONDS` records a demo run without
+interaction; the file is complete (.csv, no .part), reads with pandas, and has ~1 kHz rows.
+usage: test_cli_record.py XVFB_RUN RWPBENCH"""
+import os
+import subprocess
+import sys
+import tempfile
+
+import pandas as pd
+
+xvfb, rwpbench = sys.argv[1], sys.argv[2]
+with tempfile.TemporaryDirectory() as d:
+    path = os.path.join(d, "demo.csv")
+    env = dict(os.environ, XDG_CONFIG_HOME=d, XDG_RUNTIME_DIR=d)
+    r = subprocess.run([xvfb, "-a", rwpbench, "--demo", "--record", path, "--quit-after", "3",
+                        "--no-settings"], env=env, capture_output=True, text=True, timeout=90)
+    print(r.stdout)
+    print(r.stderr, file=sys.stderr)
+    assert r.returncode == 0, f"exit code {r.returncode}"
+    assert os.path.exists(path), "no recording"
+    assert not os.path.exists(path + ".part"), "recording not finished"
+    df = pd.read_csv(path, comment="#")
+    expected = ["t_s", "alpha_rad", "alpha_dot_rad_s", "theta_rad", "theta_dot_rad_s",
+                "alpha_ref_rad", "u_duty", "u_nom_duty", "voltage_V", "barrier", "mode",
+                "cbf_active", "qp_iterations", "qp_status", "faults"]
+    assert list(df.columns) == expected, list(df.columns)
+    n = len(df)
+    assert 2500 <= n <= 3500, f"{n} rows for 3 s at 1 kHz"
+    assert df["t_s"].is_monotonic_increasing
+    assert abs(df["t_s"].iloc[-1] - df["t_s"].iloc[0] - 3.0) < 0.5
+    assert (df["mode"] == 1).all()
+    assert df["alpha_rad"].abs().max() < 0.2
+    assert "run summary" in r.stdout and "max |alpha|" in r.stdout
+    print(f"ok: {n} rows, max |alpha| = {df['alpha_rad'].abs().max():.4f} rad")

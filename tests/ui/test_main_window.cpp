@@ -1,0 +1,480 @@
+// GUI tests of the rwpbench main window in a real X window (run under xvfb-run by ctest):
+// demo data in every plot, live mode switches, apply + readback, refused values, STOP,
+// recording, export, units, version mismatch, and the firmware SIL over its PTY.
+#include "core/protocol/params.hpp"
+#include "device/csv_format.hpp"
+#include "device/simulated_link.hpp"
+#include "ui/control_panel.hpp"
+#include "ui/main_window.hpp"
+#include "ui/param_field.hpp"
+#include "ui/param_group_box.hpp"
+#include "ui/phase_portrait.hpp"
+#include "ui/reference_editor.hpp"
+#include "ui/signal_plots.hpp"
+
+#include <QApplication>
+#include <QDir>
+#include <QFileInfo>
+#include <QLabel>
+#include <QProcess>
+#include <QPushButton>
+#include <QRadioButton>
+#include <QSignalSpy>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include <cmath>
+#include <memory>
+
+using rwp::protocol::ControlMode;
+using rwp::protocol::ParamId;
+using rwp::protocol::SupervisorState;
+using rwp::ui::ParamField;
+
+namespace {
+
+rwp::ui::AppOptions demoOptions() {
+    rwp::ui::AppOptions o;
+    o.demo = true;
+    o.noSettings = true;
+    o.size = QSize(1280, 720);
+    return o;
+}
+
+/// Replaces a field's text the way a user does (select all, type).
+void typeInto(QLineEdit* e, const QString& text) {
+    e->setFocus();
+    e->selectAll();
+    QTest::keyClick(e, Qt::Key_Backspace);
+    QTest::keyClicks(e, text);
+}
+
+/// Shows the window and makes it the active one (shortcuts need an active window; Xvfb has
+/// no window manager to do it).
+bool showActive(QWidget& w) {
+    w.show();
+    if (!QTest::qWaitForWindowExposed(&w)) {
+        return false;
+    }
+    w.activateWindow();
+    QApplication::setActiveWindow(&w);
+    return QTest::qWaitForWindowActive(&w);
+}
+
+QString sil() {
+#ifdef RWP_FW_SIL
+    return QStringLiteral(RWP_FW_SIL);
+#else
+    return QString::fromLocal8Bit(qgetenv("RWP_FW_SIL"));
+#endif
+}
+
+/// rwp-fw-sil on a PTY; the path comes from its first stdout line.
+struct SilProcess {
+    QProcess proc;
+    QString pty;
+    bool start(const QStringList& args = {}) {
+        if (sil().isEmpty() || !QFileInfo::exists(sil())) {
+            return false;
+        }
+        proc.setProgram(sil());
+        proc.setArguments(args);
+        proc.start();
+        if (!proc.waitForStarted(5000)) {
+            return false;
+        }
+        for (int i = 0; i < 50 && pty.isEmpty(); ++i) {
+            if (proc.canReadLine() || proc.waitForReadyRead(100)) {
+                const QString line = QString::fromLocal8Bit(proc.readLine()).trimmed();
+                if (line.startsWith(QStringLiteral("serial: "))) {
+                    pty = line.mid(8);
+                }
+            }
+        }
+        return !pty.isEmpty();
+    }
+    ~SilProcess() {
+        if (proc.state() != QProcess::NotRunning) {
+            proc.terminate();
+            if (!proc.waitForFinished(2000)) {
+                proc.kill();
+                proc.waitForFinished(2000);
+            }
+        }
+    }
+};
+
+} // namespace
+
+class TestMainWindow : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase() {
+        QStandardPaths::setTestModeEnabled(true);
+        QVERIFY2(QGuiApplication::platformName() == QLatin1String("xcb"),
+                 "run in a real X server (xvfb-run), not offscreen");
+    }
+
+    void demoDataArrivesInEveryPlot() {
+        rwp::ui::MainWindow w(demoOptions());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::device::LinkState::Connected, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 3000, 10000);
+        // the 40 Hz timer drew the signals by itself
+        QTRY_VERIFY_WITH_TIMEOUT(w.frameStats().frames > 20, 5000);
+        rwp::ui::SignalPlots* p = w.signalPlots();
+        for (int g = 0; g < 6; ++g) {
+            QVERIFY2(p->graphPointCount(g) > 100, qPrintable(QStringLiteral("graph %1 empty").arg(g)));
+        }
+        QVERIFY(p->isLive());
+        QVERIFY(p->viewEnd() >= w.history().lastTime() - 0.2);
+        // phase portrait: boundary for the parameters in force and the live trajectory
+        w.showPhasePortrait(true);
+        QTRY_VERIFY_WITH_TIMEOUT(w.phasePortrait()->trajectoryPointCount() > 100, 3000);
+        QVERIFY(w.phasePortrait()->boundaryPointCount() > 100);
+        // status bar: frames per second polled from the link
+        QTRY_VERIFY_WITH_TIMEOUT(w.statusLabel(QStringLiteral("fps"))->text().startsWith(QStringLiteral("9")) ||
+                                     w.statusLabel(QStringLiteral("fps"))->text().startsWith(QStringLiteral("10")),
+                                 4000);
+        QVERIFY(w.identityLabel()->text().contains(QStringLiteral("simulated")));
+        QCOMPARE(w.supervisorLabel()->text(), QStringLiteral("ARMED"));
+    }
+
+    void pauseKeepsCollecting() {
+        rwp::ui::MainWindow w(demoOptions());
+        QVERIFY(showActive(w));
+        w.setWindowLength(1.0); // scrolls once 1 s of data is in
+        QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 2000, 10000);
+        QTRY_VERIFY_WITH_TIMEOUT(std::fabs(w.signalPlots()->viewEnd() - w.history().lastTime()) < 0.1, 2000);
+        QTest::keyClick(&w, Qt::Key_Space);
+        QVERIFY(!w.signalPlots()->isLive());
+        const double end = w.signalPlots()->viewEnd();
+        const std::size_t n = w.history().store().size();
+        QTest::qWait(600);
+        QVERIFY(w.history().store().size() > n + 300); // still collecting
+        QCOMPARE(w.signalPlots()->viewEnd(), end);      // view frozen
+        QTest::keyClick(&w, Qt::Key_Space);
+        QVERIFY(w.signalPlots()->isLive());
+        QTRY_VERIFY_WITH_TIMEOUT(w.signalPlots()->viewEnd() > end + 0.3, 2000);
+    }
+
+    void switchModesLive() {
+        rwp::ui::MainWindow w(demoOptions());
+        QVERIFY(showActive(w));
+        rwp::ui::ControlPanel* c = w.controlPanel();
+        c->setRearmPolicy(rwp::ui::ControlPanel::RearmPolicy::Always);
+        QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 500, 10000);
+        QCOMPARE(w.latest().mode, ControlMode::LqrContinuousCbf);
+        // LQR only: same period, switches while armed
+        QTest::mouseClick(c->modeButton(ControlMode::LqrOnly), Qt::LeftButton);
+        QTRY_COMPARE_WITH_TIMEOUT(w.latest().mode, ControlMode::LqrOnly, 3000);
+        QTRY_VERIFY_WITH_TIMEOUT(c->modeLabel()->text().contains(QStringLiteral("LQR only")), 2000);
+        QCOMPARE(w.supervisorState(), SupervisorState::Armed);
+        // discrete CBF: another period, so disarm -> switch -> arm (policy Always)
+        QTest::mouseClick(c->modeButton(ControlMode::LqrDiscreteCbf), Qt::LeftButton);
+        QTRY_COMPARE_WITH_TIMEOUT(w.latest().mode, ControlMode::LqrDiscreteCbf, 5000);
+        QTRY_COMPARE_WITH_TIMEOUT(w.latest().supervisor, SupervisorState::Armed, 3000);
+        QTRY_VERIFY_WITH_TIMEOUT(c->modeLabel()->text().contains(QStringLiteral("discrete")), 2000);
+        // the barrier plot now shows B_d
+        QTest::qWait(200);
+        QVERIFY(c->modeButton(ControlMode::LqrDiscreteCbf)->isChecked());
+        // keyboard: Alt+2 back to continuous
+        QTest::keyClick(&w, Qt::Key_2, Qt::AltModifier);
+        QTRY_COMPARE_WITH_TIMEOUT(w.latest().mode, ControlMode::LqrContinuousCbf, 5000);
+    }
+
+    void editApplyReadback() {
+        rwp::ui::MainWindow w(demoOptions());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        rwp::ui::ControlPanel* c = w.controlPanel();
+        ParamField* gamma = c->field(ParamId::Gamma);
+        QVERIFY(gamma != nullptr);
+        QTRY_COMPARE_WITH_TIMEOUT(gamma->state(), ParamField::State::Applied, 5000);
+        QCOMPARE(gamma->text(), QStringLiteral("55"));
+        QVERIFY(gamma->toolTip().contains(QStringLiteral("0.001 ... 1000 1/s"))); // range from the table
+        typeInto(gamma, QStringLiteral("30"));
+        QCOMPARE(gamma->state(), ParamField::State::Edited);
+        QCOMPARE(gamma->property("fieldState").toString(), QStringLiteral("edited"));
+        QPushButton* apply = c->cbfGroup()->applyButton();
+        QVERIFY(apply->isEnabled());
+        QTest::mouseClick(apply, Qt::LeftButton);
+        // applied only when the readback matches
+        QVERIFY(gamma->state() == ParamField::State::Pending || gamma->state() == ParamField::State::Applied);
+        QTRY_COMPARE_WITH_TIMEOUT(gamma->state(), ParamField::State::Applied, 3000);
+        QVERIFY(gamma->inForce().has_value());
+        QCOMPARE(*gamma->inForce(), 30.0f);
+        QCOMPARE(*w.link()->paramValues().value(ParamId::Gamma), 30.0f);
+        QVERIFY(c->cbfGroup()->messageLabel()->text().startsWith(QStringLiteral("applied")));
+        QVERIFY(!apply->isEnabled());
+        // alpha_max in degrees: the display converts, the wire stays in rad
+        w.setAngleUnit(rwp::ui::AngleUnit::Degree);
+        ParamField* amax = c->field(ParamId::AlphaMax);
+        QCOMPARE(amax->displayUnit(), QStringLiteral("deg"));
+        typeInto(amax, QStringLiteral("4"));
+        QCOMPARE(amax->state(), ParamField::State::Edited);
+        QTest::keyClick(amax, Qt::Key_Return); // Return applies the group
+        QTRY_COMPARE_WITH_TIMEOUT(amax->state(), ParamField::State::Applied, 3000);
+        QVERIFY(std::fabs(*w.link()->paramValues().value(ParamId::AlphaMax) - 4.0f / 57.29578f) < 1e-6f);
+        QCOMPARE(amax->text(), QStringLiteral("4"));
+        // the plots and the phase portrait follow the value in force
+        w.setAngleUnit(rwp::ui::AngleUnit::Radian);
+        QCOMPARE(amax->text(), rwp::ui::formatValue(static_cast<double>(*amax->inForce())));
+    }
+
+    void invalidValueRefused() {
+        rwp::ui::MainWindow w(demoOptions());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        rwp::ui::ControlPanel* c = w.controlPanel();
+        ParamField* gamma = c->field(ParamId::Gamma);
+        QTRY_COMPARE_WITH_TIMEOUT(gamma->state(), ParamField::State::Applied, 5000);
+        // host-side: out of the table's range, refused as typed
+        typeInto(gamma, QStringLiteral("5000"));
+        QCOMPARE(gamma->state(), ParamField::State::Invalid);
+        QVERIFY(gamma->invalidReason().contains(QStringLiteral("out of range")));
+        QVERIFY(!c->cbfGroup()->applyButton()->isEnabled());
+        QVERIFY(!c->cbfGroup()->apply());
+        typeInto(gamma, QStringLiteral("abc"));
+        QCOMPARE(gamma->state(), ParamField::State::Invalid);
+        ParamField* iters = c->field(ParamId::QpMaxIterations);
+        typeInto(iters, QStringLiteral("12.5"));
+        QCOMPARE(iters->state(), ParamField::State::Invalid); // integer parameter
+        c->advancedGroup()->revert();
+        c->cbfGroup()->revert();
+        QCOMPARE(gamma->state(), ParamField::State::Applied);
+        QCOMPARE(gamma->text(), QStringLiteral("55"));
+        // firmware-side: control_period can only change while disarmed; the reason is shown
+        // and the old value stays
+        ParamField* period = c->field(ParamId::ControlPeriod);
+        QTRY_COMPARE_WITH_TIMEOUT(period->state(), ParamField::State::Applied, 3000);
+        QCOMPARE(w.supervisorState(), SupervisorState::Armed);
+        typeInto(period, QStringLiteral("0.002"));
+        QCOMPARE(period->state(), ParamField::State::Edited);
+        QVERIFY(c->timingGroup()->apply());
+        QTRY_COMPARE_WITH_TIMEOUT(period->state(), ParamField::State::Refused, 3000);
+        QVERIFY2(period->refusal().contains(QStringLiteral("disarm")), qPrintable(period->refusal()));
+        QCOMPARE(period->text(), QStringLiteral("0.001"));
+        QCOMPARE(*period->inForce(), 0.001f);
+        QCOMPARE(*w.link()->paramValues().value(ParamId::ControlPeriod), 0.001f);
+        QVERIFY(c->timingGroup()->messageLabel()->text().contains(QStringLiteral("refused")));
+        QCOMPARE(period->property("fieldState").toString(), QStringLiteral("refused"));
+    }
+
+    void stopDisarmsAtOnce() {
+        rwp::ui::MainWindow w(demoOptions());
+        QVERIFY(showActive(w));
+        QTRY_COMPARE_WITH_TIMEOUT(w.latest().supervisor, SupervisorState::Armed, 5000);
+        QVERIFY(w.stopButton()->isVisible());
+        // Esc from a focused text field
+        rwp::ui::ParamField* gamma = w.controlPanel()->field(ParamId::Gamma);
+        gamma->setFocus();
+        QTest::keyClick(gamma, Qt::Key_Escape);
+        QTRY_COMPARE_WITH_TIMEOUT(w.latest().supervisor, SupervisorState::Disarmed, 1000);
+        QTRY_COMPARE_WITH_TIMEOUT(w.supervisorLabel()->text(), QStringLiteral("DISARMED"), 1000);
+        QCOMPARE(w.latest().u, 0.0f); // output exactly 0
+        // put the fallen pendulum back up, arm again, then the STOP button
+        auto* sim = qobject_cast<rwp::device::SimulatedLink*>(w.link());
+        QVERIFY(sim != nullptr);
+        sim->resetPlant();
+        QTest::mouseClick(w.findChild<QPushButton*>(QStringLiteral("clearFaultButton")), Qt::LeftButton);
+        QTRY_COMPARE_WITH_TIMEOUT(w.latest().faults, 0u, 2000);
+        QTest::mouseClick(w.findChild<QPushButton*>(QStringLiteral("armButton")), Qt::LeftButton);
+        QTRY_COMPARE_WITH_TIMEOUT(w.latest().supervisor, SupervisorState::Armed, 2000);
+        QTest::mouseClick(w.stopButton(), Qt::LeftButton);
+        QTRY_COMPARE_WITH_TIMEOUT(w.latest().supervisor, SupervisorState::Disarmed, 1000);
+        QVERIFY(w.faultLabel()->text().contains(QStringLiteral("Disarmed")));
+    }
+
+    void recordAndExportCsv() {
+        QTemporaryDir dir;
+        QVERIFY(dir.isValid());
+        rwp::ui::MainWindow w(demoOptions());
+        QVERIFY(showActive(w));
+        QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 200, 10000);
+        w.setRecordingFolder(dir.path());
+        QSignalSpy finished(&w, &rwp::ui::MainWindow::recordingFinished);
+        QTest::keyClick(&w, Qt::Key_R, Qt::ControlModifier); // automatic name in the folder
+        QVERIFY(w.isRecording());
+        QTest::qWait(2500);
+        QVERIFY(w.recordLabel()->text().contains(QStringLiteral("rwp-")));
+        QVERIFY(w.recordLabel()->text().contains(QStringLiteral("KiB")) ||
+                w.recordLabel()->text().contains(QStringLiteral("MiB")));
+        // change a parameter mid-run: it is recorded where it took effect
+        rwp::ui::ParamField* gamma = w.controlPanel()->field(ParamId::Gamma);
+        typeInto(gamma, QStringLiteral("20"));
+        QVERIFY(w.controlPanel()->cbfGroup()->apply());
+        QTRY_COMPARE_WITH_TIMEOUT(gamma->state(), ParamField::State::Applied, 3000);
+        QTest::qWait(1000);
+        QTest::keyClick(&w, Qt::Key_R, Qt::ControlModifier);
+        QVERIFY(!w.isRecording());
+        QCOMPARE(finished.count(), 1);
+        const QString path = w.lastRecordingPath();
+        QVERIFY2(QFileInfo(path).fileName().startsWith(QStringLiteral("rwp-")), qPrintable(path));
+        QVERIFY(path.endsWith(QStringLiteral("-lqr-ccbf.csv")));
+        QCOMPARE(QFileInfo(path).absolutePath(), QDir(dir.path()).absolutePath());
+        QVERIFY(QFileInfo::exists(path));
+        QVERIFY(!QFileInfo::exists(path + QStringLiteral(".part")));
+        rwp::device::Recording rec;
+        rwp::device::CsvError err;
+        QVERIFY2(rwp::device::parseRecordingFile(path.toStdString(), rec, err, false),
+                 err.toString(path.toStdString()).c_str());
+        QVERIFY(rec.samples.size() > 3000);
+        QVERIFY(rec.samples.size() < 4500);
+        for (std::size_t i = 1; i < rec.samples.size(); ++i) {
+            QVERIFY(rec.samples[i].t_s > rec.samples[i - 1].t_s);
+        }
+        bool sawGamma = false;
+        for (const rwp::device::ParamEvent& e : rec.params) {
+            sawGamma = sawGamma || (e.name == "gamma" && e.value == 20.0f);
+        }
+        QVERIFY(sawGamma);
+        // run summary
+        const rwp::ui::RunSummary& s = w.lastRunSummary();
+        QVERIFY(s.samples() > 3000);
+        QVERIFY(s.duration() > 3.0 && s.duration() < 4.5);
+        QVERIFY(s.maxAbsAlpha() > 0.0 && s.maxAbsAlpha() < 0.2);
+        QVERIFY(s.maxLoopTimeUs() >= 0);
+
+        // export the visible window and the whole session
+        const QString vis = dir.filePath(QStringLiteral("visible.csv"));
+        const QString all = dir.filePath(QStringLiteral("all.csv"));
+        w.setWindowLength(2.0);
+        w.refreshNow();
+        QString error;
+        QVERIFY2(w.exportCsv(vis, true, &error), qPrintable(error));
+        QVERIFY2(w.exportCsv(all, false, &error), qPrintable(error));
+        rwp::device::Recording rv;
+        rwp::device::Recording ra;
+        QVERIFY2(rwp::device::parseRecordingFile(vis.toStdString(), rv, err, false), err.toString().c_str());
+        QVERIFY2(rwp::device::parseRecordingFile(all.toStdString(), ra, err, false), err.toString().c_str());
+        QVERIFY(rv.samples.size() > 1800 && rv.samples.size() < 2100);
+        QVERIFY2(ra.samples.size() + 5 >= w.history().store().size() && ra.samples.size() > rv.samples.size() + 1000,
+                 qPrintable(QStringLiteral("all %1 visible %2 history %3").arg(ra.samples.size()).arg(rv.samples.size()).arg(w.history().store().size())));
+        QVERIFY(ra.samples.size() <= w.history().store().size());
+        // plots as PNG and PDF
+        QVERIFY2(w.savePlots(dir.filePath(QStringLiteral("plot.png")), &error), qPrintable(error));
+        QVERIFY2(w.savePlots(dir.filePath(QStringLiteral("plot.pdf")), &error), qPrintable(error));
+        QVERIFY(QFileInfo(dir.filePath(QStringLiteral("plot.png"))).size() > 10000);
+    }
+
+    void presetFillsFieldsAsEdits() {
+        rwp::ui::MainWindow w(demoOptions());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        rwp::ui::ControlPanel* c = w.controlPanel();
+        c->setRearmPolicy(rwp::ui::ControlPanel::RearmPolicy::Always);
+        ParamField* delay = c->field(ParamId::CbfStartDelay);
+        QTRY_COMPARE_WITH_TIMEOUT(delay->state(), ParamField::State::Applied, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 100, 5000);
+        QVERIFY(c->loadPreset(QStringLiteral("paper-fig10")));
+        QCOMPARE(delay->state(), ParamField::State::Edited); // 0.5 s vs 0 in force: not sent
+        QCOMPARE(*delay->inForce(), 0.0f);
+        QVERIFY(c->modeButton(ControlMode::LqrDiscreteCbf)->isChecked());
+        QCOMPARE(w.latest().mode, ControlMode::LqrContinuousCbf); // nothing sent yet
+        c->applyAll();
+        QTRY_COMPARE_WITH_TIMEOUT(delay->state(), ParamField::State::Applied, 3000);
+        QTRY_COMPARE_WITH_TIMEOUT(w.latest().mode, ControlMode::LqrDiscreteCbf, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(c->referenceEditor()->messageLabel()->text().startsWith(QStringLiteral("running")), 3000);
+        QVERIFY(!c->loadPreset(QStringLiteral("no-such-preset")));
+    }
+
+    void designedGainsShown() {
+        rwp::ui::MainWindow w(demoOptions());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        rwp::ui::ControlPanel* c = w.controlPanel();
+        QTRY_COMPARE_WITH_TIMEOUT(c->field(ParamId::K3)->state(), ParamField::State::Applied, 5000);
+        c->findChild<QRadioButton*>(QStringLiteral("gainsDesigned"))->setChecked(true);
+        QVERIFY(c->designGains());
+        // designed from the paper's Q, R: K3 = -0.0370 (the printed -0.0569 is not reproducible)
+        const std::optional<float> k3 = c->field(ParamId::K3)->typedValue();
+        QVERIFY(k3.has_value());
+        QVERIFY2(std::fabs(*k3 - (-0.0370f)) < 5e-4f, qPrintable(QString::number(static_cast<double>(*k3))));
+        QCOMPARE(c->field(ParamId::K3)->state(), ParamField::State::Edited);
+        QVERIFY(c->findChild<QLabel*>(QStringLiteral("designLabel"))->text().contains(QStringLiteral("K = [")));
+        c->gainsGroup()->revert();
+        QCOMPARE(c->field(ParamId::K3)->state(), ParamField::State::Applied);
+    }
+
+    void versionMismatchShowsBothVersions() {
+        rwp::ui::AppOptions o = demoOptions();
+        o.demo = false;
+        rwp::ui::MainWindow w(o);
+        w.show();
+        rwp::device::SimulatedLinkOptions so;
+        so.protocolVersion = 99;
+        w.setLink(new rwp::device::SimulatedLink(so));
+        QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->text(), QStringLiteral("Version mismatch"), 5000);
+        const QString t = w.identityLabel()->text();
+        QVERIFY2(t.contains(QStringLiteral("99")) && t.contains(QStringLiteral("v1")), qPrintable(t));
+    }
+
+    void welcomePageWithoutArguments() {
+        rwp::ui::AppOptions o;
+        o.noSettings = true;
+        rwp::ui::MainWindow w(o);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(w.link() == nullptr);
+        auto* demo = w.findChild<QPushButton*>(QStringLiteral("welcomeDemo"));
+        QVERIFY(demo != nullptr && demo->isVisible());
+        QVERIFY(w.findChild<QWidget*>(QStringLiteral("welcomePorts"))->isVisible());
+        QTest::mouseClick(demo, Qt::LeftButton);
+        QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::device::LinkState::Connected, 5000);
+        QVERIFY(w.signalPlots()->isVisible());
+    }
+
+    void firmwareSilOverPty() {
+        SilProcess fw;
+        if (!fw.start()) {
+#ifdef RWP_FW_SIL
+            QFAIL(qPrintable(QStringLiteral("rwp-fw-sil did not start: %1").arg(sil())));
+#else
+            QSKIP("rwp-fw-sil not built");
+#endif
+        }
+        rwp::ui::AppOptions o = demoOptions();
+        o.demo = false;
+        o.port = fw.pty;
+        rwp::ui::MainWindow w(o);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->text(), QStringLiteral("Connected"), 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.identityLabel()->text().contains(QStringLiteral("host-sil")), 3000);
+        QVERIFY(w.link()->identity().valid);
+        QCOMPARE(w.link()->identity().protocolVersion, static_cast<std::uint16_t>(1));
+        QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 1000, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.signalPlots()->graphPointCount(0) > 100, 2000);
+        // a parameter round trip through the firmware
+        ParamField* c1 = w.controlPanel()->field(ParamId::C1);
+        QTRY_COMPARE_WITH_TIMEOUT(c1->state(), ParamField::State::Applied, 3000);
+        typeInto(c1, QStringLiteral("0.75"));
+        QVERIFY(w.controlPanel()->cbfGroup()->apply());
+        QTRY_COMPARE_WITH_TIMEOUT(c1->state(), ParamField::State::Applied, 3000);
+        QCOMPARE(*c1->inForce(), 0.75f);
+        QTRY_VERIFY_WITH_TIMEOUT(w.statusLabel(QStringLiteral("rtt"))->text().contains(QStringLiteral("ms")) &&
+                                     !w.statusLabel(QStringLiteral("rtt"))->text().contains(QStringLiteral("—")),
+                                 3000);
+    }
+
+    void firmwareSilVersionMismatch() {
+        SilProcess fw;
+        if (!fw.start({QStringLiteral("--protocol-version"), QStringLiteral("7")})) {
+            QSKIP("rwp-fw-sil not available");
+        }
+        rwp::ui::AppOptions o = demoOptions();
+        o.demo = false;
+        o.port = fw.pty;
+        rwp::ui::MainWindow w(o);
+        w.show();
+        QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->text(), QStringLiteral("Version mismatch"), 5000);
+        const QString t = w.identityLabel()->text();
+        QVERIFY2(t.contains(QStringLiteral("7")) && t.contains(QStringLiteral("v1")), qPrintable(t));
+    }
+};
+
+QTEST_MAIN(TestMainWindow)
+#include "test_main_window.moc"
