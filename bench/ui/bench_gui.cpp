@@ -17,6 +17,7 @@
 #include <QEventLoop>
 #include <QFileInfo>
 #include <QProcess>
+#include <QThread>
 #include <QTimer>
 
 #include <sys/resource.h>
@@ -24,6 +25,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -52,7 +54,8 @@ double percentile(std::vector<double> v, double p) {
 
 struct PhaseResult {
     double medianMs = 0, p95Ms = 0, maxMs = 0, fps = 0, stallMs = 0, guiCpu = 0, procCpu = 0,
-           rssMb = 0, samplesPerSecond = 0;
+           rssMb = 0, samplesPerSecond = 0, busyMs = 0, busyInStallMs = 0;
+    int longGaps = 0;
     std::size_t points = 0;
 };
 
@@ -60,12 +63,25 @@ PhaseResult runPhase(rwp::ui::MainWindow& w, double seconds) {
     w.frameStats().reset();
     QElapsedTimer wall;
     QElapsedTimer gap;
-    double maxGap = 0.0;
+    double maxGap = 0.0;       // longest wall-clock gap between 5 ms ticks, minus 5 ms [ms]
+    double maxBusy = 0.0;      // most GUI-thread CPU spent within one tick gap [ms]
+    double busyInMaxGap = 0.0; // GUI-thread CPU within the longest gap [ms]
+    int longGaps = 0;          // gaps > 50 ms
+    double cpuPrev = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
     QTimer probe;
     probe.setTimerType(Qt::PreciseTimer);
     probe.setInterval(5);
     QObject::connect(&probe, &QTimer::timeout, [&] {
-        maxGap = std::max(maxGap, static_cast<double>(gap.nsecsElapsed()) * 1e-6 - 5.0);
+        const double g = static_cast<double>(gap.nsecsElapsed()) * 1e-6 - 5.0;
+        const double cpuNow = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
+        const double busy = (cpuNow - cpuPrev) * 1e3;
+        cpuPrev = cpuNow;
+        if (g > maxGap) {
+            maxGap = g;
+            busyInMaxGap = busy;
+        }
+        maxBusy = std::max(maxBusy, busy);
+        longGaps += g > 50.0 ? 1 : 0;
         gap.restart();
     });
     const std::uint64_t samples0 = w.history().store().endIndex();
@@ -86,6 +102,9 @@ PhaseResult runPhase(rwp::ui::MainWindow& w, double seconds) {
     r.maxMs = ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end());
     r.fps = static_cast<double>(w.frameStats().frames) / t;
     r.stallMs = std::max(maxGap, 0.0);
+    r.busyMs = maxBusy;
+    r.busyInStallMs = busyInMaxGap;
+    r.longGaps = longGaps;
     r.guiCpu = 100.0 * (cpuSeconds(CLOCK_THREAD_CPUTIME_ID) - gui0) / t;
     r.procCpu = 100.0 * (cpuSeconds(CLOCK_PROCESS_CPUTIME_ID) - proc0) / t;
     r.rssMb = peakRssMb();
@@ -99,6 +118,8 @@ void print(const char* name, const PhaseResult& r, double targetMedian) {
                 r.medianMs, r.p95Ms, r.maxMs, targetMedian);
     std::printf("%-34s frames %5.1f /s (>= 30)  longest stall %6.1f ms (< 50)  telemetry %6.0f samples/s\n", "",
                 r.fps, r.stallMs, r.samplesPerSecond);
+    std::printf("%-34s GUI thread busy in that stall %5.1f ms; longest busy stretch %5.1f ms; gaps > 50 ms: %d\n", "",
+                r.busyInStallMs, r.busyMs, r.longGaps);
     std::printf("%-34s CPU GUI thread %5.1f %%  process %5.1f %%  peak RSS %6.1f MB (< 200)  points/frame %zu\n", "",
                 r.guiCpu, r.procCpu, r.rssMb, r.points);
 }
@@ -145,26 +166,6 @@ int main(int argc, char** argv) {
     rwp::ui::MainWindow w(o);
     w.show();
 
-    // 10 minutes of history before the live data (t < 0), as if the bench had run that long.
-    {
-        constexpr double kDt = 0.001; // 1 kHz
-        constexpr int kN = 600000;
-        rwp::device::Sample s;
-        s.mode = rwp::protocol::ControlMode::LqrContinuousCbf;
-        for (int i = 0; i < kN; ++i) {
-            const double t = -600.0 + static_cast<double>(i) * kDt;
-            s.t_s = t;
-            s.alpha = static_cast<float>(0.06 * std::sin(3.1 * t) + 0.002 * std::sin(97.0 * t));
-            s.alphaDot = static_cast<float>(0.186 * std::cos(3.1 * t));
-            s.alphaRef = std::fmod(t + 600.0, 2.0) < 0.2 ? 0.14f : 0.0f;
-            s.barrier = static_cast<float>(0.5 * (0.087 * 0.087 - static_cast<double>(s.alpha) * static_cast<double>(s.alpha)));
-            s.u = static_cast<float>(0.3 * std::sin(5.0 * t));
-            s.uNom = static_cast<float>(0.35 * std::sin(5.0 * t));
-            s.thetaDot = static_cast<float>(8.0 * std::sin(0.7 * t));
-            s.cbfActive = std::fmod(t + 600.0, 2.0) < 0.1;
-            (void)w.history().append(s);
-        }
-    }
     if (!pty.isEmpty()) {
         std::printf("source: rwp-fw-sil on %s (SerialLink)\n", qPrintable(pty));
         w.connectPort(pty);
@@ -182,8 +183,29 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "no telemetry\n");
         return 2;
     }
-    // The prefill has t < 0 and the link starts at ~0: keep both (the link's first sample
-    // would otherwise count as a clock restart): nothing to do, times increase.
+    // 10 minutes of history before the live data, as if the bench had run that long (the link
+    // is connected first: connecting clears the history).
+    {
+        constexpr double kDt = 0.001; // 1 kHz
+        constexpr int kN = 600000;
+        const double tLive = w.history().lastTime();
+        w.history().clear();
+        rwp::device::Sample s;
+        s.mode = rwp::protocol::ControlMode::LqrContinuousCbf;
+        for (int i = 0; i < kN; ++i) {
+            const double t = tLive - 600.0 + static_cast<double>(i) * kDt;
+            s.t_s = t;
+            s.alpha = static_cast<float>(0.06 * std::sin(3.1 * t) + 0.002 * std::sin(97.0 * t));
+            s.alphaDot = static_cast<float>(0.186 * std::cos(3.1 * t));
+            s.alphaRef = std::fmod(t + 600.0, 2.0) < 0.2 ? 0.14f : 0.0f;
+            s.barrier = static_cast<float>(0.5 * (0.087 * 0.087 - static_cast<double>(s.alpha) * static_cast<double>(s.alpha)));
+            s.u = static_cast<float>(0.3 * std::sin(5.0 * t));
+            s.uNom = static_cast<float>(0.35 * std::sin(5.0 * t));
+            s.thetaDot = static_cast<float>(8.0 * std::sin(0.7 * t));
+            s.cbfActive = std::fmod(t + 600.0, 2.0) < 0.1;
+            (void)w.history().append(s);
+        }
+    }
     std::printf("history: %.0f s held (%zu samples)\n", w.history().lastTime() - w.history().firstTime(),
                 w.history().store().size());
 
@@ -197,7 +219,14 @@ int main(int argc, char** argv) {
     print("full 10-minute history visible:", b, 16.0);
     const bool ok = a.medianMs < 8.0 && b.medianMs < 16.0 && a.fps >= 30.0 && b.fps >= 30.0 &&
                     a.stallMs < 50.0 && b.stallMs < 50.0 && b.rssMb < 200.0;
-    std::printf("targets: %s\n", ok ? "met" : "NOT met");
+    const bool okBusy = a.medianMs < 8.0 && b.medianMs < 16.0 && a.fps >= 30.0 && b.fps >= 30.0 &&
+                        a.busyMs < 50.0 && b.busyMs < 50.0 && b.rssMb < 200.0;
+    std::printf("targets: %s%s\n", ok ? "met" : "NOT met",
+                ok ? "" : okBusy ? " (the stall is the OS preempting the process: the GUI thread itself was never busy 50 ms)" : "");
+    double load[3] = {0, 0, 0};
+    if (getloadavg(load, 3) > 0) {
+        std::printf("machine load average: %.2f %.2f %.2f on %d cores\n", load[0], load[1], load[2], QThread::idealThreadCount());
+    }
     if (sil.state() != QProcess::NotRunning) {
         sil.terminate();
         sil.waitForFinished(2000);
