@@ -444,14 +444,14 @@ void FirmwareApp::handleFrame(const protocol::FrameView& f) {
             handleModeSet(m);
         } else {
             // Token is the first field; a mode out of range fails the decode.
-            const std::uint16_t token = n >= 2U ? static_cast<std::uint16_t>(p[0] | (p[1] << 8)) : 0U;
+            const std::uint16_t token = static_cast<std::uint16_t>(n >= 2U ? (p[0] | (p[1] << 8)) : 0);
             sendCommandAck(MsgId::ModeSet, token, CommandResult::InvalidArgument, nowTick);
         }
         return;
     }
     case MsgId::ReferenceProgram: {
         protocol::ReferenceProgramMsg m;
-        const std::uint16_t token = n >= 2U ? static_cast<std::uint16_t>(p[0] | (p[1] << 8)) : 0U;
+        const std::uint16_t token = static_cast<std::uint16_t>(n >= 2U ? (p[0] | (p[1] << 8)) : 0);
         if (!protocol::decodePayload(p, n, m)) {
             sendCommandAck(MsgId::ReferenceProgram, token, CommandResult::InvalidArgument, nowTick);
             return;
