@@ -18,7 +18,7 @@ export XDG_CONFIG_HOME="$TMP" XDG_RUNTIME_DIR="$TMP" RWP_NO_DIALOGS=1
 shot() { # file seconds args...
     local file=$1 after=$2
     shift 2
-    xvfb-run -a -s "-screen 0 1600x1000x24 -dpi 96" \
+    xvfb-run -a -s "-screen 0 2200x1400x24 -dpi 96" \
         "$APP" --no-settings --size 1280x720 --screenshot "$OUT/$file" --screenshot-after "$after" "$@" \
         | grep '^screenshot:' || { echo "failed: $file" >&2; exit 1; }
 }
@@ -31,10 +31,11 @@ shot mode-discrete-cbf.png 9.5 --demo --mode dcbf
 shot mode-continuous-cbf-deg.png 9.5 --demo --mode ccbf --units deg
 shot phase-portrait.png 9.5 --demo --tab phase
 shot phase-portrait-lqr-only.png 9.5 --demo --mode lqr --tab phase
+# high DPI: the same 1280x720 logical window at 150 % (1920x1080 pixels)
+QT_SCALE_FACTOR=1.5 shot hidpi-150.png 9.5 --demo
 
-# Without arguments: the start page (ports found + offline demo). It never connects, so it is
-# grabbed through a replay-free trick: --screenshot needs a connection; use the demo's welcome
-# instead by starting with no source and a short-lived X grab.
+# Without arguments: the start page (ports found + offline demo). It never connects, and
+# --screenshot waits for a connection, so the X screen is grabbed instead (ImageMagick import).
 xvfb-run -a -s "-screen 0 1280x720x24 -dpi 96" bash -c "
     '$APP' --no-settings --size 1280x720 & pid=\$!
     sleep 4

@@ -52,6 +52,8 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
         m_presetCombo->addItem(m_presets[i].name);
         m_presetCombo->setItemData(i, m_presets[i].description, Qt::ToolTipRole);
     }
+    m_presetCombo->setPlaceholderText(QStringLiteral("paper scenario..."));
+    m_presetCombo->setCurrentIndex(-1);
     auto* load = new QPushButton(QStringLiteral("Load"), this);
     load->setObjectName(QStringLiteral("loadPreset"));
     load->setToolTip(QStringLiteral("Fill the fields with the preset (shown as edits; nothing is sent)"));
@@ -62,7 +64,11 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
     presetRow->addWidget(load);
     presetRow->addWidget(applyAllButton);
     layout->addLayout(presetRow);
-    connect(load, &QPushButton::clicked, this, [this] { (void)loadPreset(m_presetCombo->currentText()); });
+    connect(load, &QPushButton::clicked, this, [this] {
+        if (m_presetCombo->currentIndex() >= 0) {
+            (void)loadPreset(m_presetCombo->currentText());
+        }
+    });
     connect(applyAllButton, &QPushButton::clicked, this, &ControlPanel::applyAll);
 
     auto* legend = new QLabel(
@@ -469,7 +475,7 @@ bool ControlPanel::loadPreset(const QString& name) {
         m_modeProposed = p.mode != m_modeInForce || !m_modeKnown;
         m_modeButtons[static_cast<std::size_t>(p.mode)]->setChecked(true);
         m_gainsPrinted->setChecked(true);
-        m_presetCombo->setCurrentText(name);
+        m_presetCombo->setCurrentIndex(m_presetCombo->findText(name));
         updateModeButtons();
         emit message(QStringLiteral("preset %1 loaded: review, then Apply all").arg(name), false);
         return true;

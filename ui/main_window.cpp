@@ -332,7 +332,8 @@ QWidget* MainWindow::buildWelcome() {
     auto* outer = new QVBoxLayout(page);
     outer->addStretch(1);
     auto* box = new QWidget(page);
-    box->setMaximumWidth(620);
+    box->setMinimumWidth(520);
+    box->setMaximumWidth(640);
     auto* v = new QVBoxLayout(box);
     auto* title = new QLabel(QStringLiteral("<h2>RWP Bench</h2>"
                                             "<p>Reaction wheel pendulum: LQR kept safe by a control barrier function.</p>"
@@ -348,7 +349,8 @@ QWidget* MainWindow::buildWelcome() {
     auto* pathRow = new QHBoxLayout;
     auto* path = new QLineEdit(box);
     path->setObjectName(QStringLiteral("welcomePath"));
-    path->setPlaceholderText(QStringLiteral("or a path: /dev/ttyACM0, /dev/pts/N (rwp-fw-sil prints it)"));
+    path->setToolTip(QStringLiteral("A serial port or a PTY: rwp-fw-sil and rwp-fw-qemu print theirs as 'serial: /dev/pts/N'"));
+    path->setPlaceholderText(QStringLiteral("or type a path: /dev/ttyACM0, /dev/pts/N"));
     pathRow->addWidget(path, 1);
     v->addLayout(pathRow);
     auto* buttons = new QHBoxLayout;
