@@ -610,7 +610,7 @@ bool MainWindow::openReplay(const QString& path) {
     if (!r->load(&error)) {
         delete r;
         log(QStringLiteral("cannot open %1: %2").arg(path, error), true);
-        if (isVisible()) {
+        if (isVisible() && qEnvironmentVariableIsEmpty("RWP_NO_DIALOGS")) {
             QMessageBox::warning(this, QStringLiteral("Cannot open recording"), error);
         }
         return false;

@@ -14,6 +14,7 @@
 
 #include <QApplication>
 #include <QDir>
+#include <QFile>
 #include <QFileInfo>
 #include <QLabel>
 #include <QProcess>
@@ -425,6 +426,60 @@ private slots:
         QTest::mouseClick(demo, Qt::LeftButton);
         QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::device::LinkState::Connected, 5000);
         QVERIFY(w.signalPlots()->isVisible());
+    }
+
+    void replayRecording() {
+        QTemporaryDir dir;
+        QVERIFY(dir.isValid());
+        const QString path = dir.filePath(QStringLiteral("run.csv"));
+        {
+            rwp::ui::MainWindow w(demoOptions());
+            w.show();
+            QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 100, 10000);
+            QVERIFY(w.startRecording(path));
+            QTest::qWait(1500);
+            QVERIFY(w.stopRecording());
+        }
+        rwp::ui::AppOptions o = demoOptions();
+        o.demo = false;
+        o.replay = path;
+        rwp::ui::MainWindow w(o);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(w.link() != nullptr);
+        QCOMPARE(w.link()->kind(), rwp::device::LinkKind::Replay);
+        QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 500, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.signalPlots()->graphPointCount(0) > 100, 2000);
+        // a recording is read-only: no arming
+        QVERIFY(!w.findChild<QPushButton*>(QStringLiteral("armButton"))->isEnabled());
+        // a malformed file is refused with the line
+        const QString bad = dir.filePath(QStringLiteral("bad.csv"));
+        QFile f(bad);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write("t_s,alpha_rad\n1,2\n");
+        f.close();
+        QVERIFY(!w.openReplay(bad));
+        QCOMPARE(w.link()->kind(), rwp::device::LinkKind::Replay); // the good one stays
+    }
+
+    void settingsPersist() {
+        QTemporaryDir dir;
+        {
+            rwp::ui::AppOptions o;
+            rwp::ui::MainWindow w(o);
+            w.show();
+            w.setAngleUnit(rwp::ui::AngleUnit::Degree);
+            w.setRecordingFolder(dir.path());
+            w.setWindowLength(30.0);
+            w.close(); // saves
+        }
+        rwp::ui::AppOptions o;
+        rwp::ui::MainWindow w(o);
+        QCOMPARE(w.angleUnit(), rwp::ui::AngleUnit::Degree);
+        QCOMPARE(w.recordingFolder(), dir.path());
+        QCOMPARE(w.signalPlots()->windowLength(), 30.0);
+        w.setAngleUnit(rwp::ui::AngleUnit::Radian);
+        w.close();
     }
 
     void firmwareSilOverPty() {
