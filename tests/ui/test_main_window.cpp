@@ -172,7 +172,7 @@ private slots:
         QTest::mouseClick(c->modeButton(ControlMode::LqrOnly), Qt::LeftButton);
         QTRY_COMPARE_WITH_TIMEOUT(w.latest().mode, ControlMode::LqrOnly, 3000);
         QTRY_VERIFY_WITH_TIMEOUT(c->modeLabel()->text().contains(QStringLiteral("LQR only")), 2000);
-        QCOMPARE(w.supervisorState(), SupervisorState::Armed);
+        QCOMPARE(w.latest().supervisor, SupervisorState::Armed);
         // discrete CBF: another period, so disarm -> switch -> arm (policy Always)
         QTest::mouseClick(c->modeButton(ControlMode::LqrDiscreteCbf), Qt::LeftButton);
         QTRY_COMPARE_WITH_TIMEOUT(w.latest().mode, ControlMode::LqrDiscreteCbf, 5000);
@@ -251,7 +251,7 @@ private slots:
         // and the old value stays
         ParamField* period = c->field(ParamId::ControlPeriod);
         QTRY_COMPARE_WITH_TIMEOUT(period->state(), ParamField::State::Applied, 3000);
-        QCOMPARE(w.supervisorState(), SupervisorState::Armed);
+        QTRY_COMPARE_WITH_TIMEOUT(w.latest().supervisor, SupervisorState::Armed, 3000);
         typeInto(period, QStringLiteral("0.002"));
         QCOMPARE(period->state(), ParamField::State::Edited);
         QVERIFY(c->timingGroup()->apply());
