@@ -10,13 +10,20 @@ constexpr std::uint32_t kIcsrPendStSet = 1U << 26;
 } // namespace
 
 void QemuHal::startTimer(std::uint32_t periodUs) {
+    const std::uint32_t primask = cm::disableIrq();
+    // The new period starts now: carry the time already elapsed in the current one into the
+    // base, or micros() would step back (by up to one old period) at every period change, and
+    // every "now - then" of the application (watchdog, link timeout) would wrap.
+    const std::uint32_t now = micros();
     auto& st = cm::sysTick();
     const std::uint32_t load = periodUs * kTicksPerUs - 1U;
     st.ctrl = 0;
     st.load = load > 0xFFFFFFU ? 0xFFFFFFU : load;
     st.value = 0; // restart the period now
+    m_baseUs = now;
     m_periodUs = periodUs;
     st.ctrl = 0x7; // core clock, interrupt, enable
+    cm::restoreIrq(primask);
 }
 
 std::uint32_t QemuHal::micros() const {
