@@ -54,7 +54,10 @@ TEST(Trajectory, SimulatedLinkMatchesTheSilFirmware) {
     sim.open();
     ASSERT_TRUE(waitUntil([&] { return sim.lastSampleTime() > 0.6; }, 3000));
     ASSERT_TRUE(mp.waitCommand(sim.arm()).ok());
-    ASSERT_TRUE(waitUntil([&] { return sim.lastSampleTime() > 0.7 + kRunS + 0.5; }, 10000));
+    // Count the run from the arm's completion (on a loaded host the ack can take a while, and
+    // the simulated clock keeps running meanwhile).
+    const double armedAt = sim.lastSampleTime();
+    ASSERT_TRUE(waitUntil([&] { return sim.lastSampleTime() > armedAt + kRunS + 0.5; }, 15000));
     sim.close();
 
     const std::vector<Sample> a = fromRelease(sp.samples);
