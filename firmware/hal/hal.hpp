@@ -69,6 +69,29 @@ public:
     /// Restore the state returned by enterCritical().
     virtual void exitCritical(std::uint32_t state) = 0;
 
+    // --- optional services (a target that lacks one keeps the default) ------------------------
+
+    /// Size of the non-volatile parameter store [bytes]: the Teensy's EEPROM emulation, a file
+    /// for the SIL, RAM for QEMU, a buffer for the fake HAL. 0 = no persistent storage.
+    [[nodiscard]] virtual std::size_t storageSize() const { return 0; }
+    /// Read n bytes at offset into dst. Thread context, never while armed.
+    /// @return false if the range is outside storageSize() or the medium failed
+    [[nodiscard]] virtual bool storageRead(std::size_t offset, void* dst, std::size_t n) {
+        (void)offset, (void)dst, (void)n;
+        return false;
+    }
+    /// Write n bytes from src at offset. Thread context, never while armed (on the Teensy a
+    /// flash-backed EEPROM write stalls the CPU for milliseconds).
+    /// @return false if the range is outside storageSize() or the medium failed
+    [[nodiscard]] virtual bool storageWrite(std::size_t offset, const void* src, std::size_t n) {
+        (void)offset, (void)src, (void)n;
+        return false;
+    }
+    /// Stand the virtual pendulum up again (what a student does by hand on the real rig).
+    /// Simulated targets only; thread context, never while armed.
+    /// @return false where there is no virtual plant (the Teensy)
+    [[nodiscard]] virtual bool resetPlant() { return false; }
+
 protected:
     ~Hal() = default;
 };
