@@ -39,6 +39,23 @@ if(RWP_TSAN)
     add_link_options(-fsanitize=thread)
 endif()
 
+# RWP_TARGET=teensy31 (preset teensy31, with firmware/cmake/arm-none-eabi-teensy31.cmake):
+# configure only the Teensy 3.2 image (firmware/teensy/CMakeLists.txt), nothing of the host.
+set(RWP_TARGET "host" CACHE STRING "host: everything for this machine; teensy31: only the Teensy 3.2 firmware image")
+set_property(CACHE RWP_TARGET PROPERTY STRINGS host teensy31)
+if(RWP_TARGET STREQUAL "teensy31")
+    if(NOT CMAKE_CROSSCOMPILING)
+        message(FATAL_ERROR "RWP_TARGET=teensy31 needs the arm-none-eabi toolchain: use "
+            "cmake --preset teensy31 (toolchain file firmware/cmake/arm-none-eabi-teensy31.cmake)")
+    endif()
+    enable_language(C)
+    enable_language(ASM)
+    add_subdirectory(firmware/teensy)
+    return()
+elseif(NOT RWP_TARGET STREQUAL "host")
+    message(FATAL_ERROR "RWP_TARGET must be host or teensy31, not '${RWP_TARGET}'")
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 if(RWP_BUILD_QT)

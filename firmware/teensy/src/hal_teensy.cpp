@@ -2,17 +2,37 @@
 
 #include "pins.hpp"
 
+#include "firmware/hal/byte_ring.hpp"
+
 #include <Arduino.h>
 #include <Encoder.h>
+#include <avr/eeprom.h>
 
-namespace rwp::fw::teensy {
+#include <cstdint>
+
+namespace rwp::fw::teensy31 {
 namespace {
 
 // Encoder objects attach pin-change interrupts (x4 decoding); constructed at static init.
 Encoder g_pendulumEncoder(pins::kPendulumEncA, pins::kPendulumEncB);
 Encoder g_wheelEncoder(pins::kWheelEncA, pins::kWheelEncB);
 
+/// USB transmit ring: frames queued by tick() and poll(), drained by loop(). Zero-initialised
+/// (.bss).
+ByteRing<TeensyHal::kTxRingSize> g_tx;
+
 constexpr std::uint32_t kPwmMax = (1U << pins::kPwmResolutionBits) - 1U;
+static_assert(TeensyHal::kStorageSize == E2END + 1, "EEPROM emulation size of the MK20DX256");
+
+/// True if [offset, offset + n) lies inside the EEPROM (no overflow for any offset and n).
+constexpr bool inStorage(std::size_t offset, std::size_t n) {
+    return offset <= TeensyHal::kStorageSize && n <= TeensyHal::kStorageSize - offset;
+}
+
+/// The core addresses the emulated EEPROM through pointers holding the byte offset (AVR style).
+void* eepromAddress(std::size_t offset) {
+    return reinterpret_cast<void*>(static_cast<std::uintptr_t>(offset));
+}
 
 } // namespace
 
@@ -55,7 +75,7 @@ void TeensyHal::writeMotor(float duty) {
     const auto pwm = static_cast<std::uint32_t>(magnitude * static_cast<float>(kPwmMax) + 0.5f);
     digitalWriteFast(pins::kMotorInA, forward ? HIGH : LOW);
     digitalWriteFast(pins::kMotorInB, forward ? LOW : HIGH);
-    analogWrite(pins::kMotorPwm, pwm > kPwmMax ? kPwmMax : pwm);
+    analogWrite(pins::kMotorPwm, static_cast<int>(pwm > kPwmMax ? kPwmMax : pwm));
     digitalWriteFast(pins::kLed, HIGH);
 }
 
@@ -73,17 +93,21 @@ std::size_t TeensyHal::serialRead(std::uint8_t* buf, std::size_t max) {
     return n;
 }
 
+std::size_t TeensyHal::serialTxSpace() const { return g_tx.space(); }
+
+bool TeensyHal::serialWrite(const std::uint8_t* data, std::size_t n) { return g_tx.pushAll(data, n); }
+
 void TeensyHal::drainTx() {
     for (;;) {
         const int room = Serial.availableForWrite();
         std::size_t len = 0;
-        const std::uint8_t* p = m_tx.peekContiguous(len);
+        const std::uint8_t* p = g_tx.peekContiguous(len);
         if (len == 0U || room <= 0) {
             return;
         }
         const std::size_t n = len < static_cast<std::size_t>(room) ? len : static_cast<std::size_t>(room);
         const std::size_t written = Serial.write(p, n);
-        m_tx.consume(written);
+        g_tx.consume(written);
         if (written < n) {
             return;
         }
@@ -91,16 +115,6 @@ void TeensyHal::drainTx() {
 }
 
 std::uint32_t TeensyHal::micros() const { return ::micros(); }
-
-std::uint32_t TeensyHal::enterCritical() {
-    std::uint32_t primask = 0;
-    __asm__ volatile("mrs %0, primask\n cpsid i" : "=r"(primask) : : "memory");
-    return primask;
-}
-
-void TeensyHal::exitCritical(std::uint32_t state) {
-    __asm__ volatile("msr primask, %0" : : "r"(state) : "memory");
-}
 
 bool TeensyHal::resetByWatchdog() { return (RCM_SRS0 & RCM_SRS0_WDOG) != 0; }
 
@@ -110,7 +124,7 @@ void TeensyHal::enableWatchdog() {
     const std::uint32_t s = enterCritical();
     WDOG_UNLOCK = WDOG_UNLOCK_SEQ1;
     WDOG_UNLOCK = WDOG_UNLOCK_SEQ2;
-    __asm__ volatile("nop\n nop"); // the unlock needs a bus clock or two to take effect
+    waitWatchdogUnlocked();
     WDOG_TOVALH = 0;
     WDOG_TOVALL = kWatchdogTimeoutMs; // LPO clock, 1 kHz
     WDOG_PRESC = 0;
@@ -131,4 +145,26 @@ void TeensyHal::kickWatchdog() {
     exitCritical(s);
 }
 
-} // namespace rwp::fw::teensy
+bool TeensyHal::storageRead(std::size_t offset, void* dst, std::size_t n) {
+    if (!inStorage(offset, n) || (dst == nullptr && n != 0U)) {
+        return false;
+    }
+    if (n != 0U) {
+        eeprom_read_block(dst, eepromAddress(offset), static_cast<std::uint32_t>(n));
+    }
+    return true;
+}
+
+bool TeensyHal::storageWrite(std::size_t offset, const void* src, std::size_t n) {
+    if (!inStorage(offset, n) || (src == nullptr && n != 0U)) {
+        return false;
+    }
+    if (n != 0U) {
+        // Blocks until every changed byte is in the FlexRAM (unchanged bytes are not rewritten),
+        // milliseconds with the CPU stalled on flash: never while armed (the caller's rule).
+        eeprom_write_block(src, eepromAddress(offset), static_cast<std::uint32_t>(n));
+    }
+    return true;
+}
+
+} // namespace rwp::fw::teensy31

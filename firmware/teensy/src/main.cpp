@@ -11,9 +11,13 @@
 
 namespace {
 
-using namespace rwp::fw;
+using rwp::fw::FirmwareApp;
+using rwp::fw::FirmwareConfig;
+// Fully qualified on purpose: the core's inplace_function.h (via IntervalTimer.h) declares a
+// top-level `namespace teensy`, so a bare `teensy::` after a using-directive is ambiguous.
+namespace board = rwp::fw::teensy31;
 
-teensy::TeensyHal g_hal;
+board::TeensyHal g_hal;
 IntervalTimer g_controlTimer;
 FirmwareApp* g_app = nullptr;
 volatile std::uint32_t g_periodUs = 1000;
@@ -22,9 +26,9 @@ FirmwareConfig makeConfig() {
     FirmwareConfig c;
     c.name = "rwp-fw-teensy31";
     c.target = rwp::protocol::FirmwareTarget::Teensy31;
-    c.pendulumCountsPerRev = teensy::pins::kPendulumCountsPerRev;
-    c.wheelCountsPerRev = teensy::pins::kWheelCountsPerRev;
-    c.bootFaults = teensy::TeensyHal::resetByWatchdog() ? rwp::protocol::fault::kWatchdog : 0U;
+    c.pendulumCountsPerRev = board::pins::kPendulumCountsPerRev;
+    c.wheelCountsPerRev = board::pins::kWheelCountsPerRev;
+    c.bootFaults = board::TeensyHal::resetByWatchdog() ? rwp::protocol::fault::kWatchdog : 0U;
     return c;
 }
 

@@ -15,7 +15,7 @@
 
 #include <cstdint>
 
-namespace rwp::fw::teensy::pins {
+namespace rwp::fw::teensy31::pins {
 inline constexpr std::uint8_t kPendulumEncA = 2;
 inline constexpr std::uint8_t kPendulumEncB = 3;
 inline constexpr std::uint8_t kWheelEncA = 5;
@@ -38,4 +38,4 @@ inline constexpr int kPendulumSign = 1;
 inline constexpr int kWheelSign = 1;
 /// +1 or -1 so that u > 0 accelerates the wheel in +theta.
 inline constexpr int kMotorSign = 1;
-} // namespace rwp::fw::teensy::pins
+} // namespace rwp::fw::teensy31::pins
