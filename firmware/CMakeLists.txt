@@ -3,7 +3,10 @@
 #   rwp-fw-sil    Linux software-in-the-loop: PTY serial port + virtual plant (firmware/sil)
 #   rwp-fw-qemu   launcher for the QEMU mps2-an386 image (firmware/qemu), which is cross-built
 #                 with arm-none-eabi-g++ as an external project (firmware/qemu/CMakeLists.txt)
-#   teensy31      PlatformIO project (firmware/teensy), not built by CMake
+#   teensy31      the Teensy 3.2 image: PlatformIO project (firmware/teensy/platformio.ini) for
+#                 users, and a CMake build of the same sources against the Teensyduino core
+#                 (firmware/teensy/CMakeLists.txt), configured on its own by the preset teensy31
+#                 (RWP_TARGET=teensy31), not from here
 
 file(GLOB RWP_FW_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_library(rwp_fw_app STATIC ${RWP_FW_APP_SOURCES})
