@@ -53,18 +53,27 @@ function(rwp_teensy31_find var what markers)
         "install PlatformIO's Teensy platform (pio platform install teensy) or Teensyduino.")
 endfunction()
 
+# Last resort after PlatformIO: an Arduino IDE + Teensyduino installation (board package
+# teensy, its bundled Encoder, or Encoder from the IDE's library manager).
 file(GLOB RWP_PIO_ENCODER_LIBS LIST_DIRECTORIES true
     $ENV{HOME}/.platformio/lib/Encoder* ${CMAKE_CURRENT_SOURCE_DIR}/.pio/libdeps/*/Encoder*)
+file(GLOB RWP_TEENSYDUINO_CORES LIST_DIRECTORIES true
+    $ENV{HOME}/.arduino15/packages/teensy/hardware/avr/*/cores/teensy3)
+file(GLOB RWP_TEENSYDUINO_ENCODERS LIST_DIRECTORIES true
+    $ENV{HOME}/Arduino/libraries/Encoder
+    $ENV{HOME}/.arduino15/packages/teensy/hardware/avr/*/libraries/Encoder)
 rwp_teensy31_find(RWP_TEENSY_CORE_DIR "Teensyduino core (teensy3)"
     "Arduino.h;mk20dx128.c;mk20dx256.ld"
     CANDIDATES
         ${RWP_SIBLING_SHARED}/third_party/teensy-cores/teensy3
-        $ENV{HOME}/.platformio/packages/framework-arduinoteensy/cores/teensy3)
+        $ENV{HOME}/.platformio/packages/framework-arduinoteensy/cores/teensy3
+        ${RWP_TEENSYDUINO_CORES})
 rwp_teensy31_find(RWP_TEENSY_ENCODER_DIR "PJRC Encoder library"
     "Encoder.h;Encoder.cpp"
     CANDIDATES
         ${RWP_SIBLING_SHARED}/third_party/Encoder
-        ${RWP_PIO_ENCODER_LIBS})
+        ${RWP_PIO_ENCODER_LIBS}
+        ${RWP_TEENSYDUINO_ENCODERS})
 
 find_path(RWP_EIGEN_INCLUDE Eigen/Core PATHS /usr/include/eigen3 /usr/local/include/eigen3
     NO_CMAKE_FIND_ROOT_PATH REQUIRED)
