@@ -20,9 +20,10 @@ set(CMAKE_CXX_EXTENSIONS ON)
 # --- third-party sources ------------------------------------------------------------------
 get_filename_component(RWP_SIBLING_SHARED ${PROJECT_SOURCE_DIR}/../shared ABSOLUTE)
 
-# rwp_teensy31_find(<var> <description> <marker files> CANDIDATES <dirs...>)
+# rwp_teensy31_find(<var> <description> <marker files> CANDIDATES <dirs...> PATTERNS <globs...>)
+# PATTERNS: the globs that produced some of the candidates, named in the error message.
 function(rwp_teensy31_find var what markers)
-    cmake_parse_arguments(ARG "" "" "CANDIDATES" ${ARGN})
+    cmake_parse_arguments(ARG "" "" "CANDIDATES;PATTERNS" ${ARGN})
     set(given "${${var}}")
     if(NOT given AND DEFINED ENV{${var}})
         set(given "$ENV{${var}}")
@@ -46,6 +47,10 @@ function(rwp_teensy31_find var what markers)
             return()
         endif()
     endforeach()
+    if(NOT given)
+        list(APPEND candidates ${ARG_PATTERNS})
+        list(REMOVE_DUPLICATES candidates)
+    endif()
     list(JOIN candidates "\n    " searched)
     list(JOIN markers ", " marker_text)
     message(FATAL_ERROR "teensy31: ${what} not found (looked for ${marker_text} in:\n    "
@@ -67,13 +72,17 @@ rwp_teensy31_find(RWP_TEENSY_CORE_DIR "Teensyduino core (teensy3)"
     CANDIDATES
         ${RWP_SIBLING_SHARED}/third_party/teensy-cores/teensy3
         $ENV{HOME}/.platformio/packages/framework-arduinoteensy/cores/teensy3
-        ${RWP_TEENSYDUINO_CORES})
+        ${RWP_TEENSYDUINO_CORES}
+    PATTERNS $ENV{HOME}/.arduino15/packages/teensy/hardware/avr/*/cores/teensy3)
 rwp_teensy31_find(RWP_TEENSY_ENCODER_DIR "PJRC Encoder library"
     "Encoder.h;Encoder.cpp"
     CANDIDATES
         ${RWP_SIBLING_SHARED}/third_party/Encoder
         ${RWP_PIO_ENCODER_LIBS}
-        ${RWP_TEENSYDUINO_ENCODERS})
+        ${RWP_TEENSYDUINO_ENCODERS}
+    PATTERNS $ENV{HOME}/.platformio/lib/Encoder* ${CMAKE_CURRENT_SOURCE_DIR}/.pio/libdeps/*/Encoder*
+        $ENV{HOME}/Arduino/libraries/Encoder
+        $ENV{HOME}/.arduino15/packages/teensy/hardware/avr/*/libraries/Encoder)
 
 find_path(RWP_EIGEN_INCLUDE Eigen/Core PATHS /usr/include/eigen3 /usr/local/include/eigen3
     NO_CMAKE_FIND_ROOT_PATH REQUIRED)
