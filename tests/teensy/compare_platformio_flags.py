@@ -17,7 +17,7 @@ BOARD_MCU = {"teensy31": "__MK20DX256__", "teensy30": "__MK20DX128__"}
 
 
 def pio_flags(ini_text, root, eigen):
-    """(build_flags as normalised lines, board, f_cpu) of [env:teensy31]."""
+    """(build_flags as normalised lines, board, f_cpu, build_unflags) of [env:teensy31]."""
     cp = configparser.ConfigParser(interpolation=None, comment_prefixes=(";", "#"),
                                    inline_comment_prefixes=(";",))
     cp.read_string(ini_text)
@@ -37,32 +37,39 @@ def pio_flags(ini_text, root, eigen):
         elif line.startswith("-isystem"):
             line = "-isystem " + os.path.normpath(line[len("-isystem"):].strip())
         flags.append(line)
-    return flags, env.get("board", ""), env.get("board_build.f_cpu", "")
+    unflags = env.get("build_unflags", "").split()
+    return flags, env.get("board", ""), env.get("board_build.f_cpu", ""), unflags
 
 
 def cmake_flags(flags_text):
-    """(project flags, board defines) of the exported file."""
-    project, board = [], []
+    """(project flags, board defines, flags PlatformIO must remove) of the exported file."""
+    project, board, unflags = [], [], []
     for line in flags_text.splitlines():
         line = line.strip()
         if not line:
             continue
         if line.startswith("board "):
             board.append(line[len("board "):])
+        elif line.startswith("unflag "):
+            unflags.append(line[len("unflag "):])
         elif line.startswith("-I"):
             project.append("-I" + os.path.normpath(line[2:]))
         elif line.startswith("-isystem "):
             project.append("-isystem " + os.path.normpath(line[len("-isystem "):]))
         else:
             project.append(line)
-    return project, board
+    return project, board, unflags
 
 
 def compare(ini_text, flags_text, root, eigen):
     """Differences as human-readable lines (empty = equivalent)."""
     problems = []
-    pio, board, f_cpu = pio_flags(ini_text, root, eigen)
-    cm, board_defines = cmake_flags(flags_text)
+    pio, board, f_cpu, pio_unflags = pio_flags(ini_text, root, eigen)
+    cm, board_defines, must_unflag = cmake_flags(flags_text)
+    for f in must_unflag:
+        if f not in pio_unflags:
+            problems.append("PlatformIO's Teensy platform adds %s, which the CMake build does not "
+                            "use: platformio.ini build_unflags must remove it" % f)
     for dup in sorted({f for f in pio if pio.count(f) > 1}):
         problems.append("platformio.ini build_flags repeats %s" % dup)
     for f in sorted(set(cm) - set(pio)):
@@ -102,6 +109,8 @@ def self_test(ini_text, flags_text, root, eigen):
         ("platformio.ini at 48 MHz",
          replace_once(ini_text, "board_build.f_cpu = 72000000L", "board_build.f_cpu = 48000000L"),
          flags_text),
+        ("platformio.ini keeps -fsingle-precision-constant",
+         replace_once(ini_text, " -fsingle-precision-constant\n", "\n"), flags_text),
         ("CMake without -fno-rtti", ini_text, replace_once(flags_text, "-fno-rtti\n", "")),
         ("CMake with float -> double", ini_text,
          replace_once(flags_text, "-DRWP_REAL_TYPE=float", "-DRWP_REAL_TYPE=double")),
@@ -138,7 +147,7 @@ def main():
               "firmware/teensy/platformio.ini or firmware/teensy/cmake/teensy31_flags.cmake)",
               file=sys.stderr)
         return 1
-    pio, _, _ = pio_flags(ini_text, root, eigen)
+    pio, _, _, _ = pio_flags(ini_text, root, eigen)
     print("platformio.ini build_flags == CMake teensy31 flags (%d flags)" % len(pio))
     return 0
 

@@ -19,6 +19,10 @@ set(RWP_TEENSY31_PROJECT_CXX_FLAGS -fno-exceptions -fno-rtti)
 # sources with the project's full set (rwp_set_warnings), which must include them.
 set(RWP_TEENSY31_PROJECT_WARNINGS -Wall -Wextra -Wdouble-promotion)
 
+# Flags PlatformIO's Teensy platform adds to every source that change our code and that the
+# CMake build does not use: platformio.ini must list them in build_unflags.
+set(RWP_TEENSY31_PIO_UNFLAGS -fsingle-precision-constant)
+
 # rwp_teensy31_write_flags(<file> <repo root> <eigen include dir>): the flags above, one per
 # line in build_flags spelling, for the comparison test.
 function(rwp_teensy31_write_flags file root eigen)
@@ -30,6 +34,9 @@ function(rwp_teensy31_write_flags file root eigen)
         ${RWP_TEENSY31_PROJECT_WARNINGS})
     foreach(d ${RWP_TEENSY31_BOARD_DEFINES})
         list(APPEND lines "board -D${d}")
+    endforeach()
+    foreach(f ${RWP_TEENSY31_PIO_UNFLAGS})
+        list(APPEND lines "unflag ${f}")
     endforeach()
     list(JOIN lines "\n" text)
     file(WRITE ${file} "${text}\n")
