@@ -328,6 +328,37 @@ TEST_F(TeensyHalTest, StorageRoundTripsAtBothEndsAndTouchesOnlyItsRange) {
     EXPECT_EQ(fake::board().eepromOutOfRange, 0U);
 }
 
+TEST_F(TeensyHalTest, LongStorageWriteKicksTheWatchdogBetweenPieces) {
+    // loop() is blocked in the write, so the tick does not kick: the HAL must, often enough.
+    hal.enableWatchdog();
+    fake::board().events.clear();
+    const auto record = pattern(300, 42);
+    ASSERT_TRUE(hal.storageWrite(100, record.data(), record.size()));
+    EXPECT_TRUE(std::equal(record.begin(), record.end(), fake::board().eeprom.begin() + 100));
+    std::size_t sinceKick = 0;
+    std::size_t written = 0;
+    const auto& ev = fake::board().events;
+    for (std::size_t i = 0; i < ev.size(); ++i) {
+        if (ev[i].what == "eepromWrite") {
+            sinceKick += static_cast<std::size_t>(ev[i].value);
+            written += static_cast<std::size_t>(ev[i].value);
+            EXPECT_LE(sinceKick, TeensyHal::kStorageWritePiece) << "bytes written without a kick";
+        } else if (is(ev[i], "reg", "WDOG_REFRESH", 0xB480)) {
+            ASSERT_GT(i, 0U);
+            EXPECT_TRUE(is(ev[i - 1], "reg", "WDOG_REFRESH", 0xA602));
+            sinceKick = 0;
+        }
+    }
+    EXPECT_EQ(written, record.size());
+}
+
+TEST_F(TeensyHalTest, StorageWriteBeforeTheWatchdogIsEnabledTouchesNoRegister) {
+    const auto record = pattern(40, 1);
+    ASSERT_TRUE(hal.storageWrite(0, record.data(), record.size()));
+    EXPECT_TRUE(watchdogTrace().empty());
+    EXPECT_TRUE(std::equal(record.begin(), record.end(), fake::board().eeprom.begin()));
+}
+
 TEST_F(TeensyHalTest, StorageRefusesRangesOutsideTheEepromWithoutTouchingIt) {
     std::uint8_t buf[8] = {};
     const std::size_t size = hal.storageSize();

@@ -159,10 +159,19 @@ bool TeensyHal::storageWrite(std::size_t offset, const void* src, std::size_t n)
     if (!inStorage(offset, n) || (src == nullptr && n != 0U)) {
         return false;
     }
-    if (n != 0U) {
-        // Blocks until every changed byte is in the FlexRAM (unchanged bytes are not rewritten),
-        // milliseconds with the CPU stalled on flash: never while armed (the caller's rule).
-        eeprom_write_block(src, eepromAddress(offset), static_cast<std::uint32_t>(n));
+    // eeprom_write_block() blocks until every changed byte is in the FlexRAM (unchanged bytes
+    // are not rewritten), up to milliseconds per 32-bit word: never while armed (the caller's
+    // rule). loop() is busy here, so the application's tick stops kicking the watchdog (it kicks
+    // only while poll() runs); a record of a few hundred bytes could outlast the 100 ms timeout.
+    // So the write goes in small pieces and the (alive) thread kicks between them itself.
+    const auto* bytes = static_cast<const std::uint8_t*>(src);
+    while (n != 0U) {
+        const std::size_t piece = n < kStorageWritePiece ? n : kStorageWritePiece;
+        eeprom_write_block(bytes, eepromAddress(offset), static_cast<std::uint32_t>(piece));
+        kickWatchdog();
+        bytes += piece;
+        offset += piece;
+        n -= piece;
     }
     return true;
 }

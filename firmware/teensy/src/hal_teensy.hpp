@@ -21,6 +21,8 @@ public:
     static constexpr std::size_t kTxRingSize = 4096; ///< [bytes]
     static constexpr std::uint32_t kWatchdogTimeoutMs = 100;
     static constexpr std::size_t kStorageSize = 2048; ///< EEPROM emulation (E2END + 1) [bytes]
+    /// storageWrite() kicks the watchdog after each piece of this size [bytes].
+    static constexpr std::size_t kStorageWritePiece = 16;
 
     /// Pins, PWM, encoders. Thread context, in setup().
     void begin();
@@ -47,8 +49,8 @@ public:
     [[nodiscard]] std::size_t storageSize() const override { return kStorageSize; }
     /// Bounds-checked eeprom_read_block(). Thread context.
     [[nodiscard]] bool storageRead(std::size_t offset, void* dst, std::size_t n) override;
-    /// Bounds-checked eeprom_write_block(); blocks while the flash is written (milliseconds).
-    /// Thread context, never while armed.
+    /// Bounds-checked eeprom_write_block(); blocks while the flash is written (milliseconds),
+    /// kicking the watchdog every kStorageWritePiece bytes. Thread context, never while armed.
     [[nodiscard]] bool storageWrite(std::size_t offset, const void* src, std::size_t n) override;
 
 private:
