@@ -65,10 +65,10 @@ TEST_F(TeensyHalTest, PositiveAndNegativeDutyDriveOppositeDirectionsWithTheSameM
         const int fwdB = inB();
         const int fwdPwm = pwm();
         hal.writeMotor(-duty);
-        EXPECT_NE(fwdA, fwdB) << duty;           // driving: exactly one side high
-        EXPECT_EQ(inA(), fwdB) << duty;          // reversed
+        EXPECT_NE(fwdA, fwdB) << duty;  // driving: exactly one side high
+        EXPECT_EQ(inA(), fwdB) << duty; // reversed
         EXPECT_EQ(inB(), fwdA) << duty;
-        EXPECT_EQ(pwm(), fwdPwm) << duty;        // same magnitude
+        EXPECT_EQ(pwm(), fwdPwm) << duty; // same magnitude
         EXPECT_NEAR(fwdPwm, duty * static_cast<float>(kPwmFull), 1.0f) << duty;
     }
 }
@@ -129,7 +129,8 @@ TEST_F(TeensyHalTest, EncodersAreOnThePinsOfThePinMap) {
 }
 
 TEST_F(TeensyHalTest, EncoderCountsCarryTheSignsOfThePinMap) {
-    for (const std::int32_t counts : {0, 1, -1, 1234, -98765, std::numeric_limits<std::int32_t>::max()}) {
+    for (const std::int32_t counts :
+         {0, 1, -1, 1234, -98765, std::numeric_limits<std::int32_t>::max()}) {
         fake::board().encoderCounts[pins::kPendulumEncA] = counts;
         fake::board().encoderCounts[pins::kWheelEncA] = -counts / 3;
         const auto s = hal.readEncoders();
@@ -192,13 +193,13 @@ TEST_F(TeensyHalTest, DrainTxLosesAndDuplicatesNothingWhenUsbTakesPartOfAWrite) 
     auto& usb = fake::board().serial;
     int round = 0;
     while (usb.tx.size() < all.size()) {
-        const std::size_t frame = std::min<std::size_t>(37 + static_cast<std::size_t>(round % 50),
-                                                        all.size() - queued);
+        const std::size_t frame =
+            std::min<std::size_t>(37 + static_cast<std::size_t>(round % 50), all.size() - queued);
         if (frame > 0 && hal.serialTxSpace() >= frame) {
             ASSERT_TRUE(hal.serialWrite(all.data() + queued, frame));
             queued += frame;
         }
-        usb.room = round % 5 == 0 ? 0 : 1 + round % 64;   // sometimes full, often small
+        usb.room = round % 5 == 0 ? 0 : 1 + round % 64; // sometimes full, often small
         usb.acceptPerWrite = 1 + static_cast<std::size_t>(round % 23); // shorter than offered
         hal.drainTx();
         ASSERT_LT(++round, 100000) << "drain makes no progress";
@@ -268,9 +269,12 @@ TEST_F(TeensyHalTest, EnableUnlocksThenConfiguresInsideOneCriticalSection) {
     long tovalh = -1, tovall = -1, stctrlh = -1;
     for (std::size_t i = 4; i + 1 < t.size(); ++i) {
         ASSERT_EQ(t[i].what, "reg") << "nothing but configuration inside the unlock window";
-        if (t[i].target == "WDOG_TOVALH") tovalh = t[i].value;
-        if (t[i].target == "WDOG_TOVALL") tovall = t[i].value;
-        if (t[i].target == "WDOG_STCTRLH") stctrlh = t[i].value;
+        if (t[i].target == "WDOG_TOVALH")
+            tovalh = t[i].value;
+        if (t[i].target == "WDOG_TOVALL")
+            tovall = t[i].value;
+        if (t[i].target == "WDOG_STCTRLH")
+            stctrlh = t[i].value;
     }
     // Timeout in LPO (1 kHz) ticks = the HAL's timeout in ms; enabled, still updatable.
     EXPECT_EQ((tovalh << 16) | tovall, static_cast<long>(TeensyHal::kWatchdogTimeoutMs));
@@ -363,9 +367,11 @@ TEST_F(TeensyHalTest, StorageRefusesRangesOutsideTheEepromWithoutTouchingIt) {
     std::uint8_t buf[8] = {};
     const std::size_t size = hal.storageSize();
     const std::size_t huge = std::numeric_limits<std::size_t>::max();
-    struct Range { std::size_t offset, n; };
-    for (const Range r : {Range{size, 1}, Range{size - 3, 4}, Range{size + 1, 0}, Range{huge, 2},
-                          Range{1, huge}}) {
+    struct Range {
+        std::size_t offset, n;
+    };
+    for (const Range r :
+         {Range{size, 1}, Range{size - 3, 4}, Range{size + 1, 0}, Range{huge, 2}, Range{1, huge}}) {
         EXPECT_FALSE(hal.storageRead(r.offset, buf, r.n)) << r.offset << "+" << r.n;
         EXPECT_FALSE(hal.storageWrite(r.offset, buf, r.n)) << r.offset << "+" << r.n;
     }

@@ -15,6 +15,8 @@ void TeensyHal::exitCritical(std::uint32_t state) {
     __asm__ volatile("msr primask, %0" : : "r"(state) : "memory");
 }
 
-void TeensyHal::waitWatchdogUnlocked() { __asm__ volatile("nop\n nop" : : : "memory"); }
+void TeensyHal::waitWatchdogUnlocked() {
+    __asm__ volatile("nop\n nop" : : : "memory");
+}
 
 } // namespace rwp::fw::teensy31

@@ -93,9 +93,13 @@ std::size_t TeensyHal::serialRead(std::uint8_t* buf, std::size_t max) {
     return n;
 }
 
-std::size_t TeensyHal::serialTxSpace() const { return g_tx.space(); }
+std::size_t TeensyHal::serialTxSpace() const {
+    return g_tx.space();
+}
 
-bool TeensyHal::serialWrite(const std::uint8_t* data, std::size_t n) { return g_tx.pushAll(data, n); }
+bool TeensyHal::serialWrite(const std::uint8_t* data, std::size_t n) {
+    return g_tx.pushAll(data, n);
+}
 
 void TeensyHal::drainTx() {
     for (;;) {
@@ -105,7 +109,8 @@ void TeensyHal::drainTx() {
         if (len == 0U || room <= 0) {
             return;
         }
-        const std::size_t n = len < static_cast<std::size_t>(room) ? len : static_cast<std::size_t>(room);
+        const std::size_t n =
+            len < static_cast<std::size_t>(room) ? len : static_cast<std::size_t>(room);
         const std::size_t written = Serial.write(p, n);
         g_tx.consume(written);
         if (written < n) {
@@ -114,9 +119,13 @@ void TeensyHal::drainTx() {
     }
 }
 
-std::uint32_t TeensyHal::micros() const { return ::micros(); }
+std::uint32_t TeensyHal::micros() const {
+    return ::micros();
+}
 
-bool TeensyHal::resetByWatchdog() { return (RCM_SRS0 & RCM_SRS0_WDOG) != 0; }
+bool TeensyHal::resetByWatchdog() {
+    return (RCM_SRS0 & RCM_SRS0_WDOG) != 0;
+}
 
 void TeensyHal::enableWatchdog() {
     // The Teensyduino start-up code unlocked the watchdog and left ALLOWUPDATE set, so it can be

@@ -81,7 +81,9 @@ void analogWriteFrequency(std::uint8_t pin, float frequency) {
     fake::board().pwmFrequency[pin] = frequency;
 }
 
-std::uint32_t micros() { return fake::board().microsNow; }
+std::uint32_t micros() {
+    return fake::board().microsNow;
+}
 
 usb_serial_class Serial;
 
@@ -102,7 +104,9 @@ int usb_serial_class::read() {
     return c;
 }
 
-int usb_serial_class::availableForWrite() { return fake::board().serial.room; }
+int usb_serial_class::availableForWrite() {
+    return fake::board().serial.room;
+}
 
 std::size_t usb_serial_class::write(const std::uint8_t* buffer, std::size_t size) {
     auto& s = fake::board().serial;
@@ -120,13 +124,19 @@ Encoder::Encoder(std::uint8_t pin1, std::uint8_t pin2) : m_pinA(pin1) {
     fake::board().encoderPins.emplace_back(pin1, pin2);
 }
 
-std::int32_t Encoder::read() { return fake::board().encoderCounts[m_pinA]; }
+std::int32_t Encoder::read() {
+    return fake::board().encoderCounts[m_pinA];
+}
 
-void Encoder::write(std::int32_t p) { fake::board().encoderCounts[m_pinA] = p; }
+void Encoder::write(std::int32_t p) {
+    fake::board().encoderCounts[m_pinA] = p;
+}
 
 void eeprom_read_block(void* buf, const void* addr, std::uint32_t len) {
     std::size_t offset = 0;
-    fake::board().events.push_back({"eepromRead", std::to_string(reinterpret_cast<std::uintptr_t>(addr)), static_cast<long>(len)});
+    fake::board().events.push_back({"eepromRead",
+                                    std::to_string(reinterpret_cast<std::uintptr_t>(addr)),
+                                    static_cast<long>(len)});
     if (fake::eepromRange(addr, len, offset)) {
         std::memcpy(buf, fake::board().eeprom.data() + offset, len);
     }
@@ -134,7 +144,9 @@ void eeprom_read_block(void* buf, const void* addr, std::uint32_t len) {
 
 void eeprom_write_block(const void* buf, void* addr, std::uint32_t len) {
     std::size_t offset = 0;
-    fake::board().events.push_back({"eepromWrite", std::to_string(reinterpret_cast<std::uintptr_t>(addr)), static_cast<long>(len)});
+    fake::board().events.push_back({"eepromWrite",
+                                    std::to_string(reinterpret_cast<std::uintptr_t>(addr)),
+                                    static_cast<long>(len)});
     if (fake::eepromRange(addr, len, offset)) {
         std::memcpy(fake::board().eeprom.data() + offset, buf, len);
     }
@@ -155,6 +167,8 @@ void TeensyHal::exitCritical(std::uint32_t state) {
     fake::board().events.push_back({"critical", "exit", static_cast<long>(state)});
 }
 
-void TeensyHal::waitWatchdogUnlocked() { fake::board().events.push_back({"wait", "unlock", 0}); }
+void TeensyHal::waitWatchdogUnlocked() {
+    fake::board().events.push_back({"wait", "unlock", 0});
+}
 
 } // namespace rwp::fw::teensy31

@@ -42,7 +42,7 @@ struct Board {
     std::map<int, int> pwm;
     std::uint32_t pwmResolutionBits = 8;
     std::map<int, float> pwmFrequency;
-    std::map<int, std::int32_t> encoderCounts; ///< by encoder pin A
+    std::map<int, std::int32_t> encoderCounts;    ///< by encoder pin A
     std::vector<std::pair<int, int>> encoderPins; ///< (A, B) of every Encoder constructed
     std::uint32_t microsNow = 0;
     std::uint8_t rcmSrs0 = 0;
@@ -60,8 +60,7 @@ void reset();
 std::vector<Event> eventsOf(const std::string& what);
 
 /// A memory-mapped register: assignments are recorded as Event{"reg", name, value}.
-template <typename T>
-class Register {
+template <typename T> class Register {
 public:
     explicit Register(const char* name) : m_name(name) {}
     Register& operator=(T v) {
