@@ -1,6 +1,6 @@
 #include "core/protocol/messages.hpp"
 
-#include "core/protocol/control_bridge.hpp"
+#include "core/protocol/reference_schedule.hpp"
 #include "core/protocol/wire.hpp"
 
 namespace rwp::protocol {
@@ -39,7 +39,7 @@ static_assert(info(MsgId::Heartbeat).maxPayload == 8);
 static_assert(info(MsgId::Log).minPayload == 8 && info(MsgId::Log).maxPayload == 56);
 static_assert(info(MsgId::Telemetry).maxPayload == 60);
 static_assert(info(MsgId::StatsRequest).maxPayload == 2);
-static_assert(info(MsgId::Stats).maxPayload == 48);
+static_assert(info(MsgId::Stats).maxPayload == 64);
 static_assert(info(MsgId::ParamGet).maxPayload == 4);
 static_assert(info(MsgId::ParamSet).maxPayload == 8);
 static_assert(info(MsgId::ParamValue).maxPayload == 16);
@@ -54,6 +54,7 @@ static_assert(info(MsgId::Arm).maxPayload == 2);
 static_assert(info(MsgId::Disarm).maxPayload == 2);
 static_assert(info(MsgId::ClearFault).maxPayload == 8);
 static_assert(info(MsgId::CommandAck).maxPayload == 16);
+static_assert(info(MsgId::PlantReset).maxPayload == 2);
 static_assert(kMaxPayload == 216);
 
 constexpr std::size_t kLogHeader = 8;
@@ -318,6 +319,10 @@ std::size_t encodePayload(const StatsMsg& m, std::uint8_t* out, std::size_t capa
     w.u32(m.tick);
     w.u16(m.telemetryDecimation);
     w.u16(m.token);
+    w.u32(m.rxRunts);
+    w.u32(m.rxSeqRepeated);
+    w.u32(m.rxNotHost);
+    w.u32(m.rxBadPayload);
     return w.result();
 }
 
@@ -340,6 +345,10 @@ bool decodePayload(const std::uint8_t* data, std::size_t n, StatsMsg& out) {
     m.tick = r.u32();
     m.telemetryDecimation = r.u16();
     m.token = r.u16();
+    m.rxRunts = r.u32();
+    m.rxSeqRepeated = r.u32();
+    m.rxNotHost = r.u32();
+    m.rxBadPayload = r.u32();
     if (!r.ok()) {
         return false;
     }
@@ -646,11 +655,11 @@ CommandResult validateReferenceProgram(const ReferenceProgramMsg& m) {
 }
 
 float evaluateReference(const ReferenceProgramMsg& m, float t) {
-    control::Reference<float, kMaxPulses> r;
-    if (toReference(m, r) != CommandResult::Ok) {
+    ReferenceSchedule s;
+    if (s.load(m) != CommandResult::Ok || !(t >= 0.0f) || !isFiniteFloat(t)) {
         return 0.0f;
     }
-    return r.value(t);
+    return s.value(static_cast<std::uint64_t>(static_cast<double>(t) * 1.0e6 + 0.5));
 }
 
 // --- ARM / DISARM / CLEAR_FAULT / COMMAND_ACK ----------------------------------------------------
@@ -746,6 +755,21 @@ bool decodePayload(const std::uint8_t* data, std::size_t n, CommandAckMsg& out) 
     m.mode = static_cast<ControlMode>(mode);
     out = m;
     return true;
+}
+
+std::size_t encodePayload(const PlantResetMsg& m, std::uint8_t* out, std::size_t capacity) {
+    ByteWriter w(out, capacity);
+    w.u16(m.token);
+    return w.result();
+}
+
+bool decodePayload(const std::uint8_t* data, std::size_t n, PlantResetMsg& out) {
+    if (!fixedLength<MsgId::PlantReset>(n)) {
+        return false;
+    }
+    ByteReader r(data, n);
+    out.token = r.u16();
+    return r.ok();
 }
 
 } // namespace rwp::protocol

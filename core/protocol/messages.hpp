@@ -38,6 +38,7 @@ enum class MsgId : std::uint8_t {
     Disarm = 0x33,            ///< host -> fw
     ClearFault = 0x34,        ///< host -> fw
     CommandAck = 0x35,        ///< fw -> host: answer to MODE_SET, REFERENCE_PROGRAM, ARM, ...
+    PlantReset = 0x36,        ///< host -> fw: stand the virtual pendulum up (simulated targets)
 };
 
 /// Who sends a message.
@@ -114,7 +115,7 @@ inline constexpr std::uint8_t kMaxPulses = 16;        ///< REFERENCE_PROGRAM pul
 inline constexpr std::size_t kNameLength = 16;        ///< IDENTITY.name bytes
 
 /// The message table, ordered by id.
-inline constexpr std::array<MessageInfo, 20> kMessageTable = {{
+inline constexpr std::array<MessageInfo, 21> kMessageTable = {{
     detail::msg(MsgId::Hello, "HELLO", Direction::HostToFirmware,
                 "u16 protocol_version;u32 nonce"),
     detail::msg(MsgId::Identity, "IDENTITY", Direction::FirmwareToHost,
@@ -132,7 +133,8 @@ inline constexpr std::array<MessageInfo, 20> kMessageTable = {{
     detail::msg(MsgId::Stats, "STATS", Direction::FirmwareToHost,
                 "u32 frames_sent;u32 tx_dropped;u32 rx_ok;u32 rx_bad_crc;u32 rx_bad_length;"
                 "u32 rx_unknown_id;u32 rx_overflow;u32 rx_cobs_error;u32 rx_seq_lost;"
-                "u32 loop_overruns;u32 tick;u16 telemetry_decimation;u16 token"),
+                "u32 loop_overruns;u32 tick;u16 telemetry_decimation;u16 token;u32 rx_runts;"
+                "u32 rx_seq_repeated;u32 rx_not_host;u32 rx_bad_payload"),
     detail::msg(MsgId::ParamGet, "PARAM_GET", Direction::HostToFirmware, "u16 id;u16 token"),
     detail::msg(MsgId::ParamSet, "PARAM_SET", Direction::HostToFirmware,
                 "u16 id;u16 token;f32 value"),
@@ -162,6 +164,7 @@ inline constexpr std::array<MessageInfo, 20> kMessageTable = {{
     detail::msg(MsgId::CommandAck, "COMMAND_ACK", Direction::FirmwareToHost,
                 "u16 token;u8 command;u8 result;u32 fault_flags;u32 tick;u8 state;u8 mode;"
                 "u16 reserved"),
+    detail::msg(MsgId::PlantReset, "PLANT_RESET", Direction::HostToFirmware, "u16 token"),
 }};
 
 /// Largest payload of any message [bytes].
@@ -293,9 +296,9 @@ struct StatsMsg {
     static constexpr MsgId kId = MsgId::Stats;
     std::uint32_t framesSent = 0;
     std::uint32_t txDropped = 0;    ///< frames dropped whole for lack of transmit buffer
-    std::uint32_t rxOk = 0;
+    std::uint32_t rxOk = 0;         ///< valid host frames (the ones that refresh the link timer)
     std::uint32_t rxBadCrc = 0;
-    std::uint32_t rxBadLength = 0;  ///< bad length and runts
+    std::uint32_t rxBadLength = 0;  ///< payload length outside the id's [min, max]
     std::uint32_t rxUnknownId = 0;
     std::uint32_t rxOverflow = 0;
     std::uint32_t rxCobsError = 0;
@@ -304,6 +307,11 @@ struct StatsMsg {
     std::uint32_t tick = 0;
     std::uint16_t telemetryDecimation = 0;
     std::uint16_t token = 0;
+    std::uint32_t rxRunts = 0;        ///< bodies shorter than 7 bytes
+    std::uint32_t rxSeqRepeated = 0;  ///< host frames with a repeated or older seq (processed)
+    std::uint32_t rxNotHost = 0;      ///< valid frames with a firmware-to-host id (ignored)
+    std::uint32_t rxBadPayload = 0;   ///< payload refused by the message decoder (count vs
+                                      ///< length, enum out of range): answered where possible
 };
 
 struct ParamGetMsg {
@@ -422,8 +430,9 @@ inline constexpr float kMaxReferenceTime = 3600.0f;
 [[nodiscard]] CommandResult validateReferenceProgram(const ReferenceProgramMsg& m);
 
 /// alpha_ref of a (validated) program at t seconds after it took effect [rad], with the
-/// semantics of rwp::control::Reference. Convenience for tests and hosts: a control loop should
-/// convert the program once with toReference() (control_bridge.hpp) and evaluate that.
+/// semantics of ReferenceSchedule (reference_schedule.hpp: t rounded to whole microseconds,
+/// edges compared in microseconds). Convenience for tests and hosts: a control loop should
+/// load the program once into a ReferenceSchedule and evaluate that.
 [[nodiscard]] float evaluateReference(const ReferenceProgramMsg& m, float t);
 
 struct ArmMsg {
@@ -451,6 +460,15 @@ struct CommandAckMsg {
     std::uint32_t tick = 0;         ///< tick at which it took effect (ok), else now
     SupervisorState state = SupervisorState::Disarmed;
     ControlMode mode = ControlMode::LqrOnly;
+};
+
+/// PLANT_RESET: simulated targets only, Disarmed or FaultLatched only: put the virtual
+/// pendulum back to the initial state of its scenario (held upright until the first non-zero
+/// duty, like a student's hand on the real rig). COMMAND_ACK: ok, not_allowed_in_state while
+/// Armed, unsupported on a real board.
+struct PlantResetMsg {
+    static constexpr MsgId kId = MsgId::PlantReset;
+    std::uint16_t token = 0;
 };
 
 // encodePayload(): writes the payload (not the frame) into out; returns its length, or 0 if it
@@ -481,6 +499,7 @@ RWP_PROTOCOL_CODEC(ArmMsg)
 RWP_PROTOCOL_CODEC(DisarmMsg)
 RWP_PROTOCOL_CODEC(ClearFaultMsg)
 RWP_PROTOCOL_CODEC(CommandAckMsg)
+RWP_PROTOCOL_CODEC(PlantResetMsg)
 #undef RWP_PROTOCOL_CODEC
 
 /// Canonical name of an id ("TELEMETRY"), "?" if unknown.

@@ -1,7 +1,7 @@
 #include "firmware/app/firmware_app.hpp"
 
 #include "core/control/saturation.hpp"
-#include "core/protocol/control_bridge.hpp"
+#include "core/protocol/crc32.hpp"
 #include "core/protocol/version.hpp"
 #include "core/protocol/wire.hpp"
 #include "firmware/app/version.hpp"
@@ -51,10 +51,12 @@ void FirmwareApp::begin() {
     m_controller.configure(m_cfg.filter);
     m_periodUs.store(m_cfg.periodUs, std::memory_order_relaxed);
     m_prevIntervalUs = m_cfg.periodUs;
+    m_transitionFromUs = 0;
     m_supervisor.report(m_fwConfig.bootFaults);
     m_lastMicros = m_hal.micros();
     m_timeUs = m_lastMicros; // low 32 bits of TELEMETRY.time_us == HAL micros() at the sample
     m_lastPollSeenUs = m_lastMicros;
+    m_prevStartUs = m_lastMicros;
     m_hal.writeMotor(0.0f);
 }
 
@@ -66,8 +68,27 @@ void FirmwareApp::tick() {
     const std::uint32_t startUs = m_hal.micros();
     m_timeUs += static_cast<std::uint32_t>(startUs - m_lastMicros);
     m_lastMicros = startUs;
-    const std::uint32_t intervalUs = m_prevIntervalUs; // the period that scheduled this tick
+    // Nominal interval since the previous tick: the period in force. On the first tick after a
+    // period change the target may have scheduled this tick at the old period (Teensy's
+    // IntervalTimer::update) or at the new one (SIL, QEMU): take whichever of the two is
+    // nearer to the clock, so the differences below never divide by the wrong interval.
+    std::uint32_t intervalUs = m_prevIntervalUs;
+    if (m_transitionFromUs != 0U) {
+        const std::uint32_t measured = startUs - m_prevStartUs;
+        const auto dist = [](std::uint32_t a, std::uint32_t b) { return a > b ? a - b : b - a; };
+        if (dist(measured, m_transitionFromUs) < dist(measured, intervalUs)) {
+            intervalUs = m_transitionFromUs;
+        }
+        m_transitionFromUs = 0;
+    }
+    m_prevStartUs = startUs;
     ++m_tick;
+    if (m_referenceActive) {
+        m_refElapsedUs += intervalUs; // reference time runs on the nominal tick clock
+    }
+    if (m_plantWasReset.exchange(false, std::memory_order_acq_rel)) {
+        m_havePrevSample = false; // the virtual plant jumped: no difference across the jump
+    }
 
     // 1. Sensors -> reduced state [alpha, alpha_dot, theta_dot] (backward Euler, Section V).
     //    Differences are taken on the raw counts modulo 2^32, so the wheel angle never loses
@@ -114,8 +135,10 @@ void FirmwareApp::tick() {
 
     // 4. Reference and CBF schedule.
     if (m_referenceActive) {
-        const float t = static_cast<float>(m_timeUs - m_referenceStartUs) * 1.0e-6f;
-        s.alphaRef = m_reference.value(t);
+        s.alphaRef = m_reference.value(m_refElapsedUs);
+        if (m_reference.finished(m_refElapsedUs)) {
+            m_referenceActive = false; // a finite program is over: the flag clears
+        }
     }
     const bool cbfMode = m_cfg.mode != ControlMode::LqrOnly;
     const bool cbfOn = cbfMode && (!m_supervisor.armed() ||
@@ -156,11 +179,15 @@ void FirmwareApp::tick() {
     m_hal.writeMotor(s.output);
 
     // 7. Loop time (sensor read to motor write).
+    // Budget: the time to the next tick. Across a period change that is the shorter of the old
+    // and the new period (the target may still schedule the next tick at either).
     const std::uint32_t loopUs = m_hal.micros() - startUs;
+    const std::uint32_t nextPeriodUs = m_periodUs.load(std::memory_order_relaxed);
+    const std::uint32_t budgetUs = intervalUs < nextPeriodUs ? intervalUs : nextPeriodUs;
     if (loopUs > m_loopMaxUs) {
         m_loopMaxUs = loopUs;
     }
-    if (loopUs > intervalUs) {
+    if (loopUs > budgetUs) {
         ++m_loopOverruns;
         m_supervisor.report(fault::kLoopOverrun);
     }
@@ -183,7 +210,10 @@ void FirmwareApp::tick() {
     if (startUs - m_lastPollSeenUs <= kPollWatchdogUs) {
         m_hal.kickWatchdog();
     }
-    m_prevIntervalUs = m_periodUs.load(std::memory_order_relaxed);
+    if (nextPeriodUs != m_prevIntervalUs) {
+        m_transitionFromUs = m_prevIntervalUs;
+        m_prevIntervalUs = nextPeriodUs;
+    }
 }
 
 void FirmwareApp::applyRequest(Request& r, std::uint32_t conditions) {
@@ -191,6 +221,7 @@ void FirmwareApp::applyRequest(Request& r, std::uint32_t conditions) {
     switch (r.kind) {
     case RequestKind::Config: {
         const bool decimationChanged = r.config.telemetryDecimation != m_cfg.telemetryDecimation;
+        const bool periodChanged = r.config.periodUs != m_cfg.periodUs;
         m_cfg = r.config;
         const bool cbf = m_controller.config().cbfEnabled;
         m_controller.configure(m_cfg.filter);
@@ -198,6 +229,11 @@ void FirmwareApp::applyRequest(Request& r, std::uint32_t conditions) {
         m_periodUs.store(m_cfg.periodUs, std::memory_order_relaxed);
         if (decimationChanged) {
             m_telemetryCountdown = 0;
+        }
+        if (periodChanged) {
+            // loop_time_max is measured against one period: start it again for the new one
+            // (a latched loop_overrun stays latched).
+            m_loopMaxUs = 0;
         }
         m_paramEpoch.store(static_cast<std::uint16_t>(m_paramEpoch.load() + 1U),
                            std::memory_order_relaxed);
@@ -222,8 +258,10 @@ void FirmwareApp::applyRequest(Request& r, std::uint32_t conditions) {
     case RequestKind::Reference:
         m_reference = r.reference;
         m_referenceActive = r.reference.kind() != ReferenceT::Kind::Zero;
-        m_referenceStartUs = m_timeUs;
+        m_refElapsedUs = 0; // t = 0 at this tick (COMMAND_ACK.tick)
         break;
+    case RequestKind::PlantReset:
+        break; // done by poll inside the critical section; the ack carries this tick
     case RequestKind::None:
         break;
     }
@@ -292,8 +330,66 @@ bool FirmwareApp::queueFrame(MsgId id, const std::uint8_t* payload, std::size_t 
 
 template <typename Msg> void FirmwareApp::sendFromPoll(const Msg& m) {
     const std::size_t n = protocol::encodePayload(m, m_payload, sizeof m_payload);
+    constexpr bool kIsAnswer = Msg::kId == MsgId::ParamValue || Msg::kId == MsgId::ParamBatchAck ||
+                               Msg::kId == MsgId::CommandAck;
+    if (kIsAnswer && m_answer.pending && n <= sizeof m_answer.answer) {
+        // the answer of the request being handled: kept to be sent again on a retry
+        m_answer.pending = false;
+        m_answer.valid = true;
+        m_answer.answerId = Msg::kId;
+        m_answer.answerLength = static_cast<std::uint8_t>(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            m_answer.answer[i] = m_payload[i];
+        }
+    }
     CriticalSection lock(m_hal);
     static_cast<void>(queueFrame(Msg::kId, m_payload, n, m_pollTx, sizeof m_pollTx));
+}
+
+namespace {
+/// Requests whose answer is cached for retries, and the offset of their u16 token.
+[[nodiscard]] int retryTokenOffset(MsgId id) {
+    switch (id) {
+    case MsgId::ParamSet:
+        return 2; // u16 id; u16 token; f32 value
+    case MsgId::ParamBatch:
+    case MsgId::ModeSet:
+    case MsgId::ReferenceProgram:
+    case MsgId::Arm:
+    case MsgId::Disarm:
+    case MsgId::ClearFault:
+    case MsgId::PlantReset:
+        return 0;
+    default:
+        return -1;
+    }
+}
+} // namespace
+
+bool FirmwareApp::answerRetry(const protocol::FrameView& f) {
+    m_answer.pending = false;
+    const int at = retryTokenOffset(f.id);
+    if (at < 0 || f.length < static_cast<std::size_t>(at) + 2U) {
+        return false;
+    }
+    const auto token = static_cast<std::uint16_t>(f.payload[at] | (f.payload[at + 1] << 8));
+    if (token == 0U) {
+        return false; // token 0: no retry detection, every frame is a new request
+    }
+    const std::uint32_t crc = protocol::crc32(f.payload, f.length);
+    if (m_answer.valid && m_answer.requestId == f.id && m_answer.requestCrc == crc &&
+        m_answer.requestLength == f.length) {
+        CriticalSection lock(m_hal);
+        static_cast<void>(queueFrame(m_answer.answerId, m_answer.answer, m_answer.answerLength,
+                                     m_pollTx, sizeof m_pollTx));
+        return true;
+    }
+    m_answer.valid = false;
+    m_answer.pending = true;
+    m_answer.requestId = f.id;
+    m_answer.requestCrc = crc;
+    m_answer.requestLength = static_cast<std::uint16_t>(f.length);
+    return false;
 }
 
 void FirmwareApp::poll() {
@@ -327,11 +423,20 @@ void FirmwareApp::poll() {
 void FirmwareApp::handleFrame(const protocol::FrameView& f) {
     const protocol::MessageInfo* info = protocol::findMessage(f.id);
     if (info == nullptr || info->direction == protocol::Direction::FirmwareToHost) {
-        return; // not a host frame (e.g. an echo of our own output): not proof of a live host
+        // not a host frame (e.g. an echo of our own output): not proof of a live host, not
+        // rx_ok, no sequence tracking; counted in STATS.rx_not_host
+        ++m_rxNotHost;
+        return;
     }
     m_lastRxUs.store(m_hal.micros(), std::memory_order_release);
     m_rxFrames.fetch_add(1U, std::memory_order_acq_rel);
-    static_cast<void>(m_rxSeq.update(f.seq));
+    if (f.id == MsgId::Hello) {
+        m_rxSeq.resync(); // a (new) host session: its numbering starts afresh
+    }
+    static_cast<void>(m_rxSeq.update(f.seq)); // a repeated seq is processed, and counted
+    if (answerRetry(f)) {
+        return; // a retry of the last request: answered again, not applied again
+    }
 
     const std::uint8_t* p = f.payload;
     const std::size_t n = f.length;
@@ -340,6 +445,7 @@ void FirmwareApp::handleFrame(const protocol::FrameView& f) {
     case MsgId::Hello: {
         protocol::HelloMsg m;
         if (!protocol::decodePayload(p, n, m)) {
+            ++m_rxBadPayload;
             return;
         }
         protocol::IdentityMsg id;
@@ -360,6 +466,7 @@ void FirmwareApp::handleFrame(const protocol::FrameView& f) {
     case MsgId::Heartbeat: {
         protocol::HeartbeatMsg m;
         if (!protocol::decodePayload(p, n, m)) {
+            ++m_rxBadPayload;
             return;
         }
         protocol::HeartbeatMsg reply;
@@ -371,6 +478,7 @@ void FirmwareApp::handleFrame(const protocol::FrameView& f) {
     case MsgId::StatsRequest: {
         protocol::StatsRequestMsg m;
         if (!protocol::decodePayload(p, n, m)) {
+            ++m_rxBadPayload;
             return;
         }
         const protocol::DecoderStats& d = m_decoder.stats();
@@ -380,9 +488,13 @@ void FirmwareApp::handleFrame(const protocol::FrameView& f) {
             st.framesSent = m_framesSent;
             st.txDropped = m_txDropped;
         }
-        st.rxOk = d.framesOk;
+        st.rxOk = d.framesOk - m_rxNotHost;
         st.rxBadCrc = d.badCrc;
-        st.rxBadLength = d.badLength + d.runts;
+        st.rxBadLength = d.badLength;
+        st.rxRunts = d.runts;
+        st.rxSeqRepeated = m_rxSeq.stale();
+        st.rxNotHost = m_rxNotHost;
+        st.rxBadPayload = m_rxBadPayload;
         st.rxUnknownId = d.unknownId;
         st.rxOverflow = d.overflows;
         st.rxCobsError = d.cobsErrors;
@@ -397,6 +509,7 @@ void FirmwareApp::handleFrame(const protocol::FrameView& f) {
     case MsgId::ParamGet: {
         protocol::ParamGetMsg m;
         if (!protocol::decodePayload(p, n, m)) {
+            ++m_rxBadPayload;
             return;
         }
         const bool known = protocol::findParam(m.id) != nullptr;
@@ -407,6 +520,8 @@ void FirmwareApp::handleFrame(const protocol::FrameView& f) {
         protocol::ParamSetMsg m;
         if (protocol::decodePayload(p, n, m)) {
             handleParamSet(m);
+        } else {
+            ++m_rxBadPayload;
         }
         return;
     }
@@ -415,7 +530,10 @@ void FirmwareApp::handleFrame(const protocol::FrameView& f) {
         if (protocol::decodePayload(p, n, m)) {
             handleParamBatch(m);
         } else {
+            // empty, or count and length disagree: answered (with the token) and counted
+            ++m_rxBadPayload;
             protocol::ParamBatchAckMsg ack;
+            ack.token = static_cast<std::uint16_t>(n >= 2U ? (p[0] | (p[1] << 8)) : 0);
             ack.status = ParamStatus::BadBatch;
             ack.paramEpoch = m_paramEpoch.load();
             ack.tick = nowTick;
@@ -427,6 +545,7 @@ void FirmwareApp::handleFrame(const protocol::FrameView& f) {
     case MsgId::ParamHashRequest: {
         protocol::ParamHashRequestMsg m;
         if (!protocol::decodePayload(p, n, m)) {
+            ++m_rxBadPayload;
             return;
         }
         protocol::ParamHashMsg h;
@@ -444,6 +563,7 @@ void FirmwareApp::handleFrame(const protocol::FrameView& f) {
             handleModeSet(m);
         } else {
             // Token is the first field; a mode out of range fails the decode.
+            ++m_rxBadPayload;
             const std::uint16_t token = static_cast<std::uint16_t>(n >= 2U ? (p[0] | (p[1] << 8)) : 0);
             sendCommandAck(MsgId::ModeSet, token, CommandResult::InvalidArgument, nowTick);
         }
@@ -453,10 +573,11 @@ void FirmwareApp::handleFrame(const protocol::FrameView& f) {
         protocol::ReferenceProgramMsg m;
         const std::uint16_t token = static_cast<std::uint16_t>(n >= 2U ? (p[0] | (p[1] << 8)) : 0);
         if (!protocol::decodePayload(p, n, m)) {
+            ++m_rxBadPayload;
             sendCommandAck(MsgId::ReferenceProgram, token, CommandResult::InvalidArgument, nowTick);
             return;
         }
-        const CommandResult v = protocol::toReference(m, m_request.reference);
+        const CommandResult v = m_request.reference.load(m);
         if (v != CommandResult::Ok) {
             sendCommandAck(MsgId::ReferenceProgram, token, v, nowTick);
             return;
@@ -471,6 +592,7 @@ void FirmwareApp::handleFrame(const protocol::FrameView& f) {
     case MsgId::Disarm: {
         protocol::ArmMsg m; // same layout as DISARM
         if (n < 2U) {
+            ++m_rxBadPayload;
             return;
         }
         m.token = static_cast<std::uint16_t>(p[0] | (p[1] << 8));
@@ -483,6 +605,7 @@ void FirmwareApp::handleFrame(const protocol::FrameView& f) {
     case MsgId::ClearFault: {
         protocol::ClearFaultMsg m;
         if (!protocol::decodePayload(p, n, m)) {
+            ++m_rxBadPayload;
             return;
         }
         m_request.kind = RequestKind::ClearFault;
@@ -492,9 +615,43 @@ void FirmwareApp::handleFrame(const protocol::FrameView& f) {
         postRequest();
         return;
     }
-    default:
-        return; // known, host-allowed, but nothing to do (e.g. a LOG echoed back)
+    case MsgId::PlantReset: {
+        protocol::PlantResetMsg m;
+        if (!protocol::decodePayload(p, n, m)) {
+            ++m_rxBadPayload;
+            return;
+        }
+        handlePlantReset(m);
+        return;
     }
+    default:
+        return; // known, host-allowed, but nothing to do
+    }
+}
+
+void FirmwareApp::handlePlantReset(const protocol::PlantResetMsg& m) {
+    // Armed changes only through this mailbox (ARM) or to FaultLatched, so a state seen
+    // here as not Armed stays not Armed until we post an ARM.
+    if (m_supervisor.armed()) {
+        sendCommandAck(MsgId::PlantReset, m.token, CommandResult::NotAllowedInState, m_tick);
+        return;
+    }
+    bool done = false;
+    {
+        CriticalSection lock(m_hal); // the plant is stepped in the tick's context
+        done = m_hal.resetPlant();
+        if (done) {
+            m_plantWasReset.store(true, std::memory_order_release);
+        }
+    }
+    if (!done) {
+        sendCommandAck(MsgId::PlantReset, m.token, CommandResult::Unsupported, m_tick);
+        return;
+    }
+    m_request.kind = RequestKind::PlantReset;
+    m_request.replyTo = MsgId::PlantReset;
+    m_request.token = m.token;
+    postRequest();
 }
 
 void FirmwareApp::postRequest() { m_mail.store(kMailPosted, std::memory_order_release); }

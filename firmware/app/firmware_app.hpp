@@ -18,11 +18,11 @@
 /// static). Telemetry never blocks: a frame that does not fit into the HAL's transmit buffer is
 /// dropped whole and counted (STATS.tx_dropped), the sequence number is not consumed.
 
-#include "core/control/reference.hpp"
 #include "core/control/safety_filter.hpp"
 #include "core/protocol/frame.hpp"
 #include "core/protocol/messages.hpp"
 #include "core/protocol/params.hpp"
+#include "core/protocol/reference_schedule.hpp"
 #include "firmware/app/runtime_config.hpp"
 #include "firmware/app/supervisor.hpp"
 #include "firmware/hal/hal.hpp"
@@ -89,8 +89,10 @@ public:
     [[nodiscard]] const RuntimeConfig& runtimeConfig() const { return m_cfg; }
 
 private:
-    using ReferenceT = control::Reference<float, protocol::kMaxPulses>;
-    enum class RequestKind : std::uint8_t { None, Config, Arm, Disarm, ClearFault, Reference };
+    using ReferenceT = protocol::ReferenceSchedule;
+    enum class RequestKind : std::uint8_t {
+        None, Config, Arm, Disarm, ClearFault, Reference, PlantReset
+    };
     enum MailState : std::uint8_t { kMailEmpty = 0, kMailPosted = 1, kMailDone = 2 };
 
     /// One request from poll() to tick(); the result fields are written by the tick.
@@ -121,6 +123,10 @@ private:
     void handleParamSet(const protocol::ParamSetMsg& m);
     void handleParamBatch(const protocol::ParamBatchMsg& m);
     void handleModeSet(const protocol::ModeSetMsg& m);
+    void handlePlantReset(const protocol::PlantResetMsg& m);
+    /// Retry detection: true if f repeats the last answered request (same id, non-zero token,
+    /// same payload); the cached answer has then been sent again.
+    bool answerRetry(const protocol::FrameView& f);
     void sendParamValue(std::uint16_t id, std::uint16_t token, protocol::ParamStatus status,
                         std::uint32_t tick);
     void sendCommandAck(protocol::MsgId command, std::uint16_t token,
@@ -146,7 +152,9 @@ private:
     std::uint32_t m_tick = 0;
     std::uint64_t m_timeUs = 0;
     std::uint32_t m_lastMicros = 0;
-    std::uint32_t m_prevIntervalUs = 0; ///< period used to schedule the tick that just came
+    std::uint32_t m_prevIntervalUs = 0; ///< period in force when the previous tick ended [us]
+    std::uint32_t m_transitionFromUs = 0; ///< period before a change, until the next tick [us]
+    std::uint32_t m_prevStartUs = 0;      ///< micros() at the start of the previous tick
     std::int32_t m_prevPendulum = 0;
     std::int32_t m_prevWheel = 0;
     bool m_havePrevSample = false;
@@ -155,7 +163,7 @@ private:
     std::uint64_t m_armedAtUs = 0;
     ReferenceT m_reference{};
     bool m_referenceActive = false;
-    std::uint64_t m_referenceStartUs = 0;
+    std::uint64_t m_refElapsedUs = 0; ///< nominal time since the program took effect [us]
     std::uint32_t m_telemetryCountdown = 0;
     std::uint32_t m_loopMaxUs = 0;
     std::uint32_t m_loopOverruns = 0;
@@ -171,6 +179,7 @@ private:
     std::atomic<std::uint32_t> m_pollCounter{0};
     std::atomic<std::uint32_t> m_periodUs{1000};
     std::atomic<std::uint16_t> m_paramEpoch{0};
+    std::atomic<bool> m_plantWasReset{false}; ///< poll reset the plant: restart the differences
     // transmit side: written in tick, or in poll under the critical section
     protocol::SeqCounter m_txSeq{};
     std::uint32_t m_framesSent = 0;
@@ -187,6 +196,20 @@ private:
     std::size_t m_rxLen = 0;
     std::uint8_t m_pollTx[protocol::kMaxWireFrame] = {};
     std::uint8_t m_payload[protocol::kMaxPayload] = {};
+    std::uint32_t m_rxNotHost = 0;    ///< frames with a firmware-to-host id (ignored)
+    std::uint32_t m_rxBadPayload = 0; ///< payloads refused by the message decoder
+    // last answered request and its answer (idempotent retries)
+    struct AnswerCache {
+        protocol::MsgId requestId = protocol::MsgId::Invalid;
+        std::uint32_t requestCrc = 0;
+        std::uint16_t requestLength = 0;
+        bool pending = false; ///< the next answer belongs to this request
+        bool valid = false;   ///< answer below is complete
+        protocol::MsgId answerId = protocol::MsgId::Invalid;
+        std::uint8_t answerLength = 0;
+        std::uint8_t answer[24] = {};
+    };
+    AnswerCache m_answer{};
 };
 
 } // namespace rwp::fw

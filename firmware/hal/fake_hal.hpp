@@ -24,6 +24,8 @@ public:
     EncoderSample encoders{};   ///< value returned by readEncoders()
     /// Transmit capacity [bytes] (<= kTxSize - 1): serialTxSpace() = capacity - queued.
     std::size_t txCapacity = kTxSize - 1;
+    /// resetPlant() answers this (false: no virtual plant, like the Teensy).
+    bool plantResettable = false;
 
     // --- observations --------------------------------------------------------------------------
     float lastDuty = -2.0f;       ///< last writeMotor() argument (-2: never written)
@@ -31,6 +33,8 @@ public:
     std::uint32_t watchdogKicks = 0;
     int criticalDepth = 0;
     int maxCriticalDepth = 0;
+    std::uint32_t plantResets = 0;       ///< successful resetPlant() calls
+    int criticalDepthAtPlantReset = -1;  ///< criticalDepth seen by the last resetPlant()
 
     /// Queue a host frame (encoded with the next host sequence number) for serialRead().
     template <typename Msg> bool injectMessage(const Msg& m) {
@@ -49,6 +53,9 @@ public:
         return injectBytes(frame, len);
     }
     bool injectBytes(const std::uint8_t* data, std::size_t n) { return m_rx.pushAll(data, n); }
+    /// Host sequence number the next injected message gets (for hand-built frames).
+    [[nodiscard]] std::uint16_t nextHostSeq() const { return m_hostSeq.peek(); }
+    void consumeHostSeq() { m_hostSeq.advance(); }
 
     /// Decode everything transmitted so far, calling onFrame(const FrameView&) per frame.
     template <typename Callback> void drainTx(Callback&& onFrame) {
@@ -100,6 +107,13 @@ public:
         return 0;
     }
     void exitCritical(std::uint32_t /*state*/) override { --criticalDepth; }
+    [[nodiscard]] bool resetPlant() override {
+        criticalDepthAtPlantReset = criticalDepth;
+        if (plantResettable) {
+            ++plantResets;
+        }
+        return plantResettable;
+    }
 
 private:
     ByteRing<kRxSize> m_rx;

@@ -41,6 +41,11 @@ public:
     void kickWatchdog() override { m_lastKickUs = micros(); }
     [[nodiscard]] std::uint32_t enterCritical() override;
     void exitCritical(std::uint32_t state) override;
+    /// PLANT_RESET: the rig restarts from its scenario. Called with the tick masked.
+    [[nodiscard]] bool resetPlant() override {
+        m_rig = VirtualRig(m_rig.options());
+        return true;
+    }
 
 private:
     CmsdkUart& m_uart;

@@ -84,6 +84,8 @@ public:
 
     [[nodiscard]] const model::FullState& state() const { return m_plant.state(); }
     [[nodiscard]] bool held() const { return m_held; }
+    /// The options the rig was built with (a reset rebuilds it from them: Hal::resetPlant()).
+    [[nodiscard]] const RigOptions& options() const { return m_options; }
 
 private:
     static model::FullState initialState(double alpha0) {

@@ -55,6 +55,11 @@ public:
     void kickWatchdog() override { m_lastKickUs = nowUs(); }
     [[nodiscard]] std::uint32_t enterCritical() override { return 0; }
     void exitCritical(std::uint32_t /*state*/) override {}
+    /// PLANT_RESET: the rig restarts from its scenario (the options it was built with).
+    [[nodiscard]] bool resetPlant() override {
+        m_rig = VirtualRig(m_rig.options());
+        return true;
+    }
 
 private:
     void setClientPresent(bool present);

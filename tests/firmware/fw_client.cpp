@@ -1,5 +1,7 @@
 #include "fw_client.hpp"
 
+#include "core/protocol/version.hpp"
+
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -205,7 +207,7 @@ std::optional<protocol::IdentityMsg> FwClient::handshake(std::chrono::millisecon
     const std::uint32_t nonce = ++m_nonce;
     while (Clock::now() < deadline) {
         protocol::HelloMsg hello;
-        hello.protocolVersion = 1;
+        hello.protocolVersion = protocol::kProtocolVersion;
         hello.nonce = nonce;
         send(hello);
         // QEMU's PTY backend notices a new client only on its next poll; retry a few times.

@@ -32,6 +32,8 @@ struct Output {
     std::vector<proto::CommandAckMsg> acks;
     std::vector<proto::ParamBatchAckMsg> batchAcks;
     std::vector<proto::IdentityMsg> identities;
+    std::vector<proto::StatsMsg> stats;
+    std::vector<proto::HeartbeatMsg> heartbeats;
     std::vector<std::uint16_t> seqs;
 };
 
@@ -97,6 +99,18 @@ protected:
                 m_out.identities.push_back(m);
                 break;
             }
+            case proto::MsgId::Stats: {
+                proto::StatsMsg m;
+                ASSERT_TRUE(proto::decodePayload(f.payload, f.length, m));
+                m_out.stats.push_back(m);
+                break;
+            }
+            case proto::MsgId::Heartbeat: {
+                proto::HeartbeatMsg m;
+                ASSERT_TRUE(proto::decodePayload(f.payload, f.length, m));
+                m_out.heartbeats.push_back(m);
+                break;
+            }
             default:
                 break;
             }
@@ -125,6 +139,25 @@ protected:
             }
         }
         ADD_FAILURE() << "no PARAM_VALUE for token " << token;
+        return {};
+    }
+    proto::StatsMsg stats(std::uint16_t token) {
+        EXPECT_TRUE(m_hal.injectMessage(proto::StatsRequestMsg{token}));
+        step(true);
+        EXPECT_FALSE(m_out.stats.empty());
+        if (m_out.stats.empty() || m_out.stats.back().token != token) {
+            ADD_FAILURE() << "no STATS for token " << token;
+            return {};
+        }
+        return m_out.stats.back();
+    }
+    proto::CommandAckMsg ackFor(std::uint16_t token) {
+        for (auto it = m_out.acks.rbegin(); it != m_out.acks.rend(); ++it) {
+            if (it->token == token) {
+                return *it;
+            }
+        }
+        ADD_FAILURE() << "no COMMAND_ACK for token " << token;
         return {};
     }
     void armHealthy() {
@@ -438,6 +471,258 @@ TEST(Zoh, MatchesPaperEq33) {
         const double printedH = rwp::control::paper::kH[i];
         EXPECT_NEAR(d.H(i), printedH, 5e-3 * std::fabs(printedH) + 2e-4) << i;
     }
+}
+
+// --- docs/protocol.md vs firmware (issue 10) ------------------------------------------------
+
+TEST_F(App, EmptyOrMiscountedBatchIsAnsweredBadBatchWithItsTokenAndCounted) {
+    run(5000, true);
+    // count = 0: the header alone (the frame layer accepts it: it is the minimum length)
+    const std::uint8_t empty[] = {0x34, 0x12, 0x00, 0x00};
+    ASSERT_TRUE(m_hal.injectPayload(proto::MsgId::ParamBatch, empty, sizeof empty));
+    run(3000, true);
+    ASSERT_EQ(m_out.batchAcks.size(), 1U);
+    EXPECT_EQ(m_out.batchAcks[0].token, 0x1234U);
+    EXPECT_EQ(m_out.batchAcks[0].status, proto::ParamStatus::BadBatch);
+    // count = 2 but one entry's bytes
+    const std::uint8_t miscounted[] = {0x35, 0x12, 0x02, 0x00, 0x1E, 0x00, 0x00, 0x00, 0xA0, 0x41};
+    ASSERT_TRUE(m_hal.injectPayload(proto::MsgId::ParamBatch, miscounted, sizeof miscounted));
+    run(3000, true);
+    ASSERT_EQ(m_out.batchAcks.size(), 2U);
+    EXPECT_EQ(m_out.batchAcks[1].token, 0x1235U);
+    EXPECT_EQ(m_out.batchAcks[1].status, proto::ParamStatus::BadBatch);
+    EXPECT_EQ(m_out.batchAcks[1].paramEpoch, 0U);
+    EXPECT_FLOAT_EQ(m_app->runtimeConfig().filter.gamma, 55.0f) << "nothing applied";
+    EXPECT_EQ(stats(77).rxBadPayload, 2U);
+}
+
+TEST_F(App, ModeSetOutOfRangeIsAnsweredInvalidArgument) {
+    run(5000, true);
+    const std::uint8_t bad[] = {0x21, 0x00, 0x03, 0x00}; // token 33, mode 3
+    ASSERT_TRUE(m_hal.injectPayload(proto::MsgId::ModeSet, bad, sizeof bad));
+    run(3000, true);
+    const auto ack = ackFor(33);
+    EXPECT_EQ(ack.command, proto::MsgId::ModeSet);
+    EXPECT_EQ(ack.result, proto::CommandResult::InvalidArgument);
+    EXPECT_EQ(m_app->runtimeConfig().mode, proto::ControlMode::LqrOnly);
+    EXPECT_EQ(stats(78).rxBadPayload, 1U);
+}
+
+TEST_F(App, StatsCountRuntsRepeatedSequenceNumbersAndFirmwareIdsFromTheHost) {
+    run(5000, true);
+    const proto::StatsMsg before = stats(1);
+    EXPECT_EQ(before.rxRunts, 0U);
+    // A runt: a 2-byte body (COBS 03 01 02, delimiter).
+    const std::uint8_t runt[] = {0x03, 0x01, 0x02, 0x00};
+    ASSERT_TRUE(m_hal.injectBytes(runt, sizeof runt));
+    // The same HEARTBEAT frame twice (same seq): processed twice, counted once as repeated.
+    std::uint8_t frame[proto::kMaxWireFrame];
+    proto::HeartbeatMsg hb;
+    hb.timeUs = 4242;
+    std::uint8_t payload[16];
+    const std::size_t pn = proto::encodePayload(hb, payload, sizeof payload);
+    const std::size_t fn = proto::encodeFrame(proto::MsgId::Heartbeat, m_hal.nextHostSeq(), payload,
+                                              pn, frame, sizeof frame);
+    ASSERT_GT(fn, 0U);
+    m_hal.consumeHostSeq();
+    ASSERT_TRUE(m_hal.injectBytes(frame, fn));
+    ASSERT_TRUE(m_hal.injectBytes(frame, fn));
+    m_out.heartbeats.clear();
+    step(false);
+    std::size_t echoes = 0;
+    for (const auto& h : m_out.heartbeats) {
+        echoes += h.echoUs == 4242U ? 1U : 0U;
+    }
+    EXPECT_EQ(echoes, 2U) << "a repeated sequence number is processed";
+    // A firmware-to-host id sent by the host: not rx_ok, counted as rx_not_host.
+    proto::TelemetryMsg echo;
+    ASSERT_TRUE(m_hal.injectMessage(echo));
+    step(false);
+    const proto::StatsMsg after = stats(2);
+    EXPECT_EQ(after.rxRunts, before.rxRunts + 1U);
+    EXPECT_EQ(after.rxBadLength, before.rxBadLength) << "runts have their own counter";
+    EXPECT_EQ(after.rxSeqRepeated, before.rxSeqRepeated + 1U);
+    EXPECT_EQ(after.rxNotHost, before.rxNotHost + 1U);
+    // rx_ok: the two heartbeats and this STATS_REQUEST, not the TELEMETRY nor the runt
+    EXPECT_EQ(after.rxOk - before.rxOk, 3U);
+}
+
+TEST_F(App, FirmwareIdsFromTheHostDoNotKeepTheLinkAlive) {
+    // 600 ms of TELEMETRY-id frames only: never a healthy link.
+    for (int i = 0; i < 30; ++i) {
+        proto::TelemetryMsg t;
+        ASSERT_TRUE(m_hal.injectMessage(t));
+        run(20000, false);
+    }
+    EXPECT_EQ(sendArm(5, false).result, proto::CommandResult::LinkNotHealthy);
+}
+
+TEST_F(App, RetryWithTheSameTokenIsAnsweredAgainWithoutApplyingAgain) {
+    run(5000, true);
+    proto::ParamSetMsg m;
+    m.id = static_cast<std::uint16_t>(proto::ParamId::Gamma);
+    m.token = 70;
+    m.value = 20.0f;
+    ASSERT_TRUE(m_hal.injectMessage(m));
+    run(3000, true);
+    ASSERT_EQ(m_out.paramValues.size(), 1U);
+    const proto::ParamValueMsg first = m_out.paramValues[0];
+    EXPECT_EQ(first.paramEpoch, 1U);
+    run(10000, true);
+    ASSERT_TRUE(m_hal.injectMessage(m)); // the retry (its answer was lost, say)
+    run(3000, true);
+    ASSERT_EQ(m_out.paramValues.size(), 2U);
+    const proto::ParamValueMsg again = m_out.paramValues[1];
+    EXPECT_EQ(again.token, first.token);
+    EXPECT_EQ(again.paramEpoch, 1U) << "a retry must not bump param_epoch";
+    EXPECT_EQ(again.tick, first.tick) << "the same answer";
+    EXPECT_EQ(m_out.telemetry.back().paramEpoch, 1U);
+    // A new token is a new write.
+    m.token = 71;
+    ASSERT_TRUE(m_hal.injectMessage(m));
+    run(3000, true);
+    ASSERT_EQ(m_out.paramValues.size(), 3U);
+    EXPECT_EQ(m_out.paramValues[2].paramEpoch, 2U);
+    // Same for a command: MODE_SET retried.
+    proto::ModeSetMsg ms;
+    ms.token = 72;
+    ms.mode = proto::ControlMode::LqrContinuousCbf;
+    ASSERT_TRUE(m_hal.injectMessage(ms));
+    run(3000, true);
+    ASSERT_TRUE(m_hal.injectMessage(ms));
+    run(3000, true);
+    std::vector<proto::CommandAckMsg> acks;
+    for (const auto& a : m_out.acks) {
+        if (a.token == 72) {
+            acks.push_back(a);
+        }
+    }
+    ASSERT_EQ(acks.size(), 2U);
+    EXPECT_EQ(acks[0].tick, acks[1].tick);
+    EXPECT_EQ(m_out.telemetry.back().paramEpoch, 3U);
+}
+
+/// Ticks (counted from the program's COMMAND_ACK.tick) on which alpha_ref is non-zero, and the
+/// last tick with the "reference running" flag.
+struct ReferenceTrace {
+    std::vector<std::uint32_t> nonZero;
+    std::uint32_t lastRunning = 0;
+    std::uint32_t observedUntil = 0;
+};
+
+class AppReference : public App {
+protected:
+    ReferenceTrace runProgram(const proto::ReferenceProgramMsg& prog, std::uint32_t forUs) {
+        m_out.telemetry.clear();
+        EXPECT_TRUE(m_hal.injectMessage(prog));
+        run(forUs, true);
+        const auto ack = ackFor(prog.token);
+        EXPECT_EQ(ack.result, proto::CommandResult::Ok);
+        ReferenceTrace r;
+        for (const auto& t : m_out.telemetry) {
+            if (t.tick < ack.tick) {
+                continue;
+            }
+            const std::uint32_t k = t.tick - ack.tick;
+            if (t.alphaRef != 0.0f) {
+                r.nonZero.push_back(k);
+            }
+            if ((t.flags & proto::telemetry_flag::kReferenceActive) != 0U) {
+                r.lastRunning = k;
+            }
+            r.observedUntil = k;
+        }
+        return r;
+    }
+    static proto::ReferenceProgramMsg pulse(std::uint16_t token, float start, float width) {
+        proto::ReferenceProgramMsg p;
+        p.token = token;
+        p.pulseCount = 1;
+        p.pulses[0] = {start, width, 0.05f};
+        return p;
+    }
+};
+
+TEST_F(AppReference, PulseEdgesFallOnExactTicksArmedOrNot) {
+    run(5000, true);
+    const ReferenceTrace disarmed = runProgram(pulse(80, 0.2f, 0.3f), 700000);
+    ASSERT_FALSE(disarmed.nonZero.empty());
+    EXPECT_EQ(disarmed.nonZero.front(), 200U);
+    EXPECT_EQ(disarmed.nonZero.back(), 499U);
+    EXPECT_EQ(disarmed.nonZero.size(), 300U);
+    // The running flag clears when the train is over (at tick 500), not never.
+    EXPECT_EQ(disarmed.lastRunning, 499U);
+    EXPECT_GT(disarmed.observedUntil, 600U);
+
+    armHealthy();
+    const ReferenceTrace armed = runProgram(pulse(81, 0.2f, 0.3f), 700000);
+    EXPECT_EQ(armed.nonZero, disarmed.nonZero);
+    const ReferenceTrace shortArmed = runProgram(pulse(82, 0.0f, 0.05f), 100000);
+    EXPECT_EQ(shortArmed.nonZero.size(), 50U);
+    ASSERT_EQ(sendArm(0, true).result, proto::CommandResult::Ok); // no-op, still armed
+    EXPECT_TRUE(m_hal.injectMessage(proto::DisarmMsg{83}));
+    run(3000, true);
+    const ReferenceTrace shortDisarmed = runProgram(pulse(84, 0.0f, 0.05f), 100000);
+    EXPECT_EQ(shortDisarmed.nonZero.size(), 50U);
+}
+
+TEST_F(AppReference, PeriodicProgramWithACountEndsAndClearsTheFlag) {
+    run(5000, true);
+    proto::ReferenceProgramMsg p;
+    p.token = 90;
+    p.flags = proto::reference_flag::kPeriodic | proto::reference_flag::kAlternate;
+    p.periodicCount = 3;
+    p.periodicStart = 0.01f;
+    p.periodicPeriod = 0.03f;
+    p.periodicWidth = 0.01f;
+    p.periodicAmplitude = 0.1f;
+    const ReferenceTrace r = runProgram(p, 200000);
+    // pulses on [10,20), [40,50), [70,80) ms
+    ASSERT_EQ(r.nonZero.size(), 30U);
+    EXPECT_EQ(r.nonZero.front(), 10U);
+    EXPECT_EQ(r.nonZero.back(), 79U);
+    EXPECT_EQ(r.lastRunning, 79U);
+}
+
+TEST_F(App, PlantResetIsRefusedWhileArmedAndUnsupportedWithoutAVirtualPlant) {
+    run(5000, true);
+    ASSERT_TRUE(m_hal.injectMessage(proto::PlantResetMsg{50}));
+    run(3000, true);
+    EXPECT_EQ(ackFor(50).result, proto::CommandResult::Unsupported);
+    m_hal.plantResettable = true;
+    ASSERT_TRUE(m_hal.injectMessage(proto::PlantResetMsg{51}));
+    run(3000, true);
+    EXPECT_EQ(ackFor(51).result, proto::CommandResult::Ok);
+    EXPECT_EQ(m_hal.plantResets, 1U);
+    EXPECT_EQ(m_hal.criticalDepthAtPlantReset, 1) << "the plant is reset with the tick masked";
+    armHealthy();
+    ASSERT_TRUE(m_hal.injectMessage(proto::PlantResetMsg{52}));
+    run(3000, true);
+    EXPECT_EQ(ackFor(52).result, proto::CommandResult::NotAllowedInState);
+    EXPECT_EQ(m_hal.plantResets, 1U);
+    EXPECT_EQ(m_app->supervisorState(), proto::SupervisorState::Armed);
+}
+
+TEST_F(App, PlantResetAfterAFallLetsClearFaultAndArmSucceed) {
+    m_hal.plantResettable = true;
+    armHealthy();
+    m_hal.encoders.pendulum = 300; // fallen
+    run(3000, true);
+    ASSERT_EQ(m_app->supervisorState(), proto::SupervisorState::FaultLatched);
+    proto::ClearFaultMsg clear;
+    clear.token = 60;
+    ASSERT_TRUE(m_hal.injectMessage(clear));
+    run(3000, true);
+    EXPECT_EQ(ackFor(60).result, proto::CommandResult::FaultActive);
+    ASSERT_TRUE(m_hal.injectMessage(proto::PlantResetMsg{61}));
+    m_hal.encoders.pendulum = 20; // what the reset plant reads
+    run(3000, true);
+    EXPECT_EQ(ackFor(61).result, proto::CommandResult::Ok);
+    clear.token = 62;
+    ASSERT_TRUE(m_hal.injectMessage(clear));
+    run(3000, true);
+    EXPECT_EQ(ackFor(62).result, proto::CommandResult::Ok);
+    EXPECT_EQ(sendArm(63, true).result, proto::CommandResult::Ok);
 }
 
 } // namespace
