@@ -41,6 +41,25 @@ std::uint32_t QemuHal::micros() const {
     return base + (load - val) / kTicksPerUs;
 }
 
+EncoderSample QemuHal::readEncoders() {
+    if (m_stallForUs != 0U && static_cast<std::int32_t>(micros() - m_stallAtUs) >= 0) {
+        // Count SysTick down-counts directly: inside the handler micros() cannot see more than
+        // one pending period.
+        auto& st = cm::sysTick();
+        const std::uint32_t period = st.load + 1U;
+        const std::uint32_t target = m_stallForUs * kTicksPerUs;
+        std::uint32_t elapsed = 0;
+        std::uint32_t prev = st.value;
+        while (elapsed < target) {
+            const std::uint32_t cur = st.value;
+            elapsed += prev >= cur ? prev - cur : prev + period - cur;
+            prev = cur;
+        }
+        m_stallForUs = 0;
+    }
+    return m_rig.sample();
+}
+
 std::uint32_t QemuHal::sinceKickUs() const {
     const std::uint32_t primask = cm::disableIrq();
     const std::uint32_t d = micros() - m_lastKickUs;

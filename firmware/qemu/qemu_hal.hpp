@@ -23,12 +23,19 @@ public:
     /// Start of the SysTick handler: account the elapsed period. Interrupt context.
     void onTimerInterrupt() { m_baseUs += m_periodUs; }
     [[nodiscard]] std::uint32_t periodUs() const { return m_periodUs; }
+    /// Test hook (`--stall-at S --stall-us N`): the first encoder read at or after atUs [us of
+    /// micros()] busy-waits forUs [us], inside the measured part of the control step: a
+    /// genuinely slow tick, which must latch loop_overrun. Thread context, before the timer.
+    void armStall(std::uint32_t atUs, std::uint32_t forUs) {
+        m_stallAtUs = atUs;
+        m_stallForUs = forUs;
+    }
     /// Time since the last watchdog kick [us]. Thread context (masks the tick while it reads,
     /// so a kick between the two reads cannot make the difference wrap).
     [[nodiscard]] std::uint32_t sinceKickUs() const;
 
     // Hal
-    [[nodiscard]] EncoderSample readEncoders() override { return m_rig.sample(); }
+    [[nodiscard]] EncoderSample readEncoders() override;
     void writeMotor(float duty) override { m_rig.setDuty(duty); }
     [[nodiscard]] std::size_t serialRead(std::uint8_t* buf, std::size_t max) override {
         return m_uart.rx().popSome(buf, max);
@@ -53,6 +60,8 @@ private:
     volatile std::uint32_t m_baseUs = 0;   ///< micros() at the start of the current period
     volatile std::uint32_t m_periodUs = 1000;
     volatile std::uint32_t m_lastKickUs = 0;
+    std::uint32_t m_stallAtUs = 0;
+    std::uint32_t m_stallForUs = 0; ///< 0: no stall armed
 };
 
 } // namespace rwp::fw::qemu

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -376,6 +377,188 @@ TEST_F(FirmwarePty, ArmedLqrBalancesTheIdealPendulumInEveryMode) {
     m_client.close();
     startFirmware({"--ideal"});
     balanceInEveryMode(*this, m_client, 0.01f);
+}
+
+constexpr bool kUnderQemu = std::string_view(RWP_FW_UNDER_TEST) == std::string_view("rwp-fw-qemu");
+
+/// Send a message with a token and wait for its COMMAND_ACK.
+template <typename Msg>
+std::optional<proto::CommandAckMsg> commandAck(FwClient& client, const Msg& m) {
+    if (!client.send(m)) {
+        return std::nullopt;
+    }
+    return client.waitFor<proto::CommandAckMsg>(
+        3s, [&](const proto::CommandAckMsg& a) { return a.token == m.token && a.command == Msg::kId; });
+}
+
+/// Heartbeat until the firmware's telemetry covers `us` more of its own time (an emulator on a
+/// loaded host may run slower than real time).
+void runFirmwareTime(FwClient& client, std::uint64_t us) {
+    const auto giveUp = rwp::fwtest::Clock::now() + 15s;
+    const auto& tel = client.telemetry();
+    const std::uint64_t from = tel.empty() ? 0 : tel.back().timeUs;
+    while (rwp::fwtest::Clock::now() < giveUp &&
+           (tel.empty() || from == 0 || tel.back().timeUs < from + us)) {
+        client.heartbeatFor(50ms);
+    }
+}
+
+TEST_F(FirmwarePty, ArmedSwitchBetweenContinuousAndDiscreteCbfIsSmooth) {
+    m_fw.stop();
+    m_client.close();
+    startFirmware({"--ideal", "--alpha0", "0.03"});
+    ASSERT_TRUE(m_client.handshake(10s));
+    ASSERT_EQ(setParam(proto::ParamId::LinkTimeout, 2.0f, 500).status, proto::ParamStatus::Ok);
+    proto::ModeSetMsg ms;
+    ms.token = 501;
+    ms.mode = proto::ControlMode::LqrContinuousCbf;
+    auto ack = commandAck(m_client, ms);
+    ASSERT_TRUE(ack.has_value());
+    ASSERT_EQ(ack->result, proto::CommandResult::Ok);
+    const auto armed = armWhenHealthy(m_client, 510);
+    ASSERT_TRUE(armed.has_value());
+    ASSERT_EQ(armed->result, proto::CommandResult::Ok);
+    // Keep it moving: alternating 0.04 rad pulses (alpha_max 0.087).
+    proto::ReferenceProgramMsg ref;
+    ref.token = 540;
+    ref.flags = proto::reference_flag::kPeriodic | proto::reference_flag::kAlternate;
+    ref.periodicStart = 0.1f;
+    ref.periodicPeriod = 0.5f;
+    ref.periodicWidth = 0.25f;
+    ref.periodicAmplitude = 0.04f;
+    ack = commandAck(m_client, ref);
+    ASSERT_TRUE(ack.has_value());
+    ASSERT_EQ(ack->result, proto::CommandResult::Ok);
+    runFirmwareTime(m_client, 700000);
+
+    const float alphaMax = getParam(static_cast<std::uint16_t>(proto::ParamId::AlphaMax), 541).value;
+    std::uint16_t token = 550;
+    for (const auto mode : {proto::ControlMode::LqrDiscreteCbf, proto::ControlMode::LqrContinuousCbf,
+                            proto::ControlMode::LqrDiscreteCbf, proto::ControlMode::LqrContinuousCbf}) {
+        m_client.clearTelemetry();
+        m_client.pump(20ms);
+        ms.token = token++;
+        ms.mode = mode;
+        ack = commandAck(m_client, ms);
+        ASSERT_TRUE(ack.has_value());
+        ASSERT_EQ(ack->result, proto::CommandResult::Ok);
+        EXPECT_EQ(ack->state, proto::SupervisorState::Armed);
+        const std::uint32_t switchTick = ack->tick;
+        runFirmwareTime(m_client, 1200000);
+        const auto& tel = m_client.telemetry();
+        ASSERT_GT(tel.size(), 30U);
+        float amax = 0.0f, dotMax = 0.0f, bmin = 1.0f, jump = 0.0f;
+        std::uint64_t spacingAfter = 0;
+        for (std::size_t i = 0; i < tel.size(); ++i) {
+            const auto& t = tel[i];
+            // loop_overrun is tested on its own (a loaded host can deschedule an emulator)
+            EXPECT_EQ(t.faultFlags & ~proto::fault::kLoopOverrun, 0U) << "tick " << t.tick;
+            EXPECT_EQ(t.supervisorState, proto::SupervisorState::Armed) << "tick " << t.tick;
+            amax = std::fmax(amax, std::fabs(t.alpha));
+            dotMax = std::fmax(dotMax, std::fabs(t.alphaDot));
+            bmin = std::fmin(bmin, t.barrier);
+            if (i > 0 && t.tick >= switchTick && t.tick <= switchTick + 3U) {
+                jump = std::fmax(jump, std::fabs(t.u - tel[i - 1].u));
+            }
+            if (i > 0 && t.tick > switchTick + 2U && spacingAfter == 0) {
+                spacingAfter = t.timeUs - tel[i - 1].timeUs;
+                EXPECT_EQ(t.mode, mode);
+            }
+        }
+        std::printf("switch to mode %d at tick %u: |alpha| max %.4f, |alpha_dot| max %.3f, "
+                    "min barrier %.5f, |u| step %.4f, tick spacing after %llu us\n",
+                    static_cast<int>(mode), switchTick, static_cast<double>(amax),
+                    static_cast<double>(dotMax), static_cast<double>(bmin),
+                    static_cast<double>(jump), static_cast<unsigned long long>(spacingAfter));
+        EXPECT_LT(amax, alphaMax);
+        EXPECT_LT(dotMax, 2.0f) << "velocity estimate spike";
+        EXPECT_GE(bmin, -1e-4f) << "barrier violated";
+        EXPECT_LT(jump, 0.3f);
+        const std::uint64_t expected = mode == proto::ControlMode::LqrDiscreteCbf ? 20000U : 1000U;
+        EXPECT_NEAR(static_cast<double>(spacingAfter), static_cast<double>(expected),
+                    0.25 * static_cast<double>(expected) + 200.0);
+    }
+}
+
+TEST_F(FirmwarePty, PlantResetStandsThePendulumUpSoTheFailsafeCanBeCleared) {
+    ASSERT_TRUE(m_client.handshake(10s));
+    const auto armed = armWhenHealthy(m_client, 600);
+    ASSERT_TRUE(armed.has_value());
+    ASSERT_EQ(armed->result, proto::CommandResult::Ok);
+    m_client.heartbeatFor(200ms);
+    m_client.pump(500ms); // silent host: link_lost, the output is cut and the pendulum falls
+    // Wait (with the host back) until the pendulum lies beyond fallen_alpha.
+    const auto giveUp = rwp::fwtest::Clock::now() + 15s;
+    bool down = false;
+    while (!down && rwp::fwtest::Clock::now() < giveUp) {
+        m_client.clearTelemetry();
+        m_client.heartbeatFor(100ms);
+        const auto& tel = m_client.telemetry();
+        down = !tel.empty() && std::fabs(tel.back().alpha) > 1.0f;
+    }
+    ASSERT_TRUE(down) << "the pendulum did not fall";
+    ASSERT_NE(m_client.telemetry().back().faultFlags & proto::fault::kLinkLost, 0U);
+    proto::ClearFaultMsg clear;
+    clear.token = 610;
+    auto ack = commandAck(m_client, clear);
+    ASSERT_TRUE(ack.has_value());
+    EXPECT_EQ(ack->result, proto::CommandResult::FaultActive) << "fallen: condition present";
+
+    ack = commandAck(m_client, proto::PlantResetMsg{611});
+    ASSERT_TRUE(ack.has_value());
+    ASSERT_EQ(ack->result, proto::CommandResult::Ok);
+    m_client.clearTelemetry();
+    m_client.heartbeatFor(100ms);
+    ASSERT_FALSE(m_client.telemetry().empty());
+    EXPECT_NEAR(m_client.telemetry().back().alpha, 0.069f, 0.01f) << "back at the scenario's alpha0";
+    EXPECT_LT(std::fabs(m_client.telemetry().back().alphaDot), 1e-3f) << "held, no difference spike";
+
+    clear.token = 612;
+    ack = commandAck(m_client, clear);
+    ASSERT_TRUE(ack.has_value());
+    EXPECT_EQ(ack->result, proto::CommandResult::Ok);
+    const auto rearmed = armWhenHealthy(m_client, 620);
+    ASSERT_TRUE(rearmed.has_value());
+    EXPECT_EQ(rearmed->result, proto::CommandResult::Ok);
+    // Armed again it refuses a reset.
+    ack = commandAck(m_client, proto::PlantResetMsg{650});
+    ASSERT_TRUE(ack.has_value());
+    EXPECT_EQ(ack->result, proto::CommandResult::NotAllowedInState);
+    m_client.clearTelemetry();
+    m_client.heartbeatFor(500ms);
+    ASSERT_FALSE(m_client.telemetry().empty());
+    EXPECT_EQ(m_client.telemetry().back().supervisorState, proto::SupervisorState::Armed);
+    EXPECT_LT(std::fabs(m_client.telemetry().back().alpha), 0.2f);
+}
+
+TEST_F(FirmwarePty, BootsWithoutALoopOverrun) {
+    // Telemetry streams from boot, before any host frame: the first frames show the start-up.
+    m_client.pump(400ms);
+    const auto& tel = m_client.telemetry();
+    ASSERT_FALSE(tel.empty());
+    const std::size_t n = std::min<std::size_t>(tel.size(), 200);
+    for (std::size_t i = 0; i < n; ++i) {
+        EXPECT_EQ(tel[i].faultFlags & proto::fault::kLoopOverrun, 0U)
+            << "tick " << tel[i].tick << " loop_time_max " << tel[i].loopTimeMaxUs;
+    }
+    std::printf("boot: first telemetry tick %u, loop_time_max %u us after %zu frames\n",
+                tel.front().tick, tel[n - 1].loopTimeMaxUs, n);
+    EXPECT_LT(tel[n - 1].loopTimeMaxUs, kTickUs);
+}
+
+TEST_F(FirmwarePty, AGenuinelySlowControlStepStillLatchesLoopOverrun) {
+    if (!kUnderQemu) {
+        GTEST_SKIP() << "the stall hook is in the QEMU image";
+    }
+    m_fw.stop();
+    m_client.close();
+    startFirmware({"--stall-at", "0.3", "--stall-us", "1500"});
+    m_client.pump(1000ms);
+    const auto& tel = m_client.telemetry();
+    ASSERT_FALSE(tel.empty());
+    EXPECT_NE(tel.back().faultFlags & proto::fault::kLoopOverrun, 0U);
+    EXPECT_GT(tel.back().loopTimeMaxUs, kTickUs);
+    EXPECT_EQ(tel.front().faultFlags & proto::fault::kLoopOverrun, 0U) << "only the slow step";
 }
 
 } // namespace

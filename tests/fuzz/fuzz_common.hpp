@@ -108,6 +108,7 @@ inline void decodeAs(MsgId id, const std::uint8_t* data, std::size_t n) {
     case MsgId::Disarm: roundTrip<DisarmMsg>(data, n); break;
     case MsgId::ClearFault: roundTrip<ClearFaultMsg>(data, n); break;
     case MsgId::CommandAck: roundTrip<CommandAckMsg>(data, n); break;
+    case MsgId::PlantReset: roundTrip<PlantResetMsg>(data, n); break;
     case MsgId::Invalid: break;
     }
 }

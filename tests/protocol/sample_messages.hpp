@@ -99,6 +99,10 @@ inline StatsMsg randomStats(Rng& r) {
     m.tick = randomAll<std::uint32_t>(r);
     m.telemetryDecimation = randomAll<std::uint16_t>(r);
     m.token = randomAll<std::uint16_t>(r);
+    m.rxRunts = randomAll<std::uint32_t>(r);
+    m.rxSeqRepeated = randomAll<std::uint32_t>(r);
+    m.rxNotHost = randomAll<std::uint32_t>(r);
+    m.rxBadPayload = randomAll<std::uint32_t>(r);
     return m;
 }
 inline ParamGetMsg randomParamGet(Rng& r) { return {randomAll<std::uint16_t>(r), randomAll<std::uint16_t>(r)}; }
@@ -166,6 +170,7 @@ inline ReferenceProgramMsg randomReferenceProgram(Rng& r) {
 }
 inline ArmMsg randomArm(Rng& r) { return {randomAll<std::uint16_t>(r)}; }
 inline DisarmMsg randomDisarm(Rng& r) { return {randomAll<std::uint16_t>(r)}; }
+inline PlantResetMsg randomPlantReset(Rng& r) { return {randomAll<std::uint16_t>(r)}; }
 inline ClearFaultMsg randomClearFault(Rng& r) {
     return {randomAll<std::uint16_t>(r), randomAll<std::uint32_t>(r)};
 }
@@ -223,6 +228,7 @@ inline SentFrame randomFrame(Rng& r, std::uint16_t seq) {
     case MsgId::Disarm: return makeFrame(randomDisarm(r), seq);
     case MsgId::ClearFault: return makeFrame(randomClearFault(r), seq);
     case MsgId::CommandAck: return makeFrame(randomCommandAck(r), seq);
+    case MsgId::PlantReset: return makeFrame(randomPlantReset(r), seq);
     case MsgId::Invalid: break;
     }
     return makeFrame(randomTelemetry(r), seq);
