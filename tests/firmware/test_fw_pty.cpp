@@ -460,11 +460,17 @@ TEST_F(FirmwarePty, ArmedSwitchBetweenContinuousAndDiscreteCbfIsSmooth) {
             if (i > 0 && t.tick >= switchTick && t.tick <= switchTick + 3U) {
                 jump = std::fmax(jump, std::fabs(t.u - tel[i - 1].u));
             }
-            if (i > 0 && t.tick > switchTick + 2U && spacingAfter == 0) {
-                spacingAfter = t.timeUs - tel[i - 1].timeUs;
+            if (t.tick > switchTick) {
                 EXPECT_EQ(t.mode, mode);
             }
         }
+        // mean tick spacing after the switch (one interval can jitter under an emulator)
+        std::size_t first = 0;
+        while (first < tel.size() && tel[first].tick <= switchTick + 1U) {
+            ++first;
+        }
+        ASSERT_LT(first + 10U, tel.size());
+        spacingAfter = (tel.back().timeUs - tel[first].timeUs) / (tel.back().tick - tel[first].tick);
         std::printf("switch to mode %d at tick %u: |alpha| max %.4f, |alpha_dot| max %.3f, "
                     "min barrier %.5f, |u| step %.4f, tick spacing after %llu us\n",
                     static_cast<int>(mode), switchTick, static_cast<double>(amax),

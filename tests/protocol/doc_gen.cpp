@@ -179,6 +179,59 @@ std::string generate() {
                  kParamGroupNames[static_cast<std::size_t>(p.group)],
                  flags.empty() ? "-" : flags.c_str(), p.description);
     }
+    s += "\n### Schema hash input\n\n";
+    s += "The exact byte string hashed for `schema_hash` (section 4), row by row: `\"...\"` is "
+         "a string's ASCII bytes followed by one 00, other fields are hex, little-endian as "
+         "transmitted (u8 one byte, u16 two, u32 four). FNV-1a 32 starts at 0x811c9dc5; the "
+         "running value is given after the version and after each row, so a client can check its "
+         "implementation step by step.\n\n```\n";
+    {
+        Fnv1a h;
+        h.u16(kProtocolVersion);
+        s += fmt("version  %02x %02x                                  -> 0x%08x\n",
+                 kProtocolVersion & 0xFFu, kProtocolVersion >> 8, h.value());
+        for (const MessageInfo& m : kMessageTable) {
+            h.byte(static_cast<std::uint8_t>(m.id));
+            h.str(m.name);
+            h.byte(static_cast<std::uint8_t>(m.direction));
+            h.str(m.layout);
+            h.str(m.element);
+            h.byte(m.maxElements);
+            s += fmt("message  %02x \"%s\" %02x \"%s\" \"%s\" %02x -> 0x%08x\n",
+                     static_cast<unsigned>(m.id), m.name, static_cast<unsigned>(m.direction),
+                     m.layout, m.element, m.maxElements, h.value());
+        }
+        const auto le32 = [](std::uint32_t v) {
+            return fmt("%02x %02x %02x %02x", v & 0xFFu, (v >> 8) & 0xFFu, (v >> 16) & 0xFFu,
+                       v >> 24);
+        };
+        for (const ParamInfo& p : kParamTable) {
+            const auto id = static_cast<unsigned>(p.id);
+            h.u16(static_cast<std::uint16_t>(p.id));
+            h.str(p.name);
+            h.str(p.unit);
+            h.byte(static_cast<std::uint8_t>(p.group));
+            h.byte(p.flags);
+            h.u32(constexprFloatBits(p.defaultValue));
+            h.u32(constexprFloatBits(p.minValue));
+            h.u32(constexprFloatBits(p.maxValue));
+            s += fmt("param    %02x %02x \"%s\" \"%s\" %02x %02x %s %s %s -> 0x%08x\n", id & 0xFFu,
+                     id >> 8, p.name, p.unit, static_cast<unsigned>(p.group), p.flags,
+                     le32(constexprFloatBits(p.defaultValue)).c_str(),
+                     le32(constexprFloatBits(p.minValue)).c_str(),
+                     le32(constexprFloatBits(p.maxValue)).c_str(), h.value());
+        }
+        s += "```\n\n";
+        s += fmt("Final value: 0x%08x = `schema_hash`. Direction codes: 1 host → fw, 2 fw → host, "
+                 "3 both. Group codes: ",
+                 h.value());
+        for (std::size_t g = 0; g < sizeof kParamGroupNames / sizeof kParamGroupNames[0]; ++g) {
+            s += fmt("%s%zu %s", g == 0 ? "" : ", ", g, kParamGroupNames[g]);
+        }
+        s += ". Flag bits: 0x01 `I` (integer), 0x02 `D` (refused while Armed). Type spellings in "
+             "the layout strings: `u8 u16 u32 u64 f32` and `cN` (N chars), then one space and "
+             "the field name; fields separated by `;`, no trailing `;`.\n";
+    }
     s += "\n### Example frames\n\n";
     s += fmt("CRC-32 check: crc32(\"123456789\") = 0x%08x.\n\n", kCrc32Check);
     s += example("HELLO protocol_version=1 nonce=0x12345678", HelloMsg{1, 0x12345678u}, 0);
