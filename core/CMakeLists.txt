@@ -32,7 +32,7 @@ endfunction()
 rwp_core_component(model)
 rwp_core_component(design DEPS rwp_core_model)
 rwp_core_component(control DEPS rwp_core_model)
-rwp_core_component(protocol DEPS rwp_core_control)
+rwp_core_component(protocol) # the wire layer needs no control law (control_bridge.hpp: see there)
 rwp_core_component(sim DEPS rwp_core_control rwp_core_design)
 
 add_library(rwp_core INTERFACE)

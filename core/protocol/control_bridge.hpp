@@ -3,6 +3,11 @@
 /// the in-process SimulatedLink map messages onto the controller the same way. The wire enums
 /// keep their own definitions (the wire must not change when core/control does); the
 /// static_asserts below fail the build if the two ever disagree.
+///
+/// The one header of core/protocol that sees core/control: rwp_core_protocol itself does not
+/// depend on core/control (the wire layer needs no control law; the firmware evaluates
+/// REFERENCE_PROGRAM with reference_schedule.hpp). Include it only from code that links
+/// rwp_core_control as well (the GUI's reference editor, tests).
 
 #include "core/control/reference.hpp"
 #include "core/control/types.hpp"

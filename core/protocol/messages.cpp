@@ -57,16 +57,158 @@ static_assert(info(MsgId::CommandAck).maxPayload == 16);
 static_assert(info(MsgId::PlantReset).maxPayload == 2);
 static_assert(kMaxPayload == 216);
 
-constexpr std::size_t kLogHeader = 8;
-constexpr std::size_t kBatchHeader = 4;
-constexpr std::size_t kBatchEntry = 6;
-constexpr std::size_t kReferenceHeader = 24;
-constexpr std::size_t kPulseSize = 12;
+// ---------------------------------------------------------------------------------------------
+// Generic codec over the descriptors of messages.hpp (schema::Schema<Msg>). Everything inlines:
+// the loops unroll at compile time into the same straight-line reads and writes a hand-written
+// codec would have.
+// ---------------------------------------------------------------------------------------------
 
-template <MsgId Id>
-bool fixedLength(std::size_t n) {
-    constexpr std::size_t kSize = info(Id).minPayload; // compile-time table look-up
-    return n == kSize;
+using schema::Field;
+using schema::Reserved;
+using schema::Schema;
+
+inline void put(ByteWriter& w, std::uint8_t v) { w.u8(v); }
+inline void put(ByteWriter& w, std::uint16_t v) { w.u16(v); }
+inline void put(ByteWriter& w, std::uint32_t v) { w.u32(v); }
+inline void put(ByteWriter& w, std::uint64_t v) { w.u64(v); }
+inline void put(ByteWriter& w, float v) { w.f32(v); }
+inline void put(ByteWriter& w, char v) { w.u8(static_cast<std::uint8_t>(v)); }
+template <std::size_t N> void put(ByteWriter& w, const std::array<char, N>& v) {
+    for (char c : v) {
+        w.u8(static_cast<std::uint8_t>(c));
+    }
+}
+template <typename E, std::enable_if_t<std::is_enum_v<E>, int> = 0> void put(ByteWriter& w, E v) {
+    w.u8(static_cast<std::uint8_t>(v));
+}
+
+inline void get(ByteReader& r, std::uint8_t& v) { v = r.u8(); }
+inline void get(ByteReader& r, std::uint16_t& v) { v = r.u16(); }
+inline void get(ByteReader& r, std::uint32_t& v) { v = r.u32(); }
+inline void get(ByteReader& r, std::uint64_t& v) { v = r.u64(); }
+inline void get(ByteReader& r, float& v) { v = r.f32(); }
+inline void get(ByteReader& r, char& v) { v = static_cast<char>(r.u8()); }
+template <std::size_t N> void get(ByteReader& r, std::array<char, N>& v) {
+    for (char& c : v) {
+        c = static_cast<char>(r.u8());
+    }
+}
+
+/// Enum fields: a value outside the enum refuses the payload, except IDENTITY.target, which
+/// maps an unknown target to Unknown (IDENTITY is frozen and must stay decodable).
+template <typename E> constexpr std::uint8_t kEnumCount = 0;
+template <> constexpr std::uint8_t kEnumCount<LogLevel> = kLogLevelCount;
+template <> constexpr std::uint8_t kEnumCount<ControlMode> = kControlModeCount;
+template <> constexpr std::uint8_t kEnumCount<QpStatus> = kQpStatusCount;
+template <> constexpr std::uint8_t kEnumCount<SupervisorState> = kSupervisorStateCount;
+template <> constexpr std::uint8_t kEnumCount<ParamStatus> = kParamStatusCount;
+template <> constexpr std::uint8_t kEnumCount<CommandResult> = kCommandResultCount;
+template <> constexpr std::uint8_t kEnumCount<FirmwareTarget> = kFirmwareTargetCount;
+
+template <typename E> bool enumFromWire(std::uint8_t raw, E& out) {
+    static_assert(kEnumCount<E> != 0, "every wire enum has a value count");
+    if (raw >= kEnumCount<E>) {
+        return false;
+    }
+    out = static_cast<E>(raw);
+    return true;
+}
+inline bool enumFromWire(std::uint8_t raw, FirmwareTarget& out) {
+    out = raw < kFirmwareTargetCount ? static_cast<FirmwareTarget>(raw) : FirmwareTarget::Unknown;
+    return true;
+}
+inline bool enumFromWire(std::uint8_t raw, MsgId& out) { // COMMAND_ACK.command: a known id
+    if (findMessage(raw) == nullptr) {
+        return false;
+    }
+    out = static_cast<MsgId>(raw);
+    return true;
+}
+template <typename E, std::enable_if_t<std::is_enum_v<E>, int> = 0> bool getChecked(ByteReader& r, E& v) {
+    return enumFromWire(r.u8(), v);
+}
+template <typename T, std::enable_if_t<!std::is_enum_v<T>, int> = 0>
+bool getChecked(ByteReader& r, T& v) {
+    get(r, v);
+    return true;
+}
+
+template <typename M, typename T> void putField(ByteWriter& w, const M& m, const Field<M, T>& f) {
+    put(w, m.*(f.member));
+}
+template <typename M, typename T> void putField(ByteWriter& w, const M& /*m*/, const Reserved<T>&) {
+    put(w, T{});
+}
+template <typename M, typename T> bool getField(ByteReader& r, M& m, const Field<M, T>& f) {
+    return getChecked(r, m.*(f.member));
+}
+template <typename M, typename T> bool getField(ByteReader& r, M& /*m*/, const Reserved<T>&) {
+    T ignored{};
+    get(r, ignored);
+    return true;
+}
+
+template <typename M, typename Tuple> void putAll(ByteWriter& w, const M& m, const Tuple& fields) {
+    std::apply([&](const auto&... f) { (putField(w, m, f), ...); }, fields);
+}
+template <typename M, typename Tuple> bool getAll(ByteReader& r, M& m, const Tuple& fields) {
+    bool ok = true;
+    std::apply([&](const auto&... f) { ((ok = getField(r, m, f) && ok), ...); }, fields);
+    return ok;
+}
+
+/// Fixed-length message: exactly its layout.
+template <typename M> std::size_t encodeFixed(const M& m, std::uint8_t* out, std::size_t capacity) {
+    ByteWriter w(out, capacity);
+    putAll(w, m, Schema<M>::kFields);
+    return w.result();
+}
+template <typename M> bool decodeFixed(const std::uint8_t* data, std::size_t n, M& out) {
+    if (n != schema::Layout<M>::kSize) {
+        return false;
+    }
+    ByteReader r(data, n);
+    M m;
+    if (!getAll(r, m, Schema<M>::kFields) || !r.ok()) {
+        return false;
+    }
+    out = m;
+    return true;
+}
+
+/// Message with a repeated element: the fixed part, then count elements.
+template <typename M, typename Elements>
+std::size_t encodeRepeated(const M& m, const Elements& elements, std::size_t count,
+                           std::uint8_t* out, std::size_t capacity) {
+    using E = typename Schema<M>::Element;
+    ByteWriter w(out, capacity);
+    putAll(w, m, Schema<M>::kFields);
+    for (std::size_t i = 0; i < count; ++i) {
+        putAll(w, static_cast<const E&>(elements[i]), Schema<M>::kElement);
+    }
+    return w.result();
+}
+/// Decodes the fixed part and returns the element count implied by the length (or -1 when
+/// the length is not the fixed part plus a whole number of elements, at most maxElements).
+template <typename M> int decodeHeader(ByteReader& r, std::size_t n, M& m, std::size_t maxElements) {
+    constexpr std::size_t kHead = schema::Layout<M>::kSize;
+    constexpr std::size_t kElem = schema::ElementLayout<M>::kSize;
+    if (n < kHead || (n - kHead) % kElem != 0 || (n - kHead) / kElem > maxElements) {
+        return -1;
+    }
+    if (!getAll(r, m, Schema<M>::kFields)) {
+        return -1;
+    }
+    return static_cast<int>((n - kHead) / kElem);
+}
+template <typename M, typename Elements>
+void decodeElements(ByteReader& r, Elements& elements, std::size_t count) {
+    using E = typename Schema<M>::Element;
+    for (std::size_t i = 0; i < count; ++i) {
+        E e{};
+        static_cast<void>(getAll(r, e, Schema<M>::kElement)); // elements have no enums
+        elements[i] = e;
+    }
 }
 
 bool isFiniteNonNegative(float v) { return isFiniteFloat(v) && v >= 0.0f; }
@@ -96,371 +238,85 @@ const char* messageName(MsgId id) {
     return i == nullptr ? "?" : i->name;
 }
 
-// --- HELLO ---------------------------------------------------------------------------------------
+// --- fixed-length messages: the descriptor is the codec ----------------------------------------
 
-std::size_t encodePayload(const HelloMsg& m, std::uint8_t* out, std::size_t capacity) {
-    ByteWriter w(out, capacity);
-    w.u16(m.protocolVersion);
-    w.u32(m.nonce);
-    return w.result();
-}
-
-bool decodePayload(const std::uint8_t* data, std::size_t n, HelloMsg& out) {
-    if (!fixedLength<MsgId::Hello>(n)) {
-        return false;
+#define RWP_FIXED_CODEC(Type)                                                                      \
+    std::size_t encodePayload(const Type& m, std::uint8_t* out, std::size_t capacity) {            \
+        return encodeFixed(m, out, capacity);                                                      \
+    }                                                                                              \
+    bool decodePayload(const std::uint8_t* data, std::size_t n, Type& out) {                       \
+        return decodeFixed(data, n, out);                                                          \
     }
-    ByteReader r(data, n);
-    out.protocolVersion = r.u16();
-    out.nonce = r.u32();
-    return r.ok();
-}
+RWP_FIXED_CODEC(HelloMsg)
+RWP_FIXED_CODEC(IdentityMsg)
+RWP_FIXED_CODEC(HeartbeatMsg)
+RWP_FIXED_CODEC(TelemetryMsg)
+RWP_FIXED_CODEC(StatsRequestMsg)
+RWP_FIXED_CODEC(StatsMsg)
+RWP_FIXED_CODEC(ParamGetMsg)
+RWP_FIXED_CODEC(ParamSetMsg)
+RWP_FIXED_CODEC(ParamValueMsg)
+RWP_FIXED_CODEC(ParamBatchAckMsg)
+RWP_FIXED_CODEC(ParamHashRequestMsg)
+RWP_FIXED_CODEC(ParamHashMsg)
+RWP_FIXED_CODEC(ModeSetMsg)
+RWP_FIXED_CODEC(ArmMsg)
+RWP_FIXED_CODEC(DisarmMsg)
+RWP_FIXED_CODEC(ClearFaultMsg)
+RWP_FIXED_CODEC(CommandAckMsg)
+RWP_FIXED_CODEC(PlantResetMsg)
+#undef RWP_FIXED_CODEC
 
-// --- IDENTITY ------------------------------------------------------------------------------------
-
-std::size_t encodePayload(const IdentityMsg& m, std::uint8_t* out, std::size_t capacity) {
-    ByteWriter w(out, capacity);
-    for (char c : m.name) {
-        w.u8(static_cast<std::uint8_t>(c));
-    }
-    w.u8(m.fwMajor);
-    w.u8(m.fwMinor);
-    w.u8(m.fwPatch);
-    w.u8(static_cast<std::uint8_t>(m.target));
-    w.u16(m.protocolVersion);
-    w.u16(m.paramCount);
-    w.u32(m.schemaHash);
-    w.u32(m.nonce);
-    w.u32(m.paramHash);
-    return w.result();
-}
-
-bool decodePayload(const std::uint8_t* data, std::size_t n, IdentityMsg& out) {
-    if (!fixedLength<MsgId::Identity>(n)) {
-        return false;
-    }
-    ByteReader r(data, n);
-    IdentityMsg m;
-    for (char& c : m.name) {
-        c = static_cast<char>(r.u8());
-    }
-    m.fwMajor = r.u8();
-    m.fwMinor = r.u8();
-    m.fwPatch = r.u8();
-    const std::uint8_t target = r.u8();
-    m.protocolVersion = r.u16();
-    m.paramCount = r.u16();
-    m.schemaHash = r.u32();
-    m.nonce = r.u32();
-    m.paramHash = r.u32();
-    // IDENTITY must stay decodable across versions: an unknown target is reported as Unknown.
-    m.target = target < kFirmwareTargetCount ? static_cast<FirmwareTarget>(target)
-                                             : FirmwareTarget::Unknown;
-    if (!r.ok()) {
-        return false;
-    }
-    out = m;
-    return true;
-}
-
-// --- HEARTBEAT -----------------------------------------------------------------------------------
-
-std::size_t encodePayload(const HeartbeatMsg& m, std::uint8_t* out, std::size_t capacity) {
-    ByteWriter w(out, capacity);
-    w.u32(m.timeUs);
-    w.u32(m.echoUs);
-    return w.result();
-}
-
-bool decodePayload(const std::uint8_t* data, std::size_t n, HeartbeatMsg& out) {
-    if (!fixedLength<MsgId::Heartbeat>(n)) {
-        return false;
-    }
-    ByteReader r(data, n);
-    out.timeUs = r.u32();
-    out.echoUs = r.u32();
-    return r.ok();
-}
-
-// --- LOG -----------------------------------------------------------------------------------------
+// --- LOG: the text is the repeated element, its length is the payload's ------------------------
 
 std::size_t encodePayload(const LogMsg& m, std::uint8_t* out, std::size_t capacity) {
     if (m.textLength > kMaxLogText || static_cast<std::uint8_t>(m.level) >= kLogLevelCount) {
         return 0;
     }
-    ByteWriter w(out, capacity);
-    w.u8(static_cast<std::uint8_t>(m.level));
-    w.u8(0);
-    w.u16(m.code);
-    w.u32(m.tick);
+    std::array<LogChar, kMaxLogText> text{};
     for (std::size_t i = 0; i < m.textLength; ++i) {
-        w.u8(static_cast<std::uint8_t>(m.text[i]));
+        text[i].c = m.text[i];
     }
-    return w.result();
+    return encodeRepeated(m, text, m.textLength, out, capacity);
 }
 
 bool decodePayload(const std::uint8_t* data, std::size_t n, LogMsg& out) {
-    if (n < kLogHeader || n > kLogHeader + kMaxLogText) {
-        return false;
-    }
     ByteReader r(data, n);
     LogMsg m;
-    const std::uint8_t level = r.u8();
-    (void)r.u8();
-    m.code = r.u16();
-    m.tick = r.u32();
-    if (level >= kLogLevelCount) {
+    const int count = decodeHeader(r, n, m, kMaxLogText);
+    if (count < 0) {
         return false;
     }
-    m.level = static_cast<LogLevel>(level);
-    m.textLength = static_cast<std::uint8_t>(n - kLogHeader);
+    std::array<LogChar, kMaxLogText> text{};
+    decodeElements<LogMsg>(r, text, static_cast<std::size_t>(count));
+    if (!r.ok()) {
+        return false;
+    }
+    m.textLength = static_cast<std::uint8_t>(count);
     for (std::size_t i = 0; i < m.textLength; ++i) {
-        m.text[i] = static_cast<char>(r.u8());
-    }
-    if (!r.ok()) {
-        return false;
+        m.text[i] = text[i].c;
     }
     out = m;
     return true;
 }
 
-// --- TELEMETRY -----------------------------------------------------------------------------------
-
-std::size_t encodePayload(const TelemetryMsg& m, std::uint8_t* out, std::size_t capacity) {
-    ByteWriter w(out, capacity);
-    w.u32(m.tick);
-    w.u64(m.timeUs);
-    w.f32(m.alpha);
-    w.f32(m.alphaDot);
-    w.f32(m.theta);
-    w.f32(m.thetaDot);
-    w.f32(m.alphaRef);
-    w.f32(m.u);
-    w.f32(m.uNom);
-    w.f32(m.barrier);
-    w.u32(m.faultFlags);
-    w.u16(m.loopTimeUs);
-    w.u16(m.loopTimeMaxUs);
-    w.u16(m.paramEpoch);
-    w.u8(static_cast<std::uint8_t>(m.mode));
-    w.u8(m.flags);
-    w.u8(m.qpIterations);
-    w.u8(static_cast<std::uint8_t>(m.qpStatus));
-    w.u8(static_cast<std::uint8_t>(m.supervisorState));
-    w.u8(0);
-    return w.result();
-}
-
-bool decodePayload(const std::uint8_t* data, std::size_t n, TelemetryMsg& out) {
-    if (!fixedLength<MsgId::Telemetry>(n)) {
-        return false;
-    }
-    ByteReader r(data, n);
-    TelemetryMsg m;
-    m.tick = r.u32();
-    m.timeUs = r.u64();
-    m.alpha = r.f32();
-    m.alphaDot = r.f32();
-    m.theta = r.f32();
-    m.thetaDot = r.f32();
-    m.alphaRef = r.f32();
-    m.u = r.f32();
-    m.uNom = r.f32();
-    m.barrier = r.f32();
-    m.faultFlags = r.u32();
-    m.loopTimeUs = r.u16();
-    m.loopTimeMaxUs = r.u16();
-    m.paramEpoch = r.u16();
-    const std::uint8_t mode = r.u8();
-    m.flags = r.u8();
-    m.qpIterations = r.u8();
-    const std::uint8_t qp = r.u8();
-    const std::uint8_t state = r.u8();
-    (void)r.u8();
-    if (!r.ok() || mode >= kControlModeCount || qp >= kQpStatusCount ||
-        state >= kSupervisorStateCount) {
-        return false;
-    }
-    m.mode = static_cast<ControlMode>(mode);
-    m.qpStatus = static_cast<QpStatus>(qp);
-    m.supervisorState = static_cast<SupervisorState>(state);
-    out = m;
-    return true;
-}
-
-// --- STATS_REQUEST / STATS -----------------------------------------------------------------------
-
-std::size_t encodePayload(const StatsRequestMsg& m, std::uint8_t* out, std::size_t capacity) {
-    ByteWriter w(out, capacity);
-    w.u16(m.token);
-    return w.result();
-}
-
-bool decodePayload(const std::uint8_t* data, std::size_t n, StatsRequestMsg& out) {
-    if (!fixedLength<MsgId::StatsRequest>(n)) {
-        return false;
-    }
-    ByteReader r(data, n);
-    out.token = r.u16();
-    return r.ok();
-}
-
-std::size_t encodePayload(const StatsMsg& m, std::uint8_t* out, std::size_t capacity) {
-    ByteWriter w(out, capacity);
-    w.u32(m.framesSent);
-    w.u32(m.txDropped);
-    w.u32(m.rxOk);
-    w.u32(m.rxBadCrc);
-    w.u32(m.rxBadLength);
-    w.u32(m.rxUnknownId);
-    w.u32(m.rxOverflow);
-    w.u32(m.rxCobsError);
-    w.u32(m.rxSeqLost);
-    w.u32(m.loopOverruns);
-    w.u32(m.tick);
-    w.u16(m.telemetryDecimation);
-    w.u16(m.token);
-    w.u32(m.rxRunts);
-    w.u32(m.rxSeqRepeated);
-    w.u32(m.rxNotHost);
-    w.u32(m.rxBadPayload);
-    return w.result();
-}
-
-bool decodePayload(const std::uint8_t* data, std::size_t n, StatsMsg& out) {
-    if (!fixedLength<MsgId::Stats>(n)) {
-        return false;
-    }
-    ByteReader r(data, n);
-    StatsMsg m;
-    m.framesSent = r.u32();
-    m.txDropped = r.u32();
-    m.rxOk = r.u32();
-    m.rxBadCrc = r.u32();
-    m.rxBadLength = r.u32();
-    m.rxUnknownId = r.u32();
-    m.rxOverflow = r.u32();
-    m.rxCobsError = r.u32();
-    m.rxSeqLost = r.u32();
-    m.loopOverruns = r.u32();
-    m.tick = r.u32();
-    m.telemetryDecimation = r.u16();
-    m.token = r.u16();
-    m.rxRunts = r.u32();
-    m.rxSeqRepeated = r.u32();
-    m.rxNotHost = r.u32();
-    m.rxBadPayload = r.u32();
-    if (!r.ok()) {
-        return false;
-    }
-    out = m;
-    return true;
-}
-
-// --- PARAM_GET / PARAM_SET / PARAM_VALUE ---------------------------------------------------------
-
-std::size_t encodePayload(const ParamGetMsg& m, std::uint8_t* out, std::size_t capacity) {
-    ByteWriter w(out, capacity);
-    w.u16(m.id);
-    w.u16(m.token);
-    return w.result();
-}
-
-bool decodePayload(const std::uint8_t* data, std::size_t n, ParamGetMsg& out) {
-    if (!fixedLength<MsgId::ParamGet>(n)) {
-        return false;
-    }
-    ByteReader r(data, n);
-    out.id = r.u16();
-    out.token = r.u16();
-    return r.ok();
-}
-
-std::size_t encodePayload(const ParamSetMsg& m, std::uint8_t* out, std::size_t capacity) {
-    ByteWriter w(out, capacity);
-    w.u16(m.id);
-    w.u16(m.token);
-    w.f32(m.value);
-    return w.result();
-}
-
-bool decodePayload(const std::uint8_t* data, std::size_t n, ParamSetMsg& out) {
-    if (!fixedLength<MsgId::ParamSet>(n)) {
-        return false;
-    }
-    ByteReader r(data, n);
-    out.id = r.u16();
-    out.token = r.u16();
-    out.value = r.f32(); // may be NaN/Inf: the receiver answers NonFinite
-    return r.ok();
-}
-
-std::size_t encodePayload(const ParamValueMsg& m, std::uint8_t* out, std::size_t capacity) {
-    ByteWriter w(out, capacity);
-    w.u16(m.id);
-    w.u16(m.token);
-    w.f32(m.value);
-    w.u8(static_cast<std::uint8_t>(m.status));
-    w.u8(0);
-    w.u16(m.paramEpoch);
-    w.u32(m.tick);
-    return w.result();
-}
-
-bool decodePayload(const std::uint8_t* data, std::size_t n, ParamValueMsg& out) {
-    if (!fixedLength<MsgId::ParamValue>(n)) {
-        return false;
-    }
-    ByteReader r(data, n);
-    ParamValueMsg m;
-    m.id = r.u16();
-    m.token = r.u16();
-    m.value = r.f32();
-    const std::uint8_t status = r.u8();
-    (void)r.u8();
-    m.paramEpoch = r.u16();
-    m.tick = r.u32();
-    if (!r.ok() || status >= kParamStatusCount) {
-        return false;
-    }
-    m.status = static_cast<ParamStatus>(status);
-    out = m;
-    return true;
-}
-
-// --- PARAM_BATCH / PARAM_BATCH_ACK ---------------------------------------------------------------
+// --- PARAM_BATCH: count entries, 1..32, consistent with the length ----------------------------
 
 std::size_t encodePayload(const ParamBatchMsg& m, std::uint8_t* out, std::size_t capacity) {
     if (m.count == 0 || m.count > kMaxBatchEntries) {
         return 0;
     }
-    ByteWriter w(out, capacity);
-    w.u16(m.token);
-    w.u8(m.count);
-    w.u8(0);
-    for (std::size_t i = 0; i < m.count; ++i) {
-        w.u16(m.entries[i].id);
-        w.f32(m.entries[i].value);
-    }
-    return w.result();
+    return encodeRepeated(m, m.entries, m.count, out, capacity);
 }
 
 bool decodePayload(const std::uint8_t* data, std::size_t n, ParamBatchMsg& out) {
-    if (n < kBatchHeader + kBatchEntry || n > kBatchHeader + kMaxBatchEntries * kBatchEntry) {
-        return false;
-    }
     ByteReader r(data, n);
     ParamBatchMsg m;
-    m.token = r.u16();
-    m.count = r.u8();
-    (void)r.u8();
-    if (m.count == 0 || m.count > kMaxBatchEntries ||
-        n != kBatchHeader + static_cast<std::size_t>(m.count) * kBatchEntry) {
+    const int count = decodeHeader(r, n, m, kMaxBatchEntries);
+    if (count <= 0 || m.count != static_cast<std::uint8_t>(count)) {
         return false;
     }
-    for (std::size_t i = 0; i < m.count; ++i) {
-        m.entries[i].id = r.u16();
-        m.entries[i].value = r.f32();
-    }
+    decodeElements<ParamBatchMsg>(r, m.entries, m.count);
     if (!r.ok()) {
         return false;
     }
@@ -468,166 +324,31 @@ bool decodePayload(const std::uint8_t* data, std::size_t n, ParamBatchMsg& out) 
     return true;
 }
 
-std::size_t encodePayload(const ParamBatchAckMsg& m, std::uint8_t* out, std::size_t capacity) {
-    ByteWriter w(out, capacity);
-    w.u16(m.token);
-    w.u8(static_cast<std::uint8_t>(m.status));
-    w.u8(m.failedIndex);
-    w.u16(m.failedId);
-    w.u16(m.paramEpoch);
-    w.u32(m.tick);
-    w.u32(m.paramHash);
-    return w.result();
-}
-
-bool decodePayload(const std::uint8_t* data, std::size_t n, ParamBatchAckMsg& out) {
-    if (!fixedLength<MsgId::ParamBatchAck>(n)) {
-        return false;
-    }
-    ByteReader r(data, n);
-    ParamBatchAckMsg m;
-    m.token = r.u16();
-    const std::uint8_t status = r.u8();
-    m.failedIndex = r.u8();
-    m.failedId = r.u16();
-    m.paramEpoch = r.u16();
-    m.tick = r.u32();
-    m.paramHash = r.u32();
-    if (!r.ok() || status >= kParamStatusCount) {
-        return false;
-    }
-    m.status = static_cast<ParamStatus>(status);
-    out = m;
-    return true;
-}
-
-// --- PARAM_HASH_REQUEST / PARAM_HASH -------------------------------------------------------------
-
-std::size_t encodePayload(const ParamHashRequestMsg& m, std::uint8_t* out, std::size_t capacity) {
-    ByteWriter w(out, capacity);
-    w.u16(m.token);
-    return w.result();
-}
-
-bool decodePayload(const std::uint8_t* data, std::size_t n, ParamHashRequestMsg& out) {
-    if (!fixedLength<MsgId::ParamHashRequest>(n)) {
-        return false;
-    }
-    ByteReader r(data, n);
-    out.token = r.u16();
-    return r.ok();
-}
-
-std::size_t encodePayload(const ParamHashMsg& m, std::uint8_t* out, std::size_t capacity) {
-    ByteWriter w(out, capacity);
-    w.u16(m.token);
-    w.u16(m.paramCount);
-    w.u16(m.paramEpoch);
-    w.u16(0);
-    w.u32(m.paramHash);
-    w.u32(m.schemaHash);
-    return w.result();
-}
-
-bool decodePayload(const std::uint8_t* data, std::size_t n, ParamHashMsg& out) {
-    if (!fixedLength<MsgId::ParamHash>(n)) {
-        return false;
-    }
-    ByteReader r(data, n);
-    ParamHashMsg m;
-    m.token = r.u16();
-    m.paramCount = r.u16();
-    m.paramEpoch = r.u16();
-    (void)r.u16();
-    m.paramHash = r.u32();
-    m.schemaHash = r.u32();
-    if (!r.ok()) {
-        return false;
-    }
-    out = m;
-    return true;
-}
-
-// --- MODE_SET ------------------------------------------------------------------------------------
-
-std::size_t encodePayload(const ModeSetMsg& m, std::uint8_t* out, std::size_t capacity) {
-    ByteWriter w(out, capacity);
-    w.u16(m.token);
-    w.u8(static_cast<std::uint8_t>(m.mode));
-    w.u8(0);
-    return w.result();
-}
-
-bool decodePayload(const std::uint8_t* data, std::size_t n, ModeSetMsg& out) {
-    if (!fixedLength<MsgId::ModeSet>(n)) {
-        return false;
-    }
-    ByteReader r(data, n);
-    const std::uint16_t token = r.u16();
-    const std::uint8_t mode = r.u8();
-    (void)r.u8();
-    if (!r.ok() || mode >= kControlModeCount) {
-        return false;
-    }
-    out.token = token;
-    out.mode = static_cast<ControlMode>(mode);
-    return true;
-}
-
-// --- REFERENCE_PROGRAM ---------------------------------------------------------------------------
+// --- REFERENCE_PROGRAM: pulse_count pulses, consistent with the length -------------------------
 
 std::size_t encodePayload(const ReferenceProgramMsg& m, std::uint8_t* out, std::size_t capacity) {
     if (m.pulseCount > kMaxPulses) {
         return 0;
     }
-    ByteWriter w(out, capacity);
-    w.u16(m.token);
-    w.u8(m.pulseCount);
-    w.u8(m.flags);
-    w.u16(m.periodicCount);
-    w.u16(0);
-    w.f32(m.periodicStart);
-    w.f32(m.periodicPeriod);
-    w.f32(m.periodicWidth);
-    w.f32(m.periodicAmplitude);
-    for (std::size_t i = 0; i < m.pulseCount; ++i) {
-        w.f32(m.pulses[i].start);
-        w.f32(m.pulses[i].width);
-        w.f32(m.pulses[i].amplitude);
-    }
-    return w.result();
+    return encodeRepeated(m, m.pulses, m.pulseCount, out, capacity);
 }
 
 bool decodePayload(const std::uint8_t* data, std::size_t n, ReferenceProgramMsg& out) {
-    if (n < kReferenceHeader || n > kReferenceHeader + kMaxPulses * kPulseSize) {
-        return false;
-    }
     ByteReader r(data, n);
     ReferenceProgramMsg m;
-    m.token = r.u16();
-    m.pulseCount = r.u8();
-    m.flags = r.u8();
-    if (m.pulseCount > kMaxPulses ||
-        n != kReferenceHeader + static_cast<std::size_t>(m.pulseCount) * kPulseSize) {
+    const int count = decodeHeader(r, n, m, kMaxPulses);
+    if (count < 0 || m.pulseCount != static_cast<std::uint8_t>(count)) {
         return false;
     }
-    m.periodicCount = r.u16();
-    (void)r.u16();
-    m.periodicStart = r.f32();
-    m.periodicPeriod = r.f32();
-    m.periodicWidth = r.f32();
-    m.periodicAmplitude = r.f32();
-    for (std::size_t i = 0; i < m.pulseCount; ++i) {
-        m.pulses[i].start = r.f32();
-        m.pulses[i].width = r.f32();
-        m.pulses[i].amplitude = r.f32();
-    }
+    decodeElements<ReferenceProgramMsg>(r, m.pulses, m.pulseCount);
     if (!r.ok()) {
         return false;
     }
     out = m;
     return true;
 }
+
+// --- reference programs -------------------------------------------------------------------------
 
 CommandResult validateReferenceProgram(const ReferenceProgramMsg& m) {
     const bool periodic = (m.flags & reference_flag::kPeriodic) != 0;
@@ -660,116 +381,6 @@ float evaluateReference(const ReferenceProgramMsg& m, float t) {
         return 0.0f;
     }
     return s.value(static_cast<std::uint64_t>(static_cast<double>(t) * 1.0e6 + 0.5));
-}
-
-// --- ARM / DISARM / CLEAR_FAULT / COMMAND_ACK ----------------------------------------------------
-
-std::size_t encodePayload(const ArmMsg& m, std::uint8_t* out, std::size_t capacity) {
-    ByteWriter w(out, capacity);
-    w.u16(m.token);
-    return w.result();
-}
-
-bool decodePayload(const std::uint8_t* data, std::size_t n, ArmMsg& out) {
-    if (!fixedLength<MsgId::Arm>(n)) {
-        return false;
-    }
-    ByteReader r(data, n);
-    out.token = r.u16();
-    return r.ok();
-}
-
-std::size_t encodePayload(const DisarmMsg& m, std::uint8_t* out, std::size_t capacity) {
-    ByteWriter w(out, capacity);
-    w.u16(m.token);
-    return w.result();
-}
-
-bool decodePayload(const std::uint8_t* data, std::size_t n, DisarmMsg& out) {
-    if (!fixedLength<MsgId::Disarm>(n)) {
-        return false;
-    }
-    ByteReader r(data, n);
-    out.token = r.u16();
-    return r.ok();
-}
-
-std::size_t encodePayload(const ClearFaultMsg& m, std::uint8_t* out, std::size_t capacity) {
-    ByteWriter w(out, capacity);
-    w.u16(m.token);
-    w.u16(0);
-    w.u32(m.mask);
-    return w.result();
-}
-
-bool decodePayload(const std::uint8_t* data, std::size_t n, ClearFaultMsg& out) {
-    if (!fixedLength<MsgId::ClearFault>(n)) {
-        return false;
-    }
-    ByteReader r(data, n);
-    const std::uint16_t token = r.u16();
-    (void)r.u16();
-    const std::uint32_t mask = r.u32();
-    if (!r.ok()) {
-        return false;
-    }
-    out.token = token;
-    out.mask = mask;
-    return true;
-}
-
-std::size_t encodePayload(const CommandAckMsg& m, std::uint8_t* out, std::size_t capacity) {
-    ByteWriter w(out, capacity);
-    w.u16(m.token);
-    w.u8(static_cast<std::uint8_t>(m.command));
-    w.u8(static_cast<std::uint8_t>(m.result));
-    w.u32(m.faultFlags);
-    w.u32(m.tick);
-    w.u8(static_cast<std::uint8_t>(m.state));
-    w.u8(static_cast<std::uint8_t>(m.mode));
-    w.u16(0);
-    return w.result();
-}
-
-bool decodePayload(const std::uint8_t* data, std::size_t n, CommandAckMsg& out) {
-    if (!fixedLength<MsgId::CommandAck>(n)) {
-        return false;
-    }
-    ByteReader r(data, n);
-    CommandAckMsg m;
-    m.token = r.u16();
-    const std::uint8_t command = r.u8();
-    const std::uint8_t result = r.u8();
-    m.faultFlags = r.u32();
-    m.tick = r.u32();
-    const std::uint8_t state = r.u8();
-    const std::uint8_t mode = r.u8();
-    (void)r.u16();
-    if (!r.ok() || findMessage(command) == nullptr || result >= kCommandResultCount ||
-        state >= kSupervisorStateCount || mode >= kControlModeCount) {
-        return false;
-    }
-    m.command = static_cast<MsgId>(command);
-    m.result = static_cast<CommandResult>(result);
-    m.state = static_cast<SupervisorState>(state);
-    m.mode = static_cast<ControlMode>(mode);
-    out = m;
-    return true;
-}
-
-std::size_t encodePayload(const PlantResetMsg& m, std::uint8_t* out, std::size_t capacity) {
-    ByteWriter w(out, capacity);
-    w.u16(m.token);
-    return w.result();
-}
-
-bool decodePayload(const std::uint8_t* data, std::size_t n, PlantResetMsg& out) {
-    if (!fixedLength<MsgId::PlantReset>(n)) {
-        return false;
-    }
-    ByteReader r(data, n);
-    out.token = r.u16();
-    return r.ok();
 }
 
 } // namespace rwp::protocol

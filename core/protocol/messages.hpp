@@ -3,11 +3,14 @@
 /// with encodePayload()/decodePayload() per message. Layouts are little-endian, packed, with
 /// explicit offsets (docs/protocol.md); floats are IEEE-754 binary32.
 ///
-/// Each table row carries its layout as a canonical string ("u16 token;f32 value"). The
-/// length limits are computed from these strings at compile time, the schema hash covers
-/// them, static_asserts tie them to the hand-written codecs, and the docs are printed from them.
+/// Each message has one descriptor (schema::Schema<Msg>, below: its fields in wire order with
+/// their member pointers). The table's canonical layout strings ("u16 token;f32 value") are
+/// generated from the descriptors at compile time; the length limits are computed from them,
+/// the schema hash covers them, the docs are printed from them, and the codecs loop over the
+/// same descriptors, so a field order or type change changes all of them together.
 
 #include "core/protocol/faults.hpp"
+#include "core/protocol/schema.hpp"
 
 #include <array>
 #include <cstddef>
@@ -113,82 +116,6 @@ inline constexpr std::uint8_t kMaxLogText = 48;       ///< LOG text bytes
 inline constexpr std::uint8_t kMaxBatchEntries = 32;  ///< PARAM_BATCH entries
 inline constexpr std::uint8_t kMaxPulses = 16;        ///< REFERENCE_PROGRAM pulses
 inline constexpr std::size_t kNameLength = 16;        ///< IDENTITY.name bytes
-
-/// The message table, ordered by id.
-inline constexpr std::array<MessageInfo, 21> kMessageTable = {{
-    detail::msg(MsgId::Hello, "HELLO", Direction::HostToFirmware,
-                "u16 protocol_version;u32 nonce"),
-    detail::msg(MsgId::Identity, "IDENTITY", Direction::FirmwareToHost,
-                "c16 name;u8 fw_major;u8 fw_minor;u8 fw_patch;u8 target;u16 protocol_version;"
-                "u16 param_count;u32 schema_hash;u32 nonce;u32 param_hash"),
-    detail::msg(MsgId::Heartbeat, "HEARTBEAT", Direction::Both, "u32 time_us;u32 echo_us"),
-    detail::msg(MsgId::Log, "LOG", Direction::FirmwareToHost,
-                "u8 level;u8 reserved;u16 code;u32 tick", "c1 text", kMaxLogText),
-    detail::msg(MsgId::Telemetry, "TELEMETRY", Direction::FirmwareToHost,
-                "u32 tick;u64 time_us;f32 alpha;f32 alpha_dot;f32 theta;f32 theta_dot;"
-                "f32 alpha_ref;f32 u;f32 u_nom;f32 barrier;u32 fault_flags;u16 loop_time_us;"
-                "u16 loop_time_max_us;u16 param_epoch;u8 mode;u8 flags;u8 qp_iterations;"
-                "u8 qp_status;u8 supervisor_state;u8 reserved"),
-    detail::msg(MsgId::StatsRequest, "STATS_REQUEST", Direction::HostToFirmware, "u16 token"),
-    detail::msg(MsgId::Stats, "STATS", Direction::FirmwareToHost,
-                "u32 frames_sent;u32 tx_dropped;u32 rx_ok;u32 rx_bad_crc;u32 rx_bad_length;"
-                "u32 rx_unknown_id;u32 rx_overflow;u32 rx_cobs_error;u32 rx_seq_lost;"
-                "u32 loop_overruns;u32 tick;u16 telemetry_decimation;u16 token;u32 rx_runts;"
-                "u32 rx_seq_repeated;u32 rx_not_host;u32 rx_bad_payload"),
-    detail::msg(MsgId::ParamGet, "PARAM_GET", Direction::HostToFirmware, "u16 id;u16 token"),
-    detail::msg(MsgId::ParamSet, "PARAM_SET", Direction::HostToFirmware,
-                "u16 id;u16 token;f32 value"),
-    detail::msg(MsgId::ParamValue, "PARAM_VALUE", Direction::FirmwareToHost,
-                "u16 id;u16 token;f32 value;u8 status;u8 reserved;u16 param_epoch;u32 tick"),
-    detail::msg(MsgId::ParamBatch, "PARAM_BATCH", Direction::HostToFirmware,
-                "u16 token;u8 count;u8 reserved", "u16 id;f32 value", kMaxBatchEntries),
-    detail::msg(MsgId::ParamBatchAck, "PARAM_BATCH_ACK", Direction::FirmwareToHost,
-                "u16 token;u8 status;u8 failed_index;u16 failed_id;u16 param_epoch;u32 tick;"
-                "u32 param_hash"),
-    detail::msg(MsgId::ParamHashRequest, "PARAM_HASH_REQUEST", Direction::HostToFirmware,
-                "u16 token"),
-    detail::msg(MsgId::ParamHash, "PARAM_HASH", Direction::FirmwareToHost,
-                "u16 token;u16 param_count;u16 param_epoch;u16 reserved;u32 param_hash;"
-                "u32 schema_hash"),
-    detail::msg(MsgId::ModeSet, "MODE_SET", Direction::HostToFirmware,
-                "u16 token;u8 mode;u8 reserved"),
-    detail::msg(MsgId::ReferenceProgram, "REFERENCE_PROGRAM", Direction::HostToFirmware,
-                "u16 token;u8 pulse_count;u8 flags;u16 periodic_count;u16 reserved;"
-                "f32 periodic_start;f32 periodic_period;f32 periodic_width;"
-                "f32 periodic_amplitude",
-                "f32 start;f32 width;f32 amplitude", kMaxPulses),
-    detail::msg(MsgId::Arm, "ARM", Direction::HostToFirmware, "u16 token"),
-    detail::msg(MsgId::Disarm, "DISARM", Direction::HostToFirmware, "u16 token"),
-    detail::msg(MsgId::ClearFault, "CLEAR_FAULT", Direction::HostToFirmware,
-                "u16 token;u16 reserved;u32 mask"),
-    detail::msg(MsgId::CommandAck, "COMMAND_ACK", Direction::FirmwareToHost,
-                "u16 token;u8 command;u8 result;u32 fault_flags;u32 tick;u8 state;u8 mode;"
-                "u16 reserved"),
-    detail::msg(MsgId::PlantReset, "PLANT_RESET", Direction::HostToFirmware, "u16 token"),
-}};
-
-/// Largest payload of any message [bytes].
-[[nodiscard]] constexpr std::size_t computeMaxPayload() {
-    std::size_t m = 0;
-    for (const MessageInfo& i : kMessageTable) {
-        m = i.maxPayload > m ? i.maxPayload : m;
-    }
-    return m;
-}
-inline constexpr std::size_t kMaxPayload = computeMaxPayload();
-
-/// Table row of an id byte, or nullptr for an unknown id.
-[[nodiscard]] constexpr const MessageInfo* findMessage(std::uint8_t id) {
-    for (const MessageInfo& i : kMessageTable) {
-        if (static_cast<std::uint8_t>(i.id) == id) {
-            return &i;
-        }
-    }
-    return nullptr;
-}
-[[nodiscard]] constexpr const MessageInfo* findMessage(MsgId id) {
-    return findMessage(static_cast<std::uint8_t>(id));
-}
 
 // ---------------------------------------------------------------------------------------------
 // Message structs. Reserved bytes are sent as 0 and ignored on receipt. Decoders check the exact
@@ -470,6 +397,217 @@ struct PlantResetMsg {
     static constexpr MsgId kId = MsgId::PlantReset;
     std::uint16_t token = 0;
 };
+
+// ---------------------------------------------------------------------------------------------
+// The schema: one descriptor per message (schema.hpp). The layout strings of the table below are
+// generated from these, and the codecs (messages.cpp) loop over the same descriptors.
+// ---------------------------------------------------------------------------------------------
+
+/// One character of LOG.text (the repeated element of LOG).
+struct LogChar {
+    char c = '\0';
+};
+
+namespace schema {
+using std::make_tuple;
+template <> struct Schema<HelloMsg> {
+    static constexpr auto kFields = make_tuple(field("protocol_version", &HelloMsg::protocolVersion),
+                                               field("nonce", &HelloMsg::nonce));
+};
+template <> struct Schema<IdentityMsg> {
+    static constexpr auto kFields = make_tuple(
+        field("name", &IdentityMsg::name), field("fw_major", &IdentityMsg::fwMajor),
+        field("fw_minor", &IdentityMsg::fwMinor), field("fw_patch", &IdentityMsg::fwPatch),
+        field("target", &IdentityMsg::target), field("protocol_version", &IdentityMsg::protocolVersion),
+        field("param_count", &IdentityMsg::paramCount), field("schema_hash", &IdentityMsg::schemaHash),
+        field("nonce", &IdentityMsg::nonce), field("param_hash", &IdentityMsg::paramHash));
+};
+template <> struct Schema<HeartbeatMsg> {
+    static constexpr auto kFields = make_tuple(field("time_us", &HeartbeatMsg::timeUs),
+                                               field("echo_us", &HeartbeatMsg::echoUs));
+};
+template <> struct Schema<LogMsg> {
+    static constexpr auto kFields =
+        make_tuple(field("level", &LogMsg::level), reserved<std::uint8_t>(),
+                   field("code", &LogMsg::code), field("tick", &LogMsg::tick));
+    using Element = LogChar;
+    static constexpr auto kElement = make_tuple(field("text", &LogChar::c));
+};
+template <> struct Schema<TelemetryMsg> {
+    static constexpr auto kFields = make_tuple(
+        field("tick", &TelemetryMsg::tick), field("time_us", &TelemetryMsg::timeUs),
+        field("alpha", &TelemetryMsg::alpha), field("alpha_dot", &TelemetryMsg::alphaDot),
+        field("theta", &TelemetryMsg::theta), field("theta_dot", &TelemetryMsg::thetaDot),
+        field("alpha_ref", &TelemetryMsg::alphaRef), field("u", &TelemetryMsg::u),
+        field("u_nom", &TelemetryMsg::uNom), field("barrier", &TelemetryMsg::barrier),
+        field("fault_flags", &TelemetryMsg::faultFlags),
+        field("loop_time_us", &TelemetryMsg::loopTimeUs),
+        field("loop_time_max_us", &TelemetryMsg::loopTimeMaxUs),
+        field("param_epoch", &TelemetryMsg::paramEpoch), field("mode", &TelemetryMsg::mode),
+        field("flags", &TelemetryMsg::flags), field("qp_iterations", &TelemetryMsg::qpIterations),
+        field("qp_status", &TelemetryMsg::qpStatus),
+        field("supervisor_state", &TelemetryMsg::supervisorState), reserved<std::uint8_t>());
+};
+template <> struct Schema<StatsRequestMsg> {
+    static constexpr auto kFields = make_tuple(field("token", &StatsRequestMsg::token));
+};
+template <> struct Schema<StatsMsg> {
+    static constexpr auto kFields = make_tuple(
+        field("frames_sent", &StatsMsg::framesSent), field("tx_dropped", &StatsMsg::txDropped),
+        field("rx_ok", &StatsMsg::rxOk), field("rx_bad_crc", &StatsMsg::rxBadCrc),
+        field("rx_bad_length", &StatsMsg::rxBadLength), field("rx_unknown_id", &StatsMsg::rxUnknownId),
+        field("rx_overflow", &StatsMsg::rxOverflow), field("rx_cobs_error", &StatsMsg::rxCobsError),
+        field("rx_seq_lost", &StatsMsg::rxSeqLost), field("loop_overruns", &StatsMsg::loopOverruns),
+        field("tick", &StatsMsg::tick), field("telemetry_decimation", &StatsMsg::telemetryDecimation),
+        field("token", &StatsMsg::token), field("rx_runts", &StatsMsg::rxRunts),
+        field("rx_seq_repeated", &StatsMsg::rxSeqRepeated), field("rx_not_host", &StatsMsg::rxNotHost),
+        field("rx_bad_payload", &StatsMsg::rxBadPayload));
+};
+template <> struct Schema<ParamGetMsg> {
+    static constexpr auto kFields =
+        make_tuple(field("id", &ParamGetMsg::id), field("token", &ParamGetMsg::token));
+};
+template <> struct Schema<ParamSetMsg> {
+    static constexpr auto kFields =
+        make_tuple(field("id", &ParamSetMsg::id), field("token", &ParamSetMsg::token),
+                   field("value", &ParamSetMsg::value));
+};
+template <> struct Schema<ParamValueMsg> {
+    static constexpr auto kFields = make_tuple(
+        field("id", &ParamValueMsg::id), field("token", &ParamValueMsg::token),
+        field("value", &ParamValueMsg::value), field("status", &ParamValueMsg::status),
+        reserved<std::uint8_t>(), field("param_epoch", &ParamValueMsg::paramEpoch),
+        field("tick", &ParamValueMsg::tick));
+};
+template <> struct Schema<ParamBatchMsg> {
+    static constexpr auto kFields = make_tuple(field("token", &ParamBatchMsg::token),
+                                               field("count", &ParamBatchMsg::count),
+                                               reserved<std::uint8_t>());
+    using Element = ParamBatchEntry;
+    static constexpr auto kElement =
+        make_tuple(field("id", &ParamBatchEntry::id), field("value", &ParamBatchEntry::value));
+};
+template <> struct Schema<ParamBatchAckMsg> {
+    static constexpr auto kFields = make_tuple(
+        field("token", &ParamBatchAckMsg::token), field("status", &ParamBatchAckMsg::status),
+        field("failed_index", &ParamBatchAckMsg::failedIndex),
+        field("failed_id", &ParamBatchAckMsg::failedId),
+        field("param_epoch", &ParamBatchAckMsg::paramEpoch), field("tick", &ParamBatchAckMsg::tick),
+        field("param_hash", &ParamBatchAckMsg::paramHash));
+};
+template <> struct Schema<ParamHashRequestMsg> {
+    static constexpr auto kFields = make_tuple(field("token", &ParamHashRequestMsg::token));
+};
+template <> struct Schema<ParamHashMsg> {
+    static constexpr auto kFields = make_tuple(
+        field("token", &ParamHashMsg::token), field("param_count", &ParamHashMsg::paramCount),
+        field("param_epoch", &ParamHashMsg::paramEpoch), reserved<std::uint16_t>(),
+        field("param_hash", &ParamHashMsg::paramHash), field("schema_hash", &ParamHashMsg::schemaHash));
+};
+template <> struct Schema<ModeSetMsg> {
+    static constexpr auto kFields = make_tuple(field("token", &ModeSetMsg::token),
+                                               field("mode", &ModeSetMsg::mode),
+                                               reserved<std::uint8_t>());
+};
+template <> struct Schema<ReferenceProgramMsg> {
+    static constexpr auto kFields = make_tuple(
+        field("token", &ReferenceProgramMsg::token),
+        field("pulse_count", &ReferenceProgramMsg::pulseCount),
+        field("flags", &ReferenceProgramMsg::flags),
+        field("periodic_count", &ReferenceProgramMsg::periodicCount), reserved<std::uint16_t>(),
+        field("periodic_start", &ReferenceProgramMsg::periodicStart),
+        field("periodic_period", &ReferenceProgramMsg::periodicPeriod),
+        field("periodic_width", &ReferenceProgramMsg::periodicWidth),
+        field("periodic_amplitude", &ReferenceProgramMsg::periodicAmplitude));
+    using Element = Pulse;
+    static constexpr auto kElement = make_tuple(field("start", &Pulse::start),
+                                                field("width", &Pulse::width),
+                                                field("amplitude", &Pulse::amplitude));
+};
+template <> struct Schema<ArmMsg> {
+    static constexpr auto kFields = make_tuple(field("token", &ArmMsg::token));
+};
+template <> struct Schema<DisarmMsg> {
+    static constexpr auto kFields = make_tuple(field("token", &DisarmMsg::token));
+};
+template <> struct Schema<ClearFaultMsg> {
+    static constexpr auto kFields = make_tuple(field("token", &ClearFaultMsg::token),
+                                               reserved<std::uint16_t>(),
+                                               field("mask", &ClearFaultMsg::mask));
+};
+template <> struct Schema<CommandAckMsg> {
+    static constexpr auto kFields = make_tuple(
+        field("token", &CommandAckMsg::token), field("command", &CommandAckMsg::command),
+        field("result", &CommandAckMsg::result), field("fault_flags", &CommandAckMsg::faultFlags),
+        field("tick", &CommandAckMsg::tick), field("state", &CommandAckMsg::state),
+        field("mode", &CommandAckMsg::mode), reserved<std::uint16_t>());
+};
+template <> struct Schema<PlantResetMsg> {
+    static constexpr auto kFields = make_tuple(field("token", &PlantResetMsg::token));
+};
+} // namespace schema
+
+namespace detail {
+template <typename M> constexpr MessageInfo row(const char* name, Direction d) {
+    return msg(M::kId, name, d, schema::Layout<M>::kText.data);
+}
+template <typename M> constexpr MessageInfo rowWithElement(const char* name, Direction d,
+                                                          std::uint8_t maxElements) {
+    return msg(M::kId, name, d, schema::Layout<M>::kText.data,
+               schema::ElementLayout<M>::kText.data, maxElements);
+}
+} // namespace detail
+
+/// The message table, ordered by id; layouts generated from the descriptors above.
+inline constexpr std::array<MessageInfo, 21> kMessageTable = {{
+    detail::row<HelloMsg>("HELLO", Direction::HostToFirmware),
+    detail::row<IdentityMsg>("IDENTITY", Direction::FirmwareToHost),
+    detail::row<HeartbeatMsg>("HEARTBEAT", Direction::Both),
+    detail::rowWithElement<LogMsg>("LOG", Direction::FirmwareToHost, kMaxLogText),
+    detail::row<TelemetryMsg>("TELEMETRY", Direction::FirmwareToHost),
+    detail::row<StatsRequestMsg>("STATS_REQUEST", Direction::HostToFirmware),
+    detail::row<StatsMsg>("STATS", Direction::FirmwareToHost),
+    detail::row<ParamGetMsg>("PARAM_GET", Direction::HostToFirmware),
+    detail::row<ParamSetMsg>("PARAM_SET", Direction::HostToFirmware),
+    detail::row<ParamValueMsg>("PARAM_VALUE", Direction::FirmwareToHost),
+    detail::rowWithElement<ParamBatchMsg>("PARAM_BATCH", Direction::HostToFirmware,
+                                          kMaxBatchEntries),
+    detail::row<ParamBatchAckMsg>("PARAM_BATCH_ACK", Direction::FirmwareToHost),
+    detail::row<ParamHashRequestMsg>("PARAM_HASH_REQUEST", Direction::HostToFirmware),
+    detail::row<ParamHashMsg>("PARAM_HASH", Direction::FirmwareToHost),
+    detail::row<ModeSetMsg>("MODE_SET", Direction::HostToFirmware),
+    detail::rowWithElement<ReferenceProgramMsg>("REFERENCE_PROGRAM", Direction::HostToFirmware,
+                                                kMaxPulses),
+    detail::row<ArmMsg>("ARM", Direction::HostToFirmware),
+    detail::row<DisarmMsg>("DISARM", Direction::HostToFirmware),
+    detail::row<ClearFaultMsg>("CLEAR_FAULT", Direction::HostToFirmware),
+    detail::row<CommandAckMsg>("COMMAND_ACK", Direction::FirmwareToHost),
+    detail::row<PlantResetMsg>("PLANT_RESET", Direction::HostToFirmware),
+}};
+
+/// Largest payload of any message [bytes].
+[[nodiscard]] constexpr std::size_t computeMaxPayload() {
+    std::size_t m = 0;
+    for (const MessageInfo& i : kMessageTable) {
+        m = i.maxPayload > m ? i.maxPayload : m;
+    }
+    return m;
+}
+inline constexpr std::size_t kMaxPayload = computeMaxPayload();
+
+/// Table row of an id byte, or nullptr for an unknown id.
+[[nodiscard]] constexpr const MessageInfo* findMessage(std::uint8_t id) {
+    for (const MessageInfo& i : kMessageTable) {
+        if (static_cast<std::uint8_t>(i.id) == id) {
+            return &i;
+        }
+    }
+    return nullptr;
+}
+[[nodiscard]] constexpr const MessageInfo* findMessage(MsgId id) {
+    return findMessage(static_cast<std::uint8_t>(id));
+}
+
 
 // encodePayload(): writes the payload (not the frame) into out; returns its length, or 0 if it
 // does not fit or a count field is out of range. No message has an empty payload.

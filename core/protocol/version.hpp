@@ -7,6 +7,7 @@
 #include "core/protocol/messages.hpp"
 #include "core/protocol/params.hpp"
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -19,10 +20,13 @@ inline constexpr std::uint16_t kProtocolVersion = 2;
 /// every message row id, name, direction, layout, element, max elements, then for every
 /// parameter row id, name, unit, group, flags and the binary32 bits of default, min and max
 /// (docs/protocol.md gives the exact byte sequence). Computed at compile time.
-[[nodiscard]] constexpr std::uint32_t computeSchemaHash() {
+/// The schema hash of a message table (with this build's version and parameter table); the
+/// tests use it to show that a changed descriptor changes the hash.
+template <std::size_t N>
+[[nodiscard]] constexpr std::uint32_t schemaHashOf(const std::array<MessageInfo, N>& messages) {
     Fnv1a h;
     h.u16(kProtocolVersion);
-    for (const MessageInfo& m : kMessageTable) {
+    for (const MessageInfo& m : messages) {
         h.byte(static_cast<std::uint8_t>(m.id));
         h.str(m.name);
         h.byte(static_cast<std::uint8_t>(m.direction));
@@ -42,6 +46,7 @@ inline constexpr std::uint16_t kProtocolVersion = 2;
     }
     return h.value();
 }
+[[nodiscard]] constexpr std::uint32_t computeSchemaHash() { return schemaHashOf(kMessageTable); }
 inline constexpr std::uint32_t kSchemaHash = computeSchemaHash();
 
 /// Outcome of the handshake check.
