@@ -59,9 +59,23 @@ enum class CommandResult : std::uint8_t {
     NotAllowedInState = 4,///< command not valid in the current supervisor state
     InvalidArgument = 5,  ///< e.g. mode out of range, malformed reference program
     Busy = 6,             ///< a previous change is still waiting for its tick
-    Unsupported = 7,      ///< known message that this firmware does not implement
+    Unsupported = 7,      ///< not implemented by this firmware / target (e.g. PLANT_RESET on
+                          ///< the board, SAVE_PARAMS without a working parameter store)
 };
 inline constexpr std::uint8_t kCommandResultCount = 8;
+
+/// Where the parameter values in force at boot came from (PARAM_HASH.boot_params): the saved
+/// record, or the defaults and why.
+enum class BootParams : std::uint8_t {
+    NoStorage = 0,      ///< the target has no parameter store: defaults
+    Loaded = 1,         ///< the saved record passed every check and is in force
+    NoRecord = 2,       ///< nothing saved (or erased by RESTORE_DEFAULTS): defaults
+    BadCrc = 3,         ///< a record is there but its CRC-32 fails: defaults
+    SchemaMismatch = 4, ///< saved by another layout version or parameter table: defaults
+    InvalidValue = 5,   ///< a saved value fails the validation of a host write: defaults
+    StorageError = 6,   ///< the store could not be read: defaults
+};
+inline constexpr std::uint8_t kBootParamsCount = 7;
 
 /// Outcome of a parameter write (PARAM_VALUE.status, PARAM_BATCH_ACK.status).
 enum class ParamStatus : std::uint8_t {

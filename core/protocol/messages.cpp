@@ -55,6 +55,8 @@ static_assert(info(MsgId::Disarm).maxPayload == 2);
 static_assert(info(MsgId::ClearFault).maxPayload == 8);
 static_assert(info(MsgId::CommandAck).maxPayload == 16);
 static_assert(info(MsgId::PlantReset).maxPayload == 2);
+static_assert(info(MsgId::SaveParams).maxPayload == 2);
+static_assert(info(MsgId::RestoreDefaults).maxPayload == 2);
 static_assert(kMaxPayload == 216);
 
 // ---------------------------------------------------------------------------------------------
@@ -104,6 +106,7 @@ template <> constexpr std::uint8_t kEnumCount<SupervisorState> = kSupervisorStat
 template <> constexpr std::uint8_t kEnumCount<ParamStatus> = kParamStatusCount;
 template <> constexpr std::uint8_t kEnumCount<CommandResult> = kCommandResultCount;
 template <> constexpr std::uint8_t kEnumCount<FirmwareTarget> = kFirmwareTargetCount;
+template <> constexpr std::uint8_t kEnumCount<BootParams> = kBootParamsCount;
 
 template <typename E> bool enumFromWire(std::uint8_t raw, E& out) {
     static_assert(kEnumCount<E> != 0, "every wire enum has a value count");
@@ -265,6 +268,8 @@ RWP_FIXED_CODEC(DisarmMsg)
 RWP_FIXED_CODEC(ClearFaultMsg)
 RWP_FIXED_CODEC(CommandAckMsg)
 RWP_FIXED_CODEC(PlantResetMsg)
+RWP_FIXED_CODEC(SaveParamsMsg)
+RWP_FIXED_CODEC(RestoreDefaultsMsg)
 #undef RWP_FIXED_CODEC
 
 // --- LOG: the text is the repeated element, its length is the payload's ------------------------

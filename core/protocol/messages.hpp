@@ -42,6 +42,8 @@ enum class MsgId : std::uint8_t {
     ClearFault = 0x34,        ///< host -> fw
     CommandAck = 0x35,        ///< fw -> host: answer to MODE_SET, REFERENCE_PROGRAM, ARM, ...
     PlantReset = 0x36,        ///< host -> fw: stand the virtual pendulum up (simulated targets)
+    SaveParams = 0x37,        ///< host -> fw: store the values in force on the board
+    RestoreDefaults = 0x38,   ///< host -> fw: defaults in force now, stored record erased
 };
 
 /// Who sends a message.
@@ -300,6 +302,7 @@ struct ParamHashMsg {
     std::uint16_t token = 0;
     std::uint16_t paramCount = 0;
     std::uint16_t paramEpoch = 0;
+    BootParams bootParams = BootParams::NoStorage; ///< where the boot values came from
     std::uint32_t paramHash = 0;
     std::uint32_t schemaHash = 0;
 };
@@ -395,6 +398,24 @@ struct CommandAckMsg {
 /// Armed, unsupported on a real board.
 struct PlantResetMsg {
     static constexpr MsgId kId = MsgId::PlantReset;
+    std::uint16_t token = 0;
+};
+
+/// SAVE_PARAMS: Disarmed or FaultLatched only: write the values in force to the board's
+/// parameter store (record: magic, layout version, parameter-schema hash, every value,
+/// CRC-32), read it back and verify. COMMAND_ACK: ok, not_allowed_in_state while Armed,
+/// unsupported without a store or if writing / verifying it failed.
+struct SaveParamsMsg {
+    static constexpr MsgId kId = MsgId::SaveParams;
+    std::uint16_t token = 0;
+};
+
+/// RESTORE_DEFAULTS: Disarmed or FaultLatched only: the defaults of the parameter table take
+/// effect at one tick (like a batch, new param_epoch) and the stored record is erased, so the
+/// board also boots on them. COMMAND_ACK: ok, not_allowed_in_state while Armed,
+/// unsupported if the store exists but the record could not be erased (then nothing changes).
+struct RestoreDefaultsMsg {
+    static constexpr MsgId kId = MsgId::RestoreDefaults;
     std::uint16_t token = 0;
 };
 
@@ -501,7 +522,8 @@ template <> struct Schema<ParamHashRequestMsg> {
 template <> struct Schema<ParamHashMsg> {
     static constexpr auto kFields = make_tuple(
         field("token", &ParamHashMsg::token), field("param_count", &ParamHashMsg::paramCount),
-        field("param_epoch", &ParamHashMsg::paramEpoch), reserved<std::uint16_t>(),
+        field("param_epoch", &ParamHashMsg::paramEpoch),
+        field("boot_params", &ParamHashMsg::bootParams), reserved<std::uint8_t>(),
         field("param_hash", &ParamHashMsg::paramHash), field("schema_hash", &ParamHashMsg::schemaHash));
 };
 template <> struct Schema<ModeSetMsg> {
@@ -545,6 +567,12 @@ template <> struct Schema<CommandAckMsg> {
 template <> struct Schema<PlantResetMsg> {
     static constexpr auto kFields = make_tuple(field("token", &PlantResetMsg::token));
 };
+template <> struct Schema<SaveParamsMsg> {
+    static constexpr auto kFields = make_tuple(field("token", &SaveParamsMsg::token));
+};
+template <> struct Schema<RestoreDefaultsMsg> {
+    static constexpr auto kFields = make_tuple(field("token", &RestoreDefaultsMsg::token));
+};
 } // namespace schema
 
 namespace detail {
@@ -559,7 +587,7 @@ template <typename M> constexpr MessageInfo rowWithElement(const char* name, Dir
 } // namespace detail
 
 /// The message table, ordered by id; layouts generated from the descriptors above.
-inline constexpr std::array<MessageInfo, 21> kMessageTable = {{
+inline constexpr std::array<MessageInfo, 23> kMessageTable = {{
     detail::row<HelloMsg>("HELLO", Direction::HostToFirmware),
     detail::row<IdentityMsg>("IDENTITY", Direction::FirmwareToHost),
     detail::row<HeartbeatMsg>("HEARTBEAT", Direction::Both),
@@ -583,6 +611,8 @@ inline constexpr std::array<MessageInfo, 21> kMessageTable = {{
     detail::row<ClearFaultMsg>("CLEAR_FAULT", Direction::HostToFirmware),
     detail::row<CommandAckMsg>("COMMAND_ACK", Direction::FirmwareToHost),
     detail::row<PlantResetMsg>("PLANT_RESET", Direction::HostToFirmware),
+    detail::row<SaveParamsMsg>("SAVE_PARAMS", Direction::HostToFirmware),
+    detail::row<RestoreDefaultsMsg>("RESTORE_DEFAULTS", Direction::HostToFirmware),
 }};
 
 /// Largest payload of any message [bytes].
@@ -638,6 +668,8 @@ RWP_PROTOCOL_CODEC(DisarmMsg)
 RWP_PROTOCOL_CODEC(ClearFaultMsg)
 RWP_PROTOCOL_CODEC(CommandAckMsg)
 RWP_PROTOCOL_CODEC(PlantResetMsg)
+RWP_PROTOCOL_CODEC(SaveParamsMsg)
+RWP_PROTOCOL_CODEC(RestoreDefaultsMsg)
 #undef RWP_PROTOCOL_CODEC
 
 /// Canonical name of an id ("TELEMETRY"), "?" if unknown.

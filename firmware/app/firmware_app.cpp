@@ -41,6 +41,24 @@ FirmwareApp::FirmwareApp(Hal& hal, const FirmwareConfig& config)
 
 void FirmwareApp::begin() {
     m_committed = protocol::ParamSet{};
+    m_bootParams = protocol::BootParams::NoStorage;
+    if (m_hal.storageSize() >= kParamRecordSize) {
+        if (!m_hal.storageRead(0, m_record, kParamRecordSize)) {
+            m_bootParams = protocol::BootParams::StorageError;
+        } else {
+            protocol::ParamSet saved;
+            m_bootParams = decodeParamRecord(m_record, saved);
+            RuntimeConfig check;
+            if (m_bootParams == protocol::BootParams::Loaded) {
+                // every value passed the host-write validation; the set must also build
+                if (m_builder.build(saved, check) == ParamStatus::Ok) {
+                    m_committed = saved;
+                } else {
+                    m_bootParams = protocol::BootParams::InvalidValue;
+                }
+            }
+        }
+    }
     m_proposed = m_committed;
     RuntimeConfig cfg;
     // The defaults of the parameter table always build; if they did not, the filter stays at
@@ -359,6 +377,8 @@ namespace {
     case MsgId::Disarm:
     case MsgId::ClearFault:
     case MsgId::PlantReset:
+    case MsgId::SaveParams:
+    case MsgId::RestoreDefaults:
         return 0;
     default:
         return -1;
@@ -552,6 +572,7 @@ void FirmwareApp::handleFrame(const protocol::FrameView& f) {
         h.token = m.token;
         h.paramCount = static_cast<std::uint16_t>(protocol::kParamCount);
         h.paramEpoch = m_paramEpoch.load();
+        h.bootParams = m_bootParams;
         h.paramHash = m_committed.hash();
         h.schemaHash = protocol::kSchemaHash;
         sendFromPoll(h);
@@ -624,9 +645,75 @@ void FirmwareApp::handleFrame(const protocol::FrameView& f) {
         handlePlantReset(m);
         return;
     }
+    case MsgId::SaveParams: {
+        protocol::SaveParamsMsg m;
+        if (!protocol::decodePayload(p, n, m)) {
+            ++m_rxBadPayload;
+            return;
+        }
+        handleSaveParams(m);
+        return;
+    }
+    case MsgId::RestoreDefaults: {
+        protocol::RestoreDefaultsMsg m;
+        if (!protocol::decodePayload(p, n, m)) {
+            ++m_rxBadPayload;
+            return;
+        }
+        handleRestoreDefaults(m);
+        return;
+    }
     default:
         return; // known, host-allowed, but nothing to do
     }
+}
+
+void FirmwareApp::handleSaveParams(const protocol::SaveParamsMsg& m) {
+    // Refused while Armed: a flash-backed EEPROM write stalls the CPU for milliseconds. The
+    // state cannot become Armed during the write: ARM goes through the (empty) mailbox.
+    if (m_supervisor.armed()) {
+        sendCommandAck(MsgId::SaveParams, m.token, CommandResult::NotAllowedInState, m_tick);
+        return;
+    }
+    if (m_hal.storageSize() < kParamRecordSize) {
+        sendCommandAck(MsgId::SaveParams, m.token, CommandResult::Unsupported, m_tick);
+        return;
+    }
+    encodeParamRecord(m_committed, m_record);
+    bool ok = m_hal.storageWrite(0, m_record, kParamRecordSize);
+    if (ok) { // read back and verify: what the next boot will see
+        std::uint8_t back[kParamRecordSize];
+        protocol::ParamSet check;
+        ok = m_hal.storageRead(0, back, kParamRecordSize) &&
+             decodeParamRecord(back, check) == protocol::BootParams::Loaded &&
+             check.hash() == m_committed.hash();
+    }
+    sendCommandAck(MsgId::SaveParams, m.token, ok ? CommandResult::Ok : CommandResult::Unsupported,
+                   m_tick);
+}
+
+void FirmwareApp::handleRestoreDefaults(const protocol::RestoreDefaultsMsg& m) {
+    if (m_supervisor.armed()) {
+        sendCommandAck(MsgId::RestoreDefaults, m.token, CommandResult::NotAllowedInState, m_tick);
+        return;
+    }
+    m_proposed = protocol::ParamSet{};
+    if (m_builder.build(m_proposed, m_request.config) != ParamStatus::Ok) {
+        sendCommandAck(MsgId::RestoreDefaults, m.token, CommandResult::InvalidArgument, m_tick);
+        return;
+    }
+    if (m_hal.storageSize() >= kParamRecordSize) {
+        const std::uint8_t erased[4] = {0, 0, 0, 0}; // no magic: the next boot finds no record
+        if (!m_hal.storageWrite(0, erased, sizeof erased)) {
+            m_proposed = m_committed;
+            sendCommandAck(MsgId::RestoreDefaults, m.token, CommandResult::Unsupported, m_tick);
+            return;
+        }
+    }
+    m_request.kind = RequestKind::Config;
+    m_request.replyTo = MsgId::RestoreDefaults;
+    m_request.token = m.token;
+    postRequest();
 }
 
 void FirmwareApp::handlePlantReset(const protocol::PlantResetMsg& m) {

@@ -23,6 +23,7 @@
 #include "core/protocol/messages.hpp"
 #include "core/protocol/params.hpp"
 #include "core/protocol/reference_schedule.hpp"
+#include "firmware/app/param_store.hpp"
 #include "firmware/app/runtime_config.hpp"
 #include "firmware/app/supervisor.hpp"
 #include "firmware/hal/hal.hpp"
@@ -60,7 +61,9 @@ public:
 
     FirmwareApp(Hal& hal, const FirmwareConfig& config);
 
-    /// Initialize (defaults of the parameter table). Thread context, before the timer starts.
+    /// Initialize: the saved parameter record if the HAL has a store and the record passes every
+    /// check (param_store.hpp), else the defaults of the parameter table (bootParams() says
+    /// which and why). Thread context, before the timer starts.
     void begin();
 
     /// Control task. INTERRUPT CONTEXT; sensor input may be invalid (-> NaN state -> fault).
@@ -87,6 +90,8 @@ public:
     /// Parameter values in force (poll's committed copy; thread context).
     [[nodiscard]] const protocol::ParamSet& params() const { return m_committed; }
     [[nodiscard]] const RuntimeConfig& runtimeConfig() const { return m_cfg; }
+    /// Where the boot parameter values came from (PARAM_HASH.boot_params).
+    [[nodiscard]] protocol::BootParams bootParams() const { return m_bootParams; }
 
 private:
     using ReferenceT = protocol::ReferenceSchedule;
@@ -124,6 +129,8 @@ private:
     void handleParamBatch(const protocol::ParamBatchMsg& m);
     void handleModeSet(const protocol::ModeSetMsg& m);
     void handlePlantReset(const protocol::PlantResetMsg& m);
+    void handleSaveParams(const protocol::SaveParamsMsg& m);
+    void handleRestoreDefaults(const protocol::RestoreDefaultsMsg& m);
     /// Retry detection: true if f repeats the last answered request (same id, non-zero token,
     /// same payload); the cached answer has then been sent again.
     bool answerRetry(const protocol::FrameView& f);
@@ -196,6 +203,8 @@ private:
     std::size_t m_rxLen = 0;
     std::uint8_t m_pollTx[protocol::kMaxWireFrame] = {};
     std::uint8_t m_payload[protocol::kMaxPayload] = {};
+    protocol::BootParams m_bootParams = protocol::BootParams::NoStorage;
+    std::uint8_t m_record[kParamRecordSize] = {}; ///< SAVE_PARAMS / boot record buffer
     std::uint32_t m_rxNotHost = 0;    ///< frames with a firmware-to-host id (ignored)
     std::uint32_t m_rxBadPayload = 0; ///< payloads refused by the message decoder
     // last answered request and its answer (idempotent retries)

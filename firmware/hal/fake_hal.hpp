@@ -26,6 +26,19 @@ public:
     std::size_t txCapacity = kTxSize - 1;
     /// resetPlant() answers this (false: no virtual plant, like the Teensy).
     bool plantResettable = false;
+    /// Parameter store: storageSize() bytes of `storage` (0 = none); it survives a new
+    /// FirmwareApp on the same FakeHal (a reboot). Erased state 0xFF.
+    static constexpr std::size_t kStorageCapacity = 512;
+    std::size_t storageBytes = kStorageCapacity;
+    std::uint8_t storage[kStorageCapacity] = {};
+    bool storageFails = false; ///< every storage access fails
+    std::uint32_t storageWrites = 0;
+
+    FakeHal() {
+        for (std::uint8_t& b : storage) {
+            b = 0xFF;
+        }
+    }
 
     // --- observations --------------------------------------------------------------------------
     float lastDuty = -2.0f;       ///< last writeMotor() argument (-2: never written)
@@ -107,6 +120,28 @@ public:
         return 0;
     }
     void exitCritical(std::uint32_t /*state*/) override { --criticalDepth; }
+    [[nodiscard]] std::size_t storageSize() const override { return storageBytes; }
+    [[nodiscard]] bool storageRead(std::size_t offset, void* dst, std::size_t n) override {
+        if (storageFails || offset > storageBytes || n > storageBytes - offset) {
+            return false;
+        }
+        auto* d = static_cast<std::uint8_t*>(dst);
+        for (std::size_t i = 0; i < n; ++i) {
+            d[i] = storage[offset + i];
+        }
+        return true;
+    }
+    [[nodiscard]] bool storageWrite(std::size_t offset, const void* src, std::size_t n) override {
+        if (storageFails || offset > storageBytes || n > storageBytes - offset) {
+            return false;
+        }
+        const auto* s = static_cast<const std::uint8_t*>(src);
+        for (std::size_t i = 0; i < n; ++i) {
+            storage[offset + i] = s[i];
+        }
+        ++storageWrites;
+        return true;
+    }
     [[nodiscard]] bool resetPlant() override {
         criticalDepthAtPlantReset = criticalDepth;
         if (plantResettable) {

@@ -6,7 +6,7 @@
 # rwp-fw-qemu (label "qemu"); plus the firmware self-test image on the emulated Cortex-M4.
 
 rwp_add_gtest(test_firmware_app
-    SOURCES test_firmware_app.cpp test_firmware_mode_switch.cpp
+    SOURCES test_firmware_app.cpp test_firmware_mode_switch.cpp test_firmware_params_store.cpp
     LIBS rwp_fw_app
     LABELS firmware)
 

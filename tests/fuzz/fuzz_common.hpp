@@ -109,6 +109,8 @@ inline void decodeAs(MsgId id, const std::uint8_t* data, std::size_t n) {
     case MsgId::ClearFault: roundTrip<ClearFaultMsg>(data, n); break;
     case MsgId::CommandAck: roundTrip<CommandAckMsg>(data, n); break;
     case MsgId::PlantReset: roundTrip<PlantResetMsg>(data, n); break;
+    case MsgId::SaveParams: roundTrip<SaveParamsMsg>(data, n); break;
+    case MsgId::RestoreDefaults: roundTrip<RestoreDefaultsMsg>(data, n); break;
     case MsgId::Invalid: break;
     }
 }

@@ -145,6 +145,7 @@ inline ParamHashMsg randomParamHash(Rng& r) {
     m.token = randomAll<std::uint16_t>(r);
     m.paramCount = randomAll<std::uint16_t>(r);
     m.paramEpoch = randomAll<std::uint16_t>(r);
+    m.bootParams = static_cast<BootParams>(randomInt<int>(r, 0, kBootParamsCount - 1));
     m.paramHash = randomAll<std::uint32_t>(r);
     m.schemaHash = randomAll<std::uint32_t>(r);
     return m;
@@ -171,6 +172,8 @@ inline ReferenceProgramMsg randomReferenceProgram(Rng& r) {
 inline ArmMsg randomArm(Rng& r) { return {randomAll<std::uint16_t>(r)}; }
 inline DisarmMsg randomDisarm(Rng& r) { return {randomAll<std::uint16_t>(r)}; }
 inline PlantResetMsg randomPlantReset(Rng& r) { return {randomAll<std::uint16_t>(r)}; }
+inline SaveParamsMsg randomSaveParams(Rng& r) { return {randomAll<std::uint16_t>(r)}; }
+inline RestoreDefaultsMsg randomRestoreDefaults(Rng& r) { return {randomAll<std::uint16_t>(r)}; }
 inline ClearFaultMsg randomClearFault(Rng& r) {
     return {randomAll<std::uint16_t>(r), randomAll<std::uint32_t>(r)};
 }
@@ -229,6 +232,8 @@ inline SentFrame randomFrame(Rng& r, std::uint16_t seq) {
     case MsgId::ClearFault: return makeFrame(randomClearFault(r), seq);
     case MsgId::CommandAck: return makeFrame(randomCommandAck(r), seq);
     case MsgId::PlantReset: return makeFrame(randomPlantReset(r), seq);
+    case MsgId::SaveParams: return makeFrame(randomSaveParams(r), seq);
+    case MsgId::RestoreDefaults: return makeFrame(randomRestoreDefaults(r), seq);
     case MsgId::Invalid: break;
     }
     return makeFrame(randomTelemetry(r), seq);

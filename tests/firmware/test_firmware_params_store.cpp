@@ -1,0 +1,231 @@
+/// Parameter persistence (issue 9) over the FakeHal's store: SAVE_PARAMS, a reboot (a new
+/// FirmwareApp on the same FakeHal) restores the values; a corrupted, foreign or invalid record
+/// boots on the defaults with the matching PARAM_HASH.boot_params; refusals while Armed;
+/// RESTORE_DEFAULTS puts the defaults in force and erases the record.
+
+#include "firmware/app/firmware_app.hpp"
+#include "firmware/app/param_store.hpp"
+#include "firmware/hal/fake_hal.hpp"
+
+#include "core/protocol/crc32.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <memory>
+#include <optional>
+
+namespace {
+
+using namespace rwp::fw;
+namespace proto = rwp::protocol;
+
+class Store : public ::testing::Test {
+protected:
+    void SetUp() override { boot(); }
+
+    void boot() {
+        m_app.reset();
+        m_app = std::make_unique<FirmwareApp>(m_hal, FirmwareConfig{});
+        m_app->begin();
+        m_hal.discardTx();
+    }
+    void step(int n = 1) {
+        for (int i = 0; i < n; ++i) {
+            m_now += m_app->tickPeriodUs();
+            m_hal.nowUs = m_now;
+            if (m_now - m_lastHb >= 20000U) {
+                m_lastHb = m_now;
+                proto::HeartbeatMsg hb;
+                hb.timeUs = m_now;
+                ASSERT_TRUE(m_hal.injectMessage(hb));
+            }
+            m_app->poll();
+            m_app->tick();
+            m_app->poll();
+            m_hal.drainTx([&](const proto::FrameView& f) {
+                if (f.id == proto::MsgId::CommandAck) {
+                    proto::CommandAckMsg a;
+                    ASSERT_TRUE(proto::decodePayload(f.payload, f.length, a));
+                    m_acks.push_back(a);
+                } else if (f.id == proto::MsgId::ParamHash) {
+                    proto::ParamHashMsg h;
+                    ASSERT_TRUE(proto::decodePayload(f.payload, f.length, h));
+                    m_hash = h;
+                } else if (f.id == proto::MsgId::ParamValue) {
+                    proto::ParamValueMsg v;
+                    ASSERT_TRUE(proto::decodePayload(f.payload, f.length, v));
+                    m_values.push_back(v);
+                }
+            });
+        }
+    }
+    template <typename Msg> proto::CommandAckMsg command(const Msg& m) {
+        EXPECT_TRUE(m_hal.injectMessage(m));
+        step(4);
+        for (auto it = m_acks.rbegin(); it != m_acks.rend(); ++it) {
+            if (it->token == m.token && it->command == Msg::kId) {
+                return *it;
+            }
+        }
+        ADD_FAILURE() << "no COMMAND_ACK for token " << m.token;
+        return {};
+    }
+    proto::ParamHashMsg paramHash() {
+        m_hash.reset();
+        EXPECT_TRUE(m_hal.injectMessage(proto::ParamHashRequestMsg{999}));
+        step();
+        EXPECT_TRUE(m_hash.has_value());
+        return m_hash.value_or(proto::ParamHashMsg{});
+    }
+    void setParam(proto::ParamId id, float value, std::uint16_t token) {
+        proto::ParamSetMsg m;
+        m.id = static_cast<std::uint16_t>(id);
+        m.token = token;
+        m.value = value;
+        ASSERT_TRUE(m_hal.injectMessage(m));
+        step(3);
+        ASSERT_FALSE(m_values.empty());
+        ASSERT_EQ(m_values.back().status, proto::ParamStatus::Ok);
+    }
+    /// Rewrite the stored record's CRC after a deliberate edit (a "valid" but foreign record).
+    void resealRecord() {
+        const std::uint32_t crc = proto::crc32(m_hal.storage, kParamRecordSize - 4);
+        for (int i = 0; i < 4; ++i) {
+            m_hal.storage[kParamRecordSize - 4 + static_cast<std::size_t>(i)] =
+                static_cast<std::uint8_t>(crc >> (8 * i));
+        }
+    }
+    void saveTunedSet() {
+        setParam(proto::ParamId::Gamma, 12.5f, 1);
+        setParam(proto::ParamId::AlphaMax, 0.07f, 2);
+        setParam(proto::ParamId::Mode, 2.0f, 3);
+        ASSERT_EQ(command(proto::SaveParamsMsg{4}).result, proto::CommandResult::Ok);
+    }
+    /// Offset of parameter `id`'s value in the record.
+    static std::size_t valueOffset(proto::ParamId id) {
+        for (std::size_t i = 0; i < proto::kParamCount; ++i) {
+            if (proto::kParamTable[i].id == id) {
+                return 12 + 6 * i + 2;
+            }
+        }
+        return 0;
+    }
+
+    FakeHal m_hal;
+    std::unique_ptr<FirmwareApp> m_app;
+    std::uint32_t m_now = 0;
+    std::uint32_t m_lastHb = 0;
+    std::vector<proto::CommandAckMsg> m_acks;
+    std::vector<proto::ParamValueMsg> m_values;
+    std::optional<proto::ParamHashMsg> m_hash;
+};
+
+TEST_F(Store, FreshBoardBootsOnDefaultsWithNoRecord) {
+    EXPECT_EQ(m_app->bootParams(), proto::BootParams::NoRecord);
+    EXPECT_EQ(paramHash().bootParams, proto::BootParams::NoRecord);
+    EXPECT_EQ(m_app->params().hash(), proto::ParamSet{}.hash());
+}
+
+TEST_F(Store, SavedValuesAreInForceAfterAReboot) {
+    saveTunedSet();
+    const std::uint32_t tuned = m_app->params().hash();
+    ASSERT_NE(tuned, proto::ParamSet{}.hash());
+    boot();
+    EXPECT_EQ(m_app->bootParams(), proto::BootParams::Loaded);
+    EXPECT_EQ(m_app->params().hash(), tuned);
+    EXPECT_FLOAT_EQ(m_app->runtimeConfig().filter.gamma, 12.5f);
+    EXPECT_EQ(m_app->runtimeConfig().mode, proto::ControlMode::LqrDiscreteCbf);
+    EXPECT_EQ(m_app->tickPeriodUs(), 20000U);
+    const auto h = paramHash();
+    EXPECT_EQ(h.bootParams, proto::BootParams::Loaded);
+    EXPECT_EQ(h.paramHash, tuned);
+}
+
+TEST_F(Store, OneFlippedByteBootsOnDefaultsWithBadCrc) {
+    saveTunedSet();
+    m_hal.storage[valueOffset(proto::ParamId::Gamma)] ^= 0x01;
+    boot();
+    EXPECT_EQ(m_app->bootParams(), proto::BootParams::BadCrc);
+    EXPECT_EQ(m_app->params().hash(), proto::ParamSet{}.hash());
+    EXPECT_EQ(paramHash().bootParams, proto::BootParams::BadCrc);
+}
+
+TEST_F(Store, ARecordOfAnotherParameterTableBootsOnDefaultsWithSchemaMismatch) {
+    saveTunedSet();
+    m_hal.storage[8] ^= 0x5A; // parameter-schema hash
+    resealRecord();
+    boot();
+    EXPECT_EQ(m_app->bootParams(), proto::BootParams::SchemaMismatch);
+    EXPECT_EQ(m_app->params().hash(), proto::ParamSet{}.hash());
+}
+
+TEST_F(Store, AnOutOfRangeValueBootsOnDefaultsWithInvalidValue) {
+    saveTunedSet();
+    const float bad = 9.0f; // alpha_max max is 0.5 rad
+    std::uint32_t bits = 0;
+    static_assert(sizeof bits == sizeof bad);
+    std::memcpy(&bits, &bad, sizeof bits);
+    const std::size_t at = valueOffset(proto::ParamId::AlphaMax);
+    for (int i = 0; i < 4; ++i) {
+        m_hal.storage[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(bits >> (8 * i));
+    }
+    resealRecord();
+    boot();
+    EXPECT_EQ(m_app->bootParams(), proto::BootParams::InvalidValue);
+    EXPECT_EQ(m_app->params().hash(), proto::ParamSet{}.hash());
+    EXPECT_FLOAT_EQ(m_app->runtimeConfig().filter.alphaMax, 0.087f);
+}
+
+TEST_F(Store, AFailingStoreBootsOnDefaultsWithStorageError) {
+    saveTunedSet();
+    m_hal.storageFails = true;
+    boot();
+    EXPECT_EQ(m_app->bootParams(), proto::BootParams::StorageError);
+    EXPECT_EQ(m_app->params().hash(), proto::ParamSet{}.hash());
+    EXPECT_EQ(command(proto::SaveParamsMsg{20}).result, proto::CommandResult::Unsupported);
+}
+
+TEST_F(Store, NoStoreMeansDefaultsAndSaveUnsupported) {
+    m_hal.storageBytes = 0;
+    boot();
+    EXPECT_EQ(m_app->bootParams(), proto::BootParams::NoStorage);
+    EXPECT_EQ(command(proto::SaveParamsMsg{21}).result, proto::CommandResult::Unsupported);
+    EXPECT_EQ(m_hal.storageWrites, 0U);
+}
+
+TEST_F(Store, SaveAndRestoreAreRefusedWhileArmed) {
+    step(600);
+    ASSERT_EQ(command(proto::ArmMsg{30}).result, proto::CommandResult::Ok);
+    EXPECT_EQ(command(proto::SaveParamsMsg{31}).result, proto::CommandResult::NotAllowedInState);
+    EXPECT_EQ(command(proto::RestoreDefaultsMsg{32}).result, proto::CommandResult::NotAllowedInState);
+    EXPECT_EQ(m_hal.storageWrites, 0U) << "nothing written while armed";
+    EXPECT_EQ(m_app->supervisorState(), proto::SupervisorState::Armed);
+}
+
+TEST_F(Store, RestoreDefaultsAppliesThemAtOneTickAndErasesTheRecord) {
+    saveTunedSet();
+    const auto ack = command(proto::RestoreDefaultsMsg{40});
+    ASSERT_EQ(ack.result, proto::CommandResult::Ok);
+    EXPECT_EQ(m_app->params().hash(), proto::ParamSet{}.hash());
+    EXPECT_EQ(m_app->runtimeConfig().mode, proto::ControlMode::LqrOnly);
+    EXPECT_EQ(m_app->tickPeriodUs(), 1000U);
+    boot();
+    EXPECT_EQ(m_app->bootParams(), proto::BootParams::NoRecord);
+    EXPECT_EQ(m_app->params().hash(), proto::ParamSet{}.hash());
+}
+
+TEST(ParamRecord, RoundTripAndSize) {
+    proto::ParamSet p;
+    ASSERT_EQ(p.set(proto::ParamId::Gamma, 3.0f), proto::ParamStatus::Ok);
+    std::uint8_t rec[kParamRecordSize];
+    encodeParamRecord(p, rec);
+    proto::ParamSet q;
+    EXPECT_EQ(decodeParamRecord(rec, q), proto::BootParams::Loaded);
+    EXPECT_EQ(q.hash(), p.hash());
+    EXPECT_EQ(kParamRecordSize, 12U + 6U * proto::kParamCount + 4U);
+    rec[0] = 0xFF;
+    EXPECT_EQ(decodeParamRecord(rec, q), proto::BootParams::NoRecord);
+}
+
+} // namespace
