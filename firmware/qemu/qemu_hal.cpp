@@ -60,6 +60,34 @@ EncoderSample QemuHal::readEncoders() {
     return m_rig.sample();
 }
 
+bool QemuHal::storageRead(std::size_t offset, void* dst, std::size_t n) {
+    if (offset > kStorageSize || n > kStorageSize - offset) {
+        return false;
+    }
+    auto* d = static_cast<std::uint8_t*>(dst);
+    for (std::size_t i = 0; i < n; ++i) {
+        d[i] = m_storageErased ? m_storage[offset + i] : std::uint8_t{0xFF};
+    }
+    return true;
+}
+
+bool QemuHal::storageWrite(std::size_t offset, const void* src, std::size_t n) {
+    if (offset > kStorageSize || n > kStorageSize - offset) {
+        return false;
+    }
+    if (!m_storageErased) { // first write: the store starts erased
+        for (std::uint8_t& b : m_storage) {
+            b = 0xFF;
+        }
+        m_storageErased = true;
+    }
+    const auto* s = static_cast<const std::uint8_t*>(src);
+    for (std::size_t i = 0; i < n; ++i) {
+        m_storage[offset + i] = s[i];
+    }
+    return true;
+}
+
 std::uint32_t QemuHal::sinceKickUs() const {
     const std::uint32_t primask = cm::disableIrq();
     const std::uint32_t d = micros() - m_lastKickUs;

@@ -48,6 +48,11 @@ public:
     void kickWatchdog() override { m_lastKickUs = micros(); }
     [[nodiscard]] std::uint32_t enterCritical() override;
     void exitCritical(std::uint32_t state) override;
+    /// Parameter store: RAM (kept while the image runs, lost when QEMU exits), erased 0xFF.
+    static constexpr std::size_t kStorageSize = 256; ///< [bytes]
+    [[nodiscard]] std::size_t storageSize() const override { return kStorageSize; }
+    [[nodiscard]] bool storageRead(std::size_t offset, void* dst, std::size_t n) override;
+    [[nodiscard]] bool storageWrite(std::size_t offset, const void* src, std::size_t n) override;
     /// PLANT_RESET: the rig restarts from its scenario. Called with the tick masked.
     [[nodiscard]] bool resetPlant() override {
         m_rig = VirtualRig(m_rig.options());
@@ -60,6 +65,8 @@ private:
     volatile std::uint32_t m_baseUs = 0;   ///< micros() at the start of the current period
     volatile std::uint32_t m_periodUs = 1000;
     volatile std::uint32_t m_lastKickUs = 0;
+    std::uint8_t m_storage[kStorageSize];
+    bool m_storageErased = false;
     std::uint32_t m_stallAtUs = 0;
     std::uint32_t m_stallForUs = 0; ///< 0: no stall armed
 };

@@ -3,7 +3,8 @@
 /// then runs the control loop paced to real time until killed (SIGTERM/SIGINT: clean exit 0).
 ///
 /// Options: --ideal, --seed N, --alpha0 RAD, --no-hold, --speed F, --protocol-version V,
-///          --exit-after S (virtual seconds), --quiet
+///          --exit-after S (virtual seconds), --storage FILE (parameter store; none without),
+///          --quiet
 
 #include "firmware/app/firmware_app.hpp"
 #include "firmware/rig/virtual_rig.hpp"
@@ -25,7 +26,8 @@ void onSignal(int /*sig*/) { g_stop = 1; }
 
 void usage() {
     std::fprintf(stderr, "usage: rwp-fw-sil [--ideal] [--seed N] [--alpha0 RAD] [--no-hold] "
-                         "[--speed F] [--protocol-version V] [--exit-after S] [--quiet]\n");
+                         "[--speed F] [--protocol-version V] [--exit-after S] [--storage FILE] "
+                         "[--quiet]\n");
 }
 
 } // namespace
@@ -34,9 +36,14 @@ int main(int argc, char** argv) {
     using namespace rwp::fw;
     RigOptions options;
     bool quiet = false;
+    const char* storage = nullptr;
     for (int i = 1; i < argc; ++i) {
         if (std::strcmp(argv[i], "--quiet") == 0) {
             quiet = true;
+            continue;
+        }
+        if (std::strcmp(argv[i], "--storage") == 0 && i + 1 < argc) {
+            storage = argv[++i];
             continue;
         }
         if (std::strcmp(argv[i], "-h") == 0 || std::strcmp(argv[i], "--help") == 0) {
@@ -64,6 +71,11 @@ int main(int argc, char** argv) {
     static sil::PtyHal hal(rig, options.speed);
     if (!hal.open()) {
         std::fprintf(stderr, "rwp-fw-sil: cannot create a PTY: %s\n", std::strerror(errno));
+        return 2;
+    }
+    if (storage != nullptr && !hal.openStorage(storage)) {
+        std::fprintf(stderr, "rwp-fw-sil: cannot open the storage file %s: %s\n", storage,
+                     std::strerror(errno));
         return 2;
     }
     FirmwareConfig fw;

@@ -26,6 +26,58 @@ PtyHal::~PtyHal() {
     if (m_master >= 0) {
         ::close(m_master);
     }
+    if (m_storage >= 0) {
+        ::close(m_storage);
+    }
+}
+
+bool PtyHal::openStorage(const char* path) {
+    m_storage = ::open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    return m_storage >= 0;
+}
+
+bool PtyHal::storageRead(std::size_t offset, void* dst, std::size_t n) {
+    if (m_storage < 0 || offset > kStorageSize || n > kStorageSize - offset) {
+        return false;
+    }
+    auto* d = static_cast<std::uint8_t*>(dst);
+    std::size_t done = 0;
+    while (done < n) {
+        const ssize_t r = ::pread(m_storage, d + done, n - done, static_cast<off_t>(offset + done));
+        if (r < 0) {
+            if (errno == EINTR) {
+                continue;
+            }
+            return false;
+        }
+        if (r == 0) { // beyond the end of the file: erased
+            for (; done < n; ++done) {
+                d[done] = 0xFF;
+            }
+            break;
+        }
+        done += static_cast<std::size_t>(r);
+    }
+    return true;
+}
+
+bool PtyHal::storageWrite(std::size_t offset, const void* src, std::size_t n) {
+    if (m_storage < 0 || offset > kStorageSize || n > kStorageSize - offset) {
+        return false;
+    }
+    const auto* s = static_cast<const std::uint8_t*>(src);
+    std::size_t done = 0;
+    while (done < n) {
+        const ssize_t w = ::pwrite(m_storage, s + done, n - done, static_cast<off_t>(offset + done));
+        if (w < 0) {
+            if (errno == EINTR) {
+                continue;
+            }
+            return false;
+        }
+        done += static_cast<std::size_t>(w);
+    }
+    return ::fsync(m_storage) == 0;
 }
 
 bool PtyHal::open() {

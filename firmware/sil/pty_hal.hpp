@@ -55,6 +55,16 @@ public:
     void kickWatchdog() override { m_lastKickUs = nowUs(); }
     [[nodiscard]] std::uint32_t enterCritical() override { return 0; }
     void exitCritical(std::uint32_t /*state*/) override {}
+    /// `--storage FILE`: the parameter store is this file (created if missing; bytes beyond
+    /// its end read as erased 0xFF). Without it the SIL has no store (no persistence).
+    /// @return false if the file cannot be opened
+    [[nodiscard]] bool openStorage(const char* path);
+    static constexpr std::size_t kStorageSize = 1024; ///< [bytes]
+    [[nodiscard]] std::size_t storageSize() const override {
+        return m_storage >= 0 ? kStorageSize : 0;
+    }
+    [[nodiscard]] bool storageRead(std::size_t offset, void* dst, std::size_t n) override;
+    [[nodiscard]] bool storageWrite(std::size_t offset, const void* src, std::size_t n) override;
     /// PLANT_RESET: the rig restarts from its scenario (the options it was built with).
     [[nodiscard]] bool resetPlant() override {
         m_rig = VirtualRig(m_rig.options());
@@ -67,6 +77,7 @@ private:
     VirtualRig& m_rig;
     double m_speed;
     int m_master = -1;
+    int m_storage = -1; ///< parameter store file, -1 = none
     std::string m_slavePath;
     bool m_clientPresent = false;
     std::uint64_t m_startNs = 0;

@@ -10,8 +10,11 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 #include <string_view>
@@ -565,6 +568,93 @@ TEST_F(FirmwarePty, AGenuinelySlowControlStepStillLatchesLoopOverrun) {
     EXPECT_NE(tel.back().faultFlags & proto::fault::kLoopOverrun, 0U);
     EXPECT_GT(tel.back().loopTimeMaxUs, kTickUs);
     EXPECT_EQ(tel.front().faultFlags & proto::fault::kLoopOverrun, 0U) << "only the slow step";
+}
+
+std::optional<proto::ParamHashMsg> paramHash(FwClient& client, std::uint16_t token) {
+    if (!client.send(proto::ParamHashRequestMsg{token})) {
+        return std::nullopt;
+    }
+    return client.waitFor<proto::ParamHashMsg>(
+        3s, [&](const proto::ParamHashMsg& h) { return h.token == token; });
+}
+
+TEST_F(FirmwarePty, SavedParametersSurviveARestartAndACorruptStoreBootsOnDefaults) {
+    if (kUnderQemu) {
+        GTEST_SKIP() << "the QEMU image keeps its store in RAM (lost with the process)";
+    }
+    const std::string store = ::testing::TempDir() + "rwp_fw_store_" + std::to_string(::getpid()) + ".bin";
+    std::remove(store.c_str());
+    m_fw.stop();
+    m_client.close();
+    startFirmware({"--storage", store});
+    ASSERT_TRUE(m_client.handshake(10s));
+    auto h = paramHash(m_client, 700);
+    ASSERT_TRUE(h.has_value());
+    EXPECT_EQ(h->bootParams, proto::BootParams::NoRecord);
+    ASSERT_EQ(setParam(proto::ParamId::Gamma, 12.5f, 701).status, proto::ParamStatus::Ok);
+    ASSERT_EQ(setParam(proto::ParamId::AlphaMax, 0.07f, 702).status, proto::ParamStatus::Ok);
+    auto ack = commandAck(m_client, proto::SaveParamsMsg{703});
+    ASSERT_TRUE(ack.has_value());
+    ASSERT_EQ(ack->result, proto::CommandResult::Ok);
+    h = paramHash(m_client, 704);
+    ASSERT_TRUE(h.has_value());
+    const std::uint32_t saved = h->paramHash;
+
+    // kill, restart on the same file: the handshake shows the saved values
+    m_fw.stop();
+    m_client.close();
+    startFirmware({"--storage", store});
+    auto id = m_client.handshake(10s);
+    ASSERT_TRUE(id.has_value());
+    EXPECT_EQ(id->paramHash, saved);
+    h = paramHash(m_client, 710);
+    ASSERT_TRUE(h.has_value());
+    EXPECT_EQ(h->bootParams, proto::BootParams::Loaded);
+    EXPECT_FLOAT_EQ(getParam(static_cast<std::uint16_t>(proto::ParamId::Gamma), 711).value, 12.5f);
+    EXPECT_FLOAT_EQ(getParam(static_cast<std::uint16_t>(proto::ParamId::AlphaMax), 712).value, 0.07f);
+
+    // a save while armed is refused with a reason
+    const auto armed = armWhenHealthy(m_client, 720);
+    ASSERT_TRUE(armed.has_value());
+    ASSERT_EQ(armed->result, proto::CommandResult::Ok);
+    ack = commandAck(m_client, proto::SaveParamsMsg{740});
+    ASSERT_TRUE(ack.has_value());
+    EXPECT_EQ(ack->result, proto::CommandResult::NotAllowedInState);
+
+    // one flipped byte in the file: defaults, and the reason
+    m_fw.stop();
+    m_client.close();
+    {
+        std::FILE* f = std::fopen(store.c_str(), "r+b");
+        ASSERT_NE(f, nullptr);
+        ASSERT_EQ(std::fseek(f, 20, SEEK_SET), 0);
+        const int c = std::fgetc(f);
+        ASSERT_NE(c, EOF);
+        ASSERT_EQ(std::fseek(f, 20, SEEK_SET), 0);
+        std::fputc(c ^ 0x10, f);
+        std::fclose(f);
+    }
+    startFirmware({"--storage", store});
+    id = m_client.handshake(10s);
+    ASSERT_TRUE(id.has_value());
+    EXPECT_EQ(id->paramHash, proto::ParamSet{}.hash());
+    h = paramHash(m_client, 750);
+    ASSERT_TRUE(h.has_value());
+    EXPECT_EQ(h->bootParams, proto::BootParams::BadCrc);
+    EXPECT_FLOAT_EQ(getParam(static_cast<std::uint16_t>(proto::ParamId::Gamma), 751).value, 55.0f);
+    m_fw.stop();
+    std::remove(store.c_str());
+}
+
+TEST_F(FirmwarePty, WithoutAStoreSaveIsAnsweredAndTheBootFlagSaysWhy) {
+    ASSERT_TRUE(m_client.handshake(10s));
+    const auto h = paramHash(m_client, 800);
+    ASSERT_TRUE(h.has_value());
+    // SIL without --storage: no store; QEMU: a RAM store, empty at boot
+    EXPECT_EQ(h->bootParams, kUnderQemu ? proto::BootParams::NoRecord : proto::BootParams::NoStorage);
+    const auto ack = commandAck(m_client, proto::SaveParamsMsg{801});
+    ASSERT_TRUE(ack.has_value());
+    EXPECT_EQ(ack->result, kUnderQemu ? proto::CommandResult::Ok : proto::CommandResult::Unsupported);
 }
 
 } // namespace
