@@ -105,7 +105,6 @@ template <> constexpr std::uint8_t kEnumCount<QpStatus> = kQpStatusCount;
 template <> constexpr std::uint8_t kEnumCount<SupervisorState> = kSupervisorStateCount;
 template <> constexpr std::uint8_t kEnumCount<ParamStatus> = kParamStatusCount;
 template <> constexpr std::uint8_t kEnumCount<CommandResult> = kCommandResultCount;
-template <> constexpr std::uint8_t kEnumCount<FirmwareTarget> = kFirmwareTargetCount;
 template <> constexpr std::uint8_t kEnumCount<BootParams> = kBootParamsCount;
 
 template <typename E> bool enumFromWire(std::uint8_t raw, E& out) {
