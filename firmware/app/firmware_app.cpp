@@ -451,7 +451,8 @@ void FirmwareApp::handleFrame(const protocol::FrameView& f) {
     m_lastRxUs.store(m_hal.micros(), std::memory_order_release);
     m_rxFrames.fetch_add(1U, std::memory_order_acq_rel);
     if (f.id == MsgId::Hello) {
-        m_rxSeq.resync(); // a (new) host session: its numbering starts afresh
+        m_rxSeq.resync();      // a (new) host session: its numbering starts afresh,
+        m_answer.valid = false; // and so may its tokens: no retry spans a handshake
     }
     static_cast<void>(m_rxSeq.update(f.seq)); // a repeated seq is processed, and counted
     if (answerRetry(f)) {

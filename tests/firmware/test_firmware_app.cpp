@@ -602,6 +602,24 @@ TEST_F(App, RetryWithTheSameTokenIsAnsweredAgainWithoutApplyingAgain) {
     EXPECT_EQ(m_out.telemetry.back().paramEpoch, 3U);
 }
 
+TEST_F(App, AHandshakeEndsRetryDetection) {
+    run(5000, true);
+    proto::ParamSetMsg m;
+    m.id = static_cast<std::uint16_t>(proto::ParamId::Gamma);
+    m.token = 1;
+    m.value = 20.0f;
+    ASSERT_TRUE(m_hal.injectMessage(m));
+    run(3000, true);
+    // a new host process: HELLO, then its first request happens to repeat token 1
+    proto::HelloMsg hello;
+    hello.protocolVersion = proto::kProtocolVersion;
+    ASSERT_TRUE(m_hal.injectMessage(hello));
+    ASSERT_TRUE(m_hal.injectMessage(m));
+    run(3000, true);
+    ASSERT_EQ(m_out.paramValues.size(), 2U);
+    EXPECT_EQ(m_out.paramValues[1].paramEpoch, 2U) << "a new session's request is applied";
+}
+
 /// Ticks (counted from the program's COMMAND_ACK.tick) on which alpha_ref is non-zero, and the
 /// last tick with the "reference running" flag.
 struct ReferenceTrace {
