@@ -24,6 +24,21 @@ public:
     EncoderSample encoders{};   ///< value returned by readEncoders()
     /// Transmit capacity [bytes] (<= kTxSize - 1): serialTxSpace() = capacity - queued.
     std::size_t txCapacity = kTxSize - 1;
+    /// resetPlant() answers this (false: no virtual plant, like the Teensy).
+    bool plantResettable = false;
+    /// Parameter store: storageSize() bytes of `storage` (0 = none); it survives a new
+    /// FirmwareApp on the same FakeHal (a reboot). Erased state 0xFF.
+    static constexpr std::size_t kStorageCapacity = 512;
+    std::size_t storageBytes = kStorageCapacity;
+    std::uint8_t storage[kStorageCapacity] = {};
+    bool storageFails = false; ///< every storage access fails
+    std::uint32_t storageWrites = 0;
+
+    FakeHal() {
+        for (std::uint8_t& b : storage) {
+            b = 0xFF;
+        }
+    }
 
     // --- observations --------------------------------------------------------------------------
     float lastDuty = -2.0f;       ///< last writeMotor() argument (-2: never written)
@@ -31,6 +46,8 @@ public:
     std::uint32_t watchdogKicks = 0;
     int criticalDepth = 0;
     int maxCriticalDepth = 0;
+    std::uint32_t plantResets = 0;       ///< successful resetPlant() calls
+    int criticalDepthAtPlantReset = -1;  ///< criticalDepth seen by the last resetPlant()
 
     /// Queue a host frame (encoded with the next host sequence number) for serialRead().
     template <typename Msg> bool injectMessage(const Msg& m) {
@@ -49,6 +66,9 @@ public:
         return injectBytes(frame, len);
     }
     bool injectBytes(const std::uint8_t* data, std::size_t n) { return m_rx.pushAll(data, n); }
+    /// Host sequence number the next injected message gets (for hand-built frames).
+    [[nodiscard]] std::uint16_t nextHostSeq() const { return m_hostSeq.peek(); }
+    void consumeHostSeq() { m_hostSeq.advance(); }
 
     /// Decode everything transmitted so far, calling onFrame(const FrameView&) per frame.
     template <typename Callback> void drainTx(Callback&& onFrame) {
@@ -100,6 +120,35 @@ public:
         return 0;
     }
     void exitCritical(std::uint32_t /*state*/) override { --criticalDepth; }
+    [[nodiscard]] std::size_t storageSize() const override { return storageBytes; }
+    [[nodiscard]] bool storageRead(std::size_t offset, void* dst, std::size_t n) override {
+        if (storageFails || offset > storageBytes || n > storageBytes - offset) {
+            return false;
+        }
+        auto* d = static_cast<std::uint8_t*>(dst);
+        for (std::size_t i = 0; i < n; ++i) {
+            d[i] = storage[offset + i];
+        }
+        return true;
+    }
+    [[nodiscard]] bool storageWrite(std::size_t offset, const void* src, std::size_t n) override {
+        if (storageFails || offset > storageBytes || n > storageBytes - offset) {
+            return false;
+        }
+        const auto* s = static_cast<const std::uint8_t*>(src);
+        for (std::size_t i = 0; i < n; ++i) {
+            storage[offset + i] = s[i];
+        }
+        ++storageWrites;
+        return true;
+    }
+    [[nodiscard]] bool resetPlant() override {
+        criticalDepthAtPlantReset = criticalDepth;
+        if (plantResettable) {
+            ++plantResets;
+        }
+        return plantResettable;
+    }
 
 private:
     ByteRing<kRxSize> m_rx;

@@ -41,6 +41,53 @@ std::uint32_t QemuHal::micros() const {
     return base + (load - val) / kTicksPerUs;
 }
 
+EncoderSample QemuHal::readEncoders() {
+    if (m_stallForUs != 0U && static_cast<std::int32_t>(micros() - m_stallAtUs) >= 0) {
+        // Count SysTick down-counts directly: inside the handler micros() cannot see more than
+        // one pending period.
+        auto& st = cm::sysTick();
+        const std::uint32_t period = st.load + 1U;
+        const std::uint32_t target = m_stallForUs * kTicksPerUs;
+        std::uint32_t elapsed = 0;
+        std::uint32_t prev = st.value;
+        while (elapsed < target) {
+            const std::uint32_t cur = st.value;
+            elapsed += prev >= cur ? prev - cur : prev + period - cur;
+            prev = cur;
+        }
+        m_stallForUs = 0;
+    }
+    return m_rig.sample();
+}
+
+bool QemuHal::storageRead(std::size_t offset, void* dst, std::size_t n) {
+    if (offset > kStorageSize || n > kStorageSize - offset) {
+        return false;
+    }
+    auto* d = static_cast<std::uint8_t*>(dst);
+    for (std::size_t i = 0; i < n; ++i) {
+        d[i] = m_storageErased ? m_storage[offset + i] : std::uint8_t{0xFF};
+    }
+    return true;
+}
+
+bool QemuHal::storageWrite(std::size_t offset, const void* src, std::size_t n) {
+    if (offset > kStorageSize || n > kStorageSize - offset) {
+        return false;
+    }
+    if (!m_storageErased) { // first write: the store starts erased
+        for (std::uint8_t& b : m_storage) {
+            b = 0xFF;
+        }
+        m_storageErased = true;
+    }
+    const auto* s = static_cast<const std::uint8_t*>(src);
+    for (std::size_t i = 0; i < n; ++i) {
+        m_storage[offset + i] = s[i];
+    }
+    return true;
+}
+
 std::uint32_t QemuHal::sinceKickUs() const {
     const std::uint32_t primask = cm::disableIrq();
     const std::uint32_t d = micros() - m_lastKickUs;
