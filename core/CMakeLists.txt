@@ -30,7 +30,7 @@ function(rwp_core_component name)
 endfunction()
 
 rwp_core_component(model)
-rwp_core_component(design DEPS rwp_core_model)
+rwp_core_component(design DEPS rwp_core_model rwp_core_control)
 rwp_core_component(control DEPS rwp_core_model)
 rwp_core_component(protocol DEPS rwp_core_control)
 rwp_core_component(sim DEPS rwp_core_control rwp_core_design)

@@ -142,20 +142,24 @@ int cmdMontecarlo(const Args& args) {
     std::size_t worst = 0;
     long long fallbacks = 0;
     std::vector<double> maxAlpha(n);
+    std::vector<double> meanDu(n);
     for (std::size_t i = 0; i < n; ++i) {
         const rwp::sim::Metrics& m = results[i].metrics;
         safe += m.safe() ? 1U : 0U;
         fallbacks += m.fallbacks;
         maxAlpha[i] = m.maxAbsAlpha;
+        meanDu[i] = m.meanAbsDu;
         if (m.margin() < results[worst].metrics.margin()) {
             worst = i;
         }
     }
     std::sort(maxAlpha.begin(), maxAlpha.end());
-    auto quantile = [&](double q) {
+    std::sort(meanDu.begin(), meanDu.end());
+    auto quantileOf = [&](const std::vector<double>& v, double q) {
         const auto idx = static_cast<std::size_t>(q * static_cast<double>(n - 1) + 0.5);
-        return maxAlpha[std::min(idx, n - 1)];
+        return v[std::min(idx, n - 1)];
     };
+    auto quantile = [&](double q) { return quantileOf(maxAlpha, q); };
     const double safeFraction = static_cast<double>(safe) / static_cast<double>(n);
     const rwp::sim::Metrics& wm = results[worst].metrics;
 
@@ -174,6 +178,8 @@ int cmdMontecarlo(const Args& args) {
         w.key("max_abs_alpha_p50").value(quantile(0.5));
         w.key("max_abs_alpha_p95").value(quantile(0.95));
         w.key("max_abs_alpha_max").value(maxAlpha.back());
+        w.key("mean_abs_du_p50").value(quantileOf(meanDu, 0.5));
+        w.key("mean_abs_du_p95").value(quantileOf(meanDu, 0.95));
         w.key("fallbacks").value(fallbacks);
         w.key("wall_s").value(wall);
         w.endObject();
@@ -187,6 +193,8 @@ int cmdMontecarlo(const Args& args) {
         std::printf("  worst margin         %.6g rad (run %zu: max |alpha| %.6g, alpha0 %.4g)\n",
                     wm.margin(), worst, wm.maxAbsAlpha, results[worst].alpha0);
         std::printf("  max |alpha| p50/p95  %.6g / %.6g rad\n", quantile(0.5), quantile(0.95));
+        std::printf("  mean |du| p50/p95    %.6g / %.6g duty\n", quantileOf(meanDu, 0.5),
+                    quantileOf(meanDu, 0.95));
         std::printf("  QP fallbacks         %lld\n", fallbacks);
     }
     return 0;

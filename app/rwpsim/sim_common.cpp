@@ -129,6 +129,7 @@ void writeMetrics(JsonWriter& w, const rwp::sim::Metrics& m) {
     w.key("safety_violations").value(m.safetyViolations);
     w.key("min_barrier").value(m.minBarrier);
     w.key("max_abs_u").value(m.maxAbsU);
+    w.key("mean_abs_du").value(m.meanAbsDu);
     w.key("final_alpha").value(m.finalAlpha);
     w.key("qp_active_fraction").value(m.qpActiveFraction);
     w.key("max_qp_iterations").value(static_cast<long long>(m.maxQpIterations));
@@ -155,6 +156,7 @@ std::string formatMetrics(const rwp::sim::Metrics& m) {
        << " samples\n"
        << "  min barrier                 " << fmt(m.minBarrier) << "\n"
        << "  max |u|                     " << fmt(m.maxAbsU) << "\n"
+       << "  mean |u_k - u_k-1|          " << fmt(m.meanAbsDu) << "\n"
        << "  final alpha                 " << fmt(m.finalAlpha) << " rad\n"
        << "  QP active fraction          " << fmt(m.qpActiveFraction) << "\n"
        << "  max QP iterations           " << m.maxQpIterations << "\n"

@@ -46,6 +46,16 @@ template <typename S> struct FilterConfig {
     int maxIterations = 50;              ///< Hildreth sweeps, >= 1
     S tolerance = static_cast<S>(1e-6);  ///< Hildreth tolerance [duty], > 0
 
+    /// Measurement-robust barrier (beyond the paper, docs/model.md "Beyond the paper"): the
+    /// barrier row of eq. (32) / eq. (37) is tightened by a margin that bounds the effect of the
+    /// state-estimation error e = x - x_hat, modelled as e = bias + e_s with |bias| <= estBias
+    /// (componentwise direction, either sign) and e_s inside the robustK-sigma ellipsoid of
+    /// estCov. The margin terms are precomputed by SafetyController::configure().
+    bool robust = false;
+    S robustK = S(3);                   ///< sigmas of the stochastic part, >= 0
+    Mat3<S> estCov = Mat3<S>::Zero();   ///< covariance of e_s (reduced state), symmetric PSD
+    Vec3<S> estBias = Vec3<S>::Zero();  ///< worst deterministic error vector (e.g. half a count)
+
     /// Name of the first invalid field, or nullptr when the configuration is valid.
     [[nodiscard]] const char* firstInvalidField() const {
         if (!(gamma > S(0)) || !isFinite(gamma)) return "gamma";
@@ -60,6 +70,10 @@ template <typename S> struct FilterConfig {
         if (!allFinite(G) || !allFinite(H)) return "G";
         if (maxIterations < 1) return "max_iterations";
         if (!(tolerance > S(0)) || !isFinite(tolerance)) return "tolerance";
+        if (!(robustK >= S(0)) || !isFinite(robustK)) return "robust_k";
+        if (!allFinite(estCov) || !(estCov(0, 0) >= S(0)) || !(estCov(1, 1) >= S(0)) ||
+            !(estCov(2, 2) >= S(0))) return "est_cov";
+        if (!allFinite(estBias)) return "est_bias";
         return nullptr;
     }
 };
@@ -87,10 +101,14 @@ template <typename S> struct FilterResult {
 template <typename S> class SafetyController {
 public:
     SafetyController() = default;
-    explicit SafetyController(const FilterConfig<S>& cfg) : m_cfg(cfg) {}
+    explicit SafetyController(const FilterConfig<S>& cfg) : m_cfg(cfg) { prepareRobust(); }
 
-    /// Replace the whole configuration (apply at a tick boundary).
-    void configure(const FilterConfig<S>& cfg) { m_cfg = cfg; }
+    /// Replace the whole configuration (apply at a tick boundary). With cfg.robust this also
+    /// precomputes the margin terms (a few hundred flops, no allocation).
+    void configure(const FilterConfig<S>& cfg) {
+        m_cfg = cfg;
+        prepareRobust();
+    }
     /// Switch the barrier constraint on or off (e.g. at cbf_start_s).
     void setCbfEnabled(bool on) { m_cfg.cbfEnabled = on; }
     [[nodiscard]] const FilterConfig<S>& config() const { return m_cfg; }
@@ -177,8 +195,28 @@ public:
         const S lgh = g0 * m_cfg.B(0) + g1 * m_cfg.B(1);                       // L_g h, g = B
         row.a = -lgh;                        // eq. (19)
         row.b = lfh + m_cfg.gamma * row.barrier;
+        if (m_cfg.robust) {
+            row.b -= continuousMargin(x);
+        }
         return row;
     }
+
+    /// Margin subtracted from b_cbf of eq. (32) in robust mode (docs/model.md, "Beyond the
+    /// paper"): k sqrt(x'Wx) + |v'x| + m0, with W = 4 N Sigma N, v = 2 N bias, and m0 the
+    /// input-gain and quadratic terms. 0 when not robust.
+    [[nodiscard]] S continuousMargin(const Vec3<S>& x) const {
+        if (!m_cfg.robust) {
+            return S(0);
+        }
+        const S q = x.dot(m_rob.W * x);
+        const S vx = m_rob.v.dot(x);
+        return m_cfg.robustK * std::sqrt(q > S(0) ? q : S(0)) + (vx >= S(0) ? vx : -vx) +
+               m_rob.m0c;
+    }
+
+    /// Margin subtracted from the right-hand side of the eq. (37) row in robust mode (a
+    /// constant: the discrete row is linear in x). 0 when not robust.
+    [[nodiscard]] S discreteMargin() const { return m_cfg.robust ? m_rob.m0d : S(0); }
 
     /// Discrete CBF of eq. (37) and its QP row derived from eq. (27) with (38):
     /// B_{k+1}(x,u) - B_k + gamma_d B_k >= 0,  B_{k+1} = alpha_max - s (G_1 x + H_1 u),
@@ -191,6 +229,9 @@ public:
         const S alphaFree = m_cfg.G.row(0).dot(x); // alpha_{k+1} with u_k = 0
         row.a = s * m_cfg.H(0);
         row.b = m_cfg.alphaMax - s * alphaFree - (S(1) - m_cfg.gammaD) * row.barrier;
+        if (m_cfg.robust) {
+            row.b -= m_rob.m0d;
+        }
         return row;
     }
 
@@ -208,6 +249,79 @@ public:
     }
 
 private:
+    /// Precomputed robust-margin terms (see continuousMargin(), discreteMargin()).
+    struct RobustTerms {
+        Mat3<S> W = Mat3<S>::Zero();
+        Vec3<S> v = Vec3<S>::Zero();
+        S m0c = S(0);
+        S m0d = S(0);
+    };
+
+    static S absS(S v) { return v >= S(0) ? v : -v; }
+    static S sqrtPos(S v) { return v > S(0) ? std::sqrt(v) : S(0); }
+
+    /// Continuous row: Psi(x, u) = a(x) + b(x) u with a = gamma c1 am^2 + x'N x (quadratic) and
+    /// b = gb'x (linear), N = -c1 (D A + A'D) - gamma c1 D, gb = -2 c1 D B, D = diag(1, c2, 0).
+    /// Psi(x_hat + e, u) - Psi(x_hat, u) = (2 N x_hat + u gb)'e + e'N e exactly, bounded by
+    ///   k sqrt(x_hat' 4NSN x_hat) + |2 bias'N x_hat|                     (state-dependent)
+    /// + uMax (k sqrt(gb'S gb) + |gb'bias|)                               (input term, |u|<=uMax)
+    /// + |bias'N bias| + 2 k sqrt(bias'N S N bias) + k^2 ||L'N L||_F       (quadratic term)
+    /// with S = L L' (Cholesky; ||L'N L||_F >= the spectral radius of S^1/2 N S^1/2, the largest
+    /// |e_s'N e_s| on the unit ellipsoid).
+    /// Discrete row: exact linear dependence on e through v = G_1' - (1 - gamma_d) e_1:
+    ///   k sqrt(v'S v) + |v'bias|.
+    void prepareRobust() {
+        m_rob = RobustTerms{};
+        if (!m_cfg.robust) {
+            return;
+        }
+        const FilterConfig<S>& c = m_cfg;
+        const Mat3<S>& Sg = c.estCov;
+        const Vec3<S>& bi = c.estBias;
+        const S k = c.robustK;
+        Mat3<S> D = Mat3<S>::Zero();
+        D(0, 0) = S(1);
+        D(1, 1) = c.c2;
+        const Mat3<S> N = -c.c1 * (D * c.A + c.A.transpose() * D) - c.gamma * c.c1 * D;
+        const Vec3<S> gb = S(-2) * c.c1 * (D * c.B);
+        const Mat3<S> NS = N * Sg;
+        m_rob.W = S(4) * NS * N.transpose();
+        m_rob.W = S(0.5) * (m_rob.W + m_rob.W.transpose());
+        m_rob.v = S(2) * (N * bi);
+        const Vec3<S> Nb = N * bi;
+        const Mat3<S> Lc = cholesky3(Sg);
+        const Mat3<S> LNL = Lc.transpose() * N * Lc;
+        m_rob.m0c = c.uMax * (k * sqrtPos(gb.dot(Sg * gb)) + absS(gb.dot(bi))) +
+                    absS(bi.dot(Nb)) + S(2) * k * sqrtPos(Nb.dot(Sg * Nb)) + k * k * LNL.norm();
+        Vec3<S> v = c.G.row(0).transpose();
+        v(0) -= (S(1) - c.gammaD);
+        m_rob.m0d = k * sqrtPos(v.dot(Sg * v)) + absS(v.dot(bi));
+    }
+
+    /// Lower-triangular L with L L' = M (symmetric PSD, 3x3). A pivot that is not positive (a
+    /// semi-definite M, e.g. an exact velocity) gives a zero column; still L L' = M there.
+    static Mat3<S> cholesky3(const Mat3<S>& M) {
+        Mat3<S> L = Mat3<S>::Zero();
+        for (int j = 0; j < 3; ++j) {
+            S d = M(j, j);
+            for (int p = 0; p < j; ++p) {
+                d -= L(j, p) * L(j, p);
+            }
+            if (!(d > S(0))) {
+                continue;
+            }
+            L(j, j) = std::sqrt(d);
+            for (int i = j + 1; i < 3; ++i) {
+                S v = M(i, j);
+                for (int p = 0; p < j; ++p) {
+                    v -= L(i, p) * L(j, p);
+                }
+                L(i, j) = v / L(j, j);
+            }
+        }
+        return L;
+    }
+
     [[nodiscard]] S fallbackInput(S aCbf, S uNom) const {
         if (aCbf > S(0)) {
             return -m_cfg.uMax;
@@ -233,6 +347,7 @@ private:
     }
 
     FilterConfig<S> m_cfg{};
+    RobustTerms m_rob{};
 };
 
 } // namespace rwp::control

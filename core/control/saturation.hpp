@@ -21,6 +21,21 @@ template <typename S> [[nodiscard]] inline S saturate(S u, S uMax) {
     return u;
 }
 
+/// Dead zone with the Simulink "Dead Zone" block convention, zone [-dz, dz]:
+/// y = 0 for |u| <= dz, y = u - dz for u > dz, y = u + dz for u < -dz; dz <= 0 disables it.
+template <typename S> [[nodiscard]] inline S deadZone(S u, S dz) {
+    if (!(dz > S(0))) {
+        return u;
+    }
+    if (u > dz) {
+        return u - dz;
+    }
+    if (u < -dz) {
+        return u + dz;
+    }
+    return S(0);
+}
+
 /// Sign with sign(0) = 0.
 template <typename S> [[nodiscard]] constexpr S signum(S v) {
     return v > S(0) ? S(1) : (v < S(0) ? S(-1) : S(0));

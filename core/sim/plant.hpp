@@ -6,6 +6,7 @@
 /// plant and the QEMU firmware's virtual plant compile this same file. Plant arithmetic is double
 /// (the plant is the "truth"; it is not the controller's scalar).
 
+#include "core/control/saturation.hpp"
 #include "core/model/plant.hpp"
 
 #include <cmath>
@@ -76,18 +77,7 @@ private:
 /// y = 0 for |u| <= dz, y = u - dz for u > dz, y = u + dz for u < -dz.
 /// @param u commanded duty [-1..1]
 /// @param dz dead-zone half-width [duty] (0.13 identified in Section V); dz <= 0 disables it
-[[nodiscard]] inline double deadZone(double u, double dz) {
-    if (!(dz > 0.0)) {
-        return u;
-    }
-    if (u > dz) {
-        return u - dz;
-    }
-    if (u < -dz) {
-        return u + dz;
-    }
-    return 0.0;
-}
+[[nodiscard]] inline double deadZone(double u, double dz) { return control::deadZone(u, dz); }
 
 /// Actuator: the controller's command is saturated to |u| <= uMax and then passes the dead
 /// zone. (The order does not matter when the controller already bounds |u| <= uMax, which the

@@ -42,7 +42,15 @@ const char* toString(SensorModel m) {
 }
 
 const char* toString(VelocitySource v) {
-    return v == VelocitySource::Exact ? "exact" : "backward_euler";
+    switch (v) {
+    case VelocitySource::Exact:
+        return "exact";
+    case VelocitySource::Kalman:
+        return "kalman";
+    case VelocitySource::BackwardEuler:
+        break;
+    }
+    return "backward_euler";
 }
 
 const char* toString(GainSource g) { return g == GainSource::Designed ? "designed" : "paper"; }
@@ -266,6 +274,13 @@ const std::vector<Option>& options() {
         {"cbf.alpha_max", RWP_NUM(alphaMax)},
         {"cbf.gamma_d", RWP_NUM(gammaD)},
         {"cbf.start_s", RWP_NUM(cbfStartS)},
+        {"cbf.robust",
+         [](Scenario& s, const std::string& k, const OptValue& v) { s.cbfRobust = toBool(k, v); }},
+        {"cbf.robust_k", RWP_NUM(robustSigmas)},
+        {"kalman.input_noise_std", RWP_NUM(kalmanInputNoiseStd)},
+        {"kalman.accel_noise", RWP_NUM(kalmanAccelNoise)},
+        {"kalman.dead_zone",
+         [](Scenario& s, const std::string& k, const OptValue& v) { s.kalmanDeadZone = toBool(k, v); }},
         {"u_max", RWP_NUM(uMax)},
         {"qp.max_iterations",
          [](Scenario& s, const std::string& k, const OptValue& v) {
@@ -320,7 +335,8 @@ const std::vector<Option>& options() {
          [](Scenario& s, const std::string& k, const OptValue& v) {
              s.velocity = toEnum<VelocitySource>(k, v,
                                                  {{"backward_euler", VelocitySource::BackwardEuler},
-                                                  {"exact", VelocitySource::Exact}});
+                                                  {"exact", VelocitySource::Exact},
+                                                  {"kalman", VelocitySource::Kalman}});
          }},
         {"sensors.noise_hold_s", RWP_NUM(noiseHoldS)},
         {"actuator.dead_zone", RWP_NUM(deadZone)},
@@ -425,6 +441,15 @@ void validate(const Scenario& s) {
     }
     positive("u_max", s.uMax);
     positive("qp.tolerance", s.tolerance);
+    if (!(s.robustSigmas >= 0.0) || !std::isfinite(s.robustSigmas)) {
+        bad("cbf.robust_k", "must be finite and >= 0");
+    }
+    if (!(s.kalmanInputNoiseStd >= 0.0) || !std::isfinite(s.kalmanInputNoiseStd)) {
+        bad("kalman.input_noise_std", "must be finite and >= 0");
+    }
+    if (!(s.kalmanAccelNoise >= 0.0) || !std::isfinite(s.kalmanAccelNoise)) {
+        bad("kalman.accel_noise", "must be finite and >= 0");
+    }
     if (s.maxIterations < 1) {
         bad("qp.max_iterations", "must be >= 1");
     }

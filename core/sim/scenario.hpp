@@ -5,6 +5,7 @@
 /// a file).
 
 #include "core/control/types.hpp"
+#include "core/design/estimator_design.hpp"
 #include "core/model/plant.hpp"
 #include "core/sim/plant.hpp"
 
@@ -39,7 +40,9 @@ struct PeriodicSpec {
 };
 
 enum class GainSource : std::uint8_t { Paper, Designed };
-enum class VelocitySource : std::uint8_t { BackwardEuler, Exact };
+/// How the controller gets the velocities: backward Euler (Section V), the true state (alpha
+/// still from the encoder), or the steady-state Kalman filter of core/control/kalman.hpp.
+enum class VelocitySource : std::uint8_t { BackwardEuler, Exact, Kalman };
 enum class ReferenceKind : std::uint8_t { None, Pulses, Periodic };
 
 /// Everything one simulation run needs. Defaults are the common settings of the paper's
@@ -66,6 +69,17 @@ struct Scenario {
     double cbfStartS = 0.5;  ///< barrier constraint switched on at this time [s]
     int maxIterations = 50;
     double tolerance = 1e-6;
+    /// Measurement-robust barrier (docs/model.md, "Beyond the paper"): tighten eq. (32) / (37)
+    /// by a margin from the velocity estimator's error model.
+    bool cbfRobust = false;
+    double robustSigmas = design::kDefaultRobustSigmas; ///< cbf.robust_k
+
+    /// Kalman filter process noise (core/design/estimator_design.hpp).
+    double kalmanInputNoiseStd = design::kDefaultInputNoiseStd; ///< kalman.input_noise_std [duty]
+    /// kalman.dead_zone: the filter's prediction models the actuator dead zone
+    /// (actuator.dead_zone, the identified value; the Monte Carlo does not vary it).
+    bool kalmanDeadZone = true;
+    double kalmanAccelNoise = design::kDefaultAccelNoise; ///< kalman.accel_noise [rad/s^2/sqrt(Hz)]
 
     /// Initial full state [alpha, alpha_dot, theta, theta_dot].
     model::FullState x0 = (model::FullState() << 0.069, 0.0, 0.0, 0.0).finished();

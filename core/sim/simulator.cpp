@@ -1,6 +1,7 @@
 #include "core/sim/simulator.hpp"
 
 #include "core/control/estimator.hpp"
+#include "core/control/kalman.hpp"
 #include "core/control/reference.hpp"
 #include "core/design/pendulum_design.hpp"
 #include "core/model/paper.hpp"
@@ -12,6 +13,21 @@ namespace rwp::sim {
 namespace {
 using Real = rwp::Real;
 } // namespace
+
+design::KalmanDesign buildKalmanDesign(const Scenario& s) {
+    const model::LinearModel lin = model::linearize(s.modelPlant); // eq. (9)
+    design::KalmanDesignInputs in;
+    in.A = lin.A;
+    in.B = lin.B;
+    in.Ts = s.controllerPeriodS;
+    in.pendulumCountsPerRev = s.pendulumCountsPerRev;
+    in.wheelCountsPerRev = s.wheelCountsPerRev;
+    in.inputNoiseStd = s.kalmanInputNoiseStd;
+    in.accelNoise = s.kalmanAccelNoise;
+    in.uMax = s.uMax;
+    in.deadZone = s.kalmanDeadZone ? s.deadZone : 0.0;
+    return design::designKalman(in);
+}
 
 control::FilterConfig<double> buildFilterConfig(const Scenario& s) {
     design::PendulumDesignInputs in;
@@ -48,6 +64,36 @@ control::FilterConfig<double> buildFilterConfig(const Scenario& s) {
     }
     c.maxIterations = s.maxIterations;
     c.tolerance = s.tolerance;
+    c.robust = s.cbfRobust;
+    c.robustK = s.robustSigmas;
+    // The error model of the estimator in use (what the robust margin bounds).
+    switch (s.velocity) {
+    case VelocitySource::Kalman: {
+        const design::KalmanDesign kd = buildKalmanDesign(s);
+        c.estCov = kd.errorCov;
+        c.estBias = kd.errorBias;
+        break;
+    }
+    case VelocitySource::BackwardEuler:
+        design::backwardEulerErrorModel(s.controllerPeriodS, s.pendulumCountsPerRev,
+                                        s.wheelCountsPerRev, c.estCov, c.estBias);
+        break;
+    case VelocitySource::Exact: {
+        // only alpha comes from the encoder
+        Eigen::Matrix3d cov;
+        Eigen::Vector3d bias;
+        design::backwardEulerErrorModel(s.controllerPeriodS, s.pendulumCountsPerRev,
+                                        s.wheelCountsPerRev, cov, bias);
+        c.estCov.setZero();
+        c.estCov(0, 0) = cov(0, 0);
+        c.estBias = bias;
+        break;
+    }
+    }
+    if (s.sensor == SensorModel::Exact) {
+        c.estCov.setZero();
+        c.estBias.setZero();
+    }
     if (const char* bad = c.firstInvalidField()) {
         throw ScenarioError(std::string("filter configuration: invalid ") + bad);
     }
@@ -78,6 +124,10 @@ RunResult simulate(const Scenario& s, const control::FilterConfig<double>& cfg,
     control::SafetyController<Real> ctrl(castConfig<Real>(cfg));
     const control::SafetyController<double> truth(cfg);
     control::BackwardEulerEstimator<Real> est(static_cast<Real>(Ts));
+    control::KalmanEstimator<Real> kf;
+    if (s.velocity == VelocitySource::Kalman) {
+        kf.setGains(buildKalmanDesign(s).gains().cast<Real>());
+    }
 
     control::Reference<Real> ref;
     if (s.referenceKind == ReferenceKind::Pulses) {
@@ -109,6 +159,8 @@ RunResult simulate(const Scenario& s, const control::FilterConfig<double>& cfg,
 
     long long stepsAfterStart = 0;
     long long activeAfterStart = 0;
+    double sumAbsDu = 0.0;
+    double uPrev = 0.0;
     Sample smp;
     smp.mode = s.mode;
 
@@ -146,6 +198,8 @@ RunResult simulate(const Scenario& s, const control::FilterConfig<double>& cfg,
         control::Vec3<Real> xhat;
         if (s.velocity == VelocitySource::BackwardEuler) {
             xhat = est.update(static_cast<Real>(alphaMeas), static_cast<Real>(thetaMeas));
+        } else if (s.velocity == VelocitySource::Kalman) {
+            xhat = kf.update(static_cast<Real>(alphaMeas), static_cast<Real>(thetaMeas));
         } else {
             xhat << static_cast<Real>(alphaMeas), static_cast<Real>(x(1)), static_cast<Real>(x(3));
         }
@@ -157,18 +211,21 @@ RunResult simulate(const Scenario& s, const control::FilterConfig<double>& cfg,
         const control::FilterResult<Real> r = ctrl.step(xhat, aref);
 
         const double u = static_cast<double>(r.u);
+        kf.setAppliedInput(r.u);
         m.maxAbsU = std::fabs(u) > m.maxAbsU ? std::fabs(u) : m.maxAbsU;
         m.maxQpIterations = r.iterations > m.maxQpIterations ? r.iterations : m.maxQpIterations;
         if (r.fallback) {
             ++m.fallbacks;
         }
         if (tk >= s.cbfStartS) {
+            sumAbsDu += std::fabs(u - uPrev);
             ++stepsAfterStart;
             if (r.active) {
                 ++activeAfterStart;
             }
         }
         ++m.steps;
+        uPrev = u;
 
         smp.alphaHat = static_cast<double>(xhat(0));
         smp.alphaDotHat = static_cast<double>(xhat(1));
@@ -195,6 +252,7 @@ RunResult simulate(const Scenario& s, const control::FilterConfig<double>& cfg,
     m.qpActiveFraction = stepsAfterStart > 0 ? static_cast<double>(activeAfterStart) /
                                                    static_cast<double>(stepsAfterStart)
                                              : 0.0;
+    m.meanAbsDu = stepsAfterStart > 0 ? sumAbsDu / static_cast<double>(stepsAfterStart) : 0.0;
     if (m.minBarrier == HUGE_VAL) {
         m.minBarrier = 0.0;
     }

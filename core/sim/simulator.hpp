@@ -6,7 +6,8 @@
 /// Loop, per controller period Ts (k = 0 .. N-1, N = round(duration / Ts)):
 ///   1. read the encoders (sensor model; pendulum then wheel, one random draw each in
 ///      uniform_noise mode, redrawn every sensors.noise_hold_s or every sample) at t_k = k Ts;
-///   2. state estimate: backward-Euler velocities (Section V) or the exact state;
+///   2. state estimate: backward-Euler velocities (Section V), the exact state, or the
+///      steady-state Kalman filter (predicting with the previous tick's saturated command);
 ///   3. the barrier constraint is enabled iff t_k >= cbf.start_s;
 ///   4. result = SafetyController::step(x_hat, alpha_ref(t_k));
 ///   5. the command is held (ZOH) for Ts; the actuator saturates it and applies the dead zone;
@@ -53,6 +54,7 @@ struct Metrics {
     long long safetyViolations = 0; ///< samples with |alpha| > alpha_max after start
     double minBarrier = 0.0;       ///< min barrier of the true state after start
     double maxAbsU = 0.0;          ///< max |u| over the run [duty]
+    double meanAbsDu = 0.0;        ///< mean |u_k - u_{k-1}| over the controller ticks after start [duty]
     double finalAlpha = 0.0;       ///< alpha at the end [rad]
     double qpActiveFraction = 0.0; ///< controller steps with the barrier active / steps after start
     int maxQpIterations = 0;       ///< over the run
@@ -81,6 +83,10 @@ struct RunOptions {
 /// Throws design::DesignError or ScenarioError.
 [[nodiscard]] control::FilterConfig<double> buildFilterConfig(const Scenario& s);
 
+/// The Kalman filter design the scenario implies (modelPlant linearized, the scenario's encoder
+/// resolutions and kalman.* noise, at the controller period). Throws design::DesignError.
+[[nodiscard]] design::KalmanDesign buildKalmanDesign(const Scenario& s);
+
 /// Cast a configuration to another scalar.
 template <typename T> [[nodiscard]] control::FilterConfig<T> castConfig(const control::FilterConfig<double>& c) {
     control::FilterConfig<T> o;
@@ -103,6 +109,10 @@ template <typename T> [[nodiscard]] control::FilterConfig<T> castConfig(const co
     o.H = c.H.cast<T>();
     o.maxIterations = c.maxIterations;
     o.tolerance = static_cast<T>(c.tolerance);
+    o.robust = c.robust;
+    o.robustK = static_cast<T>(c.robustK);
+    o.estCov = c.estCov.cast<T>();
+    o.estBias = c.estBias.cast<T>();
     return o;
 }
 
