@@ -2,11 +2,13 @@
 
 #include "app/rwpsim/cli.hpp"
 #include "app/rwpsim/commands.hpp"
+#include "core/design/estimator_design.hpp"
 #include "core/design/pendulum_design.hpp"
 
 #include <Eigen/Eigenvalues>
 
 #include <cstdio>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -21,7 +23,19 @@ Prints the continuous model A, B of eq. (9)/(28), the LQR gain K designed from Q
 K printed in the paper (eq. 30), the ZOH model G, H at Ts (eq. 33) and the DLQR gain K_d (eq. 35).
 
 options:
-  --json              print exactly one JSON object {A, B, K, K_paper, G, H, Kd, Kd_paper, Ts}
+Also the steady-state Kalman filter at Ts (core/design/estimator_design.hpp): Phi, Gamma, the gain
+L, and the error model of the robust barrier (posterior covariance and half-count bias).
+
+options:
+  --json              print exactly one JSON object {A, B, K, K_paper, G, H, Kd, Kd_paper, Ts,
+                      kalman_Phi, kalman_Gamma, kalman_L, kalman_error_cov, kalman_error_bias}
+  --write-kalman-defaults FILE
+                      write core/control/kalman_defaults.hpp (the firmware's default filter for
+                      1 ms and 20 ms, nominal plant) to FILE and exit
+  --input-noise-density q
+                      Kalman input-disturbance PSD [duty^2 s], >= 0        default 1e-5
+  --accel-noise s     Kalman acceleration random walk [rad/s^2/sqrt(Hz)]  default 0.1
+  --dead-zone d       dead zone the Kalman prediction models [duty]       default 0.13
   --Q a,b,c           diagonal of Q (or 9 values, row-major)        default 4.5837,3.2058,0.0071
   --R r               input weight, > 0                             default 30
   --Qd a,b,c          diagonal of Q_d (or 9 values)                  default 0.0057,0.0040,0.0001
@@ -72,6 +86,8 @@ void printMatrix(std::ostream& os, const char* name, const Eigen::MatrixXd& M) {
 
 int cmdDesign(const Args& args) {
     rwp::design::PendulumDesignInputs in;
+    rwp::design::KalmanDesignInputs kin;
+    kin.deadZone = rwp::model::paper::kDeadZone;
     bool json = false;
     for (std::size_t i = 0; i < args.size(); ++i) {
         const std::string& opt = args[i];
@@ -91,7 +107,22 @@ int cmdDesign(const Args& args) {
         }
         const std::string& val = args[++i];
         const std::string name = opt.substr(2);
-        if (name == "Q") {
+        if (name == "write-kalman-defaults") {
+            std::ofstream out(val, std::ios::binary);
+            out << rwp::design::kalmanDefaultsHeader();
+            if (!out) {
+                throw UsageError("option " + opt + ": cannot write " + val);
+            }
+            return 0;
+        }
+        if (name == "input-noise-density" || name == "accel-noise" || name == "dead-zone") {
+            const double v = parseNumber(opt, val);
+            if (!(v >= 0.0)) {
+                throw UsageError("option " + opt + ": must be >= 0, got " + val);
+            }
+            (name == "input-noise-density" ? kin.inputNoiseDensity
+                                   : name == "accel-noise" ? kin.accelNoise : kin.deadZone) = v;
+        } else if (name == "Q") {
             in.Q = parseWeight(opt, val);
         } else if (name == "Qd") {
             in.Qd = parseWeight(opt, val);
@@ -114,6 +145,10 @@ int cmdDesign(const Args& args) {
     }
 
     const rwp::design::PendulumDesign d = rwp::design::designPendulum(in);
+    kin.A = d.A;
+    kin.B = d.B;
+    kin.Ts = d.Ts;
+    const rwp::design::KalmanDesign kd = rwp::design::designKalman(kin);
     const Eigen::RowVector3d Kp = rwp::design::paperK();
     const Eigen::RowVector3d Kdp = rwp::design::paperKd();
 
@@ -129,6 +164,11 @@ int cmdDesign(const Args& args) {
         w.key("Kd").matrix(d.Kd);
         w.key("Kd_paper").matrix(Kdp);
         w.key("Ts").value(d.Ts);
+        w.key("kalman_Phi").matrix(kd.Phi);
+        w.key("kalman_Gamma").matrix(kd.Gamma);
+        w.key("kalman_L").matrix(kd.L);
+        w.key("kalman_error_cov").matrix(kd.errorCov);
+        w.key("kalman_error_bias").matrix(kd.errorBias);
         w.endObject();
         std::cout << w.str() << "\n";
         return 0;
@@ -147,7 +187,12 @@ int cmdDesign(const Args& args) {
     printMatrix(os, "H (eq. 33)", d.H);
     printMatrix(os, "K_d designed from Q_d, R_d", d.Kd);
     printMatrix(os, "K_d as printed in the paper (eq. 35)", Kdp);
-    os << "closed-loop poles of G - H K_d: " << d.discrete.closedLoopPoles.transpose() << "\n";
+    os << "closed-loop poles of G - H K_d: " << d.discrete.closedLoopPoles.transpose() << "\n\n";
+    os << "Kalman filter at Ts, z = [alpha, alpha_dot, theta, theta_dot], y = [alpha, theta]\n";
+    printMatrix(os, "L (steady-state gain)", kd.L);
+    os << "error std [alpha, alpha_dot, theta_dot]: "
+       << kd.errorCov.diagonal().cwiseSqrt().transpose() << "\n";
+    os << "error from a half-count pendulum offset: " << kd.errorBias.transpose() << "\n";
     std::cout << os.str();
     return 0;
 }

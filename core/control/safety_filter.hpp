@@ -12,6 +12,9 @@
 ///  - Infeasible or IterationLimit: the saturated input that best increases the barrier, i.e. the
 ///    bound that minimizes the left-hand side a_cbf u of the barrier row: u = -u_max sign(a_cbf).
 ///    If a_cbf = 0 (u has no effect on the barrier) it is the saturated nominal input.
+///    With the robust option in the continuous mode the direction is taken over a horizon
+///    1/gamma instead (see recoveryInput()): the first-order choice flips with the sign of
+///    alpha_dot, which a velocity estimate cannot resolve near alpha_dot = 0.
 
 #include "core/control/hildreth.hpp"
 #include "core/control/saturation.hpp"
@@ -171,7 +174,7 @@ public:
             break;
         case QpStatus::Infeasible:
         case QpStatus::IterationLimit:
-            r.u = fallbackInput(row.a, uNom);
+            r.u = (m_cfg.robust && !discrete) ? recoveryInput(x, uNom) : fallbackInput(row.a, uNom);
             r.active = true;
             r.saturated = true;
             r.fallback = true;
@@ -320,6 +323,26 @@ private:
             }
         }
         return L;
+    }
+
+    /// Robust continuous mode's fallback: the bound that most increases h over the horizon
+    /// tau = 1 / gamma, h(x(t + tau)) ~ h + tau grad h (A x + B u) + tau^2/2 grad h A (A x + B u),
+    /// i.e. u = u_max sign(grad h . (B + tau/2 A B)). At alpha_dot ~ 0 (where L_g h of eq. (32)
+    /// vanishes and the first-order choice flips with the sign of a noisy alpha_dot) it pushes
+    /// the pendulum back towards alpha = 0.
+    [[nodiscard]] S recoveryInput(const Vec3<S>& x, S uNom) const {
+        const S tau = S(1) / m_cfg.gamma;
+        const Vec3<S> dir = m_cfg.B + (S(0.5) * tau) * (m_cfg.A * m_cfg.B);
+        const S g0 = S(-2) * m_cfg.c1 * x(0);
+        const S g1 = S(-2) * m_cfg.c1 * m_cfg.c2 * x(1);
+        const S c = g0 * dir(0) + g1 * dir(1);
+        if (c > S(0)) {
+            return m_cfg.uMax;
+        }
+        if (c < S(0)) {
+            return -m_cfg.uMax;
+        }
+        return saturate(uNom, m_cfg.uMax);
     }
 
     [[nodiscard]] S fallbackInput(S aCbf, S uNom) const {

@@ -65,8 +65,8 @@ KalmanDesign designKalman(const KalmanDesignInputs& in) {
     if (!in.A.allFinite() || !in.B.allFinite()) {
         throw DesignError("Kalman design: A and B must be finite");
     }
-    if (!std::isfinite(in.inputNoiseStd) || !(in.inputNoiseStd >= 0.0)) {
-        throw DesignError("Kalman design: input_noise_std must be finite and >= 0");
+    if (!std::isfinite(in.inputNoiseDensity) || !(in.inputNoiseDensity >= 0.0)) {
+        throw DesignError("Kalman design: input_noise_density must be finite and >= 0");
     }
     if (!std::isfinite(in.accelNoise) || !(in.accelNoise >= 0.0)) {
         throw DesignError("Kalman design: accel_noise must be finite and >= 0");
@@ -98,7 +98,7 @@ KalmanDesign designKalman(const KalmanDesignInputs& in) {
     d.Rv(0, 0) = resP * resP / 12.0;
     d.Rv(1, 1) = resW * resW / 12.0;
     const double sa2 = in.accelNoise * in.accelNoise * in.Ts;
-    d.Qw = in.inputNoiseStd * in.inputNoiseStd * (d.Gamma * d.Gamma.transpose());
+    d.Qw = (in.inputNoiseDensity / in.Ts) * (d.Gamma * d.Gamma.transpose());
     d.Qw(1, 1) += sa2;
     d.Qw(3, 3) += sa2;
     d.Qw = 0.5 * (d.Qw + d.Qw.transpose());
@@ -180,18 +180,22 @@ std::string kalmanDefaultsHeader() {
           "#include \"core/control/kalman.hpp\"\n\n"
           "namespace rwp::control::kalman_defaults {\n\n";
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%.17g", kDefaultInputNoiseStd);
-    os << "inline constexpr double kInputNoiseStd = " << buf << "; ///< [duty]\n";
+    std::snprintf(buf, sizeof buf, "%.17g", kDefaultInputNoiseDensity);
+    os << "inline constexpr double kInputNoiseDensity = " << buf << "; ///< [duty^2 s]\n";
     std::snprintf(buf, sizeof buf, "%.17g", kDefaultAccelNoise);
     os << "inline constexpr double kAccelNoise = " << buf << ";\n";
     std::snprintf(buf, sizeof buf, "%.17g", kDefaultRobustSigmas);
-    os << "inline constexpr double kRobustSigmas = " << buf << ";\n\n";
+    os << "inline constexpr double kRobustSigmas = " << buf << ";\n";
+    std::snprintf(buf, sizeof buf, "%.17g", model::paper::kDeadZone);
+    os << "inline constexpr double kDeadZone = " << buf
+       << "; ///< [duty] modelled in the prediction (Section V)\n\n";
     for (const auto& [tag, Ts] : {std::pair<const char*, double>{"1ms", 0.001},
                                   std::pair<const char*, double>{"20ms", model::paper::kTs}}) {
         KalmanDesignInputs in;
         in.A = lm.A;
         in.B = lm.B;
         in.Ts = Ts;
+        in.deadZone = model::paper::kDeadZone;
         const KalmanDesign d = designKalman(in);
         const std::string suf = tag;
         std::snprintf(buf, sizeof buf, "%.17g", Ts);
@@ -220,6 +224,7 @@ std::string kalmanDefaultsHeader() {
           "    }\n"
           "    g.period = static_cast<S>(period);\n"
           "    g.uMax = S(1);\n"
+          "    g.deadZone = static_cast<S>(kDeadZone);\n"
           "    return g;\n"
           "}\n"
           "} // namespace detail\n\n"

@@ -8,13 +8,15 @@
 ///   z = [alpha, alpha_dot, theta, theta_dot], y = [alpha, theta], C = [e_1'; e_3'],
 ///   v_k white, Var = diag(res_p^2 / 12, res_w^2 / 12), res = 2 pi / counts_per_rev
 ///   (the variance of a uniform quantization error of one count),
-///   d_k white input disturbance, Var = sigma_d^2 [duty^2], entering where the input does: it
-///   stands for what the linear model of eq. (9) does not know about the input, chiefly the
-///   actuator dead zone (|u_applied - u| <= 0.13 duty, Section V) and the +-10 % error of the
-///   motor and inertia parameters on |u| <= 1. kDefaultInputNoiseStd below is that budget.
+///   d_k input disturbance entering where the input does, the period average of a continuous
+///   white disturbance of power spectral density q [duty^2 s], so Var(d_k) = q / Ts (the noise
+///   is a property of the plant, not of the period). It stands for what the filter's model
+///   (eq. 9 with saturation and the identified dead zone) does not know about the input: the
+///   +-10 % error of the motor and inertia parameters acting on |u| <= 1, i.e. 0.1 duty, taken
+///   as one sigma over the 1 kHz bandwidth of the fast loop: q = 0.1^2 * 1e-3 = 1e-5 duty^2 s.
 /// The gain is the dual DARE solution: P = Phi P Phi' - Phi P C'(C P C' + R)^-1 C P Phi' + Q_w,
-/// Q_w = sigma_d^2 Gamma Gamma' + sigma_a^2 Ts diag(0, 1, 0, 1) (a small acceleration random walk
-/// that keeps the pair detectable), L = P C'(C P C' + R)^-1.
+/// Q_w = (q / Ts) Gamma Gamma' + sigma_a^2 Ts diag(0, 1, 0, 1) (a small acceleration random walk,
+/// unmodelled friction torque, that also keeps the pair detectable), L = P C'(C P C' + R)^-1.
 
 #include "core/control/kalman.hpp"
 #include "core/design/design.hpp"
@@ -25,10 +27,8 @@
 
 namespace rwp::design {
 
-/// Input-disturbance standard deviation of the default design [duty]: the dead zone's half
-/// width 0.13 duty as a one-sigma figure (it is the largest input error the model ignores when
-/// |u| > 0.13, and the error is |u| below that).
-inline constexpr double kDefaultInputNoiseStd = 0.03;
+/// Input-disturbance power spectral density of the default design [duty^2 s] (see above).
+inline constexpr double kDefaultInputNoiseDensity = 1e-5;
 /// Acceleration random-walk density of the default design [rad/s^2 / sqrt(Hz)] (regularization).
 inline constexpr double kDefaultAccelNoise = 0.1;
 /// Sigmas of the stochastic estimation error covered by the robust barrier margin.
@@ -40,7 +40,7 @@ struct KalmanDesignInputs {
     double Ts = 0.001;                           ///< controller period [s]
     double pendulumCountsPerRev = 2048.0;
     double wheelCountsPerRev = 237.6;
-    double inputNoiseStd = kDefaultInputNoiseStd; ///< sigma_d [duty]
+    double inputNoiseDensity = kDefaultInputNoiseDensity; ///< q [duty^2 s]
     double accelNoise = kDefaultAccelNoise;       ///< sigma_a [rad/s^2/sqrt(Hz)]
     double uMax = 1.0;                            ///< [duty]
     double deadZone = 0.0; ///< actuator dead zone the prediction models [duty]

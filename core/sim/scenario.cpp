@@ -277,7 +277,7 @@ const std::vector<Option>& options() {
         {"cbf.robust",
          [](Scenario& s, const std::string& k, const OptValue& v) { s.cbfRobust = toBool(k, v); }},
         {"cbf.robust_k", RWP_NUM(robustSigmas)},
-        {"kalman.input_noise_std", RWP_NUM(kalmanInputNoiseStd)},
+        {"kalman.input_noise_density", RWP_NUM(kalmanInputNoiseDensity)},
         {"kalman.accel_noise", RWP_NUM(kalmanAccelNoise)},
         {"kalman.dead_zone",
          [](Scenario& s, const std::string& k, const OptValue& v) { s.kalmanDeadZone = toBool(k, v); }},
@@ -444,8 +444,8 @@ void validate(const Scenario& s) {
     if (!(s.robustSigmas >= 0.0) || !std::isfinite(s.robustSigmas)) {
         bad("cbf.robust_k", "must be finite and >= 0");
     }
-    if (!(s.kalmanInputNoiseStd >= 0.0) || !std::isfinite(s.kalmanInputNoiseStd)) {
-        bad("kalman.input_noise_std", "must be finite and >= 0");
+    if (!(s.kalmanInputNoiseDensity >= 0.0) || !std::isfinite(s.kalmanInputNoiseDensity)) {
+        bad("kalman.input_noise_density", "must be finite and >= 0");
     }
     if (!(s.kalmanAccelNoise >= 0.0) || !std::isfinite(s.kalmanAccelNoise)) {
         bad("kalman.accel_noise", "must be finite and >= 0");

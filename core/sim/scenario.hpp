@@ -75,7 +75,7 @@ struct Scenario {
     double robustSigmas = design::kDefaultRobustSigmas; ///< cbf.robust_k
 
     /// Kalman filter process noise (core/design/estimator_design.hpp).
-    double kalmanInputNoiseStd = design::kDefaultInputNoiseStd; ///< kalman.input_noise_std [duty]
+    double kalmanInputNoiseDensity = design::kDefaultInputNoiseDensity; ///< kalman.input_noise_density [duty^2 s]
     /// kalman.dead_zone: the filter's prediction models the actuator dead zone
     /// (actuator.dead_zone, the identified value; the Monte Carlo does not vary it).
     bool kalmanDeadZone = true;

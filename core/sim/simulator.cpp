@@ -22,7 +22,7 @@ design::KalmanDesign buildKalmanDesign(const Scenario& s) {
     in.Ts = s.controllerPeriodS;
     in.pendulumCountsPerRev = s.pendulumCountsPerRev;
     in.wheelCountsPerRev = s.wheelCountsPerRev;
-    in.inputNoiseStd = s.kalmanInputNoiseStd;
+    in.inputNoiseDensity = s.kalmanInputNoiseDensity;
     in.accelNoise = s.kalmanAccelNoise;
     in.uMax = s.uMax;
     in.deadZone = s.kalmanDeadZone ? s.deadZone : 0.0;

@@ -1,5 +1,10 @@
 // The control step never allocates: Eigen's EIGEN_RUNTIME_NO_MALLOC check plus a counting global
 // operator new around every step function, in float and double, for every mode.
+// GCC pairs the replaced operator new (malloc) with the replaced sized delete (free) across
+// inlined gtest code and warns of a mismatch that is not one: both sides are replaced here.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -22,6 +27,7 @@ std::atomic<long> gNewCalls{0};
 #include <Eigen/Core>
 
 #include "core/control/control.hpp"
+#include "core/control/kalman_defaults.hpp"
 
 #include <gtest/gtest.h>
 
@@ -58,18 +64,33 @@ template <typename S> void runAllSteps() {
     for (const Mode m : {Mode::LqrOnly, Mode::LqrContinuousCbf, Mode::LqrDiscreteCbf}) {
         const rwp::control::SafetyController<S> ctrl(rwp::control::paperConfig<S>(m));
         rwp::control::BackwardEulerEstimator<S> est(static_cast<S>(0.001));
+        // the robust barrier with the Kalman filter (its margin terms are prepared by
+        // configure(), also checked inside the scope: the firmware calls it at a tick boundary)
+        rwp::control::FilterConfig<S> rcfg = rwp::control::paperConfig<S>(m);
+        rcfg.robust = true;
+        const double period = m == Mode::LqrDiscreteCbf ? 0.02 : 0.001;
+        rwp::control::kalman_defaults::setDefaultErrorModel(rcfg, period);
+        rwp::control::KalmanEstimator<S> kf(rwp::control::kalman_defaults::defaultGains<S>(period));
+        rwp::control::SafetyController<S> robust;
         S sum = S(0);
         {
             NoMallocScope guard;
+            robust.configure(rcfg);
             for (int k = 0; k < 2000; ++k) {
                 const S t = static_cast<S>(k) * static_cast<S>(0.005);
                 const S alpha = static_cast<S>(0.09) * std::sin(t);
                 const rwp::control::Vec3<S> x = est.update(alpha, static_cast<S>(3) * t);
                 const auto r = ctrl.step(x, train.value(t));
                 sum += r.u;
+                const rwp::control::Vec3<S> xk = kf.update(alpha, static_cast<S>(3) * t);
+                const auto rr = robust.step(xk, train.value(t));
+                kf.setAppliedInput(rr.u);
+                sum += rr.u;
             }
             const auto nan = std::numeric_limits<S>::quiet_NaN();
             sum += ctrl.step(rwp::control::Vec3<S>(nan, S(0), S(0)), S(0)).u;
+            sum += robust.step(kf.update(nan, S(0)), S(0)).u;
+            kf.reset();
         }
         EXPECT_EQ(gEigenAssertFailures.load(), 0) << toString(m);
         EXPECT_EQ(gNewCalls.load(), 0) << toString(m);
