@@ -115,9 +115,10 @@ KalmanDesign designKalman(const KalmanDesignInputs& in) {
     d.errorCov = reduce(d.Post);
 
     // Error dynamics e_k = (I - L C) Phi e_{k-1} - L delta for a constant reading offset delta:
-    // steady state e = -(I - (I - L C) Phi)^-1 L delta; here delta = (res_p / 2, 0).
+    // steady state e = -(I - (I - L C) Phi)^-1 L delta; here delta = (-res_p / 2, 0), a reading
+    // half a count low.
     const Eigen::Matrix4d M = Eigen::Matrix4d::Identity() - IminusLC * d.Phi;
-    const Eigen::Vector4d eBias = -M.fullPivLu().solve(d.L.col(0) * (0.5 * resP));
+    const Eigen::Vector4d eBias = M.fullPivLu().solve(d.L.col(0) * (0.5 * resP));
     if (!eBias.allFinite()) {
         throw DesignError("Kalman design: the error dynamics are not stable");
     }

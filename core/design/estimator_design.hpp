@@ -28,7 +28,7 @@
 namespace rwp::design {
 
 /// Input-disturbance power spectral density of the default design [duty^2 s] (see above).
-inline constexpr double kDefaultInputNoiseDensity = 1e-5;
+inline constexpr double kDefaultInputNoiseDensity = 2e-5;
 /// Acceleration random-walk density of the default design [rad/s^2 / sqrt(Hz)] (regularization).
 inline constexpr double kDefaultAccelNoise = 0.1;
 /// Sigmas of the stochastic estimation error covered by the robust barrier margin.
