@@ -23,6 +23,7 @@ inline constexpr double kGamma1ms[4] = {-3.5136838611097804e-05, -0.070205504098
 inline constexpr double kL1ms[8] = {0.12631523569933101, -0.0044043891231442065, 9.3858157805347648, -0.49227804858082652, -0.32722969943472735, 0.08113291166467361, -37.501194360585743, 4.2701915886541189}; // row-major 4x2
 inline constexpr double kErrorCov1ms[9] = {9.9077336484810275e-08, 7.3619118321243829e-06, -2.9414650035488164e-05, 7.3619118321243829e-06, 0.0012208594212865418, -0.0056274997637516836, -2.9414650035488164e-05, -0.0056274997637516836, 0.034747802608020788}; // row-major 3x3
 inline constexpr double kErrorBias1ms[3] = {0.0015506935846985451, 0.0016987973428270974, 0.0046967410809245188}; // row-major 3x1
+inline constexpr double kStepNoiseVar1ms = 2.4691948551646671e-11; ///< [rad^2]
 
 // ---- Ts = 0.02 s
 inline constexpr double kPeriod20ms = 0.02;
@@ -31,6 +32,7 @@ inline constexpr double kGamma20ms[4] = {-0.013578258634450124, -1.3348884228446
 inline constexpr double kL20ms[8] = {0.6927534570543159, -0.015381655733500761, 21.721082618752249, -0.9475238859676538, -1.1427997031490038, 0.51447940986687324, -72.687665280155997, 10.841992966088485}; // row-major 4x2
 inline constexpr double kErrorCov20ms[9] = {5.43372040479433e-07, 1.7037271866040449e-05, -5.7013710431570808e-05, 1.7037271866040449e-05, 0.0018880386823516082, -0.0079684161841870882, -5.7013710431570808e-05, -0.0079684161841870882, 0.051757090161420882}; // row-major 3x3
 inline constexpr double kErrorBias20ms[3] = {0.001584799188250267, 0.0030229495183966026, 0.0097053261499259538}; // row-major 3x1
+inline constexpr double kStepNoiseVar20ms = 1.8436910754401934e-07; ///< [rad^2]
 
 namespace detail {
 template <typename S>
@@ -72,6 +74,7 @@ template <typename Cfg> inline void setDefaultErrorModel(Cfg& cfg, double period
         }
     }
     cfg.robustK = static_cast<S>(kRobustSigmas);
+    cfg.stepNoiseVar = static_cast<S>(period < 0.01 ? kStepNoiseVar1ms : kStepNoiseVar20ms);
 }
 
 } // namespace rwp::control::kalman_defaults

@@ -58,6 +58,9 @@ template <typename S> struct FilterConfig {
     S robustK = S(3);                   ///< sigmas of the stochastic part, >= 0
     Mat3<S> estCov = Mat3<S>::Zero();   ///< covariance of e_s (reduced state), symmetric PSD
     Vec3<S> estBias = Vec3<S>::Zero();  ///< worst deterministic error vector (e.g. half a count)
+    /// Variance of the process noise's effect on alpha over one period [rad^2] (the filter
+    /// design's Q_w(0,0)): the discrete row constrains alpha_{k+1}, which it also moves.
+    S stepNoiseVar = S(0);
 
     /// Name of the first invalid field, or nullptr when the configuration is valid.
     [[nodiscard]] const char* firstInvalidField() const {
@@ -76,6 +79,7 @@ template <typename S> struct FilterConfig {
         if (!(robustK >= S(0)) || !isFinite(robustK)) return "robust_k";
         if (!allFinite(estCov) || !(estCov(0, 0) >= S(0)) || !(estCov(1, 1) >= S(0)) ||
             !(estCov(2, 2) >= S(0))) return "est_cov";
+        if (!(stepNoiseVar >= S(0)) || !isFinite(stepNoiseVar)) return "step_noise_var";
         if (!allFinite(estBias)) return "est_bias";
         return nullptr;
     }
@@ -271,8 +275,8 @@ private:
     /// + |bias'N bias| + 2 k sqrt(bias'N S N bias) + k^2 ||L'N L||_F       (quadratic term)
     /// with S = L L' (Cholesky; ||L'N L||_F >= the spectral radius of S^1/2 N S^1/2, the largest
     /// |e_s'N e_s| on the unit ellipsoid).
-    /// Discrete row: exact linear dependence on e through v = G_1' - (1 - gamma_d) e_1:
-    ///   k sqrt(v'S v) + |v'bias|.
+    /// Discrete row: exact linear dependence on e through v = G_1' - (1 - gamma_d) e_1, plus the
+    /// process noise w_0 on alpha_{k+1}: k sqrt(v'S v + var(w_0)) + |v'bias|.
     void prepareRobust() {
         m_rob = RobustTerms{};
         if (!m_cfg.robust) {
@@ -298,7 +302,7 @@ private:
                     absS(bi.dot(Nb)) + S(2) * k * sqrtPos(Nb.dot(Sg * Nb)) + k * k * LNL.norm();
         Vec3<S> v = c.G.row(0).transpose();
         v(0) -= (S(1) - c.gammaD);
-        m_rob.m0d = k * sqrtPos(v.dot(Sg * v)) + absS(v.dot(bi));
+        m_rob.m0d = k * sqrtPos(v.dot(Sg * v) + c.stepNoiseVar) + absS(v.dot(bi));
     }
 
     /// Lower-triangular L with L L' = M (symmetric PSD, 3x3). A pivot that is not positive (a

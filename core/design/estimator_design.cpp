@@ -207,6 +207,8 @@ std::string kalmanDefaultsHeader() {
         emitArray(os, ("kL" + suf).c_str(), d.L);
         emitArray(os, ("kErrorCov" + suf).c_str(), d.errorCov);
         emitArray(os, ("kErrorBias" + suf).c_str(), d.errorBias);
+        std::snprintf(buf, sizeof buf, "%.17g", d.stepNoiseVar());
+        os << "inline constexpr double kStepNoiseVar" << suf << " = " << buf << "; ///< [rad^2]\n";
         os << "\n";
     }
     os << "namespace detail {\n"
@@ -247,6 +249,7 @@ std::string kalmanDefaultsHeader() {
           "        }\n"
           "    }\n"
           "    cfg.robustK = static_cast<S>(kRobustSigmas);\n"
+          "    cfg.stepNoiseVar = static_cast<S>(period < 0.01 ? kStepNoiseVar1ms : kStepNoiseVar20ms);\n"
           "}\n\n"
           "} // namespace rwp::control::kalman_defaults\n";
     return os.str();

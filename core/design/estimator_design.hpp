@@ -12,8 +12,10 @@
 ///   white disturbance of power spectral density q [duty^2 s], so Var(d_k) = q / Ts (the noise
 ///   is a property of the plant, not of the period). It stands for what the filter's model
 ///   (eq. 9 with saturation and the identified dead zone) does not know about the input: the
-///   +-10 % error of the motor and inertia parameters acting on |u| <= 1, i.e. 0.1 duty, taken
-///   as one sigma over the 1 kHz bandwidth of the fast loop: q = 0.1^2 * 1e-3 = 1e-5 duty^2 s.
+///   +-10 % error of the motor and inertia parameters acting on |u| <= 1 (0.1 duty), and as much
+///   again for the unmodelled friction and the uncertainty of the identified dead zone; in
+///   quadrature 0.14 duty, taken as one sigma over the 1 kHz bandwidth of the fast loop:
+///   q = 0.14^2 * 1e-3 = 2e-5 duty^2 s (per-step sigma 0.14 duty at 1 ms, 0.032 at 20 ms).
 /// The gain is the dual DARE solution: P = Phi P Phi' - Phi P C'(C P C' + R)^-1 C P Phi' + Q_w,
 /// Q_w = (q / Ts) Gamma Gamma' + sigma_a^2 Ts diag(0, 1, 0, 1) (a small acceleration random walk,
 /// unmodelled friction torque, that also keeps the pair detectable), L = P C'(C P C' + R)^-1.
@@ -59,6 +61,8 @@ struct KalmanDesign {
     /// Steady-state reduced error caused by a constant pendulum reading offset of half a count
     /// (a floor-quantizing incremental encoder reads on average res/2 low): FilterConfig::estBias.
     Eigen::Vector3d errorBias;
+    /// Qw(0, 0): the process noise's variance on alpha over one step (FilterConfig::stepNoiseVar).
+    [[nodiscard]] double stepNoiseVar() const { return Qw(0, 0); }
     double Ts = 0.0;
     double uMax = 1.0;
     double deadZone = 0.0;

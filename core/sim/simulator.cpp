@@ -72,6 +72,7 @@ control::FilterConfig<double> buildFilterConfig(const Scenario& s) {
         const design::KalmanDesign kd = buildKalmanDesign(s);
         c.estCov = kd.errorCov;
         c.estBias = kd.errorBias;
+        c.stepNoiseVar = kd.Qw(0, 0);
         break;
     }
     case VelocitySource::BackwardEuler:
@@ -93,6 +94,7 @@ control::FilterConfig<double> buildFilterConfig(const Scenario& s) {
     if (s.sensor == SensorModel::Exact) {
         c.estCov.setZero();
         c.estBias.setZero();
+        c.stepNoiseVar = 0.0;
     }
     if (const char* bad = c.firstInvalidField()) {
         throw ScenarioError(std::string("filter configuration: invalid ") + bad);

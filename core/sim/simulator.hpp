@@ -113,6 +113,7 @@ template <typename T> [[nodiscard]] control::FilterConfig<T> castConfig(const co
     o.robustK = static_cast<T>(c.robustK);
     o.estCov = c.estCov.cast<T>();
     o.estBias = c.estBias.cast<T>();
+    o.stepNoiseVar = static_cast<T>(c.stepNoiseVar);
     return o;
 }
 

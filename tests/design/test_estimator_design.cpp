@@ -160,6 +160,7 @@ TEST(KalmanDefaults, ConstantsEqualAFreshDesign) {
                 EXPECT_LT(rel(c.cov[3 * i + j], d.errorCov(i, j)), 1e-6);
             }
         }
+        EXPECT_LT(rel(c.Ts < 0.01 ? kd::kStepNoiseVar1ms : kd::kStepNoiseVar20ms, d.Qw(0, 0)), 1e-9);
         // and the gains the firmware builds from them
         const rwp::control::KalmanGains<double> g = kd::defaultGains<double>(c.Ts);
         EXPECT_EQ(g.period, c.Ts);
