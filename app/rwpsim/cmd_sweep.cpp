@@ -152,13 +152,13 @@ int cmdSweep(const Args& args) {
         std::printf("sweep of %s on scenario %s (%s, seed %llu)\n", param.c_str(),
                     base.name.c_str(), rwp::control::toString(base.mode),
                     static_cast<unsigned long long>(base.seed));
-        std::printf("%14s %14s %11s %13s %12s %9s %9s\n", param.c_str(), "max|alpha|",
-                    "violations", "qp_active", "min_barrier", "max|u|", "safe");
+        std::printf("%14s %14s %11s %13s %12s %9s %11s %9s\n", param.c_str(), "max|alpha|",
+                    "violations", "qp_active", "min_barrier", "max|u|", "mean|du|", "safe");
         for (std::size_t i = 0; i < n; ++i) {
             const rwp::sim::Metrics& m = metrics[i];
-            std::printf("%14.6g %14.6g %11lld %13.4f %12.4g %9.4f %9s\n", values[i],
+            std::printf("%14.6g %14.6g %11lld %13.4f %12.4g %9.4f %11.4g %9s\n", values[i],
                         m.maxAbsAlpha, m.safetyViolations, m.qpActiveFraction, m.minBarrier,
-                        m.maxAbsU, m.safe() ? "yes" : "NO");
+                        m.maxAbsU, m.meanAbsDu, m.safe() ? "yes" : "NO");
         }
     }
     std::fflush(stdout);

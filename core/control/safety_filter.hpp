@@ -85,11 +85,14 @@ template <typename S> struct FilterConfig {
     }
 };
 
-/// One barrier constraint row a u <= b (before the input bounds are appended).
+/// One barrier constraint row a u + aAbs |u| <= b (before the input bounds are appended).
 template <typename S> struct CbfRow {
     S a = S(0);       ///< A_cbf [barrier-rate/duty]
     S b = S(0);       ///< b_cbf
     S barrier = S(0); ///< h(x) of eq. (32) or B_dk of eq. (37)
+    /// Robust continuous mode only (else 0): the input term of the margin, c_b |u|. The row is
+    /// convex and the QP takes it as the two rows (a + aAbs) u <= b and (a - aAbs) u <= b.
+    S aAbs = S(0);
 };
 
 /// Everything the GUI, the telemetry and the CSV need from one control step.
@@ -158,19 +161,31 @@ public:
             return r;
         }
 
-        // Barrier row plus the input bounds u <= uMax and -u <= uMax.
-        Eigen::Matrix<S, 3, 1> a;
-        Eigen::Matrix<S, 3, 1> b;
-        a << row.a, S(1), S(-1);
-        b << row.b, m_cfg.uMax, m_cfg.uMax;
-        const QpResult<S> qp = solveHildreth<S, 3>(uNom, a, b, m_cfg.maxIterations, m_cfg.tolerance);
+        // Barrier row plus the input bounds u <= uMax and -u <= uMax (robust continuous mode:
+        // the barrier row split in two for its |u| term).
+        QpResult<S> qp;
+        std::uint32_t barrierBits = 1U;
+        if (row.aAbs > S(0)) {
+            Eigen::Matrix<S, 4, 1> a;
+            Eigen::Matrix<S, 4, 1> b;
+            a << row.a + row.aAbs, row.a - row.aAbs, S(1), S(-1);
+            b << row.b, row.b, m_cfg.uMax, m_cfg.uMax;
+            qp = solveHildreth<S, 4>(uNom, a, b, m_cfg.maxIterations, m_cfg.tolerance);
+            barrierBits = 3U;
+        } else {
+            Eigen::Matrix<S, 3, 1> a;
+            Eigen::Matrix<S, 3, 1> b;
+            a << row.a, S(1), S(-1);
+            b << row.b, m_cfg.uMax, m_cfg.uMax;
+            qp = solveHildreth<S, 3>(uNom, a, b, m_cfg.maxIterations, m_cfg.tolerance);
+        }
         r.iterations = qp.iterations;
         r.status = qp.status;
         switch (qp.status) {
         case QpStatus::Solved:
             r.u = saturate(qp.u, m_cfg.uMax); // clip the <= tol bound overshoot
-            r.active = (qp.activeMask & 1U) != 0U;
-            r.saturated = (qp.activeMask & 6U) != 0U;
+            r.active = (qp.activeMask & barrierBits) != 0U;
+            r.saturated = (qp.activeMask & ~barrierBits) != 0U;
             break;
         case QpStatus::NonFinite:
             r.u = S(0);
@@ -204,13 +219,14 @@ public:
         row.b = lfh + m_cfg.gamma * row.barrier;
         if (m_cfg.robust) {
             row.b -= continuousMargin(x);
+            row.aAbs = m_rob.cb;
         }
         return row;
     }
 
     /// Margin subtracted from b_cbf of eq. (32) in robust mode (docs/model.md, "Beyond the
     /// paper"): k sqrt(x'Wx) + |v'x| + m0, with W = 4 N Sigma N, v = 2 N bias, and m0 the
-    /// input-gain and quadratic terms. 0 when not robust.
+    /// quadratic terms; the input term c_b |u| is the row's aAbs. 0 when not robust.
     [[nodiscard]] S continuousMargin(const Vec3<S>& x) const {
         if (!m_cfg.robust) {
             return S(0);
@@ -220,6 +236,9 @@ public:
         return m_cfg.robustK * std::sqrt(q > S(0) ? q : S(0)) + (vx >= S(0) ? vx : -vx) +
                m_rob.m0c;
     }
+
+    /// Coefficient c_b of |u| in the robust continuous row (CbfRow::aAbs); 0 when not robust.
+    [[nodiscard]] S continuousInputMargin() const { return m_cfg.robust ? m_rob.cb : S(0); }
 
     /// Margin subtracted from the right-hand side of the eq. (37) row in robust mode (a
     /// constant: the discrete row is linear in x). 0 when not robust.
@@ -260,6 +279,7 @@ private:
     struct RobustTerms {
         Mat3<S> W = Mat3<S>::Zero();
         Vec3<S> v = Vec3<S>::Zero();
+        S cb = S(0); ///< coefficient of |u|
         S m0c = S(0);
         S m0d = S(0);
     };
@@ -271,7 +291,7 @@ private:
     /// b = gb'x (linear), N = -c1 (D A + A'D) - gamma c1 D, gb = -2 c1 D B, D = diag(1, c2, 0).
     /// Psi(x_hat + e, u) - Psi(x_hat, u) = (2 N x_hat + u gb)'e + e'N e exactly, bounded by
     ///   k sqrt(x_hat' 4NSN x_hat) + |2 bias'N x_hat|                     (state-dependent)
-    /// + uMax (k sqrt(gb'S gb) + |gb'bias|)                               (input term, |u|<=uMax)
+    /// + |u| (k sqrt(gb'S gb) + |gb'bias|)                        (input term, row's aAbs)
     /// + |bias'N bias| + 2 k sqrt(bias'N S N bias) + k^2 ||L'N L||_F       (quadratic term)
     /// with S = L L' (Cholesky; ||L'N L||_F >= the spectral radius of S^1/2 N S^1/2, the largest
     /// |e_s'N e_s| on the unit ellipsoid).
@@ -298,8 +318,8 @@ private:
         const Vec3<S> Nb = N * bi;
         const Mat3<S> Lc = cholesky3(Sg);
         const Mat3<S> LNL = Lc.transpose() * N * Lc;
-        m_rob.m0c = c.uMax * (k * sqrtPos(gb.dot(Sg * gb)) + absS(gb.dot(bi))) +
-                    absS(bi.dot(Nb)) + S(2) * k * sqrtPos(Nb.dot(Sg * Nb)) + k * k * LNL.norm();
+        m_rob.cb = k * sqrtPos(gb.dot(Sg * gb)) + absS(gb.dot(bi));
+        m_rob.m0c = absS(bi.dot(Nb)) + S(2) * k * sqrtPos(Nb.dot(Sg * Nb)) + k * k * LNL.norm();
         Vec3<S> v = c.G.row(0).transpose();
         v(0) -= (S(1) - c.gammaD);
         m_rob.m0d = k * sqrtPos(v.dot(Sg * v) + c.stepNoiseVar) + absS(v.dot(bi));

@@ -260,7 +260,9 @@ TEST(RobustBarrier, MarginBoundsTheRowErrorForEveryErrorInTheAssumedSet) {
                 continue; // the eq. (37) row is for the side s = sign(alpha_hat); see docs/model.md
             }
             const double d = std::fabs(psi(nominal, xh + e, u, disc) - psi(nominal, xh, u, disc));
-            const double margin = disc ? robust.discreteMargin() : robust.continuousMargin(xh);
+            const double margin = disc ? robust.discreteMargin()
+                                       : robust.continuousMargin(xh) +
+                                             std::fabs(u) * robust.continuousInputMargin();
             ASSERT_LE(d, margin * (1.0 + 1e-9)) << "mode " << toString(m) << " trial " << trial;
             worstRatio = std::max(worstRatio, d / margin);
         }
@@ -286,7 +288,9 @@ TEST(RobustBarrier, TightenedRowIsTheNominalRowMinusTheMargin) {
     for (double u = -1.0; u <= 1.0; u += 0.05) {
         const auto rr = r.continuousConstraint(x);
         const auto nr = n.continuousConstraint(x);
-        if (rr.a * u <= rr.b) {
+        EXPECT_GT(rr.aAbs, 0.0);
+        EXPECT_EQ(nr.aAbs, 0.0);
+        if (rr.a * u + rr.aAbs * std::fabs(u) <= rr.b) {
             EXPECT_LE(nr.a * u, nr.b);
         }
     }

@@ -158,7 +158,9 @@ TEST(Estimation, ErrorStaysInsideTheBoundTheMarginAssumes) {
                 const auto row = disc ? nominal.discreteConstraint(v) : nominal.continuousConstraint(v);
                 return row.b - row.a * t->u;
             };
-            const double margin = disc ? robust.discreteMargin() : robust.continuousMargin(xh);
+            const double margin = disc ? robust.discreteMargin()
+                                       : robust.continuousMargin(xh) +
+                                             std::fabs(t->u) * robust.continuousInputMargin();
             rowExceed += std::fabs(psi(x) - psi(xh)) > margin ? 1 : 0;
         }
         ASSERT_GT(n, 1000);
