@@ -15,9 +15,9 @@
 /// (or the precomputed defaults of kalman_defaults.hpp). The filter is header-only, fixed-size,
 /// allocation- and exception-free, and safe in interrupt context.
 ///
-/// The wheel angle state is kept relative to the last finite wheel reading, so a wheel that has
-/// turned for hours loses no precision in the innovation (theta enters no other state's dynamics,
-/// so shifting it is exact).
+/// The wheel angle state is kept relative to the last finite wheel reading (theta enters no other
+/// state's dynamics, so the shift is exact): the innovation is a difference of two readings, and
+/// the filter adds no precision loss of its own however far the wheel has turned.
 ///
 /// Contract with non-finite input (the same as BackwardEulerEstimator): a sample with a NaN/Inf
 /// angle is passed through (the returned alpha, resp. the velocities, are the non-finite value,
