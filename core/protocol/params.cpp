@@ -22,7 +22,7 @@ constexpr bool tableIsConsistent() {
     return true;
 }
 static_assert(tableIsConsistent(), "parameter ids must be unique and defaults within range");
-static_assert(sizeof(kParamGroupNames) / sizeof(kParamGroupNames[0]) == 9, "one name per group");
+static_assert(sizeof(kParamGroupNames) / sizeof(kParamGroupNames[0]) == 10, "one name per group");
 
 bool sameString(const char* a, const char* b) {
     while (*a != '\0' && *a == *b) {

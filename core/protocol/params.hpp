@@ -48,6 +48,19 @@ enum class ParamId : std::uint16_t {
     // QP (Hildreth)
     QpMaxIterations = 70,
     QpTolerance = 71,
+    // state estimator and measurement-robust barrier (beyond the paper, issue 11)
+    Estimator = 80,     ///< 0 backward Euler, 1 steady-state Kalman filter
+    RobustCbf = 81,     ///< 0 off, 1 measurement-robust barrier rows
+    RobustK = 82,       ///< sigmas of the robust margin
+    // one host-designed Kalman gain set (core/design designKalman) for the period KfPeriod;
+    // KfPeriod = 0: none, the built-in 1 ms / 20 ms defaults only
+    KfPeriod = 90,
+    KfL11 = 91, KfL12 = 92, KfL21 = 93, KfL22 = 94, KfL31 = 95, KfL32 = 96, KfL41 = 97, KfL42 = 98,
+    // its estimation-error model for the robust margin (reduced state [alpha, alpha_dot,
+    // theta_dot]): covariance (upper triangle), bias bound, process noise on alpha per period
+    KfCov11 = 100, KfCov12 = 101, KfCov13 = 102, KfCov22 = 103, KfCov23 = 104, KfCov33 = 105,
+    KfBias1 = 106, KfBias2 = 107, KfBias3 = 108,
+    KfStepNoiseVar = 109,
 };
 
 /// Functional group (GUI sections; parameters of one group are typically sent as one batch).
@@ -61,9 +74,11 @@ enum class ParamGroup : std::uint8_t {
     Timing = 6,
     Supervisor = 7,
     Qp = 8,
+    Estimator = 9,
 };
 inline constexpr const char* kParamGroupNames[] = {
-    "mode", "lqr", "lqr_discrete", "cbf", "cbf_discrete", "actuator", "timing", "supervisor", "qp"};
+    "mode",  "lqr",        "lqr_discrete", "cbf", "cbf_discrete",
+    "actuator", "timing", "supervisor",   "qp",  "estimator"};
 
 /// Parameter flags (bit mask).
 namespace param_flag {
@@ -89,7 +104,7 @@ constexpr float f(double v) { return static_cast<float>(v); }
 } // namespace detail
 
 /// The parameter table, in wire order (the order of the values hash).
-inline constexpr std::array<ParamInfo, 25> kParamTable = {{
+inline constexpr std::array<ParamInfo, 47> kParamTable = {{
     {ParamId::Mode, "mode", "-", 0.0f, 0.0f, 2.0f, ParamGroup::Mode, param_flag::kInteger,
      "0 LQR only, 1 LQR + continuous CBF, 2 LQR + discrete CBF"},
     {ParamId::K1, "K1", "duty/rad", detail::f(model::paper::kK[0]), -100.0f, 100.0f,
@@ -140,6 +155,52 @@ inline constexpr std::array<ParamInfo, 25> kParamTable = {{
      param_flag::kInteger, "Hildreth iteration limit"},
     {ParamId::QpTolerance, "qp_tolerance", "-", 1e-5f, 1e-9f, 0.1f, ParamGroup::Qp, 0,
      "Hildreth convergence tolerance on the multiplier update"},
+    {ParamId::Estimator, "estimator", "-", 1.0f, 0.0f, 1.0f, ParamGroup::Estimator,
+     param_flag::kInteger | param_flag::kRequiresDisarmed,
+     "velocity estimator: 0 backward Euler (Section V), 1 steady-state Kalman filter"},
+    {ParamId::RobustCbf, "robust_cbf", "-", 1.0f, 0.0f, 1.0f, ParamGroup::Cbf, param_flag::kInteger,
+     "measurement-robust barrier (eqs. 32, 37 tightened by the estimation-error margin): 0 off, 1 on"},
+    {ParamId::RobustK, "robust_k", "-", 3.0f, 0.0f, 10.0f, ParamGroup::Cbf, 0,
+     "sigmas of the stochastic part of the robust margin"},
+    {ParamId::KfPeriod, "kf_period", "s", 0.0f, 0.0f, 0.1f, ParamGroup::Estimator,
+     param_flag::kRequiresDisarmed,
+     "period the host-designed gain set kf_* is for; 0 = none (built-in 1 ms / 20 ms gains)"},
+    {ParamId::KfL11, "kf_L11", "-", 0.0f, -10000.0f, 10000.0f, ParamGroup::Estimator,
+     param_flag::kRequiresDisarmed, "Kalman gain L(1,1) of the kf_period set"},
+    {ParamId::KfL12, "kf_L12", "-", 0.0f, -10000.0f, 10000.0f, ParamGroup::Estimator,
+     param_flag::kRequiresDisarmed, "Kalman gain L(1,2) of the kf_period set"},
+    {ParamId::KfL21, "kf_L21", "1/s", 0.0f, -10000.0f, 10000.0f, ParamGroup::Estimator,
+     param_flag::kRequiresDisarmed, "Kalman gain L(2,1) of the kf_period set"},
+    {ParamId::KfL22, "kf_L22", "1/s", 0.0f, -10000.0f, 10000.0f, ParamGroup::Estimator,
+     param_flag::kRequiresDisarmed, "Kalman gain L(2,2) of the kf_period set"},
+    {ParamId::KfL31, "kf_L31", "-", 0.0f, -10000.0f, 10000.0f, ParamGroup::Estimator,
+     param_flag::kRequiresDisarmed, "Kalman gain L(3,1) of the kf_period set"},
+    {ParamId::KfL32, "kf_L32", "-", 0.0f, -10000.0f, 10000.0f, ParamGroup::Estimator,
+     param_flag::kRequiresDisarmed, "Kalman gain L(3,2) of the kf_period set"},
+    {ParamId::KfL41, "kf_L41", "1/s", 0.0f, -10000.0f, 10000.0f, ParamGroup::Estimator,
+     param_flag::kRequiresDisarmed, "Kalman gain L(4,1) of the kf_period set"},
+    {ParamId::KfL42, "kf_L42", "1/s", 0.0f, -10000.0f, 10000.0f, ParamGroup::Estimator,
+     param_flag::kRequiresDisarmed, "Kalman gain L(4,2) of the kf_period set"},
+    {ParamId::KfCov11, "kf_cov11", "rad^2", 0.0f, 0.0f, 10000.0f, ParamGroup::Estimator,
+     param_flag::kRequiresDisarmed, "estimation-error covariance (1,1) of the kf_period set"},
+    {ParamId::KfCov12, "kf_cov12", "rad^2/s", 0.0f, -10000.0f, 10000.0f, ParamGroup::Estimator,
+     param_flag::kRequiresDisarmed, "estimation-error covariance (1,2) of the kf_period set"},
+    {ParamId::KfCov13, "kf_cov13", "rad^2/s", 0.0f, -10000.0f, 10000.0f, ParamGroup::Estimator,
+     param_flag::kRequiresDisarmed, "estimation-error covariance (1,3) of the kf_period set"},
+    {ParamId::KfCov22, "kf_cov22", "rad^2/s^2", 0.0f, 0.0f, 10000.0f, ParamGroup::Estimator,
+     param_flag::kRequiresDisarmed, "estimation-error covariance (2,2) of the kf_period set"},
+    {ParamId::KfCov23, "kf_cov23", "rad^2/s^2", 0.0f, -10000.0f, 10000.0f, ParamGroup::Estimator,
+     param_flag::kRequiresDisarmed, "estimation-error covariance (2,3) of the kf_period set"},
+    {ParamId::KfCov33, "kf_cov33", "rad^2/s^2", 0.0f, 0.0f, 10000.0f, ParamGroup::Estimator,
+     param_flag::kRequiresDisarmed, "estimation-error covariance (3,3) of the kf_period set"},
+    {ParamId::KfBias1, "kf_bias1", "rad", 0.0f, 0.0f, 100.0f, ParamGroup::Estimator,
+     param_flag::kRequiresDisarmed, "estimation-error bias bound on alpha of the kf_period set"},
+    {ParamId::KfBias2, "kf_bias2", "rad/s", 0.0f, 0.0f, 100.0f, ParamGroup::Estimator,
+     param_flag::kRequiresDisarmed, "estimation-error bias bound on alpha_dot of the kf_period set"},
+    {ParamId::KfBias3, "kf_bias3", "rad/s", 0.0f, 0.0f, 100.0f, ParamGroup::Estimator,
+     param_flag::kRequiresDisarmed, "estimation-error bias bound on theta_dot of the kf_period set"},
+    {ParamId::KfStepNoiseVar, "kf_step_noise_var", "rad^2", 0.0f, 0.0f, 1.0f, ParamGroup::Estimator,
+     param_flag::kRequiresDisarmed, "process-noise variance on alpha over one kf_period"},
 }};
 
 /// Number of parameters (PARAM_HASH.count, IDENTITY.param_count).

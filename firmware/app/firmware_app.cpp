@@ -67,6 +67,7 @@ void FirmwareApp::begin() {
         m_cfg = cfg;
     }
     m_controller.configure(m_cfg.filter);
+    m_kf.setGains(m_cfg.kalman);
     m_periodUs.store(m_cfg.periodUs, std::memory_order_relaxed);
     m_prevIntervalUs = m_cfg.periodUs;
     m_transitionFromUs = 0;
@@ -106,11 +107,16 @@ void FirmwareApp::tick() {
     }
     if (m_plantWasReset.exchange(false, std::memory_order_acq_rel)) {
         m_havePrevSample = false; // the virtual plant jumped: no difference across the jump
+        m_kf.reset();
     }
 
     // 1. Sensors -> reduced state [alpha, alpha_dot, theta_dot] (backward Euler, Section V).
     //    Differences are taken on the raw counts modulo 2^32, so the wheel angle never loses
     //    precision however long it turns; theta itself is only reported.
+    //    Or (estimator = kalman) the Kalman filter: predict with the duty written last tick,
+    //    correct with both angles. It works on wheel-angle differences internally; theta in
+    //    float is exact to one count up to 2^24 counts (about 70,000 wheel turns), so this
+    //    path is count-exact for any realistic session.
     const EncoderSample enc = m_hal.readEncoders();
     StepSnapshot s;
     if (enc.valid) {
@@ -138,7 +144,23 @@ void FirmwareApp::tick() {
         s.alpha = s.alphaDot = s.theta = s.thetaDot = __builtin_nanf("");
         m_havePrevSample = false;
     }
-    std::uint32_t conditions = stateConditions(s.alpha, s.alphaDot, s.thetaDot, m_cfg.limits);
+    // The supervisor judges the measurements (the angle, and the wheel speed as a count
+    // difference), never a model-based estimate that could lag or hide a fault.
+    float supAlpha = s.alpha;
+    float supThetaDot = s.thetaDot;
+    if (m_cfg.estimator == control::Estimator::Kalman) {
+        const control::Vec3<float> xk = m_kf.update(s.alpha, s.theta); // NaN in: NaN out
+        s.alpha = xk(0);
+        s.alphaDot = xk(1);
+        s.thetaDot = xk(2);
+        if (!protocol::isFiniteFloat(s.alpha) || !protocol::isFiniteFloat(s.thetaDot)) {
+            supAlpha = __builtin_nanf(""); // reported as non_finite_state below
+        }
+    }
+    const auto supervised = [&] {
+        return stateConditions(supAlpha, s.alphaDot, supThetaDot, m_cfg.limits);
+    };
+    std::uint32_t conditions = supervised();
 
     // 2. Link health from the time of the last valid host frame.
     const std::uint32_t frames = m_rxFrames.load(std::memory_order_acquire);
@@ -148,7 +170,7 @@ void FirmwareApp::tick() {
     if (m_mail.load(std::memory_order_acquire) == kMailPosted) {
         applyRequest(m_request, conditions);
         m_mail.store(kMailDone, std::memory_order_release);
-        conditions = stateConditions(s.alpha, s.alphaDot, s.thetaDot, m_cfg.limits);
+        conditions = supervised();
     }
 
     // 4. Reference and CBF schedule.
@@ -195,6 +217,7 @@ void FirmwareApp::tick() {
     // 6. Supervisor, then the motor: exactly 0 unless armed and healthy.
     s.output = m_supervisor.gate(conditions, command, m_link.alive());
     m_hal.writeMotor(s.output);
+    m_kf.setAppliedInput(s.output); // what the motor gets until the next tick (0 unless armed)
 
     // 7. Loop time (sensor read to motor write).
     // Budget: the time to the next tick. Across a period change that is the shorter of the old
@@ -240,7 +263,14 @@ void FirmwareApp::applyRequest(Request& r, std::uint32_t conditions) {
     case RequestKind::Config: {
         const bool decimationChanged = r.config.telemetryDecimation != m_cfg.telemetryDecimation;
         const bool periodChanged = r.config.periodUs != m_cfg.periodUs;
+        const bool resetKalman = periodChanged || r.config.kalmanSource != m_cfg.kalmanSource ||
+                                 r.config.estimator != m_cfg.estimator ||
+                                 r.config.kalman.L != m_cfg.kalman.L ||
+                                 r.config.kalman.uMax != m_cfg.kalman.uMax;
         m_cfg = r.config;
+        if (resetKalman) {
+            m_kf.setGains(m_cfg.kalman); // new period or gain set: the old state means nothing
+        }
         const bool cbf = m_controller.config().cbfEnabled;
         m_controller.configure(m_cfg.filter);
         m_controller.setCbfEnabled(cbf); // re-evaluated by the step below
@@ -261,6 +291,7 @@ void FirmwareApp::applyRequest(Request& r, std::uint32_t conditions) {
         r.result = m_supervisor.arm(m_link.healthy(), conditions);
         if (r.result == CommandResult::Ok) {
             m_armedAtUs = m_timeUs;
+            m_kf.reset(); // the estimate starts from this tick's sample
         }
         break;
     }

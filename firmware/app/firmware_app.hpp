@@ -6,7 +6,9 @@
 ///  - tick(): the control task, called by the control timer every tickPeriodUs() [us]
 ///    (control_period in modes 0/1, Ts in mode 2). Runs in INTERRUPT CONTEXT. Applies a pending
 ///    parameter/command request (atomically, at the start of the tick), reads the encoders,
-///    estimates velocities (backward Euler, eq. of Section V), runs the core/control safety
+///    estimates velocities (parameter `estimator`: the steady-state Kalman filter of
+///    core/control/kalman.hpp, fed with both angles and the duty actually written to the motor,
+///    or backward Euler, Section V), runs the core/control safety
 ///    filter in float, runs the supervisor, writes the motor, queues telemetry, kicks the
 ///    watchdog. Sensor values may be invalid (NaN state): that latches a fault and outputs 0.
 ///  - poll(): the background task, called from the main loop as often as possible. Runs in
@@ -18,6 +20,7 @@
 /// static). Telemetry never blocks: a frame that does not fit into the HAL's transmit buffer is
 /// dropped whole and counted (STATS.tx_dropped), the sequence number is not consumed.
 
+#include "core/control/kalman.hpp"
 #include "core/control/safety_filter.hpp"
 #include "core/protocol/frame.hpp"
 #include "core/protocol/messages.hpp"
@@ -153,6 +156,9 @@ private:
     // ---- tick-owned state ----
     RuntimeConfig m_cfg{};
     control::SafetyController<float> m_controller{};
+    /// Kalman filter (estimator = kalman); gains of m_cfg.kalman; reset on ARM, on a period or
+    /// gain-set change, on a plant reset and when the estimator is switched to it.
+    control::KalmanEstimator<float> m_kf{};
     Supervisor m_supervisor{};
     LinkMonitor m_link{};
     StepSnapshot m_last{};

@@ -1,5 +1,6 @@
 #include "firmware/app/runtime_config.hpp"
 
+#include "core/control/kalman_defaults.hpp"
 #include "core/model/plant.hpp"
 #include "firmware/app/zoh.hpp"
 
@@ -20,6 +21,8 @@ ConfigBuilder::ConfigBuilder() {
     }
     m_G.setZero();
     m_H.setZero();
+    m_kfPhi.setIdentity();
+    m_kfGamma.setZero();
 }
 
 std::uint32_t ConfigBuilder::periodToUs(float seconds) {
@@ -87,6 +90,69 @@ ParamStatus ConfigBuilder::build(const protocol::ParamSet& p, RuntimeConfig& out
     c.periodUs = periodToUs(c.mode == protocol::ControlMode::LqrDiscreteCbf
                                 ? ts
                                 : p.get(ParamId::ControlPeriod));
+    // Estimator, Kalman gains of the period in force, robust barrier.
+    c.estimator = p.get(ParamId::Estimator) >= 0.5f ? control::Estimator::Kalman
+                                                      : control::Estimator::BackwardEuler;
+    const float kfPeriod = p.get(ParamId::KfPeriod);
+    namespace kd = control::kalman_defaults;
+    if (kfPeriod > 0.0f && periodToUs(kfPeriod) == c.periodUs) {
+        if (kfPeriod != m_cachedKfPeriod) {
+            Eigen::Matrix3d a;
+            Eigen::Vector3d b;
+            for (int i = 0; i < 3; ++i) {
+                for (int j = 0; j < 3; ++j) {
+                    a(i, j) = m_A64[i][j];
+                }
+                b(i) = m_B64[i];
+            }
+            const DiscreteModel4<double> d =
+                zohDiscretizeWithWheelAngle<double>(a, b, static_cast<double>(kfPeriod));
+            m_kfPhi = d.Phi.cast<float>();
+            m_kfGamma = d.Gamma.cast<float>();
+            m_cachedKfPeriod = kfPeriod;
+        }
+        control::KalmanGains<float>& g = c.kalman;
+        g.Phi = m_kfPhi;
+        g.Gamma = m_kfGamma;
+        const ParamId ls[8] = {ParamId::KfL11, ParamId::KfL12, ParamId::KfL21, ParamId::KfL22,
+                               ParamId::KfL31, ParamId::KfL32, ParamId::KfL41, ParamId::KfL42};
+        for (int i = 0; i < 4; ++i) {
+            for (int j = 0; j < 2; ++j) {
+                g.L(i, j) = p.get(ls[2 * i + j]);
+            }
+        }
+        g.period = kfPeriod;
+        g.deadZone = static_cast<float>(kd::kDeadZone);
+        const float cov[6] = {p.get(ParamId::KfCov11), p.get(ParamId::KfCov12),
+                              p.get(ParamId::KfCov13), p.get(ParamId::KfCov22),
+                              p.get(ParamId::KfCov23), p.get(ParamId::KfCov33)};
+        f.estCov << cov[0], cov[1], cov[2], cov[1], cov[3], cov[4], cov[2], cov[4], cov[5];
+        f.estBias << p.get(ParamId::KfBias1), p.get(ParamId::KfBias2), p.get(ParamId::KfBias3);
+        f.stepNoiseVar = p.get(ParamId::KfStepNoiseVar);
+        c.kalmanSource = 2;
+    } else if (c.periodUs == periodToUs(static_cast<float>(kd::kPeriod1ms)) ||
+               c.periodUs == periodToUs(static_cast<float>(kd::kPeriod20ms))) {
+        const double period = static_cast<double>(c.periodUs) * 1.0e-6;
+        c.kalman = kd::defaultGains<float>(period);
+        kd::setDefaultErrorModel(f, period);
+        c.kalmanSource = 1;
+    } else {
+        c.kalmanSource = 0;
+        if (c.estimator == control::Estimator::Kalman) {
+            return ParamStatus::OutOfRange; // no gain set designed for this period
+        }
+    }
+    c.kalman.uMax = f.uMax;
+    if (!(c.kalman.deadZone < c.kalman.uMax)) {
+        c.kalman.deadZone = 0.0f; // u_max inside the dead zone: nothing reaches the motor anyway
+    }
+    f.robustK = p.get(ParamId::RobustK);
+    f.robust = p.get(ParamId::RobustCbf) >= 0.5f && c.estimator == control::Estimator::Kalman;
+    if (f.firstInvalidField() != nullptr ||
+        (c.kalmanSource != 0 && c.kalman.firstInvalidField() != nullptr)) {
+        return ParamStatus::OutOfRange;
+    }
+
     c.telemetryDecimation = static_cast<std::uint32_t>(p.get(ParamId::TelemetryDecimation));
     c.cbfStartDelayUs = static_cast<std::uint64_t>(p.get(ParamId::CbfStartDelay) * 1.0e6f + 0.5f);
     c.deadZoneComp = p.get(ParamId::DeadZoneComp);

@@ -3,6 +3,7 @@
 /// context (it may discretize the model, which takes milliseconds in soft float) and handed to
 /// the tick, which swaps it in as a whole at one tick boundary (atomic group apply).
 
+#include "core/control/kalman.hpp"
 #include "core/control/safety_filter.hpp"
 #include "core/protocol/params.hpp"
 #include "firmware/app/supervisor.hpp"
@@ -19,6 +20,14 @@ struct RuntimeConfig {
     std::uint64_t cbfStartDelayUs = 0;       ///< CBF acts this long after ARM [us]
     float deadZoneComp = 0.0f;               ///< added to |u| when u != 0 [duty]
     SupervisorLimits limits{};
+    /// Velocity estimator of the tick (parameter `estimator`).
+    control::Estimator estimator = control::Estimator::Kalman;
+    /// Kalman gain set for periodUs (built-in default or the host's kf_* set; see build()).
+    control::KalmanGains<float> kalman{};
+    /// Which gain set `kalman` is: 0 none (backward Euler at a period without gains), 1 the
+    /// built-in default, 2 the host's kf_period set. A change of it or of periodUs resets the
+    /// filter.
+    std::uint8_t kalmanSource = 0;
 };
 
 /// Turns a validated ParamSet into a RuntimeConfig. Holds the linear model of eq. (9) (from
@@ -28,8 +37,16 @@ class ConfigBuilder {
 public:
     ConfigBuilder();
 
+    /// Kalman gains for the period in force (the mode's control_period or Ts), in order:
+    /// the host's set (kf_L*, error model kf_cov*, kf_bias*, kf_step_noise_var) when kf_period
+    /// rounds to the same microsecond, else the built-in default when the period is 1 ms or
+    /// 20 ms (core/control/kalman_defaults.hpp), else none. Phi and Gamma of the host set are
+    /// the firmware's own ZOH (zoh.hpp, double) of the plant at kf_period. With the Kalman
+    /// estimator and no gain set for the period, the set is refused (OutOfRange): a gain set
+    /// is designed for one period and used at no other. robust_cbf acts with the Kalman
+    /// estimator only (the margin is that filter's error model; with backward Euler it is off).
     /// @return Ok, or OutOfRange if the combination is invalid for the safety filter
-    ///         (FilterConfig::firstInvalidField(), e.g. u_max = 0)
+    ///         (FilterConfig::firstInvalidField(), e.g. u_max = 0) or has no Kalman gains
     [[nodiscard]] protocol::ParamStatus build(const protocol::ParamSet& params, RuntimeConfig& out);
 
     /// Convert a period [s] to whole microseconds (rounded, >= 1).
@@ -43,6 +60,9 @@ private:
     float m_cachedTs = -1.0f;
     control::Mat3<float> m_G;
     control::Vec3<float> m_H;
+    float m_cachedKfPeriod = -1.0f;
+    control::Mat4<float> m_kfPhi;
+    control::Vec4<float> m_kfGamma;
 };
 
 } // namespace rwp::fw

@@ -18,19 +18,20 @@ template <typename S> struct DiscreteModel3 {
     Eigen::Matrix<S, 3, 1> H;
 };
 
-/// ZOH discretization of x_dot = A x + B u with period ts [s] (> 0, finite). Non-finite input
-/// gives non-finite output (the caller validates ts; FilterConfig validation catches the rest).
-template <typename S>
-[[nodiscard]] DiscreteModel3<S> zohDiscretize(const Eigen::Matrix<S, 3, 3>& A,
-                                              const Eigen::Matrix<S, 3, 1>& B, S ts) {
-    using M4 = Eigen::Matrix<S, 4, 4>;
-    M4 m = M4::Zero();
-    m.template topLeftCorner<3, 3>() = A * ts;
-    m.template topRightCorner<3, 1>() = B * ts;
+/// ZOH discretization of x_dot = A x + B u (N states, one input) with period ts [s] (> 0,
+/// finite): returns exp([[A, B], [0, 0]] ts), whose top-left block is G and top-right column H.
+/// Non-finite input gives non-finite output.
+template <typename S, int N>
+[[nodiscard]] Eigen::Matrix<S, N + 1, N + 1> zohExponential(const Eigen::Matrix<S, N, N>& A,
+                                                           const Eigen::Matrix<S, N, 1>& B, S ts) {
+    using M = Eigen::Matrix<S, N + 1, N + 1>;
+    M m = M::Zero();
+    m.template topLeftCorner<N, N>() = A * ts;
+    m.template topRightCorner<N, 1>() = B * ts;
 
     // Scale so that the 1-norm is below 0.5, then square back.
     S norm = S(0);
-    for (int j = 0; j < 4; ++j) {
+    for (int j = 0; j < N + 1; ++j) {
         norm = std::fmax(norm, m.col(j).cwiseAbs().sum());
     }
     int squarings = 0;
@@ -39,8 +40,8 @@ template <typename S>
         m /= S(2);
         ++squarings;
     }
-    M4 term = M4::Identity();
-    M4 e = M4::Identity();
+    M term = M::Identity();
+    M e = M::Identity();
     for (int k = 1; k <= 12; ++k) {
         term = (term * m) / static_cast<S>(k);
         e += term;
@@ -48,9 +49,45 @@ template <typename S>
     for (int i = 0; i < squarings; ++i) {
         e = (e * e).eval();
     }
+    return e;
+}
+
+/// ZOH discretization of the reduced model of eq. (9) (3 states), eq. (21).
+template <typename S>
+[[nodiscard]] DiscreteModel3<S> zohDiscretize(const Eigen::Matrix<S, 3, 3>& A,
+                                              const Eigen::Matrix<S, 3, 1>& B, S ts) {
+    const Eigen::Matrix<S, 4, 4> e = zohExponential<S, 3>(A, B, ts);
     DiscreteModel3<S> d;
     d.G = e.template topLeftCorner<3, 3>();
     d.H = e.template topRightCorner<3, 1>();
+    return d;
+}
+
+/// ZOH model of the Kalman filter's state [alpha, alpha_dot, theta, theta_dot]: eq. (9) with
+/// the wheel angle added (d theta / dt = theta_dot), the layout of core/control/kalman.hpp.
+template <typename S> struct DiscreteModel4 {
+    Eigen::Matrix<S, 4, 4> Phi;
+    Eigen::Matrix<S, 4, 1> Gamma;
+};
+
+template <typename S>
+[[nodiscard]] DiscreteModel4<S> zohDiscretizeWithWheelAngle(const Eigen::Matrix<S, 3, 3>& A,
+                                                            const Eigen::Matrix<S, 3, 1>& B,
+                                                            S ts) {
+    constexpr int kIdx[3] = {0, 1, 3}; // reduced state -> augmented state
+    Eigen::Matrix<S, 4, 4> a4 = Eigen::Matrix<S, 4, 4>::Zero();
+    Eigen::Matrix<S, 4, 1> b4 = Eigen::Matrix<S, 4, 1>::Zero();
+    for (int i = 0; i < 3; ++i) {
+        b4(kIdx[i]) = B(i);
+        for (int j = 0; j < 3; ++j) {
+            a4(kIdx[i], kIdx[j]) = A(i, j);
+        }
+    }
+    a4(2, 3) = S(1);
+    const Eigen::Matrix<S, 5, 5> e = zohExponential<S, 4>(a4, b4, ts);
+    DiscreteModel4<S> d;
+    d.Phi = e.template topLeftCorner<4, 4>();
+    d.Gamma = e.template topRightCorner<4, 1>();
     return d;
 }
 

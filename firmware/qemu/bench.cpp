@@ -11,6 +11,12 @@
 /// velocities, LQR, CBF row, Hildreth QP, supervisor, motor write, loop-time bookkeeping and
 /// the watchdog. It is measured with telemetry decimated away (telemetry_decimation = 1000),
 /// then again with a TELEMETRY frame (payload + CRC-32 + COBS) on every tick.
+///
+/// The firmware runs with its default parameters: the Kalman estimator and the robust barrier
+/// (issue 11). Budget: everything in interrupt context per tick, with telemetry on every tick,
+/// at most kBudgetInsns instructions worst case (10 % of a 1 ms tick at 72 MHz); the image
+/// returns 1 (the ctest fails) above it, and also if the estimator or the robust option is
+/// not the one measured.
 
 #include "core/control/paper_config.hpp"
 #include "core/protocol/params.hpp"
@@ -28,6 +34,7 @@ namespace proto = rwp::protocol;
 
 constexpr std::uint32_t kInsnsPerCount = 1000000000U / qemu::cm::kCoreClockHz; // 40
 constexpr int kTicks = 2000;
+constexpr std::uint32_t kBudgetInsns = 7200;
 
 FakeHal g_hal;
 FirmwareApp* g_app = nullptr;
@@ -256,6 +263,15 @@ extern "C" int firmwareMain() {
         return 1;
     }
 
+    if (app.runtimeConfig().estimator != rwp::control::Estimator::Kalman ||
+        !app.runtimeConfig().filter.robust) {
+        say("bench: the defaults are not Kalman + robust barrier\n");
+        return 1;
+    }
+    say("bench: estimator=kalman robust_cbf=on, budget ");
+    sayInt(kBudgetInsns);
+    say(" instructions per tick with telemetry\n");
+    bool overBudget = false;
     const char* names[3] = {"lqr", "lqr+ccbf", "lqr+dcbf"};
     for (int mode = 0; mode < 3; ++mode) {
         setParam(proto::ParamId::Mode, static_cast<float>(mode));
@@ -265,6 +281,16 @@ extern "C" int firmwareMain() {
         setParam(proto::ParamId::TelemetryDecimation, 1.0f);
         const Stats withTelemetry = measure(overhead, false);
         report(names[mode], "step+telemetry", withTelemetry);
+        if (withTelemetry.maxI > kBudgetInsns || step.maxI > kBudgetInsns) {
+            say("bench: OVER BUDGET in mode ");
+            say(names[mode]);
+            say("\n");
+            overBudget = true;
+        }
+        if (!app.runtimeConfig().filter.robust && mode != 0) {
+            say("bench: robust barrier not active\n");
+            overBudget = true;
+        }
     }
     if (app.supervisorState() != proto::SupervisorState::Armed) {
         say("bench: supervisor left Armed during the run (faults ");
@@ -272,6 +298,10 @@ extern "C" int firmwareMain() {
         say(")\n");
         return 1;
     }
-    say("bench: done\n");
+    if (overBudget) {
+        say("bench: FAILED: interrupt budget exceeded\n");
+        return 1;
+    }
+    say("bench: done, within budget\n");
     return 0;
 }

@@ -8,6 +8,11 @@
 /// the true angle over the interval that really elapsed (no spike from dividing by the wrong
 /// period), |alpha| inside alpha_max (well inside fallen_alpha), the barrier of the active mode
 /// non-negative, a bounded step in u, and the loop-time bookkeeping restarted for the new period.
+/// Run with both estimators: backward Euler on the ideal rig (the estimate is then exactly the
+/// difference of the angle over the true interval), and the default Kalman filter on the
+/// realistic rig (quantized encoders, dead zone), whose gains follow the period in force: its
+/// estimate stays near the true velocity across each switch (the filter restarts at the new
+/// period, no transient from gains of the wrong period).
 
 #include "firmware/app/firmware_app.hpp"
 #include "firmware/hal/fake_hal.hpp"
@@ -20,6 +25,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <tuple>
 #include <vector>
 
 namespace {
@@ -37,13 +43,18 @@ struct Sample {
     double intervalS = 0.0;    ///< time since the previous tick [s]
     double trueAlphaPrev = 0.0;
     double trueTheta = 0.0, trueThetaPrev = 0.0; ///< wheel angle (relative) [rad]
+    double trueAlphaDot = 0.0; ///< rig angular rate at the sample [rad/s]
 };
 
-class ModeSwitch : public ::testing::TestWithParam<Timer> {
+class ModeSwitch : public ::testing::TestWithParam<std::tuple<Timer, bool>> {
 protected:
+    [[nodiscard]] static Timer timer() { return std::get<0>(GetParam()); }
+    [[nodiscard]] static bool kalman() { return std::get<1>(GetParam()); }
     void SetUp() override {
         RigOptions o;
-        o.ideal = true; // high-resolution encoders: the estimate can be compared tightly
+        // backward Euler: high-resolution encoders, so the estimate can be compared tightly;
+        // Kalman: the realistic rig the default gains are designed for
+        o.ideal = !kalman();
         o.alpha0 = 0.03;
         m_rig = std::make_unique<VirtualRig>(o);
         FirmwareConfig c;
@@ -52,6 +63,18 @@ protected:
         m_app = std::make_unique<FirmwareApp>(m_hal, c);
         m_app->begin();
         m_timerUs = m_app->tickPeriodUs();
+        if (!kalman()) {
+            proto::ParamSetMsg m;
+            m.id = static_cast<std::uint16_t>(proto::ParamId::Estimator);
+            m.value = 0.0f;
+            ASSERT_TRUE(m_hal.injectMessage(m));
+            for (int i = 0; i < 3; ++i) {
+                step();
+            }
+            ASSERT_EQ(m_app->runtimeConfig().estimator, rwp::control::Estimator::BackwardEuler);
+        } else {
+            ASSERT_EQ(m_app->runtimeConfig().estimator, rwp::control::Estimator::Kalman);
+        }
     }
 
     /// One tick of the target: sample, tick, motor, then hold the duty over the interval the
@@ -68,6 +91,7 @@ protected:
         m_hal.encoders = m_rig->sample();
         const double alpha = m_rig->state()(0);
         const double theta = m_rig->state()(2);
+        const double alphaDot = m_rig->state()(1);
         m_app->tick();
         m_app->poll();
         m_rig->setDuty(m_hal.lastDuty);
@@ -77,6 +101,7 @@ protected:
                 ASSERT_TRUE(proto::decodePayload(f.payload, f.length, s.t));
                 s.trueAlpha = alpha;
                 s.trueTheta = theta;
+                s.trueAlphaDot = alphaDot;
                 s.trueAlphaPrev = m_prevAlpha;
                 s.trueThetaPrev = m_prevTheta;
                 s.intervalS = m_lastIntervalUs * 1e-6;
@@ -95,7 +120,7 @@ protected:
         m_prevTheta = theta;
         // The timer: SIL/QEMU restart at the new period; the Teensy finishes the old one first.
         std::uint32_t interval = m_app->tickPeriodUs();
-        if (GetParam() == Timer::OneMoreAtOldPeriod) {
+        if (timer() == Timer::OneMoreAtOldPeriod) {
             interval = m_timerUs;
             m_timerUs = m_app->tickPeriodUs();
         }
@@ -149,6 +174,18 @@ protected:
             EXPECT_EQ(s.t.supervisorState, proto::SupervisorState::Armed) << what;
             amax = std::fmax(amax, std::fabs(s.t.alpha));
             bmin = std::fmin(bmin, s.t.barrier);
+            if (kalman()) {
+                // Kalman: near the true rate (backward Euler on these encoders: +-3 rad/s noise)
+                const float err = std::fabs(s.t.alphaDot - static_cast<float>(s.trueAlphaDot));
+                worstDot = std::fmax(worstDot, err);
+                EXPECT_LT(err, 0.3f) << what << ": alpha_dot estimate off at tick " << s.t.tick
+                                     << " (est " << s.t.alphaDot << ", true " << s.trueAlphaDot
+                                     << ")";
+                if (i > from && s.t.tick >= switchTick && s.t.tick <= switchTick + 3U) {
+                    worstJump = std::fmax(worstJump, std::fabs(s.t.u - m_samples[i - 1].t.u));
+                }
+                continue;
+            }
             // velocity estimate = difference of the (quantized) angle over the true interval
             const double cpr = m_rig->pendulumCountsPerRev();
             const double q = kTwoPi / cpr;
@@ -173,9 +210,10 @@ protected:
         EXPECT_LT(amax, 0.25f * fallen) << what;
         EXPECT_GE(bmin, -1e-4f) << what << ": barrier violated";
         EXPECT_LT(worstJump, 0.3f) << what << ": |u| step across the switch";
-        std::printf("%s (%s): |alpha| max %.4f rad, min barrier %.5f, max |u| step %.4f, "
+        std::printf("%s, %s (%s): |alpha| max %.4f rad, min barrier %.5f, max |u| step %.4f, "
                     "max alpha_dot error %.2e rad/s\n",
-                    what, GetParam() == Timer::NextAtNewPeriod ? "next tick at new period"
+                    kalman() ? "kalman" : "backward_euler", what,
+                    timer() == Timer::NextAtNewPeriod ? "next tick at new period"
                                                               : "one more at old period",
                     static_cast<double>(amax), static_cast<double>(bmin),
                     static_cast<double>(worstJump), static_cast<double>(worstDot));
@@ -297,10 +335,14 @@ TEST_P(ModeSwitch, ReferenceProgramKeepsWallClockTimeAcrossASwitch) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Timers, ModeSwitch,
-                         ::testing::Values(Timer::NextAtNewPeriod, Timer::OneMoreAtOldPeriod),
-                         [](const ::testing::TestParamInfo<Timer>& i) {
-                             return i.param == Timer::NextAtNewPeriod ? std::string("NewPeriodFirst")
-                                                                      : std::string("OldPeriodFirst");
+                         ::testing::Combine(::testing::Values(Timer::NextAtNewPeriod,
+                                                              Timer::OneMoreAtOldPeriod),
+                                            ::testing::Bool()),
+                         [](const ::testing::TestParamInfo<std::tuple<Timer, bool>>& i) {
+                             return std::string(std::get<0>(i.param) == Timer::NextAtNewPeriod
+                                                    ? "NewPeriodFirst"
+                                                    : "OldPeriodFirst") +
+                                    (std::get<1>(i.param) ? "Kalman" : "BackwardEuler");
                          });
 
 } // namespace

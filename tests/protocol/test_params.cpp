@@ -52,7 +52,7 @@ TEST(Params, TableRowsAreWellFormed) {
         EXPECT_EQ(findParam(p.id), &p);
         EXPECT_EQ(findParamByName(p.name), &p);
     }
-    EXPECT_EQ(kParamCount, 25u);
+    EXPECT_EQ(kParamCount, 47u);
 }
 
 TEST(Params, EveryTunableOfTheIssueIsPresent) {
@@ -60,7 +60,9 @@ TEST(Params, EveryTunableOfTheIssueIsPresent) {
          {"gamma", "c1", "c2", "alpha_max", "gamma_d", "K1", "K2", "K3", "k1", "Kd1", "Kd2", "Kd3",
           "kd1", "u_max", "control_period", "Ts", "telemetry_decimation", "fallen_alpha",
           "wheel_overspeed", "cbf_start_delay", "qp_max_iterations", "qp_tolerance",
-          "deadzone_comp", "mode", "link_timeout"}) {
+          "deadzone_comp", "mode", "link_timeout", "estimator", "robust_cbf", "robust_k",
+          "kf_period", "kf_L11", "kf_L42", "kf_cov11", "kf_cov33", "kf_bias1", "kf_bias3",
+          "kf_step_noise_var"}) {
         EXPECT_NE(findParamByName(name), nullptr) << name;
     }
     EXPECT_EQ(findParamByName("GAMMA"), nullptr) << "names are case-sensitive";
@@ -96,6 +98,32 @@ TEST(Params, ValidationStatuses) {
         << "a mode switch is allowed while armed";
     EXPECT_EQ(validateParamWrite(4242, 1.0f, SupervisorState::Disarmed), ParamStatus::UnknownId);
     EXPECT_EQ(std::string(paramStatusName(ParamStatus::NotAllowedInState)), "not_allowed_in_state");
+}
+
+TEST(Params, EstimatorAndRobustBarrierRowsDefaultToTheRealisticRigChoice) {
+    const ParamSet p;
+    EXPECT_EQ(p.get(ParamId::Estimator), 1.0f) << "Kalman by default (issue 11)";
+    EXPECT_EQ(p.get(ParamId::RobustCbf), 1.0f);
+    EXPECT_EQ(p.get(ParamId::KfPeriod), 0.0f) << "no host gain set: built-in gains";
+    const ParamInfo& est = *findParam(ParamId::Estimator);
+    EXPECT_EQ(validateValue(est, 2.0f), ParamStatus::OutOfRange);
+    EXPECT_EQ(validateValue(est, 0.5f), ParamStatus::NotIntegral);
+    EXPECT_EQ(validateValue(*findParam(ParamId::RobustCbf), -1.0f), ParamStatus::OutOfRange);
+    EXPECT_EQ(validateValue(*findParam(ParamId::RobustK), -0.1f), ParamStatus::OutOfRange);
+    EXPECT_EQ(validateValue(*findParam(ParamId::KfL21), std::numeric_limits<float>::quiet_NaN()),
+              ParamStatus::NonFinite);
+    EXPECT_EQ(validateValue(*findParam(ParamId::KfCov22), -1e-6f), ParamStatus::OutOfRange)
+        << "a variance is not negative";
+    EXPECT_EQ(validateValue(*findParam(ParamId::KfCov23), -1e-3f), ParamStatus::Ok)
+        << "a covariance may be";
+    // gains and the estimator are period-dependent: not changed while armed; robust_cbf may be
+    for (ParamId id : {ParamId::Estimator, ParamId::KfPeriod, ParamId::KfL11, ParamId::KfCov11}) {
+        EXPECT_EQ(validateParamWrite(static_cast<std::uint16_t>(id), 0.0f, SupervisorState::Armed),
+                  ParamStatus::NotAllowedInState);
+    }
+    EXPECT_EQ(validateParamWrite(static_cast<std::uint16_t>(ParamId::RobustCbf), 0.0f,
+                                 SupervisorState::Armed),
+              ParamStatus::Ok);
 }
 
 TEST(Params, SetKeepsOldValueOnRefusal) {
