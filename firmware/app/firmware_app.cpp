@@ -237,7 +237,7 @@ void FirmwareApp::tick() {
     // 8. Telemetry every telemetry_decimation ticks; never blocks.
     if (m_telemetryCountdown <= 1U) {
         m_telemetryCountdown = m_cfg.telemetryDecimation;
-        sendTelemetry(s, saturateU16(loopUs));
+        postTelemetry(s, saturateU16(loopUs));
     } else {
         --m_telemetryCountdown;
     }
@@ -321,8 +321,13 @@ void FirmwareApp::applyRequest(Request& r, std::uint32_t conditions) {
     r.mode = m_cfg.mode;
 }
 
-void FirmwareApp::sendTelemetry(const StepSnapshot& s, std::uint16_t loopUs) {
-    protocol::TelemetryMsg t;
+void FirmwareApp::postTelemetry(const StepSnapshot& s, std::uint16_t loopUs) {
+    const std::uint32_t head = m_telHead.load(std::memory_order_relaxed);
+    if (head - m_telTail.load(std::memory_order_acquire) >= kTelemetrySlots) {
+        m_telemetryOverruns.fetch_add(1U, std::memory_order_relaxed); // poll is behind: drop
+        return;
+    }
+    protocol::TelemetryMsg& t = m_telemetry[head % kTelemetrySlots];
     t.tick = m_tick;
     t.timeUs = m_timeUs;
     t.alpha = s.alpha;
@@ -352,9 +357,19 @@ void FirmwareApp::sendTelemetry(const StepSnapshot& s, std::uint16_t loopUs) {
     t.qpIterations = static_cast<std::uint8_t>(s.result.iterations > 255 ? 255 : s.result.iterations);
     t.qpStatus = static_cast<protocol::QpStatus>(static_cast<std::uint8_t>(s.result.status));
     t.supervisorState = m_supervisor.state();
-    std::uint8_t payload[64];
-    const std::size_t n = protocol::encodePayload(t, payload, sizeof payload);
-    static_cast<void>(queueFrame(MsgId::Telemetry, payload, n, m_tickTx, sizeof m_tickTx));
+    m_telHead.store(head + 1U, std::memory_order_release);
+}
+
+void FirmwareApp::flushTelemetry() {
+    const std::uint32_t head = m_telHead.load(std::memory_order_acquire);
+    std::uint32_t tail = m_telTail.load(std::memory_order_relaxed);
+    while (tail != head) {
+        const std::size_t n = protocol::encodePayload(m_telemetry[tail % kTelemetrySlots],
+                                                      m_payload, sizeof m_payload);
+        static_cast<void>(queueFrame(MsgId::Telemetry, m_payload, n, m_pollTx, sizeof m_pollTx));
+        ++tail;
+        m_telTail.store(tail, std::memory_order_release); // the slot is free again
+    }
 }
 
 bool FirmwareApp::queueFrame(MsgId id, const std::uint8_t* payload, std::size_t len,
@@ -445,6 +460,7 @@ bool FirmwareApp::answerRetry(const protocol::FrameView& f) {
 
 void FirmwareApp::poll() {
     m_pollCounter.fetch_add(1U, std::memory_order_relaxed);
+    flushTelemetry();
     for (;;) {
         const std::uint8_t mail = m_mail.load(std::memory_order_acquire);
         if (mail == kMailDone) {
@@ -538,7 +554,7 @@ void FirmwareApp::handleFrame(const protocol::FrameView& f) {
         {
             CriticalSection lock(m_hal); // consistent tx counters
             st.framesSent = m_framesSent;
-            st.txDropped = m_txDropped;
+            st.txDropped = m_txDropped + m_telemetryOverruns.load(std::memory_order_relaxed);
         }
         st.rxOk = d.framesOk - m_rxNotHost;
         st.rxBadCrc = d.badCrc;

@@ -9,7 +9,8 @@
 ///    estimates velocities (parameter `estimator`: the steady-state Kalman filter of
 ///    core/control/kalman.hpp, fed with both angles and the duty actually written to the motor,
 ///    or backward Euler, Section V), runs the core/control safety
-///    filter in float, runs the supervisor, writes the motor, queues telemetry, kicks the
+///    filter in float, runs the supervisor, writes the motor, hands a telemetry sample to
+///    poll() (lock-free ring; poll encodes it), kicks the
 ///    watchdog. Sensor values may be invalid (NaN state): that latches a fault and outputs 0.
 ///  - poll(): the background task, called from the main loop as often as possible. Runs in
 ///    THREAD CONTEXT (preempted by tick()). Decodes host frames, answers queries directly,
@@ -17,7 +18,8 @@
 ///    one-slot mailbox, then answers with the value actually in force.
 ///
 /// No heap, no exceptions, no RTTI; all buffers are members (the object is meant to be a
-/// static). Telemetry never blocks: a frame that does not fit into the HAL's transmit buffer is
+/// static). Every frame, telemetry included, is encoded and queued by poll(). Telemetry never
+/// blocks: a frame that does not fit into the HAL's transmit buffer is
 /// dropped whole and counted (STATS.tx_dropped), the sequence number is not consumed.
 
 #include "core/control/kalman.hpp"
@@ -87,7 +89,9 @@ public:
     [[nodiscard]] std::uint32_t tickCount() const { return m_tick; }
     [[nodiscard]] const StepSnapshot& lastStep() const { return m_last; }
     [[nodiscard]] std::uint32_t framesSent() const { return m_framesSent; }
-    [[nodiscard]] std::uint32_t txDropped() const { return m_txDropped; }
+    [[nodiscard]] std::uint32_t txDropped() const {
+        return m_txDropped + m_telemetryOverruns.load(std::memory_order_relaxed);
+    }
     [[nodiscard]] std::uint32_t loopTimeMaxUs() const { return m_loopMaxUs; }
     [[nodiscard]] const protocol::DecoderStats& rxStats() const { return m_decoder.stats(); }
     /// Parameter values in force (poll's committed copy; thread context).
@@ -123,7 +127,10 @@ private:
 
     // tick() helpers (interrupt context)
     void applyRequest(Request& r, std::uint32_t conditions);
-    void sendTelemetry(const StepSnapshot& s, std::uint16_t loopUs);
+    /// Fill one TELEMETRY sample and hand it to poll() (lock-free, one producer, one consumer).
+    void postTelemetry(const StepSnapshot& s, std::uint16_t loopUs);
+    /// poll(): encode and queue every handed-over sample (thread context).
+    void flushTelemetry();
     // poll() helpers (thread context)
     void handleFrame(const protocol::FrameView& f);
     void finishRequest();
@@ -182,7 +189,6 @@ private:
     std::uint32_t m_loopOverruns = 0;
     std::uint32_t m_lastPollSeen = 0;
     std::uint32_t m_lastPollSeenUs = 0;
-    std::uint8_t m_tickTx[protocol::kMaxWireFrame] = {};
 
     // ---- shared between tick() and poll() ----
     Request m_request{};
@@ -193,7 +199,17 @@ private:
     std::atomic<std::uint32_t> m_periodUs{1000};
     std::atomic<std::uint16_t> m_paramEpoch{0};
     std::atomic<bool> m_plantWasReset{false}; ///< poll reset the plant: restart the differences
-    // transmit side: written in tick, or in poll under the critical section
+    /// Telemetry hand-over, tick -> poll: a single-producer single-consumer ring of samples.
+    /// The tick writes slot head and then publishes head + 1 (release); poll reads up to head
+    /// (acquire), encodes, and then frees the slots by publishing tail (release). A full ring
+    /// drops the new sample (counted in STATS.tx_dropped). Encoding (payload, CRC-32, COBS,
+    /// ring copy, ~3,500 instructions) thus runs in thread context, not in the interrupt.
+    static constexpr std::uint32_t kTelemetrySlots = 8; // 8 ms of 1 kHz samples
+    protocol::TelemetryMsg m_telemetry[kTelemetrySlots] = {};
+    std::atomic<std::uint32_t> m_telHead{0};
+    std::atomic<std::uint32_t> m_telTail{0};
+    std::atomic<std::uint32_t> m_telemetryOverruns{0};
+    // transmit side: written in poll only (telemetry is encoded there too)
     protocol::SeqCounter m_txSeq{};
     std::uint32_t m_framesSent = 0;
     std::uint32_t m_txDropped = 0;

@@ -18,6 +18,7 @@
 /// returns 1 (the ctest fails) above it, and also if the estimator or the robust option is
 /// not the one measured.
 
+#include "core/control/kalman_defaults.hpp"
 #include "core/control/paper_config.hpp"
 #include "core/protocol/params.hpp"
 #include "firmware/app/firmware_app.hpp"
@@ -82,6 +83,9 @@ struct Stats {
     int active = 0;
     int maxIter = 0;
     int excluded = 0;
+    std::uint32_t pollMaxI = 0; ///< poll() that encoded a TELEMETRY frame (thread context)
+    std::uint64_t pollSumI = 0;
+    int pollN = 0;
     [[nodiscard]] int count() const { return kTicks - excluded; }
 };
 
@@ -110,8 +114,17 @@ Stats measure(std::uint32_t overheadCounts, bool excludeTelemetryTicks) {
         const std::uint32_t before = sysTickNow();
         g_app->tick();
         const std::uint32_t after = sysTickNow();
+        const std::uint32_t pollBefore = sysTickNow();
+        g_app->poll(); // encodes the TELEMETRY sample the tick handed over (thread context)
+        const std::uint32_t pollAfter = sysTickNow();
         const bool sentTelemetry = g_hal.txQueued() != 0U;
-        g_app->poll();
+        if (sentTelemetry) {
+            const std::uint32_t pc = elapsedCounts(pollBefore, pollAfter);
+            const std::uint32_t pi = (pc > overheadCounts ? pc - overheadCounts : 0U) * kInsnsPerCount;
+            s.pollMaxI = pi > s.pollMaxI ? pi : s.pollMaxI;
+            s.pollSumI += pi;
+            ++s.pollN;
+        }
         g_hal.discardTx();
         if (excludeTelemetryTicks && sentTelemetry) {
             ++s.excluded; // one telemetry frame every telemetry_decimation ticks
@@ -148,6 +161,15 @@ void report(const char* mode, const char* what, const Stats& s) {
     say(" ticks, max QP iterations ");
     sayInt(s.maxIter);
     say(")\n");
+    if (s.pollN > 0) {
+        say("bench: mode=");
+        say(mode);
+        say(" poll() encoding TELEMETRY (thread context) insns mean=");
+        sayInt(static_cast<std::int64_t>(s.pollSumI / static_cast<std::uint64_t>(s.pollN)));
+        say(" max=");
+        sayInt(s.pollMaxI);
+        say("\n");
+    }
 }
 
 
@@ -207,6 +229,30 @@ void componentCosts(std::uint32_t overhead) {
     sayCost("nominal()", costOf(overhead, [&] { g_sink = ctl.nominal(x, 0.0f); }));
     sayCost("continuousConstraint()", costOf(overhead, [&] { g_sink = ctl.continuousConstraint(x).b; }));
     sayCost("discreteConstraint()", costOf(overhead, [&] { g_sink = ctl.discreteConstraint(x).b; }));
+    {
+        rwp::control::KalmanEstimator<float> kf(
+            rwp::control::kalman_defaults::defaultGains<float>(0.001));
+        static_cast<void>(kf.update(0.01f, 0.0f));
+        kf.setAppliedInput(0.3f);
+        sayCost("KalmanEstimator::update", costOf(overhead, [&] { g_sink = kf.update(0.0105f, 0.02f)(1); }));
+        for (int m = 1; m < 3; ++m) {
+            auto rc = rwp::control::paperConfig<float>(modes[m]);
+            rc.robust = true;
+            rwp::control::kalman_defaults::setDefaultErrorModel(rc, m == 1 ? 0.001 : 0.02);
+            const rwp::control::SafetyController<float> rctl(rc);
+            static rwp::control::Vec3<float> xi;
+            xi << 0.02f, 0.1f, 1.0f;
+            static rwp::control::Vec3<float> xr;
+            xr << 0.085f, 0.5f, 1.0f;
+            say("bench: robust controller.step mode=");
+            say(names[m]);
+            say(": inside ");
+            sayInt(costOf(overhead, [&] { g_sink = rctl.step(xi, 0.0f).u; }));
+            say(", at barrier ");
+            sayInt(costOf(overhead, [&] { g_sink = rctl.step(xr, 0.14f).u; }));
+            say(" instructions\n");
+        }
+    }
     sayCost("solveHildreth<3> (nominal feasible)", costOf(overhead, [&] {
         Eigen::Matrix<float, 3, 1> a;
         Eigen::Matrix<float, 3, 1> b;

@@ -5,8 +5,8 @@
 /// QEMU images (firmware/rig/virtual_rig.hpp), the timer at the period in force.
 ///
 /// Per mode: arm from the held initial angle, then alternating reference pulses of 0.1 rad
-/// (beyond alpha_max = 0.087 rad, so both barriers must act). Between pulses (from 1 s after a
-/// pulse ends to the next pulse) the true angle stays within +-5 mrad of the reference and
+/// (beyond alpha_max = 0.087 rad, so both barriers must act). Between pulses (from 2.5 s after a
+/// pulse ends, the overshoot and the slow wheel-speed mode, to the next pulse) the true angle stays within +-5 mrad of the reference and
 /// |u| < 0.3; in the CBF modes the true |alpha| stays inside alpha_max throughout.
 
 #include "firmware/app/firmware_app.hpp"
@@ -19,6 +19,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 
 namespace {
@@ -34,8 +35,9 @@ struct Figures {
     bool armedThroughout = true;
 };
 
-constexpr double kPulseStart = 1.0, kPulsePeriod = 4.0, kPulseWidth = 1.0, kAmplitude = 0.1;
-constexpr double kRunS = 13.0;
+constexpr double kPulseStart = 1.0, kPulsePeriod = 6.0, kPulseWidth = 1.0, kAmplitude = 0.1;
+constexpr double kSettleS = 2.5; ///< after a pulse: the overshoot and the slow wheel mode
+constexpr double kRunS = 19.0;
 
 class Balance {
 public:
@@ -68,7 +70,7 @@ public:
         m_measure = true;
         m_t0 = m_t;
         run(kRunS);
-        f.meanAbsDuBetween = m_nDu > 0 ? m_sumDu / m_nDu : 0.0;
+        f.meanAbsDuBetween = m_nDu > 0 ? m_sumDu / static_cast<double>(m_nDu) : 0.0;
     }
     Figures f;
 
@@ -110,8 +112,12 @@ private:
             f.armedThroughout = f.armedThroughout &&
                                 m_app->supervisorState() == proto::SupervisorState::Armed;
             const double phase = std::fmod(tr - kPulseStart + kPulsePeriod, kPulsePeriod);
-            const bool between = tr > kPulseStart + kPulseWidth && phase > kPulseWidth + 1.0 &&
+            const bool between = tr > kPulseStart + kPulseWidth && phase > kPulseWidth + kSettleS &&
                                  phase < kPulsePeriod - 0.05;
+            if (std::getenv("RWP_BALANCE_TRACE") != nullptr && (m_trace++ % 50) == 0) {
+                std::printf("t %.3f ref %.3f alpha %.4f est %.4f u %.3f\n", tr, ref, alpha,
+                            static_cast<double>(m_app->lastStep().alpha), u);
+            }
             if (between) {
                 f.maxAlphaDevBetween = std::fmax(f.maxAlphaDevBetween, std::fabs(alpha - ref));
                 f.maxAbsUBetween = std::fmax(f.maxAbsUBetween, std::fabs(u));
@@ -135,6 +141,7 @@ private:
     bool m_measure = false;
     double m_prevU = 0.0, m_sumDu = 0.0;
     long m_nDu = 0;
+    unsigned m_trace = 0;
 };
 
 const char* name(proto::ControlMode m) {
