@@ -49,7 +49,7 @@ public:
     [[nodiscard]] std::uint32_t enterCritical() override;
     void exitCritical(std::uint32_t state) override;
     /// Parameter store: RAM (kept while the image runs, lost when QEMU exits), erased 0xFF.
-    static constexpr std::size_t kStorageSize = 256; ///< [bytes]
+    static constexpr std::size_t kStorageSize = 512; ///< [bytes] (the record is 298)
     [[nodiscard]] std::size_t storageSize() const override { return kStorageSize; }
     [[nodiscard]] bool storageRead(std::size_t offset, void* dst, std::size_t n) override;
     [[nodiscard]] bool storageWrite(std::size_t offset, const void* src, std::size_t n) override;

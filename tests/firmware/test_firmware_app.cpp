@@ -322,6 +322,31 @@ TEST(Supervisor, StateConditionsAndNonTrippingReports) {
     EXPECT_EQ(s.state(), proto::SupervisorState::Armed);
 }
 
+TEST_F(App, TelemetryIsEncodedByPollFromARingOfSamples) {
+    run(5000, false);
+    const std::size_t before = m_out.telemetry.size();
+    const std::uint32_t droppedBefore = m_app->txDropped();
+    // Ticks without poll (a stalled main loop): the ring keeps the first samples, the rest are
+    // dropped and counted; nothing is written from the tick.
+    for (int i = 0; i < 20; ++i) {
+        m_now += kDtUs;
+        m_hal.nowUs = m_now;
+        m_app->tick();
+        EXPECT_EQ(m_hal.txQueued(), 0U) << "the tick wrote to the serial port";
+    }
+    const std::uint32_t lastTick = m_app->tickCount();
+    m_app->poll();
+    drain();
+    const std::size_t got = m_out.telemetry.size() - before;
+    EXPECT_GT(got, 0U);
+    EXPECT_LT(got, 20U) << "a bounded ring";
+    EXPECT_EQ(m_app->txDropped(), droppedBefore + (20U - got));
+    for (std::size_t i = before + 1; i < m_out.telemetry.size(); ++i) {
+        EXPECT_EQ(m_out.telemetry[i].tick, m_out.telemetry[i - 1].tick + 1U) << "in tick order";
+    }
+    EXPECT_EQ(m_out.telemetry[before].tick, lastTick - 19U) << "the oldest samples are kept";
+}
+
 TEST_F(App, TelemetryThatDoesNotFitIsDroppedWholeAndCounted) {
     run(5000, false);
     ASSERT_EQ(m_hal.txQueued(), 0U);
@@ -330,10 +355,12 @@ TEST_F(App, TelemetryThatDoesNotFitIsDroppedWholeAndCounted) {
     const std::uint32_t droppedBefore = m_app->txDropped();
     // Room for less than one telemetry frame: nothing may be written.
     m_hal.txCapacity = 20;
+    // (tick hands the sample over, poll encodes and queues it)
     for (int i = 0; i < 50; ++i) {
         m_now += kDtUs;
         m_hal.nowUs = m_now;
         m_app->tick();
+        m_app->poll();
         EXPECT_EQ(m_hal.txQueued(), 0U) << "a partial frame was written";
     }
     EXPECT_EQ(m_app->txDropped(), droppedBefore + 50U);
@@ -343,6 +370,7 @@ TEST_F(App, TelemetryThatDoesNotFitIsDroppedWholeAndCounted) {
         m_now += kDtUs;
         m_hal.nowUs = m_now;
         m_app->tick();
+        m_app->poll();
     }
     const std::size_t queued = m_hal.txQueued();
     EXPECT_GT(queued, 0U);

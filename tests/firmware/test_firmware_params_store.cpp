@@ -7,11 +7,15 @@
 #include "firmware/app/param_store.hpp"
 #include "firmware/hal/fake_hal.hpp"
 
+#include "core/control/kalman_defaults.hpp"
 #include "core/protocol/crc32.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <limits>
+#include <vector>
 #include <memory>
 #include <optional>
 
@@ -229,3 +233,119 @@ TEST(ParamRecord, RoundTripAndSize) {
 }
 
 } // namespace
+
+// ---- issue 11: estimator, robust barrier and the host's Kalman gain set ---------------------
+
+namespace {
+namespace kd = rwp::control::kalman_defaults;
+
+/// The value of a PARAM_SET answer (status and the value in force).
+proto::ParamValueMsg lastValue(const std::vector<proto::ParamValueMsg>& v) {
+    return v.empty() ? proto::ParamValueMsg{} : v.back();
+}
+} // namespace
+
+TEST_F(Store, EstimatorDefaultsToKalmanWithTheBuiltInGainsOfThePeriodInForce) {
+    const RuntimeConfig& c = m_app->runtimeConfig();
+    EXPECT_EQ(c.estimator, rwp::control::Estimator::Kalman);
+    EXPECT_EQ(c.kalmanSource, 1U) << "built-in gains";
+    EXPECT_FLOAT_EQ(c.kalman.period, 0.001f);
+    EXPECT_FLOAT_EQ(c.kalman.L(0, 0), static_cast<float>(kd::kL1ms[0]));
+    EXPECT_TRUE(c.filter.robust);
+    EXPECT_GT(c.filter.estCov(0, 0), 0.0f) << "the 1 ms error model";
+    setParam(proto::ParamId::Mode, 2.0f, 1); // discrete mode: Ts = 20 ms, the 20 ms gains
+    EXPECT_FLOAT_EQ(m_app->runtimeConfig().kalman.period, 0.02f);
+    EXPECT_FLOAT_EQ(m_app->runtimeConfig().kalman.L(2, 0), static_cast<float>(kd::kL20ms[4]));
+    EXPECT_FLOAT_EQ(m_app->runtimeConfig().filter.estCov(1, 1),
+                    static_cast<float>(kd::kErrorCov20ms[4]));
+    // backward Euler: no robust margin (it is the Kalman filter's error model)
+    setParam(proto::ParamId::Estimator, 0.0f, 2);
+    EXPECT_EQ(m_app->runtimeConfig().estimator, rwp::control::Estimator::BackwardEuler);
+    EXPECT_FALSE(m_app->runtimeConfig().filter.robust);
+    setParam(proto::ParamId::RobustCbf, 0.0f, 3);
+    setParam(proto::ParamId::Estimator, 1.0f, 4);
+    EXPECT_FALSE(m_app->runtimeConfig().filter.robust) << "robust_cbf = 0";
+}
+
+TEST_F(Store, EstimatorParametersAreValidatedLikeEveryOther) {
+    const auto refused = [&](proto::ParamId id, float v, proto::ParamStatus want) {
+        proto::ParamSetMsg m;
+        m.id = static_cast<std::uint16_t>(id);
+        m.token = 50;
+        m.value = v;
+        ASSERT_TRUE(m_hal.injectMessage(m));
+        step(3);
+        const proto::ParamValueMsg r = lastValue(m_values);
+        EXPECT_EQ(r.status, want) << proto::findParam(id)->name << " = " << v;
+        EXPECT_EQ(r.value, proto::ParamSet{}.get(id)) << "the old value stays in force";
+    };
+    refused(proto::ParamId::Estimator, 2.0f, proto::ParamStatus::OutOfRange);
+    refused(proto::ParamId::Estimator, 0.5f, proto::ParamStatus::NotIntegral);
+    refused(proto::ParamId::RobustCbf, std::nanf(""), proto::ParamStatus::NonFinite);
+    refused(proto::ParamId::RobustK, -1.0f, proto::ParamStatus::OutOfRange);
+    refused(proto::ParamId::KfL11, std::numeric_limits<float>::infinity(),
+            proto::ParamStatus::NonFinite);
+    refused(proto::ParamId::KfCov11, -1.0f, proto::ParamStatus::OutOfRange);
+    // a period without a gain set, with the Kalman estimator: refused (no gains designed for it)
+    refused(proto::ParamId::ControlPeriod, 0.002f, proto::ParamStatus::OutOfRange);
+    EXPECT_EQ(m_app->tickPeriodUs(), 1000U);
+    // with backward Euler any period is fine
+    setParam(proto::ParamId::Estimator, 0.0f, 51);
+    setParam(proto::ParamId::ControlPeriod, 0.002f, 52);
+    EXPECT_EQ(m_app->tickPeriodUs(), 2000U);
+}
+
+TEST_F(Store, HostGainSetIsUsedAtItsPeriodWithTheFirmwaresOwnZohAndIsPersisted) {
+    // The host's set for 1 ms, with the default L and error model: the firmware's own ZOH of
+    // the plant must give the designed Phi and Gamma.
+    proto::ParamBatchMsg b;
+    b.token = 60;
+    const proto::ParamId ls[8] = {proto::ParamId::KfL11, proto::ParamId::KfL12,
+                                  proto::ParamId::KfL21, proto::ParamId::KfL22,
+                                  proto::ParamId::KfL31, proto::ParamId::KfL32,
+                                  proto::ParamId::KfL41, proto::ParamId::KfL42};
+    std::uint8_t n = 0;
+    b.entries[n++] = {static_cast<std::uint16_t>(proto::ParamId::KfPeriod), 0.001f};
+    for (int i = 0; i < 8; ++i) {
+        // 0.9 L: a set distinguishable from the built-in one
+        b.entries[n++] = {static_cast<std::uint16_t>(ls[i]), static_cast<float>(0.9 * kd::kL1ms[i])};
+    }
+    const int covIdx[6] = {0, 1, 2, 4, 5, 8};
+    const proto::ParamId covs[6] = {proto::ParamId::KfCov11, proto::ParamId::KfCov12,
+                                    proto::ParamId::KfCov13, proto::ParamId::KfCov22,
+                                    proto::ParamId::KfCov23, proto::ParamId::KfCov33};
+    for (int i = 0; i < 6; ++i) {
+        b.entries[n++] = {static_cast<std::uint16_t>(covs[i]),
+                          static_cast<float>(kd::kErrorCov1ms[covIdx[i]])};
+    }
+    b.entries[n++] = {static_cast<std::uint16_t>(proto::ParamId::KfBias1),
+                      static_cast<float>(kd::kErrorBias1ms[0])};
+    b.count = n;
+    ASSERT_TRUE(m_hal.injectMessage(b));
+    step(4);
+    const RuntimeConfig& c = m_app->runtimeConfig();
+    ASSERT_EQ(c.kalmanSource, 2U) << "the host's set is in force";
+    for (int i = 0; i < 4; ++i) {
+        EXPECT_NEAR(c.kalman.Gamma(i), kd::kGamma1ms[i], 1e-6 * std::fabs(kd::kGamma1ms[i]) + 1e-9);
+        for (int j = 0; j < 4; ++j) {
+            EXPECT_NEAR(c.kalman.Phi(i, j), kd::kPhi1ms[4 * i + j], 2e-7) << i << "," << j;
+        }
+        for (int j = 0; j < 2; ++j) {
+            EXPECT_FLOAT_EQ(c.kalman.L(i, j), static_cast<float>(0.9 * kd::kL1ms[2 * i + j]));
+        }
+    }
+    EXPECT_FLOAT_EQ(c.filter.estCov(2, 1), static_cast<float>(kd::kErrorCov1ms[5])) << "symmetric";
+    EXPECT_FLOAT_EQ(c.filter.estBias(0), static_cast<float>(kd::kErrorBias1ms[0]));
+    // The discrete mode runs at 20 ms: the built-in 20 ms gains, not the 1 ms set.
+    setParam(proto::ParamId::Mode, 2.0f, 61);
+    EXPECT_EQ(m_app->runtimeConfig().kalmanSource, 1U);
+    EXPECT_FLOAT_EQ(m_app->runtimeConfig().kalman.period, 0.02f);
+    setParam(proto::ParamId::Mode, 0.0f, 62);
+    EXPECT_EQ(m_app->runtimeConfig().kalmanSource, 2U);
+    // Persisted: after SAVE_PARAMS and a reboot the same set is in force.
+    ASSERT_EQ(command(proto::SaveParamsMsg{63}).result, proto::CommandResult::Ok);
+    boot();
+    EXPECT_EQ(m_app->bootParams(), proto::BootParams::Loaded);
+    EXPECT_EQ(m_app->runtimeConfig().kalmanSource, 2U);
+    EXPECT_FLOAT_EQ(m_app->runtimeConfig().kalman.L(3, 1), static_cast<float>(0.9 * kd::kL1ms[7]));
+}

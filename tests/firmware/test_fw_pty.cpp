@@ -520,7 +520,10 @@ TEST_F(FirmwarePty, PlantResetStandsThePendulumUpSoTheFailsafeCanBeCleared) {
     m_client.heartbeatFor(100ms);
     ASSERT_FALSE(m_client.telemetry().empty());
     EXPECT_NEAR(m_client.telemetry().back().alpha, 0.069f, 0.01f) << "back at the scenario's alpha0";
-    EXPECT_LT(std::fabs(m_client.telemetry().back().alphaDot), 1e-3f) << "held, no difference spike";
+    // Held by the hand, the default Kalman filter's free-pendulum model sees a steady
+    // innovation and reports a small velocity bias (~0.08 rad/s); a difference across the jump
+    // back from the fallen angle would be ~1000 rad/s.
+    EXPECT_LT(std::fabs(m_client.telemetry().back().alphaDot), 0.15f) << "held, no difference spike";
 
     clear.token = 612;
     ack = commandAck(m_client, clear);
