@@ -366,7 +366,12 @@ void FirmwareApp::flushTelemetry() {
     while (tail != head) {
         const std::size_t n = protocol::encodePayload(m_telemetry[tail % kTelemetrySlots],
                                                       m_payload, sizeof m_payload);
-        static_cast<void>(queueFrame(MsgId::Telemetry, m_payload, n, m_pollTx, sizeof m_pollTx));
+        {
+            // The HAL's transmit side is shared with its own interrupt (UART/USB drain): queue
+            // under the critical section like every poll frame.
+            CriticalSection lock(m_hal);
+            static_cast<void>(queueFrame(MsgId::Telemetry, m_payload, n, m_pollTx, sizeof m_pollTx));
+        }
         ++tail;
         m_telTail.store(tail, std::memory_order_release); // the slot is free again
     }

@@ -204,7 +204,7 @@ private:
     /// (acquire), encodes, and then frees the slots by publishing tail (release). A full ring
     /// drops the new sample (counted in STATS.tx_dropped). Encoding (payload, CRC-32, COBS,
     /// ring copy, ~3,500 instructions) thus runs in thread context, not in the interrupt.
-    static constexpr std::uint32_t kTelemetrySlots = 8; // 8 ms of 1 kHz samples
+    static constexpr std::uint32_t kTelemetrySlots = 32; // 32 ms of 1 kHz samples
     protocol::TelemetryMsg m_telemetry[kTelemetrySlots] = {};
     std::atomic<std::uint32_t> m_telHead{0};
     std::atomic<std::uint32_t> m_telTail{0};

@@ -4,12 +4,13 @@
 ///
 /// core/design does this on the host (it may allocate and throws); the firmware needs G and H
 /// whenever the discrete period Ts changes, so this is a small fixed-size version: scaling and
-/// squaring with a 12-term Taylor series. Thread context only (a few thousand flops; on the
-/// Teensy in soft double about 2-3 ms), never from the control interrupt.
+/// squaring with a 12-term Taylor series, in double. Thread context only (a few thousand flops;
+/// on the Teensy in soft double about 2-3 ms), never from the control interrupt.
 
 #include <Eigen/Core>
 
 #include <cmath>
+#include <cstddef>
 
 namespace rwp::fw {
 
@@ -18,36 +19,90 @@ template <typename S> struct DiscreteModel3 {
     Eigen::Matrix<S, 3, 1> H;
 };
 
+namespace detail {
+/// out = a * b for n x n row-major matrices (n <= 5). Plain loops, not unrolled templates: this
+/// runs rarely (thread context) and must stay small in flash (one copy for every size).
+inline void zohMatMul(const double* a, const double* b, double* out, int n) {
+    for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+            double acc = 0.0;
+            for (int k = 0; k < n; ++k) {
+                acc += a[i * n + k] * b[k * n + j];
+            }
+            out[i * n + j] = acc;
+        }
+    }
+}
+
+/// e = exp(m) for an n x n row-major matrix (n <= 5), in place of m: scaling and squaring
+/// with a 12-term Taylor series.
+[[gnu::noinline]] inline void zohExpInPlace(double* m, int n) {
+    constexpr int kMax = 25;
+    const int nn = n * n;
+    double norm = 0.0; // 1-norm
+    for (int j = 0; j < n; ++j) {
+        double c = 0.0;
+        for (int i = 0; i < n; ++i) {
+            c += std::fabs(m[i * n + j]);
+        }
+        norm = std::fmax(norm, c);
+    }
+    int squarings = 0;
+    double scale = 1.0;
+    while (norm > 0.5 && squarings < 30) {
+        norm /= 2.0;
+        scale /= 2.0;
+        ++squarings;
+    }
+    double x[kMax];
+    double term[kMax];
+    double e[kMax];
+    double tmp[kMax];
+    for (int i = 0; i < nn; ++i) {
+        x[i] = m[i] * scale;
+        term[i] = (i % (n + 1)) == 0 ? 1.0 : 0.0;
+        e[i] = term[i];
+    }
+    for (int k = 1; k <= 12; ++k) {
+        zohMatMul(term, x, tmp, n);
+        for (int i = 0; i < nn; ++i) {
+            term[i] = tmp[i] / static_cast<double>(k);
+            e[i] += term[i];
+        }
+    }
+    for (int s = 0; s < squarings; ++s) {
+        zohMatMul(e, e, tmp, n);
+        for (int i = 0; i < nn; ++i) {
+            e[i] = tmp[i];
+        }
+    }
+    for (int i = 0; i < nn; ++i) {
+        m[i] = e[i];
+    }
+}
+} // namespace detail
+
 /// ZOH discretization of x_dot = A x + B u (N states, one input) with period ts [s] (> 0,
 /// finite): returns exp([[A, B], [0, 0]] ts), whose top-left block is G and top-right column H.
-/// Non-finite input gives non-finite output.
+/// Non-finite input gives non-finite output. Computed in double whatever S is.
 template <typename S, int N>
 [[nodiscard]] Eigen::Matrix<S, N + 1, N + 1> zohExponential(const Eigen::Matrix<S, N, N>& A,
                                                            const Eigen::Matrix<S, N, 1>& B, S ts) {
-    using M = Eigen::Matrix<S, N + 1, N + 1>;
-    M m = M::Zero();
-    m.template topLeftCorner<N, N>() = A * ts;
-    m.template topRightCorner<N, 1>() = B * ts;
-
-    // Scale so that the 1-norm is below 0.5, then square back.
-    S norm = S(0);
-    for (int j = 0; j < N + 1; ++j) {
-        norm = std::fmax(norm, m.col(j).cwiseAbs().sum());
+    static_assert(N + 1 <= 5, "small systems only");
+    constexpr int n = N + 1;
+    double m[static_cast<std::size_t>(n * n)] = {};
+    for (int i = 0; i < N; ++i) {
+        for (int j = 0; j < N; ++j) {
+            m[i * n + j] = static_cast<double>(A(i, j)) * static_cast<double>(ts);
+        }
+        m[i * n + N] = static_cast<double>(B(i)) * static_cast<double>(ts);
     }
-    int squarings = 0;
-    while (norm > S(0.5) && squarings < 30) {
-        norm /= S(2);
-        m /= S(2);
-        ++squarings;
-    }
-    M term = M::Identity();
-    M e = M::Identity();
-    for (int k = 1; k <= 12; ++k) {
-        term = (term * m) / static_cast<S>(k);
-        e += term;
-    }
-    for (int i = 0; i < squarings; ++i) {
-        e = (e * e).eval();
+    detail::zohExpInPlace(m, n);
+    Eigen::Matrix<S, n, n> e;
+    for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+            e(i, j) = static_cast<S>(m[i * n + j]);
+        }
     }
     return e;
 }

@@ -44,7 +44,8 @@ endif()
 
 if(RWP_FW_QEMU_AVAILABLE AND RWP_QEMU_SYSTEM_ARM_FOR_TESTS)
     # Instructions per control step in each mode (printed), on the emulated Cortex-M4 with
-    # -icount shift=0; fails only if the image cannot arm or crashes.
+    # -icount shift=0, with the default Kalman filter and robust barrier; fails if the image
+    # cannot arm or crashes, or if a tick (interrupt context) exceeds 7,200 instructions.
     add_test(NAME firmware_qemu_bench
         COMMAND ${RWP_QEMU_SYSTEM_ARM_FOR_TESTS} -M mps2-an386 -nographic -monitor none
             -serial null -icount shift=0 -semihosting-config enable=on,target=native

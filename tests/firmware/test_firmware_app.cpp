@@ -328,7 +328,7 @@ TEST_F(App, TelemetryIsEncodedByPollFromARingOfSamples) {
     const std::uint32_t droppedBefore = m_app->txDropped();
     // Ticks without poll (a stalled main loop): the ring keeps the first samples, the rest are
     // dropped and counted; nothing is written from the tick.
-    for (int i = 0; i < 20; ++i) {
+    for (int i = 0; i < 50; ++i) {
         m_now += kDtUs;
         m_hal.nowUs = m_now;
         m_app->tick();
@@ -339,12 +339,12 @@ TEST_F(App, TelemetryIsEncodedByPollFromARingOfSamples) {
     drain();
     const std::size_t got = m_out.telemetry.size() - before;
     EXPECT_GT(got, 0U);
-    EXPECT_LT(got, 20U) << "a bounded ring";
-    EXPECT_EQ(m_app->txDropped(), droppedBefore + (20U - got));
+    EXPECT_LT(got, 50U) << "a bounded ring";
+    EXPECT_EQ(m_app->txDropped(), droppedBefore + (50U - got));
     for (std::size_t i = before + 1; i < m_out.telemetry.size(); ++i) {
         EXPECT_EQ(m_out.telemetry[i].tick, m_out.telemetry[i - 1].tick + 1U) << "in tick order";
     }
-    EXPECT_EQ(m_out.telemetry[before].tick, lastTick - 19U) << "the oldest samples are kept";
+    EXPECT_EQ(m_out.telemetry[before].tick, lastTick - 49U) << "the oldest samples are kept";
 }
 
 TEST_F(App, TelemetryThatDoesNotFitIsDroppedWholeAndCounted) {
