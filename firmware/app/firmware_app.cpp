@@ -366,12 +366,10 @@ void FirmwareApp::flushTelemetry() {
     while (tail != head) {
         const std::size_t n = protocol::encodePayload(m_telemetry[tail % kTelemetrySlots],
                                                       m_payload, sizeof m_payload);
-        {
-            // The HAL's transmit side is shared with its own interrupt (UART/USB drain): queue
-            // under the critical section like every poll frame.
-            CriticalSection lock(m_hal);
-            static_cast<void>(queueFrame(MsgId::Telemetry, m_payload, n, m_pollTx, sizeof m_pollTx));
-        }
+        // No critical section: the tick no longer writes to the transmit side, and every
+        // target drains its transmit ring from thread context (QEMU pumpTx, Teensy loop, SIL).
+        // Masking the timer for the ~3,500 instructions of an encode would delay the tick.
+        static_cast<void>(queueFrame(MsgId::Telemetry, m_payload, n, m_pollTx, sizeof m_pollTx));
         ++tail;
         m_telTail.store(tail, std::memory_order_release); // the slot is free again
     }
