@@ -1,4 +1,5 @@
-# device/: the links (serial, simulated, replay), the recorder and the CSV format.
+# device/: the links (serial, simulated, replay), the protocol session, the recorder and the CSV
+# format. The simulated link runs the firmware application (rwp_fw_app) in-process.
 # Qt Core + Qt SerialPort only (never Widgets): ui -> device -> core.
 set(CMAKE_AUTOMOC ON)
 
@@ -7,7 +8,7 @@ file(GLOB RWP_DEVICE_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp
 add_library(rwp_device STATIC ${RWP_DEVICE_SOURCES} ${RWP_DEVICE_HEADERS})
 target_include_directories(rwp_device PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rwp_device PUBLIC Qt6::Core Qt6::SerialPort rwp_core_protocol rwp_core_control
-    rwp_core_sim rwp_core_model)
+    rwp_core_sim rwp_core_model rwp_fw_app)
 target_compile_definitions(rwp_device PRIVATE RWP_APP_VERSION="${PROJECT_VERSION}")
 rwp_set_warnings(rwp_device)
 add_library(rwp::device ALIAS rwp_device)

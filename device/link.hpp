@@ -23,6 +23,7 @@
 #include "core/protocol/faults.hpp"
 #include "core/protocol/messages.hpp"
 #include "core/protocol/params.hpp"
+#include "device/playback.hpp"
 #include "device/sample.hpp"
 
 #include <QMetaType>
@@ -233,6 +234,10 @@ public:
     /// Sent at once, ahead of anything queued (the STOP button).
     virtual std::uint32_t disarm() = 0;
     virtual std::uint32_t clearFault(std::uint32_t mask = 0xFFFFFFFFu) = 0;
+
+    /// Teaching controls (pause, step, speed, seek, plant reset) if this link offers them
+    /// (simulated board, replay), else nullptr (a real board). Owned by the link.
+    [[nodiscard]] virtual PlaybackControl* playback() { return nullptr; }
 
 signals:
     /// The state changed; reason is a sentence for the user (a version mismatch names both

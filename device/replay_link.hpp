@@ -7,6 +7,7 @@
 
 #include "device/csv_format.hpp"
 #include "device/link.hpp"
+#include "device/playback.hpp"
 
 #include <QElapsedTimer>
 #include <QString>
@@ -14,7 +15,7 @@
 
 namespace rwp::device {
 
-class ReplayLink final : public Link {
+class ReplayLink final : public Link, public PlaybackControl {
     Q_OBJECT
 public:
     explicit ReplayLink(const QString& csvPath, QObject* parent = nullptr);
@@ -33,13 +34,15 @@ public:
     void open() override;
     void close() override;
     /// Playback rate (1 = real time, > 1 faster) [-].
-    void setSpeed(double factor);
-    [[nodiscard]] double speed() const { return m_speed; }
-    void pause();
-    void resume();
-    [[nodiscard]] bool isPaused() const { return m_paused; }
+    [[nodiscard]] PlaybackControl* playback() override { return this; }
+    void setSpeed(double factor) override;
+    [[nodiscard]] double speed() const override { return m_speed; }
+    void pause() override;
+    void resume() override;
+    [[nodiscard]] bool isPaused() const override { return m_paused; }
+    [[nodiscard]] bool canSeek() const override { return true; }
     /// Continue from source time t_s [s] (clamped to the file); emits no samples before it.
-    void seek(double t_s);
+    void seek(double t_s) override;
     /// Emit every remaining sample at once (tests, export).
     void playToEnd();
 

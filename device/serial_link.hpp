@@ -1,35 +1,18 @@
 #pragma once
 /// SerialLink: the link to real firmware (a Teensy over USB serial, or rwp-fw-sil / rwp-fw-qemu
-/// through a PTY). QSerialPort lives on a worker QObject in its own QThread; the worker and its
-/// port are created in a slot connected to QThread::started and destroyed on that thread.
-///
-/// Behaviour (docs/device.md):
-///  - handshake: HELLO -> IDENTITY; a protocol or schema mismatch is refused (VersionMismatch,
-///    the reason names both sides' versions) and the link stays closed until open() again;
-///  - heartbeat every heartbeatIntervalMs from the worker thread (keeps the firmware's link
-///    failsafe quiet); the echo gives the round-trip time;
-///  - liveness: no valid frame for livenessTimeoutMs (250 ms) -> Lost (an unplugged port on
-///    Linux can read 0 bytes without any error); QSerialPort::ResourceError -> close -> Lost;
-///  - reconnect: after Lost it retries every reconnectIntervalMs; a USB device is found again by
-///    VID/PID/serial number even under another port name, a plain path (PTY, symlink) is
-///    retried as is (setPortPath() switches to another path);
-///  - bounded read buffer and write backlog (frames are dropped whole and counted when full);
-///  - sequence gaps of the firmware's frames are counted (LinkStats::lostBySeqGap).
+/// through a PTY): the ProtocolSession (protocol_session.hpp: handshake, heartbeat, liveness,
+/// requests with readback and retries, statistics) over a SerialTransport
+/// (serial_transport.hpp: the port, reconnects, bounded buffers), in the SessionLink thread
+/// facade (session_link.hpp). docs/device.md describes the behaviour.
 
-#include "device/link.hpp"
+#include "device/serial_transport.hpp"
+#include "device/session_link.hpp"
 
 #include <QString>
-#include <QThread>
-
-#include <memory>
 
 namespace rwp::device {
 
-class SerialWorker;
-class TaskQueue;
-
-/// The Sample of a TELEMETRY frame (t_s = time_us / 1e6: the firmware's clock, not re-stamped).
-[[nodiscard]] Sample sampleFromTelemetry(const protocol::TelemetryMsg& m);
+class SerialTransport;
 
 /// Tunables of a SerialLink; the defaults are the documented behaviour.
 struct SerialLinkOptions {
@@ -47,7 +30,7 @@ struct SerialLinkOptions {
     int joinTimeoutMs = 1000;       ///< bounded wait for the worker thread on close [ms]
 };
 
-class SerialLink final : public Link {
+class SerialLink final : public SessionLink {
     Q_OBJECT
 public:
     /// @param portPath "/dev/ttyACM0", "ttyACM0", a PTY or a symlink to one
@@ -62,40 +45,16 @@ public:
     [[nodiscard]] QString description() const override;
     [[nodiscard]] const SerialLinkOptions& options() const { return m_options; }
 
-    void open() override;
-    void close() override;
     /// Use another path from the next (re)connect on (e.g. a restarted PTY's new name).
     void setPortPath(const QString& path);
 
-    std::uint32_t writeParams(const ParamGroupWrite& group) override;
-    void refreshParams() override;
-    std::uint32_t setMode(protocol::ControlMode mode) override;
-    std::uint32_t setReference(const ReferenceProgram& program) override;
-    std::uint32_t arm() override;
-    std::uint32_t disarm() override;
-    std::uint32_t clearFault(std::uint32_t mask = 0xFFFFFFFFu) override;
-
-private slots:
-    /// Runs what the worker posted (see task_queue.hpp).
-    void drainWorker();
-    void onWorkerState(rwp::device::LinkState state, const QString& reason);
-    void onWorkerIdentity(const rwp::device::FirmwareIdentity& identity);
-    void onWorkerSamples(const rwp::device::SampleBatch& batch);
-    void onWorkerParam(std::uint16_t id, float value, std::uint16_t epoch, double t_s);
-    void onWorkerParamWrite(std::uint32_t requestId, const rwp::device::ParamWriteResult& r);
-    void onWorkerCommand(std::uint32_t requestId, const rwp::device::CommandOutcome& o);
-    void onWorkerLog(int level, const QString& text);
+protected:
+    [[nodiscard]] std::unique_ptr<ByteTransport> makeTransport() override;
 
 private:
-    void startThread();
-    void stopThread();
-
     SerialLinkOptions m_options;
     PortInfo m_port;
-    QThread* m_thread = nullptr;
-    SerialWorker* m_worker = nullptr;
-    std::unique_ptr<TaskQueue> m_toWorker; ///< link -> worker closures
-    std::unique_ptr<TaskQueue> m_toLink;   ///< worker -> link closures ///< lives in m_thread; created/destroyed there
+    SerialTransport* m_transport = nullptr; ///< owned by the session; used in its thread only
 };
 
 } // namespace rwp::device

@@ -394,57 +394,10 @@ bool ControlPanel::requestMode(protocol::ControlMode mode) {
 }
 
 void ControlPanel::onCommandFinished(std::uint32_t id, const device::CommandOutcome& o) {
-    if (id != 0 && id == m_seqRequest && !(m_link == nullptr)) {
-        if (!o.ok()) {
-            m_seqStep = 0;
-            m_seqRequest = 0;
-            m_modeRequest = 0;
-            updateModeButtons();
-            emit message(QStringLiteral("mode switch stopped: %1 refused: %2")
-                             .arg(QString::fromLatin1(device::toString(o.command)), o.message), true);
-            return;
-        }
-        if (m_seqStep == 1) { // disarmed: switch
-            m_seqStep = 2;
-            m_seqRequest = m_link->setMode(m_seqMode);
-        } else if (m_seqStep == 2) { // switched: arm again
-            m_modeKnown = true;
-            m_modeInForce = o.mode;
-            m_seqStep = 3;
-            m_seqRequest = m_link->arm();
-        } else {
-            m_seqStep = 0;
-            m_seqRequest = 0;
-            m_modeRequest = 0;
-            emit message(QStringLiteral("mode: %1 (disarmed, switched, armed again)").arg(modeText(m_modeInForce)), false);
-            updateModeButtons();
-        }
-        return;
-    }
+    // A mode switch is one MODE_SET, armed or not: the board applies a change of control
+    // period (continuous 1 kHz <-> discrete Ts) at a tick boundary (docs/gui.md).
     if (id == 0 || id != m_modeRequest) {
         return;
-    }
-    if (!o.ok() && !o.timedOut && o.result == protocol::CommandResult::NotAllowedInState &&
-        o.state == protocol::SupervisorState::Armed && m_rearmPolicy != RearmPolicy::Never) {
-        const auto wanted = static_cast<protocol::ControlMode>(m_modeGroup->checkedId() >= 0 ? m_modeGroup->checkedId() : 0);
-        bool go = m_rearmPolicy == RearmPolicy::Always;
-        if (!go) {
-            go = QMessageBox::question(
-                     this, QStringLiteral("Switch mode"),
-                     QStringLiteral("%1 runs at another control period. The controller changes its period only "
-                                    "while disarmed.\n\nDisarm, switch and arm again? The motor is off for the few "
-                                    "milliseconds this takes.")
-                         .arg(modeText(wanted)),
-                     QMessageBox::Yes | QMessageBox::No, QMessageBox::No) == QMessageBox::Yes;
-        }
-        if (go && !(m_link == nullptr)) {
-            m_seqMode = wanted;
-            m_seqStep = 1;
-            m_seqRequest = m_link->disarm();
-            m_modeLabel->setText(QStringLiteral("<span style='background:#e1f0ff'>&nbsp;disarm, switch to %1, arm...&nbsp;</span>")
-                                     .arg(modeText(wanted)));
-            return;
-        }
     }
     m_modeRequest = 0;
     if (o.ok()) {

@@ -61,12 +61,6 @@ public:
     bool restoreLastParameterSet(QSettings& s);
     void restoreDesignWeights(QSettings& s);
 
-    /// What to do when the firmware refuses a mode switch because it changes the control period
-    /// while armed (continuous 1 kHz <-> discrete Ts): ask, always or never disarm, switch and
-    /// re-arm (the motor is off for the few milliseconds the three commands take).
-    enum class RearmPolicy { Ask, Always, Never };
-    void setRearmPolicy(RearmPolicy p) { m_rearmPolicy = p; }
-
 public slots:
     /// Switch the mode live. @return false if there is no link
     bool requestMode(protocol::ControlMode mode);
@@ -101,11 +95,6 @@ private:
     bool m_modeKnown = false;
     std::uint32_t m_modeRequest = 0;
     bool m_modeProposed = false;
-    RearmPolicy m_rearmPolicy = RearmPolicy::Ask;
-    /// disarm -> set mode -> arm sequence after a refusal: step 0 idle, 1 disarm, 2 mode, 3 arm
-    int m_seqStep = 0;
-    std::uint32_t m_seqRequest = 0;
-    protocol::ControlMode m_seqMode = protocol::ControlMode::LqrOnly;
     ParamGroupBox* m_cbf = nullptr;
     ParamGroupBox* m_gains = nullptr;
     ParamGroupBox* m_timing = nullptr;

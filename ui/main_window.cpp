@@ -481,25 +481,29 @@ void MainWindow::buildMenus() {
     }
 
     QMenu* sim = menuBar()->addMenu(QStringLiteral("&Demo"));
+    // Teaching controls: whatever the link offers (Link::playback(); a real board offers none).
     sim->addAction(QStringLiteral("Restart the pendulum at alpha0"), QKeySequence(QStringLiteral("Ctrl+Shift+R")), this, [this] {
-        if (auto* s = qobject_cast<device::SimulatedLink*>(m_link)) {
-            s->resetPlant();
+        device::PlaybackControl* p = m_link != nullptr ? m_link->playback() : nullptr;
+        if (p != nullptr && p->canResetPlant()) {
+            p->resetPlant();
             log(QStringLiteral("demo: pendulum restarted at alpha0"));
         }
     });
     sim->addAction(QStringLiteral("Pause / resume"), QKeySequence(QStringLiteral("Ctrl+P")), this, [this] {
-        if (auto* s = qobject_cast<device::SimulatedLink*>(m_link)) {
-            s->isPaused() ? s->resume() : s->pause();
-        } else if (auto* r = qobject_cast<device::ReplayLink*>(m_link)) {
-            r->isPaused() ? r->resume() : r->pause();
+        if (device::PlaybackControl* p = m_link != nullptr ? m_link->playback() : nullptr) {
+            p->isPaused() ? p->resume() : p->pause();
+        }
+    });
+    sim->addAction(QStringLiteral("Single step (while paused)"), QKeySequence(QStringLiteral("Ctrl+.")), this, [this] {
+        device::PlaybackControl* p = m_link != nullptr ? m_link->playback() : nullptr;
+        if (p != nullptr && p->canStep() && p->isPaused()) {
+            p->step(1);
         }
     });
     for (double f : {0.25, 0.5, 1.0, 2.0, 4.0}) {
         sim->addAction(QStringLiteral("Speed %1x").arg(f), this, [this, f] {
-            if (auto* s = qobject_cast<device::SimulatedLink*>(m_link)) {
-                s->setSpeed(f);
-            } else if (auto* r = qobject_cast<device::ReplayLink*>(m_link)) {
-                r->setSpeed(f);
+            if (device::PlaybackControl* p = m_link != nullptr ? m_link->playback() : nullptr) {
+                p->setSpeed(f);
             }
         });
     }
@@ -743,7 +747,6 @@ void MainWindow::onLinkState(device::LinkState state, const QString& reason) {
         m_startupDone = true;
         m_link->refreshParams();
         if (m_options.mode) {
-            m_control->setRearmPolicy(ControlPanel::RearmPolicy::Always); // asked for on the command line
             (void)m_control->requestMode(*m_options.mode);
             m_options.mode.reset();
         }

@@ -85,6 +85,14 @@ public:
     [[nodiscard]] const model::FullState& state() const { return m_plant.state(); }
     [[nodiscard]] bool held() const { return m_held; }
 
+    /// Stand the pendulum up again, as a student does by hand: back at alpha0, at rest (wheel
+    /// stopped), held there until the firmware next drives the motor (Hal::resetPlant()).
+    void standUp() {
+        m_plant.setState(initialState(m_options.alpha0));
+        m_duty = 0.0;
+        m_held = true;
+    }
+
 private:
     static model::FullState initialState(double alpha0) {
         model::FullState x = model::FullState::Zero();

@@ -60,8 +60,7 @@ int main(int argc, char** argv) {
     ::sigaction(SIGHUP, &sa, nullptr);
     std::signal(SIGPIPE, SIG_IGN);
 
-    static VirtualRig rig(options);
-    static sil::PtyHal hal(rig, options.speed);
+    static sil::PtyHal hal(options);
     if (!hal.open()) {
         std::fprintf(stderr, "rwp-fw-sil: cannot create a PTY: %s\n", std::strerror(errno));
         return 2;
@@ -70,8 +69,7 @@ int main(int argc, char** argv) {
     fw.name = "rwp-fw-sil";
     fw.target = rwp::protocol::FirmwareTarget::HostSil;
     fw.protocolVersion = options.protocolVersion;
-    fw.pendulumCountsPerRev = static_cast<float>(rig.pendulumCountsPerRev());
-    fw.wheelCountsPerRev = static_cast<float>(rig.wheelCountsPerRev());
+    hal.configure(fw);
     static FirmwareApp app(hal, fw);
     app.begin();
 
@@ -88,11 +86,9 @@ int main(int argc, char** argv) {
     double virtualS = 0.0;
     std::uint64_t lateTicks = 0;
     while (g_stop == 0) {
-        const std::uint32_t periodUs = app.tickPeriodUs();
-        app.tick();
+        // tick, then the plant runs the period with the command held (ZOH), in virtual time
+        const std::uint32_t periodUs = hal.step(app);
         hal.flushTx();
-        // The command computed at this tick is held over the coming period (ZOH).
-        rig.advance(static_cast<double>(periodUs) * 1e-6);
         virtualS += static_cast<double>(periodUs) * 1e-6;
         if (options.exitAfterS > 0.0 && virtualS >= options.exitAfterS) {
             break;

@@ -18,10 +18,6 @@ std::uint64_t monotonicNs() {
            static_cast<std::uint64_t>(ts.tv_nsec);
 }
 
-PtyHal::PtyHal(VirtualRig& rig, double speed) : m_rig(rig), m_speed(speed) {
-    m_startNs = monotonicNs();
-}
-
 PtyHal::~PtyHal() {
     if (m_master >= 0) {
         ::close(m_master);
@@ -104,12 +100,5 @@ void PtyHal::flushTx() {
         m_tx.consume(static_cast<std::size_t>(n));
     }
 }
-
-std::uint64_t PtyHal::nowUs() const {
-    const double ns = static_cast<double>(monotonicNs() - m_startNs) * m_speed;
-    return static_cast<std::uint64_t>(ns / 1000.0);
-}
-
-std::uint64_t PtyHal::sinceWatchdogKickUs() const { return nowUs() - m_lastKickUs; }
 
 } // namespace rwp::fw::sil

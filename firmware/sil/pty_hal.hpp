@@ -1,12 +1,13 @@
 #pragma once
 /// HAL of the Linux software-in-the-loop binary: the serial port is the master side of a
-/// pseudo-terminal (the client opens /dev/pts/N like a Teensy's /dev/ttyACM0), the encoders and
-/// the motor are the VirtualRig. Single-threaded: the SIL main loop calls tick() and poll()
-/// itself, so the critical section is empty.
+/// pseudo-terminal (the client opens /dev/pts/N like a Teensy's /dev/ttyACM0); the encoders, the
+/// motor, the virtual clock and the control-period step are the simulated board RigHal
+/// (firmware/rig/rig_hal.hpp), shared with the host's SimulatedLink. Single-threaded: the SIL
+/// main loop calls step() and poll() itself, so the critical section is empty.
 
 #include "firmware/hal/byte_ring.hpp"
 #include "firmware/hal/hal.hpp"
-#include "firmware/rig/virtual_rig.hpp"
+#include "firmware/rig/rig_hal.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -14,11 +15,11 @@
 
 namespace rwp::fw::sil {
 
-class PtyHal final : public Hal {
+class PtyHal final : public RigHal {
 public:
     static constexpr std::size_t kTxBufferSize = 8192; ///< fixed transmit buffer [bytes]
 
-    PtyHal(VirtualRig& rig, double speed);
+    explicit PtyHal(const RigOptions& options) : RigHal(options) {}
     ~PtyHal();
     PtyHal(const PtyHal&) = delete;
     PtyHal& operator=(const PtyHal&) = delete;
@@ -36,36 +37,19 @@ public:
     /// Whether a client currently has the slave side open (as of the last read attempt).
     [[nodiscard]] bool clientPresent() const { return m_clientPresent; }
 
-    /// Microseconds since the watchdog was last kicked (virtual time).
-    [[nodiscard]] std::uint64_t sinceWatchdogKickUs() const;
-    /// Virtual time since start [us] (real time x speed).
-    [[nodiscard]] std::uint64_t nowUs() const;
-
-    // Hal
-    [[nodiscard]] EncoderSample readEncoders() override { return m_rig.sample(); }
-    void writeMotor(float duty) override { m_rig.setDuty(duty); }
+    // Hal (serial side; the rest is RigHal)
     [[nodiscard]] std::size_t serialRead(std::uint8_t* buf, std::size_t max) override;
     [[nodiscard]] std::size_t serialTxSpace() const override { return m_tx.space(); }
     [[nodiscard]] bool serialWrite(const std::uint8_t* data, std::size_t n) override {
         return m_tx.pushAll(data, n);
     }
-    [[nodiscard]] std::uint32_t micros() const override {
-        return static_cast<std::uint32_t>(nowUs() & 0xFFFFFFFFULL);
-    }
-    void kickWatchdog() override { m_lastKickUs = nowUs(); }
-    [[nodiscard]] std::uint32_t enterCritical() override { return 0; }
-    void exitCritical(std::uint32_t /*state*/) override {}
 
 private:
     void setClientPresent(bool present);
 
-    VirtualRig& m_rig;
-    double m_speed;
     int m_master = -1;
     std::string m_slavePath;
     bool m_clientPresent = false;
-    std::uint64_t m_startNs = 0;
-    std::uint64_t m_lastKickUs = 0;
     ByteRing<kTxBufferSize> m_tx;
 };
 

@@ -165,7 +165,6 @@ private slots:
         rwp::ui::MainWindow w(demoOptions());
         QVERIFY(showActive(w));
         rwp::ui::ControlPanel* c = w.controlPanel();
-        c->setRearmPolicy(rwp::ui::ControlPanel::RearmPolicy::Always);
         QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 500, 10000);
         QCOMPARE(w.latest().mode, ControlMode::LqrContinuousCbf);
         // LQR only: same period, switches while armed
@@ -173,7 +172,7 @@ private slots:
         QTRY_COMPARE_WITH_TIMEOUT(w.latest().mode, ControlMode::LqrOnly, 3000);
         QTRY_VERIFY_WITH_TIMEOUT(c->modeLabel()->text().contains(QStringLiteral("LQR only")), 2000);
         QCOMPARE(w.latest().supervisor, SupervisorState::Armed);
-        // discrete CBF: another period, so disarm -> switch -> arm (policy Always)
+        // discrete CBF: another period, switched while armed (the board applies it at a tick)
         QTest::mouseClick(c->modeButton(ControlMode::LqrDiscreteCbf), Qt::LeftButton);
         QTRY_COMPARE_WITH_TIMEOUT(w.latest().mode, ControlMode::LqrDiscreteCbf, 5000);
         QTRY_COMPARE_WITH_TIMEOUT(w.latest().supervisor, SupervisorState::Armed, 3000);
@@ -277,8 +276,8 @@ private slots:
         QTRY_COMPARE_WITH_TIMEOUT(w.supervisorLabel()->text(), QStringLiteral("DISARMED"), 1000);
         QCOMPARE(w.latest().u, 0.0f); // output exactly 0
         // put the fallen pendulum back up, arm again, then the STOP button
-        auto* sim = qobject_cast<rwp::device::SimulatedLink*>(w.link());
-        QVERIFY(sim != nullptr);
+        rwp::device::PlaybackControl* sim = w.link()->playback();
+        QVERIFY(sim != nullptr && sim->canResetPlant());
         sim->resetPlant();
         QTest::mouseClick(w.findChild<QPushButton*>(QStringLiteral("clearFaultButton")), Qt::LeftButton);
         QTRY_COMPARE_WITH_TIMEOUT(w.latest().faults, 0u, 2000);
@@ -366,7 +365,6 @@ private slots:
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
         rwp::ui::ControlPanel* c = w.controlPanel();
-        c->setRearmPolicy(rwp::ui::ControlPanel::RearmPolicy::Always);
         ParamField* delay = c->field(ParamId::CbfStartDelay);
         QTRY_COMPARE_WITH_TIMEOUT(delay->state(), ParamField::State::Applied, 5000);
         QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 100, 5000);
