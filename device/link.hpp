@@ -126,6 +126,7 @@ struct ParamWriteResult {
     bool timedOut = false; ///< no answer after the last retry
     int attempts = 0;      ///< frames sent (1 + retries)
     double appliedAt_s = -1.0; ///< source time at which the group took effect [s], -1 if not
+    std::uint32_t appliedTick = 0; ///< board tick at which the group took effect (0 if not)
     QString message;       ///< summary in words ("applied", "gamma: out of range [0.001, 1000]")
     QVector<ParamResult> results; ///< one per ParamWrite, in request order
 };
@@ -151,6 +152,7 @@ struct CommandOutcome {
     protocol::SupervisorState state = protocol::SupervisorState::Disarmed;
     protocol::ControlMode mode = protocol::ControlMode::LqrOnly;
     double at_s = -1.0;       ///< source time at which it took effect [s] (or of the refusal)
+    std::uint32_t tick = 0;   ///< board tick at which it took effect (or was refused)
     QString message;          ///< "ok", or the reason in words
     [[nodiscard]] bool ok() const { return !timedOut && result == protocol::CommandResult::Ok; }
 };

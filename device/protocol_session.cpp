@@ -496,6 +496,7 @@ void ProtocolSession::onBatchAck(const protocol::ParamBatchAckMsg& m) {
     }
     if (r.batchOk) {
         pr.appliedAt_s = tickToTime(m.tick);
+        pr.appliedTick = m.tick;
         pr.message = QStringLiteral("applied");
     } else {
         const protocol::ParamInfo* info = protocol::findParam(m.failedId);
@@ -562,6 +563,7 @@ void ProtocolSession::onCommandAck(const protocol::CommandAckMsg& m) {
     o.state = m.state;
     o.mode = m.mode;
     o.at_s = tickToTime(m.tick);
+    o.tick = m.tick;
     o.message = commandResultText(m.result);
     if (r.command == Command::SetMode && m.result == protocol::CommandResult::Ok) {
         emit paramValue(static_cast<std::uint16_t>(protocol::ParamId::Mode),

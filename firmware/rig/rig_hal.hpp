@@ -30,11 +30,13 @@ public:
     }
 
     /// One control period: the firmware's tick at the present virtual time, then the plant runs
-    /// for the period that scheduled the tick with the duty it wrote held (ZOH), and the clock
-    /// moves on by that period. @return the period stepped [us]
+    /// with the duty it wrote held (ZOH) until the next tick, and the clock moves on to it. The
+    /// next tick comes after tickPeriodUs() as read after this tick (a tick that applies a new
+    /// period, e.g. a mode switch to the discrete CBF, schedules the next one with it, like the
+    /// Teensy's and QEMU's control timers). @return the period stepped [us]
     std::uint32_t step(FirmwareApp& app) {
-        const std::uint32_t periodUs = app.tickPeriodUs();
         app.tick();
+        const std::uint32_t periodUs = app.tickPeriodUs();
         m_rig.advance(static_cast<double>(periodUs) * 1e-6);
         m_nowUs += periodUs;
         return periodUs;

@@ -13,6 +13,15 @@ rwp_add_gtest(rwp_device_serial_tests
     SOURCES ${RWP_DEVICE_TEST_MAIN} test_serial_sil.cpp test_trajectory.cpp
     LIBS rwp_device)
 
+# the Link conformance suite: simulated board and rwp-fw-sil here, rwp-fw-qemu in the qemu group
+rwp_add_gtest(rwp_device_conformance_tests
+    SOURCES ${RWP_DEVICE_TEST_MAIN} test_conformance.cpp test_bit_identical.cpp
+    LIBS rwp_device)
+
+rwp_add_gtest(rwp_device_conformance_qemu_tests
+    SOURCES ${RWP_DEVICE_TEST_MAIN} test_conformance_qemu.cpp
+    LIBS rwp_device LABELS qemu TIMEOUT 300)
+
 rwp_add_gtest(rwp_device_serial_slow_tests
     SOURCES ${RWP_DEVICE_TEST_MAIN} test_serial_sil_slow.cpp
     LIBS rwp_device LABELS slow TIMEOUT 120)

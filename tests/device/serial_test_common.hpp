@@ -1,10 +1,12 @@
 #pragma once
-// Shared pieces of the SerialLink tests against real firmware processes over real PTYs.
+// Shared pieces of the link tests (SerialLink against real firmware processes over real PTYs,
+// the SimulatedLink, the conformance suite).
 #include "device/serial_link.hpp"
 #include "device_test_util.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <vector>
 
@@ -58,6 +60,29 @@ struct LinkProbe {
     std::vector<qint64> stateClock;
     QElapsedTimer clock;
 };
+
+inline std::uint16_t pid(protocol::ParamId id) { return static_cast<std::uint16_t>(id); }
+
+/// A valid value different from the default (inside the range, integral where required).
+inline float otherValue(const protocol::ParamInfo& p) {
+    if (p.id == protocol::ParamId::Mode) {
+        return 1.0f;
+    }
+    if (p.id == protocol::ParamId::TelemetryDecimation) {
+        return 2.0f;
+    }
+    float v = p.defaultValue + 0.25f * (p.maxValue - p.defaultValue);
+    if (!(v > p.defaultValue)) {
+        v = p.defaultValue - 0.25f * (p.defaultValue - p.minValue);
+    }
+    if ((p.flags & protocol::param_flag::kInteger) != 0) {
+        v = std::round(v);
+        if (v == p.defaultValue) {
+            v = p.defaultValue + 1.0f <= p.maxValue ? p.defaultValue + 1.0f : p.defaultValue - 1.0f;
+        }
+    }
+    return v;
+}
 
 #define RWP_REQUIRE_BINARY(fw)                                                                     \
     do {                                                                                           \

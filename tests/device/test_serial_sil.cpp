@@ -13,32 +13,6 @@ using namespace rwp::device;
 using namespace rwp::device::test;
 namespace proto = rwp::protocol;
 
-namespace {
-
-std::uint16_t pid(proto::ParamId id) { return static_cast<std::uint16_t>(id); }
-
-/// A valid value different from the default (inside the range, integral where required).
-float otherValue(const proto::ParamInfo& p) {
-    if (p.id == proto::ParamId::Mode) {
-        return 1.0f;
-    }
-    if (p.id == proto::ParamId::TelemetryDecimation) {
-        return 2.0f;
-    }
-    float v = p.defaultValue + 0.25f * (p.maxValue - p.defaultValue);
-    if (!(v > p.defaultValue)) {
-        v = p.defaultValue - 0.25f * (p.defaultValue - p.minValue);
-    }
-    if ((p.flags & proto::param_flag::kInteger) != 0) {
-        v = std::round(v);
-        if (v == p.defaultValue) {
-            v = p.defaultValue + 1.0f <= p.maxValue ? p.defaultValue + 1.0f : p.defaultValue - 1.0f;
-        }
-    }
-    return v;
-}
-
-} // namespace
 
 TEST(SerialLinkSil, HandshakeIdentityTelemetryAndRoundTrip) {
     FirmwareProcess fw(binaryPath("rwp-fw-sil"));

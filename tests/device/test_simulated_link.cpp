@@ -1,4 +1,5 @@
-// SimulatedLink: the demo, firmware-equal validation and supervisor, teaching controls, faults.
+// SimulatedLink: the demo (the real firmware on the simulated board), teaching controls, faults
+// in the pipe. What every link must do is in test_link_conformance.cpp.
 #include "core/protocol/version.hpp"
 #include "device/simulated_link.hpp"
 #include "device_test_util.hpp"
@@ -70,12 +71,30 @@ TEST(SimulatedLink, DemoRunsThePaperScenarioInRealTimeAndStaysSafe) {
     EXPECT_LT(static_cast<double>(c.samples.size()) / c.batches, 100.0) << "batched, not per sample";
     EXPECT_GT(static_cast<double>(c.samples.size()) / c.batches, 2.0) << "batched, not per sample";
     EXPECT_NEAR(c.samples.front().alpha, 0.069f, 0.005f);
+    // the board boots disarmed; the link arms it once the firmware's healthy-link rule allows
+    // (FirmwareApp::kLinkHealthyUs), after running the first 0.55 s of simulated time at once
+    std::size_t armedAt = c.samples.size();
+    for (std::size_t i = 0; i < c.samples.size(); ++i) {
+        if (c.samples[i].supervisor == proto::SupervisorState::Armed) {
+            armedAt = i;
+            break;
+        }
+    }
+    ASSERT_LT(armedAt, c.samples.size()) << "the demo arms";
+    EXPECT_GE(c.samples[armedAt].t_s, 0.5);
+    EXPECT_LT(c.samples[armedAt].t_s, 0.7);
     bool active = false;
     bool pulse = false;
     float maxAlpha = 0.0f;
     for (std::size_t i = 1; i < c.samples.size(); ++i) {
         const Sample& s = c.samples[i];
         EXPECT_NEAR(s.t_s - c.samples[i - 1].t_s, 0.001, 1e-9) << "source time, 1 kHz";
+        if (i < armedAt) {
+            EXPECT_EQ(s.supervisor, proto::SupervisorState::Disarmed);
+            EXPECT_EQ(s.u, 0.0f);
+            EXPECT_EQ(s.alpha, c.samples.front().alpha) << "held at alpha0 until armed";
+            continue;
+        }
         EXPECT_EQ(s.mode, proto::ControlMode::LqrContinuousCbf);
         EXPECT_EQ(s.supervisor, proto::SupervisorState::Armed);
         active = active || s.cbfActive;
@@ -213,11 +232,11 @@ TEST(SimulatedLink, SeededFaultInjectionDropsCorruptsAndStalls) {
     for (std::size_t i = 1; i < c.samples.size(); ++i) {
         gaps += c.samples[i].tick - c.samples[i - 1].tick - 1;
     }
-    // every missing tick is accounted for (frames dropped after the last delivered sample are
-    // counted but leave no gap yet: at most one pacing batch of 10 ms)
-    const std::uint64_t counted = st.lostBySeqGap + st.badFrames;
-    EXPECT_LE(gaps, counted);
-    EXPECT_GE(gaps + 10, counted);
+    // every missing telemetry tick is a sequence gap the host saw (a corrupted frame is a bad
+    // frame and a gap); the gaps the host counted beyond the telemetry are the few other frames
+    // (heartbeat echoes, statistics) and at most one pacing batch after the last delivered one
+    EXPECT_LE(gaps, st.lostBySeqGap);
+    EXPECT_GE(gaps + 40, st.lostBySeqGap);
 
     // a stall longer than the liveness timeout: Lost, then back without user action
     FaultInjection f;
