@@ -93,7 +93,9 @@ void runScenario(bool ideal) {
             ASSERT_TRUE(r.ok) << r.message.toStdString();
             events.push_back({r.appliedTick, f, true});
         };
+        spin(100);
         command([](Link& l) { return l.setMode(proto::ControlMode::LqrContinuousCbf); });
+        spin(100);
         command([](Link& l) {
             return l.setReference(ReferenceProgram::paperPeriodic(0.14f, 0.8f, 0.2f, 0.3f));
         });
