@@ -187,13 +187,14 @@ private:
             return;
         }
         if (m_o.freeRun) {
+            // a slice of at most 10 ms of wall time or 2000 ticks, then the batch goes out
             QElapsedTimer slice;
             slice.start();
-            do {
+            for (int n = 0; n < 20 && slice.elapsed() < 10; ++n) {
                 for (int i = 0; i < 100; ++i) {
                     runTick();
                 }
-            } while (slice.elapsed() < 10);
+            }
         } else {
             const double wallMs = static_cast<double>(m_wall.elapsed() - m_wallBaseMs);
             const std::uint64_t targetUs =

@@ -2,15 +2,22 @@
 //  1. decode + store throughput: COBS/CRC frame decoding, TELEMETRY decoding, Sample conversion
 //     and the bounded SampleStore, on one core [frames/s];
 //  2. end-to-end latency firmware tick -> sample available in the GUI (main) thread over the PTY
-//     with rwp-fw-sil (median, p99).
+//     with rwp-fw-sil (median, p99);
+//  3. the simulated link (the firmware on the simulated board, in-process): CPU of its worker
+//     thread at speed factor 1 (1 kHz telemetry), and a 10 s scenario free-running.
 #include "core/protocol/protocol.hpp"
 
 #include "device/sample_store.hpp"
+#include "device/simulated_link.hpp"
 #include "serial_test_common.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <ctime>
+#include <fstream>
+#include <sstream>
+
+#include <QDir>
 
 using namespace rwp::device;
 using namespace rwp::device::test;
@@ -85,7 +92,8 @@ TEST(Bench, EndToEndLatencyOverPty) {
     spin(10000);
     link.close();
     ASSERT_GT(offsets.size(), 9000u);
-    // The SIL's clock is CLOCK_MONOTONIC since its start: t_tick = start + t_s, so
+    // The SIL's virtual clock runs locked to CLOCK_MONOTONIC since its start (it is paced to
+    // real time): t_tick = start + t_s, so
     // latency = offset - start. start is unknown but lies after our spawn time (upper bound for
     // the latency) and the smallest offset is at least the minimum latency (>= 0): lower bound.
     const double minOffset = *std::min_element(offsets.begin(), offsets.end());
@@ -102,4 +110,82 @@ TEST(Bench, EndToEndLatencyOverPty) {
                 "p99 %.3f ms, max %.3f ms (above the minimum latency, which is <= %.3f ms)\n",
                 rel.size(), median, p99, rel.back(), upperMin);
     EXPECT_LT(median, 5.0) << "target: median < 5 ms";
+}
+
+namespace {
+
+/// CPU time [s] of this process's threads named `name` (/proc/self/task/*/stat utime + stime).
+double threadCpuSeconds(const QString& name) {
+    double total = 0.0;
+    const QStringList tasks = QDir(QStringLiteral("/proc/self/task")).entryList(QDir::Dirs | QDir::NoDotAndDotDot);
+    for (const QString& tid : tasks) {
+        std::ifstream comm(("/proc/self/task/" + tid + "/comm").toStdString());
+        std::string c;
+        std::getline(comm, c);
+        if (QString::fromStdString(c) != name) {
+            continue;
+        }
+        std::ifstream stat(("/proc/self/task/" + tid + "/stat").toStdString());
+        std::string line;
+        std::getline(stat, line);
+        std::istringstream rest(line.substr(line.rfind(')') + 2));
+        std::string field;
+        unsigned long long utime = 0;
+        unsigned long long stime = 0;
+        for (int i = 3; i <= 15 && rest >> field; ++i) {
+            if (i == 14) {
+                utime = std::stoull(field);
+            } else if (i == 15) {
+                stime = std::stoull(field);
+            }
+        }
+        total += static_cast<double>(utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+    }
+    return total;
+}
+
+} // namespace
+
+TEST(Bench, SimulatedLinkCpuAtRealTime) {
+    SimulatedLink link; // the demo: armed, continuous CBF, 1 kHz telemetry at speed 1
+    std::size_t samples = 0;
+    QObject::connect(&link, &Link::samplesReady, [&](const SampleBatch& b) { samples += static_cast<std::size_t>(b.size()); });
+    link.open();
+    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Connected; }, 3000));
+    spin(1000);
+    const double cpu0 = threadCpuSeconds(QStringLiteral("rwp-link"));
+    const std::size_t n0 = samples;
+    QElapsedTimer wall;
+    wall.start();
+    spin(10000);
+    const double cpu = threadCpuSeconds(QStringLiteral("rwp-link")) - cpu0;
+    const double seconds = static_cast<double>(wall.elapsed()) * 1e-3;
+    const double rate = static_cast<double>(samples - n0) / seconds;
+    link.close();
+    const double share = 100.0 * cpu / seconds;
+    std::printf("simulated link at speed 1: %.0f samples/s, worker thread %.1f %% of one core "
+                "(%.2f s CPU in %.2f s)\n", rate, share, cpu, seconds);
+    EXPECT_GT(rate, 990.0) << "sustains the 1 kHz telemetry rate";
+    EXPECT_LE(share, 25.0) << "target: <= 25 % of one core";
+}
+
+TEST(Bench, SimulatedLinkTenSecondScenarioFreeRunning) {
+    SimulatedLinkOptions o;
+    o.freeRun = true; // no pacing
+    SimulatedLink link(o);
+    double last = -1.0;
+    std::size_t samples = 0;
+    QObject::connect(&link, &Link::samplesReady, [&](const SampleBatch& b) {
+        samples += static_cast<std::size_t>(b.size());
+        last = b.back().t_s;
+    });
+    QElapsedTimer wall;
+    wall.start();
+    link.open();
+    ASSERT_TRUE(waitUntil([&] { return last >= 10.0; }, 60000));
+    const double seconds = static_cast<double>(wall.elapsed()) * 1e-3;
+    link.close();
+    std::printf("simulated link free-running: 10 s scenario (%zu samples) in %.3f s = %.1fx real time\n",
+                samples, seconds, 10.0 / seconds);
+    EXPECT_GE(10.0 / seconds, 20.0) << "target: >= 20x real time";
 }
