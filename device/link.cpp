@@ -2,6 +2,7 @@
 
 #include "core/protocol/version.hpp"
 
+#include <QMetaObject>
 #include <QMutexLocker>
 #include <QSerialPortInfo>
 #include <QThread>
@@ -259,6 +260,25 @@ std::uint32_t Link::nextRequestId() {
         m_nextRequest = 1;
     }
     return id;
+}
+
+void Link::refuseCommandLater(std::uint32_t id, Command c, protocol::CommandResult result,
+                              const QString& why) {
+    CommandOutcome o;
+    o.requestId = id;
+    o.command = c;
+    o.result = result;
+    o.message = why;
+    QMetaObject::invokeMethod(this, [this, id, o] { emit commandFinished(id, o); },
+                              Qt::QueuedConnection);
+}
+
+void Link::refuseWriteLater(std::uint32_t id, const QString& why) {
+    ParamWriteResult r;
+    r.requestId = id;
+    r.message = why;
+    QMetaObject::invokeMethod(this, [this, id, r] { emit paramWriteFinished(id, r); },
+                              Qt::QueuedConnection);
 }
 
 QVector<PortInfo> discoverPorts() {

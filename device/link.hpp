@@ -267,6 +267,11 @@ protected:
     void setLastSampleTime(double t_s);
     /// Next request id (never 0).
     [[nodiscard]] std::uint32_t nextRequestId();
+    /// Finish a request at once, without asking anyone (not connected, read-only source): the
+    /// signal is queued, so it still arrives after the caller got the id.
+    void refuseCommandLater(std::uint32_t id, Command c, protocol::CommandResult result,
+                            const QString& why);
+    void refuseWriteLater(std::uint32_t id, const QString& why);
 
 private:
     mutable QMutex m_mutex;

@@ -98,7 +98,7 @@ void ProtocolSession::transportOpened(const QString& where) {
     m_decoder.reset();
     m_rxSeq.resync();
     m_helloAttempts = 0;
-    m_lastValidUs = nowUs();
+    m_last.valid = nowUs();
     m_lastEchoFw = 0;
     setState(LinkState::Handshaking, QStringLiteral("%1 open, waiting for IDENTITY").arg(where));
     sendHello();
@@ -140,7 +140,7 @@ void ProtocolSession::sendHello() {
     m_nonce = m_rng;
     h.nonce = m_nonce;
     ++m_helloAttempts;
-    m_helloSentUs = nowUs();
+    m_last.hello = nowUs();
     (void)send(h);
 }
 
@@ -165,7 +165,7 @@ void ProtocolSession::requestStats() {
     protocol::StatsRequestMsg m;
     m.token = nextToken();
     (void)send(m);
-    m_lastStatsUs = nowUs();
+    m_last.stats = nowUs();
 }
 
 void ProtocolSession::service() {
@@ -173,7 +173,7 @@ void ProtocolSession::service() {
         return;
     }
     const std::uint64_t now = nowUs();
-    if (m_open && now - m_lastHeartbeatUs >= ms(m_o.heartbeatIntervalMs)) {
+    if (m_open && now - m_last.heartbeat >= ms(m_o.heartbeatIntervalMs)) {
         protocol::HeartbeatMsg hb;
         hb.timeUs = static_cast<std::uint32_t>(now);
         if (hb.timeUs == 0) {
@@ -181,10 +181,10 @@ void ProtocolSession::service() {
         }
         hb.echoUs = m_lastEchoFw;
         (void)send(hb);
-        m_lastHeartbeatUs = now;
+        m_last.heartbeat = now;
     }
     if (m_state == LinkState::Handshaking && m_open) {
-        if (now - m_helloSentUs >= ms(m_o.handshakeTimeoutMs)) {
+        if (now - m_last.hello >= ms(m_o.handshakeTimeoutMs)) {
             if (m_helloAttempts >= m_o.handshakeAttempts) {
                 dropConnection(LinkState::Connecting,
                                QStringLiteral("no IDENTITY from %1 after %2 HELLOs (retrying)")
@@ -196,20 +196,20 @@ void ProtocolSession::service() {
             }
         }
     } else if (m_state == LinkState::Connected && m_open) {
-        if (now - m_lastValidUs > ms(m_o.livenessTimeoutMs)) {
+        if (now - m_last.valid > ms(m_o.livenessTimeoutMs)) {
             dropConnection(LinkState::Lost,
                            QStringLiteral("no valid frame from %1 for %2 ms; reconnecting")
                                .arg(m_where)
-                               .arg((now - m_lastValidUs) / 1000U),
+                               .arg((now - m_last.valid) / 1000U),
                            true);
         } else {
             checkTimeouts();
-            if (now - m_lastStatsUs >= ms(m_o.statsIntervalMs)) {
+            if (now - m_last.stats >= ms(m_o.statsIntervalMs)) {
                 requestStats();
             }
         }
     }
-    if (now - m_lastPublishUs >= 100000U) {
+    if (now - m_last.publish >= 100000U) {
         publishStats();
     }
 }
@@ -230,9 +230,9 @@ void ProtocolSession::publishStats() {
     }
     m_stats.framesPerSecond = static_cast<double>(n);
     m_stats.lastFrameAgeMs =
-        m_stats.framesReceived > 0 ? static_cast<double>(now - m_lastValidUs) * 1e-3 : -1.0;
+        m_stats.framesReceived > 0 ? static_cast<double>(now - m_last.valid) * 1e-3 : -1.0;
     m_stats.readOverflows = m_transport->readOverflows();
-    m_lastPublishUs = now;
+    m_last.publish = now;
     emit stats(m_stats);
 }
 
@@ -295,7 +295,7 @@ double ProtocolSession::tickToTime(std::uint32_t tick) const {
 
 void ProtocolSession::handleFrame(const protocol::FrameView& f) {
     ++m_stats.framesReceived;
-    m_lastValidUs = nowUs();
+    m_last.valid = nowUs();
     const std::uint32_t lost = m_rxSeq.update(f.seq);
     m_stats.lostBySeqGap += lost;
     m_stats.staleFrames = m_rxSeq.stale();

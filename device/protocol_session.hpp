@@ -145,11 +145,11 @@ private:
     protocol::SeqCounter m_txSeq;
     std::uint32_t m_nonce = 0;
     int m_helloAttempts = 0;
-    std::uint64_t m_helloSentUs = 0;
-    std::uint64_t m_lastValidUs = 0;
-    std::uint64_t m_lastStatsUs = 0;
-    std::uint64_t m_lastHeartbeatUs = 0;
-    std::uint64_t m_lastPublishUs = 0;
+    /// When (session clock [us]) the last HELLO, valid frame, STATS_REQUEST, HEARTBEAT and
+    /// statistics publication happened.
+    struct Times {
+        std::uint64_t hello = 0, valid = 0, stats = 0, heartbeat = 0, publish = 0;
+    } m_last;
     std::uint32_t m_lastEchoFw = 0;
     std::uint16_t m_token = 0;
 

@@ -199,13 +199,8 @@ void ReplayLink::playToEnd() {
 }
 
 void ReplayLink::refuse(std::uint32_t id, Command c) {
-    CommandOutcome o;
-    o.requestId = id;
-    o.command = c;
-    o.result = protocol::CommandResult::Unsupported;
-    o.message = QStringLiteral("refused: a recording is read-only");
-    QMetaObject::invokeMethod(this, [this, id, o] { emit commandFinished(id, o); },
-                              Qt::QueuedConnection);
+    refuseCommandLater(id, c, protocol::CommandResult::Unsupported,
+                       QStringLiteral("refused: a recording is read-only"));
 }
 
 std::uint32_t ReplayLink::writeParams(const ParamGroupWrite& group) {

@@ -2,7 +2,6 @@
 
 #include "device/task_queue.hpp"
 
-#include <QMetaObject>
 
 namespace rwp::device {
 
@@ -114,11 +113,7 @@ void SessionLink::postToWorker(std::function<void()> f) {
 std::uint32_t SessionLink::writeParams(const ParamGroupWrite& group) {
     const std::uint32_t id = nextRequestId();
     if (m_session == nullptr) {
-        ParamWriteResult r;
-        r.requestId = id;
-        r.message = QStringLiteral("not connected");
-        QMetaObject::invokeMethod(this, [this, id, r] { emit paramWriteFinished(id, r); },
-                                  Qt::QueuedConnection);
+        refuseWriteLater(id, QStringLiteral("not connected"));
         return id;
     }
     ProtocolSession* s = m_session;
@@ -135,13 +130,8 @@ std::uint32_t SessionLink::sendCommand(Command c, std::uint32_t arg,
                                        const ReferenceProgram& program) {
     const std::uint32_t id = nextRequestId();
     if (m_session == nullptr) {
-        CommandOutcome o;
-        o.requestId = id;
-        o.command = c;
-        o.result = protocol::CommandResult::NotAllowedInState;
-        o.message = QStringLiteral("not connected");
-        QMetaObject::invokeMethod(this, [this, id, o] { emit commandFinished(id, o); },
-                                  Qt::QueuedConnection);
+        refuseCommandLater(id, c, protocol::CommandResult::NotAllowedInState,
+                           QStringLiteral("not connected"));
         return id;
     }
     ProtocolSession* s = m_session;
