@@ -25,11 +25,15 @@ with tempfile.TemporaryDirectory() as d:
                 "alpha_ref_rad", "u_duty", "u_nom_duty", "voltage_V", "barrier", "mode",
                 "cbf_active", "qp_iterations", "qp_status", "faults"]
     assert list(df.columns) == expected, list(df.columns)
+    # The demo board boots disarmed and runs its first 0.55 s of simulated time at once (the
+    # firmware accepts ARM after 0.5 s of a healthy link), then 3 s in real time.
     n = len(df)
-    assert 2500 <= n <= 3500, f"{n} rows for 3 s at 1 kHz"
+    assert 3000 <= n <= 4100, f"{n} rows for 0.55 s + 3 s at 1 kHz"
     assert df["t_s"].is_monotonic_increasing
-    assert abs(df["t_s"].iloc[-1] - df["t_s"].iloc[0] - 3.0) < 0.5
-    assert (df["mode"] == 1).all()
+    assert abs(df["t_s"].iloc[-1] - df["t_s"].iloc[0] - 3.55) < 0.5
+    assert (df["mode"].iloc[10:] == 1).all(), "continuous CBF from the first ticks on"
+    late = df[df["t_s"] >= 0.7]
+    assert (late["u_duty"] != 0).any(), "armed after the warm-up"
     assert df["alpha_rad"].abs().max() < 0.2
     assert "run summary" in r.stdout and "max |alpha|" in r.stdout
     print(f"ok: {n} rows, max |alpha| = {df['alpha_rad'].abs().max():.4f} rad")
