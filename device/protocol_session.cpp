@@ -56,7 +56,10 @@ void ProtocolSession::drainInbox() {
     }
 }
 
-void ProtocolSession::start() { m_transport->start(*this); }
+void ProtocolSession::start() {
+    m_transport->start(*this);
+    emit running();
+}
 
 void ProtocolSession::shutdown() {
     failAll(QStringLiteral("link closed"));

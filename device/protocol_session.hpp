@@ -78,6 +78,8 @@ public:
     void flushSamples() override;
 
 signals:
+    /// start() has run: the worker thread's event loop is up (posts to it may begin).
+    void running();
     void stateChanged(rwp::device::LinkState state, const QString& reason);
     void identity(const rwp::device::FirmwareIdentity& id);
     void samples(const rwp::device::SampleBatch& batch);

@@ -2,6 +2,8 @@
 
 #include "device/task_queue.hpp"
 
+#include <QElapsedTimer>
+
 
 namespace rwp::device {
 
@@ -28,6 +30,20 @@ void SessionLink::open() {
     TaskQueue* q = m_toLink.get();
     auto relay = [this, q](std::function<void()> f) { q->post(std::move(f), this, "drainWorker"); };
     ProtocolSession* s = m_session;
+    m_workerRunning = false;
+    connect(s, &ProtocolSession::running, s, [this, relay] {
+        relay([this] {
+            if (!running()) {
+                return;
+            }
+            m_workerRunning = true;
+            std::vector<std::function<void()>> early;
+            early.swap(m_early);
+            for (auto& f : early) {
+                m_toWorker->post(std::move(f), m_session, "drainInbox");
+            }
+        });
+    }, Qt::DirectConnection);
     connect(s, &ProtocolSession::stateChanged, s, [this, relay](LinkState st, const QString& why) {
         relay([this, st, why] {
             if (running()) {
@@ -78,6 +94,11 @@ void SessionLink::stopThread() {
         return;
     }
     ProtocolSession* s = m_session;
+    if (!m_workerRunning) {
+        // not started yet: let the worker come up before it is told to stop
+        (void)waitForWorker();
+    }
+    m_early.clear();
     m_toWorker->post([s] { s->shutdown(); }, s, "drainInbox");
     if (!m_thread->wait(static_cast<unsigned long>(m_joinTimeoutMs))) {
         qWarning("link: worker thread did not stop within %d ms", m_joinTimeoutMs);
@@ -98,6 +119,16 @@ void SessionLink::stopThread() {
     m_toWorker->clear();
 }
 
+bool SessionLink::waitForWorker() {
+    QElapsedTimer t;
+    t.start();
+    while (!m_workerRunning && t.elapsed() < m_joinTimeoutMs) {
+        QThread::msleep(1);
+        drainWorker();
+    }
+    return m_workerRunning;
+}
+
 void SessionLink::drainWorker() {
     if (m_toLink) {
         m_toLink->runAll();
@@ -105,9 +136,14 @@ void SessionLink::drainWorker() {
 }
 
 void SessionLink::postToWorker(std::function<void()> f) {
-    if (m_session != nullptr) {
-        m_toWorker->post(std::move(f), m_session, "drainInbox");
+    if (m_session == nullptr) {
+        return;
     }
+    if (!m_workerRunning) {
+        m_early.push_back(std::move(f));
+        return;
+    }
+    m_toWorker->post(std::move(f), m_session, "drainInbox");
 }
 
 std::uint32_t SessionLink::writeParams(const ParamGroupWrite& group) {

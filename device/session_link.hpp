@@ -13,6 +13,7 @@
 
 #include <functional>
 #include <memory>
+#include <vector>
 
 namespace rwp::device {
 
@@ -54,6 +55,8 @@ private slots:
 private:
     std::uint32_t sendCommand(Command c, std::uint32_t arg, const ReferenceProgram& program);
     void stopThread();
+    /// Until the worker reported running (bounded by the join timeout).
+    bool waitForWorker();
 
     SessionOptions m_sessionOptions;
     int m_joinTimeoutMs;
@@ -61,6 +64,10 @@ private:
     ProtocolSession* m_session = nullptr;  ///< lives in m_thread
     std::unique_ptr<TaskQueue> m_toWorker; ///< link -> worker closures
     std::unique_ptr<TaskQueue> m_toLink;   ///< worker -> link closures
+    /// Posts made before the worker's event loop runs wait here (waking a thread whose event
+    /// dispatcher is still being created is a race inside Qt that ThreadSanitizer reports).
+    bool m_workerRunning = false;
+    std::vector<std::function<void()>> m_early;
 };
 
 } // namespace rwp::device
