@@ -24,7 +24,11 @@ std::vector<Sample> recordDemo(const QString& path) {
         seen.insert(seen.end(), b.begin(), b.end());
     });
     link.open();
-    EXPECT_TRUE(waitUntil([&] { return link.paramValues().complete(); }, 2000));
+    // the demo's scenario (mode, reference) and its arm are done before the recording starts
+    EXPECT_TRUE(waitUntil([&] {
+        return link.paramValues().complete() && !seen.empty() &&
+               seen.back().supervisor == rwp::protocol::SupervisorState::Armed;
+    }, 5000));
     EXPECT_TRUE(rec.start(path, RecordingMetadata::fromLink(link)));
     rec.attach(&link);
     spin(600);
