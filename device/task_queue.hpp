@@ -21,13 +21,14 @@ namespace rwp::device {
 class TaskQueue {
 public:
     /// Queue f and, if the queue was empty, wake `receiver` by calling its slot `slot` queued.
+    /// The wake-up is posted while the mutex is held: the receiver can only take the closure
+    /// after it, so the sender's wake-up write (an eventfd inside Qt) happens-before anything
+    /// the receiver does next, up to closing that eventfd when its thread ends (which
+    /// ThreadSanitizer otherwise reports as a race on the descriptor).
     void post(std::function<void()> f, QObject* receiver, const char* slot) {
-        bool wake = false;
-        {
-            const std::lock_guard<std::mutex> lock(m_mutex);
-            wake = m_tasks.empty();
-            m_tasks.push_back(std::move(f));
-        }
+        const std::lock_guard<std::mutex> lock(m_mutex);
+        const bool wake = m_tasks.empty();
+        m_tasks.push_back(std::move(f));
         if (wake && receiver != nullptr) {
             QMetaObject::invokeMethod(receiver, slot, Qt::QueuedConnection);
         }

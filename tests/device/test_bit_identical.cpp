@@ -79,18 +79,23 @@ void runScenario(bool ideal) {
     std::vector<Event> events;
     std::map<std::uint32_t, Sample> sil;
     {
-        SerialLink link(fw.path());
+        // no retry on a loaded host: a resent request would reach the board twice
+        SerialLinkOptions so;
+        so.requestTimeoutMs = 3000;
+        SerialLink link(fw.path(), so);
         LinkProbe probe(link);
         link.open();
         ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Connected; }, 5000));
         auto command = [&](std::function<std::uint32_t(Link&)> f) {
-            const CommandOutcome o = probe.waitCommand(f(link));
+            const CommandOutcome o = probe.waitCommand(f(link), 10000);
             ASSERT_TRUE(o.ok()) << o.message.toStdString();
+            ASSERT_EQ(o.attempts, 1);
             events.push_back({o.tick, f, false});
         };
         auto write = [&](std::function<std::uint32_t(Link&)> f) {
-            const ParamWriteResult r = probe.waitWrite(f(link));
+            const ParamWriteResult r = probe.waitWrite(f(link), 10000);
             ASSERT_TRUE(r.ok) << r.message.toStdString();
+            ASSERT_LE(r.attempts, 2); // the batch once, then its readback
             events.push_back({r.appliedTick, f, true});
         };
         spin(100);
