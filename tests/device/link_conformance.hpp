@@ -61,7 +61,14 @@ template <typename Self> struct ProcessTarget {
         }
         return true;
     }
-    std::unique_ptr<Link> makeLink() { return std::make_unique<SerialLink>(m_fw.path()); }
+    /// Lenient host timeouts: the contract is checked, not the timeouts (a loaded or
+    /// sanitized host can be late by more than the 250 ms default).
+    std::unique_ptr<Link> makeLink() {
+        SerialLinkOptions o;
+        o.livenessTimeoutMs = 1500;
+        o.requestTimeoutMs = 1500;
+        return std::make_unique<SerialLink>(m_fw.path(), o);
+    }
     bool corrupt(double /*probability*/, std::uint64_t /*seed*/) { return false; }
     FirmwareProcess m_fw{binaryPath(Self::binary())};
 };
@@ -229,8 +236,8 @@ TYPED_TEST_P(LinkConformance, ArmRules) {
     // the pendulum rests at alpha0 = 0.069 rad: a fallen limit of 0.05 rad is a present fault
     ParamWriteResult r = probe.waitWrite(link.writeParams({{pid(proto::ParamId::FallenAlpha), 0.05f}}), 10000);
     ASSERT_TRUE(r.ok) << r.message.toStdString();
-    spin(600); // past the healthy-link time, so the refusal is about the fault
-    CommandOutcome a = probe.waitCommand(link.arm(), 10000);
+    // past the healthy-link time, so the refusal is about the fault
+    CommandOutcome a = probe.armWhenHealthy(link, 10000);
     EXPECT_EQ(a.result, proto::CommandResult::FaultActive) << a.message.toStdString();
     EXPECT_FALSE(a.message.isEmpty());
     EXPECT_EQ(a.state, proto::SupervisorState::Disarmed);
@@ -294,10 +301,19 @@ TYPED_TEST_P(LinkConformance, ModeSwitchChangesThePeriodWhileArmed) {
     o = probe.waitCommand(link.setMode(proto::ControlMode::LqrContinuousCbf), 10000);
     ASSERT_TRUE(o.ok()) << o.message.toStdString();
     EXPECT_EQ(o.state, proto::SupervisorState::Armed);
-    spin(300);
+    const std::uint32_t back = o.tick;
+    ASSERT_TRUE(waitUntil([&] {
+        return !probe.samples.empty() && probe.samples.back().tick > back + 300;
+    }, 10000));
     const auto& s = probe.samples;
+    // the tick spacing in board time: exact on the simulated boards, with some jitter in QEMU
+    // (its clock follows the host's); every interval within one period, the mean within 2 %
     std::size_t discrete = 0;
     std::size_t continuousAfter = 0;
+    double discreteDt = 0.0;
+    double discreteTicks = 0.0;
+    double continuousDt = 0.0;
+    double continuousTicks = 0.0;
     bool seenDiscrete = false;
     for (std::size_t i = 1; i < s.size(); ++i) {
         if (s[i - 1].supervisor != proto::SupervisorState::Armed) {
@@ -306,17 +322,27 @@ TYPED_TEST_P(LinkConformance, ModeSwitchChangesThePeriodWhileArmed) {
         EXPECT_EQ(s[i].supervisor, proto::SupervisorState::Armed) << "armed across the switches, tick " << s[i].tick;
         EXPECT_EQ(s[i].faults & ~proto::fault::kLoopOverrun, 0u) << "tick " << s[i].tick;
         EXPECT_LT(std::fabs(s[i].alpha), 0.2f);
+        const double dt = s[i].t_s - s[i - 1].t_s;
+        const auto dticks = static_cast<double>(s[i].tick - s[i - 1].tick);
         if (s[i].mode == proto::ControlMode::LqrDiscreteCbf && s[i - 1].mode == s[i].mode) {
             seenDiscrete = true;
             ++discrete;
-            EXPECT_NEAR(s[i].t_s - s[i - 1].t_s, static_cast<double>(ts) * static_cast<double>(s[i].tick - s[i - 1].tick), 2e-4)
+            discreteDt += dt;
+            discreteTicks += dticks;
+            EXPECT_NEAR(dt, static_cast<double>(ts) * dticks, 0.95 * static_cast<double>(ts))
                 << "the tick is Ts in the discrete mode";
         } else if (seenDiscrete && s[i].mode == proto::ControlMode::LqrContinuousCbf &&
                    s[i - 1].mode == s[i].mode) {
             ++continuousAfter;
-            EXPECT_NEAR(s[i].t_s - s[i - 1].t_s, 0.001 * static_cast<double>(s[i].tick - s[i - 1].tick), 2e-4);
+            continuousDt += dt;
+            continuousTicks += dticks;
+            EXPECT_NEAR(dt, 0.001 * dticks, 0.00095);
         }
     }
+    ASSERT_GT(discreteTicks, 0.0);
+    ASSERT_GT(continuousTicks, 0.0);
+    EXPECT_NEAR(discreteDt / discreteTicks, static_cast<double>(ts), 0.02 * static_cast<double>(ts));
+    EXPECT_NEAR(continuousDt / continuousTicks, 0.001, 0.00002);
     EXPECT_GT(discrete, 10u);
     EXPECT_GT(continuousAfter, 100u);
 }

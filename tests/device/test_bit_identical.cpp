@@ -82,6 +82,7 @@ void runScenario(bool ideal) {
         // no retry on a loaded host: a resent request would reach the board twice
         SerialLinkOptions so;
         so.requestTimeoutMs = 3000;
+        so.livenessTimeoutMs = 3000;
         SerialLink link(fw.path(), so);
         LinkProbe probe(link);
         link.open();
@@ -98,6 +99,10 @@ void runScenario(bool ideal) {
             ASSERT_LE(r.attempts, 2); // the batch once, then its readback
             events.push_back({r.appliedTick, f, true});
         };
+        spin(100);
+        // the board's link failsafe at its most lenient: a host starved for a moment (loaded
+        // machine, sanitizer) must not trip it on one side only
+        write([](Link& l) { return l.writeParams({{pid(proto::ParamId::LinkTimeout), 2.0f}}); });
         spin(100);
         command([](Link& l) { return l.setMode(proto::ControlMode::LqrContinuousCbf); });
         spin(100);
