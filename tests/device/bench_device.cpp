@@ -114,9 +114,13 @@ TEST(Bench, EndToEndLatencyOverPty) {
 
 namespace {
 
-/// CPU time [s] of this process's threads named `name` (/proc/self/task/*/stat utime + stime).
-double threadCpuSeconds(const QString& name) {
+/// CPU time [s] of this process's threads named `name` (/proc/self/task/*/stat utime + stime);
+/// *found: how many such threads there are.
+double threadCpuSeconds(const QString& name, int* found = nullptr) {
     double total = 0.0;
+    if (found != nullptr) {
+        *found = 0;
+    }
     const QStringList tasks = QDir(QStringLiteral("/proc/self/task")).entryList(QDir::Dirs | QDir::NoDotAndDotDot);
     for (const QString& tid : tasks) {
         std::ifstream comm(("/proc/self/task/" + tid + "/comm").toStdString());
@@ -124,6 +128,9 @@ double threadCpuSeconds(const QString& name) {
         std::getline(comm, c);
         if (QString::fromStdString(c) != name) {
             continue;
+        }
+        if (found != nullptr) {
+            ++*found;
         }
         std::ifstream stat(("/proc/self/task/" + tid + "/stat").toStdString());
         std::string line;
@@ -153,7 +160,9 @@ TEST(Bench, SimulatedLinkCpuAtRealTime) {
     link.open();
     ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Connected; }, 3000));
     spin(1000);
-    const double cpu0 = threadCpuSeconds(QStringLiteral("rwp-link"));
+    int threads = 0;
+    const double cpu0 = threadCpuSeconds(QStringLiteral("rwp-link"), &threads);
+    ASSERT_EQ(threads, 1) << "the link's worker thread is measured";
     const std::size_t n0 = samples;
     QElapsedTimer wall;
     wall.start();

@@ -209,11 +209,19 @@ TEST(SimulatedLink, PauseAndSingleStep) {
     EXPECT_EQ(c.samples[4].tick, 5u);
     link.setSpeed(4.0);
     link.resume();
-    spin(500);
+    ASSERT_TRUE(waitUntil([&] { return c.samples.size() > 50; }, 3000));
+    // 4x: simulated time runs four times as fast as the wall clock (measured over 1 s from the
+    // first batch after the resume, so a late resume on a loaded host does not count)
+    QElapsedTimer wall;
+    wall.start();
+    const double t0 = c.samples.back().t_s;
+    spin(1000);
+    const double rate = (c.samples.back().t_s - t0) / (static_cast<double>(wall.elapsed()) * 1e-3);
     link.close();
-    // 4x for 0.5 s: about 2000 ticks
-    EXPECT_GT(c.samples.size(), 1500u);
-    EXPECT_LT(c.samples.size(), 2600u);
+    EXPECT_NEAR(rate, 4.0, 0.6);
+    for (std::size_t i = 1; i < c.samples.size(); ++i) {
+        ASSERT_EQ(c.samples[i].tick, c.samples[i - 1].tick + 1) << "every tick delivered";
+    }
 }
 
 TEST(SimulatedLink, SeededFaultInjectionDropsCorruptsAndStalls) {
