@@ -23,6 +23,7 @@
 #include "core/protocol/faults.hpp"
 #include "core/protocol/messages.hpp"
 #include "core/protocol/params.hpp"
+#include "device/playback.hpp"
 #include "device/sample.hpp"
 
 #include <QMetaType>
@@ -125,6 +126,7 @@ struct ParamWriteResult {
     bool timedOut = false; ///< no answer after the last retry
     int attempts = 0;      ///< frames sent (1 + retries)
     double appliedAt_s = -1.0; ///< source time at which the group took effect [s], -1 if not
+    std::uint32_t appliedTick = 0; ///< board tick at which the group took effect (0 if not)
     QString message;       ///< summary in words ("applied", "gamma: out of range [0.001, 1000]")
     QVector<ParamResult> results; ///< one per ParamWrite, in request order
 };
@@ -150,6 +152,7 @@ struct CommandOutcome {
     protocol::SupervisorState state = protocol::SupervisorState::Disarmed;
     protocol::ControlMode mode = protocol::ControlMode::LqrOnly;
     double at_s = -1.0;       ///< source time at which it took effect [s] (or of the refusal)
+    std::uint32_t tick = 0;   ///< board tick at which it took effect (or was refused)
     QString message;          ///< "ok", or the reason in words
     [[nodiscard]] bool ok() const { return !timedOut && result == protocol::CommandResult::Ok; }
 };
@@ -234,6 +237,10 @@ public:
     virtual std::uint32_t disarm() = 0;
     virtual std::uint32_t clearFault(std::uint32_t mask = 0xFFFFFFFFu) = 0;
 
+    /// Teaching controls (pause, step, speed, seek, plant reset) if this link offers them
+    /// (simulated board, replay), else nullptr (a real board). Owned by the link.
+    [[nodiscard]] virtual PlaybackControl* playback() { return nullptr; }
+
 signals:
     /// The state changed; reason is a sentence for the user (a version mismatch names both
     /// protocol versions, a loss says why).
@@ -260,6 +267,11 @@ protected:
     void setLastSampleTime(double t_s);
     /// Next request id (never 0).
     [[nodiscard]] std::uint32_t nextRequestId();
+    /// Finish a request at once, without asking anyone (not connected, read-only source): the
+    /// signal is queued, so it still arrives after the caller got the id.
+    void refuseCommandLater(std::uint32_t id, Command c, protocol::CommandResult result,
+                            const QString& why);
+    void refuseWriteLater(std::uint32_t id, const QString& why);
 
 private:
     mutable QMutex m_mutex;
