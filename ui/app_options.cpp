@@ -34,6 +34,8 @@ std::optional<AppOptions> parseAppOptions(const QStringList& args, QString* erro
     }
     if (p.isSet(help)) {
         *error = p.helpText();
+        // parsed before any QCoreApplication exists (no display needed): Qt cannot know the name
+        error->replace(QStringLiteral("<executable_name>"), QStringLiteral("rwpbench"));
         *exitOk = true;
         return std::nullopt;
     }

@@ -4,7 +4,7 @@ set(CMAKE_AUTOMOC ON)
 
 rwp_add_gtest(test_ui_plot_history
     SOURCES test_plot_history.cpp
-    LIBS rwp_ui
+    LIBS rwp_ui_core
     LABELS ui)
 
 find_program(RWP_XVFB_RUN xvfb-run)

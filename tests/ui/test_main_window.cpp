@@ -140,7 +140,7 @@ private slots:
                                      w.statusLabel(QStringLiteral("fps"))->text().startsWith(QStringLiteral("10")),
                                  4000);
         QVERIFY(w.identityLabel()->text().contains(QStringLiteral("simulated")));
-        QCOMPARE(w.supervisorLabel()->text(), QStringLiteral("ARMED"));
+        QCOMPARE(w.supervisorLabel()->property("pillText").toString(), QStringLiteral("ARMED"));
     }
 
     void pauseKeepsCollecting() {
@@ -274,7 +274,7 @@ private slots:
         gamma->setFocus();
         QTest::keyClick(gamma, Qt::Key_Escape);
         QTRY_COMPARE_WITH_TIMEOUT(w.latest().supervisor, SupervisorState::Disarmed, 1000);
-        QTRY_COMPARE_WITH_TIMEOUT(w.supervisorLabel()->text(), QStringLiteral("DISARMED"), 1000);
+        QTRY_COMPARE_WITH_TIMEOUT(w.supervisorLabel()->property("pillText").toString(), QStringLiteral("DISARMED"), 1000);
         QCOMPARE(w.latest().u, 0.0f); // output exactly 0
         // put the fallen pendulum back up, arm again, then the STOP button
         auto* sim = qobject_cast<rwp::device::SimulatedLink*>(w.link());
@@ -408,7 +408,7 @@ private slots:
         rwp::device::SimulatedLinkOptions so;
         so.protocolVersion = 99;
         w.setLink(new rwp::device::SimulatedLink(so));
-        QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->text(), QStringLiteral("Version mismatch"), 5000);
+        QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->property("pillText").toString(), QStringLiteral("Version mismatch"), 5000);
         const QString t = w.identityLabel()->text();
         QVERIFY2(t.contains(QStringLiteral("99")) && t.contains(QStringLiteral("v1")), qPrintable(t));
     }
@@ -497,7 +497,7 @@ private slots:
         rwp::ui::MainWindow w(o);
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
-        QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->text(), QStringLiteral("Connected"), 5000);
+        QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->property("pillText").toString(), QStringLiteral("Connected"), 5000);
         QTRY_VERIFY_WITH_TIMEOUT(w.identityLabel()->text().contains(QStringLiteral("host-sil")), 3000);
         QVERIFY(w.link()->identity().valid);
         QCOMPARE(w.link()->identity().protocolVersion, static_cast<std::uint16_t>(1));
@@ -525,7 +525,7 @@ private slots:
         o.port = fw.pty;
         rwp::ui::MainWindow w(o);
         w.show();
-        QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->text(), QStringLiteral("Version mismatch"), 5000);
+        QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->property("pillText").toString(), QStringLiteral("Version mismatch"), 5000);
         const QString t = w.identityLabel()->text();
         QVERIFY2(t.contains(QStringLiteral("7")) && t.contains(QStringLiteral("v1")), qPrintable(t));
     }

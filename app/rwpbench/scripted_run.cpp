@@ -1,0 +1,115 @@
+#include "scripted_run.hpp"
+
+#include "ui/main_window.hpp"
+#include "ui/session.hpp"
+#include "ui/units.hpp"
+
+#include <QApplication>
+#include <QFileInfo>
+#include <QTimer>
+
+#include <algorithm>
+#include <cstdio>
+
+namespace rwp::app {
+
+ScriptedRun::ScriptedRun(ui::MainWindow& window, const ui::AppOptions& options)
+    : QObject(&window), m_window(window), m_options(options) {
+    m_unattended = m_options.quitAfter >= 0.0 || !m_options.screenshot.isEmpty();
+    ui::Session* session = window.session();
+    if (!m_options.record.isEmpty() || m_unattended) {
+        window.setSummaryDialogs(false);
+    }
+    connect(session, &ui::Session::recordingStarted, this, [](const QString& path) {
+        std::printf("recording: %s\n", qPrintable(path));
+        std::fflush(stdout);
+    });
+    connect(session, &ui::Session::recordingStopped, this,
+            [session, &window](const QString& path, bool ok, const QString& error) {
+                if (!ok) {
+                    std::fprintf(stderr, "rwpbench: recording %s failed: %s\n", qPrintable(path), qPrintable(error));
+                    return;
+                }
+                const ui::AngleUnit u = window.angleUnit();
+                std::printf("recorded: %s (%llu samples)\nrun summary:\n%s\n", qPrintable(path),
+                            static_cast<unsigned long long>(session->recorder().samplesWritten()),
+                            qPrintable(session->lastRunSummary().text(ui::angleFactor(u), ui::angleName(u))));
+                std::fflush(stdout);
+            });
+    const bool linkAsked = m_options.demo || !m_options.port.isEmpty() || !m_options.replay.isEmpty();
+    connect(session, &ui::Session::linkStateChanged, this, [this, linkAsked](device::LinkState s, const QString& why) {
+        if (s == device::LinkState::Connected) {
+            if (!m_connected) {
+                m_connected = true;
+                onConnected();
+            }
+        } else if (linkAsked && !m_connected &&
+                   (s == device::LinkState::Lost || s == device::LinkState::VersionMismatch)) {
+            onStartupFailure(why);
+        }
+    });
+    if (session->link() != nullptr && session->link()->state() == device::LinkState::Connected) {
+        m_connected = true;
+        QTimer::singleShot(0, this, &ScriptedRun::onConnected);
+    }
+    if (m_unattended) {
+        // an unattended run that never connects must not hang
+        const double limit = std::max(m_options.quitAfter, m_options.screenshotAfter) + 20.0;
+        QTimer::singleShot(static_cast<int>(limit * 1000.0), this, [this] {
+            if (!m_connected) {
+                const device::Link* link = m_window.link();
+                std::fprintf(stderr, "rwpbench: never connected: %s\n",
+                             link == nullptr ? "no link" : qPrintable(link->stateReason()));
+                QApplication::exit(6);
+            }
+        });
+    }
+}
+
+void ScriptedRun::onStartupFailure(const QString& what) {
+    if (m_reported) {
+        return;
+    }
+    m_reported = true;
+    const device::Link* link = m_window.link();
+    const QString text = QStringLiteral("%1: %2").arg(link != nullptr ? link->description() : QString(), what);
+    std::fprintf(stderr, "rwpbench: %s\n", qPrintable(text));
+    if (!m_unattended) {
+        m_window.reportProblem(tr("Cannot connect"), tr("Cannot connect to %1").arg(text));
+    }
+}
+
+void ScriptedRun::onConnected() {
+    if (!m_options.record.isEmpty()) {
+        const QString path = m_options.record;
+        m_options.record.clear();
+        QString error;
+        if (!m_window.session()->startRecording(path, &error)) {
+            std::fprintf(stderr, "rwpbench: --record %s: %s\n", qPrintable(path), qPrintable(error));
+            QApplication::exit(3);
+            return;
+        }
+    }
+    if (m_options.quitAfter >= 0.0) {
+        const double s = m_options.quitAfter;
+        m_options.quitAfter = -1.0;
+        QTimer::singleShot(static_cast<int>(s * 1000.0), this, [this] {
+            const bool ok = !m_window.isRecording() || m_window.stopRecording();
+            std::fflush(stdout);
+            QApplication::exit(ok ? 0 : 4);
+        });
+    }
+    if (!m_options.screenshot.isEmpty()) {
+        const QString path = m_options.screenshot;
+        m_options.screenshot.clear();
+        QTimer::singleShot(static_cast<int>(m_options.screenshotAfter * 1000.0), this, [this, path] {
+            m_window.refreshNow();
+            const bool ok = m_window.grab().save(path);
+            std::printf("screenshot: %s %s\n", qPrintable(path), ok ? "saved" : "FAILED");
+            std::fflush(stdout);
+            QApplication::exit(ok ? 0 : 5);
+        });
+    }
+}
+
+} // namespace rwp::app

@@ -1,0 +1,62 @@
+#pragma once
+/// The safety bar: STOP (always enabled), Arm, Disarm, Clear fault, the supervisor state and
+/// the faults in words; on its right the view controls (live, window length, angle unit).
+
+#include "core/protocol/faults.hpp"
+#include "ui/units.hpp"
+
+#include <QToolBar>
+
+#include <cstdint>
+
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QPushButton;
+class QToolButton;
+
+namespace rwp::ui {
+
+class SafetyBar final : public QToolBar {
+    Q_OBJECT
+public:
+    explicit SafetyBar(QWidget* parent = nullptr);
+
+    /// No link ("NO LINK") or no telemetry yet ("WAITING"); commands = the link takes commands.
+    void showNoTelemetry(bool haveLink, bool commands);
+    /// The supervisor's state and faults; commands = the link takes commands.
+    void showSupervisor(protocol::SupervisorState state, std::uint32_t faults, bool commands);
+    /// STOP was pressed: "STOPPING" until the answer.
+    void showStopping();
+
+    void setLive(bool live);
+    void setWindowLength(double seconds);
+    [[nodiscard]] double windowLength() const;
+    void setAngleUnit(AngleUnit u);
+
+    [[nodiscard]] QPushButton* stopButton() const { return m_stop; }
+    [[nodiscard]] QLabel* supervisorLabel() const { return m_supervisorPill; }
+    [[nodiscard]] QLabel* faultLabel() const { return m_faultText; }
+
+signals:
+    void stopClicked();
+    void armClicked();
+    void disarmClicked();
+    void clearFaultClicked();
+    void liveToggled(bool live);
+    void windowLengthChanged(double seconds);
+    void angleUnitChosen(AngleUnit u);
+
+private:
+    QPushButton* m_stop = nullptr;
+    QPushButton* m_arm = nullptr;
+    QPushButton* m_disarm = nullptr;
+    QPushButton* m_clear = nullptr;
+    QLabel* m_supervisorPill = nullptr;
+    QLabel* m_faultText = nullptr;
+    QToolButton* m_live = nullptr;
+    QDoubleSpinBox* m_windowSpin = nullptr;
+    QComboBox* m_unitCombo = nullptr;
+};
+
+} // namespace rwp::ui
