@@ -8,7 +8,7 @@ find_package(Qt6 QUIET COMPONENTS Svg)
 
 # rwp_ui_core: the Widgets-free part (Qt Core/Gui only): the session (link, recorder, plot
 # history), the run summary, units and words. Its tests do not link Qt Widgets.
-set(RWP_UI_CORE_NAMES app_options plain_words plot_history run_summary session units)
+set(RWP_UI_CORE_NAMES app_options param_words plain_words plot_history run_summary session units)
 set(RWP_UI_CORE_SOURCES)
 foreach(n IN LISTS RWP_UI_CORE_NAMES)
     list(APPEND RWP_UI_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${n}.cpp ${CMAKE_CURRENT_SOURCE_DIR}/${n}.hpp)

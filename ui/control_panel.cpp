@@ -166,6 +166,7 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
     layout->addStretch(1);
 
     for (ParamGroupBox* g : {m_cbf, m_gains, m_timing, m_advanced}) {
+        connect(g, &ParamGroupBox::helpRequested, this, &ControlPanel::helpRequested);
         connect(g, &ParamGroupBox::applyFinished, this, [this, g](bool ok, const QString& text) {
             emit message(QStringLiteral("%1: %2").arg(g->title(), text), !ok);
         });
@@ -356,6 +357,36 @@ void ControlPanel::noteMode(protocol::ControlMode mode) {
     m_modeKnown = true;
     m_modeInForce = mode;
     updateModeButtons();
+    updateInactiveFields();
+}
+
+void ControlPanel::updateInactiveFields() {
+    using protocol::ControlMode;
+    const QString mode = modeText(m_modeInForce);
+    switch (m_modeInForce) {
+    case ControlMode::LqrOnly:
+        m_cbf->setInactive({ParamId::Gamma, ParamId::C1, ParamId::C2, ParamId::AlphaMax, ParamId::GammaD,
+                            ParamId::CbfStartDelay},
+                           tr("%1 has no safety filter; these take effect in a CBF mode.").arg(mode));
+        m_gains->setInactive({ParamId::Kd1, ParamId::Kd2, ParamId::Kd3, ParamId::KdRef},
+                             tr("the discrete gains Kd are used only in the discrete CBF mode."));
+        break;
+    case ControlMode::LqrContinuousCbf:
+        m_cbf->setInactive({ParamId::GammaD}, tr("gamma_d belongs to the discrete CBF mode."));
+        m_gains->setInactive({ParamId::Kd1, ParamId::Kd2, ParamId::Kd3, ParamId::KdRef},
+                             tr("the discrete gains Kd are used only in the discrete CBF mode."));
+        break;
+    case ControlMode::LqrDiscreteCbf:
+        m_cbf->setInactive({ParamId::Gamma, ParamId::C1, ParamId::C2},
+                           tr("gamma, c1 and c2 belong to the continuous barrier h(x)."));
+        m_gains->setInactive({ParamId::K1, ParamId::K2, ParamId::K3, ParamId::KRef},
+                             tr("the continuous gains K are not used in the discrete CBF mode."));
+        break;
+    default:
+        m_cbf->setInactive({}, {});
+        m_gains->setInactive({}, {});
+        break;
+    }
 }
 
 void ControlPanel::updateModeButtons() {

@@ -82,11 +82,14 @@ signals:
     void paramInForce(protocol::ParamId id, float value);
     /// A message for the log / status bar.
     void message(const QString& text, bool error);
+    /// Open the guide at this section (a "?" next to a field was clicked).
+    void helpRequested(const QString& anchor);
 
 private:
     void onParamValueChanged(std::uint16_t id, float value, double t_s);
     void onCommandFinished(std::uint32_t id, const device::CommandOutcome& o);
     void updateModeButtons();
+    void updateInactiveFields();
     QWidget* buildGainDesigner();
 
     device::Link* m_link = nullptr; ///< not owned (the main window owns it)

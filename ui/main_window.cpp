@@ -4,6 +4,7 @@
 #include "device/simulated_link.hpp"
 #include "ui/connection_bar.hpp"
 #include "ui/control_panel.hpp"
+#include "ui/help_browser.hpp"
 #include "ui/phase_portrait.hpp"
 #include "ui/plain_words.hpp"
 #include "ui/safety_bar.hpp"
@@ -86,10 +87,15 @@ MainWindow::MainWindow(const AppOptions& options, QWidget* parent)
 }
 
 MainWindow::~MainWindow() {
-    m_session->disconnect(this); // the session outlives the widgets by a moment
+    // Close the link while every widget still exists: closing drains the link's last answers,
+    // which the control panel still reports.
+    m_session->disconnect(this);
+    m_control->setLink(nullptr);
     if (m_session->isRecording()) {
         (void)m_session->stopRecording();
     }
+    delete m_session;
+    m_session = nullptr;
 }
 
 // ------------------------------------------------------------------------------------------
@@ -163,6 +169,7 @@ void MainWindow::buildUi() {
     resizeDocks({dock}, {390}, Qt::Horizontal);
     connect(m_control, &ControlPanel::message, this, [this](const QString& t, bool e) { log(t, e); });
     connect(m_control, &ControlPanel::paramInForce, this, &MainWindow::onParamInForce);
+    connect(m_control, &ControlPanel::helpRequested, this, &MainWindow::showHelp);
 
     // Log dock (hidden by default; View > Log).
     auto* logDock = new QDockWidget(tr("Log"), this);
@@ -427,7 +434,10 @@ void MainWindow::onStatsTick() {
         return;
     }
     const PlotHistory& h = m_session->history();
-    const std::optional<float> period = link->paramValues().value(protocol::ParamId::ControlPeriod);
+    // the discrete CBF mode runs at Ts, the others at control_period
+    const bool discrete = m_session->latest().mode == protocol::ControlMode::LqrDiscreteCbf;
+    const std::optional<float> period =
+        link->paramValues().value(discrete ? protocol::ParamId::Ts : protocol::ParamId::ControlPeriod);
     m_stats->show(link->stats(), second, m_session->latest(), h.lastTime() - h.firstTime(),
                   static_cast<double>(period.value_or(0.0f)));
 }
@@ -435,6 +445,13 @@ void MainWindow::onStatsTick() {
 // ------------------------------------------------------------------------------------------
 // View
 // ------------------------------------------------------------------------------------------
+
+void MainWindow::showHelp(const QString& anchor) {
+    if (m_help == nullptr) {
+        m_help = new HelpBrowser(this);
+    }
+    m_help->showSection(anchor);
+}
 
 void MainWindow::setAngleUnit(AngleUnit u) {
     m_unit = u;

@@ -30,6 +30,7 @@ class QTabWidget;
 namespace rwp::ui {
 
 class ConnectionBar;
+class HelpBrowser;
 class ControlPanel;
 class PhasePortrait;
 class SafetyBar;
@@ -112,6 +113,10 @@ public:
     [[nodiscard]] int plotIntervalMs() const { return m_plotTimer.interval(); }
     /// Refresh the visible plot now (tests, screenshots).
     void refreshNow();
+    /// The guide (F1), at a section ("" = top).
+    void showHelp(const QString& anchor = {});
+    /// The guide's window (nullptr before it was first opened).
+    [[nodiscard]] HelpBrowser* helpBrowser() const { return m_help; }
 
 public slots:
     /// Disarm at once (STOP button, Esc).
@@ -180,6 +185,7 @@ private:
     PhasePortrait* m_phase = nullptr;
     ControlPanel* m_control = nullptr;
     QPlainTextEdit* m_log = nullptr;
+    HelpBrowser* m_help = nullptr;
 };
 
 /// Loads the icons and style sheet of resources/rwpbench.qrc (static library: call once).

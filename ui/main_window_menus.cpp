@@ -98,6 +98,11 @@ void MainWindow::buildMenus() {
             m_plots->showRange(m_session->history().firstTime(), m_session->history().lastTime());
         }
     });
+    QAction* legends = view->addAction(tr("Legends"), QKeySequence(QStringLiteral("Ctrl+L")));
+    legends->setObjectName(QStringLiteral("legendsAction"));
+    legends->setCheckable(true);
+    legends->setChecked(true);
+    connect(legends, &QAction::toggled, m_plots, &SignalPlots::setLegendsVisible);
     view->addSeparator();
     for (QDockWidget* d : findChildren<QDockWidget*>()) {
         view->addAction(d->toggleViewAction());
@@ -128,7 +133,9 @@ void MainWindow::buildMenus() {
     }
 
     QMenu* help = menuBar()->addMenu(QStringLiteral("&Help"));
-    help->addAction(QStringLiteral("Keyboard shortcuts"), QKeySequence::HelpContents, this, [this] {
+    QAction* guide = help->addAction(tr("&Guide"), QKeySequence::HelpContents, this, [this] { showHelp(); });
+    guide->setObjectName(QStringLiteral("guideAction"));
+    help->addAction(QStringLiteral("Keyboard shortcuts"), this, [this] {
         QMessageBox::information(
             this, QStringLiteral("Keyboard shortcuts"),
             QStringLiteral("<table>"

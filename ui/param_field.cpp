@@ -1,5 +1,7 @@
 #include "ui/param_field.hpp"
 
+#include "ui/param_words.hpp"
+
 #include <QStyle>
 
 #include <algorithm>
@@ -230,10 +232,16 @@ void ParamField::setState(State s) {
 }
 
 void ParamField::updateToolTip() {
-    QString tip = QStringLiteral("<b>%1</b> [%2]<br>%3<br>range: %4")
-                      .arg(QString::fromLatin1(m_info.name), displayUnit(),
+    const ParamWords words = paramWords(m_info.id);
+    QString tip = QStringLiteral("<b>%1</b><br>%2%3<br><small>%4</small><br>%5")
+                      .arg(paramLabel(m_info.id, QString::fromLatin1(m_info.name), displayUnit()).toHtmlEscaped(),
+                           words.sentence.toHtmlEscaped(),
+                           words.equation.isEmpty() ? QString() : QStringLiteral(" (%1)").arg(words.equation.toHtmlEscaped()),
                            QString::fromLatin1(m_info.description).toHtmlEscaped(),
-                           rangeText(m_info, m_unit).toHtmlEscaped());
+                           tr("range: %1").arg(rangeText(m_info, m_unit)).toHtmlEscaped());
+    if (!words.anchor.isEmpty()) {
+        tip += tr("<br><i>Click the ? next to the name for the guide (F1).</i>");
+    }
     if ((m_info.flags & protocol::param_flag::kInteger) != 0) {
         tip += QStringLiteral("<br>whole numbers only");
     }

@@ -3,6 +3,8 @@
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
+
+#include "ui/param_words.hpp"
 #include <QPushButton>
 
 namespace rwp::ui {
@@ -18,6 +20,12 @@ ParamGroupBox::ParamGroupBox(const QString& title, const QVector<protocol::Param
     m_form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
     m_form->setHorizontalSpacing(8);
     m_form->setVerticalSpacing(3);
+    m_inactiveNote = new QLabel(this);
+    m_inactiveNote->setObjectName(QStringLiteral("inactiveNote"));
+    m_inactiveNote->setWordWrap(true);
+    m_inactiveNote->setStyleSheet(QStringLiteral("QLabel { color:#5a646e; font-style:italic; }"));
+    m_inactiveNote->hide();
+    outer->addWidget(m_inactiveNote);
     outer->addLayout(m_form);
     for (protocol::ParamId id : ids) {
         const protocol::ParamInfo* info = protocol::findParam(id);
@@ -28,6 +36,10 @@ ParamGroupBox::ParamGroupBox(const QString& title, const QVector<protocol::Param
         m_fields.push_back(f);
         auto* label = new QLabel(this);
         label->setObjectName(QStringLiteral("label_%1").arg(QString::fromLatin1(info->name)));
+        label->setWordWrap(true);
+        connect(label, &QLabel::linkActivated, this, [this](const QString& link) {
+            emit helpRequested(link.startsWith(QStringLiteral("help:")) ? link.mid(5) : link);
+        });
         m_form->addRow(label, f);
         connect(f, &ParamField::fieldStateChanged, this, &ParamGroupBox::updateButtons);
         connect(f, &QLineEdit::textChanged, this, &ParamGroupBox::updateButtons);
@@ -93,12 +105,29 @@ void ParamGroupBox::setAngleUnit(AngleUnit u) {
         auto* label = qobject_cast<QLabel*>(m_form->labelForField(f));
         if (label != nullptr) {
             const QString unit = f->displayUnit();
-            label->setText(unit == QLatin1String("-")
-                               ? QString::fromLatin1(f->info().name)
-                               : QStringLiteral("%1 [%2]").arg(QString::fromLatin1(f->info().name), unit));
+            // plain words + symbol + unit, and a "?" that opens the guide at its section
+            const ParamWords words = paramWords(f->info().id);
+            QString text = paramLabel(f->info().id, QString::fromLatin1(f->info().name), unit).toHtmlEscaped();
+            if (!words.anchor.isEmpty()) {
+                text += QStringLiteral(" <a href=\"help:%1\">?</a>").arg(words.anchor);
+            }
+            label->setTextFormat(Qt::RichText);
+            label->setText(text);
             label->setToolTip(f->toolTip());
         }
     }
+}
+
+void ParamGroupBox::setInactive(const QVector<protocol::ParamId>& ids, const QString& reason) {
+    for (ParamField* f : m_fields) {
+        const bool inactive = ids.contains(f->info().id);
+        f->setEnabled(!inactive);
+        if (QWidget* label = m_form->labelForField(f)) {
+            label->setEnabled(!inactive);
+        }
+    }
+    m_inactiveNote->setText(ids.isEmpty() ? QString() : tr("Greyed out: %1").arg(reason));
+    m_inactiveNote->setVisible(!ids.isEmpty());
 }
 
 bool ParamGroupBox::hasEdits() const {

@@ -45,9 +45,16 @@ public slots:
     bool apply();
     void revert();
 
+    /// Grey out the fields not used by the mode in force, with the reason on show (empty ids:
+    /// every field active).
+    void setInactive(const QVector<protocol::ParamId>& ids, const QString& reason);
+    [[nodiscard]] QLabel* inactiveLabel() const { return m_inactiveNote; }
+
 signals:
     /// A write of this group finished (ok or not).
     void applyFinished(bool ok, const QString& message);
+    /// The "?" next to a field's name: open the guide at this section.
+    void helpRequested(const QString& anchor);
 
 private:
     void onWriteFinished(std::uint32_t requestId, const device::ParamWriteResult& result);
@@ -59,6 +66,7 @@ private:
     QPushButton* m_apply = nullptr;
     QPushButton* m_revert = nullptr;
     QLabel* m_message = nullptr;
+    QLabel* m_inactiveNote = nullptr;
     device::Link* m_link = nullptr; ///< not owned (the main window owns it)
     QMetaObject::Connection m_conn;
     std::uint32_t m_request = 0;

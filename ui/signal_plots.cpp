@@ -1,5 +1,7 @@
 #include "ui/signal_plots.hpp"
 
+#include "ui/palette.hpp"
+
 #include <QElapsedTimer>
 #include <QFileInfo>
 #include <QVBoxLayout>
@@ -17,15 +19,22 @@ namespace rwp::ui {
 
 namespace {
 
-const QColor kAlphaColor(0x15, 0x65, 0xc0);
-const QColor kRefColor(0x42, 0x42, 0x42);
-const QColor kLimitColor(0xc6, 0x28, 0x28);
-const QColor kBarrierColor(0x2e, 0x7d, 0x32);
-const QColor kUColor(0x15, 0x65, 0xc0);
-const QColor kUNomColor(0xef, 0x6c, 0x00);
-const QColor kActiveColor(0xff, 0x8f, 0x00);
-const QColor kWheelColor(0x6a, 0x1b, 0x9a);
-const QColor kUnsafeFill(0xe5, 0x39, 0x35, 34);
+// Okabe-Ito (ui/palette.hpp); within one plot no two series share colour and dash.
+const QColor kAlphaColor = palette::blue();
+const QColor kRefColor = palette::black();
+const QColor kLimitColor = palette::vermillion();
+const QColor kBarrierColor = palette::bluishGreen();
+const QColor kUColor = palette::blue();
+const QColor kUNomColor = palette::orange();
+const QColor kActiveColor = palette::reddishPurple();
+const QColor kWheelColor = palette::bluishGreen();
+const QColor kULimitColor = palette::grey();
+/// The unsafe side: hatched (reads without colour), lightly tinted.
+QBrush unsafeBrush() {
+    QColor c = palette::vermillion();
+    c.setAlpha(70);
+    return QBrush(c, Qt::BDiagPattern);
+}
 
 constexpr double kBig = 1e9;
 
@@ -42,7 +51,7 @@ QCPItemRect* shade(QCustomPlot* plot, QCPAxisRect* r) {
     item->topLeft->setCoords(-0.1, 0.0);
     item->bottomRight->setCoords(1.1, 0.0);
     item->setPen(Qt::NoPen);
-    item->setBrush(kUnsafeFill);
+    item->setBrush(unsafeBrush());
     item->setSelectable(false);
     return item;
 }
@@ -88,6 +97,7 @@ void SignalPlots::build() {
     m_plot->setAutoAddPlottableToLegend(false);
     m_plot->plotLayout()->clear();
     m_plot->plotLayout()->setRowSpacing(2);
+    m_plot->plotLayout()->setColumnSpacing(4);
     m_plot->setNotAntialiasedElements(QCP::aeAll);
     m_plot->setPlottingHint(QCP::phFastPolylines, true);
     m_plot->setPlottingHint(QCP::phCacheLabels, true);
@@ -126,14 +136,15 @@ void SignalPlots::build() {
         right->setTickLabels(row == 2);
         right->setTicks(row == 2);
         right->setBasePen(row == 2 ? right->basePen() : QPen(Qt::NoPen));
+        // the legend sits right of its plot, never on the data (View > Legends hides them)
         auto* legend = new QCPLegend;
-        r->insetLayout()->addElement(legend, Qt::AlignTop | Qt::AlignLeft);
+        m_plot->plotLayout()->addElement(row, 1, legend);
         legend->setLayer(QStringLiteral("legend"));
         legend->setFont(legendFont);
-        legend->setBrush(QBrush(QColor(255, 255, 255, 200)));
-        legend->setBorderPen(QPen(QColor(190, 190, 190)));
-        legend->setFillOrder(QCPLayoutGrid::foColumnsFirst);
-        legend->setWrap(4);
+        legend->setBrush(QBrush(Qt::white));
+        legend->setBorderPen(QPen(Qt::NoPen));
+        legend->setFillOrder(QCPLayoutGrid::foRowsFirst);
+        legend->setWrap(0);
         legend->setIconSize(16, 10);
         legend->setMargins(QMargins(5, 2, 5, 3));
         legend->setRowSpacing(2);
@@ -142,6 +153,8 @@ void SignalPlots::build() {
         connect(x, qOverload<const QCPRange&>(&QCPAxis::rangeChanged), this,
                 &SignalPlots::onXRangeChanged);
     }
+    m_plot->plotLayout()->setColumnStretchFactor(0, 1.0);
+    m_plot->plotLayout()->setColumnStretchFactor(1, 0.001); // the legends take only what they need
     auto graph = [this](int row, const QString& name, const QPen& pen, bool legend) {
         QCPAxisRect* r = m_rects[static_cast<std::size_t>(row)].rect;
         QCPGraph* g = m_plot->addGraph(r->axis(QCPAxis::atBottom), r->axis(QCPAxis::atLeft));
@@ -159,24 +172,27 @@ void SignalPlots::build() {
 
     m_unsafeHigh = shade(m_plot, ra);
     m_unsafeLow = shade(m_plot, ra);
-    m_alphaMaxHigh = hline(m_plot, ra, QPen(kLimitColor, 1.0, Qt::DashLine));
-    m_alphaMaxLow = hline(m_plot, ra, QPen(kLimitColor, 1.0, Qt::DashLine));
+    m_alphaMaxHigh = hline(m_plot, ra, QPen(kLimitColor, 1.0, Qt::DashDotLine));
+    m_alphaMaxLow = hline(m_plot, ra, QPen(kLimitColor, 1.0, Qt::DashDotLine));
     m_unsafeBarrier = shade(m_plot, rb);
-    m_barrierZero = hline(m_plot, rb, QPen(kLimitColor, 1.0, Qt::DashLine));
-    m_uMaxHigh = hline(m_plot, ru, QPen(QColor(120, 120, 120), 1.0, Qt::DashLine));
-    m_uMaxLow = hline(m_plot, ru, QPen(QColor(120, 120, 120), 1.0, Qt::DashLine));
+    m_barrierZero = hline(m_plot, rb, QPen(kLimitColor, 1.0, Qt::DashDotLine));
+    m_uMaxHigh = hline(m_plot, ru, QPen(kULimitColor, 1.0, Qt::DotLine));
+    m_uMaxLow = hline(m_plot, ru, QPen(kULimitColor, 1.0, Qt::DotLine));
 
-    m_alphaRef = graph(0, QStringLiteral("alpha_ref"), QPen(kRefColor, 1.0, Qt::DashLine), true);
-    m_alpha = graph(0, QStringLiteral("alpha"), QPen(kAlphaColor, 1.4), true);
-    m_limitLegendAlpha = graph(0, QStringLiteral("±alpha_max (unsafe shaded)"),
-                               QPen(kLimitColor, 1.0, Qt::DashLine), true);
-    m_limitLegendAlpha->setBrush(kUnsafeFill);
+    m_alphaRef = graph(0, tr("alpha_ref (reference)"), QPen(kRefColor, 1.0, Qt::DashLine), true);
+    m_alpha = graph(0, tr("alpha (pendulum)"), QPen(kAlphaColor, 1.4), true);
+    m_limitLegendAlpha = graph(0, tr("±alpha_max (hatched: unsafe)"),
+                               QPen(kLimitColor, 1.0, Qt::DashDotLine), true);
+    m_limitLegendAlpha->setBrush(unsafeBrush());
     m_barrier = graph(1, QStringLiteral("h(x)"), QPen(kBarrierColor, 1.4), true);
-    m_uNom = graph(2, QStringLiteral("u_nom"), QPen(kUNomColor, 1.0), true);
-    m_u = graph(2, QStringLiteral("u"), QPen(kUColor, 1.3), true);
-    m_active = graph(2, QStringLiteral("filter changed u"), QPen(kActiveColor, 5.0, Qt::SolidLine, Qt::FlatCap), true);
-    m_limitLegendU = graph(2, QStringLiteral("±u_max"), QPen(QColor(120, 120, 120), 1.0, Qt::DashLine), true);
-    m_wheel = graph(3, QStringLiteral("theta_dot"), QPen(kWheelColor, 1.2), true);
+    m_barrierLegendZero = graph(1, tr("0 (below: unsafe)"), QPen(kLimitColor, 1.0, Qt::DashDotLine), true);
+    m_barrierLegendZero->setBrush(unsafeBrush());
+    // u_nom is drawn after (above) u, dashed in a contrasting colour, so it shows where they differ
+    m_u = graph(2, tr("u (to the motor)"), QPen(kUColor, 1.2), true);
+    m_uNom = graph(2, tr("u_nom (LQR alone)"), QPen(kUNomColor, 1.4, Qt::DashLine), true);
+    m_active = graph(2, tr("filter changed u"), QPen(kActiveColor, 5.0, Qt::SolidLine, Qt::FlatCap), true);
+    m_limitLegendU = graph(2, tr("±u_max"), QPen(kULimitColor, 1.0, Qt::DotLine), true);
+    m_wheel = graph(3, tr("theta_dot (wheel)"), QPen(kWheelColor, 1.2), true);
     // room below the text: QCustomPlot measures it with the widget's metrics and draws with the
     // buffer's, which cut descenders and underscores on some screens
     for (Rect& r : m_rects) {
@@ -280,10 +296,10 @@ void SignalPlots::updateLabels() {
     m_rects[0].rect->axis(QCPAxis::atLeft)->setLabel(QStringLiteral("alpha [%1]").arg(a));
     m_rects[1].rect->axis(QCPAxis::atLeft)->setLabel(
         discrete ? QStringLiteral("B_d [%1]").arg(a) : QStringLiteral("h(x) [-]"));
-    m_barrier->setName(discrete ? QStringLiteral("B_d = alpha_max - |alpha| (eq. 37)")
-                                : QStringLiteral("h(x) (eq. 32)"));
+    m_barrier->setName(discrete ? tr("B_d (margin, eq. 37)")
+                                : tr("h(x) (margin, eq. 32)"));
     m_rects[2].rect->axis(QCPAxis::atLeft)->setLabel(QStringLiteral("u [duty]"));
-    m_rects[2].rect->axis(QCPAxis::atRight)->setLabel(QStringLiteral("[V]"));
+    m_rects[2].rect->axis(QCPAxis::atRight)->setLabel(tr("voltage = u × %1 V [V]").arg(m_supply, 0, 'g', 3));
     m_rects[3].rect->axis(QCPAxis::atLeft)->setLabel(QStringLiteral("wheel [%1/s]").arg(a));
 }
 
@@ -385,6 +401,35 @@ void SignalPlots::autoscale(int row, double lo, double hi, double minSpan, bool 
     if (outside || tooLarge) {
         y->setRange(lo, hi);
     }
+}
+
+void SignalPlots::setLegendsVisible(bool on) {
+    m_legendsVisible = on;
+    for (Rect& r : m_rects) {
+        r.legend->setVisible(on);
+        // an invisible element keeps its column: let the column collapse
+        r.legend->setMaximumSize(on ? QWIDGETSIZE_MAX : 0, QWIDGETSIZE_MAX);
+    }
+    m_plot->plotLayout()->setColumnSpacing(on ? 4 : 0);
+    m_dirty = true;
+    m_plot->replot(QCustomPlot::rpQueuedReplot);
+}
+
+QVector<SeriesStyle> SignalPlots::seriesStyles(int row) const {
+    QVector<SeriesStyle> out;
+    if (row < 0 || row >= static_cast<int>(m_rects.size())) {
+        return out;
+    }
+    const QCPLegend* legend = m_rects[static_cast<std::size_t>(row)].legend;
+    for (int i = 0; i < legend->itemCount(); ++i) {
+        auto* item = qobject_cast<QCPPlottableLegendItem*>(legend->item(i));
+        if (item == nullptr) {
+            continue;
+        }
+        const QPen pen = item->plottable()->pen();
+        out.push_back({item->plottable()->name(), pen.color(), pen.style(), pen.widthF()});
+    }
+    return out;
 }
 
 int SignalPlots::graphPointCount(int graph) const {

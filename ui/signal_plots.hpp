@@ -15,6 +15,9 @@
 #include "ui/plot_history.hpp"
 #include "ui/units.hpp"
 
+#include <QColor>
+#include <QString>
+#include <QVector>
 #include <QWidget>
 
 #include <array>
@@ -29,6 +32,14 @@ class QCPLegend;
 class QCustomPlot;
 
 namespace rwp::ui {
+
+/// How one plotted series is drawn (tests: no two in one plot look the same).
+struct SeriesStyle {
+    QString name;
+    QColor color;
+    Qt::PenStyle dash = Qt::SolidLine;
+    double width = 1.0;
+};
 
 class SignalPlots final : public QWidget {
     Q_OBJECT
@@ -67,6 +78,11 @@ public:
     [[nodiscard]] int graphPointCount(int graph) const;
 
     [[nodiscard]] QCustomPlot* plot() const { return m_plot; }
+    /// Legends (right of each plot) on or off.
+    void setLegendsVisible(bool on);
+    [[nodiscard]] bool legendsVisible() const { return m_legendsVisible; }
+    /// The series listed in the legend of plot row (0 alpha, 1 barrier, 2 u, 3 wheel).
+    [[nodiscard]] QVector<SeriesStyle> seriesStyles(int row) const;
     /// Save the plots as PNG, PDF or (with Qt Svg) SVG, by extension. @return false + *error
     bool save(const QString& path, QString* error = nullptr);
 
@@ -90,6 +106,8 @@ private:
     QCustomPlot* m_plot = nullptr;
     const PlotHistory* m_history = nullptr;
     std::array<Rect, 4> m_rects{};
+    QCPGraph* m_barrierLegendZero = nullptr;
+    bool m_legendsVisible = true;
     QCPGraph* m_alpha = nullptr;
     QCPGraph* m_alphaRef = nullptr;
     QCPGraph* m_barrier = nullptr;

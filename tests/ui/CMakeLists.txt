@@ -31,6 +31,10 @@ if(RWP_XVFB_RUN)
             COMMAND ${RWP_UI_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_record.py
                     ${RWP_XVFB_RUN} $<TARGET_FILE:rwpbench>)
         set_tests_properties(ui_cli_record PROPERTIES LABELS gui TIMEOUT 120)
+        add_test(NAME ui_cli_startup
+            COMMAND ${RWP_UI_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_startup.py
+                    ${RWP_XVFB_RUN} $<TARGET_FILE:rwpbench>)
+        set_tests_properties(ui_cli_startup PROPERTIES LABELS gui TIMEOUT 120)
     endif()
 else()
     message(STATUS "xvfb-run not found (Debian package xvfb): GUI tests not registered")

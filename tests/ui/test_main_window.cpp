@@ -11,6 +11,9 @@
 #include "ui/phase_portrait.hpp"
 #include "ui/reference_editor.hpp"
 #include "ui/signal_plots.hpp"
+#include "ui/start_page.hpp"
+#include "ui/connection_bar.hpp"
+#include "ui/status_stats.hpp"
 
 #include <QApplication>
 #include <QDir>
@@ -24,6 +27,11 @@
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QComboBox>
+#include <QTextBrowser>
+#include <QScrollBar>
+#include "ui/help_browser.hpp"
+#include <qcustomplot.h>
 
 #include <cmath>
 #include <memory>
@@ -506,6 +514,11 @@ private slots:
         // a parameter round trip through the firmware
         ParamField* c1 = w.controlPanel()->field(ParamId::C1);
         QTRY_COMPARE_WITH_TIMEOUT(c1->state(), ParamField::State::Applied, 3000);
+        if (w.latest().mode != ControlMode::LqrContinuousCbf) { // c1 is greyed out in the other modes
+            w.controlPanel()->setRearmPolicy(rwp::ui::ControlPanel::RearmPolicy::Always);
+            QVERIFY(w.controlPanel()->requestMode(ControlMode::LqrContinuousCbf));
+        }
+        QTRY_VERIFY_WITH_TIMEOUT(c1->isEnabled(), 3000);
         typeInto(c1, QStringLiteral("0.75"));
         QVERIFY(w.controlPanel()->cbfGroup()->apply());
         QTRY_COMPARE_WITH_TIMEOUT(c1->state(), ParamField::State::Applied, 3000);
@@ -513,6 +526,147 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(w.statusLabel(QStringLiteral("rtt"))->text().contains(QStringLiteral("ms")) &&
                                      !w.statusLabel(QStringLiteral("rtt"))->text().contains(QStringLiteral("—")),
                                  3000);
+    }
+
+    void brokenReplaySaysWhatAndWhere() {
+        QTemporaryDir dir;
+        QVERIFY(dir.isValid());
+        const QString path = dir.filePath(QStringLiteral("broken.csv"));
+        {
+            QFile f(path);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write("# rwp-recording 1\nt_s,alpha\n1,2\n");
+        }
+        rwp::ui::AppOptions o;
+        o.noSettings = true;
+        o.replay = path;
+        rwp::ui::MainWindow w(o);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(w.link() == nullptr);
+        // the reason names the file and the line (2: the header row), on the start page too
+        const QString e = w.startupError();
+        QVERIFY2(e.contains(QStringLiteral("broken.csv")) && e.contains(QStringLiteral(":2")), qPrintable(e));
+        QLabel* problem = w.startPage()->problemLabel();
+        QVERIFY(problem->isVisible());
+        QVERIFY2(problem->text().contains(QStringLiteral("header")), qPrintable(problem->text()));
+        // a good start clears it
+        QTest::mouseClick(w.findChild<QPushButton*>(QStringLiteral("welcomeDemo")), Qt::LeftButton);
+        QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr, 2000);
+    }
+
+    void demoModeOffersNoPort() {
+        rwp::ui::MainWindow w(demoOptions());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::device::LinkState::Connected, 5000);
+        rwp::ui::ConnectionBar* bar = w.connectionBar();
+        QVERIFY(!bar->portCombo()->isEnabled());
+        QVERIFY(!bar->connectButton()->isEnabled());
+        QVERIFY(bar->connectButton()->toolTip().contains(QStringLiteral("demo")));
+        // stopping the demo gives the port back
+        QTest::mouseClick(w.findChild<QPushButton*>(QStringLiteral("demoButton")), Qt::LeftButton);
+        QTRY_VERIFY_WITH_TIMEOUT(bar->portCombo()->isEnabled() && bar->connectButton()->isEnabled(), 2000);
+        // while disconnected the status bar shows no figures, only that nothing is connected
+        QTRY_VERIFY_WITH_TIMEOUT(!w.statusLabel(QStringLiteral("qp"))->isVisible(), 3000);
+        QVERIFY(w.statusLabel(QStringLiteral("fps"))->isVisible());
+    }
+
+    void statusFiguresAreExplained() {
+        rwp::ui::MainWindow w(demoOptions());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        for (const char* k : {"fps", "bad", "lost", "fwdrop", "qp", "loop", "rtt", "history"}) {
+            const QString tip = w.statusLabel(QString::fromLatin1(k))->toolTip();
+            QVERIFY2(tip.size() > 60, k); // a sentence, not a label
+        }
+        QVERIFY(w.statusLabel(QStringLiteral("fps"))->toolTip().contains(QStringLiteral("20 ms")));
+    }
+
+    void startPagePrefersTeensyOverOnboardPorts() {
+        QVector<rwp::device::PortInfo> ports(3);
+        ports[0].path = QStringLiteral("/dev/ttyS0");
+        ports[1].path = QStringLiteral("/dev/ttyS1");
+        ports[2].path = QStringLiteral("/dev/ttyACM0");
+        QCOMPARE(rwp::ui::preferredPort(ports), 2);
+        ports[1].isTeensy = true;
+        QCOMPARE(rwp::ui::preferredPort(ports), 1);
+        ports.resize(1); // only /dev/ttyS0: nothing pre-selected
+        QCOMPARE(rwp::ui::preferredPort(ports), -1);
+        rwp::ui::StartPage page;
+        page.setPorts(ports);
+        QVERIFY(page.chosenPath().isEmpty());
+    }
+
+    void seriesOfOnePlotNeverLookAlike() {
+        rwp::ui::MainWindow w(demoOptions());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        for (int row = 0; row < 4; ++row) {
+            const QVector<rwp::ui::SeriesStyle> st = w.signalPlots()->seriesStyles(row);
+            QVERIFY(!st.isEmpty());
+            for (int i = 0; i < st.size(); ++i) {
+                for (int j = i + 1; j < st.size(); ++j) {
+                    const bool same = st[i].color.rgb() == st[j].color.rgb() && st[i].dash == st[j].dash;
+                    QVERIFY2(!same, qPrintable(QStringLiteral("plot %1: '%2' and '%3' share colour and dash")
+                                                   .arg(row).arg(st[i].name, st[j].name)));
+                }
+            }
+        }
+        // legends can be switched off (and on again)
+        QCPLayoutElement* legend = w.signalPlots()->plot()->plotLayout()->element(0, 1);
+        QVERIFY(legend != nullptr && legend->visible());
+        // beside the data, not on it: the legend does not overlap the alpha plot's rectangle
+        auto* alphaRect = w.signalPlots()->plot()->plotLayout()->element(0, 0);
+        QVERIFY(!legend->outerRect().intersects(alphaRect->rect()));
+        w.signalPlots()->setLegendsVisible(false);
+        QVERIFY(!legend->visible());
+        w.signalPlots()->setLegendsVisible(true);
+        QVERIFY(legend->visible());
+    }
+
+    void inactiveGroupsAreGreyedWithReason() {
+        rwp::ui::MainWindow w(demoOptions());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        rwp::ui::ControlPanel* c = w.controlPanel();
+        c->setRearmPolicy(rwp::ui::ControlPanel::RearmPolicy::Always);
+        QTRY_VERIFY_WITH_TIMEOUT(w.latest().mode == ControlMode::LqrContinuousCbf, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(c->field(ParamId::Gamma)->isEnabled(), 2000);
+        QVERIFY(!c->field(ParamId::GammaD)->isEnabled()); // discrete-only in a continuous mode
+        QVERIFY(c->requestMode(ControlMode::LqrOnly));
+        QTRY_VERIFY_WITH_TIMEOUT(w.latest().mode == ControlMode::LqrOnly, 3000);
+        QTRY_VERIFY_WITH_TIMEOUT(!c->field(ParamId::Gamma)->isEnabled(), 2000);
+        QVERIFY(!c->field(ParamId::AlphaMax)->isEnabled());
+        QLabel* note = c->cbfGroup()->inactiveLabel();
+        QVERIFY(note->isVisible());
+        QVERIFY2(note->text().contains(QStringLiteral("LQR only")), qPrintable(note->text()));
+        QVERIFY(c->field(ParamId::K1)->isEnabled()); // the gains in use stay live
+        QVERIFY(c->requestMode(ControlMode::LqrContinuousCbf));
+        QTRY_VERIFY_WITH_TIMEOUT(c->field(ParamId::Gamma)->isEnabled(), 3000);
+    }
+
+    void helpOpensAtTheSectionOfAFieldsLink() {
+        rwp::ui::MainWindow w(demoOptions());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        auto* label = w.controlPanel()->findChild<QLabel*>(QStringLiteral("label_gamma"));
+        QVERIFY(label != nullptr);
+        QVERIFY2(label->text().contains(QStringLiteral("Barrier rate")) && label->text().contains(QStringLiteral("help:gamma")),
+                 qPrintable(label->text()));
+        QVERIFY(w.helpBrowser() == nullptr);
+        emit label->linkActivated(QStringLiteral("help:gamma")); // what a click on the "?" does
+        QVERIFY(w.helpBrowser() != nullptr);
+        QTRY_VERIFY_WITH_TIMEOUT(w.helpBrowser()->isVisible(), 2000);
+        QTextBrowser* b = w.helpBrowser()->browser();
+        QCOMPARE(b->source().fragment(), QStringLiteral("gamma"));
+        QVERIFY(b->toPlainText().contains(QStringLiteral("gamma: how fast the margin may shrink")));
+        QVERIFY(b->verticalScrollBar()->value() > 0); // scrolled down to the section
+        // every section a field links to exists in the guide
+        const QString html = b->toHtml();
+        for (const char* a : {"alpha", "lqr", "barrier", "gamma", "alphamax", "gammad", "qp", "faults"}) {
+            QVERIFY2(html.contains(QStringLiteral("name=\"%1\"").arg(QString::fromLatin1(a))), a);
+        }
     }
 
     void firmwareSilVersionMismatch() {

@@ -1,0 +1,25 @@
+#pragma once
+/// The in-app guide (F1, Help > Guide): resources/help/guide.html, bundled in the binary,
+/// shown in a QTextBrowser that can open at a section (the "?" next to a field).
+
+#include <QDialog>
+
+class QTextBrowser;
+
+namespace rwp::ui {
+
+class HelpBrowser final : public QDialog {
+    Q_OBJECT
+public:
+    explicit HelpBrowser(QWidget* parent = nullptr);
+    /// Show the guide at the section anchor ("" = top).
+    void showSection(const QString& anchor);
+    [[nodiscard]] QTextBrowser* browser() const { return m_browser; }
+    /// The resource of the guide.
+    static QString guideUrl();
+
+private:
+    QTextBrowser* m_browser = nullptr;
+};
+
+} // namespace rwp::ui
