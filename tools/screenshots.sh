@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Takes the README / docs screenshots of rwpbench under Xvfb (no display needed) into
-# docs/screenshots/. Each shot is the real main window at 1280x720 on the offline demo,
-# grabbed by rwpbench itself (--screenshot) after the given number of seconds.
+# docs/screenshots/. Each shot is the real main window on the offline demo, grabbed by
+# rwpbench itself (--screenshot) after the given number of seconds, at 1280x720 and at
+# 1920x1080: LQR only, both CBF modes, degrees, the phase portrait, the guide, and the start
+# page (disconnected).
 #   tools/screenshots.sh [BUILD_DIR]      (default: build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,24 +17,30 @@ TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 export XDG_CONFIG_HOME="$TMP" XDG_RUNTIME_DIR="$TMP" RWP_NO_DIALOGS=1
 
-shot() { # file seconds args...
-    local file=$1 after=$2
-    shift 2
+shot() { # size file seconds args...
+    local size=$1 file=$2 after=$3
+    shift 3
     xvfb-run -a -s "-screen 0 2200x1400x24 -dpi 96" \
-        "$APP" --no-settings --size 1280x720 --screenshot "$OUT/$file" --screenshot-after "$after" "$@" \
+        "$APP" --no-settings --size "$size" --screenshot "$OUT/$file" --screenshot-after "$after" "$@" \
         | grep '^screenshot:' || { echo "failed: $file" >&2; exit 1; }
 }
 
 # The pulses of the paper's reference hit at 2, 4, 6, 8 s: grab just before the window scrolls.
-shot main-demo.png 9.5 --demo
-shot mode-lqr-only.png 9.5 --demo --mode lqr
-shot mode-continuous-cbf.png 9.5 --demo --mode ccbf
-shot mode-discrete-cbf.png 9.5 --demo --mode dcbf
-shot mode-continuous-cbf-deg.png 9.5 --demo --mode ccbf --units deg
-shot phase-portrait.png 9.5 --demo --tab phase
-shot phase-portrait-lqr-only.png 9.5 --demo --mode lqr --tab phase
+for size in 1280x720 1920x1080; do
+    sfx=""
+    [ "$size" = 1920x1080 ] && sfx="-1080p"
+    shot "$size" "main-demo$sfx.png" 9.5 --demo
+    shot "$size" "mode-lqr-only$sfx.png" 9.5 --demo --mode lqr
+    shot "$size" "mode-continuous-cbf$sfx.png" 9.5 --demo --mode ccbf
+    shot "$size" "mode-discrete-cbf$sfx.png" 9.5 --demo --mode dcbf
+    shot "$size" "mode-continuous-cbf-deg$sfx.png" 9.5 --demo --mode ccbf --units deg
+    shot "$size" "phase-portrait$sfx.png" 9.5 --demo --tab phase
+    shot "$size" "phase-portrait-lqr-only$sfx.png" 9.5 --demo --mode lqr --tab phase
+    shot "$size" "phase-portrait-discrete$sfx.png" 9.5 --demo --mode dcbf --tab phase
+done
+shot 1280x720 guide.png 2 --demo --guide
 # high DPI: the same 1280x720 logical window at 150 % (1920x1080 pixels)
-QT_SCALE_FACTOR=1.5 shot hidpi-150.png 9.5 --demo
+QT_SCALE_FACTOR=1.5 shot 1280x720 hidpi-150.png 9.5 --demo
 
 # Without arguments: the start page (ports found + offline demo). It never connects, and
 # --screenshot waits for a connection, so the X screen is grabbed instead (ImageMagick import).

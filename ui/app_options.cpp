@@ -27,7 +27,8 @@ std::optional<AppOptions> parseAppOptions(const QStringList& args, QString* erro
     const QCommandLineOption size(QStringLiteral("size"), QStringLiteral("Window size."), QStringLiteral("WxH"));
     const QCommandLineOption speed(QStringLiteral("speed"), QStringLiteral("Demo: simulated seconds per second (default 1)."), QStringLiteral("FACTOR"));
     const QCommandLineOption noSettings(QStringLiteral("no-settings"), QStringLiteral("Neither read nor write the saved settings."));
-    p.addOptions({demo, port, replay, record, quit, window, units, mode, tab, shot, shotAfter, size, speed, noSettings});
+    const QCommandLineOption guide(QStringLiteral("guide"), QStringLiteral("Open the guide (F1) at start; with --screenshot, the guide is pictured."));
+    p.addOptions({demo, port, replay, record, quit, window, units, mode, tab, shot, shotAfter, size, speed, noSettings, guide});
     if (!p.parse(args)) {
         *error = p.errorText();
         return std::nullopt;
@@ -54,6 +55,7 @@ std::optional<AppOptions> parseAppOptions(const QStringList& args, QString* erro
     o.replay = p.value(replay);
     o.record = p.value(record);
     o.noSettings = p.isSet(noSettings);
+    o.guide = p.isSet(guide);
     const int sources = (o.demo ? 1 : 0) + (o.port.isEmpty() ? 0 : 1) + (o.replay.isEmpty() ? 0 : 1);
     if (sources > 1) {
         *error = QStringLiteral("--demo, --port and --replay exclude each other");

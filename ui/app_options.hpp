@@ -27,6 +27,7 @@ struct AppOptions {
     QSize size;                 ///< --size WxH of the main window
     double speed = 1.0;         ///< --speed F: simulated seconds per second (demo)
     bool noSettings = false;    ///< --no-settings: neither read nor write QSettings
+    bool guide = false;         ///< --guide: open the in-app guide (a --screenshot then shows it)
 };
 
 /// Parses arguments (argv[0] included). @return nullopt with *error (or *helpText for --help /

@@ -404,6 +404,7 @@ void MainWindow::onPlotTick() {
         }
         m_control->noteMode(m_session->latest().mode);
         m_plots->setBarrierMode(m_session->latest().mode);
+        m_phase->setMode(m_session->latest().mode);
     }
     if (m_stack->currentIndex() != 1) {
         return;

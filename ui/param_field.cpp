@@ -73,8 +73,17 @@ void ParamField::setAngleUnit(AngleUnit u) {
 }
 
 void ParamField::showValue(float value) {
-    setText(formatValue(static_cast<double>(value) * factor()));
+    // A value converted to degrees is shown to 3 significant digits (4.98 deg, not 4.98473);
+    // the text shown stands for the value in force until the user types (no false "edited").
+    const double shown = static_cast<double>(value) * factor();
+    m_shownText = factor() != 1.0 ? QString::number(shown, 'g', 3) : formatValue(shown);
+    m_shownValue = value;
+    setText(m_shownText);
     setCursorPosition(0);
+}
+
+bool ParamField::showsInForce() const {
+    return m_inForce && sameValue(m_shownValue, *m_inForce) && !m_shownText.isEmpty() && text() == m_shownText;
 }
 
 std::optional<float> ParamField::typedValue() const {
@@ -91,6 +100,9 @@ std::optional<float> ParamField::typedValue() const {
 
 bool ParamField::hasEdit() const {
     if (m_state == State::Pending) {
+        return false;
+    }
+    if (showsInForce()) {
         return false;
     }
     const std::optional<float> v = typedValue();
@@ -127,7 +139,7 @@ void ParamField::onTextEdited() {
         return;
     }
     m_invalidReason.clear();
-    setState(m_inForce && sameValue(si, *m_inForce) ? State::Applied : State::Edited);
+    setState((m_inForce && sameValue(si, *m_inForce)) || showsInForce() ? State::Applied : State::Edited);
 }
 
 void ParamField::setInForce(float value) {

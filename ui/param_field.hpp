@@ -76,6 +76,10 @@ private:
     [[nodiscard]] double factor() const;
     [[nodiscard]] static bool sameValue(float a, float b);
 
+    /// The text is the one showValue() put there for the value in force.
+    [[nodiscard]] bool showsInForce() const;
+    QString m_shownText;
+    float m_shownValue = 0.0f; ///< the value m_shownText stands for [table unit]
     protocol::ParamInfo m_info;
     AngleUnit m_unit = AngleUnit::Radian;
     State m_state = State::Unknown;

@@ -1,5 +1,7 @@
 #include "ui/phase_portrait.hpp"
 
+#include "ui/palette.hpp"
+
 #include <QElapsedTimer>
 #include <QVBoxLayout>
 #include <qcustomplot.h>
@@ -13,6 +15,9 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kEllipsePoints = 240;
 constexpr int kMaxTrajectoryPoints = 4000;
+constexpr int kTrailSegments = 6;
+constexpr double kViewX = 2.0; ///< the view spans +-kViewX alpha_max ...
+constexpr double kViewY = 1.6; ///< ... and +-kViewY alpha_max / sqrt(c2)
 } // namespace
 
 PhasePortrait::PhasePortrait(QWidget* parent) : QWidget(parent) {
@@ -31,34 +36,57 @@ PhasePortrait::PhasePortrait(QWidget* parent) : QWidget(parent) {
     m_plot->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignLeft);
     m_plot->setAutoAddPlottableToLegend(false);
 
+    // The unsafe side is hatched: the whole background, covered by the safe set of the mode in
+    // force (the ellipse h(x) >= 0, or the band |alpha| <= alpha_max of the discrete barrier).
+    {
+        QColor hatch = palette::vermillion();
+        hatch.setAlpha(80);
+        m_plot->axisRect()->setBackground(QBrush(hatch, Qt::BDiagPattern));
+    }
+    m_band = new QCPItemRect(m_plot);
+    m_band->setPen(Qt::NoPen);
+    m_band->setBrush(QColor(0xE6, 0xF5, 0xEF));
+    m_band->topLeft->setTypeY(QCPItemPosition::ptAxisRectRatio);
+    m_band->bottomRight->setTypeY(QCPItemPosition::ptAxisRectRatio);
+
     m_ellipse = new QCPCurve(m_plot->xAxis, m_plot->yAxis);
-    m_ellipse->setName(QStringLiteral("safe set h(x) >= 0 (eq. 32)"));
-    m_ellipse->setPen(QPen(QColor(0x2e, 0x7d, 0x32), 2.0));
-    m_ellipse->setBrush(QColor(0x66, 0xbb, 0x6a, 40));
+    m_ellipse->setName(tr("safe set h(x) ≥ 0 (outside hatched, eq. 32)"));
+    m_ellipse->setPen(QPen(palette::bluishGreen(), 2.0));
+    m_ellipse->setBrush(QColor(0xE6, 0xF5, 0xEF));
     m_ellipse->addToLegend();
 
-    m_trajectory = new QCPCurve(m_plot->xAxis, m_plot->yAxis);
-    m_trajectory->setName(QStringLiteral("trajectory"));
-    m_trajectory->setPen(QPen(QColor(0x15, 0x65, 0xc0), 1.2));
+    // the trajectory in segments, older ones lighter: time reads as colour and as line width
+    for (int i = 0; i < kTrailSegments; ++i) {
+        auto* c = new QCPCurve(m_plot->xAxis, m_plot->yAxis);
+        QColor col = palette::blue();
+        col.setAlphaF(static_cast<float>(0.2 + 0.8 * static_cast<double>(i + 1) / kTrailSegments));
+        c->setPen(QPen(col, 0.8 + 0.8 * static_cast<double>(i) / kTrailSegments));
+        m_segments.push_back(c);
+    }
+    m_trajectory = m_segments.back();
+    m_trajectory->setName(tr("trajectory, last %1 s (fainter = older)").arg(m_trail, 0, 'g', 3));
     m_trajectory->addToLegend();
 
     m_head = m_plot->addGraph();
-    m_head->setName(QStringLiteral("now"));
+    m_head->setName(tr("now (arrow: direction)"));
     m_head->setLineStyle(QCPGraph::lsNone);
-    m_head->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, QColor(0xc6, 0x28, 0x28), 9));
+    m_head->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, palette::vermillion(), 9));
     m_head->addToLegend();
+    m_arrow = new QCPItemLine(m_plot);
+    m_arrow->setPen(QPen(palette::vermillion(), 2.0));
+    m_arrow->setHead(QCPLineEnding(QCPLineEnding::esSpikeArrow, 12, 14));
+    m_arrow->setVisible(false);
 
     auto vline = [this] {
         auto* l = new QCPItemStraightLine(m_plot);
-        l->setPen(QPen(QColor(0xc6, 0x28, 0x28), 1.0, Qt::DashLine));
+        l->setPen(QPen(palette::vermillion(), 1.5, Qt::DashDotLine));
         return l;
     };
     m_discreteHigh = vline();
     m_discreteLow = vline();
-    QCPGraph* dLegend = m_plot->addGraph();
-    dLegend->setName(QStringLiteral("|alpha| = alpha_max (B_d = 0, eq. 37)"));
-    dLegend->setPen(QPen(QColor(0xc6, 0x28, 0x28), 1.0, Qt::DashLine));
-    dLegend->addToLegend();
+    m_discreteLegend = m_plot->addGraph();
+    m_discreteLegend->setName(tr("|alpha| = alpha_max: B_d = 0 (outside hatched, eq. 37)"));
+    m_discreteLegend->setPen(QPen(palette::vermillion(), 1.5, Qt::DashDotLine));
 
     m_info = new QCPItemText(m_plot);
     m_info->position->setType(QCPItemPosition::ptAxisRectRatio);
@@ -73,10 +101,34 @@ PhasePortrait::PhasePortrait(QWidget* parent) : QWidget(parent) {
     xZero->setPen(QPen(QColor(180, 180, 180), 1.0));
     xZero->point1->setCoords(0, 0);
     xZero->point2->setCoords(0, 1);
-    m_plot->xAxis->setRange(-0.15, 0.15);
-    m_plot->yAxis->setRange(-4, 4);
     setAngleUnit(AngleUnit::Radian);
+    setMode(protocol::ControlMode::LqrContinuousCbf);
     updateBoundary();
+}
+
+void PhasePortrait::setMode(protocol::ControlMode mode) {
+    if (m_modeSet && mode == m_mode) {
+        return;
+    }
+    m_modeSet = true;
+    m_mode = mode;
+    const bool discrete = mode == protocol::ControlMode::LqrDiscreteCbf;
+    m_ellipse->setVisible(!discrete);
+    m_band->setVisible(discrete);
+    m_discreteHigh->setVisible(discrete);
+    m_discreteLow->setVisible(discrete);
+    // only the boundary of the mode in force is in the legend
+    if (discrete) {
+        m_ellipse->removeFromLegend();
+        m_discreteLegend->addToLegend();
+    } else {
+        m_discreteLegend->removeFromLegend();
+        m_ellipse->addToLegend();
+    }
+    m_ellipse->setName(mode == protocol::ControlMode::LqrOnly
+                           ? tr("h(x) ≥ 0 (not enforced in LQR only, eq. 32)")
+                           : tr("safe set h(x) ≥ 0 (outside hatched, eq. 32)"));
+    m_dirty = true;
 }
 
 void PhasePortrait::setAngleUnit(AngleUnit u) {
@@ -115,16 +167,21 @@ void PhasePortrait::updateBoundary() {
         y[i] = rateMax * std::sin(phi);
     }
     m_ellipse->setData(t, x, y, true);
+    m_band->topLeft->setCoords(-am, 0.0);
+    m_band->bottomRight->setCoords(am, 1.0);
+    // fixed limits derived from alpha_max (and c2): the view does not rescale between frames
+    m_plot->xAxis->setRange(-kViewX * am, kViewX * am);
+    m_plot->yAxis->setRange(-kViewY * rateMax, kViewY * rateMax);
     m_discreteHigh->point1->setCoords(am, 0.0);
     m_discreteHigh->point2->setCoords(am, 1.0);
     m_discreteLow->point1->setCoords(-am, 0.0);
     m_discreteLow->point2->setCoords(-am, 1.0);
-    m_info->setText(QStringLiteral("alpha_max = %1 %2,  c2 = %3 s²\nboundary: alpha² + c2·alpha_dot² = alpha_max²")
-                        .arg(formatValue(am), angleName(m_unit), formatValue(m_c2)));
+    m_info->setText(tr("alpha_max = %1 %2,  c2 = %3 s²\nboundary: alpha² + c2·alpha_dot² = alpha_max²")
+                        .arg(QString::number(am, 'g', 3), angleName(m_unit), QString::number(m_c2, 'g', 3)));
     m_dirty = true;
 }
 
-int PhasePortrait::trajectoryPointCount() const { return m_trajectory->data()->size(); }
+int PhasePortrait::trajectoryPointCount() const { return m_pointCount; }
 int PhasePortrait::boundaryPointCount() const { return m_ellipse->data()->size(); }
 
 bool PhasePortrait::refresh(double tEnd, bool force) {
@@ -144,17 +201,11 @@ bool PhasePortrait::refresh(double tEnd, bool force) {
     const std::uint64_t stride = std::max<std::uint64_t>(1, n / kMaxTrajectoryPoints + 1);
     QVector<QCPCurveData> pts;
     pts.reserve(static_cast<qsizetype>(n / stride + 2));
-    double xmax = 1.4 * m_alphaMax * f;
-    double ymax = 1.3 * m_alphaMax / std::sqrt(std::max(m_c2, 1e-12)) * f;
     double k = 0.0;
     for (std::uint64_t i = first; i < end; i += stride) {
         const device::Sample& s = m_history->store().at(i);
-        const double x = static_cast<double>(s.alpha) * f;
-        const double y = static_cast<double>(s.alphaDot) * f;
-        pts.push_back(QCPCurveData(k, x, y));
+        pts.push_back(QCPCurveData(k, static_cast<double>(s.alpha) * f, static_cast<double>(s.alphaDot) * f));
         k += 1.0;
-        xmax = std::max(xmax, std::fabs(x) * 1.1);
-        ymax = std::max(ymax, std::fabs(y) * 1.1);
     }
     QVector<double> hx;
     QVector<double> hy;
@@ -166,16 +217,26 @@ bool PhasePortrait::refresh(double tEnd, bool force) {
         hx << static_cast<double>(s.alpha) * f;
         hy << static_cast<double>(s.alphaDot) * f;
     }
-    m_trajectory->data()->set(pts, true);
-    m_head->setData(hx, hy, true);
-    // keep the ellipse large and centred; the axes only grow for excursions
-    const QCPRange xr = m_plot->xAxis->range();
-    const QCPRange yr = m_plot->yAxis->range();
-    if (xmax > xr.upper || xmax < 0.6 * xr.upper || force || m_dirty) {
-        m_plot->xAxis->setRange(-xmax, xmax);
+    // split into segments (sharing their end points), oldest first
+    const qsizetype total = pts.size();
+    m_pointCount = static_cast<int>(total);
+    for (int i = 0; i < kTrailSegments; ++i) {
+        const qsizetype from = total * i / kTrailSegments;
+        const qsizetype to = std::min(total, total * (i + 1) / kTrailSegments + 1);
+        QVector<QCPCurveData> part = to > from ? pts.mid(from, to - from) : QVector<QCPCurveData>();
+        m_segments[static_cast<std::size_t>(i)]->data()->set(part, true);
     }
-    if (ymax > yr.upper || ymax < 0.6 * yr.upper || force || m_dirty) {
-        m_plot->yAxis->setRange(-ymax, ymax);
+    m_head->setData(hx, hy, true);
+    // the arrow points along the motion of the last ~50 ms
+    if (total >= 2) {
+        const qsizetype back = std::max<qsizetype>(0, total - 1 - std::max<qsizetype>(1, static_cast<qsizetype>(50 / stride)));
+        const QCPCurveData& p0 = pts[back];
+        const QCPCurveData& p1 = pts[total - 1];
+        m_arrow->start->setCoords(p0.key, p0.value);
+        m_arrow->end->setCoords(p1.key, p1.value);
+        m_arrow->setVisible(p0.key != p1.key || p0.value != p1.value);
+    } else {
+        m_arrow->setVisible(false);
     }
     m_plot->replot(QCustomPlot::rpImmediateRefresh);
     m_drawnEnd = tEnd;

@@ -5,12 +5,17 @@
 /// barrier's boundary B_d = 0 (eq. 37) is |alpha| = alpha_max. The live trajectory of the last
 /// few seconds (ending where the time plots end) is drawn on it, with the current state marked.
 
+#include "core/protocol/faults.hpp"
 #include "ui/plot_history.hpp"
 #include "ui/units.hpp"
 
 #include <QWidget>
 
+#include <vector>
+
 class QCPCurve;
+class QCPItemLine;
+class QCPItemRect;
 class QCPGraph;
 class QCPItemStraightLine;
 class QCPItemText;
@@ -27,6 +32,8 @@ public:
     void setAngleUnit(AngleUnit u);
     /// Barrier parameters: alpha_max [rad], c2 [s^2].
     void setBarrier(double alphaMax, double c2);
+    /// The mode in force: its boundary is drawn and listed, the other one is not.
+    void setMode(protocol::ControlMode mode);
     /// Trail length [s].
     void setTrail(double seconds);
     [[nodiscard]] double trail() const { return m_trail; }
@@ -43,7 +50,14 @@ private:
 
     QCustomPlot* m_plot = nullptr;
     QCPCurve* m_ellipse = nullptr;
-    QCPCurve* m_trajectory = nullptr;
+    QCPCurve* m_trajectory = nullptr; ///< the newest segment (in the legend)
+    std::vector<QCPCurve*> m_segments;
+    QCPItemRect* m_band = nullptr;
+    QCPItemLine* m_arrow = nullptr;
+    QCPGraph* m_discreteLegend = nullptr;
+    protocol::ControlMode m_mode = protocol::ControlMode::LqrContinuousCbf;
+    bool m_modeSet = false;
+    int m_pointCount = 0;
     QCPGraph* m_head = nullptr;
     QCPItemStraightLine* m_discreteHigh = nullptr;
     QCPItemStraightLine* m_discreteLow = nullptr;

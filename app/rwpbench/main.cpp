@@ -54,5 +54,8 @@ int main(int argc, char** argv) {
     } else {
         w.show();
     }
+    if (options->guide) {
+        w.showHelp();
+    }
     return QApplication::exec();
 }

@@ -1,5 +1,6 @@
 #include "scripted_run.hpp"
 
+#include "ui/help_browser.hpp"
 #include "ui/main_window.hpp"
 #include "ui/session.hpp"
 #include "ui/units.hpp"
@@ -104,7 +105,11 @@ void ScriptedRun::onConnected() {
         m_options.screenshot.clear();
         QTimer::singleShot(static_cast<int>(m_options.screenshotAfter * 1000.0), this, [this, path] {
             m_window.refreshNow();
-            const bool ok = m_window.grab().save(path);
+            QWidget* shown = &m_window;
+            if (m_window.helpBrowser() != nullptr && m_window.helpBrowser()->isVisible()) {
+                shown = m_window.helpBrowser();
+            }
+            const bool ok = shown->grab().save(path);
             std::printf("screenshot: %s %s\n", qPrintable(path), ok ? "saved" : "FAILED");
             std::fflush(stdout);
             QApplication::exit(ok ? 0 : 5);

@@ -222,6 +222,10 @@ private slots:
         w.setAngleUnit(rwp::ui::AngleUnit::Degree);
         ParamField* amax = c->field(ParamId::AlphaMax);
         QCOMPARE(amax->displayUnit(), QStringLiteral("deg"));
+        // 0.087 rad shown to three significant digits, and that text is not an edit
+        QCOMPARE(amax->text(), QStringLiteral("4.98"));
+        QCOMPARE(amax->state(), ParamField::State::Applied);
+        QVERIFY(!amax->hasEdit());
         typeInto(amax, QStringLiteral("4"));
         QCOMPARE(amax->state(), ParamField::State::Edited);
         QTest::keyClick(amax, Qt::Key_Return); // Return applies the group
