@@ -57,7 +57,7 @@ void ensureApplication() {
     std::setlocale(LC_NUMERIC, "C");
 }
 
-constexpr int kWidth = 900;
+constexpr int kWidth = 1100; // legends sit right of the plots
 
 QCPAxisRect* addRect(QCustomPlot& plot, int row, QCPMarginGroup* group, const QString& yLabel,
                      double t0, double t1, bool xLabel) {
@@ -76,16 +76,33 @@ QCPAxisRect* addRect(QCustomPlot& plot, int row, QCPMarginGroup* group, const QS
     return rect;
 }
 
-QCPLegend* addLegend(QCPAxisRect* rect) {
+/// The legend of a row sits right of its plot (never on the points or lines).
+QCPLegend* addLegend(QCustomPlot& plot, int row) {
     auto* legend = new QCPLegend;
-    rect->insetLayout()->addElement(legend, Qt::AlignTop | Qt::AlignRight);
+    plot.plotLayout()->addElement(row, 1, legend);
+    plot.plotLayout()->setColumnStretchFactor(0, 1.0);
+    plot.plotLayout()->setColumnStretchFactor(1, 0.001);
     legend->setLayer("legend");
     QFont f = legend->font();
     f.setPointSize(8);
     legend->setFont(f);
-    legend->setBrush(QBrush(QColor(255, 255, 255, 220)));
+    legend->setBorderPen(QPen(Qt::NoPen));
+    legend->setBrush(QBrush(Qt::white));
     return legend;
 }
+
+/// Room around [lo, hi] so that no peak touches the frame; always includes 0 - margin.
+QCPRange padded(const QCPRange& r, double minHalf) {
+    const double span = std::max(r.upper - r.lower, 1e-12);
+    return QCPRange(std::min(r.lower - 0.08 * span, -minHalf), std::max(r.upper + 0.08 * span, minHalf));
+}
+
+// Okabe-Ito colours (colour-blind safe); dash styles differ within a plot.
+const QColor kBlue(0x00, 0x72, 0xB2);
+const QColor kOrange(0xE6, 0x9F, 0x00);
+const QColor kVermillion(0xD5, 0x5E, 0x00);
+const QColor kGreen(0x00, 0x9E, 0x73);
+const QColor kBlack(0x00, 0x00, 0x00);
 
 QCPGraph* addGraph(QCustomPlot& plot, QCPAxisRect* rect, QCPLegend* legend, const QString& name,
                    const QVector<double>& x, const QVector<double>& y, const QPen& pen) {
@@ -159,28 +176,62 @@ void plotRun(const rwp::sim::Scenario& s, const rwp::sim::RunResult& r, const st
                            s.effectiveNominal() == rwp::control::Nominal::Discrete);
 
     QCPAxisRect* ra = addRect(plot, 0, group, "alpha [rad]", t0, t1, false);
-    QCPLegend* la = addLegend(ra);
-    addGraph(plot, ra, la, "alpha_ref", t, ref, QPen(QColor(120, 120, 120), 1.2, Qt::DashLine));
-    addGraph(plot, ra, la, "+-alpha_max", t, amaxP, QPen(QColor(200, 30, 30), 1.2, Qt::DashLine));
-    addGraph(plot, ra, nullptr, "", t, amaxN, QPen(QColor(200, 30, 30), 1.2, Qt::DashLine));
-    addGraph(plot, ra, la, "alpha", t, alpha, QPen(QColor(20, 80, 200), 1.6));
+    QCPLegend* la = addLegend(plot, 0);
+    addGraph(plot, ra, la, "alpha_ref", t, ref, QPen(kBlack, 1.0, Qt::DashLine));
+    addGraph(plot, ra, la, "+-alpha_max", t, amaxP, QPen(kVermillion, 1.2, Qt::DashDotLine));
+    addGraph(plot, ra, nullptr, "", t, amaxN, QPen(kVermillion, 1.2, Qt::DashDotLine));
+    addGraph(plot, ra, la, "alpha", t, alpha, QPen(kBlue, 1.6));
     ra->axis(QCPAxis::atLeft)->rescale();
+    ra->axis(QCPAxis::atLeft)->setRange(padded(ra->axis(QCPAxis::atLeft)->range(), 0.16));
+
+    // the barrier axis always shows some of the negative (unsafe) side
+    QCPAxisRect* rb = addRect(plot, 1, group, discrete ? "B_d [rad]" : "h(x)", t0, t1, false);
+    QCPLegend* lb = addLegend(plot, 1);
+    addGraph(plot, rb, lb, "0 (below: unsafe)", t, zero, QPen(kVermillion, 1.0, Qt::DashDotLine));
+    addGraph(plot, rb, lb, discrete ? "B_d (eq. 37)" : "h(x) (eq. 32)", t, barrier, QPen(kGreen, 1.6));
+    rb->axis(QCPAxis::atLeft)->rescale();
     {
-        QCPRange yr = ra->axis(QCPAxis::atLeft)->range();
-        ra->axis(QCPAxis::atLeft)->setRange(std::min(yr.lower, -0.16), std::max(yr.upper, 0.16));
+        const QCPRange br = rb->axis(QCPAxis::atLeft)->range();
+        const double span = std::max(br.upper - br.lower, 1e-9);
+        rb->axis(QCPAxis::atLeft)->setRange(std::min(br.lower, 0.0) - 0.12 * span, br.upper + 0.08 * span);
     }
 
-    QCPAxisRect* rb = addRect(plot, 1, group, discrete ? "B_d [rad]" : "h(x)", t0, t1, false);
-    QCPLegend* lb = addLegend(rb);
-    addGraph(plot, rb, nullptr, "", t, zero, QPen(QColor(200, 30, 30), 1.0, Qt::DashLine));
-    addGraph(plot, rb, lb, discrete ? "B_d (eq. 37)" : "h(x) (eq. 32)", t, barrier,
-             QPen(QColor(20, 140, 60), 1.6));
-    rb->axis(QCPAxis::atLeft)->rescale();
-
+    // u switches every step: per-10 ms mean, with the min/max of each 10 ms as a light band
+    QVector<double> bt, umean, umin, umax, unmean;
+    {
+        const double bin = 0.01;
+        int i = 0;
+        while (i < n) {
+            const double tb = t[i];
+            double su = 0.0;
+            double sn = 0.0;
+            double lo = u[i];
+            double hi = u[i];
+            int k = 0;
+            for (; i < n && t[i] < tb + bin; ++i, ++k) {
+                su += u[i];
+                sn += unom[i];
+                lo = std::min(lo, u[i]);
+                hi = std::max(hi, u[i]);
+            }
+            bt << tb + 0.5 * bin;
+            umean << su / k;
+            unmean << sn / k;
+            umin << lo;
+            umax << hi;
+        }
+    }
     QCPAxisRect* ru = addRect(plot, 2, group, "u [duty]", t0, t1, true);
-    QCPLegend* lu = addLegend(ru);
-    addGraph(plot, ru, lu, "u_nom", t, unom, QPen(QColor(230, 140, 20), 1.0));
-    addGraph(plot, ru, lu, "u", t, u, QPen(QColor(20, 80, 200), 1.3));
+    QCPLegend* lu = addLegend(plot, 2);
+    QColor band = kBlue;
+    band.setAlpha(35);
+    QCPGraph* gLo = addGraph(plot, ru, nullptr, "", bt, umin, QPen(Qt::NoPen));
+    QCPGraph* gHi = addGraph(plot, ru, lu, "u: min..max per 10 ms", bt, umax, QPen(Qt::NoPen));
+    gHi->setBrush(band);
+    gHi->setChannelFillGraph(gLo);
+    addGraph(plot, ru, lu, "u (10 ms mean)", bt, umean, QPen(kBlue, 1.3));
+    // u_nom last: drawn above u, dashed in a contrasting colour
+    addGraph(plot, ru, lu, "u_nom (LQR alone, 10 ms mean)", bt, unmean, QPen(kOrange, 1.4, Qt::DashLine));
     ru->axis(QCPAxis::atLeft)->setRange(-1.1 * s.uMax, 1.1 * s.uMax);
 
     // The barrier is only enforced after cbf.start_s: mark it.
@@ -228,10 +279,10 @@ void plotSweep(const std::string& param, const std::vector<double>& values,
     const QString xl = QString::fromStdString(param);
 
     QCPAxisRect* ra = addRect(plot, 0, group, "max |alpha| [rad]", x0, x1, false);
-    QCPLegend* la = addLegend(ra);
-    addGraph(plot, ra, la, "alpha_max", x, lim, QPen(QColor(200, 30, 30), 1.2, Qt::DashLine));
+    QCPLegend* la = addLegend(plot, 0);
+    addGraph(plot, ra, la, "alpha_max", x, lim, QPen(kVermillion, 1.2, Qt::DashDotLine));
     QCPGraph* g = addGraph(plot, ra, la, "max |alpha| (t >= cbf.start_s)", x, amax,
-                           QPen(QColor(20, 80, 200), 1.6));
+                           QPen(kBlue, 1.6));
     g->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssCircle, 5));
     // log scale: the interesting part is near alpha_max, a fallen pendulum is at ~5 rad
     ra->axis(QCPAxis::atLeft)->setScaleType(QCPAxis::stLogarithmic);
@@ -241,23 +292,23 @@ void plotSweep(const std::string& param, const std::vector<double>& values,
     ra->axis(QCPAxis::atLeft)->setRange(yr.lower / 1.3, yr.upper * 1.3);
 
     QCPAxisRect* rb = addRect(plot, 1, group, "QP active fraction", x0, x1, false);
-    QCPLegend* lb = addLegend(rb);
+    QCPLegend* lb = addLegend(plot, 1);
     QCPGraph* gb = addGraph(plot, rb, lb, "intervention (barrier active)", x, active,
-                            QPen(QColor(20, 140, 60), 1.6));
+                            QPen(kGreen, 1.6));
     gb->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssCircle, 5));
     rb->axis(QCPAxis::atLeft)->rescale();
     QCPRange br = rb->axis(QCPAxis::atLeft)->range();
-    rb->axis(QCPAxis::atLeft)->setRange(0.0, std::max(br.upper * 1.1, 0.01));
+    rb->axis(QCPAxis::atLeft)->setRange(-0.05 * std::max(br.upper, 0.01), std::max(br.upper * 1.1, 0.01));
 
     QCPAxisRect* rc = addRect(plot, 2, group, "violating samples", x0, x1, false);
     rc->axis(QCPAxis::atBottom)->setLabel(xl);
-    QCPLegend* lc = addLegend(rc);
+    QCPLegend* lc = addLegend(plot, 2);
     QCPGraph* gc = addGraph(plot, rc, lc, "samples with |alpha| > alpha_max", x, viol,
-                            QPen(QColor(200, 30, 30), 1.6));
-    gc->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssCircle, 5));
+                            QPen(kVermillion, 1.6));
+    gc->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssSquare, 5));
     rc->axis(QCPAxis::atLeft)->rescale();
     QCPRange cr = rc->axis(QCPAxis::atLeft)->range();
-    rc->axis(QCPAxis::atLeft)->setRange(0.0, std::max(cr.upper * 1.1, 1.0));
+    rc->axis(QCPAxis::atLeft)->setRange(-0.05 * std::max(cr.upper, 1.0), std::max(cr.upper * 1.1, 1.0));
 
     if (logX) {
         for (QCPAxisRect* rect : {ra, rb, rc}) {
