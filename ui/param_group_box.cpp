@@ -18,6 +18,7 @@ ParamGroupBox::ParamGroupBox(const QString& title, const QVector<protocol::Param
     m_form = new QFormLayout;
     m_form->setLabelAlignment(Qt::AlignRight | Qt::AlignVCenter);
     m_form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+    m_form->setRowWrapPolicy(QFormLayout::WrapLongRows); // a long plain-words label puts its field below
     m_form->setHorizontalSpacing(8);
     m_form->setVerticalSpacing(3);
     m_inactiveNote = new QLabel(this);
