@@ -2,9 +2,11 @@
 
 #include "ui/pill.hpp"
 #include "ui/plain_words.hpp"
+#include "ui/start_page.hpp"
 
 #include <QComboBox>
 #include <QLabel>
+#include <QLineEdit>
 #include <QPushButton>
 #include <QToolButton>
 
@@ -19,6 +21,7 @@ ConnectionBar::ConnectionBar(QWidget* parent) : QToolBar(tr("Connection"), paren
     m_portCombo->setEditable(true);
     m_portCombo->setMinimumWidth(170);
     m_portCombo->setInsertPolicy(QComboBox::NoInsert);
+    m_portCombo->lineEdit()->setPlaceholderText(tr("port, e.g. /dev/ttyACM0"));
     m_portCombo->setToolTip(tr("Serial ports (Teensy first); type any path, e.g. a PTY of rwp-fw-sil"));
     addWidget(m_portCombo);
     m_refresh = new QToolButton(this);
@@ -82,6 +85,12 @@ void ConnectionBar::setPorts(const QVector<device::PortInfo>& ports) {
         const QString label =
             p.description.isEmpty() ? p.path : QStringLiteral("%1  (%2)").arg(p.path, p.description);
         m_portCombo->addItem(label, p.path);
+    }
+    // never offer a plain on-board port (/dev/ttyS0) as if it were the controller
+    const int preferred = preferredPort(ports);
+    m_portCombo->setCurrentIndex(preferred);
+    if (preferred < 0) {
+        m_portCombo->setEditText(QString());
     }
     if (!current.isEmpty()) {
         m_portCombo->setEditText(current);

@@ -194,8 +194,21 @@ QWidget* ControlPanel::buildGainDesigner() {
     grid->setHorizontalSpacing(4);
     grid->setVerticalSpacing(2);
     namespace p = model::paper;
-    grid->addWidget(new QLabel(QStringLiteral("diag Q, R"), w), 0, 0);
-    grid->addWidget(new QLabel(QStringLiteral("diag Qd, Rd"), w), 1, 0);
+    // column heads: which state each diagonal weight of Q belongs to, and R for the input
+    const QString heads[] = {tr("alpha"), tr("alpha_dot"), tr("theta_dot"), tr("input R")};
+    for (int i = 0; i < 4; ++i) {
+        auto* head = new QLabel(heads[i], w);
+        head->setObjectName(QStringLiteral("designHead%1").arg(i));
+        head->setAlignment(Qt::AlignCenter);
+        head->setStyleSheet(QStringLiteral("QLabel { color:#5a646e; font-size:small; }"));
+        grid->addWidget(head, 0, i + 1);
+    }
+    auto* qLabel = new QLabel(tr("continuous Q, R"), w);
+    qLabel->setToolTip(tr("LQR weights of the continuous design (eq. 29): larger Q entries hold that state closer to 0, larger R uses less input"));
+    auto* qdLabel = new QLabel(tr("discrete Qd, Rd"), w);
+    qdLabel->setToolTip(tr("LQR weights of the discrete design at Ts (eq. 34)"));
+    grid->addWidget(qLabel, 1, 0);
+    grid->addWidget(qdLabel, 2, 0);
     const char* names[] = {"Q11 (alpha)", "Q22 (alpha_dot)", "Q33 (theta_dot)", "R"};
     for (int i = 0; i < 4; ++i) {
         const double q = i < 3 ? p::kQ[i] : p::kR;
@@ -204,8 +217,8 @@ QWidget* ControlPanel::buildGainDesigner() {
         m_qd[static_cast<std::size_t>(i)] = weightEdit(w, qd, QStringLiteral("discrete %1, eq. (34); > 0").arg(QString::fromLatin1(names[i])));
         m_q[static_cast<std::size_t>(i)]->setObjectName(QStringLiteral("designQ%1").arg(i));
         m_qd[static_cast<std::size_t>(i)]->setObjectName(QStringLiteral("designQd%1").arg(i));
-        grid->addWidget(m_q[static_cast<std::size_t>(i)], 0, i + 1);
-        grid->addWidget(m_qd[static_cast<std::size_t>(i)], 1, i + 1);
+        grid->addWidget(m_q[static_cast<std::size_t>(i)], 1, i + 1);
+        grid->addWidget(m_qd[static_cast<std::size_t>(i)], 2, i + 1);
     }
     v->addLayout(grid);
     auto* row = new QHBoxLayout;

@@ -164,7 +164,18 @@ void MainWindow::buildUi() {
     m_control = new ControlPanel(scroll);
     scroll->setWidget(m_control);
     scroll->setMinimumWidth(360);
-    dock->setWidget(scroll);
+    // without a link there are no values to show: say so instead of a wall of "unknown"
+    m_dockStack = new QStackedWidget(dock);
+    auto* noLink = new QLabel(tr("Connect to a controller or start the offline demo to see and change its "
+                                 "mode, parameters and reference here."),
+                              m_dockStack);
+    noLink->setObjectName(QStringLiteral("controlNoLink"));
+    noLink->setWordWrap(true);
+    noLink->setAlignment(Qt::AlignCenter);
+    noLink->setMargin(24);
+    m_dockStack->addWidget(noLink);
+    m_dockStack->addWidget(scroll);
+    dock->setWidget(m_dockStack);
     addDockWidget(Qt::RightDockWidgetArea, dock);
     resizeDocks({dock}, {390}, Qt::Horizontal);
     connect(m_control, &ControlPanel::message, this, [this](const QString& t, bool e) { log(t, e); });
@@ -261,6 +272,7 @@ void MainWindow::onLinkChanged(device::Link* link) {
     m_startupDone = false;
     m_plots->setLive(true);
     m_control->setLink(link);
+    m_dockStack->setCurrentIndex(link != nullptr ? 1 : 0);
     if (link != nullptr) {
         m_stack->setCurrentIndex(1);
         m_plots->plot()->setFocus(); // Space, wheel and drag go to the plots by default

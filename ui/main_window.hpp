@@ -180,6 +180,7 @@ private:
     StatusStats* m_stats = nullptr;
     StartPage* m_start = nullptr;
     QStackedWidget* m_stack = nullptr;
+    QStackedWidget* m_dockStack = nullptr; ///< "no link" note or the control panel
     QTabWidget* m_tabs = nullptr;
     SignalPlots* m_plots = nullptr;
     PhasePortrait* m_phase = nullptr;

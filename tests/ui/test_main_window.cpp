@@ -435,9 +435,13 @@ private slots:
         auto* demo = w.findChild<QPushButton*>(QStringLiteral("welcomeDemo"));
         QVERIFY(demo != nullptr && demo->isVisible());
         QVERIFY(w.findChild<QWidget*>(QStringLiteral("welcomePorts"))->isVisible());
+        // no link: the control dock says what to do instead of showing "unknown" fields
+        QVERIFY(w.findChild<QWidget*>(QStringLiteral("controlNoLink"))->isVisible());
+        QVERIFY(!w.controlPanel()->isVisible());
         QTest::mouseClick(demo, Qt::LeftButton);
         QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::device::LinkState::Connected, 5000);
         QVERIFY(w.signalPlots()->isVisible());
+        QTRY_VERIFY_WITH_TIMEOUT(w.controlPanel()->isVisible(), 2000);
     }
 
     void replayRecording() {
