@@ -72,11 +72,15 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
     connect(applyAllButton, &QPushButton::clicked, this, &ControlPanel::applyAll);
 
     auto* legend = new QLabel(
-        QStringLiteral("<span style='background:#fff3c4'>&nbsp;edited&nbsp;</span> "
-                       "<span style='background:#e1f0ff'>&nbsp;waiting&nbsp;</span> "
-                       "<span style='background:#ffd6d6'>&nbsp;invalid&nbsp;</span> "
-                       "<span style='border:1px solid #c62828'>&nbsp;refused&nbsp;</span> "
-                       "white = in force"),
+        // one swatch per field state, each with a mark so that it reads without colour
+        QStringLiteral("<table cellspacing='3' cellpadding='1'><tr>"
+                       "<td bgcolor='#fff3c4' style='border:1px solid #f9a825'>&nbsp;\u270E %1&nbsp;</td>"
+                       "<td bgcolor='#e1f0ff' style='border:1px dashed #1565c0'>&nbsp;\u2026 %2&nbsp;</td>"
+                       "<td bgcolor='#ffd6d6' style='border:1px solid #c62828'>&nbsp;! %3&nbsp;</td>"
+                       "<td bgcolor='#ffffff' style='border:2px solid #c62828'>&nbsp;\u2716 %4&nbsp;</td>"
+                       "<td bgcolor='#ffffff' style='border:1px solid #9e9e9e'>&nbsp;%5&nbsp;</td>"
+                       "</tr></table>")
+            .arg(tr("edited"), tr("waiting"), tr("invalid"), tr("refused"), tr("in force")),
         this);
     legend->setObjectName(QStringLiteral("fieldLegend"));
     QFont lf = legend->font();

@@ -7,6 +7,11 @@ rwp_add_gtest(test_ui_plot_history
     LIBS rwp_ui_core
     LABELS ui)
 
+rwp_add_gtest(test_ui_session
+    SOURCES test_session.cpp
+    LIBS rwp_ui_core
+    LABELS ui)
+
 find_program(RWP_XVFB_RUN xvfb-run)
 
 add_executable(test_ui_main_window test_main_window.cpp)
