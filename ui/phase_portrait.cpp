@@ -128,7 +128,7 @@ void PhasePortrait::setMode(protocol::ControlMode mode) {
     m_ellipse->setName(mode == protocol::ControlMode::LqrOnly
                            ? tr("h(x) ≥ 0 (not enforced in LQR only, eq. 32)")
                            : tr("safe set h(x) ≥ 0 (outside hatched, eq. 32)"));
-    m_dirty = true;
+    updateBoundary();
 }
 
 void PhasePortrait::setAngleUnit(AngleUnit u) {
@@ -176,8 +176,13 @@ void PhasePortrait::updateBoundary() {
     m_discreteHigh->point2->setCoords(am, 1.0);
     m_discreteLow->point1->setCoords(-am, 0.0);
     m_discreteLow->point2->setCoords(-am, 1.0);
-    m_info->setText(tr("alpha_max = %1 %2,  c2 = %3 s²\nboundary: alpha² + c2·alpha_dot² = alpha_max²")
-                        .arg(QString::number(am, 'g', 3), angleName(m_unit), QString::number(m_c2, 'g', 3)));
+    if (m_mode == protocol::ControlMode::LqrDiscreteCbf) {
+        m_info->setText(tr("alpha_max = %1 %2\nboundary: |alpha| = alpha_max (B_d = 0)")
+                            .arg(QString::number(am, 'g', 3), angleName(m_unit)));
+    } else {
+        m_info->setText(tr("alpha_max = %1 %2,  c2 = %3 s²\nboundary: alpha² + c2·alpha_dot² = alpha_max²")
+                            .arg(QString::number(am, 'g', 3), angleName(m_unit), QString::number(m_c2, 'g', 3)));
+    }
     m_dirty = true;
 }
 
