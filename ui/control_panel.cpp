@@ -72,11 +72,15 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
     connect(applyAllButton, &QPushButton::clicked, this, &ControlPanel::applyAll);
 
     auto* legend = new QLabel(
-        QStringLiteral("<span style='background:#fff3c4'>&nbsp;edited&nbsp;</span> "
-                       "<span style='background:#e1f0ff'>&nbsp;waiting&nbsp;</span> "
-                       "<span style='background:#ffd6d6'>&nbsp;invalid&nbsp;</span> "
-                       "<span style='border:1px solid #c62828'>&nbsp;refused&nbsp;</span> "
-                       "white = in force"),
+        // one swatch per field state, each with a mark so that it reads without colour
+        QStringLiteral("<table cellspacing='3' cellpadding='1'><tr>"
+                       "<td bgcolor='#fff3c4' style='border:1px solid #f9a825'>&nbsp;\u270E %1&nbsp;</td>"
+                       "<td bgcolor='#e1f0ff' style='border:1px dashed #1565c0'>&nbsp;\u2026 %2&nbsp;</td>"
+                       "<td bgcolor='#ffd6d6' style='border:1px solid #c62828'>&nbsp;! %3&nbsp;</td>"
+                       "<td bgcolor='#ffffff' style='border:2px solid #c62828'>&nbsp;\u2716 %4&nbsp;</td>"
+                       "<td bgcolor='#ffffff' style='border:1px solid #9e9e9e'>&nbsp;%5&nbsp;</td>"
+                       "</tr></table>")
+            .arg(tr("edited"), tr("waiting"), tr("invalid"), tr("refused"), tr("in force")),
         this);
     legend->setObjectName(QStringLiteral("fieldLegend"));
     QFont lf = legend->font();
@@ -166,6 +170,7 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
     layout->addStretch(1);
 
     for (ParamGroupBox* g : {m_cbf, m_gains, m_timing, m_advanced}) {
+        connect(g, &ParamGroupBox::helpRequested, this, &ControlPanel::helpRequested);
         connect(g, &ParamGroupBox::applyFinished, this, [this, g](bool ok, const QString& text) {
             emit message(QStringLiteral("%1: %2").arg(g->title(), text), !ok);
         });
@@ -193,8 +198,21 @@ QWidget* ControlPanel::buildGainDesigner() {
     grid->setHorizontalSpacing(4);
     grid->setVerticalSpacing(2);
     namespace p = model::paper;
-    grid->addWidget(new QLabel(QStringLiteral("diag Q, R"), w), 0, 0);
-    grid->addWidget(new QLabel(QStringLiteral("diag Qd, Rd"), w), 1, 0);
+    // column heads: which state each diagonal weight of Q belongs to, and R for the input
+    const QString heads[] = {tr("alpha"), tr("alpha_dot"), tr("theta_dot"), tr("input R")};
+    for (int i = 0; i < 4; ++i) {
+        auto* head = new QLabel(heads[i], w);
+        head->setObjectName(QStringLiteral("designHead%1").arg(i));
+        head->setAlignment(Qt::AlignCenter);
+        head->setStyleSheet(QStringLiteral("QLabel { color:#5a646e; font-size:small; }"));
+        grid->addWidget(head, 0, i + 1);
+    }
+    auto* qLabel = new QLabel(tr("continuous Q, R"), w);
+    qLabel->setToolTip(tr("LQR weights of the continuous design (eq. 29): larger Q entries hold that state closer to 0, larger R uses less input"));
+    auto* qdLabel = new QLabel(tr("discrete Qd, Rd"), w);
+    qdLabel->setToolTip(tr("LQR weights of the discrete design at Ts (eq. 34)"));
+    grid->addWidget(qLabel, 1, 0);
+    grid->addWidget(qdLabel, 2, 0);
     const char* names[] = {"Q11 (alpha)", "Q22 (alpha_dot)", "Q33 (theta_dot)", "R"};
     for (int i = 0; i < 4; ++i) {
         const double q = i < 3 ? p::kQ[i] : p::kR;
@@ -203,8 +221,8 @@ QWidget* ControlPanel::buildGainDesigner() {
         m_qd[static_cast<std::size_t>(i)] = weightEdit(w, qd, QStringLiteral("discrete %1, eq. (34); > 0").arg(QString::fromLatin1(names[i])));
         m_q[static_cast<std::size_t>(i)]->setObjectName(QStringLiteral("designQ%1").arg(i));
         m_qd[static_cast<std::size_t>(i)]->setObjectName(QStringLiteral("designQd%1").arg(i));
-        grid->addWidget(m_q[static_cast<std::size_t>(i)], 0, i + 1);
-        grid->addWidget(m_qd[static_cast<std::size_t>(i)], 1, i + 1);
+        grid->addWidget(m_q[static_cast<std::size_t>(i)], 1, i + 1);
+        grid->addWidget(m_qd[static_cast<std::size_t>(i)], 2, i + 1);
     }
     v->addLayout(grid);
     auto* row = new QHBoxLayout;
@@ -356,6 +374,36 @@ void ControlPanel::noteMode(protocol::ControlMode mode) {
     m_modeKnown = true;
     m_modeInForce = mode;
     updateModeButtons();
+    updateInactiveFields();
+}
+
+void ControlPanel::updateInactiveFields() {
+    using protocol::ControlMode;
+    const QString mode = modeText(m_modeInForce);
+    switch (m_modeInForce) {
+    case ControlMode::LqrOnly:
+        m_cbf->setInactive({ParamId::Gamma, ParamId::C1, ParamId::C2, ParamId::AlphaMax, ParamId::GammaD,
+                            ParamId::CbfStartDelay},
+                           tr("%1 has no safety filter; these take effect in a CBF mode.").arg(mode));
+        m_gains->setInactive({ParamId::Kd1, ParamId::Kd2, ParamId::Kd3, ParamId::KdRef},
+                             tr("the discrete gains Kd are used only in the discrete CBF mode."));
+        break;
+    case ControlMode::LqrContinuousCbf:
+        m_cbf->setInactive({ParamId::GammaD}, tr("gamma_d belongs to the discrete CBF mode."));
+        m_gains->setInactive({ParamId::Kd1, ParamId::Kd2, ParamId::Kd3, ParamId::KdRef},
+                             tr("the discrete gains Kd are used only in the discrete CBF mode."));
+        break;
+    case ControlMode::LqrDiscreteCbf:
+        m_cbf->setInactive({ParamId::Gamma, ParamId::C1, ParamId::C2},
+                           tr("gamma, c1 and c2 belong to the continuous barrier h(x)."));
+        m_gains->setInactive({ParamId::K1, ParamId::K2, ParamId::K3, ParamId::KRef},
+                             tr("the continuous gains K are not used in the discrete CBF mode."));
+        break;
+    default:
+        m_cbf->setInactive({}, {});
+        m_gains->setInactive({}, {});
+        break;
+    }
 }
 
 void ControlPanel::updateModeButtons() {

@@ -4,7 +4,12 @@ set(CMAKE_AUTOMOC ON)
 
 rwp_add_gtest(test_ui_plot_history
     SOURCES test_plot_history.cpp
-    LIBS rwp_ui
+    LIBS rwp_ui_core
+    LABELS ui)
+
+rwp_add_gtest(test_ui_session
+    SOURCES test_session.cpp
+    LIBS rwp_ui_core
     LABELS ui)
 
 find_program(RWP_XVFB_RUN xvfb-run)
@@ -31,6 +36,10 @@ if(RWP_XVFB_RUN)
             COMMAND ${RWP_UI_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_record.py
                     ${RWP_XVFB_RUN} $<TARGET_FILE:rwpbench>)
         set_tests_properties(ui_cli_record PROPERTIES LABELS gui TIMEOUT 120)
+        add_test(NAME ui_cli_startup
+            COMMAND ${RWP_UI_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_startup.py
+                    ${RWP_XVFB_RUN} $<TARGET_FILE:rwpbench>)
+        set_tests_properties(ui_cli_startup PROPERTIES LABELS gui TIMEOUT 120)
     endif()
 else()
     message(STATUS "xvfb-run not found (Debian package xvfb): GUI tests not registered")
