@@ -60,8 +60,11 @@ public:
         m_hal.configure(c);
         m_app = std::make_unique<fw::FirmwareApp>(m_hal, c);
         m_paused = o.startPaused;
-        m_warmPending = o.autoArm;
     }
+
+    /// Run the warm-up (then the auto-arm) from the next pace on. Posted by open() after the
+    /// scenario's requests, so the session holds them before the ARM and sends them first.
+    void startWarmUp() { m_warmPending = m_o.autoArm; }
     ~SimBoard() override { delete m_context; }
 
     void start(TransportEvents& events) override {
@@ -274,6 +277,10 @@ void SimulatedLink::open() {
             (void)setReference(r);
         }
     }
+    // the worker runs posted tasks in order: the scenario above is queued before the warm-up
+    // ends with the ARM, so the board is in the scenario's mode before it drives the motor
+    SimBoard* b = m_board;
+    postToWorker([b] { b->startWarmUp(); });
 }
 
 void SimulatedLink::setSpeed(double factor) {

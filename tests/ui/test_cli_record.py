@@ -31,7 +31,13 @@ with tempfile.TemporaryDirectory() as d:
     assert 3000 <= n <= 4100, f"{n} rows for 0.55 s + 3 s at 1 kHz"
     assert df["t_s"].is_monotonic_increasing
     assert abs(df["t_s"].iloc[-1] - df["t_s"].iloc[0] - 3.55) < 0.5
-    assert (df["mode"].iloc[10:] == 1).all(), "continuous CBF from the first ticks on"
+    # The board boots in its default mode (LQR only) like a real one; the host's MODE_SET for the
+    # scenario (continuous CBF) lands during that warm-up, before the ARM. Nothing may drive the
+    # motor before the scenario's mode is in force, and it stays in force once it is.
+    first_cbf = df.index[df["mode"] == 1][0]
+    assert df["t_s"].iloc[first_cbf] <= 0.7, "continuous CBF in force by the end of the warm-up"
+    assert (df["mode"].iloc[first_cbf:] == 1).all(), "continuous CBF from then on"
+    assert (df["u_duty"].iloc[:first_cbf] == 0).all(), "disarmed until the scenario's mode is in force"
     late = df[df["t_s"] >= 0.7]
     assert (late["u_duty"] != 0).any(), "armed after the warm-up"
     assert df["alpha_rad"].abs().max() < 0.2

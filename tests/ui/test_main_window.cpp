@@ -204,6 +204,10 @@ private slots:
         QTRY_COMPARE_WITH_TIMEOUT(gamma->state(), ParamField::State::Applied, 5000);
         QCOMPARE(gamma->text(), QStringLiteral("55"));
         QVERIFY(gamma->toolTip().contains(QStringLiteral("0.001 ... 1000 1/s"))); // range from the table
+        // the demo board boots in LQR only and takes the scenario's mode after its warm-up; the
+        // CBF fields are greyed out until then
+        QTRY_COMPARE_WITH_TIMEOUT(w.latest().mode, ControlMode::LqrContinuousCbf, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(gamma->isEnabled(), 2000);
         typeInto(gamma, QStringLiteral("30"));
         QCOMPARE(gamma->state(), ParamField::State::Edited);
         QCOMPARE(gamma->property("fieldState").toString(), QStringLiteral("edited"));
@@ -244,6 +248,10 @@ private slots:
         rwp::ui::ControlPanel* c = w.controlPanel();
         ParamField* gamma = c->field(ParamId::Gamma);
         QTRY_COMPARE_WITH_TIMEOUT(gamma->state(), ParamField::State::Applied, 5000);
+        // the demo board boots in LQR only and takes the scenario's mode after its warm-up; the
+        // CBF fields are greyed out until then
+        QTRY_COMPARE_WITH_TIMEOUT(w.latest().mode, ControlMode::LqrContinuousCbf, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(gamma->isEnabled(), 2000);
         // host-side: out of the table's range, refused as typed
         typeInto(gamma, QStringLiteral("5000"));
         QCOMPARE(gamma->state(), ParamField::State::Invalid);
@@ -381,6 +389,9 @@ private slots:
         ParamField* delay = c->field(ParamId::CbfStartDelay);
         QTRY_COMPARE_WITH_TIMEOUT(delay->state(), ParamField::State::Applied, 5000);
         QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 100, 5000);
+        // the demo board boots in LQR only and takes the scenario's mode after its warm-up; the
+        // CBF fields are greyed out until then
+        QTRY_COMPARE_WITH_TIMEOUT(w.latest().mode, ControlMode::LqrContinuousCbf, 5000);
         QVERIFY(c->loadPreset(QStringLiteral("paper-fig10")));
         QCOMPARE(delay->state(), ParamField::State::Edited); // 0.5 s vs 0 in force: not sent
         QCOMPARE(*delay->inForce(), 0.0f);
@@ -421,7 +432,7 @@ private slots:
         w.setLink(new rwp::device::SimulatedLink(so));
         QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->property("pillText").toString(), QStringLiteral("Version mismatch"), 5000);
         const QString t = w.identityLabel()->text();
-        QVERIFY2(t.contains(QStringLiteral("99")) && t.contains(QStringLiteral("v1")), qPrintable(t));
+        QVERIFY2(t.contains(QStringLiteral("99")) && t.contains(QStringLiteral("v%1").arg(rwp::protocol::kProtocolVersion)), qPrintable(t));
     }
 
     void welcomePageWithoutArguments() {
@@ -686,7 +697,7 @@ private slots:
         w.show();
         QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->property("pillText").toString(), QStringLiteral("Version mismatch"), 5000);
         const QString t = w.identityLabel()->text();
-        QVERIFY2(t.contains(QStringLiteral("7")) && t.contains(QStringLiteral("v1")), qPrintable(t));
+        QVERIFY2(t.contains(QStringLiteral("7")) && t.contains(QStringLiteral("v%1").arg(rwp::protocol::kProtocolVersion)), qPrintable(t));
     }
 };
 
