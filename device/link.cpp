@@ -1,6 +1,7 @@
 #include "device/link.hpp"
 
 #include "core/protocol/version.hpp"
+#include "device/texts.hpp"
 
 #include <QMetaObject>
 #include <QMutexLocker>
@@ -55,6 +56,10 @@ const char* toString(Command c) {
         return "disarm";
     case Command::ClearFault:
         return "clear fault";
+    case Command::SaveParams:
+        return "save parameters";
+    case Command::RestoreDefaults:
+        return "restore defaults";
     }
     return "?";
 }
@@ -77,6 +82,10 @@ QString FirmwareIdentity::targetName() const {
         break;
     }
     return QStringLiteral("unknown");
+}
+
+QString FirmwareIdentity::bootParamsText() const {
+    return bootParams ? device::bootParamsText(*bootParams) : QStringLiteral("not known");
 }
 
 QString FirmwareIdentity::summary() const {
@@ -271,6 +280,20 @@ void Link::refuseCommandLater(std::uint32_t id, Command c, protocol::CommandResu
     o.message = why;
     QMetaObject::invokeMethod(this, [this, id, o] { emit commandFinished(id, o); },
                               Qt::QueuedConnection);
+}
+
+std::uint32_t Link::saveParams() {
+    const std::uint32_t id = nextRequestId();
+    refuseCommandLater(id, Command::SaveParams, protocol::CommandResult::Unsupported,
+                       QStringLiteral("refused: this source has no board to store parameters on"));
+    return id;
+}
+
+std::uint32_t Link::restoreDefaults() {
+    const std::uint32_t id = nextRequestId();
+    refuseCommandLater(id, Command::RestoreDefaults, protocol::CommandResult::Unsupported,
+                       QStringLiteral("refused: this source has no board to restore"));
+    return id;
 }
 
 void Link::refuseWriteLater(std::uint32_t id, const QString& why) {

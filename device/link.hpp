@@ -71,6 +71,12 @@ struct FirmwareIdentity {
     std::uint16_t paramCount = 0;
     std::uint32_t schemaHash = 0;
     std::uint32_t paramHash = 0; ///< values hash at the handshake
+    /// Where the board's parameters came from at boot (PARAM_HASH.boot_params, asked once after
+    /// the handshake); empty until the answer came (or for a source without a board).
+    std::optional<protocol::BootParams> bootParams;
+    /// The boot flag in words ("parameters loaded from the board's memory", ...; "not known"
+    /// while bootParams is empty).
+    [[nodiscard]] QString bootParamsText() const;
     /// "1.2.3".
     [[nodiscard]] QString versionString() const;
     /// "teensy31", "qemu-mps2-an386", "host-sil", "simulated", "unknown".
@@ -138,6 +144,8 @@ enum class Command : std::uint8_t {
     Arm = 2,
     Disarm = 3,
     ClearFault = 4,
+    SaveParams = 5,      ///< store the values in force on the board (then every value is re-read)
+    RestoreDefaults = 6, ///< defaults in force, stored record erased (then every value is re-read)
 };
 [[nodiscard]] const char* toString(Command c);
 
@@ -236,6 +244,12 @@ public:
     /// Sent at once, ahead of anything queued (the STOP button).
     virtual std::uint32_t disarm() = 0;
     virtual std::uint32_t clearFault(std::uint32_t mask = 0xFFFFFFFFu) = 0;
+    /// SAVE_PARAMS / RESTORE_DEFAULTS (refused by the firmware while armed). On success every
+    /// parameter is read back before commandFinished, so paramValues() shows what the board holds.
+    /// A link without a board (replay) refuses at once (unsupported).
+    /// @return request id of the commandFinished that will follow
+    virtual std::uint32_t saveParams();
+    virtual std::uint32_t restoreDefaults();
 
     /// Teaching controls (pause, step, speed, seek, plant reset) if this link offers them
     /// (simulated board, replay), else nullptr (a real board). Owned by the link.

@@ -207,6 +207,13 @@ void ProtocolSession::service() {
                            true);
         } else {
             checkTimeouts();
+            if (m_hashToken != 0 && now - m_hashSentUs >= ms(m_o.requestTimeoutMs)) {
+                if (m_hashAttempts <= m_o.requestRetries) {
+                    requestBootFlag();
+                } else {
+                    m_hashToken = 0; // the boot flag stays unknown
+                }
+            }
             if (now - m_last.stats >= ms(m_o.statsIntervalMs)) {
                 requestStats();
             }
@@ -370,6 +377,13 @@ void ProtocolSession::handleFrame(const protocol::FrameView& f) {
         }
         break;
     }
+    case MsgId::ParamHash: {
+        protocol::ParamHashMsg m;
+        if (protocol::decodeMessage(f, m)) {
+            onParamHash(m);
+        }
+        break;
+    }
     default:
         break;
     }
@@ -407,6 +421,7 @@ void ProtocolSession::onIdentity(const protocol::IdentityMsg& m) {
         dropConnection(LinkState::VersionMismatch, why, false);
         return;
     }
+    m_identity = id;
     emit identity(id);
     if (m_wasLost) {
         ++m_stats.reconnects;
@@ -417,7 +432,32 @@ void ProtocolSession::onIdentity(const protocol::IdentityMsg& m) {
              QStringLiteral("connected to %1 on %2").arg(id.summary(), m_where));
     refresh();
     requestStats();
+    m_hashAttempts = 0;
+    requestBootFlag();
     pump();
+}
+
+/// PARAM_HASH_REQUEST once after the handshake (resent a few times if unanswered): its answer
+/// carries the boot flag, which goes into the identity.
+void ProtocolSession::requestBootFlag() {
+    protocol::ParamHashRequestMsg m;
+    m_hashToken = nextToken();
+    m.token = m_hashToken;
+    ++m_hashAttempts;
+    m_hashSentUs = nowUs();
+    (void)send(m);
+}
+
+void ProtocolSession::onParamHash(const protocol::ParamHashMsg& m) {
+    if (m_hashToken == 0 || m.token != m_hashToken || m_state != LinkState::Connected) {
+        return;
+    }
+    m_hashToken = 0;
+    if (static_cast<std::uint8_t>(m.bootParams) >= protocol::kBootParamsCount) {
+        return;
+    }
+    m_identity.bootParams = m.bootParams;
+    emit identity(m_identity);
 }
 
 void ProtocolSession::onTelemetry(const protocol::TelemetryMsg& m) {
@@ -468,6 +508,22 @@ void ProtocolSession::onParamValue(const protocol::ParamValueMsg& m) {
             if (done) {
                 finishParams();
             }
+        }
+    }
+    if (m_current && m_current->kind == Request::Kind::Command &&
+        m_current->phase == Request::Phase::Readback && m.token == m_current->token) {
+        auto it = m_current->readbackPending.find(m.id);
+        if (it != m_current->readbackPending.end()) {
+            it->second = false;
+        }
+        const bool done = std::none_of(m_current->readbackPending.begin(),
+                                       m_current->readbackPending.end(),
+                                       [](const auto& kv) { return kv.second; });
+        if (done) {
+            Request r = std::move(*m_current);
+            m_current.reset();
+            emit commandDone(r.requestId, r.outcome);
+            pump();
         }
     }
 }
@@ -547,8 +603,9 @@ void ProtocolSession::finishParams() {
 }
 
 void ProtocolSession::onCommandAck(const protocol::CommandAckMsg& m) {
-    if (!m_current || m_current->kind != Request::Kind::Command || m.token != m_current->token) {
-        return;
+    if (!m_current || m_current->kind != Request::Kind::Command || m.token != m_current->token ||
+        m_current->phase != Request::Phase::Send) {
+        return; // (a repeated ACK during the readback of SAVE_PARAMS / RESTORE_DEFAULTS)
     }
     if (m.result == protocol::CommandResult::Busy &&
         m_current->attempts <= m_o.requestRetries) {
@@ -572,8 +629,26 @@ void ProtocolSession::onCommandAck(const protocol::CommandAckMsg& m) {
         emit paramValue(static_cast<std::uint16_t>(protocol::ParamId::Mode),
                         static_cast<float>(m.mode), m_lastSample.paramEpoch, o.at_s);
     }
+    if ((r.command == Command::SaveParams || r.command == Command::RestoreDefaults) &&
+        m.result == protocol::CommandResult::Ok) {
+        r.outcome = o;
+        m_current = std::move(r);
+        startCommandReadback();
+        return;
+    }
     emit commandDone(r.requestId, o);
     pump();
+}
+
+void ProtocolSession::startCommandReadback() {
+    Request& r = *m_current;
+    r.phase = Request::Phase::Readback;
+    r.attempts = 0;
+    r.readbackPending.clear();
+    for (const protocol::ParamInfo& p : protocol::kParamTable) {
+        r.readbackPending[static_cast<std::uint16_t>(p.id)] = true;
+    }
+    sendCurrent();
 }
 
 void ProtocolSession::enqueue(Request&& r, bool front) {
@@ -611,8 +686,8 @@ void ProtocolSession::sendCurrent() {
     ++r.attempts;
     ++r.totalAttempts;
     r.deadlineUs = nowUs() + ms(m_o.requestTimeoutMs);
-    if (r.kind == Request::Kind::Params) {
-        if (r.phase == Request::Phase::Send) {
+    if (r.kind == Request::Kind::Params || r.phase == Request::Phase::Readback) {
+        if (r.kind == Request::Kind::Params && r.phase == Request::Phase::Send) {
             protocol::ParamBatchMsg m;
             m.token = r.token;
             m.count = static_cast<std::uint8_t>(r.group.size());
@@ -665,6 +740,18 @@ void ProtocolSession::sendCurrent() {
         (void)send(m);
         break;
     }
+    case Command::SaveParams: {
+        protocol::SaveParamsMsg m;
+        m.token = r.token;
+        (void)send(m);
+        break;
+    }
+    case Command::RestoreDefaults: {
+        protocol::RestoreDefaultsMsg m;
+        m.token = r.token;
+        (void)send(m);
+        break;
+    }
     }
 }
 
@@ -710,6 +797,13 @@ void ProtocolSession::failRequest(Request& r, const QString& why, bool timedOut)
             }
         }
         emit paramWriteDone(r.requestId, pr);
+    } else if (r.phase == Request::Phase::Readback) {
+        // the board did it; only the readback is missing
+        CommandOutcome o = r.outcome;
+        o.timedOut = timedOut;
+        o.attempts = r.totalAttempts;
+        o.message = QStringLiteral("done, but %1 for the readback of the values").arg(why);
+        emit commandDone(r.requestId, o);
     } else {
         CommandOutcome o;
         o.requestId = r.requestId;

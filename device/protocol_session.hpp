@@ -105,6 +105,7 @@ private:
         ParamWriteResult paramResult;
         std::map<std::uint16_t, bool> readbackPending; ///< id -> still waiting
         bool batchOk = false;
+        CommandOutcome outcome; ///< SAVE_PARAMS / RESTORE_DEFAULTS: the ACK, held for the readback
     };
 
     [[nodiscard]] std::uint64_t nowUs() const { return m_transport->nowUs(); }
@@ -122,6 +123,10 @@ private:
     void onBatchAck(const protocol::ParamBatchAckMsg& m);
     void finishParams();
     void onCommandAck(const protocol::CommandAckMsg& m);
+    void onParamHash(const protocol::ParamHashMsg& m);
+    void requestBootFlag();
+    /// A command that changes the values in force: read back every parameter before it is done.
+    void startCommandReadback();
     void enqueue(Request&& r, bool front);
     void pump();
     std::uint16_t nextToken();
@@ -154,6 +159,10 @@ private:
     } m_last;
     std::uint32_t m_lastEchoFw = 0;
     std::uint16_t m_token = 0;
+    FirmwareIdentity m_identity;       ///< of the current connection
+    std::uint16_t m_hashToken = 0;     ///< token of the PARAM_HASH_REQUEST for the boot flag
+    int m_hashAttempts = 0;
+    std::uint64_t m_hashSentUs = 0;
 
     SampleBatch m_batch;
     Sample m_lastSample{};

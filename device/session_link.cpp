@@ -183,6 +183,10 @@ std::uint32_t SessionLink::setReference(const ReferenceProgram& program) {
 }
 std::uint32_t SessionLink::arm() { return sendCommand(Command::Arm, 0, {}); }
 std::uint32_t SessionLink::disarm() { return sendCommand(Command::Disarm, 0, {}); }
+std::uint32_t SessionLink::saveParams() { return sendCommand(Command::SaveParams, 0, {}); }
+std::uint32_t SessionLink::restoreDefaults() {
+    return sendCommand(Command::RestoreDefaults, 0, {});
+}
 std::uint32_t SessionLink::clearFault(std::uint32_t mask) {
     return sendCommand(Command::ClearFault, mask, {});
 }

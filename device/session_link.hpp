@@ -36,6 +36,8 @@ public:
     std::uint32_t arm() override;
     std::uint32_t disarm() override;
     std::uint32_t clearFault(std::uint32_t mask = 0xFFFFFFFFu) override;
+    std::uint32_t saveParams() override;
+    std::uint32_t restoreDefaults() override;
 
 protected:
     SessionLink(const SessionOptions& session, int joinTimeoutMs, QObject* parent);

@@ -27,6 +27,27 @@ QString commandResultText(protocol::CommandResult r) {
     return QStringLiteral("refused");
 }
 
+QString bootParamsText(protocol::BootParams b) {
+    using protocol::BootParams;
+    switch (b) {
+    case BootParams::NoStorage:
+        return QStringLiteral("this board cannot store parameters: defaults");
+    case BootParams::Loaded:
+        return QStringLiteral("parameters loaded from the board's memory");
+    case BootParams::NoRecord:
+        return QStringLiteral("no saved parameters: defaults");
+    case BootParams::BadCrc:
+        return QStringLiteral("saved parameters damaged (CRC): defaults");
+    case BootParams::SchemaMismatch:
+        return QStringLiteral("saved parameters are from another firmware version: defaults");
+    case BootParams::InvalidValue:
+        return QStringLiteral("a saved parameter is out of range: defaults");
+    case BootParams::StorageError:
+        return QStringLiteral("the board's memory could not be read: defaults");
+    }
+    return QStringLiteral("unknown boot flag: defaults");
+}
+
 QString paramStatusText(protocol::ParamStatus s, const protocol::ParamInfo* info) {
     using protocol::ParamStatus;
     switch (s) {

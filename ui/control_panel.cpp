@@ -71,6 +71,26 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
     });
     connect(applyAllButton, &QPushButton::clicked, this, &ControlPanel::applyAll);
 
+    // The board's own memory of the parameters (SAVE_PARAMS / RESTORE_DEFAULTS).
+    auto* storeRow = new QHBoxLayout;
+    m_saveButton = new QPushButton(QStringLiteral("Save to board"), this);
+    m_saveButton->setObjectName(QStringLiteral("saveToBoardButton"));
+    m_saveButton->setToolTip(QStringLiteral(
+        "Store the values in force on the board, so it starts with them after a power cycle "
+        "(only while the motor is off)"));
+    m_restoreButton = new QPushButton(QStringLiteral("Restore defaults"), this);
+    m_restoreButton->setObjectName(QStringLiteral("restoreDefaultsButton"));
+    m_restoreButton->setToolTip(QStringLiteral(
+        "Put every parameter back to its default now and forget the values saved on the board "
+        "(only while the motor is off)"));
+    storeRow->addStretch(1);
+    storeRow->addWidget(m_saveButton);
+    storeRow->addWidget(m_restoreButton);
+    layout->addLayout(storeRow);
+    connect(m_saveButton, &QPushButton::clicked, this, [this] { (void)saveToBoard(); });
+    connect(m_restoreButton, &QPushButton::clicked, this, [this] { (void)restoreDefaults(); });
+    updateStoreButtons();
+
     auto* legend = new QLabel(
         // one swatch per field state, each with a mark so that it reads without colour
         QStringLiteral("<table cellspacing='3' cellpadding='1'><tr>"
@@ -301,6 +321,9 @@ void ControlPanel::setLink(device::Link* link) {
     m_conns.clear();
     m_link = link;
     m_modeRequest = 0;
+    m_storeRequest = 0;
+    m_boardIdle = false;
+    updateStoreButtons();
     m_modeKnown = false;
     for (ParamGroupBox* g : {m_cbf, m_gains, m_timing, m_advanced}) {
         g->setLink(link);
@@ -441,7 +464,56 @@ bool ControlPanel::requestMode(protocol::ControlMode mode) {
     return true;
 }
 
+void ControlPanel::setBoardIdle(bool idle) {
+    m_boardIdle = idle;
+    updateStoreButtons();
+}
+
+void ControlPanel::updateStoreButtons() {
+    const bool can = m_link != nullptr && m_boardIdle && m_storeRequest == 0;
+    m_saveButton->setEnabled(can);
+    m_restoreButton->setEnabled(can);
+}
+
+bool ControlPanel::saveToBoard() {
+    if (m_link == nullptr || !m_boardIdle || m_storeRequest != 0) {
+        return false;
+    }
+    m_storeRequest = m_link->saveParams();
+    emit message(QStringLiteral("saving the parameters in force on the board..."), false);
+    updateStoreButtons();
+    return true;
+}
+
+bool ControlPanel::restoreDefaults() {
+    if (m_link == nullptr || !m_boardIdle || m_storeRequest != 0) {
+        return false;
+    }
+    m_storeRequest = m_link->restoreDefaults();
+    emit message(QStringLiteral("restoring the default parameters on the board..."), false);
+    updateStoreButtons();
+    return true;
+}
+
 void ControlPanel::onCommandFinished(std::uint32_t id, const device::CommandOutcome& o) {
+    if (id != 0 && id == m_storeRequest) {
+        m_storeRequest = 0;
+        updateStoreButtons();
+        const bool save = o.command == device::Command::SaveParams;
+        if (o.ok()) {
+            emit message(save ? QStringLiteral("saved to the board: it will start with these values")
+                              : QStringLiteral("defaults restored on the board (saved values erased); "
+                                               "the fields show the values read back"),
+                         false);
+        } else {
+            emit message(QStringLiteral("%1 failed: %2")
+                             .arg(save ? QStringLiteral("save to board")
+                                       : QStringLiteral("restore defaults"),
+                                  o.message),
+                         true);
+        }
+        return;
+    }
     // A mode switch is one MODE_SET, armed or not: the board applies a change of control
     // period (continuous 1 kHz <-> discrete Ts) at a tick boundary (docs/gui.md).
     if (id == 0 || id != m_modeRequest) {

@@ -46,6 +46,12 @@ public:
     [[nodiscard]] QRadioButton* modeButton(protocol::ControlMode m) const;
     [[nodiscard]] QLabel* modeLabel() const { return m_modeLabel; }
     [[nodiscard]] QComboBox* presetCombo() const { return m_presetCombo; }
+    [[nodiscard]] QPushButton* saveToBoardButton() const { return m_saveButton; }
+    [[nodiscard]] QPushButton* restoreDefaultsButton() const { return m_restoreButton; }
+
+    /// Whether the board can store / restore parameters now (connected and not armed): enables
+    /// "Save to board" and "Restore defaults" (unless one of them is in flight).
+    void setBoardIdle(bool idle);
 
     /// Mode in force (telemetry / readback).
     [[nodiscard]] protocol::ControlMode modeInForce() const { return m_modeInForce; }
@@ -62,6 +68,10 @@ public:
     void restoreDesignWeights(QSettings& s);
 
 public slots:
+    /// SAVE_PARAMS / RESTORE_DEFAULTS; the fields show the readback afterwards.
+    /// @return false if there is no link or the board is not idle
+    bool saveToBoard();
+    bool restoreDefaults();
     /// Switch the mode live. @return false if there is no link
     bool requestMode(protocol::ControlMode mode);
     /// Propose a preset's values, select its mode radio (not sent) and load its reference.
@@ -83,6 +93,7 @@ private:
     void onParamValueChanged(std::uint16_t id, float value, double t_s);
     void onCommandFinished(std::uint32_t id, const device::CommandOutcome& o);
     void updateModeButtons();
+    void updateStoreButtons();
     void updateInactiveFields();
     QWidget* buildGainDesigner();
 
@@ -109,6 +120,10 @@ private:
     std::array<QLineEdit*, 4> m_q{};  ///< Q11, Q22, Q33, R
     std::array<QLineEdit*, 4> m_qd{}; ///< Qd11, Qd22, Qd33, Rd
     QLabel* m_designLabel = nullptr;
+    QPushButton* m_saveButton = nullptr;
+    QPushButton* m_restoreButton = nullptr;
+    bool m_boardIdle = false;
+    std::uint32_t m_storeRequest = 0; ///< SAVE_PARAMS / RESTORE_DEFAULTS in flight
 };
 
 } // namespace rwp::ui

@@ -322,8 +322,11 @@ void MainWindow::onIdentity(const device::FirmwareIdentity& id) {
         m_connBar->showIdentity(link->description(), link->description());
         return;
     }
-    m_connBar->showIdentity(id.summary(), tr("%1\nschema 0x%2, %3 parameters, values hash 0x%4\nvia %5")
-                                              .arg(id.summary())
+    const QString text = id.bootParams
+                             ? tr("%1; %2").arg(id.summary(), id.bootParamsText())
+                             : id.summary();
+    m_connBar->showIdentity(text, tr("%1\nschema 0x%2, %3 parameters, values hash 0x%4\nvia %5")
+                                      .arg(text)
                                               .arg(id.schemaHash, 8, 16, QLatin1Char('0'))
                                               .arg(id.paramCount)
                                               .arg(id.paramHash, 8, 16, QLatin1Char('0'))
@@ -387,8 +390,11 @@ void MainWindow::clearFault() {
 void MainWindow::updateSupervisor() {
     if (m_session->link() == nullptr || !m_session->haveSample()) {
         m_safetyBar->showNoTelemetry(m_session->link() != nullptr, m_session->canCommand());
+        m_control->setBoardIdle(false);
         return;
     }
+    m_control->setBoardIdle(m_session->canCommand() &&
+                            m_session->supervisor() != protocol::SupervisorState::Armed);
     m_safetyBar->showSupervisor(m_session->supervisor(), m_session->faults(), m_session->canCommand());
 }
 

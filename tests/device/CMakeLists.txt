@@ -10,7 +10,7 @@ rwp_add_gtest(rwp_device_tests
     LIBS rwp_device)
 
 rwp_add_gtest(rwp_device_serial_tests
-    SOURCES ${RWP_DEVICE_TEST_MAIN} test_serial_sil.cpp test_trajectory.cpp
+    SOURCES ${RWP_DEVICE_TEST_MAIN} test_serial_sil.cpp test_trajectory.cpp test_param_store_sil.cpp
     LIBS rwp_device)
 
 # the Link conformance suite: simulated board and rwp-fw-sil here, rwp-fw-qemu in the qemu group

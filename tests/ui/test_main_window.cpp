@@ -545,6 +545,91 @@ private slots:
                                  3000);
     }
 
+    void firmwareSilSaveToBoardSurvivesARestartAndRestoreDefaults() {
+        QTemporaryDir dir;
+        QVERIFY(dir.isValid());
+        const QString store = dir.filePath(QStringLiteral("params.bin"));
+        const QStringList args{QStringLiteral("--quiet"), QStringLiteral("--storage"), store};
+        const float c1Default = rwp::protocol::findParam(ParamId::C1)->defaultValue;
+        QVERIFY(c1Default != 0.75f);
+        // any message of the control panel containing this text
+        auto said = [](const QSignalSpy& spy, const QString& what) {
+            for (const QList<QVariant>& m : spy) {
+                if (m.at(0).toString().contains(what)) {
+                    return true;
+                }
+            }
+            return false;
+        };
+        rwp::ui::AppOptions o = demoOptions();
+        o.demo = false;
+        {
+            SilProcess fw;
+            if (!fw.start(args)) {
+#ifdef RWP_FW_SIL
+                QFAIL(qPrintable(QStringLiteral("rwp-fw-sil did not start: %1").arg(sil())));
+#else
+                QSKIP("rwp-fw-sil not built");
+#endif
+            }
+            o.port = fw.pty;
+            rwp::ui::MainWindow w(o);
+            w.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&w));
+            rwp::ui::ControlPanel* c = w.controlPanel();
+            QPushButton* save = w.findChild<QPushButton*>(QStringLiteral("saveToBoardButton"));
+            QPushButton* restore = w.findChild<QPushButton*>(QStringLiteral("restoreDefaultsButton"));
+            QVERIFY(save != nullptr && restore != nullptr);
+            QVERIFY(!save->toolTip().isEmpty() && !restore->toolTip().isEmpty());
+            QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->property("pillText").toString(), QStringLiteral("Connected"), 5000);
+            QTRY_VERIFY_WITH_TIMEOUT(w.identityLabel()->text().contains(QStringLiteral("no saved parameters")), 3000);
+            QTRY_VERIFY_WITH_TIMEOUT(save->isEnabled() && restore->isEnabled(), 3000); // connected, disarmed
+            ParamField* c1 = c->field(ParamId::C1);
+            QTRY_COMPARE_WITH_TIMEOUT(c1->state(), ParamField::State::Applied, 3000);
+            if (w.latest().mode != ControlMode::LqrContinuousCbf) {
+                QVERIFY(c->requestMode(ControlMode::LqrContinuousCbf));
+            }
+            QTRY_VERIFY_WITH_TIMEOUT(c1->isEnabled(), 3000);
+            typeInto(c1, QStringLiteral("0.75"));
+            QVERIFY(c->cbfGroup()->apply());
+            QTRY_COMPARE_WITH_TIMEOUT(c1->state(), ParamField::State::Applied, 3000);
+            QSignalSpy messages(c, &rwp::ui::ControlPanel::message);
+            QTest::mouseClick(save, Qt::LeftButton);
+            QTRY_VERIFY_WITH_TIMEOUT(said(messages, QStringLiteral("saved to the board")), 5000);
+            QTRY_VERIFY_WITH_TIMEOUT(save->isEnabled(), 2000);
+            // armed: both buttons are off
+            QVERIFY(w.link()->arm() != 0);
+            QTRY_VERIFY_WITH_TIMEOUT(!save->isEnabled() && !restore->isEnabled(), 5000);
+            QVERIFY(w.link()->disarm() != 0);
+            QTRY_VERIFY_WITH_TIMEOUT(save->isEnabled(), 5000);
+            w.close();
+        }
+        {
+            SilProcess fw; // the board restarted on the same store
+            QVERIFY(fw.start(args));
+            o.port = fw.pty;
+            rwp::ui::MainWindow w(o);
+            w.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&w));
+            rwp::ui::ControlPanel* c = w.controlPanel();
+            QTRY_VERIFY_WITH_TIMEOUT(w.identityLabel()->text().contains(QStringLiteral("loaded from the board")), 5000);
+            ParamField* c1 = c->field(ParamId::C1);
+            QTRY_COMPARE_WITH_TIMEOUT(c1->state(), ParamField::State::Applied, 3000);
+            QVERIFY(c1->inForce().has_value());
+            QCOMPARE(*c1->inForce(), 0.75f);
+            QCOMPARE(c1->text(), QStringLiteral("0.75"));
+            QPushButton* restore = w.findChild<QPushButton*>(QStringLiteral("restoreDefaultsButton"));
+            QTRY_VERIFY_WITH_TIMEOUT(restore->isEnabled(), 3000);
+            QSignalSpy messages(c, &rwp::ui::ControlPanel::message);
+            QTest::mouseClick(restore, Qt::LeftButton);
+            QTRY_VERIFY_WITH_TIMEOUT(said(messages, QStringLiteral("defaults restored")), 5000);
+            QTRY_COMPARE_WITH_TIMEOUT(*c1->inForce(), c1Default, 2000);
+            QCOMPARE(c1->text(), rwp::ui::formatValue(static_cast<double>(c1Default)));
+            QCOMPARE(c1->state(), ParamField::State::Applied);
+            w.close();
+        }
+    }
+
     void brokenReplaySaysWhatAndWhere() {
         QTemporaryDir dir;
         QVERIFY(dir.isValid());
