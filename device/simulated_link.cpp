@@ -8,7 +8,9 @@
 #include <QObject>
 #include <QTimer>
 
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <vector>
 
@@ -38,8 +40,33 @@ public:
     [[nodiscard]] bool serialWrite(const std::uint8_t* data, std::size_t n) override {
         return tx.pushAll(data, n);
     }
+    // Parameter store: RAM, kept while this simulated board runs (erased = 0xFF), so Save to
+    // board / Restore defaults work in the demo too.
+    [[nodiscard]] std::size_t storageSize() const override { return store.size(); }
+    [[nodiscard]] bool storageRead(std::size_t offset, void* dst, std::size_t n) override {
+        if (offset > store.size() || n > store.size() - offset) {
+            return false;
+        }
+        std::memcpy(dst, store.data() + offset, n);
+        return true;
+    }
+    [[nodiscard]] bool storageWrite(std::size_t offset, const void* src, std::size_t n) override {
+        if (offset > store.size() || n > store.size() - offset) {
+            return false;
+        }
+        std::memcpy(store.data() + offset, src, n);
+        return true;
+    }
     fw::ByteRing<8192> rx; ///< host -> board
     fw::ByteRing<8192> tx; ///< board -> host (through the pipe)
+    std::array<std::uint8_t, 512> store = makeErased();
+
+private:
+    static std::array<std::uint8_t, 512> makeErased() {
+        std::array<std::uint8_t, 512> a{};
+        a.fill(0xFF);
+        return a;
+    }
 };
 
 constexpr std::uint64_t kWarmUpUs = fw::FirmwareApp::kLinkHealthyUs + 50000U;

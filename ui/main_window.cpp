@@ -420,6 +420,8 @@ void MainWindow::onPlotTick() {
             updateSupervisor();
         }
         m_control->noteMode(m_session->latest().mode);
+        m_control->setBoardIdle(m_session->canCommand() &&
+                                m_session->supervisor() != protocol::SupervisorState::Armed);
         m_plots->setBarrierMode(m_session->latest().mode);
         m_phase->setMode(m_session->latest().mode);
     }

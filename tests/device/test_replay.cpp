@@ -126,6 +126,13 @@ TEST(ReplayLink, SeekAndCommandsAreRefused) {
     });
     (void)replay.arm();
     ASSERT_TRUE(waitUntil([&] { return refused; }, 1000));
+    // a recording has no board to keep parameters on: refused at once, in words
+    for (const bool save : {true, false}) {
+        refused = false;
+        const std::uint32_t id = save ? replay.saveParams() : replay.restoreDefaults();
+        EXPECT_NE(id, 0u);
+        ASSERT_TRUE(waitUntil([&] { return refused; }, 1000));
+    }
 }
 
 TEST(ReplayLink, MalformedCsvIsRefusedWithLineAndReason) {

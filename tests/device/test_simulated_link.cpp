@@ -159,6 +159,30 @@ TEST(SimulatedLink, ParametersAreValidatedLikeTheFirmwareAndReadBack) {
     link.close();
 }
 
+TEST(SimulatedLink, SaveToBoardAndRestoreDefaultsWorkOnTheSimulatedBoard) {
+    SimulatedLinkOptions o;
+    o.autoArm = false;
+    SimulatedLink link(o);
+    Collector c(link);
+    link.open();
+    ASSERT_TRUE(waitUntil([&] { return link.identity().bootParams.has_value(); }, 3000));
+    EXPECT_EQ(*link.identity().bootParams, proto::BootParams::NoRecord); // RAM store, empty
+    ASSERT_TRUE(waitUntil([&] { return link.paramValues().complete(); }, 2000));
+    const float gammaDefault = proto::findParam(proto::ParamId::Gamma)->defaultValue;
+    ASSERT_NE(gammaDefault, 12.5f);
+    ASSERT_TRUE(c.waitWrite(link.writeParams({{pid(proto::ParamId::Gamma), 12.5f}})).ok);
+    const CommandOutcome saved = c.waitCommand(link.saveParams());
+    EXPECT_TRUE(saved.ok()) << saved.message.toStdString();
+    EXPECT_EQ(saved.command, Command::SaveParams);
+    EXPECT_EQ(link.paramValues().value(proto::ParamId::Gamma).value_or(0.0f), 12.5f);
+    const CommandOutcome restored = c.waitCommand(link.restoreDefaults());
+    EXPECT_TRUE(restored.ok()) << restored.message.toStdString();
+    EXPECT_EQ(restored.command, Command::RestoreDefaults);
+    // completed by the readback: the cache already holds the defaults
+    EXPECT_EQ(link.paramValues().value(proto::ParamId::Gamma).value_or(0.0f), gammaDefault);
+    link.close();
+}
+
 TEST(SimulatedLink, SupervisorLatchesFaultsAndRefusesToArm) {
     SimulatedLinkOptions o;
     o.autoArm = true;
