@@ -597,8 +597,20 @@ private slots:
             QTest::mouseClick(save, Qt::LeftButton);
             QTRY_VERIFY_WITH_TIMEOUT(said(messages, QStringLiteral("saved to the board")), 5000);
             QTRY_VERIFY_WITH_TIMEOUT(save->isEnabled(), 2000);
-            // armed: both buttons are off
-            QVERIFY(w.link()->arm() != 0);
+            // armed: both buttons are off (ARM is refused until the link was healthy for 500 ms)
+            QSignalSpy acks(w.link(), &rwp::device::Link::commandFinished);
+            rwp::device::CommandOutcome armed;
+            for (int i = 0; i < 20; ++i) {
+                const std::uint32_t id = w.link()->arm();
+                QTRY_VERIFY_WITH_TIMEOUT(!acks.isEmpty() &&
+                                             acks.back().at(0).value<std::uint32_t>() == id, 3000);
+                armed = acks.back().at(1).value<rwp::device::CommandOutcome>();
+                if (armed.result != rwp::protocol::CommandResult::LinkNotHealthy) {
+                    break;
+                }
+                QTest::qWait(100);
+            }
+            QVERIFY2(armed.ok(), qPrintable(armed.message));
             QTRY_VERIFY_WITH_TIMEOUT(!save->isEnabled() && !restore->isEnabled(), 5000);
             QVERIFY(w.link()->disarm() != 0);
             QTRY_VERIFY_WITH_TIMEOUT(save->isEnabled(), 5000);
