@@ -23,6 +23,7 @@
 #include "core/protocol/faults.hpp"
 #include "core/protocol/messages.hpp"
 #include "core/protocol/params.hpp"
+#include "device/playback.hpp"
 #include "device/sample.hpp"
 
 #include <QMetaType>
@@ -70,6 +71,12 @@ struct FirmwareIdentity {
     std::uint16_t paramCount = 0;
     std::uint32_t schemaHash = 0;
     std::uint32_t paramHash = 0; ///< values hash at the handshake
+    /// Where the board's parameters came from at boot (PARAM_HASH.boot_params, asked once after
+    /// the handshake); empty until the answer came (or for a source without a board).
+    std::optional<protocol::BootParams> bootParams;
+    /// The boot flag in words ("parameters loaded from the board's memory", ...; "not known"
+    /// while bootParams is empty).
+    [[nodiscard]] QString bootParamsText() const;
     /// "1.2.3".
     [[nodiscard]] QString versionString() const;
     /// "teensy31", "qemu-mps2-an386", "host-sil", "simulated", "unknown".
@@ -125,6 +132,7 @@ struct ParamWriteResult {
     bool timedOut = false; ///< no answer after the last retry
     int attempts = 0;      ///< frames sent (1 + retries)
     double appliedAt_s = -1.0; ///< source time at which the group took effect [s], -1 if not
+    std::uint32_t appliedTick = 0; ///< board tick at which the group took effect (0 if not)
     QString message;       ///< summary in words ("applied", "gamma: out of range [0.001, 1000]")
     QVector<ParamResult> results; ///< one per ParamWrite, in request order
 };
@@ -136,6 +144,8 @@ enum class Command : std::uint8_t {
     Arm = 2,
     Disarm = 3,
     ClearFault = 4,
+    SaveParams = 5,      ///< store the values in force on the board (then every value is re-read)
+    RestoreDefaults = 6, ///< defaults in force, stored record erased (then every value is re-read)
 };
 [[nodiscard]] const char* toString(Command c);
 
@@ -150,6 +160,7 @@ struct CommandOutcome {
     protocol::SupervisorState state = protocol::SupervisorState::Disarmed;
     protocol::ControlMode mode = protocol::ControlMode::LqrOnly;
     double at_s = -1.0;       ///< source time at which it took effect [s] (or of the refusal)
+    std::uint32_t tick = 0;   ///< board tick at which it took effect (or was refused)
     QString message;          ///< "ok", or the reason in words
     [[nodiscard]] bool ok() const { return !timedOut && result == protocol::CommandResult::Ok; }
 };
@@ -233,6 +244,16 @@ public:
     /// Sent at once, ahead of anything queued (the STOP button).
     virtual std::uint32_t disarm() = 0;
     virtual std::uint32_t clearFault(std::uint32_t mask = 0xFFFFFFFFu) = 0;
+    /// SAVE_PARAMS / RESTORE_DEFAULTS (refused by the firmware while armed). On success every
+    /// parameter is read back before commandFinished, so paramValues() shows what the board holds.
+    /// A link without a board (replay) refuses at once (unsupported).
+    /// @return request id of the commandFinished that will follow
+    virtual std::uint32_t saveParams();
+    virtual std::uint32_t restoreDefaults();
+
+    /// Teaching controls (pause, step, speed, seek, plant reset) if this link offers them
+    /// (simulated board, replay), else nullptr (a real board). Owned by the link.
+    [[nodiscard]] virtual PlaybackControl* playback() { return nullptr; }
 
 signals:
     /// The state changed; reason is a sentence for the user (a version mismatch names both
@@ -260,6 +281,11 @@ protected:
     void setLastSampleTime(double t_s);
     /// Next request id (never 0).
     [[nodiscard]] std::uint32_t nextRequestId();
+    /// Finish a request at once, without asking anyone (not connected, read-only source): the
+    /// signal is queued, so it still arrives after the caller got the id.
+    void refuseCommandLater(std::uint32_t id, Command c, protocol::CommandResult result,
+                            const QString& why);
+    void refuseWriteLater(std::uint32_t id, const QString& why);
 
 private:
     mutable QMutex m_mutex;

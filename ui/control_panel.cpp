@@ -71,12 +71,36 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
     });
     connect(applyAllButton, &QPushButton::clicked, this, &ControlPanel::applyAll);
 
+    // The board's own memory of the parameters (SAVE_PARAMS / RESTORE_DEFAULTS).
+    auto* storeRow = new QHBoxLayout;
+    m_saveButton = new QPushButton(QStringLiteral("Save to board"), this);
+    m_saveButton->setObjectName(QStringLiteral("saveToBoardButton"));
+    m_saveButton->setToolTip(QStringLiteral(
+        "Store the values in force on the board, so it starts with them after a power cycle "
+        "(only while the motor is off)"));
+    m_restoreButton = new QPushButton(QStringLiteral("Restore defaults"), this);
+    m_restoreButton->setObjectName(QStringLiteral("restoreDefaultsButton"));
+    m_restoreButton->setToolTip(QStringLiteral(
+        "Put every parameter back to its default now and forget the values saved on the board "
+        "(only while the motor is off)"));
+    storeRow->addStretch(1);
+    storeRow->addWidget(m_saveButton);
+    storeRow->addWidget(m_restoreButton);
+    layout->addLayout(storeRow);
+    connect(m_saveButton, &QPushButton::clicked, this, [this] { (void)saveToBoard(); });
+    connect(m_restoreButton, &QPushButton::clicked, this, [this] { (void)restoreDefaults(); });
+    updateStoreButtons();
+
     auto* legend = new QLabel(
-        QStringLiteral("<span style='background:#fff3c4'>&nbsp;edited&nbsp;</span> "
-                       "<span style='background:#e1f0ff'>&nbsp;waiting&nbsp;</span> "
-                       "<span style='background:#ffd6d6'>&nbsp;invalid&nbsp;</span> "
-                       "<span style='border:1px solid #c62828'>&nbsp;refused&nbsp;</span> "
-                       "white = in force"),
+        // one swatch per field state, each with a mark so that it reads without colour
+        QStringLiteral("<table cellspacing='3' cellpadding='1'><tr>"
+                       "<td bgcolor='#fff3c4' style='border:1px solid #f9a825'>&nbsp;\u270E %1&nbsp;</td>"
+                       "<td bgcolor='#e1f0ff' style='border:1px dashed #1565c0'>&nbsp;\u2026 %2&nbsp;</td>"
+                       "<td bgcolor='#ffd6d6' style='border:1px solid #c62828'>&nbsp;! %3&nbsp;</td>"
+                       "<td bgcolor='#ffffff' style='border:2px solid #c62828'>&nbsp;\u2716 %4&nbsp;</td>"
+                       "<td bgcolor='#ffffff' style='border:1px solid #9e9e9e'>&nbsp;%5&nbsp;</td>"
+                       "</tr></table>")
+            .arg(tr("edited"), tr("waiting"), tr("invalid"), tr("refused"), tr("in force")),
         this);
     legend->setObjectName(QStringLiteral("fieldLegend"));
     QFont lf = legend->font();
@@ -166,6 +190,7 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
     layout->addStretch(1);
 
     for (ParamGroupBox* g : {m_cbf, m_gains, m_timing, m_advanced}) {
+        connect(g, &ParamGroupBox::helpRequested, this, &ControlPanel::helpRequested);
         connect(g, &ParamGroupBox::applyFinished, this, [this, g](bool ok, const QString& text) {
             emit message(QStringLiteral("%1: %2").arg(g->title(), text), !ok);
         });
@@ -193,8 +218,21 @@ QWidget* ControlPanel::buildGainDesigner() {
     grid->setHorizontalSpacing(4);
     grid->setVerticalSpacing(2);
     namespace p = model::paper;
-    grid->addWidget(new QLabel(QStringLiteral("diag Q, R"), w), 0, 0);
-    grid->addWidget(new QLabel(QStringLiteral("diag Qd, Rd"), w), 1, 0);
+    // column heads: which state each diagonal weight of Q belongs to, and R for the input
+    const QString heads[] = {tr("alpha"), tr("alpha_dot"), tr("theta_dot"), tr("input R")};
+    for (int i = 0; i < 4; ++i) {
+        auto* head = new QLabel(heads[i], w);
+        head->setObjectName(QStringLiteral("designHead%1").arg(i));
+        head->setAlignment(Qt::AlignCenter);
+        head->setStyleSheet(QStringLiteral("QLabel { color:#5a646e; font-size:small; }"));
+        grid->addWidget(head, 0, i + 1);
+    }
+    auto* qLabel = new QLabel(tr("continuous Q, R"), w);
+    qLabel->setToolTip(tr("LQR weights of the continuous design (eq. 29): larger Q entries hold that state closer to 0, larger R uses less input"));
+    auto* qdLabel = new QLabel(tr("discrete Qd, Rd"), w);
+    qdLabel->setToolTip(tr("LQR weights of the discrete design at Ts (eq. 34)"));
+    grid->addWidget(qLabel, 1, 0);
+    grid->addWidget(qdLabel, 2, 0);
     const char* names[] = {"Q11 (alpha)", "Q22 (alpha_dot)", "Q33 (theta_dot)", "R"};
     for (int i = 0; i < 4; ++i) {
         const double q = i < 3 ? p::kQ[i] : p::kR;
@@ -203,8 +241,8 @@ QWidget* ControlPanel::buildGainDesigner() {
         m_qd[static_cast<std::size_t>(i)] = weightEdit(w, qd, QStringLiteral("discrete %1, eq. (34); > 0").arg(QString::fromLatin1(names[i])));
         m_q[static_cast<std::size_t>(i)]->setObjectName(QStringLiteral("designQ%1").arg(i));
         m_qd[static_cast<std::size_t>(i)]->setObjectName(QStringLiteral("designQd%1").arg(i));
-        grid->addWidget(m_q[static_cast<std::size_t>(i)], 0, i + 1);
-        grid->addWidget(m_qd[static_cast<std::size_t>(i)], 1, i + 1);
+        grid->addWidget(m_q[static_cast<std::size_t>(i)], 1, i + 1);
+        grid->addWidget(m_qd[static_cast<std::size_t>(i)], 2, i + 1);
     }
     v->addLayout(grid);
     auto* row = new QHBoxLayout;
@@ -283,6 +321,9 @@ void ControlPanel::setLink(device::Link* link) {
     m_conns.clear();
     m_link = link;
     m_modeRequest = 0;
+    m_storeRequest = 0;
+    m_boardIdle = false;
+    updateStoreButtons();
     m_modeKnown = false;
     for (ParamGroupBox* g : {m_cbf, m_gains, m_timing, m_advanced}) {
         g->setLink(link);
@@ -356,6 +397,36 @@ void ControlPanel::noteMode(protocol::ControlMode mode) {
     m_modeKnown = true;
     m_modeInForce = mode;
     updateModeButtons();
+    updateInactiveFields();
+}
+
+void ControlPanel::updateInactiveFields() {
+    using protocol::ControlMode;
+    const QString mode = modeText(m_modeInForce);
+    switch (m_modeInForce) {
+    case ControlMode::LqrOnly:
+        m_cbf->setInactive({ParamId::Gamma, ParamId::C1, ParamId::C2, ParamId::AlphaMax, ParamId::GammaD,
+                            ParamId::CbfStartDelay},
+                           tr("%1 has no safety filter; these take effect in a CBF mode.").arg(mode));
+        m_gains->setInactive({ParamId::Kd1, ParamId::Kd2, ParamId::Kd3, ParamId::KdRef},
+                             tr("the discrete gains Kd are used only in the discrete CBF mode."));
+        break;
+    case ControlMode::LqrContinuousCbf:
+        m_cbf->setInactive({ParamId::GammaD}, tr("gamma_d belongs to the discrete CBF mode."));
+        m_gains->setInactive({ParamId::Kd1, ParamId::Kd2, ParamId::Kd3, ParamId::KdRef},
+                             tr("the discrete gains Kd are used only in the discrete CBF mode."));
+        break;
+    case ControlMode::LqrDiscreteCbf:
+        m_cbf->setInactive({ParamId::Gamma, ParamId::C1, ParamId::C2},
+                           tr("gamma, c1 and c2 belong to the continuous barrier h(x)."));
+        m_gains->setInactive({ParamId::K1, ParamId::K2, ParamId::K3, ParamId::KRef},
+                             tr("the continuous gains K are not used in the discrete CBF mode."));
+        break;
+    default:
+        m_cbf->setInactive({}, {});
+        m_gains->setInactive({}, {});
+        break;
+    }
 }
 
 void ControlPanel::updateModeButtons() {
@@ -393,58 +464,60 @@ bool ControlPanel::requestMode(protocol::ControlMode mode) {
     return true;
 }
 
+void ControlPanel::setBoardIdle(bool idle) {
+    m_boardIdle = idle;
+    updateStoreButtons();
+}
+
+void ControlPanel::updateStoreButtons() {
+    const bool can = m_link != nullptr && m_boardIdle && m_storeRequest == 0;
+    m_saveButton->setEnabled(can);
+    m_restoreButton->setEnabled(can);
+}
+
+bool ControlPanel::saveToBoard() {
+    if (m_link == nullptr || !m_boardIdle || m_storeRequest != 0) {
+        return false;
+    }
+    m_storeRequest = m_link->saveParams();
+    emit message(QStringLiteral("saving the parameters in force on the board..."), false);
+    updateStoreButtons();
+    return true;
+}
+
+bool ControlPanel::restoreDefaults() {
+    if (m_link == nullptr || !m_boardIdle || m_storeRequest != 0) {
+        return false;
+    }
+    m_storeRequest = m_link->restoreDefaults();
+    emit message(QStringLiteral("restoring the default parameters on the board..."), false);
+    updateStoreButtons();
+    return true;
+}
+
 void ControlPanel::onCommandFinished(std::uint32_t id, const device::CommandOutcome& o) {
-    if (id != 0 && id == m_seqRequest && !(m_link == nullptr)) {
-        if (!o.ok()) {
-            m_seqStep = 0;
-            m_seqRequest = 0;
-            m_modeRequest = 0;
-            updateModeButtons();
-            emit message(QStringLiteral("mode switch stopped: %1 refused: %2")
-                             .arg(QString::fromLatin1(device::toString(o.command)), o.message), true);
-            return;
-        }
-        if (m_seqStep == 1) { // disarmed: switch
-            m_seqStep = 2;
-            m_seqRequest = m_link->setMode(m_seqMode);
-        } else if (m_seqStep == 2) { // switched: arm again
-            m_modeKnown = true;
-            m_modeInForce = o.mode;
-            m_seqStep = 3;
-            m_seqRequest = m_link->arm();
+    if (id != 0 && id == m_storeRequest) {
+        m_storeRequest = 0;
+        updateStoreButtons();
+        const bool save = o.command == device::Command::SaveParams;
+        if (o.ok()) {
+            emit message(save ? QStringLiteral("saved to the board: it will start with these values")
+                              : QStringLiteral("defaults restored on the board (saved values erased); "
+                                               "the fields show the values read back"),
+                         false);
         } else {
-            m_seqStep = 0;
-            m_seqRequest = 0;
-            m_modeRequest = 0;
-            emit message(QStringLiteral("mode: %1 (disarmed, switched, armed again)").arg(modeText(m_modeInForce)), false);
-            updateModeButtons();
+            emit message(QStringLiteral("%1 failed: %2")
+                             .arg(save ? QStringLiteral("save to board")
+                                       : QStringLiteral("restore defaults"),
+                                  o.message),
+                         true);
         }
         return;
     }
+    // A mode switch is one MODE_SET, armed or not: the board applies a change of control
+    // period (continuous 1 kHz <-> discrete Ts) at a tick boundary (docs/gui.md).
     if (id == 0 || id != m_modeRequest) {
         return;
-    }
-    if (!o.ok() && !o.timedOut && o.result == protocol::CommandResult::NotAllowedInState &&
-        o.state == protocol::SupervisorState::Armed && m_rearmPolicy != RearmPolicy::Never) {
-        const auto wanted = static_cast<protocol::ControlMode>(m_modeGroup->checkedId() >= 0 ? m_modeGroup->checkedId() : 0);
-        bool go = m_rearmPolicy == RearmPolicy::Always;
-        if (!go) {
-            go = QMessageBox::question(
-                     this, QStringLiteral("Switch mode"),
-                     QStringLiteral("%1 runs at another control period. The controller changes its period only "
-                                    "while disarmed.\n\nDisarm, switch and arm again? The motor is off for the few "
-                                    "milliseconds this takes.")
-                         .arg(modeText(wanted)),
-                     QMessageBox::Yes | QMessageBox::No, QMessageBox::No) == QMessageBox::Yes;
-        }
-        if (go && !(m_link == nullptr)) {
-            m_seqMode = wanted;
-            m_seqStep = 1;
-            m_seqRequest = m_link->disarm();
-            m_modeLabel->setText(QStringLiteral("<span style='background:#e1f0ff'>&nbsp;disarm, switch to %1, arm...&nbsp;</span>")
-                                     .arg(modeText(wanted)));
-            return;
-        }
     }
     m_modeRequest = 0;
     if (o.ok()) {

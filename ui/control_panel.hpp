@@ -46,6 +46,12 @@ public:
     [[nodiscard]] QRadioButton* modeButton(protocol::ControlMode m) const;
     [[nodiscard]] QLabel* modeLabel() const { return m_modeLabel; }
     [[nodiscard]] QComboBox* presetCombo() const { return m_presetCombo; }
+    [[nodiscard]] QPushButton* saveToBoardButton() const { return m_saveButton; }
+    [[nodiscard]] QPushButton* restoreDefaultsButton() const { return m_restoreButton; }
+
+    /// Whether the board can store / restore parameters now (connected and not armed): enables
+    /// "Save to board" and "Restore defaults" (unless one of them is in flight).
+    void setBoardIdle(bool idle);
 
     /// Mode in force (telemetry / readback).
     [[nodiscard]] protocol::ControlMode modeInForce() const { return m_modeInForce; }
@@ -61,13 +67,11 @@ public:
     bool restoreLastParameterSet(QSettings& s);
     void restoreDesignWeights(QSettings& s);
 
-    /// What to do when the firmware refuses a mode switch because it changes the control period
-    /// while armed (continuous 1 kHz <-> discrete Ts): ask, always or never disarm, switch and
-    /// re-arm (the motor is off for the few milliseconds the three commands take).
-    enum class RearmPolicy { Ask, Always, Never };
-    void setRearmPolicy(RearmPolicy p) { m_rearmPolicy = p; }
-
 public slots:
+    /// SAVE_PARAMS / RESTORE_DEFAULTS; the fields show the readback afterwards.
+    /// @return false if there is no link or the board is not idle
+    bool saveToBoard();
+    bool restoreDefaults();
     /// Switch the mode live. @return false if there is no link
     bool requestMode(protocol::ControlMode mode);
     /// Propose a preset's values, select its mode radio (not sent) and load its reference.
@@ -82,11 +86,15 @@ signals:
     void paramInForce(protocol::ParamId id, float value);
     /// A message for the log / status bar.
     void message(const QString& text, bool error);
+    /// Open the guide at this section (a "?" next to a field was clicked).
+    void helpRequested(const QString& anchor);
 
 private:
     void onParamValueChanged(std::uint16_t id, float value, double t_s);
     void onCommandFinished(std::uint32_t id, const device::CommandOutcome& o);
     void updateModeButtons();
+    void updateStoreButtons();
+    void updateInactiveFields();
     QWidget* buildGainDesigner();
 
     device::Link* m_link = nullptr; ///< not owned (the main window owns it)
@@ -101,11 +109,6 @@ private:
     bool m_modeKnown = false;
     std::uint32_t m_modeRequest = 0;
     bool m_modeProposed = false;
-    RearmPolicy m_rearmPolicy = RearmPolicy::Ask;
-    /// disarm -> set mode -> arm sequence after a refusal: step 0 idle, 1 disarm, 2 mode, 3 arm
-    int m_seqStep = 0;
-    std::uint32_t m_seqRequest = 0;
-    protocol::ControlMode m_seqMode = protocol::ControlMode::LqrOnly;
     ParamGroupBox* m_cbf = nullptr;
     ParamGroupBox* m_gains = nullptr;
     ParamGroupBox* m_timing = nullptr;
@@ -117,6 +120,10 @@ private:
     std::array<QLineEdit*, 4> m_q{};  ///< Q11, Q22, Q33, R
     std::array<QLineEdit*, 4> m_qd{}; ///< Qd11, Qd22, Qd33, Rd
     QLabel* m_designLabel = nullptr;
+    QPushButton* m_saveButton = nullptr;
+    QPushButton* m_restoreButton = nullptr;
+    bool m_boardIdle = false;
+    std::uint32_t m_storeRequest = 0; ///< SAVE_PARAMS / RESTORE_DEFAULTS in flight
 };
 
 } // namespace rwp::ui

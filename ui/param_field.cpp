@@ -1,5 +1,7 @@
 #include "ui/param_field.hpp"
 
+#include "ui/param_words.hpp"
+
 #include <QStyle>
 
 #include <algorithm>
@@ -71,8 +73,17 @@ void ParamField::setAngleUnit(AngleUnit u) {
 }
 
 void ParamField::showValue(float value) {
-    setText(formatValue(static_cast<double>(value) * factor()));
+    // A value converted to degrees is shown to 3 significant digits (4.98 deg, not 4.98473);
+    // the text shown stands for the value in force until the user types (no false "edited").
+    const double shown = static_cast<double>(value) * factor();
+    m_shownText = factor() != 1.0 ? QString::number(shown, 'g', 3) : formatValue(shown);
+    m_shownValue = value;
+    setText(m_shownText);
     setCursorPosition(0);
+}
+
+bool ParamField::showsInForce() const {
+    return m_inForce && sameValue(m_shownValue, *m_inForce) && !m_shownText.isEmpty() && text() == m_shownText;
 }
 
 std::optional<float> ParamField::typedValue() const {
@@ -89,6 +100,9 @@ std::optional<float> ParamField::typedValue() const {
 
 bool ParamField::hasEdit() const {
     if (m_state == State::Pending) {
+        return false;
+    }
+    if (showsInForce()) {
         return false;
     }
     const std::optional<float> v = typedValue();
@@ -125,7 +139,7 @@ void ParamField::onTextEdited() {
         return;
     }
     m_invalidReason.clear();
-    setState(m_inForce && sameValue(si, *m_inForce) ? State::Applied : State::Edited);
+    setState((m_inForce && sameValue(si, *m_inForce)) || showsInForce() ? State::Applied : State::Edited);
 }
 
 void ParamField::setInForce(float value) {
@@ -230,10 +244,16 @@ void ParamField::setState(State s) {
 }
 
 void ParamField::updateToolTip() {
-    QString tip = QStringLiteral("<b>%1</b> [%2]<br>%3<br>range: %4")
-                      .arg(QString::fromLatin1(m_info.name), displayUnit(),
+    const ParamWords words = paramWords(m_info.id);
+    QString tip = QStringLiteral("<b>%1</b><br>%2%3<br><small>%4</small><br>%5")
+                      .arg(paramLabel(m_info.id, QString::fromLatin1(m_info.name), displayUnit()).toHtmlEscaped(),
+                           words.sentence.toHtmlEscaped(),
+                           words.equation.isEmpty() ? QString() : QStringLiteral(" (%1)").arg(words.equation.toHtmlEscaped()),
                            QString::fromLatin1(m_info.description).toHtmlEscaped(),
-                           rangeText(m_info, m_unit).toHtmlEscaped());
+                           tr("range: %1").arg(rangeText(m_info, m_unit)).toHtmlEscaped());
+    if (!words.anchor.isEmpty()) {
+        tip += tr("<br><i>Click the ? next to the name for the guide (F1).</i>");
+    }
     if ((m_info.flags & protocol::param_flag::kInteger) != 0) {
         tip += QStringLiteral("<br>whole numbers only");
     }

@@ -87,6 +87,14 @@ public:
     /// The options the rig was built with (a reset rebuilds it from them: Hal::resetPlant()).
     [[nodiscard]] const RigOptions& options() const { return m_options; }
 
+    /// Stand the pendulum up again, as a student does by hand: back at alpha0, at rest (wheel
+    /// stopped), held there until the firmware next drives the motor (Hal::resetPlant()).
+    void standUp() {
+        m_plant.setState(initialState(m_options.alpha0));
+        m_duty = 0.0;
+        m_held = true;
+    }
+
 private:
     static model::FullState initialState(double alpha0) {
         model::FullState x = model::FullState::Zero();

@@ -24,7 +24,11 @@ std::vector<Sample> recordDemo(const QString& path) {
         seen.insert(seen.end(), b.begin(), b.end());
     });
     link.open();
-    EXPECT_TRUE(waitUntil([&] { return link.paramValues().complete(); }, 2000));
+    // the demo's scenario (mode, reference) and its arm are done before the recording starts
+    EXPECT_TRUE(waitUntil([&] {
+        return link.paramValues().complete() && !seen.empty() &&
+               seen.back().supervisor == rwp::protocol::SupervisorState::Armed;
+    }, 5000));
     EXPECT_TRUE(rec.start(path, RecordingMetadata::fromLink(link)));
     rec.attach(&link);
     spin(600);
@@ -122,6 +126,13 @@ TEST(ReplayLink, SeekAndCommandsAreRefused) {
     });
     (void)replay.arm();
     ASSERT_TRUE(waitUntil([&] { return refused; }, 1000));
+    // a recording has no board to keep parameters on: refused at once, in words
+    for (const bool save : {true, false}) {
+        refused = false;
+        const std::uint32_t id = save ? replay.saveParams() : replay.restoreDefaults();
+        EXPECT_NE(id, 0u);
+        ASSERT_TRUE(waitUntil([&] { return refused; }, 1000));
+    }
 }
 
 TEST(ReplayLink, MalformedCsvIsRefusedWithLineAndReason) {

@@ -1,4 +1,5 @@
-// SimulatedLink: the demo, firmware-equal validation and supervisor, teaching controls, faults.
+// SimulatedLink: the demo (the real firmware on the simulated board), teaching controls, faults
+// in the pipe. What every link must do is in test_link_conformance.cpp.
 #include "core/protocol/version.hpp"
 #include "device/simulated_link.hpp"
 #include "device_test_util.hpp"
@@ -70,12 +71,30 @@ TEST(SimulatedLink, DemoRunsThePaperScenarioInRealTimeAndStaysSafe) {
     EXPECT_LT(static_cast<double>(c.samples.size()) / c.batches, 100.0) << "batched, not per sample";
     EXPECT_GT(static_cast<double>(c.samples.size()) / c.batches, 2.0) << "batched, not per sample";
     EXPECT_NEAR(c.samples.front().alpha, 0.069f, 0.005f);
+    // the board boots disarmed; the link arms it once the firmware's healthy-link rule allows
+    // (FirmwareApp::kLinkHealthyUs), after running the first 0.55 s of simulated time at once
+    std::size_t armedAt = c.samples.size();
+    for (std::size_t i = 0; i < c.samples.size(); ++i) {
+        if (c.samples[i].supervisor == proto::SupervisorState::Armed) {
+            armedAt = i;
+            break;
+        }
+    }
+    ASSERT_LT(armedAt, c.samples.size()) << "the demo arms";
+    EXPECT_GE(c.samples[armedAt].t_s, 0.5);
+    EXPECT_LT(c.samples[armedAt].t_s, 0.7);
     bool active = false;
     bool pulse = false;
     float maxAlpha = 0.0f;
     for (std::size_t i = 1; i < c.samples.size(); ++i) {
         const Sample& s = c.samples[i];
         EXPECT_NEAR(s.t_s - c.samples[i - 1].t_s, 0.001, 1e-9) << "source time, 1 kHz";
+        if (i < armedAt) {
+            EXPECT_EQ(s.supervisor, proto::SupervisorState::Disarmed);
+            EXPECT_EQ(s.u, 0.0f);
+            EXPECT_EQ(s.alpha, c.samples.front().alpha) << "held at alpha0 until armed";
+            continue;
+        }
         EXPECT_EQ(s.mode, proto::ControlMode::LqrContinuousCbf);
         EXPECT_EQ(s.supervisor, proto::SupervisorState::Armed);
         active = active || s.cbfActive;
@@ -140,6 +159,30 @@ TEST(SimulatedLink, ParametersAreValidatedLikeTheFirmwareAndReadBack) {
     link.close();
 }
 
+TEST(SimulatedLink, SaveToBoardAndRestoreDefaultsWorkOnTheSimulatedBoard) {
+    SimulatedLinkOptions o;
+    o.autoArm = false;
+    SimulatedLink link(o);
+    Collector c(link);
+    link.open();
+    ASSERT_TRUE(waitUntil([&] { return link.identity().bootParams.has_value(); }, 3000));
+    EXPECT_EQ(*link.identity().bootParams, proto::BootParams::NoRecord); // RAM store, empty
+    ASSERT_TRUE(waitUntil([&] { return link.paramValues().complete(); }, 2000));
+    const float gammaDefault = proto::findParam(proto::ParamId::Gamma)->defaultValue;
+    ASSERT_NE(gammaDefault, 12.5f);
+    ASSERT_TRUE(c.waitWrite(link.writeParams({{pid(proto::ParamId::Gamma), 12.5f}})).ok);
+    const CommandOutcome saved = c.waitCommand(link.saveParams());
+    EXPECT_TRUE(saved.ok()) << saved.message.toStdString();
+    EXPECT_EQ(saved.command, Command::SaveParams);
+    EXPECT_EQ(link.paramValues().value(proto::ParamId::Gamma).value_or(0.0f), 12.5f);
+    const CommandOutcome restored = c.waitCommand(link.restoreDefaults());
+    EXPECT_TRUE(restored.ok()) << restored.message.toStdString();
+    EXPECT_EQ(restored.command, Command::RestoreDefaults);
+    // completed by the readback: the cache already holds the defaults
+    EXPECT_EQ(link.paramValues().value(proto::ParamId::Gamma).value_or(0.0f), gammaDefault);
+    link.close();
+}
+
 TEST(SimulatedLink, SupervisorLatchesFaultsAndRefusesToArm) {
     SimulatedLinkOptions o;
     o.autoArm = true;
@@ -190,11 +233,19 @@ TEST(SimulatedLink, PauseAndSingleStep) {
     EXPECT_EQ(c.samples[4].tick, 5u);
     link.setSpeed(4.0);
     link.resume();
-    spin(500);
+    ASSERT_TRUE(waitUntil([&] { return c.samples.size() > 50; }, 3000));
+    // 4x: simulated time runs four times as fast as the wall clock (measured over 1 s from the
+    // first batch after the resume, so a late resume on a loaded host does not count)
+    QElapsedTimer wall;
+    wall.start();
+    const double t0 = c.samples.back().t_s;
+    spin(1000);
+    const double rate = (c.samples.back().t_s - t0) / (static_cast<double>(wall.elapsed()) * 1e-3);
     link.close();
-    // 4x for 0.5 s: about 2000 ticks
-    EXPECT_GT(c.samples.size(), 1500u);
-    EXPECT_LT(c.samples.size(), 2600u);
+    EXPECT_NEAR(rate, 4.0, 0.6);
+    for (std::size_t i = 1; i < c.samples.size(); ++i) {
+        ASSERT_EQ(c.samples[i].tick, c.samples[i - 1].tick + 1) << "every tick delivered";
+    }
 }
 
 TEST(SimulatedLink, SeededFaultInjectionDropsCorruptsAndStalls) {
@@ -213,11 +264,11 @@ TEST(SimulatedLink, SeededFaultInjectionDropsCorruptsAndStalls) {
     for (std::size_t i = 1; i < c.samples.size(); ++i) {
         gaps += c.samples[i].tick - c.samples[i - 1].tick - 1;
     }
-    // every missing tick is accounted for (frames dropped after the last delivered sample are
-    // counted but leave no gap yet: at most one pacing batch of 10 ms)
-    const std::uint64_t counted = st.lostBySeqGap + st.badFrames;
-    EXPECT_LE(gaps, counted);
-    EXPECT_GE(gaps + 10, counted);
+    // every missing telemetry tick is a sequence gap the host saw (a corrupted frame is a bad
+    // frame and a gap); the gaps the host counted beyond the telemetry are the few other frames
+    // (heartbeat echoes, statistics) and at most one pacing batch after the last delivered one
+    EXPECT_LE(gaps, st.lostBySeqGap);
+    EXPECT_GE(gaps + 40, st.lostBySeqGap);
 
     // a stall longer than the liveness timeout: Lost, then back without user action
     FaultInjection f;

@@ -2,6 +2,7 @@
 // demo data in every plot, live mode switches, apply + readback, refused values, STOP,
 // recording, export, units, version mismatch, and the firmware SIL over its PTY.
 #include "core/protocol/params.hpp"
+#include "core/protocol/version.hpp"
 #include "device/csv_format.hpp"
 #include "device/simulated_link.hpp"
 #include "ui/control_panel.hpp"
@@ -11,6 +12,9 @@
 #include "ui/phase_portrait.hpp"
 #include "ui/reference_editor.hpp"
 #include "ui/signal_plots.hpp"
+#include "ui/start_page.hpp"
+#include "ui/connection_bar.hpp"
+#include "ui/status_stats.hpp"
 
 #include <QApplication>
 #include <QDir>
@@ -24,6 +28,11 @@
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QComboBox>
+#include <QTextBrowser>
+#include <QScrollBar>
+#include "ui/help_browser.hpp"
+#include <qcustomplot.h>
 
 #include <cmath>
 #include <memory>
@@ -140,7 +149,7 @@ private slots:
                                      w.statusLabel(QStringLiteral("fps"))->text().startsWith(QStringLiteral("10")),
                                  4000);
         QVERIFY(w.identityLabel()->text().contains(QStringLiteral("simulated")));
-        QCOMPARE(w.supervisorLabel()->text(), QStringLiteral("ARMED"));
+        QCOMPARE(w.supervisorLabel()->property("pillText").toString(), QStringLiteral("ARMED"));
     }
 
     void pauseKeepsCollecting() {
@@ -165,7 +174,6 @@ private slots:
         rwp::ui::MainWindow w(demoOptions());
         QVERIFY(showActive(w));
         rwp::ui::ControlPanel* c = w.controlPanel();
-        c->setRearmPolicy(rwp::ui::ControlPanel::RearmPolicy::Always);
         QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 500, 10000);
         QCOMPARE(w.latest().mode, ControlMode::LqrContinuousCbf);
         // LQR only: same period, switches while armed
@@ -173,7 +181,7 @@ private slots:
         QTRY_COMPARE_WITH_TIMEOUT(w.latest().mode, ControlMode::LqrOnly, 3000);
         QTRY_VERIFY_WITH_TIMEOUT(c->modeLabel()->text().contains(QStringLiteral("LQR only")), 2000);
         QCOMPARE(w.latest().supervisor, SupervisorState::Armed);
-        // discrete CBF: another period, so disarm -> switch -> arm (policy Always)
+        // discrete CBF: another period, switched while armed (the board applies it at a tick)
         QTest::mouseClick(c->modeButton(ControlMode::LqrDiscreteCbf), Qt::LeftButton);
         QTRY_COMPARE_WITH_TIMEOUT(w.latest().mode, ControlMode::LqrDiscreteCbf, 5000);
         QTRY_COMPARE_WITH_TIMEOUT(w.latest().supervisor, SupervisorState::Armed, 3000);
@@ -196,6 +204,10 @@ private slots:
         QTRY_COMPARE_WITH_TIMEOUT(gamma->state(), ParamField::State::Applied, 5000);
         QCOMPARE(gamma->text(), QStringLiteral("55"));
         QVERIFY(gamma->toolTip().contains(QStringLiteral("0.001 ... 1000 1/s"))); // range from the table
+        // the demo board boots in LQR only and takes the scenario's mode after its warm-up; the
+        // CBF fields are greyed out until then
+        QTRY_COMPARE_WITH_TIMEOUT(w.latest().mode, ControlMode::LqrContinuousCbf, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(gamma->isEnabled(), 2000);
         typeInto(gamma, QStringLiteral("30"));
         QCOMPARE(gamma->state(), ParamField::State::Edited);
         QCOMPARE(gamma->property("fieldState").toString(), QStringLiteral("edited"));
@@ -214,6 +226,10 @@ private slots:
         w.setAngleUnit(rwp::ui::AngleUnit::Degree);
         ParamField* amax = c->field(ParamId::AlphaMax);
         QCOMPARE(amax->displayUnit(), QStringLiteral("deg"));
+        // 0.087 rad shown to three significant digits, and that text is not an edit
+        QCOMPARE(amax->text(), QStringLiteral("4.98"));
+        QCOMPARE(amax->state(), ParamField::State::Applied);
+        QVERIFY(!amax->hasEdit());
         typeInto(amax, QStringLiteral("4"));
         QCOMPARE(amax->state(), ParamField::State::Edited);
         QTest::keyClick(amax, Qt::Key_Return); // Return applies the group
@@ -232,6 +248,10 @@ private slots:
         rwp::ui::ControlPanel* c = w.controlPanel();
         ParamField* gamma = c->field(ParamId::Gamma);
         QTRY_COMPARE_WITH_TIMEOUT(gamma->state(), ParamField::State::Applied, 5000);
+        // the demo board boots in LQR only and takes the scenario's mode after its warm-up; the
+        // CBF fields are greyed out until then
+        QTRY_COMPARE_WITH_TIMEOUT(w.latest().mode, ControlMode::LqrContinuousCbf, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(gamma->isEnabled(), 2000);
         // host-side: out of the table's range, refused as typed
         typeInto(gamma, QStringLiteral("5000"));
         QCOMPARE(gamma->state(), ParamField::State::Invalid);
@@ -274,11 +294,11 @@ private slots:
         gamma->setFocus();
         QTest::keyClick(gamma, Qt::Key_Escape);
         QTRY_COMPARE_WITH_TIMEOUT(w.latest().supervisor, SupervisorState::Disarmed, 1000);
-        QTRY_COMPARE_WITH_TIMEOUT(w.supervisorLabel()->text(), QStringLiteral("DISARMED"), 1000);
+        QTRY_COMPARE_WITH_TIMEOUT(w.supervisorLabel()->property("pillText").toString(), QStringLiteral("DISARMED"), 1000);
         QCOMPARE(w.latest().u, 0.0f); // output exactly 0
         // put the fallen pendulum back up, arm again, then the STOP button
-        auto* sim = qobject_cast<rwp::device::SimulatedLink*>(w.link());
-        QVERIFY(sim != nullptr);
+        rwp::device::PlaybackControl* sim = w.link()->playback();
+        QVERIFY(sim != nullptr && sim->canResetPlant());
         sim->resetPlant();
         QTest::mouseClick(w.findChild<QPushButton*>(QStringLiteral("clearFaultButton")), Qt::LeftButton);
         QTRY_COMPARE_WITH_TIMEOUT(w.latest().faults, 0u, 2000);
@@ -366,10 +386,12 @@ private slots:
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
         rwp::ui::ControlPanel* c = w.controlPanel();
-        c->setRearmPolicy(rwp::ui::ControlPanel::RearmPolicy::Always);
         ParamField* delay = c->field(ParamId::CbfStartDelay);
         QTRY_COMPARE_WITH_TIMEOUT(delay->state(), ParamField::State::Applied, 5000);
         QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 100, 5000);
+        // the demo board boots in LQR only and takes the scenario's mode after its warm-up; the
+        // CBF fields are greyed out until then
+        QTRY_COMPARE_WITH_TIMEOUT(w.latest().mode, ControlMode::LqrContinuousCbf, 5000);
         QVERIFY(c->loadPreset(QStringLiteral("paper-fig10")));
         QCOMPARE(delay->state(), ParamField::State::Edited); // 0.5 s vs 0 in force: not sent
         QCOMPARE(*delay->inForce(), 0.0f);
@@ -408,9 +430,9 @@ private slots:
         rwp::device::SimulatedLinkOptions so;
         so.protocolVersion = 99;
         w.setLink(new rwp::device::SimulatedLink(so));
-        QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->text(), QStringLiteral("Version mismatch"), 5000);
+        QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->property("pillText").toString(), QStringLiteral("Version mismatch"), 5000);
         const QString t = w.identityLabel()->text();
-        QVERIFY2(t.contains(QStringLiteral("99")) && t.contains(QStringLiteral("v1")), qPrintable(t));
+        QVERIFY2(t.contains(QStringLiteral("99")) && t.contains(QStringLiteral("v%1").arg(rwp::protocol::kProtocolVersion)), qPrintable(t));
     }
 
     void welcomePageWithoutArguments() {
@@ -423,9 +445,13 @@ private slots:
         auto* demo = w.findChild<QPushButton*>(QStringLiteral("welcomeDemo"));
         QVERIFY(demo != nullptr && demo->isVisible());
         QVERIFY(w.findChild<QWidget*>(QStringLiteral("welcomePorts"))->isVisible());
+        // no link: the control dock says what to do instead of showing "unknown" fields
+        QVERIFY(w.findChild<QWidget*>(QStringLiteral("controlNoLink"))->isVisible());
+        QVERIFY(!w.controlPanel()->isVisible());
         QTest::mouseClick(demo, Qt::LeftButton);
         QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::device::LinkState::Connected, 5000);
         QVERIFY(w.signalPlots()->isVisible());
+        QTRY_VERIFY_WITH_TIMEOUT(w.controlPanel()->isVisible(), 2000);
     }
 
     void replayRecording() {
@@ -497,15 +523,19 @@ private slots:
         rwp::ui::MainWindow w(o);
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
-        QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->text(), QStringLiteral("Connected"), 5000);
+        QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->property("pillText").toString(), QStringLiteral("Connected"), 5000);
         QTRY_VERIFY_WITH_TIMEOUT(w.identityLabel()->text().contains(QStringLiteral("host-sil")), 3000);
         QVERIFY(w.link()->identity().valid);
-        QCOMPARE(w.link()->identity().protocolVersion, static_cast<std::uint16_t>(1));
+        QCOMPARE(w.link()->identity().protocolVersion, rwp::protocol::kProtocolVersion);
         QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 1000, 5000);
         QTRY_VERIFY_WITH_TIMEOUT(w.signalPlots()->graphPointCount(0) > 100, 2000);
         // a parameter round trip through the firmware
         ParamField* c1 = w.controlPanel()->field(ParamId::C1);
         QTRY_COMPARE_WITH_TIMEOUT(c1->state(), ParamField::State::Applied, 3000);
+        if (w.latest().mode != ControlMode::LqrContinuousCbf) { // c1 is greyed out in the other modes
+            QVERIFY(w.controlPanel()->requestMode(ControlMode::LqrContinuousCbf));
+        }
+        QTRY_VERIFY_WITH_TIMEOUT(c1->isEnabled(), 3000);
         typeInto(c1, QStringLiteral("0.75"));
         QVERIFY(w.controlPanel()->cbfGroup()->apply());
         QTRY_COMPARE_WITH_TIMEOUT(c1->state(), ParamField::State::Applied, 3000);
@@ -513,6 +543,243 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(w.statusLabel(QStringLiteral("rtt"))->text().contains(QStringLiteral("ms")) &&
                                      !w.statusLabel(QStringLiteral("rtt"))->text().contains(QStringLiteral("—")),
                                  3000);
+    }
+
+    void firmwareSilSaveToBoardSurvivesARestartAndRestoreDefaults() {
+        QTemporaryDir dir;
+        QVERIFY(dir.isValid());
+        const QString store = dir.filePath(QStringLiteral("params.bin"));
+        const QStringList args{QStringLiteral("--quiet"), QStringLiteral("--storage"), store};
+        const float c1Default = rwp::protocol::findParam(ParamId::C1)->defaultValue;
+        QVERIFY(c1Default != 0.75f);
+        // any message of the control panel containing this text
+        auto said = [](const QSignalSpy& spy, const QString& what) {
+            for (const QList<QVariant>& m : spy) {
+                if (m.at(0).toString().contains(what)) {
+                    return true;
+                }
+            }
+            return false;
+        };
+        rwp::ui::AppOptions o = demoOptions();
+        o.demo = false;
+        {
+            SilProcess fw;
+            if (!fw.start(args)) {
+#ifdef RWP_FW_SIL
+                QFAIL(qPrintable(QStringLiteral("rwp-fw-sil did not start: %1").arg(sil())));
+#else
+                QSKIP("rwp-fw-sil not built");
+#endif
+            }
+            o.port = fw.pty;
+            rwp::ui::MainWindow w(o);
+            w.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&w));
+            rwp::ui::ControlPanel* c = w.controlPanel();
+            QPushButton* save = w.findChild<QPushButton*>(QStringLiteral("saveToBoardButton"));
+            QPushButton* restore = w.findChild<QPushButton*>(QStringLiteral("restoreDefaultsButton"));
+            QVERIFY(save != nullptr && restore != nullptr);
+            QVERIFY(!save->toolTip().isEmpty() && !restore->toolTip().isEmpty());
+            QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->property("pillText").toString(), QStringLiteral("Connected"), 5000);
+            QTRY_VERIFY_WITH_TIMEOUT(w.identityLabel()->text().contains(QStringLiteral("no saved parameters")), 3000);
+            QTRY_VERIFY_WITH_TIMEOUT(save->isEnabled() && restore->isEnabled(), 3000); // connected, disarmed
+            ParamField* c1 = c->field(ParamId::C1);
+            QTRY_COMPARE_WITH_TIMEOUT(c1->state(), ParamField::State::Applied, 3000);
+            if (w.latest().mode != ControlMode::LqrContinuousCbf) {
+                QVERIFY(c->requestMode(ControlMode::LqrContinuousCbf));
+            }
+            QTRY_VERIFY_WITH_TIMEOUT(c1->isEnabled(), 3000);
+            typeInto(c1, QStringLiteral("0.75"));
+            QVERIFY(c->cbfGroup()->apply());
+            QTRY_COMPARE_WITH_TIMEOUT(c1->state(), ParamField::State::Applied, 3000);
+            QSignalSpy messages(c, &rwp::ui::ControlPanel::message);
+            QTest::mouseClick(save, Qt::LeftButton);
+            QTRY_VERIFY_WITH_TIMEOUT(said(messages, QStringLiteral("saved to the board")), 5000);
+            QTRY_VERIFY_WITH_TIMEOUT(save->isEnabled(), 2000);
+            // armed: both buttons are off (ARM is refused until the link was healthy for 500 ms)
+            QSignalSpy acks(w.link(), &rwp::device::Link::commandFinished);
+            rwp::device::CommandOutcome armed;
+            for (int i = 0; i < 20; ++i) {
+                const std::uint32_t id = w.link()->arm();
+                QTRY_VERIFY_WITH_TIMEOUT(!acks.isEmpty() &&
+                                             acks.back().at(0).value<std::uint32_t>() == id, 3000);
+                armed = acks.back().at(1).value<rwp::device::CommandOutcome>();
+                if (armed.result != rwp::protocol::CommandResult::LinkNotHealthy) {
+                    break;
+                }
+                QTest::qWait(100);
+            }
+            QVERIFY2(armed.ok(), qPrintable(armed.message));
+            QTRY_VERIFY_WITH_TIMEOUT(!save->isEnabled() && !restore->isEnabled(), 5000);
+            QVERIFY(w.link()->disarm() != 0);
+            QTRY_VERIFY_WITH_TIMEOUT(save->isEnabled(), 5000);
+            w.close();
+        }
+        {
+            SilProcess fw; // the board restarted on the same store
+            QVERIFY(fw.start(args));
+            o.port = fw.pty;
+            rwp::ui::MainWindow w(o);
+            w.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&w));
+            rwp::ui::ControlPanel* c = w.controlPanel();
+            QTRY_VERIFY_WITH_TIMEOUT(w.identityLabel()->text().contains(QStringLiteral("loaded from the board")), 5000);
+            ParamField* c1 = c->field(ParamId::C1);
+            QTRY_COMPARE_WITH_TIMEOUT(c1->state(), ParamField::State::Applied, 3000);
+            QVERIFY(c1->inForce().has_value());
+            QCOMPARE(*c1->inForce(), 0.75f);
+            QCOMPARE(c1->text(), QStringLiteral("0.75"));
+            QPushButton* restore = w.findChild<QPushButton*>(QStringLiteral("restoreDefaultsButton"));
+            QTRY_VERIFY_WITH_TIMEOUT(restore->isEnabled(), 3000);
+            QSignalSpy messages(c, &rwp::ui::ControlPanel::message);
+            QTest::mouseClick(restore, Qt::LeftButton);
+            QTRY_VERIFY_WITH_TIMEOUT(said(messages, QStringLiteral("defaults restored")), 5000);
+            QTRY_COMPARE_WITH_TIMEOUT(*c1->inForce(), c1Default, 2000);
+            QCOMPARE(c1->text(), rwp::ui::formatValue(static_cast<double>(c1Default)));
+            QCOMPARE(c1->state(), ParamField::State::Applied);
+            w.close();
+        }
+    }
+
+    void brokenReplaySaysWhatAndWhere() {
+        QTemporaryDir dir;
+        QVERIFY(dir.isValid());
+        const QString path = dir.filePath(QStringLiteral("broken.csv"));
+        {
+            QFile f(path);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write("# rwp-recording 1\nt_s,alpha\n1,2\n");
+        }
+        rwp::ui::AppOptions o;
+        o.noSettings = true;
+        o.replay = path;
+        rwp::ui::MainWindow w(o);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(w.link() == nullptr);
+        // the reason names the file and the line (2: the header row), on the start page too
+        const QString e = w.startupError();
+        QVERIFY2(e.contains(QStringLiteral("broken.csv")) && e.contains(QStringLiteral(":2")), qPrintable(e));
+        QLabel* problem = w.startPage()->problemLabel();
+        QVERIFY(problem->isVisible());
+        QVERIFY2(problem->text().contains(QStringLiteral("header")), qPrintable(problem->text()));
+        // a good start clears it
+        QTest::mouseClick(w.findChild<QPushButton*>(QStringLiteral("welcomeDemo")), Qt::LeftButton);
+        QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr, 2000);
+    }
+
+    void demoModeOffersNoPort() {
+        rwp::ui::MainWindow w(demoOptions());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::device::LinkState::Connected, 5000);
+        rwp::ui::ConnectionBar* bar = w.connectionBar();
+        QVERIFY(!bar->portCombo()->isEnabled());
+        QVERIFY(!bar->connectButton()->isEnabled());
+        QVERIFY(bar->connectButton()->toolTip().contains(QStringLiteral("demo")));
+        // stopping the demo gives the port back
+        QTest::mouseClick(w.findChild<QPushButton*>(QStringLiteral("demoButton")), Qt::LeftButton);
+        QTRY_VERIFY_WITH_TIMEOUT(bar->portCombo()->isEnabled() && bar->connectButton()->isEnabled(), 2000);
+        // while disconnected the status bar shows no figures, only that nothing is connected
+        QTRY_VERIFY_WITH_TIMEOUT(!w.statusLabel(QStringLiteral("qp"))->isVisible(), 3000);
+        QVERIFY(w.statusLabel(QStringLiteral("fps"))->isVisible());
+    }
+
+    void statusFiguresAreExplained() {
+        rwp::ui::MainWindow w(demoOptions());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        for (const char* k : {"fps", "bad", "lost", "fwdrop", "qp", "loop", "rtt", "history"}) {
+            const QString tip = w.statusLabel(QString::fromLatin1(k))->toolTip();
+            QVERIFY2(tip.size() > 60, k); // a sentence, not a label
+        }
+        QVERIFY(w.statusLabel(QStringLiteral("fps"))->toolTip().contains(QStringLiteral("20 ms")));
+    }
+
+    void startPagePrefersTeensyOverOnboardPorts() {
+        QVector<rwp::device::PortInfo> ports(3);
+        ports[0].path = QStringLiteral("/dev/ttyS0");
+        ports[1].path = QStringLiteral("/dev/ttyS1");
+        ports[2].path = QStringLiteral("/dev/ttyACM0");
+        QCOMPARE(rwp::ui::preferredPort(ports), 2);
+        ports[1].isTeensy = true;
+        QCOMPARE(rwp::ui::preferredPort(ports), 1);
+        ports.resize(1); // only /dev/ttyS0: nothing pre-selected
+        QCOMPARE(rwp::ui::preferredPort(ports), -1);
+        rwp::ui::StartPage page;
+        page.setPorts(ports);
+        QVERIFY(page.chosenPath().isEmpty());
+    }
+
+    void seriesOfOnePlotNeverLookAlike() {
+        rwp::ui::MainWindow w(demoOptions());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        for (int row = 0; row < 4; ++row) {
+            const QVector<rwp::ui::SeriesStyle> st = w.signalPlots()->seriesStyles(row);
+            QVERIFY(!st.isEmpty());
+            for (int i = 0; i < st.size(); ++i) {
+                for (int j = i + 1; j < st.size(); ++j) {
+                    const bool same = st[i].color.rgb() == st[j].color.rgb() && st[i].dash == st[j].dash;
+                    QVERIFY2(!same, qPrintable(QStringLiteral("plot %1: '%2' and '%3' share colour and dash")
+                                                   .arg(row).arg(st[i].name, st[j].name)));
+                }
+            }
+        }
+        // legends can be switched off (and on again)
+        QCPLayoutElement* legend = w.signalPlots()->plot()->plotLayout()->element(0, 1);
+        QVERIFY(legend != nullptr && legend->visible());
+        // beside the data, not on it: the legend does not overlap the alpha plot's rectangle
+        auto* alphaRect = w.signalPlots()->plot()->plotLayout()->element(0, 0);
+        QVERIFY(!legend->outerRect().intersects(alphaRect->rect()));
+        w.signalPlots()->setLegendsVisible(false);
+        QVERIFY(!legend->visible());
+        w.signalPlots()->setLegendsVisible(true);
+        QVERIFY(legend->visible());
+    }
+
+    void inactiveGroupsAreGreyedWithReason() {
+        rwp::ui::MainWindow w(demoOptions());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        rwp::ui::ControlPanel* c = w.controlPanel();
+        QTRY_VERIFY_WITH_TIMEOUT(w.latest().mode == ControlMode::LqrContinuousCbf, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(c->field(ParamId::Gamma)->isEnabled(), 2000);
+        QVERIFY(!c->field(ParamId::GammaD)->isEnabled()); // discrete-only in a continuous mode
+        QVERIFY(c->requestMode(ControlMode::LqrOnly));
+        QTRY_VERIFY_WITH_TIMEOUT(w.latest().mode == ControlMode::LqrOnly, 3000);
+        QTRY_VERIFY_WITH_TIMEOUT(!c->field(ParamId::Gamma)->isEnabled(), 2000);
+        QVERIFY(!c->field(ParamId::AlphaMax)->isEnabled());
+        QLabel* note = c->cbfGroup()->inactiveLabel();
+        QVERIFY(note->isVisible());
+        QVERIFY2(note->text().contains(QStringLiteral("LQR only")), qPrintable(note->text()));
+        QVERIFY(c->field(ParamId::K1)->isEnabled()); // the gains in use stay live
+        QVERIFY(c->requestMode(ControlMode::LqrContinuousCbf));
+        QTRY_VERIFY_WITH_TIMEOUT(c->field(ParamId::Gamma)->isEnabled(), 3000);
+    }
+
+    void helpOpensAtTheSectionOfAFieldsLink() {
+        rwp::ui::MainWindow w(demoOptions());
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        auto* label = w.controlPanel()->findChild<QLabel*>(QStringLiteral("label_gamma"));
+        QVERIFY(label != nullptr);
+        QVERIFY2(label->text().contains(QStringLiteral("Barrier rate")) && label->text().contains(QStringLiteral("help:gamma")),
+                 qPrintable(label->text()));
+        QVERIFY(w.helpBrowser() == nullptr);
+        emit label->linkActivated(QStringLiteral("help:gamma")); // what a click on the "?" does
+        QVERIFY(w.helpBrowser() != nullptr);
+        QTRY_VERIFY_WITH_TIMEOUT(w.helpBrowser()->isVisible(), 2000);
+        QTextBrowser* b = w.helpBrowser()->browser();
+        QCOMPARE(b->source().fragment(), QStringLiteral("gamma"));
+        QVERIFY(b->toPlainText().contains(QStringLiteral("gamma: how fast the margin may shrink")));
+        QVERIFY(b->verticalScrollBar()->value() > 0); // scrolled down to the section
+        // every section a field links to exists in the guide
+        const QString html = b->toHtml();
+        for (const char* a : {"alpha", "lqr", "barrier", "gamma", "alphamax", "gammad", "qp", "faults"}) {
+            QVERIFY2(html.contains(QStringLiteral("name=\"%1\"").arg(QString::fromLatin1(a))), a);
+        }
     }
 
     void firmwareSilVersionMismatch() {
@@ -525,9 +792,9 @@ private slots:
         o.port = fw.pty;
         rwp::ui::MainWindow w(o);
         w.show();
-        QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->text(), QStringLiteral("Version mismatch"), 5000);
+        QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->property("pillText").toString(), QStringLiteral("Version mismatch"), 5000);
         const QString t = w.identityLabel()->text();
-        QVERIFY2(t.contains(QStringLiteral("7")) && t.contains(QStringLiteral("v1")), qPrintable(t));
+        QVERIFY2(t.contains(QStringLiteral("7")) && t.contains(QStringLiteral("v%1").arg(rwp::protocol::kProtocolVersion)), qPrintable(t));
     }
 };
 
