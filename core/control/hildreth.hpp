@@ -25,9 +25,32 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
+#include <type_traits>
 
 namespace rwp::control {
+
+namespace detail {
+/// Class of a finite row coefficient: 0 for +-0, 1 for exactly 1, -1 for exactly -1, 2 for any
+/// other positive and -2 for any other negative value. For float it reads the bit pattern (a
+/// soft-float compare is a library call on the Cortex-M4 of the Teensy); same result.
+template <typename S> [[nodiscard]] inline int rowKind(S v) {
+    if constexpr (std::is_same_v<S, float> && sizeof(float) == 4) {
+        std::uint32_t bits = 0;
+        std::memcpy(&bits, &v, sizeof bits);
+        if ((bits & 0x7FFFFFFFU) == 0U) return 0;
+        if (bits == 0x3F800000U) return 1;
+        if (bits == 0xBF800000U) return -1;
+        return (bits & 0x80000000U) != 0U ? -2 : 2;
+    } else {
+        if (v == S(0)) return 0;
+        if (v == S(1)) return 1;
+        if (v == S(-1)) return -1;
+        return v > S(0) ? 2 : -2;
+    }
+}
+} // namespace detail
 
 /// Result of a QP with an m-dimensional input.
 template <typename S, int NU> struct QpResultN {
@@ -252,7 +275,8 @@ template <typename S, int NC>
     int iHi = -1;
     for (int i = 0; i < NC; ++i) {
         const S ai = a(i);
-        if (ai == S(0)) {
+        const int kind = detail::rowKind(ai);
+        if (kind == 0) {
             if (b(i) < S(0)) {
                 r.u = uNom;
                 r.status = QpStatus::Infeasible;
@@ -260,11 +284,11 @@ template <typename S, int NC>
             }
             continue;
         }
-        const S bound = (ai == S(1)) ? b(i) : (ai == S(-1)) ? -b(i) : b(i) / ai;
+        const S bound = (kind == 1) ? b(i) : (kind == -1) ? -b(i) : b(i) / ai;
         if (!isFinite(bound)) { // |a_i| so small that the bound overflows: no effect on u
             continue;
         }
-        if (ai > S(0)) {
+        if (kind == 1 || kind == 2) {
             if (bound < hi) {
                 hi = bound;
                 iHi = i;
@@ -280,46 +304,35 @@ template <typename S, int NC>
         return r;
     }
 
-    // Projected Gauss-Seidel on the dual of the two normalized rows  u <= hi  and  -u <= -lo:
-    // u = u_nom - (lambda_hi - lambda_lo) / 2, P_ii = 1/2.
+    // Projected Gauss-Seidel on the dual of the two normalized rows  u <= hi  and  -u <= -lo,
+    // u = u_nom - (lambda_hi - lambda_lo) / 2, P_ii = 1/2, from lambda = 0. For one input its
+    // sweeps are known in closed form, so they are not iterated (no sweep loop on the MCU):
+    //  - u_nom > hi: sweep 1 sets lambda_hi = 2 (u_nom - hi), hence u = hi, and leaves
+    //    lambda_lo = max(0, 2 (lo - hi)) = 0; sweep 2 changes nothing (converged, 2 sweeps);
+    //  - u_nom < lo: the mirror image (lambda_lo = 2 (lo - u_nom), u = lo);
+    //  - lo <= u_nom <= hi (a row violated by rounding only): sweep 1 changes nothing.
+    // A first-sweep change of at most tol already counts as converged after one sweep, and a
+    // limit of one sweep on a larger change reports IterationLimit with u at the bound, exactly
+    // as the iteration would.
     S u = uNom;
-    S lambdaHi = S(0);
-    S lambdaLo = S(0);
-    bool converged = false;
-    int it = 0;
-    while (it < maxIter) {
-        ++it;
-        S maxDelta = S(0);
-        if (iHi >= 0) {
-            S next = lambdaHi + S(2) * (u - hi);
-            next = next > S(0) ? next : S(0);
-            const S delta = next - lambdaHi;
-            u -= S(0.5) * delta;
-            lambdaHi = next;
-            maxDelta = std::fabs(delta);
-        }
-        if (iLo >= 0) {
-            S next = lambdaLo + S(2) * (lo - u);
-            next = next > S(0) ? next : S(0);
-            const S delta = next - lambdaLo;
-            u += S(0.5) * delta;
-            lambdaLo = next;
-            const S ad = std::fabs(delta);
-            maxDelta = ad > maxDelta ? ad : maxDelta;
-        }
-        if (maxDelta <= tol) {
-            converged = true;
-            break;
-        }
+    S change = S(0); // |lambda change| of the first sweep
+    int active = -1;
+    if (iHi >= 0 && uNom > hi) {
+        change = S(2) * (uNom - hi);
+        u = hi;
+        active = iHi;
+    } else if (iLo >= 0 && uNom < lo) {
+        change = S(2) * (lo - uNom);
+        u = lo;
+        active = iLo;
     }
+    const int it = (change <= tol) ? 1 : 2;
+    const bool converged = it <= maxIter;
     r.u = u;
-    r.iterations = it;
+    r.iterations = converged ? it : maxIter;
     r.status = converged ? QpStatus::Solved : QpStatus::IterationLimit;
-    if (iHi >= 0 && lambdaHi > S(0)) {
-        r.activeMask |= (std::uint32_t{1} << static_cast<unsigned>(iHi));
-    }
-    if (iLo >= 0 && lambdaLo > S(0)) {
-        r.activeMask |= (std::uint32_t{1} << static_cast<unsigned>(iLo));
+    if (active >= 0 && change > S(0)) {
+        r.activeMask |= (std::uint32_t{1} << static_cast<unsigned>(active));
     }
     // The tightest bounds carry the largest violation of all rows (in units of u).
     const S vHi = (iHi >= 0) ? u - hi : -std::numeric_limits<S>::infinity();

@@ -51,6 +51,9 @@ template <typename S> struct KalmanGains {
     /// Name of the first invalid field, or nullptr.
     [[nodiscard]] const char* firstInvalidField() const {
         if (!allFinite(Phi)) return "Phi";
+        // theta feeds back into no state (eq. 9): update() relies on Phi's column 2 being e_2
+        if (Phi(0, 2) != S(0) || Phi(1, 2) != S(0) || Phi(3, 2) != S(0) ||
+            !(std::fabs(Phi(2, 2) - S(1)) <= static_cast<S>(1e-6))) return "Phi";
         if (!allFinite(Gamma)) return "Gamma";
         if (!allFinite(L)) return "L";
         if (!(period > S(0)) || !isFinite(period)) return "period";
@@ -130,14 +133,30 @@ public:
         if (!m_initialized) {
             m_z << alpha, S(0), S(0), S(0);
         } else {
-            const Vec4<S> zp = predicted();
+            // Written out for the structure (every flop counts in soft float): Phi's column 2 is
+            // e_2 (theta feeds back into nothing), so the prediction of the three dynamic states
+            // skips it, and z(2) only carries itself forward.
+            const Mat4<S>& P = m_g.Phi;
+            const Vec4<S>& G = m_g.Gamma;
+            const Mat42<S>& L = m_g.L;
+            const S z0 = m_z(0);
+            const S z1 = m_z(1);
+            const S z3 = m_z(3);
+            const S u = m_u;
+            const S p0 = P(0, 0) * z0 + P(0, 1) * z1 + P(0, 3) * z3 + G(0) * u;
+            const S p1 = P(1, 0) * z0 + P(1, 1) * z1 + P(1, 3) * z3 + G(1) * u;
+            const S p3 = P(3, 0) * z0 + P(3, 1) * z1 + P(3, 3) * z3 + G(3) * u;
+            const S p2 = m_z(2) + P(2, 0) * z0 + P(2, 1) * z1 + P(2, 3) * z3 + G(2) * u;
             // innovation; the wheel angle relative to the last finite reading
             const S dTheta = theta - m_thetaLast;
-            const S innA = alpha - zp(0);
-            const S innT = dTheta - zp(2);
-            m_z = zp + m_g.L.col(0) * innA + m_g.L.col(1) * innT;
-            m_z(2) -= dTheta; // re-reference to this reading
-            if (!allFinite(m_z)) {
+            const S innA = alpha - p0;
+            const S innT = dTheta - p2;
+            m_z(0) = p0 + L(0, 0) * innA + L(0, 1) * innT;
+            m_z(1) = p1 + L(1, 0) * innA + L(1, 1) * innT;
+            // re-referenced to this reading: p2 + L20 innA + L21 innT - dTheta
+            m_z(2) = L(2, 0) * innA + (L(2, 1) - S(1)) * innT;
+            m_z(3) = p3 + L(3, 0) * innA + L(3, 1) * innT;
+            if (!isFinite(m_z(0)) || !isFinite(m_z(1)) || !isFinite(m_z(2)) || !isFinite(m_z(3))) {
                 m_z << alpha, S(0), S(0), S(0);
             }
         }

@@ -113,8 +113,9 @@ public:
     SafetyController() = default;
     explicit SafetyController(const FilterConfig<S>& cfg) : m_cfg(cfg) { prepareRobust(); }
 
-    /// Replace the whole configuration (apply at a tick boundary). With cfg.robust this also
-    /// precomputes the margin terms (a few hundred flops, no allocation).
+    /// Replace the whole configuration. Also precomputes every parameter-only term of the rows
+    /// and of the robust margin (a few hundred flops, two square roots, no allocation): on the
+    /// firmware call it in thread context and hand the configured controller to the tick.
     void configure(const FilterConfig<S>& cfg) {
         m_cfg = cfg;
         prepareRobust();
@@ -151,15 +152,16 @@ public:
         FilterResult<S> r;
         r.uNom = uNom;
         const bool discrete = usesDiscreteBarrier();
-        const CbfRow<S> row = discrete ? discreteConstraint(x) : continuousConstraint(x);
-        r.barrier = isFinite(row.barrier) ? row.barrier : S(0);
-
         if (m_cfg.mode == Mode::LqrOnly || !m_cfg.cbfEnabled) {
+            const S bval = barrier(x); // reported only: the barrier value, not the whole row
+            r.barrier = isFinite(bval) ? bval : S(0);
             r.u = saturate(uNom, m_cfg.uMax);
             r.saturated = (r.u != uNom);
             r.status = QpStatus::Solved;
             return r;
         }
+        const CbfRow<S> row = discrete ? discreteConstraint(x) : continuousConstraint(x);
+        r.barrier = isFinite(row.barrier) ? row.barrier : S(0);
 
         // Barrier row plus the input bounds u <= uMax and -u <= uMax (robust continuous mode:
         // the barrier row split in two for its |u| term).
@@ -204,37 +206,38 @@ public:
 
     /// Continuous CBF of eq. (32) and its QP row of eq. (19) on the linear model (9):
     /// h = c1 (alpha_max^2 - alpha^2 - c2 alpha_dot^2), A_cbf = -L_g h, b_cbf = L_f h + gamma h.
+    /// Evaluated in the quadratic form of docs/model.md ("Beyond the paper"): b_cbf = gamma c1
+    /// alpha_max^2 + x'N x and A_cbf = -g_b'x, with N and g_b precomputed by configure() (every
+    /// flop counts on a soft-float MCU; N has N_22 = 0 because h does not depend on theta_dot).
     [[nodiscard]] CbfRow<S> continuousConstraint(const Vec3<S>& x) const {
-        const S c1 = m_cfg.c1;
-        const S am = m_cfg.alphaMax;
+        const RobustTerms& t = m_rob;
         CbfRow<S> row;
-        row.barrier = c1 * (am * am - x(0) * x(0) - m_cfg.c2 * x(1) * x(1)); // eq. (32)
-        // grad h = [-2 c1 alpha, -2 c1 c2 alpha_dot, 0]: only the first two rows of A and B
-        // enter the Lie derivatives (spelled out: every flop counts on a soft-float MCU).
-        const S g0 = S(-2) * c1 * x(0);
-        const S g1 = S(-2) * c1 * m_cfg.c2 * x(1);
-        const S lfh = g0 * m_cfg.A.row(0).dot(x) + g1 * m_cfg.A.row(1).dot(x); // L_f h, f = A x
-        const S lgh = g0 * m_cfg.B(0) + g1 * m_cfg.B(1);                       // L_g h, g = B
-        row.a = -lgh;                        // eq. (19)
-        row.b = lfh + m_cfg.gamma * row.barrier;
+        row.barrier = t.c1am2 - (t.c1 * x(0) * x(0) + t.c1c2 * x(1) * x(1)); // eq. (32)
+        const S p0 = t.n00 * x(0) + t.n01 * x(1) + t.n02 * x(2); // p = N x
+        const S p1 = t.n01 * x(0) + t.n11 * x(1) + t.n12 * x(2);
+        const S p2 = t.n02 * x(0) + t.n12 * x(1);
+        row.a = t.ga0 * x(0) + t.ga1 * x(1);                  // eq. (19): -L_g h
+        row.b = t.k0 + (x(0) * p0 + x(1) * p1 + x(2) * p2);   // L_f h + gamma h
         if (m_cfg.robust) {
-            row.b -= continuousMargin(x);
-            row.aAbs = m_rob.cb;
+            row.b -= t.w0 * std::fabs(p0) + t.w1 * std::fabs(p1) + t.w2 * std::fabs(p2) + t.m0c;
+            row.aAbs = t.cb;
         }
         return row;
     }
 
     /// Margin subtracted from b_cbf of eq. (32) in robust mode (docs/model.md, "Beyond the
-    /// paper"): k sqrt(x'Wx) + |v'x| + m0, with W = 4 N Sigma N, v = 2 N bias, and m0 the
-    /// quadratic terms; the input term c_b |u| is the row's aAbs. 0 when not robust.
+    /// paper"): sum_i |(2 N x)_i| e_i + m0 with e_i the per-component error bound
+    /// |bias_i| + k sqrt(Sigma_ii), and m0 the bound of the quadratic term; the input term
+    /// c_b |u| is the row's aAbs. Square-root free. 0 when not robust.
     [[nodiscard]] S continuousMargin(const Vec3<S>& x) const {
         if (!m_cfg.robust) {
             return S(0);
         }
-        const S q = x.dot(m_rob.W * x);
-        const S vx = m_rob.v.dot(x);
-        return m_cfg.robustK * std::sqrt(q > S(0) ? q : S(0)) + (vx >= S(0) ? vx : -vx) +
-               m_rob.m0c;
+        const RobustTerms& t = m_rob;
+        const S p0 = t.n00 * x(0) + t.n01 * x(1) + t.n02 * x(2);
+        const S p1 = t.n01 * x(0) + t.n11 * x(1) + t.n12 * x(2);
+        const S p2 = t.n02 * x(0) + t.n12 * x(1);
+        return t.w0 * std::fabs(p0) + t.w1 * std::fabs(p1) + t.w2 * std::fabs(p2) + t.m0c;
     }
 
     /// Coefficient c_b of |u| in the robust continuous row (CbfRow::aAbs); 0 when not robust.
@@ -263,8 +266,10 @@ public:
 
     /// Barrier value of the active barrier kind (for telemetry in LqrOnly too).
     [[nodiscard]] S barrier(const Vec3<S>& x) const {
-        return usesDiscreteBarrier() ? discreteConstraint(x).barrier
-                                     : continuousConstraint(x).barrier;
+        if (usesDiscreteBarrier()) {
+            return m_cfg.alphaMax - (x(0) >= S(0) ? x(0) : -x(0)); // eq. (37)
+        }
+        return m_rob.c1am2 - (m_rob.c1 * x(0) * x(0) + m_rob.c1c2 * x(1) * x(1)); // eq. (32)
     }
 
     /// The discrete barrier B_dk is reported/enforced in LqrDiscreteCbf, and in LqrOnly with the
@@ -275,13 +280,24 @@ public:
     }
 
 private:
-    /// Precomputed robust-margin terms (see continuousMargin(), discreteMargin()).
+    /// Terms that depend on the parameters only, computed by configure() (thread context on
+    /// the firmware), so that a tick does no more than the products with the state.
     struct RobustTerms {
-        Mat3<S> W = Mat3<S>::Zero();
-        Vec3<S> v = Vec3<S>::Zero();
-        S cb = S(0); ///< coefficient of |u|
+        // continuous row in quadratic form (always): h = c1am2 - c1 x0^2 - c1c2 x1^2,
+        // b_cbf = k0 + x'N x, a_cbf = ga0 x0 + ga1 x1
+        S c1 = S(0);
+        S c1c2 = S(0);
+        S c1am2 = S(0);
+        S k0 = S(0);
+        S n00 = S(0), n01 = S(0), n02 = S(0), n11 = S(0), n12 = S(0);
+        S ga0 = S(0), ga1 = S(0);
+        // robust continuous margin: w . |N x| + m0c, input term cb |u|
+        S w0 = S(0), w1 = S(0), w2 = S(0);
+        S cb = S(0);
         S m0c = S(0);
-        S m0d = S(0);
+        S m0d = S(0); ///< robust discrete margin (a constant)
+        // robust fallback direction: grad h . (B + tau/2 A B) = rd0 x0 + rd1 x1
+        S rd0 = S(0), rd1 = S(0);
     };
 
     static S absS(S v) { return v >= S(0) ? v : -v; }
@@ -289,64 +305,62 @@ private:
 
     /// Continuous row: Psi(x, u) = a(x) + b(x) u with a = gamma c1 am^2 + x'N x (quadratic) and
     /// b = gb'x (linear), N = -c1 (D A + A'D) - gamma c1 D, gb = -2 c1 D B, D = diag(1, c2, 0).
-    /// Psi(x_hat + e, u) - Psi(x_hat, u) = (2 N x_hat + u gb)'e + e'N e exactly, bounded by
-    ///   k sqrt(x_hat' 4NSN x_hat) + |2 bias'N x_hat|                     (state-dependent)
-    /// + |u| (k sqrt(gb'S gb) + |gb'bias|)                        (input term, row's aAbs)
-    /// + |bias'N bias| + 2 k sqrt(bias'N S N bias) + k^2 ||L'N L||_F       (quadratic term)
-    /// with S = L L' (Cholesky; ||L'N L||_F >= the spectral radius of S^1/2 N S^1/2, the largest
-    /// |e_s'N e_s| on the unit ellipsoid).
+    /// Psi(x_hat + e, u) - Psi(x_hat, u) = (2 N x_hat + u gb)'e + e'N e exactly. The error set
+    /// (e = +-bias + e_s, e_s in the k-sigma ellipsoid of Sigma) lies in the box |e_i| <= e_i^max =
+    /// |bias_i| + k sqrt(Sigma_ii) (the ellipsoid's extent along axis i), on which
+    ///   |2 x_hat'N e| <= sum_i 2 e_i^max |(N x_hat)_i|                  (state-dependent, w)
+    ///   |u gb'e|      <= |u| sum_i |gb_i| e_i^max                       (input term, cb)
+    ///   |e'N e|       <= sum_ij |N_ij| e_i^max e_j^max                  (constant, m0c)
     /// Discrete row: exact linear dependence on e through v = G_1' - (1 - gamma_d) e_1, plus the
-    /// process noise w_0 on alpha_{k+1}: k sqrt(v'S v + var(w_0)) + |v'bias|.
+    /// process noise w_0 on alpha_{k+1}: k sqrt(v'S v + var(w_0)) + |v'bias| (a constant).
     void prepareRobust() {
         m_rob = RobustTerms{};
-        if (!m_cfg.robust) {
-            return;
-        }
         const FilterConfig<S>& c = m_cfg;
-        const Mat3<S>& Sg = c.estCov;
-        const Vec3<S>& bi = c.estBias;
-        const S k = c.robustK;
         Mat3<S> D = Mat3<S>::Zero();
         D(0, 0) = S(1);
         D(1, 1) = c.c2;
         const Mat3<S> N = -c.c1 * (D * c.A + c.A.transpose() * D) - c.gamma * c.c1 * D;
         const Vec3<S> gb = S(-2) * c.c1 * (D * c.B);
-        const Mat3<S> NS = N * Sg;
-        m_rob.W = S(4) * NS * N.transpose();
-        m_rob.W = S(0.5) * (m_rob.W + m_rob.W.transpose());
-        m_rob.v = S(2) * (N * bi);
-        const Vec3<S> Nb = N * bi;
-        const Mat3<S> Lc = cholesky3(Sg);
-        const Mat3<S> LNL = Lc.transpose() * N * Lc;
-        m_rob.cb = k * sqrtPos(gb.dot(Sg * gb)) + absS(gb.dot(bi));
-        m_rob.m0c = absS(bi.dot(Nb)) + S(2) * k * sqrtPos(Nb.dot(Sg * Nb)) + k * k * LNL.norm();
-        Vec3<S> v = c.G.row(0).transpose();
-        v(0) -= (S(1) - c.gammaD);
-        m_rob.m0d = k * sqrtPos(v.dot(Sg * v) + c.stepNoiseVar) + absS(v.dot(bi));
-    }
-
-    /// Lower-triangular L with L L' = M (symmetric PSD, 3x3). A pivot that is not positive (a
-    /// semi-definite M, e.g. an exact velocity) gives a zero column; still L L' = M there.
-    static Mat3<S> cholesky3(const Mat3<S>& M) {
-        Mat3<S> L = Mat3<S>::Zero();
-        for (int j = 0; j < 3; ++j) {
-            S d = M(j, j);
-            for (int p = 0; p < j; ++p) {
-                d -= L(j, p) * L(j, p);
-            }
-            if (!(d > S(0))) {
-                continue;
-            }
-            L(j, j) = std::sqrt(d);
-            for (int i = j + 1; i < 3; ++i) {
-                S v = M(i, j);
-                for (int p = 0; p < j; ++p) {
-                    v -= L(i, p) * L(j, p);
-                }
-                L(i, j) = v / L(j, j);
+        RobustTerms& t = m_rob;
+        t.c1 = c.c1;
+        t.c1c2 = c.c1 * c.c2;
+        t.c1am2 = c.c1 * c.alphaMax * c.alphaMax;
+        t.k0 = c.gamma * t.c1am2;
+        t.n00 = N(0, 0);
+        t.n01 = S(0.5) * (N(0, 1) + N(1, 0));
+        t.n02 = S(0.5) * (N(0, 2) + N(2, 0));
+        t.n11 = N(1, 1);
+        t.n12 = S(0.5) * (N(1, 2) + N(2, 1));
+        t.ga0 = -gb(0);
+        t.ga1 = -gb(1);
+        if (!c.robust) {
+            return;
+        }
+        const Mat3<S>& Sg = c.estCov;
+        const Vec3<S>& bi = c.estBias;
+        const S k = c.robustK;
+        Vec3<S> em;
+        for (int i = 0; i < 3; ++i) {
+            em(i) = absS(bi(i)) + k * sqrtPos(Sg(i, i));
+        }
+        t.w0 = S(2) * em(0);
+        t.w1 = S(2) * em(1);
+        t.w2 = S(2) * em(2);
+        t.cb = absS(gb(0)) * em(0) + absS(gb(1)) * em(1) + absS(gb(2)) * em(2);
+        S q = S(0);
+        for (int i = 0; i < 3; ++i) {
+            for (int j = 0; j < 3; ++j) {
+                q += absS(N(i, j)) * em(i) * em(j);
             }
         }
-        return L;
+        t.m0c = q;
+        Vec3<S> v = c.G.row(0).transpose();
+        v(0) -= (S(1) - c.gammaD);
+        t.m0d = k * sqrtPos(v.dot(Sg * v) + c.stepNoiseVar) + absS(v.dot(bi));
+        const S tau = S(1) / c.gamma;
+        const Vec3<S> dir = c.B + (S(0.5) * tau) * (c.A * c.B);
+        t.rd0 = S(-2) * c.c1 * dir(0);
+        t.rd1 = S(-2) * c.c1 * c.c2 * dir(1);
     }
 
     /// Robust continuous mode's fallback: the bound that most increases h over the horizon
@@ -355,11 +369,7 @@ private:
     /// vanishes and the first-order choice flips with the sign of a noisy alpha_dot) it pushes
     /// the pendulum back towards alpha = 0.
     [[nodiscard]] S recoveryInput(const Vec3<S>& x, S uNom) const {
-        const S tau = S(1) / m_cfg.gamma;
-        const Vec3<S> dir = m_cfg.B + (S(0.5) * tau) * (m_cfg.A * m_cfg.B);
-        const S g0 = S(-2) * m_cfg.c1 * x(0);
-        const S g1 = S(-2) * m_cfg.c1 * m_cfg.c2 * x(1);
-        const S c = g0 * dir(0) + g1 * dir(1);
+        const S c = m_rob.rd0 * x(0) + m_rob.rd1 * x(1); // direction precomputed by configure()
         if (c > S(0)) {
             return m_cfg.uMax;
         }

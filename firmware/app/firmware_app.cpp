@@ -60,16 +60,17 @@ void FirmwareApp::begin() {
         }
     }
     m_proposed = m_committed;
-    RuntimeConfig cfg;
+    m_cfgp = &m_cfgSlots[0];
+    m_request.config = &m_cfgSlots[1];
     // The defaults of the parameter table always build; if they did not, the filter stays at
     // its (all-zero gains) default and the supervisor still holds the output at 0.
+    RuntimeConfig& cfg = *m_request.config;
     if (m_builder.build(m_committed, cfg) == ParamStatus::Ok) {
-        m_cfg = cfg;
+        *m_cfgp = cfg;
     }
-    m_controller.configure(m_cfg.filter);
-    m_kf.setGains(m_cfg.kalman);
-    m_periodUs.store(m_cfg.periodUs, std::memory_order_relaxed);
-    m_prevIntervalUs = m_cfg.periodUs;
+    m_kf.setGains(m_cfgp->kalman);
+    m_periodUs.store(m_cfgp->periodUs, std::memory_order_relaxed);
+    m_prevIntervalUs = m_cfgp->periodUs;
     m_transitionFromUs = 0;
     m_supervisor.report(m_fwConfig.bootFaults);
     m_lastMicros = m_hal.micros();
@@ -125,15 +126,18 @@ void FirmwareApp::tick() {
         if (m_havePrevSample && intervalUs > 0U) {
             if (intervalUs != m_invDtForUs) { // one division per period change, not per tick
                 m_invDtForUs = intervalUs;
-                m_invDt = 1.0e6f / static_cast<float>(intervalUs);
+                const float invDt = 1.0e6f / static_cast<float>(intervalUs);
+                m_pendulumRatePerCount = m_pendulumRadPerCount * invDt;
+                m_wheelRatePerCount = m_wheelRadPerCount * invDt;
             }
-            const float invDt = m_invDt;
-            const auto dp = static_cast<std::int32_t>(static_cast<std::uint32_t>(enc.pendulum) -
-                                                      static_cast<std::uint32_t>(m_prevPendulum));
             const auto dw = static_cast<std::int32_t>(static_cast<std::uint32_t>(enc.wheel) -
                                                       static_cast<std::uint32_t>(m_prevWheel));
-            s.alphaDot = static_cast<float>(dp) * m_pendulumRadPerCount * invDt;
-            s.thetaDot = static_cast<float>(dw) * m_wheelRadPerCount * invDt;
+            s.thetaDot = static_cast<float>(dw) * m_wheelRatePerCount;
+            if (m_cfgp->estimator != control::Estimator::Kalman) { // else the filter's estimate
+                const auto dp = static_cast<std::int32_t>(static_cast<std::uint32_t>(enc.pendulum) -
+                                                          static_cast<std::uint32_t>(m_prevPendulum));
+                s.alphaDot = static_cast<float>(dp) * m_pendulumRatePerCount;
+            }
         }
         m_prevPendulum = enc.pendulum;
         m_prevWheel = enc.wheel;
@@ -148,7 +152,7 @@ void FirmwareApp::tick() {
     // difference), never a model-based estimate that could lag or hide a fault.
     float supAlpha = s.alpha;
     float supThetaDot = s.thetaDot;
-    if (m_cfg.estimator == control::Estimator::Kalman) {
+    if (m_cfgp->estimator == control::Estimator::Kalman) {
         const control::Vec3<float> xk = m_kf.update(s.alpha, s.theta); // NaN in: NaN out
         s.alpha = xk(0);
         s.alphaDot = xk(1);
@@ -158,13 +162,13 @@ void FirmwareApp::tick() {
         }
     }
     const auto supervised = [&] {
-        return stateConditions(supAlpha, s.alphaDot, supThetaDot, m_cfg.limits);
+        return stateConditions(supAlpha, s.alphaDot, supThetaDot, m_cfgp->limits);
     };
     std::uint32_t conditions = supervised();
 
     // 2. Link health from the time of the last valid host frame.
     const std::uint32_t frames = m_rxFrames.load(std::memory_order_acquire);
-    m_link.update(startUs, frames != 0U, m_lastRxUs.load(std::memory_order_acquire), m_cfg.limits);
+    m_link.update(startUs, frames != 0U, m_lastRxUs.load(std::memory_order_acquire), m_cfgp->limits);
 
     // 3. A request from poll() takes effect at this tick, before the control step uses it.
     if (m_mail.load(std::memory_order_acquire) == kMailPosted) {
@@ -180,18 +184,18 @@ void FirmwareApp::tick() {
             m_referenceActive = false; // a finite program is over: the flag clears
         }
     }
-    const bool cbfMode = m_cfg.mode != ControlMode::LqrOnly;
+    const bool cbfMode = m_cfgp->mode != ControlMode::LqrOnly;
     const bool cbfOn = cbfMode && (!m_supervisor.armed() ||
-                                   m_timeUs - m_armedAtUs >= m_cfg.cbfStartDelayUs);
-    if (cbfOn != m_controller.config().cbfEnabled) {
-        m_controller.setCbfEnabled(cbfOn);
+                                   m_timeUs - m_armedAtUs >= m_cfgp->cbfStartDelayUs);
+    if (cbfOn != m_cfgp->controller.config().cbfEnabled) {
+        m_cfgp->controller.setCbfEnabled(cbfOn);
     }
 
     // 5. Control law: nominal LQR + CBF-QP safety filter (core/control), float.
     control::Vec3<float> x;
     x << s.alpha, s.alphaDot, s.thetaDot;
     if (cbfMode) {
-        s.result = m_controller.step(x, s.alphaRef);
+        s.result = m_cfgp->controller.step(x, s.alphaRef);
     } else {
         // LQR only: the nominal law and the saturation of core/control, without evaluating the
         // (unused) barrier row, which costs as much as the LQR itself in soft float.
@@ -199,8 +203,8 @@ void FirmwareApp::tick() {
                             protocol::isFiniteFloat(s.thetaDot) && protocol::isFiniteFloat(s.alphaRef);
         s.result = control::FilterResult<float>{};
         if (finite) {
-            s.result.uNom = m_controller.nominal(x, s.alphaRef); // eq. (31)
-            s.result.u = control::saturate(s.result.uNom, m_cfg.filter.uMax);
+            s.result.uNom = m_cfgp->controller.nominal(x, s.alphaRef); // eq. (31)
+            s.result.u = control::saturate(s.result.uNom, m_cfgp->filter.uMax);
             s.result.saturated = s.result.u != s.result.uNom;
         } else {
             s.result.status = control::QpStatus::NonFinite;
@@ -212,7 +216,7 @@ void FirmwareApp::tick() {
         // finite state but the filter met non-finite data: treat as a bad command
         command = __builtin_nanf("");
     }
-    command = compensateDeadZone(command, m_cfg.deadZoneComp, m_cfg.filter.uMax);
+    command = compensateDeadZone(command, m_cfgp->deadZoneComp, m_cfgp->filter.uMax);
 
     // 6. Supervisor, then the motor: exactly 0 unless armed and healthy.
     s.output = m_supervisor.gate(conditions, command, m_link.alive());
@@ -236,7 +240,7 @@ void FirmwareApp::tick() {
 
     // 8. Telemetry every telemetry_decimation ticks; never blocks.
     if (m_telemetryCountdown <= 1U) {
-        m_telemetryCountdown = m_cfg.telemetryDecimation;
+        m_telemetryCountdown = m_cfgp->telemetryDecimation;
         postTelemetry(s, saturateU16(loopUs));
     } else {
         --m_telemetryCountdown;
@@ -261,20 +265,18 @@ void FirmwareApp::applyRequest(Request& r, std::uint32_t conditions) {
     r.result = CommandResult::Ok;
     switch (r.kind) {
     case RequestKind::Config: {
-        const bool decimationChanged = r.config.telemetryDecimation != m_cfg.telemetryDecimation;
-        const bool periodChanged = r.config.periodUs != m_cfg.periodUs;
-        const bool resetKalman = periodChanged || r.config.kalmanSource != m_cfg.kalmanSource ||
-                                 r.config.estimator != m_cfg.estimator ||
-                                 r.config.kalman.L != m_cfg.kalman.L ||
-                                 r.config.kalman.uMax != m_cfg.kalman.uMax;
-        m_cfg = r.config;
-        if (resetKalman) {
-            m_kf.setGains(m_cfg.kalman); // new period or gain set: the old state means nothing
+        // poll() built the new configuration in the other slot: swap the slots (no copy).
+        const bool cbf = m_cfgp->controller.config().cbfEnabled;
+        RuntimeConfig* const previous = m_cfgp;
+        m_cfgp = r.config;
+        r.config = previous; // poll() builds the next request there
+        if (r.resetKalman) {
+            m_kf.setGains(m_cfgp->kalman); // new period or gain set: the old state means nothing
         }
-        const bool cbf = m_controller.config().cbfEnabled;
-        m_controller.configure(m_cfg.filter);
-        m_controller.setCbfEnabled(cbf); // re-evaluated by the step below
-        m_periodUs.store(m_cfg.periodUs, std::memory_order_relaxed);
+        m_cfgp->controller.setCbfEnabled(cbf); // re-evaluated by the step below
+        const bool decimationChanged = r.decimationChanged;
+        const bool periodChanged = r.periodChanged;
+        m_periodUs.store(m_cfgp->periodUs, std::memory_order_relaxed);
         if (decimationChanged) {
             m_telemetryCountdown = 0;
         }
@@ -318,7 +320,7 @@ void FirmwareApp::applyRequest(Request& r, std::uint32_t conditions) {
     r.epoch = m_paramEpoch.load(std::memory_order_relaxed);
     r.faults = m_supervisor.faults();
     r.state = m_supervisor.state();
-    r.mode = m_cfg.mode;
+    r.mode = m_cfgp->mode;
 }
 
 void FirmwareApp::postTelemetry(const StepSnapshot& s, std::uint16_t loopUs) {
@@ -337,17 +339,17 @@ void FirmwareApp::postTelemetry(const StepSnapshot& s, std::uint16_t loopUs) {
     t.alphaRef = s.alphaRef;
     t.u = s.output;
     t.uNom = s.result.uNom;
-    t.barrier = m_cfg.mode == ControlMode::LqrOnly ? 0.0f : s.result.barrier;
+    t.barrier = m_cfgp->mode == ControlMode::LqrOnly ? 0.0f : s.result.barrier;
     t.faultFlags = m_supervisor.faults();
     t.loopTimeUs = loopUs;
     t.loopTimeMaxUs = saturateU16(m_loopMaxUs);
     t.paramEpoch = m_paramEpoch.load(std::memory_order_relaxed);
-    t.mode = m_cfg.mode;
+    t.mode = m_cfgp->mode;
     std::uint8_t flags = 0;
     if (s.result.active) {
         flags |= protocol::telemetry_flag::kConstraintActive;
     }
-    if (m_controller.config().cbfEnabled && m_cfg.mode != ControlMode::LqrOnly) {
+    if (m_cfgp->controller.config().cbfEnabled && m_cfgp->mode != ControlMode::LqrOnly) {
         flags |= protocol::telemetry_flag::kCbfEnabled;
     }
     if (m_referenceActive) {
@@ -572,7 +574,7 @@ void FirmwareApp::handleFrame(const protocol::FrameView& f) {
         st.rxSeqLost = m_rxSeq.lost();
         st.loopOverruns = m_loopOverruns;
         st.tick = nowTick;
-        st.telemetryDecimation = static_cast<std::uint16_t>(m_cfg.telemetryDecimation);
+        st.telemetryDecimation = static_cast<std::uint16_t>(m_cfgp->telemetryDecimation);
         st.token = m.token;
         sendFromPoll(st);
         return;
@@ -749,7 +751,7 @@ void FirmwareApp::handleRestoreDefaults(const protocol::RestoreDefaultsMsg& m) {
         return;
     }
     m_proposed = protocol::ParamSet{};
-    if (m_builder.build(m_proposed, m_request.config) != ParamStatus::Ok) {
+    if (m_builder.build(m_proposed, *m_request.config) != ParamStatus::Ok) {
         sendCommandAck(MsgId::RestoreDefaults, m.token, CommandResult::InvalidArgument, m_tick);
         return;
     }
@@ -792,7 +794,20 @@ void FirmwareApp::handlePlantReset(const protocol::PlantResetMsg& m) {
     postRequest();
 }
 
-void FirmwareApp::postRequest() { m_mail.store(kMailPosted, std::memory_order_release); }
+void FirmwareApp::postRequest() {
+    if (m_request.kind == RequestKind::Config) {
+        // Compared here, in thread context: the configuration in force cannot change while
+        // poll() runs without a request in flight.
+        const RuntimeConfig& n = *m_request.config;
+        const RuntimeConfig& o = *m_cfgp;
+        m_request.periodChanged = n.periodUs != o.periodUs;
+        m_request.decimationChanged = n.telemetryDecimation != o.telemetryDecimation;
+        m_request.resetKalman = m_request.periodChanged || n.kalmanSource != o.kalmanSource ||
+                                n.estimator != o.estimator || n.kalman.L != o.kalman.L ||
+                                n.kalman.uMax != o.kalman.uMax;
+    }
+    m_mail.store(kMailPosted, std::memory_order_release);
+}
 
 void FirmwareApp::handleParamSet(const protocol::ParamSetMsg& m) {
     const ParamStatus v = protocol::validateParamWrite(m.id, m.value, m_supervisor.state());
@@ -802,7 +817,7 @@ void FirmwareApp::handleParamSet(const protocol::ParamSetMsg& m) {
     }
     m_proposed = m_committed;
     static_cast<void>(m_proposed.set(m.id, m.value));
-    const ParamStatus b = m_builder.build(m_proposed, m_request.config);
+    const ParamStatus b = m_builder.build(m_proposed, *m_request.config);
     if (b != ParamStatus::Ok) {
         sendParamValue(m.id, m.token, b, m_tick);
         return;
@@ -842,7 +857,7 @@ void FirmwareApp::handleParamBatch(const protocol::ParamBatchMsg& m) {
         }
     }
     if (status == ParamStatus::Ok) {
-        status = m_builder.build(m_proposed, m_request.config);
+        status = m_builder.build(m_proposed, *m_request.config);
     }
     if (status != ParamStatus::Ok) {
         ack.status = status;
@@ -864,7 +879,7 @@ void FirmwareApp::handleModeSet(const protocol::ModeSetMsg& m) {
     const ParamStatus v = protocol::validateParamWrite(id, value, m_supervisor.state());
     m_proposed = m_committed;
     static_cast<void>(m_proposed.set(id, value));
-    if (v != ParamStatus::Ok || m_builder.build(m_proposed, m_request.config) != ParamStatus::Ok) {
+    if (v != ParamStatus::Ok || m_builder.build(m_proposed, *m_request.config) != ParamStatus::Ok) {
         sendCommandAck(MsgId::ModeSet, m.token, CommandResult::InvalidArgument, m_tick);
         return;
     }
@@ -930,7 +945,7 @@ void FirmwareApp::sendCommandAck(MsgId command, std::uint16_t token, CommandResu
     ack.faultFlags = m_supervisor.faults();
     ack.tick = tick;
     ack.state = m_supervisor.state();
-    ack.mode = m_cfg.mode;
+    ack.mode = m_cfgp->mode;
     sendFromPoll(ack);
 }
 

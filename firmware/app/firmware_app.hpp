@@ -96,7 +96,7 @@ public:
     [[nodiscard]] const protocol::DecoderStats& rxStats() const { return m_decoder.stats(); }
     /// Parameter values in force (poll's committed copy; thread context).
     [[nodiscard]] const protocol::ParamSet& params() const { return m_committed; }
-    [[nodiscard]] const RuntimeConfig& runtimeConfig() const { return m_cfg; }
+    [[nodiscard]] const RuntimeConfig& runtimeConfig() const { return *m_cfgp; }
     /// Where the boot parameter values came from (PARAM_HASH.boot_params).
     [[nodiscard]] protocol::BootParams bootParams() const { return m_bootParams; }
 
@@ -114,7 +114,12 @@ private:
         std::uint16_t token = 0;
         std::uint16_t paramId = 0;
         std::uint32_t mask = 0;
-        RuntimeConfig config{};
+        /// Configuration built by poll(): the slot of m_cfgSlots that is not in force. The tick
+        /// applies it by swapping the two slots (no copy in interrupt context).
+        RuntimeConfig* config = nullptr;
+        bool periodChanged = false;     ///< config vs the one in force (set by postRequest())
+        bool resetKalman = false;       ///< new period, gain set or estimator
+        bool decimationChanged = false;
         ReferenceT reference{};
         // results
         protocol::CommandResult result = protocol::CommandResult::Ok;
@@ -161,9 +166,10 @@ private:
     float m_wheelRadPerCount;
 
     // ---- tick-owned state ----
-    RuntimeConfig m_cfg{};
-    control::SafetyController<float> m_controller{};
-    /// Kalman filter (estimator = kalman); gains of m_cfg.kalman; reset on ARM, on a period or
+    /// The configuration in force (*m_cfgp) and the one poll() builds (*m_request.config).
+    RuntimeConfig m_cfgSlots[2]{};
+    RuntimeConfig* m_cfgp = &m_cfgSlots[0];
+    /// Kalman filter (estimator = kalman); gains of m_cfgp->kalman; reset on ARM, on a period or
     /// gain-set change, on a plant reset and when the estimator is switched to it.
     control::KalmanEstimator<float> m_kf{};
     Supervisor m_supervisor{};
@@ -178,8 +184,9 @@ private:
     std::int32_t m_prevPendulum = 0;
     std::int32_t m_prevWheel = 0;
     bool m_havePrevSample = false;
-    std::uint32_t m_invDtForUs = 0; ///< interval m_invDt was computed for [us]
-    float m_invDt = 0.0f;           ///< 1 / interval [1/s]
+    std::uint32_t m_invDtForUs = 0; ///< interval the rate factors are for [us]
+    float m_pendulumRatePerCount = 0.0f; ///< rad/count / interval [rad/s per count]
+    float m_wheelRatePerCount = 0.0f;    ///< the same for the wheel
     std::uint64_t m_armedAtUs = 0;
     ReferenceT m_reference{};
     bool m_referenceActive = false;

@@ -159,6 +159,7 @@ ParamStatus ConfigBuilder::build(const protocol::ParamSet& p, RuntimeConfig& out
     c.limits.fallenAlpha = p.get(ParamId::FallenAlpha);
     c.limits.wheelOverspeed = p.get(ParamId::WheelOverspeed);
     c.limits.linkTimeoutUs = periodToUs(p.get(ParamId::LinkTimeout));
+    c.controller.configure(f);
     out = c;
     return ParamStatus::Ok;
 }

@@ -28,6 +28,10 @@ struct RuntimeConfig {
     /// built-in default, 2 the host's kf_period set. A change of it or of periodUs resets the
     /// filter.
     std::uint8_t kalmanSource = 0;
+    /// The control law configured with `filter`: its parameter-only terms (quadratic form of
+    /// the barrier row, robust margins) are computed here, in thread context, so the tick that
+    /// applies this configuration only copies it.
+    control::SafetyController<float> controller{};
 };
 
 /// Turns a validated ParamSet into a RuntimeConfig. Holds the linear model of eq. (9) (from

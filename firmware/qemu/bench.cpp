@@ -86,6 +86,9 @@ struct Stats {
     std::uint32_t pollMaxI = 0; ///< poll() that encoded a TELEMETRY frame (thread context)
     std::uint64_t pollSumI = 0;
     int pollN = 0;
+    int maxTickIterations = 0; ///< QP sweeps in the tick that took maxI
+    bool maxTickFallback = false;
+    bool maxTickActive = false;
     [[nodiscard]] int count() const { return kTicks - excluded; }
 };
 
@@ -134,13 +137,56 @@ Stats measure(std::uint32_t overheadCounts, bool excludeTelemetryTicks) {
         const std::uint32_t counts = c > overheadCounts ? c - overheadCounts : 0U;
         const std::uint32_t insns = counts * kInsnsPerCount;
         s.minI = insns < s.minI ? insns : s.minI;
-        s.maxI = insns > s.maxI ? insns : s.maxI;
-        s.sumI += insns;
         const auto& r = g_app->lastStep().result;
+        if (insns > s.maxI) {
+            s.maxI = insns;
+            s.maxTickIterations = r.iterations;
+            s.maxTickFallback = r.fallback;
+            s.maxTickActive = r.active;
+        }
+        s.sumI += insns;
         s.active += r.active ? 1 : 0;
         s.maxIter = r.iterations > s.maxIter ? r.iterations : s.maxIter;
     }
     return s;
+}
+
+/// Max instructions of a tick that applies a posted request (the atomic group apply: the
+/// RuntimeConfig built by poll() is copied in, the Kalman filter re-gained when the period
+/// changes): `n` PARAM_SET requests of `id`, alternating between the two values, each applied
+/// at a tick on the barrier-crossing trajectory.
+std::uint32_t applyTickMax(std::uint32_t overheadCounts, proto::ParamId id, float v0, float v1,
+                           int n) {
+    std::uint32_t maxI = 0;
+    constexpr double kRadPerCount = 6.283185307179586 / 2048.0;
+    for (int k = 0; k < n; ++k) {
+        const double alpha = 0.095 * std::sin(6.283185307179586 * k / 7.0);
+        g_hal.encoders.pendulum = static_cast<std::int32_t>(std::lround(alpha / kRadPerCount));
+        proto::ParamSetMsg m;
+        m.id = static_cast<std::uint16_t>(id);
+        m.value = (k % 2 == 0) ? v1 : v0;
+        static_cast<void>(g_hal.injectMessage(m));
+        g_now += g_app->tickPeriodUs();
+        g_hal.nowUs = g_now;
+        g_hb = g_now;
+        proto::HeartbeatMsg hb;
+        hb.timeUs = g_now;
+        static_cast<void>(g_hal.injectMessage(hb));
+        g_app->poll(); // builds the configuration and posts it
+        g_hal.discardTx();
+        const std::uint32_t before = sysTickNow();
+        g_app->tick(); // applies it
+        const std::uint32_t after = sysTickNow();
+        g_app->poll();
+        g_hal.discardTx();
+        const std::uint32_t c = elapsedCounts(before, after);
+        const std::uint32_t insns = (c > overheadCounts ? c - overheadCounts : 0U) * kInsnsPerCount;
+        maxI = insns > maxI ? insns : maxI;
+        for (int j = 0; j < 3; ++j) {
+            hostTick();
+        }
+    }
+    return maxI;
 }
 
 void report(const char* mode, const char* what, const Stats& s) {
@@ -160,6 +206,10 @@ void report(const char* mode, const char* what, const Stats& s) {
     sayInt(s.count());
     say(" ticks, max QP iterations ");
     sayInt(s.maxIter);
+    say("; the max tick: ");
+    sayInt(s.maxTickIterations);
+    say(s.maxTickFallback ? " sweeps, fallback" : " sweeps");
+    say(s.maxTickActive ? ", barrier active" : "");
     say(")\n");
     if (s.pollN > 0) {
         say("bench: mode=");
@@ -327,7 +377,15 @@ extern "C" int firmwareMain() {
         setParam(proto::ParamId::TelemetryDecimation, 1.0f);
         const Stats withTelemetry = measure(overhead, false);
         report(names[mode], "step+telemetry", withTelemetry);
-        if (withTelemetry.maxI > kBudgetInsns || step.maxI > kBudgetInsns) {
+        const std::uint32_t applyMax =
+            applyTickMax(overhead, proto::ParamId::Gamma, 55.0f, 50.0f, 40);
+        say("bench: mode=");
+        say(names[mode]);
+        say(" tick applying a parameter change (gamma) max=");
+        sayInt(applyMax);
+        say(" insns\n");
+        if (withTelemetry.maxI > kBudgetInsns || step.maxI > kBudgetInsns ||
+            applyMax > kBudgetInsns) {
             say("bench: OVER BUDGET in mode ");
             say(names[mode]);
             say("\n");
@@ -335,6 +393,18 @@ extern "C" int firmwareMain() {
         }
         if (!app.runtimeConfig().filter.robust && mode != 0) {
             say("bench: robust barrier not active\n");
+            overBudget = true;
+        }
+    }
+    {
+        // The armed mode switch between the 1 ms and the 20 ms period (the Kalman filter takes
+        // the other period's gains and restarts in that tick).
+        const std::uint32_t switchMax = applyTickMax(overhead, proto::ParamId::Mode, 1.0f, 2.0f, 20);
+        say("bench: tick applying an armed mode switch lqr+ccbf <-> lqr+dcbf max=");
+        sayInt(switchMax);
+        say(" insns\n");
+        if (switchMax > kBudgetInsns) {
+            say("bench: OVER BUDGET in the mode-switch tick\n");
             overBudget = true;
         }
     }
