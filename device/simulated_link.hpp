@@ -12,7 +12,7 @@
 /// paused reaches the board at the next step (nothing moves while paused, not even STOP).
 ///
 /// Default: the paper's scenario (alpha0 = 0.069 rad, continuous CBF, periodic +-0.14 rad
-/// pulses every 2 s, paper gains), ideal rig. With autoArm the first 0.55 s of simulated time
+/// pulses every 2 s, paper gains), realistic rig. With autoArm the first 0.55 s of simulated time
 /// run at once (the board accepts ARM after FirmwareApp::kLinkHealthyUs of a healthy link;
 /// the pendulum is held at alpha0 until then), then the link arms it.
 
@@ -29,9 +29,11 @@ class SimBoard;
 
 /// Rig and scenario of a SimulatedLink.
 struct SimulatedLinkOptions {
-    /// Ideal rig (the demo default): fine encoders and no dead zone, like rwp-fw-sil --ideal.
-    /// false: the real rig's 2048 / 237.6 counts per rev and the 0.13 duty dead zone.
-    bool ideal = true;
+    /// false (the demo default, like rwp-fw-sil): the real rig's 2048 / 237.6 counts per rev and
+    /// the 0.13 duty dead zone, so the demo shows what the bench does (the firmware's default
+    /// Kalman filter balances it without chatter). true: fine encoders and no dead zone, like
+    /// rwp-fw-sil --ideal.
+    bool ideal = false;
     std::uint64_t seed = 1;            ///< rig seed (as rwp-fw-sil --seed)
     double alpha0 = 0.069;             ///< initial pendulum angle [rad] (as --alpha0)
     bool hold = true;                  ///< held at alpha0 until the first drive (else --no-hold)

@@ -147,6 +147,13 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
     m_cbf->setObjectName(QStringLiteral("cbfGroup"));
     layout->addWidget(m_cbf);
 
+    // Velocity estimator and measurement-robust barrier (issue 11).
+    m_estimator = new ParamGroupBox(tr("Velocity estimator"),
+                                    {ParamId::Estimator, ParamId::RobustCbf, ParamId::RobustK},
+                                    this);
+    m_estimator->setObjectName(QStringLiteral("estimatorGroup"));
+    layout->addWidget(m_estimator);
+
     // Gains.
     m_gains = new ParamGroupBox(QStringLiteral("Gains"),
                                 {ParamId::K1, ParamId::K2, ParamId::K3, ParamId::KRef, ParamId::Kd1,
@@ -189,7 +196,7 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
     });
     layout->addStretch(1);
 
-    for (ParamGroupBox* g : {m_cbf, m_gains, m_timing, m_advanced}) {
+    for (ParamGroupBox* g : {m_cbf, m_estimator, m_gains, m_timing, m_advanced}) {
         connect(g, &ParamGroupBox::helpRequested, this, &ControlPanel::helpRequested);
         connect(g, &ParamGroupBox::applyFinished, this, [this, g](bool ok, const QString& text) {
             emit message(QStringLiteral("%1: %2").arg(g->title(), text), !ok);
@@ -325,7 +332,7 @@ void ControlPanel::setLink(device::Link* link) {
     m_boardIdle = false;
     updateStoreButtons();
     m_modeKnown = false;
-    for (ParamGroupBox* g : {m_cbf, m_gains, m_timing, m_advanced}) {
+    for (ParamGroupBox* g : {m_cbf, m_estimator, m_gains, m_timing, m_advanced}) {
         g->setLink(link);
     }
     m_reference->setLink(link);
@@ -344,14 +351,14 @@ void ControlPanel::setLink(device::Link* link) {
 
 void ControlPanel::setAngleUnit(AngleUnit u) {
     m_unit = u;
-    for (ParamGroupBox* g : {m_cbf, m_gains, m_timing, m_advanced}) {
+    for (ParamGroupBox* g : {m_cbf, m_estimator, m_gains, m_timing, m_advanced}) {
         g->setAngleUnit(u);
     }
     m_reference->setAngleUnit(u);
 }
 
 ParamField* ControlPanel::field(protocol::ParamId id) const {
-    for (ParamGroupBox* g : {m_cbf, m_gains, m_timing, m_advanced}) {
+    for (ParamGroupBox* g : {m_cbf, m_estimator, m_gains, m_timing, m_advanced}) {
         if (ParamField* f = g->field(id)) {
             return f;
         }
@@ -561,7 +568,7 @@ void ControlPanel::applyAll() {
         emit message(QStringLiteral("not connected"), true);
         return;
     }
-    for (ParamGroupBox* g : {m_cbf, m_gains, m_timing, m_advanced}) {
+    for (ParamGroupBox* g : {m_cbf, m_estimator, m_gains, m_timing, m_advanced}) {
         if (g->canApply()) {
             (void)g->apply();
         }

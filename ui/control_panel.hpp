@@ -41,6 +41,7 @@ public:
     [[nodiscard]] ParamGroupBox* cbfGroup() const { return m_cbf; }
     [[nodiscard]] ParamGroupBox* gainsGroup() const { return m_gains; }
     [[nodiscard]] ParamGroupBox* timingGroup() const { return m_timing; }
+    [[nodiscard]] ParamGroupBox* estimatorGroup() const { return m_estimator; }
     [[nodiscard]] ParamGroupBox* advancedGroup() const { return m_advanced; }
     [[nodiscard]] ReferenceEditor* referenceEditor() const { return m_reference; }
     [[nodiscard]] QRadioButton* modeButton(protocol::ControlMode m) const;
@@ -110,6 +111,7 @@ private:
     std::uint32_t m_modeRequest = 0;
     bool m_modeProposed = false;
     ParamGroupBox* m_cbf = nullptr;
+    ParamGroupBox* m_estimator = nullptr; ///< estimator, robust_cbf, robust_k
     ParamGroupBox* m_gains = nullptr;
     ParamGroupBox* m_timing = nullptr;
     ParamGroupBox* m_advanced = nullptr;

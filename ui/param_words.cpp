@@ -61,6 +61,25 @@ ParamWords paramWords(protocol::ParamId id) {
         return {t("QP iteration limit"), t("Most iterations the safety filter's QP solver may take per step."), {}, QStringLiteral("qp")};
     case ParamId::QpTolerance:
         return {t("QP tolerance"), t("How exactly the QP solver must meet its conditions before it stops."), {}, QStringLiteral("qp")};
+    case ParamId::Estimator:
+        return {t("Velocity estimator"),
+                t("How the controller gets the two speeds from the encoder angles: 1 = Kalman filter "
+                  "(a model-based estimate, smooth on the real encoders), 0 = backward Euler (the "
+                  "paper's difference of two readings; on the real encoders at the 1 ms period one count "
+                  "is 3 rad/s of pendulum speed and 26 rad/s of wheel speed, so u jumps between -1 and +1 at every "
+                  "step and the pendulum ends in a limit cycle)."),
+                {}, {}};
+    case ParamId::RobustCbf:
+        return {t("Robust safety filter"),
+                t("1 = tighten the barrier condition by a bound on the Kalman filter's estimation "
+                  "error, so the true angle stays inside the limit, not only the estimate; 0 = the "
+                  "paper's condition. Acts with the Kalman filter only."),
+                t("eqs. 32, 37"), QStringLiteral("barrier")};
+    case ParamId::RobustK:
+        return {t("Robust margin (sigmas)"),
+                t("How many standard deviations of the estimation error the robust safety filter "
+                  "covers: larger is safer and keeps the pendulum further from the limit."),
+                t("eqs. 32, 37"), QStringLiteral("barrier")};
     default:
         break;
     }

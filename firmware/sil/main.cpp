@@ -4,9 +4,12 @@
 ///
 /// Options: --ideal, --seed N, --alpha0 RAD, --no-hold, --speed F, --protocol-version V,
 ///          --exit-after S (virtual seconds), --storage FILE (parameter store; none without),
-///          --quiet
+///          --save-param NAME=VALUE (repeatable, with --storage: before booting, the store gets
+///          the record SAVE_PARAMS would write for the defaults with these values, so the
+///          board boots on them, like a board saved from the GUI), --quiet
 
 #include "firmware/app/firmware_app.hpp"
+#include "firmware/app/param_store.hpp"
 #include "firmware/rig/virtual_rig.hpp"
 #include "firmware/sil/pty_hal.hpp"
 
@@ -16,8 +19,10 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <string>
 
 namespace {
 
@@ -27,7 +32,7 @@ void onSignal(int /*sig*/) { g_stop = 1; }
 void usage() {
     std::fprintf(stderr, "usage: rwp-fw-sil [--ideal] [--seed N] [--alpha0 RAD] [--no-hold] "
                          "[--speed F] [--protocol-version V] [--exit-after S] [--storage FILE] "
-                         "[--quiet]\n");
+                         "[--save-param NAME=VALUE]... [--quiet]\n");
 }
 
 } // namespace
@@ -37,7 +42,28 @@ int main(int argc, char** argv) {
     RigOptions options;
     bool quiet = false;
     const char* storage = nullptr;
+    rwp::protocol::ParamSet saved;
+    bool save = false;
     for (int i = 1; i < argc; ++i) {
+        if (std::strcmp(argv[i], "--save-param") == 0 && i + 1 < argc) {
+            const std::string kv = argv[++i];
+            const std::size_t eq = kv.find('=');
+            const rwp::protocol::ParamInfo* info =
+                eq == std::string::npos ? nullptr
+                                        : rwp::protocol::findParamByName(kv.substr(0, eq).c_str());
+            char* end = nullptr;
+            const float v = info == nullptr ? 0.0f : std::strtof(kv.c_str() + eq + 1, &end);
+            if (info == nullptr || end == kv.c_str() + eq + 1 || *end != '\0' ||
+                rwp::protocol::validateParamWrite(static_cast<std::uint16_t>(info->id), v,
+                                                  rwp::protocol::SupervisorState::Disarmed) !=
+                    rwp::protocol::ParamStatus::Ok ||
+                saved.set(info->id, v) != rwp::protocol::ParamStatus::Ok) {
+                std::fprintf(stderr, "rwp-fw-sil: bad --save-param %s\n", kv.c_str());
+                return 2;
+            }
+            save = true;
+            continue;
+        }
         if (std::strcmp(argv[i], "--quiet") == 0) {
             quiet = true;
             continue;
@@ -76,6 +102,14 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "rwp-fw-sil: cannot open the storage file %s: %s\n", storage,
                      std::strerror(errno));
         return 2;
+    }
+    if (save) {
+        std::uint8_t record[kParamRecordSize];
+        encodeParamRecord(saved, record);
+        if (storage == nullptr || !hal.storageWrite(0, record, sizeof record)) {
+            std::fprintf(stderr, "rwp-fw-sil: --save-param needs a writable --storage FILE\n");
+            return 2;
+        }
     }
     FirmwareConfig fw;
     fw.name = "rwp-fw-sil";

@@ -220,3 +220,49 @@ TEST(Hildreth, FloatAgreesWithDouble) {
         }
     }
 }
+
+TEST(Hildreth, ScalarSolverGivesWhatTheIteratedSweepsGive) {
+    // The scalar solver evaluates its Gauss-Seidel sweeps in closed form; the generic solver
+    // (solveHildrethN with one input) iterates them. Same problems, including the robust
+    // continuous row's shape (a +- c, plus the +-1 input bounds), a sweep limit of 1, float and
+    // double: the same status, sweeps, active rows and solution.
+    rwptest::Random rnd(11);
+    int active = 0;
+    int limited = 0;
+    for (int trial = 0; trial < 4000; ++trial) {
+        const double a0 = rnd.uniform(-2.0, 2.0);
+        const double c = rnd.uniform(0.0, 0.5);
+        const double b0 = rnd.uniform(-0.5, 1.0);
+        Eigen::Matrix<double, 4, 1> a(a0 + c, a0 - c, 1.0, -1.0);
+        Eigen::Matrix<double, 4, 1> b(b0, b0, 1.0, 1.0);
+        const double uNom = rnd.uniform(-2.0, 2.0);
+        const int maxIter = (trial % 5 == 0) ? 1 : 50;
+        const double tol = (trial % 7 == 0) ? 0.5 : 1e-9;
+        const auto s = solveHildreth<double, 4>(uNom, a, b, maxIter, tol);
+        const auto n = solveHildrethN<double, 1, 4>(Eigen::Matrix<double, 1, 1>(uNom), a, b,
+                                                    maxIter, tol);
+        ASSERT_EQ(s.status, n.status) << "trial " << trial;
+        if (s.status == QpStatus::Infeasible) {
+            continue;
+        }
+        EXPECT_EQ(s.iterations, n.iterations) << "trial " << trial;
+        EXPECT_EQ(s.activeMask, n.activeMask) << "trial " << trial;
+        EXPECT_NEAR(s.u, n.u(0), 1e-12) << "trial " << trial;
+        active += s.active() ? 1 : 0;
+        limited += s.status == QpStatus::IterationLimit ? 1 : 0;
+
+        const auto sf = solveHildreth<float, 4>(static_cast<float>(uNom), a.cast<float>(),
+                                                b.cast<float>(), maxIter, static_cast<float>(tol));
+        const auto nf = solveHildrethN<float, 1, 4>(
+            Eigen::Matrix<float, 1, 1>(static_cast<float>(uNom)), a.cast<float>(), b.cast<float>(),
+            maxIter, static_cast<float>(tol));
+        ASSERT_EQ(sf.status, nf.status) << "trial " << trial;
+        if (sf.status != QpStatus::Infeasible) {
+            EXPECT_EQ(sf.iterations, nf.iterations) << "trial " << trial;
+            EXPECT_NEAR(static_cast<double>(sf.u), static_cast<double>(nf.u(0)), 1e-6)
+                << "trial " << trial;
+        }
+    }
+    EXPECT_GT(active, 500); // the bounds were hit, and some sweep limits too
+    EXPECT_GT(limited, 50);
+}
