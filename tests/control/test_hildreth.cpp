@@ -251,11 +251,14 @@ TEST(Hildreth, ScalarSolverGivesWhatTheIteratedSweepsGive) {
         active += s.active() ? 1 : 0;
         limited += s.status == QpStatus::IterationLimit ? 1 : 0;
 
+        // float: a tolerance float resolves (qp_tolerance defaults to 1e-5); below ~1e-7 the
+        // iterated float sweeps can oscillate in the last bit, the closed form does not
+        const float tolF = std::max(static_cast<float>(tol), 1e-6f);
         const auto sf = solveHildreth<float, 4>(static_cast<float>(uNom), a.cast<float>(),
-                                                b.cast<float>(), maxIter, static_cast<float>(tol));
+                                                b.cast<float>(), maxIter, tolF);
         const auto nf = solveHildrethN<float, 1, 4>(
             Eigen::Matrix<float, 1, 1>(static_cast<float>(uNom)), a.cast<float>(), b.cast<float>(),
-            maxIter, static_cast<float>(tol));
+            maxIter, tolF);
         ASSERT_EQ(sf.status, nf.status) << "trial " << trial;
         if (sf.status != QpStatus::Infeasible) {
             EXPECT_EQ(sf.iterations, nf.iterations) << "trial " << trial;
