@@ -184,14 +184,24 @@ TYPED_TEST_P(LinkConformance, EveryParameterIsReadBack) {
     }
     for (const proto::ParamInfo& p : proto::kParamTable) {
         const float v = otherValue(p);
-        const ParamWriteResult r = this->probe().waitWrite(this->link().writeParams({{pid(p.id), v}}), 10000);
+        // The default Kalman estimator has gains for 1 ms and 20 ms only (docs/firmware.md): any
+        // other control period goes with backward Euler (or a host gain set) in the same batch.
+        const bool period = p.id == proto::ParamId::ControlPeriod;
+        ParamGroupWrite write{{pid(p.id), v}};
+        ParamGroupWrite restore{{pid(p.id), p.defaultValue}};
+        if (period) {
+            write.prepend({pid(proto::ParamId::Estimator), 0.0f});
+            restore.append({pid(proto::ParamId::Estimator),
+                            proto::findParam(proto::ParamId::Estimator)->defaultValue});
+        }
+        const ParamWriteResult r = this->probe().waitWrite(this->link().writeParams(write), 10000);
         EXPECT_TRUE(r.ok) << p.name << "=" << v << ": " << r.message.toStdString();
-        ASSERT_EQ(r.results.size(), 1);
-        EXPECT_TRUE(r.results[0].haveInForce) << p.name;
-        EXPECT_EQ(r.results[0].inForce, v) << p.name;
+        ASSERT_EQ(r.results.size(), write.size());
+        const auto& mine = r.results[write.size() - 1];
+        EXPECT_TRUE(mine.haveInForce) << p.name;
+        EXPECT_EQ(mine.inForce, v) << p.name;
         EXPECT_EQ(this->link().paramValues().value(p.id).value_or(-1e9f), v) << p.name;
-        const ParamWriteResult back =
-            this->probe().waitWrite(this->link().writeParams({{pid(p.id), p.defaultValue}}), 10000);
+        const ParamWriteResult back = this->probe().waitWrite(this->link().writeParams(restore), 10000);
         EXPECT_TRUE(back.ok) << p.name << ": " << back.message.toStdString();
     }
 }

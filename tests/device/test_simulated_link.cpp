@@ -92,7 +92,9 @@ TEST(SimulatedLink, DemoRunsThePaperScenarioInRealTimeAndStaysSafe) {
         if (i < armedAt) {
             EXPECT_EQ(s.supervisor, proto::SupervisorState::Disarmed);
             EXPECT_EQ(s.u, 0.0f);
-            EXPECT_EQ(s.alpha, c.samples.front().alpha) << "held at alpha0 until armed";
+            // held at alpha0: the reading does not change; the reported angle is the Kalman
+            // estimate (the default estimator), which settles on it within a fraction of a count
+            EXPECT_NEAR(s.alpha, c.samples.front().alpha, 1e-3f) << "held at alpha0 until armed";
             continue;
         }
         EXPECT_EQ(s.mode, proto::ControlMode::LqrContinuousCbf);
@@ -148,13 +150,20 @@ TEST(SimulatedLink, ParametersAreValidatedLikeTheFirmwareAndReadBack) {
     r = c.waitWrite(link.writeParams({{pid(proto::ParamId::TelemetryDecimation), 2.5f}}));
     EXPECT_EQ(r.results.value(0).status, proto::ParamStatus::NotIntegral);
 
-    // a kRequiresDisarmed parameter is refused while armed
+    // a kRequiresDisarmed parameter is refused while armed (control_period, and the estimator:
+    // the default Kalman filter has built-in gains for 1 ms and 20 ms only, so a 2 ms period
+    // goes with backward Euler or a host-designed gain set, docs/firmware.md)
     spin(600); // the simulated link is healthy after 500 ms
     EXPECT_TRUE(c.waitCommand(link.arm()).ok());
     r = c.waitWrite(link.writeParams({{pid(proto::ParamId::ControlPeriod), 0.002f}}));
     EXPECT_EQ(r.results.value(0).status, proto::ParamStatus::NotAllowedInState);
+    r = c.waitWrite(link.writeParams({{pid(proto::ParamId::Estimator), 0.0f}}));
+    EXPECT_EQ(r.results.value(0).status, proto::ParamStatus::NotAllowedInState);
     EXPECT_TRUE(c.waitCommand(link.disarm()).ok());
     r = c.waitWrite(link.writeParams({{pid(proto::ParamId::ControlPeriod), 0.002f}}));
+    EXPECT_FALSE(r.ok) << "no Kalman gains at 2 ms";
+    r = c.waitWrite(link.writeParams({{pid(proto::ParamId::Estimator), 0.0f},
+                                      {pid(proto::ParamId::ControlPeriod), 0.002f}}));
     EXPECT_TRUE(r.ok) << r.message.toStdString();
     link.close();
 }
