@@ -110,15 +110,15 @@ template <typename S> struct FilterResult {
 /// Nominal LQR + CBF-QP safety filter. Cheap to copy; step() is const and re-entrant.
 template <typename S> class SafetyController {
 public:
-    SafetyController() = default;
-    explicit SafetyController(const FilterConfig<S>& cfg) : m_cfg(cfg) { prepareRobust(); }
+    SafetyController() { prepareTerms(); }
+    explicit SafetyController(const FilterConfig<S>& cfg) : m_cfg(cfg) { prepareTerms(); }
 
     /// Replace the whole configuration. Also precomputes every parameter-only term of the rows
     /// and of the robust margin (a few hundred flops, two square roots, no allocation): on the
     /// firmware call it in thread context and hand the configured controller to the tick.
     void configure(const FilterConfig<S>& cfg) {
         m_cfg = cfg;
-        prepareRobust();
+        prepareTerms();
     }
     /// Switch the barrier constraint on or off (e.g. at cbf_start_s).
     void setCbfEnabled(bool on) { m_cfg.cbfEnabled = on; }
@@ -313,7 +313,7 @@ private:
     ///   |e'N e|       <= sum_ij |N_ij| e_i^max e_j^max                  (constant, m0c)
     /// Discrete row: exact linear dependence on e through v = G_1' - (1 - gamma_d) e_1, plus the
     /// process noise w_0 on alpha_{k+1}: k sqrt(v'S v + var(w_0)) + |v'bias| (a constant).
-    void prepareRobust() {
+    void prepareTerms() {
         m_rob = RobustTerms{};
         const FilterConfig<S>& c = m_cfg;
         Mat3<S> D = Mat3<S>::Zero();

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -290,5 +291,39 @@ TEST(SafetyFilter, FloatAgreesWithDoubleToFloatPrecision) {
         EXPECT_GT(compared, 15000);
         RecordProperty(std::string("worst_error_over_tolerance_") + toString(m), std::to_string(worst));
         EXPECT_LT(worst, 1.0);
+    }
+}
+
+TEST(SafetyFilter, RowTermsFollowTheConfigurationHoweverTheControllerIsMade) {
+    // configure() precomputes the parameter-only terms of the rows: a default-constructed, a
+    // constructed and a reconfigured controller give the rows of eq. (32) / (19) of their
+    // configuration, spelled out here from the definitions.
+    const FilterConfig<double> paper = paperConfig<double>(Mode::LqrContinuousCbf);
+    FilterConfig<double> other = paper;
+    other.gamma = 7.0;
+    other.c1 = 2.0;
+    other.c2 = 0.01;
+    other.alphaMax = 0.05;
+    SafetyController<double> reconfigured(paper);
+    reconfigured.configure(other);
+    const Vec3 x(0.03, -0.4, 12.0);
+    auto expected = [&](const FilterConfig<double>& c) {
+        const double h = c.c1 * (c.alphaMax * c.alphaMax - x(0) * x(0) - c.c2 * x(1) * x(1));
+        const double g0 = -2.0 * c.c1 * x(0);
+        const double g1 = -2.0 * c.c1 * c.c2 * x(1);
+        const double lfh = g0 * c.A.row(0).dot(x) + g1 * c.A.row(1).dot(x);
+        const double lgh = g0 * c.B(0) + g1 * c.B(1);
+        return std::array<double, 3>{h, -lgh, lfh + c.gamma * h};
+    };
+    const FilterConfig<double> defaults{};
+    for (const auto& [ctl, cfg] :
+         {std::pair{SafetyController<double>(), defaults}, std::pair{SafetyController<double>(paper), paper},
+          std::pair{reconfigured, other}}) {
+        const auto row = ctl.continuousConstraint(x);
+        const auto e = expected(cfg);
+        EXPECT_NEAR(row.barrier, e[0], 1e-12);
+        EXPECT_NEAR(ctl.barrier(x), e[0], 1e-12);
+        EXPECT_NEAR(row.a, e[1], 1e-12);
+        EXPECT_NEAR(row.b, e[2], 1e-9 * (1.0 + std::fabs(e[2])));
     }
 }
