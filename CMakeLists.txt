@@ -73,6 +73,9 @@ endif()
 #   rwpsim, rwpbench  app/
 # ---------------------------------------------------------------------------
 add_subdirectory(core)
+# The Qt-free part of device/ (the recording format and metrics on recordings), built with or
+# without Qt: rwpsim writes and reads recordings with the same code as the recorder.
+include(${CMAKE_SOURCE_DIR}/device/recording_format.cmake)
 set(RWP_LAYERS firmware app)
 if(RWP_BUILD_QT)
     set(RWP_LAYERS firmware device ui app) # device/ and ui/ need Qt

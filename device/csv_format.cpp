@@ -79,6 +79,21 @@ bool splitKeyValue(std::string_view s, std::string_view& key, std::string_view& 
     return !key.empty();
 }
 
+/// Calls f(key, value) for each space-separated key=value token.
+template <typename F> void forEachToken(std::string_view s, F&& f) {
+    while (!s.empty()) {
+        s = trim(s);
+        const std::size_t sp = s.find(' ');
+        const std::string_view tok = s.substr(0, sp);
+        std::string_view k;
+        std::string_view v;
+        if (splitKeyValue(tok, k, v)) {
+            f(k, v);
+        }
+        s = sp == std::string_view::npos ? std::string_view() : s.substr(sp + 1);
+    }
+}
+
 const char* kColumnNames[kCsvColumns] = {
     "t_s",   "alpha_rad", "alpha_dot_rad_s", "theta_rad",  "theta_dot_rad_s",
     "alpha_ref_rad", "u_duty", "u_nom_duty", "voltage_V", "barrier",
@@ -122,14 +137,92 @@ void appendCsvRow(std::string& out, const Sample& s, double supplyVoltage) {
     out.push_back('\n');
 }
 
+void appendCsvRow(std::string& out, const Sample& s, double supplyVoltage, const double* extra,
+                  std::size_t n) {
+    appendCsvRow(out, s, supplyVoltage);
+    out.pop_back(); // the '\n'
+    for (std::size_t i = 0; i < n; ++i) {
+        out.push_back(',');
+        if (std::isfinite(extra[i])) {
+            appendNumber(out, extra[i]);
+        }
+    }
+    out.push_back('\n');
+}
+
+const char* toString(GapReason r) {
+    switch (r) {
+    case GapReason::Queue:
+        return "queue";
+    case GapReason::Link:
+        return "link";
+    }
+    return "?";
+}
+
 void appendCsvGap(std::string& out, double t_s, std::uint64_t dropped) {
     out += "# gap t_s=";
     appendNumber(out, t_s);
     out += " dropped=";
     appendNumber(out, dropped);
-    out.push_back('\n');
+    out += " reason=queue\n";
     appendNumber(out, t_s);
     out.append(kCsvColumns - 1, ',');
+    out.push_back('\n');
+}
+
+void appendCsvLinkGap(std::string& out, double fromS, double untilS, std::uint64_t lost) {
+    out += "# gap t_s=";
+    appendNumber(out, fromS);
+    out += " until_s=";
+    appendNumber(out, untilS);
+    out += " lost=";
+    appendNumber(out, lost);
+    out += " reason=link\n";
+    appendNumber(out, fromS);
+    out.append(kCsvColumns - 1, ',');
+    out.push_back('\n');
+}
+
+double RecordingSummary::coverage() const {
+    const double total =
+        static_cast<double>(samples) + static_cast<double>(framesLost) + static_cast<double>(queueDropped);
+    return total > 0.0 ? static_cast<double>(samples) / total : 0.0;
+}
+
+std::string RecordingSummary::toText() const {
+    char buf[512];
+    std::snprintf(buf, sizeof(buf),
+                  "%.3f s recorded, %llu samples; the link lost %llu frames (%llu gaps) and "
+                  "rejected %llu damaged frames; the recorder dropped %llu samples (%llu gaps); "
+                  "the file covers %.1f %% of the run.",
+                  samples > 0 ? lastT - firstT : 0.0, static_cast<unsigned long long>(samples),
+                  static_cast<unsigned long long>(framesLost),
+                  static_cast<unsigned long long>(linkGaps),
+                  static_cast<unsigned long long>(framesRejected),
+                  static_cast<unsigned long long>(queueDropped),
+                  static_cast<unsigned long long>(queueGaps), 100.0 * coverage());
+    std::string o = buf;
+    if (writeFailed) {
+        o += " WRITE ERROR: " + (writeError.empty() ? std::string("unknown") : writeError) +
+             " (the recording stopped; every row before it is in the file).";
+    }
+    return o;
+}
+
+void appendCsvFooter(std::string& out, const RecordingSummary& s) {
+    out += "# frames received=";
+    appendNumber(out, s.framesReceived);
+    out += " lost=";
+    appendNumber(out, s.framesLost);
+    out += " rejected=";
+    appendNumber(out, s.framesRejected);
+    out += " dropped=";
+    appendNumber(out, s.queueDropped);
+    out += " coverage=";
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%.6f", s.coverage());
+    out += buf;
     out.push_back('\n');
 }
 
@@ -150,6 +243,57 @@ std::string Recording::meta(const std::string& key) const {
         }
     }
     return {};
+}
+
+int Recording::extraColumn(const std::string& name) const {
+    for (std::size_t i = 0; i < extraColumns.size(); ++i) {
+        if (extraColumns[i] == name) {
+            return static_cast<int>(i);
+        }
+    }
+    return -1;
+}
+
+double Recording::initialParam(const std::string& name, double fallback) const {
+    for (const auto& p : initialParams) {
+        if (p.first == name) {
+            return static_cast<double>(p.second);
+        }
+    }
+    return fallback;
+}
+
+RecordingSummary Recording::summary() const {
+    RecordingSummary s;
+    if (haveFooter) {
+        s = footer;
+    }
+    s.samples = samples.size();
+    if (!haveFooter) {
+        s.framesReceived = s.samples;
+    }
+    s.linkGaps = 0;
+    s.queueGaps = 0;
+    std::uint64_t lost = 0;
+    std::uint64_t dropped = 0;
+    for (const GapEvent& g : gaps) {
+        if (g.reason == GapReason::Link) {
+            ++s.linkGaps;
+            lost += g.dropped;
+        } else {
+            ++s.queueGaps;
+            dropped += g.dropped;
+        }
+    }
+    if (!haveFooter) {
+        s.framesLost = lost;
+        s.queueDropped = dropped;
+    }
+    if (!samples.empty()) {
+        s.firstT = samples.front().t_s;
+        s.lastT = samples.back().t_s;
+    }
+    return s;
 }
 
 double Recording::supplyVoltage() const {
@@ -177,28 +321,39 @@ bool fail(CsvError& err, std::size_t line, std::string msg) {
     return false;
 }
 
-/// Parses a data row into s; gap rows set isGap. Returns an error message or "" if fine.
-std::string parseRow(std::string_view line, Sample& s, bool& isGap) {
-    std::string_view fields[kCsvColumns];
-    std::size_t n = 0;
+/// Parses a data row into s (and its extra columns into extra); gap rows set isGap.
+/// Returns an error message or "" if fine.
+std::string parseRow(std::string_view line, std::size_t nExtra, Sample& s, bool& isGap,
+                     std::vector<std::string_view>& fields, std::vector<double>& extra) {
+    const std::size_t expected = kCsvColumns + nExtra;
+    fields.clear();
     std::size_t start = 0;
     for (std::size_t i = 0; i <= line.size(); ++i) {
         if (i == line.size() || line[i] == ',') {
-            if (n == kCsvColumns) {
-                return "too many columns (expected " + std::to_string(kCsvColumns) + ")";
+            if (fields.size() == expected) {
+                return "too many columns (expected " + std::to_string(expected) + ")";
             }
-            fields[n++] = line.substr(start, i - start);
+            fields.push_back(line.substr(start, i - start));
             start = i + 1;
         }
     }
-    if (n != kCsvColumns) {
-        return "expected " + std::to_string(kCsvColumns) + " columns, found " + std::to_string(n);
+    if (fields.size() != expected) {
+        return "expected " + std::to_string(expected) + " columns, found " +
+               std::to_string(fields.size());
+    }
+    extra.assign(nExtra, std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t i = 0; i < nExtra; ++i) {
+        const std::string_view f = trim(fields[kCsvColumns + i]);
+        if (!f.empty() && !parseDouble(f, extra[i])) {
+            return "extra column " + std::to_string(i + 1) + ": not a number: '" +
+                   std::string(f) + "'";
+        }
     }
     if (!parseDouble(fields[0], s.t_s) || !std::isfinite(s.t_s)) {
         return "column t_s: not a finite number: '" + std::string(fields[0]) + "'";
     }
     bool allEmpty = true;
-    for (std::size_t i = 1; i < kCsvColumns; ++i) {
+    for (std::size_t i = 1; i < expected; ++i) {
         allEmpty = allEmpty && trim(fields[i]).empty();
     }
     if (allEmpty) {
@@ -259,6 +414,8 @@ bool parseRecording(const std::string& content, Recording& out, CsvError& err,
     bool restartPending = false;
     double offset = 0.0;
     double lastT = -std::numeric_limits<double>::infinity();
+    std::vector<std::string_view> rowFields;
+    std::vector<double> rowExtra;
     std::size_t lineNo = 0;
     std::size_t pos = 0;
     while (pos < content.size()) {
@@ -318,21 +475,68 @@ bool parseRecording(const std::string& content, Recording& out, CsvError& err,
                     return fail(err, lineNo, "'# gap' line before the header row");
                 }
                 GapEvent g;
-                std::string_view rest = trim(body.substr(4));
-                const std::size_t sp = rest.find(' ');
-                std::string_view k1;
-                std::string_view v1;
-                std::uint64_t dropped = 0;
-                if (sp == std::string_view::npos || !splitKeyValue(rest.substr(0, sp), k1, v1) ||
-                    !splitKeyValue(rest.substr(sp + 1), key, value) || k1 != "t_s" ||
-                    key != "dropped" || !parseDouble(v1, g.t_s) || !parseUnsigned(value, dropped)) {
+                bool haveT = false;
+                bool haveCount = false;
+                bool bad = false;
+                forEachToken(body.substr(4), [&](std::string_view k, std::string_view v) {
+                    std::uint64_t n = 0;
+                    if (k == "t_s") {
+                        haveT = parseDouble(v, g.t_s);
+                        bad = bad || !haveT;
+                    } else if (k == "until_s") {
+                        bad = bad || !parseDouble(v, g.untilS);
+                    } else if (k == "dropped" || k == "lost") {
+                        haveCount = parseUnsigned(v, n);
+                        bad = bad || !haveCount;
+                        g.dropped = n;
+                        g.reason = k == "lost" ? GapReason::Link : GapReason::Queue;
+                    } else if (k == "reason") {
+                        if (v == "queue") {
+                            g.reason = GapReason::Queue;
+                        } else if (v == "link") {
+                            g.reason = GapReason::Link;
+                        } else {
+                            bad = true;
+                        }
+                    } // other keys: ignored (a newer writer)
+                });
+                if (bad || !haveT || !haveCount) {
                     return fail(err, lineNo, "malformed '# gap' line (expected "
-                                             "'# gap t_s=<s> dropped=<n>')");
+                                             "'# gap t_s=<s> dropped=<n>' or "
+                                             "'# gap t_s=<s> until_s=<s> lost=<n> reason=link')");
                 }
-                g.dropped = dropped;
+                g.t_s += offset;
+                if (g.untilS >= 0.0) {
+                    g.untilS += offset;
+                }
                 g.beforeSample = out.samples.size();
                 out.gaps.push_back(g);
                 pendingGap = true;
+            } else if (body.rfind("frames ", 0) == 0) {
+                RecordingSummary& f = out.footer;
+                bool bad = false;
+                forEachToken(body.substr(7), [&](std::string_view k, std::string_view v) {
+                    std::uint64_t n = 0;
+                    const bool isCount = k == "received" || k == "lost" || k == "rejected" ||
+                                         k == "dropped";
+                    if (isCount && !parseUnsigned(v, n)) {
+                        bad = true;
+                    }
+                    if (k == "received") {
+                        f.framesReceived = n;
+                    } else if (k == "lost") {
+                        f.framesLost = n;
+                    } else if (k == "rejected") {
+                        f.framesRejected = n;
+                    } else if (k == "dropped") {
+                        f.queueDropped = n;
+                    }
+                });
+                if (bad) {
+                    return fail(err, lineNo, "malformed '# frames' footer (expected "
+                                             "'# frames received=<n> lost=<n> rejected=<n> ...')");
+                }
+                out.haveFooter = true;
             } else if (body.rfind("source_restart", 0) == 0) {
                 restartPending = true;
             } else if (!haveHeader && body != "rwp-recording 1" && splitKeyValue(body, key, value)) {
@@ -341,16 +545,31 @@ bool parseRecording(const std::string& content, Recording& out, CsvError& err,
             continue; // any other comment is ignored
         }
         if (!haveHeader) {
-            if (line != kCsvHeader) {
+            const std::string_view std(kCsvHeader);
+            if (line.substr(0, std.size()) != std ||
+                (line.size() > std.size() && line[std.size()] != ',')) {
                 return fail(err, lineNo, std::string("expected the header row '") + kCsvHeader +
-                                             "', found '" + std::string(line.substr(0, 80)) + "'");
+                                             "' (optionally followed by extra columns), found '" +
+                                             std::string(line.substr(0, 80)) + "'");
+            }
+            std::string_view rest = line.substr(std.size());
+            while (!rest.empty()) {
+                rest.remove_prefix(1); // ','
+                const std::size_t c = rest.find(',');
+                const std::string_view name = trim(rest.substr(0, c));
+                if (name.empty()) {
+                    return fail(err, lineNo, "empty extra column name in the header row");
+                }
+                out.extraColumns.emplace_back(name);
+                rest = c == std::string_view::npos ? std::string_view() : rest.substr(c);
             }
             haveHeader = true;
             continue;
         }
         Sample s;
         bool isGap = false;
-        const std::string msg = parseRow(line, s, isGap);
+        const std::string msg =
+            parseRow(line, out.extraColumns.size(), s, isGap, rowFields, rowExtra);
         if (!msg.empty()) {
             return fail(err, lineNo, msg);
         }
@@ -380,6 +599,9 @@ bool parseRecording(const std::string& content, Recording& out, CsvError& err,
         s.gap = pendingGap;
         pendingGap = false;
         out.samples.push_back(s);
+        if (!out.extraColumns.empty()) {
+            out.extraValues.push_back(rowExtra);
+        }
     }
     if (!haveHeader) {
         return fail(err, lineNo == 0 ? 1 : lineNo, "no header row");

@@ -9,10 +9,16 @@
 ///   t_s,alpha_rad,...,faults          the header row (kCsvHeader), exactly once
 ///   0.001000,0.0690000,...            one row per sample
 ///   # param t_s=2.345 name=value      a parameter change, before the first sample it affects
-///   # gap t_s=3.1 dropped=120         the recorder's queue overflowed here ...
+///   # gap t_s=3.1 dropped=120 reason=queue   the recorder's queue overflowed here ...
 ///   3.1,,,,,,,,,,,,,,                 ... and an empty row marks the hole (NaN in pandas)
+///   # gap t_s=4.2 until_s=4.205 lost=4 reason=link   the link lost 4 frames (sequence gap)
+///   4.2,,,,,,,,,,,,,,                   between the samples at 4.2 s and 4.205 s
+///   # frames received=9000 lost=1000 rejected=990 dropped=0 coverage=0.9   the footer
 ///   # source_restart previous_t_s=9.8 the source's clock restarted (a reconnected firmware):
 ///   0.001,...                          t_s may go back only right after this line
+///
+/// Extra columns (a simulation's true state, ...) may follow the standard ones in the header and
+/// in every row; readers keep them by name (Recording::extraColumns / extraValues).
 ///
 /// On reading, the samples after a restart are shifted (Sample::t_s += offset) so that time
 /// keeps increasing in the Recording; Recording::restarts lists where.
@@ -42,8 +48,42 @@ inline constexpr const char* kCsvMagic = "# rwp-recording 1";
 
 /// Appends one data row (with '\n') for a sample. voltage_V = u * supplyVoltage.
 void appendCsvRow(std::string& out, const Sample& s, double supplyVoltage);
-/// Appends the '# gap' comment and the empty marker row for a hole starting at t_s.
+/// The same row followed by extra columns (n values; NaN is written empty).
+void appendCsvRow(std::string& out, const Sample& s, double supplyVoltage, const double* extra,
+                  std::size_t n);
+/// Why samples are missing.
+enum class GapReason : std::uint8_t {
+    Queue, ///< the recorder's queue overflowed (samples dropped on the host)
+    Link,  ///< the link lost frames (telemetry sequence numbers skipped)
+};
+[[nodiscard]] const char* toString(GapReason r);
+
+/// Appends the '# gap' comment and the empty marker row for a hole starting at t_s
+/// (reason=queue, the recorder's own overflow).
 void appendCsvGap(std::string& out, double t_s, std::uint64_t dropped);
+/// Appends '# gap t_s=<from> until_s=<to> lost=<n> reason=link' and the empty marker row at from.
+void appendCsvLinkGap(std::string& out, double fromS, double untilS, std::uint64_t lost);
+
+/// What a recording holds and what it misses (the recorder's run summary and the file footer).
+struct RecordingSummary {
+    std::uint64_t samples = 0;        ///< data rows written
+    std::uint64_t framesReceived = 0; ///< telemetry frames received (one per sample)
+    std::uint64_t framesLost = 0;     ///< frames missing by sequence gap (link)
+    std::uint64_t framesRejected = 0; ///< frames the host decoder refused (CRC, length, ...)
+    std::uint64_t queueDropped = 0;   ///< samples dropped by the recorder's full queue
+    std::uint64_t linkGaps = 0;       ///< '# gap reason=link' lines
+    std::uint64_t queueGaps = 0;      ///< '# gap reason=queue' lines
+    double firstT = 0.0;              ///< first sample [s]
+    double lastT = 0.0;               ///< last sample [s]
+    bool writeFailed = false;         ///< a write error stopped the recording
+    std::string writeError;           ///< in words, "" if none
+    /// samples / (samples + framesLost + queueDropped): the fraction of the run in the file.
+    [[nodiscard]] double coverage() const;
+    /// One paragraph for a user: duration, rows, lost / rejected frames, coverage, write error.
+    [[nodiscard]] std::string toText() const;
+};
+/// Appends the footer '# frames received=<n> lost=<n> rejected=<n> dropped=<n> coverage=<f>'.
+void appendCsvFooter(std::string& out, const RecordingSummary& s);
 /// Appends "# param t_s=<t> <name>=<value>\n".
 void appendCsvParam(std::string& out, double t_s, const std::string& name, float value);
 
@@ -58,8 +98,10 @@ struct ParamEvent {
 /// A gap recorded in a file.
 struct GapEvent {
     double t_s = 0.0;
-    std::uint64_t dropped = 0;
+    std::uint64_t dropped = 0;    ///< samples missing (queue: dropped=, link: lost=)
     std::size_t beforeSample = 0;
+    GapReason reason = GapReason::Queue;
+    double untilS = -1.0;         ///< first sample after the hole [s] (link gaps; -1 unknown)
 };
 
 /// A parsed recording.
@@ -72,6 +114,18 @@ struct Recording {
     /// Indices of the first sample after each source restart, and the offset added from there [s].
     std::vector<std::pair<std::size_t, double>> restarts;
     bool truncatedLastLine = false; ///< the final line was cut (a killed recorder); it is ignored
+    /// Names of the columns after the standard ones, and their values per sample (NaN if empty).
+    std::vector<std::string> extraColumns;
+    std::vector<std::vector<double>> extraValues; ///< [sample][extra column]
+    bool haveFooter = false;      ///< the '# frames ...' footer was present
+    RecordingSummary footer;      ///< its numbers (received, lost, rejected, dropped)
+    /// Index of an extra column, or -1.
+    [[nodiscard]] int extraColumn(const std::string& name) const;
+    /// Value of an initial parameter, or fallback.
+    [[nodiscard]] double initialParam(const std::string& name, double fallback) const;
+    /// The summary from the file itself: footer numbers if present, else counted from the rows
+    /// and gap lines.
+    [[nodiscard]] RecordingSummary summary() const;
     /// Metadata value or "" if absent.
     [[nodiscard]] std::string meta(const std::string& key) const;
     [[nodiscard]] double supplyVoltage() const;

@@ -35,7 +35,10 @@ struct Sample {
     bool cbfActive = false;      ///< the barrier constraint was active (the filter changed u)
     bool cbfEnabled = false;     ///< a CBF mode, past its start delay
     bool referenceActive = false; ///< a reference program is running
-    bool gap = false;            ///< marker: samples are missing just before this one (replay)
+    bool gap = false;            ///< marker: samples are missing just before this one
+    /// Frames the link lost just before this sample (telemetry sequence gap; 0 if none). Set by
+    /// the protocol session; the recorder writes a '# gap ... reason=link' line for it.
+    std::uint32_t lostBefore = 0;
 };
 
 /// Supply voltage used for the voltage_V column when nothing else is known [V].

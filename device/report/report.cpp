@@ -1,0 +1,591 @@
+#include "device/report/report.hpp"
+
+#include "device/recording_metrics.hpp"
+
+#include <QBuffer>
+#include <QDateTime>
+#include <QFile>
+#include <QFileInfo>
+#include <QFont>
+#include <QImage>
+#include <QPainter>
+#include <QPainterPath>
+#include <QPdfWriter>
+#include <QTextDocument>
+#include <QUrl>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fcntl.h>
+#include <limits>
+#include <unistd.h>
+
+namespace rwp::report {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Figures: one layout (pixel-space polylines and labels), two renderers (SVG for the HTML,
+// QPainter into an image for the PDF).
+// ---------------------------------------------------------------------------------------------
+
+struct Polyline {
+    std::vector<std::pair<double, double>> points; ///< pixel coordinates
+    QString colour;
+    bool dashed = false;
+    double width = 1.2;
+};
+
+struct Label {
+    double x = 0.0;
+    double y = 0.0;
+    QString text;
+    int anchor = 0; ///< -1 end, 0 middle, 1 start
+    bool bold = false;
+};
+
+struct Figure {
+    double width = 720.0;
+    double height = 0.0;
+    std::vector<std::pair<double, double>> frameRects; ///< top-left corners of the panels
+    double panelW = 0.0;
+    double panelH = 0.0;
+    std::vector<Polyline> lines;
+    std::vector<Polyline> grid;
+    std::vector<Label> labels;
+};
+
+struct Series {
+    std::vector<double> t;
+    std::vector<double> v;
+    QString colour;
+    QString name;
+    bool dashed = false;
+};
+
+QString num(double v, int digits = 4) { return QString::number(v, 'g', digits); }
+
+/// A "nice" tick step for a span.
+double tickStep(double span, int wanted) {
+    if (!(span > 0.0)) {
+        return 1.0;
+    }
+    const double raw = span / wanted;
+    const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+    const double f = raw / mag;
+    return mag * (f < 1.5 ? 1.0 : f < 3.0 ? 2.0 : f < 7.0 ? 5.0 : 10.0);
+}
+
+/// Add one panel (y label, series over t) at row `row` of the figure.
+void addPanel(Figure& fig, int row, const QString& yLabel, const std::vector<Series>& series,
+              double t0, double t1) {
+    const double left = 70.0;
+    const double top = 10.0 + row * (fig.panelH + 40.0);
+    fig.frameRects.emplace_back(left, top);
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    for (const Series& s : series) {
+        for (double v : s.v) {
+            if (std::isfinite(v)) {
+                lo = std::min(lo, v);
+                hi = std::max(hi, v);
+            }
+        }
+    }
+    if (!std::isfinite(lo)) {
+        lo = -1.0;
+        hi = 1.0;
+    }
+    if (hi - lo < 1e-12) {
+        lo -= 0.5;
+        hi += 0.5;
+    }
+    const double pad = 0.05 * (hi - lo);
+    lo -= pad;
+    hi += pad;
+    if (!(t1 > t0)) {
+        t1 = t0 + 1.0;
+    }
+    auto px = [&](double t) { return left + (t - t0) / (t1 - t0) * fig.panelW; };
+    auto py = [&](double v) { return top + (hi - v) / (hi - lo) * fig.panelH; };
+    // grid and ticks
+    const double ys = tickStep(hi - lo, 4);
+    for (double v = std::ceil(lo / ys) * ys; v <= hi; v += ys) {
+        Polyline g;
+        g.points = {{left, py(v)}, {left + fig.panelW, py(v)}};
+        g.colour = QStringLiteral("#dddddd");
+        g.width = 0.6;
+        fig.grid.push_back(g);
+        fig.labels.push_back({left - 5.0, py(v) + 4.0, num(std::fabs(v) < ys * 1e-6 ? 0.0 : v, 3), -1});
+    }
+    const double ts = tickStep(t1 - t0, 8);
+    for (double t = std::ceil(t0 / ts) * ts; t <= t1 + 1e-9; t += ts) {
+        Polyline g;
+        g.points = {{px(t), top}, {px(t), top + fig.panelH}};
+        g.colour = QStringLiteral("#dddddd");
+        g.width = 0.6;
+        fig.grid.push_back(g);
+        fig.labels.push_back({px(t), top + fig.panelH + 14.0, num(t, 4), 0});
+    }
+    fig.labels.push_back({12.0, top + fig.panelH / 2.0, yLabel, 1, true});
+    // series, decimated to at most ~2 points per pixel column (min and max kept)
+    double legendX = left + 8.0;
+    for (const Series& s : series) {
+        Polyline p;
+        p.colour = s.colour;
+        p.dashed = s.dashed;
+        const std::size_t n = s.t.size();
+        const std::size_t per = std::max<std::size_t>(1, n / static_cast<std::size_t>(fig.panelW));
+        for (std::size_t i = 0; i < n; i += per) {
+            std::size_t iMin = i;
+            std::size_t iMax = i;
+            for (std::size_t j = i; j < std::min(n, i + per); ++j) {
+                if (!std::isfinite(s.v[j])) {
+                    continue;
+                }
+                if (!std::isfinite(s.v[iMin]) || s.v[j] < s.v[iMin]) {
+                    iMin = j;
+                }
+                if (!std::isfinite(s.v[iMax]) || s.v[j] > s.v[iMax]) {
+                    iMax = j;
+                }
+            }
+            for (std::size_t j : {std::min(iMin, iMax), std::max(iMin, iMax)}) {
+                if (std::isfinite(s.v[j])) {
+                    p.points.emplace_back(px(s.t[j]), py(s.v[j]));
+                } else if (!p.points.empty()) { // a hole: end this polyline
+                    fig.lines.push_back(p);
+                    p.points.clear();
+                }
+            }
+        }
+        fig.lines.push_back(p);
+        if (!s.name.isEmpty()) {
+            Polyline key;
+            key.colour = s.colour;
+            key.dashed = s.dashed;
+            key.points = {{legendX, top + 10.0}, {legendX + 18.0, top + 10.0}};
+            fig.lines.push_back(key);
+            fig.labels.push_back({legendX + 22.0, top + 14.0, s.name, 1});
+            legendX += 30.0 + 7.0 * static_cast<double>(s.name.size());
+        }
+    }
+    if (row == 2) {
+        fig.labels.push_back({left + fig.panelW / 2.0, top + fig.panelH + 30.0,
+                              QStringLiteral("t [s]"), 0, true});
+    }
+}
+
+/// The three panels of one recording: alpha with the reference and +-alpha_max, the barrier,
+/// u and u_nom.
+Figure runFigure(const ReportRun& run) {
+    Figure fig;
+    fig.panelW = fig.width - 90.0;
+    fig.panelH = 120.0;
+    const auto& samples = run.recording.samples;
+    Series alpha{{}, {}, QStringLiteral("#1f5fbf"), QStringLiteral("alpha [rad]")};
+    Series ref{{}, {}, QStringLiteral("#333333"), QStringLiteral("alpha_ref"), true};
+    Series barrier{{}, {}, QStringLiteral("#2a8a3a"), QStringLiteral("barrier")};
+    Series u{{}, {}, QStringLiteral("#c0392b"), QStringLiteral("u [duty]")};
+    Series uNom{{}, {}, QStringLiteral("#777777"), QStringLiteral("u_nom"), true};
+    Series amaxP{{}, {}, QStringLiteral("#e67e22"), QStringLiteral("+-alpha_max"), true};
+    Series amaxN{{}, {}, QStringLiteral("#e67e22"), QString(), true};
+    Series zero{{}, {}, QStringLiteral("#e67e22"), QString(), true};
+    double t0 = 0.0;
+    double t1 = 1.0;
+    if (!samples.empty()) {
+        t0 = samples.front().t_s;
+        t1 = samples.back().t_s;
+    }
+    const double alphaMax = run.recording.initialParam("alpha_max", run.metrics.options.alphaMax);
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+        const device::Sample& s = samples[i];
+        if ((s.gap || s.lostBefore > 0) && i > 0) { // break the lines at a hole
+            for (Series* se : {&alpha, &ref, &barrier, &u, &uNom}) {
+                se->t.push_back(s.t_s);
+                se->v.push_back(std::numeric_limits<double>::quiet_NaN());
+            }
+        }
+        alpha.t.push_back(s.t_s);
+        alpha.v.push_back(static_cast<double>(s.alpha));
+        ref.t.push_back(s.t_s);
+        ref.v.push_back(static_cast<double>(s.alphaRef));
+        barrier.t.push_back(s.t_s);
+        barrier.v.push_back(static_cast<double>(s.barrier));
+        u.t.push_back(s.t_s);
+        u.v.push_back(static_cast<double>(s.u));
+        uNom.t.push_back(s.t_s);
+        uNom.v.push_back(static_cast<double>(s.uNom));
+    }
+    amaxP.t = {t0, t1};
+    amaxP.v = {alphaMax, alphaMax};
+    amaxN.t = {t0, t1};
+    amaxN.v = {-alphaMax, -alphaMax};
+    zero.t = {t0, t1};
+    zero.v = {0.0, 0.0};
+    addPanel(fig, 0, QStringLiteral("alpha"), {amaxP, amaxN, ref, alpha}, t0, t1);
+    addPanel(fig, 1, QStringLiteral("barrier"), {zero, barrier}, t0, t1);
+    addPanel(fig, 2, QStringLiteral("u"), {uNom, u}, t0, t1);
+    fig.height = 10.0 + 3.0 * (fig.panelH + 40.0);
+    return fig;
+}
+
+QString esc(const QString& s) { return s.toHtmlEscaped(); }
+
+QString svg(const Figure& fig) {
+    QString o;
+    o += QStringLiteral("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%1\" height=\"%2\" "
+                        "viewBox=\"0 0 %1 %2\" font-family=\"sans-serif\" font-size=\"11\">\n")
+             .arg(fig.width)
+             .arg(fig.height);
+    auto poly = [&o](const Polyline& p) {
+        if (p.points.size() < 2) {
+            return;
+        }
+        o += QStringLiteral("<polyline fill=\"none\" stroke=\"%1\" stroke-width=\"%2\"%3 points=\"")
+                 .arg(p.colour)
+                 .arg(p.width)
+                 .arg(p.dashed ? QStringLiteral(" stroke-dasharray=\"5,3\"") : QString());
+        for (const auto& pt : p.points) {
+            o += QString::number(pt.first, 'f', 1) + QLatin1Char(',') +
+                 QString::number(pt.second, 'f', 1) + QLatin1Char(' ');
+        }
+        o += QStringLiteral("\"/>\n");
+    };
+    for (const Polyline& g : fig.grid) {
+        poly(g);
+    }
+    for (const auto& r : fig.frameRects) {
+        o += QStringLiteral("<rect x=\"%1\" y=\"%2\" width=\"%3\" height=\"%4\" fill=\"none\" "
+                            "stroke=\"#444444\" stroke-width=\"0.8\"/>\n")
+                 .arg(r.first)
+                 .arg(r.second)
+                 .arg(fig.panelW)
+                 .arg(fig.panelH);
+    }
+    for (const Polyline& p : fig.lines) {
+        poly(p);
+    }
+    for (const Label& l : fig.labels) {
+        o += QStringLiteral("<text x=\"%1\" y=\"%2\" text-anchor=\"%3\"%4>%5</text>\n")
+                 .arg(l.x, 0, 'f', 1)
+                 .arg(l.y, 0, 'f', 1)
+                 .arg(l.anchor < 0 ? QStringLiteral("end")
+                                   : l.anchor > 0 ? QStringLiteral("start")
+                                                  : QStringLiteral("middle"))
+                 .arg(l.bold ? QStringLiteral(" font-weight=\"bold\"") : QString())
+                 .arg(esc(l.text));
+    }
+    o += QStringLiteral("</svg>\n");
+    return o;
+}
+
+QImage image(const Figure& fig, double scale) {
+    QImage img(static_cast<int>(fig.width * scale), static_cast<int>(fig.height * scale),
+               QImage::Format_RGB32);
+    img.fill(Qt::white);
+    QPainter p(&img);
+    p.setRenderHint(QPainter::Antialiasing);
+    p.scale(scale, scale);
+    QFont f(QStringLiteral("sans-serif"));
+    f.setPixelSize(11);
+    p.setFont(f);
+    auto poly = [&p](const Polyline& l) {
+        if (l.points.size() < 2) {
+            return;
+        }
+        QPen pen{QColor(l.colour)};
+        pen.setWidthF(l.width);
+        if (l.dashed) {
+            pen.setDashPattern({5.0 / l.width, 3.0 / l.width});
+        }
+        p.setPen(pen);
+        QPainterPath path;
+        path.moveTo(l.points[0].first, l.points[0].second);
+        for (std::size_t i = 1; i < l.points.size(); ++i) {
+            path.lineTo(l.points[i].first, l.points[i].second);
+        }
+        p.drawPath(path);
+    };
+    for (const Polyline& g : fig.grid) {
+        poly(g);
+    }
+    p.setPen(QPen(QColor(0x44, 0x44, 0x44), 0.8));
+    for (const auto& r : fig.frameRects) {
+        p.drawRect(QRectF(r.first, r.second, fig.panelW, fig.panelH));
+    }
+    for (const Polyline& l : fig.lines) {
+        poly(l);
+    }
+    p.setPen(Qt::black);
+    for (const Label& l : fig.labels) {
+        QFont lf = f;
+        lf.setBold(l.bold);
+        p.setFont(lf);
+        const double w = p.fontMetrics().horizontalAdvance(l.text);
+        const double x = l.anchor < 0 ? l.x - w : l.anchor > 0 ? l.x : l.x - w / 2.0;
+        p.drawText(QPointF(x, l.y), l.text);
+    }
+    return img;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Tables
+// ---------------------------------------------------------------------------------------------
+
+QString fmtMs(double s) { return QString::number(s * 1e3, 'f', 1); }
+QString fmtMrad(double r) { return QString::number(r * 1e3, 'f', 2); }
+
+QString pulseTable(const metrics::Report& m) {
+    QString o = QStringLiteral(
+        "<table border=\"1\" cellspacing=\"0\" cellpadding=\"3\">\n<tr><th>pulse</th><th>t_on [s]</th>"
+        "<th>amplitude [mrad]</th><th>peak |alpha| [mrad]</th><th>margin [mrad]</th>"
+        "<th>overshoot [%]</th><th>settling [ms]</th><th>min barrier</th><th>unsafe [ms]</th>"
+        "<th>peak |u|</th><th>saturated [ms]</th><th>filter active [ms]</th></tr>\n");
+    auto row = [&o](const QString& name, const metrics::IntervalMetrics& x, const QString& tOn,
+                    const QString& amp, const QString& over, const QString& settle) {
+        o += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td>"
+                            "<td>%7</td><td>%8</td><td>%9</td>")
+                 .arg(name, tOn, amp, fmtMrad(x.peakAbsAlpha), fmtMrad(x.margin), over, settle,
+                      num(x.minBarrier, 4), fmtMs(x.timeUnsafe));
+        o += QStringLiteral("<td>%1</td><td>%2</td><td>%3</td></tr>\n")
+                 .arg(num(x.peakAbsU, 3), fmtMs(x.timeSaturated), fmtMs(x.timeFiltered));
+    };
+    for (const metrics::PulseMetrics& p : m.pulses) {
+        row(QString::number(p.index), p, QString::number(p.tOn, 'f', 3), fmtMrad(p.amplitude),
+            QString::number(100.0 * p.overshoot, 'f', 1),
+            p.settled ? fmtMs(p.settlingTime) : QStringLiteral("not settled"));
+    }
+    row(QStringLiteral("<b>whole run</b>"), m.run, QString::number(m.run.tStart, 'f', 3),
+        QStringLiteral("-"), QStringLiteral("-"), QStringLiteral("-"));
+    o += QStringLiteral("</table>\n");
+    return o;
+}
+
+QString runLabel(const ReportRun& r) {
+    return r.label.isEmpty() ? QFileInfo(r.path).fileName() : r.label;
+}
+
+QString paramsTable(const ReportInput& in) {
+    QString o = QStringLiteral("<table border=\"1\" cellspacing=\"0\" cellpadding=\"3\">\n");
+    if (!in.parameters.isEmpty()) {
+        o += QStringLiteral("<tr><th>parameter</th><th>value</th></tr>\n");
+        for (const auto& p : in.parameters) {
+            o += QStringLiteral("<tr><td>%1</td><td>%2</td></tr>\n").arg(esc(p.first), esc(p.second));
+        }
+    } else {
+        // every initial parameter, one column per run; a row differs -> highlighted
+        QStringList names;
+        for (const ReportRun& r : in.runs) {
+            for (const auto& p : r.recording.initialParams) {
+                const QString n = QString::fromStdString(p.first);
+                if (!names.contains(n)) {
+                    names << n;
+                }
+            }
+        }
+        o += QStringLiteral("<tr><th>parameter</th>");
+        for (const ReportRun& r : in.runs) {
+            o += QStringLiteral("<th>%1</th>").arg(esc(runLabel(r)));
+        }
+        o += QStringLiteral("</tr>\n");
+        for (const QString& n : names) {
+            QStringList vals;
+            for (const ReportRun& r : in.runs) {
+                const double v = r.recording.initialParam(n.toStdString(),
+                                                          std::numeric_limits<double>::quiet_NaN());
+                vals << (std::isfinite(v) ? QString::number(v, 'g', 7) : QStringLiteral("-"));
+            }
+            const bool differs = vals.size() > 1 && vals.count(vals.front()) != vals.size();
+            o += differs ? QStringLiteral("<tr bgcolor=\"#fff3c4\"><td><b>%1</b></td>").arg(esc(n))
+                         : QStringLiteral("<tr><td>%1</td>").arg(esc(n));
+            for (const QString& v : vals) {
+                o += QStringLiteral("<td>%1</td>").arg(v);
+            }
+            o += QStringLiteral("</tr>\n");
+        }
+    }
+    o += QStringLiteral("</table>\n");
+    return o;
+}
+
+/// The document; figures are SVG (html) or <img src="fig:N"> (the PDF's QTextDocument).
+QString document(const ReportInput& in, bool forPdf) {
+    const QString date = !in.date.isEmpty()
+                             ? in.date
+                             : QDateTime::currentDateTimeUtc().toString(QStringLiteral("yyyy-MM-dd HH:mm 'UTC'"));
+    QString firmware = in.firmwareIdentity;
+    if (firmware.isEmpty() && !in.runs.empty()) {
+        firmware = QString::fromStdString(in.runs.front().recording.meta("firmware"));
+    }
+    QString o;
+    o += QStringLiteral("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>%1</title>\n")
+             .arg(esc(in.title));
+    if (!forPdf) {
+        o += QStringLiteral("<style>body{font-family:sans-serif;max-width:60em;margin:1em auto;}"
+                            "table{border-collapse:collapse;font-size:90%;}th{background:#eee;}"
+                            "td,th{padding:2px 6px;}</style>\n");
+    }
+    o += QStringLiteral("</head><body>\n<h1>%1</h1>\n").arg(esc(in.title));
+    o += QStringLiteral("<table cellpadding=\"2\">\n<tr><td><b>Student / group</b></td><td>%1</td></tr>\n"
+                        "<tr><td><b>Date</b></td><td>%2</td></tr>\n"
+                        "<tr><td><b>Firmware</b></td><td>%3</td></tr>\n")
+             .arg(esc(in.studentName.isEmpty() ? QStringLiteral("(not given)") : in.studentName),
+                  esc(date), esc(firmware.isEmpty() ? QStringLiteral("(unknown)") : firmware));
+    for (const auto& v : in.versions) {
+        o += QStringLiteral("<tr><td><b>%1</b></td><td>%2</td></tr>\n").arg(esc(v.first), esc(v.second));
+    }
+    o += QStringLiteral("</table>\n");
+    if (!in.notes.isEmpty()) {
+        o += QStringLiteral("<p>%1</p>\n").arg(esc(in.notes));
+    }
+    o += QStringLiteral("<h2>Runs</h2>\n<table border=\"1\" cellspacing=\"0\" cellpadding=\"3\">\n"
+                        "<tr><th>run</th><th>file</th><th>mode</th><th>link</th><th>firmware</th>"
+                        "<th>app version</th><th>protocol</th><th>schema hash</th><th>start</th>"
+                        "<th>recording</th></tr>\n");
+    for (const ReportRun& r : in.runs) {
+        const device::Recording& rec = r.recording;
+        auto m = [&rec](const char* k) { return esc(QString::fromStdString(rec.meta(k))); };
+        o += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td>"
+                            "<td>%7</td><td>%8</td><td>%9</td>")
+                 .arg(esc(runLabel(r)), esc(QFileInfo(r.path).fileName()), m("mode"),
+                      m("link_kind"), m("firmware"), m("app_version"), m("protocol_version"),
+                      m("schema_hash"), m("start_time"));
+        o += QStringLiteral("<td>%1</td></tr>\n")
+                 .arg(esc(QString::fromStdString(rec.summary().toText())));
+    }
+    o += QStringLiteral("</table>\n");
+    int figNo = 0;
+    for (const ReportRun& r : in.runs) {
+        ++figNo;
+        o += QStringLiteral("<h2>Run %1: %2</h2>\n").arg(figNo).arg(esc(runLabel(r)));
+        if (forPdf) {
+            o += QStringLiteral("<p><img src=\"fig:%1\" width=\"640\"></p>\n").arg(figNo);
+        } else {
+            o += QStringLiteral("<figure>\n") + svg(runFigure(r)) +
+                 QStringLiteral("<figcaption>Figure %1: alpha with the reference and "
+                                "&plusmn;alpha_max, the barrier, u and u_nom.</figcaption></figure>\n")
+                     .arg(figNo);
+        }
+        o += QStringLiteral("<h3>Metrics (band %1 mrad, alpha_max %2 mrad)</h3>\n")
+                 .arg(fmtMrad(r.metrics.options.band), fmtMrad(r.metrics.options.alphaMax));
+        o += pulseTable(r.metrics);
+    }
+    o += QStringLiteral("<h2>Parameters</h2>\n") + paramsTable(in);
+    o += QStringLiteral("</body></html>\n");
+    return o;
+}
+
+bool writeAll(int fd, const char* data, std::size_t n) {
+    while (n > 0) {
+        const ssize_t w = ::write(fd, data, n);
+        if (w < 0) {
+            if (errno == EINTR) {
+                continue;
+            }
+            return false;
+        }
+        data += w;
+        n -= static_cast<std::size_t>(w);
+    }
+    return true;
+}
+
+/// Write bytes to path via path.part + rename; "" or the error in words.
+QString writeFile(const QString& path, const QByteArray& bytes) {
+    const QByteArray part = QFile::encodeName(path + QStringLiteral(".part"));
+    const int fd = ::open(part.constData(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) {
+        return QStringLiteral("cannot create %1: %2").arg(path, QString::fromLocal8Bit(std::strerror(errno)));
+    }
+    bool ok = writeAll(fd, bytes.constData(), static_cast<std::size_t>(bytes.size()));
+    int e = errno;
+    if (ok && ::fsync(fd) != 0) {
+        ok = false;
+        e = errno;
+    }
+    ::close(fd);
+    if (ok && ::rename(part.constData(), QFile::encodeName(path).constData()) != 0) {
+        ok = false;
+        e = errno;
+    }
+    if (!ok) {
+        ::unlink(part.constData());
+        return QStringLiteral("cannot write %1: %2 (the file was not written)")
+            .arg(path, QString::fromLocal8Bit(std::strerror(e)));
+    }
+    return {};
+}
+
+} // namespace
+
+bool loadReportRun(const QString& csvPath, const metrics::Options& base, ReportRun& out,
+                   QString* error) {
+    device::CsvError err;
+    out = ReportRun{};
+    out.path = csvPath;
+    out.label = QFileInfo(csvPath).completeBaseName();
+    if (!device::parseRecordingFile(QFile::encodeName(csvPath).toStdString(), out.recording, err,
+                                    true)) {
+        if (error != nullptr) {
+            *error = QString::fromStdString(err.toString(QFile::encodeName(csvPath).toStdString()));
+        }
+        return false;
+    }
+    out.metrics = device::analyzeRecording(out.recording,
+                                           device::metricsOptionsFor(out.recording, base));
+    return true;
+}
+
+QString renderHtml(const ReportInput& input) { return document(input, false); }
+
+ReportResult writeReport(const ReportInput& input, const QString& htmlPath, const QString& pdfPath) {
+    ReportResult r;
+    if (input.runs.empty()) {
+        r.status = ReportStatus::NoRuns;
+        r.message = QStringLiteral("no recording to report");
+        return r;
+    }
+    const QString err = writeFile(htmlPath, renderHtml(input).toUtf8());
+    if (!err.isEmpty()) {
+        r.status = ReportStatus::HtmlWriteFailed;
+        r.message = err;
+        return r;
+    }
+    r.htmlPath = htmlPath;
+    if (pdfPath.isEmpty()) {
+        return r;
+    }
+    QTextDocument doc;
+    int figNo = 0;
+    for (const ReportRun& run : input.runs) {
+        ++figNo;
+        doc.addResource(QTextDocument::ImageResource, QUrl(QStringLiteral("fig:%1").arg(figNo)),
+                        image(runFigure(run), 2.0));
+    }
+    doc.setHtml(document(input, true));
+    QByteArray pdf;
+    {
+        QBuffer buf(&pdf);
+        buf.open(QIODevice::WriteOnly);
+        QPdfWriter writer(&buf);
+        writer.setTitle(input.title);
+        writer.setCreator(QStringLiteral("rwpbench"));
+        writer.setPageSize(QPageSize(QPageSize::A4));
+        writer.setResolution(150);
+        writer.setPageMargins(QMarginsF(15, 15, 15, 15), QPageLayout::Millimeter);
+        doc.print(&writer);
+    }
+    const QString perr = pdf.isEmpty() ? QStringLiteral("the PDF could not be rendered")
+                                       : writeFile(pdfPath, pdf);
+    if (!perr.isEmpty()) {
+        r.status = ReportStatus::PdfWriteFailed;
+        r.message = perr;
+        return r;
+    }
+    r.pdfPath = pdfPath;
+    return r;
+}
+
+} // namespace rwp::report
