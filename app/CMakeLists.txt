@@ -1,7 +1,7 @@
 # rwpsim: command-line design/simulation tool. Each sub-command lives in its own cmd_*.cpp.
 file(GLOB RWPSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/rwpsim/*.cpp)
 add_executable(rwpsim ${RWPSIM_SOURCES})
-target_link_libraries(rwpsim PRIVATE rwp::core)
+target_link_libraries(rwpsim PRIVATE rwp::core rwp::recording)
 if(RWP_BUILD_QT)
     # Only for --plot (QCustomPlot offscreen); the simulation itself never touches Qt.
     target_link_libraries(rwpsim PRIVATE Qt6::Widgets Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6)

@@ -12,5 +12,6 @@ int cmdDesign(const Args& args);
 int cmdRun(const Args& args);        // cmd_run.cpp
 int cmdSweep(const Args& args);      // cmd_sweep.cpp
 int cmdMontecarlo(const Args& args); // cmd_montecarlo.cpp
+int cmdMetrics(const Args& args);    // cmd_metrics.cpp
 
 } // namespace rwpsim

@@ -23,6 +23,7 @@ const Command kCommands[] = {
     {"run", rwpsim::cmdRun, "simulate one scenario: metrics, --csv log, --plot figure, --json"},
     {"sweep", rwpsim::cmdSweep, "one scenario parameter over a range (e.g. gamma): safety table"},
     {"montecarlo", rwpsim::cmdMontecarlo, "N randomized runs on all cores: fraction safe, worst margin"},
+    {"metrics", rwpsim::cmdMetrics, "per-pulse metrics of a recording (bench or rwpsim run --csv)"},
 };
 
 void printUsage(std::FILE* out) {
