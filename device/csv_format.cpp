@@ -204,8 +204,7 @@ std::string RecordingSummary::toText() const {
                   static_cast<unsigned long long>(queueGaps), 100.0 * coverage());
     std::string o = buf;
     if (writeFailed) {
-        o += " WRITE ERROR: " + (writeError.empty() ? std::string("unknown") : writeError) +
-             " (the recording stopped; every row before it is in the file).";
+        o += " WRITE ERROR: " + (writeError.empty() ? std::string("unknown") : writeError);
     }
     return o;
 }

@@ -100,6 +100,8 @@ void ProtocolSession::transportOpened(const QString& where) {
     m_where = where;
     m_decoder.reset();
     m_rxSeq.resync();
+    m_lostSinceSample = 0; // a new connection: nothing is missing yet
+    m_badAtLastSample = m_stats.badFrames;
     m_helloAttempts = 0;
     m_last.valid = nowUs();
     m_lastEchoFw = 0;
@@ -308,6 +310,7 @@ void ProtocolSession::handleFrame(const protocol::FrameView& f) {
     m_last.valid = nowUs();
     const std::uint32_t lost = m_rxSeq.update(f.seq);
     m_stats.lostBySeqGap += lost;
+    m_lostSinceSample += lost; // the next telemetry sample says so (Sample::lostBefore)
     m_stats.staleFrames = m_rxSeq.stale();
     switch (f.id) {
     case MsgId::Identity: {
@@ -461,7 +464,14 @@ void ProtocolSession::onParamHash(const protocol::ParamHashMsg& m) {
 }
 
 void ProtocolSession::onTelemetry(const protocol::TelemetryMsg& m) {
-    const Sample s = sampleFromTelemetry(m);
+    Sample s = sampleFromTelemetry(m);
+    // what the link lost or refused since the previous sample, so a recording can mark the hole
+    s.lostBefore = static_cast<std::uint32_t>(std::min<std::uint64_t>(m_lostSinceSample, 0xFFFFFFFFu));
+    s.rejectedBefore = static_cast<std::uint32_t>(
+        std::min<std::uint64_t>(m_stats.badFrames - m_badAtLastSample, 0xFFFFFFFFu));
+    s.gap = s.lostBefore > 0;
+    m_lostSinceSample = 0;
+    m_badAtLastSample = m_stats.badFrames;
     if (m_haveLastSample && s.tick != m_lastSample.tick) {
         const auto dticks = static_cast<std::int32_t>(s.tick - m_lastSample.tick);
         if (dticks > 0) {

@@ -167,6 +167,8 @@ private:
     SampleBatch m_batch;
     Sample m_lastSample{};
     bool m_haveLastSample = false;
+    std::uint64_t m_lostSinceSample = 0;  ///< frames lost by sequence gap since the last sample
+    std::uint64_t m_badAtLastSample = 0;  ///< m_stats.badFrames at the last sample
     double m_periodS = 0.001;
 
     std::optional<Request> m_current;

@@ -9,6 +9,7 @@
 
 #include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstring>
 #include <fcntl.h>
 #include <unistd.h>
@@ -87,6 +88,9 @@ bool Recorder::start(const QString& path, const RecordingMetadata& md, QString* 
     if (!path.endsWith(QStringLiteral(".csv"))) {
         return fail(QStringLiteral("the file name must end in .csv: %1").arg(path));
     }
+    // A file-size limit (ulimit -f) must make write() fail with EFBIG, reported in words, not
+    // kill the process with SIGXFSZ.
+    (void)std::signal(SIGXFSZ, SIG_IGN);
     const QByteArray part = QFile::encodeName(path + QStringLiteral(".part"));
     const int fd = ::open(part.constData(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd < 0) {
@@ -153,6 +157,8 @@ bool Recorder::start(const QString& path, const RecordingMetadata& md, QString* 
         m_stopRequested = false;
         m_recording = true;
         m_writeError.clear();
+        m_firstT = 0.0;
+        m_lastT = 0.0;
     }
     m_fd = fd;
     m_path = path;
@@ -160,6 +166,9 @@ bool Recorder::start(const QString& path, const RecordingMetadata& md, QString* 
     m_samplesWritten = 0;
     m_samplesDropped = 0;
     m_gapRows = 0;
+    m_framesLost = 0;
+    m_framesRejected = 0;
+    m_linkGaps = 0;
     m_bytesWritten = head.size();
     m_thread = std::thread([this] { writerLoop(); });
     return true;
@@ -199,7 +208,8 @@ bool Recorder::stop(QString* error) {
     m_fd = -1;
     const QByteArray part = QFile::encodeName(m_path + QStringLiteral(".part"));
     const QByteArray final = QFile::encodeName(m_path);
-    if (ok && ::rename(part.constData(), final.constData()) != 0) {
+    // after a write error the rows written so far are still the recording: give it its name
+    if (::rename(part.constData(), final.constData()) != 0 && ok) {
         err = std::strerror(errno);
         ok = false;
     }
@@ -216,6 +226,33 @@ bool Recorder::stop(QString* error) {
         *error = QString::fromStdString(err);
     }
     return ok;
+}
+
+RecordingSummary Recorder::summary() const {
+    RecordingSummary s;
+    s.samples = m_samplesWritten.load();
+    s.queueDropped = m_samplesDropped.load();
+    s.framesReceived = s.samples + s.queueDropped;
+    s.framesLost = m_framesLost.load();
+    s.framesRejected = m_framesRejected.load();
+    s.linkGaps = m_linkGaps.load();
+    s.queueGaps = m_gapRows.load() - s.linkGaps;
+    const std::lock_guard<std::mutex> lock(m_mutex);
+    s.firstT = m_firstT;
+    s.lastT = m_lastT;
+    s.writeFailed = !m_writeError.empty();
+    s.writeError = m_writeError;
+    return s;
+}
+
+bool Recorder::writeFailed() const {
+    const std::lock_guard<std::mutex> lock(m_mutex);
+    return !m_writeError.empty();
+}
+
+QString Recorder::lastError() const {
+    const std::lock_guard<std::mutex> lock(m_mutex);
+    return QString::fromStdString(m_writeError);
 }
 
 bool Recorder::isRecording() const {
@@ -330,6 +367,9 @@ void Recorder::writerLoop() {
                        p.value);
     };
     double lastT = -1.0;
+    bool havePrevSample = false;
+    std::uint64_t rowsInBuffer = 0;
+    double prevSampleT = 0.0;
     auto emitItem = [&](const Item& it) {
         if (lastT >= 0.0 && it.t_s < lastT) {
             // the source restarted (a reconnected firmware counts from 0 again): say so, so
@@ -356,15 +396,37 @@ void Recorder::writerLoop() {
             appendCsvGap(buf, it.t_s, it.dropped);
             ++m_gapRows;
         } else {
+            if (havePrevSample) { // before the first sample it is not a hole of this file
+                if (it.sample.lostBefore > 0) {
+                    appendCsvLinkGap(buf, prevSampleT, it.sample.t_s, it.sample.lostBefore);
+                    ++m_gapRows;
+                    ++m_linkGaps;
+                    m_framesLost += it.sample.lostBefore;
+                }
+                m_framesRejected += it.sample.rejectedBefore;
+            }
             appendCsvRow(buf, it.sample, m_supplyVoltage);
-            ++m_samplesWritten;
+            ++rowsInBuffer; // counted in m_samplesWritten once they are on disk
+            {
+                const std::lock_guard<std::mutex> lock(m_mutex);
+                if (!havePrevSample) {
+                    m_firstT = it.sample.t_s;
+                }
+                m_lastT = it.sample.t_s;
+            }
+            havePrevSample = true;
+            prevSampleT = it.sample.t_s;
         }
     };
     auto flush = [&]() {
         if (!buf.empty() && !failed) {
             if (!writeAll(m_fd, buf.data(), buf.size())) {
                 failed = true;
-                const std::string msg = std::strerror(errno);
+                const int e = errno;
+                std::string msg = "cannot write " + QFile::encodeName(m_path).toStdString() +
+                                  ".part: " + std::strerror(e) +
+                                  " (the recording stopped writing here; every row written "
+                                  "before is kept)";
                 {
                     const std::lock_guard<std::mutex> lock(m_mutex);
                     m_writeError = msg;
@@ -374,8 +436,10 @@ void Recorder::writerLoop() {
                     Qt::QueuedConnection);
             } else {
                 m_bytesWritten += buf.size();
+                m_samplesWritten += rowsInBuffer;
             }
         }
+        rowsInBuffer = 0;
         buf.clear();
         lastFlush = Clock::now();
     };
@@ -414,6 +478,10 @@ void Recorder::writerLoop() {
                 writeParamLine(p);
             }
             params.clear();
+            RecordingSummary sum = summary();
+            sum.samples += rowsInBuffer; // the rows about to be written with the footer
+            sum.framesReceived += rowsInBuffer;
+            appendCsvFooter(buf, sum);
             flush();
             return;
         }

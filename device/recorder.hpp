@@ -5,6 +5,12 @@
 ///    fsync'd at least every syncIntervalMs (1 s); stop() renames it to NAME.csv;
 ///  - append() never blocks: it puts samples into a bounded queue; on overflow the samples are
 ///    dropped and an explicit gap row (with the count) is written where they were missing;
+///  - where the link lost frames (Sample::lostBefore, a telemetry sequence gap) it writes
+///    '# gap t_s=<from> until_s=<to> lost=<n> reason=link' and an empty row; stop() ends the
+///    file with '# frames received= lost= rejected= dropped= coverage=' (csv_format.hpp);
+///  - a write error (full disk, file-size limit: SIGXFSZ is ignored so write() fails with
+///    EFBIG) stops the writing, is reported in words (writeError, summary(), stop()'s error),
+///    keeps every row already written (the file is still renamed to NAME.csv), never blocks;
 ///  - parameter changes (noteParam, or attach() to a Link) are written as '# param' lines in
 ///    order, before the first sample at or after the time they took effect: samples are held
 ///    back holdbackMs before they are written, so a readback that arrives after the samples of
@@ -12,6 +18,7 @@
 /// A killed recorder leaves a NAME.csv.part that parses, has its header, lacks at most the last
 /// second, and has at most its final line cut.
 
+#include "device/csv_format.hpp"
 #include "device/link.hpp"
 
 #include <QObject>
@@ -87,6 +94,16 @@ public:
     [[nodiscard]] std::uint64_t samplesDropped() const { return m_samplesDropped.load(); }
     [[nodiscard]] std::uint64_t gapRows() const { return m_gapRows.load(); }
     [[nodiscard]] std::uint64_t bytesWritten() const { return m_bytesWritten.load(); }
+    /// Frames the link lost (sequence gaps) and refused (damaged) while recording.
+    [[nodiscard]] std::uint64_t framesLost() const { return m_framesLost.load(); }
+    [[nodiscard]] std::uint64_t framesRejected() const { return m_framesRejected.load(); }
+    /// What the file holds and misses (also after stop()); writeFailed/writeError say whether
+    /// a write error stopped it, in words.
+    [[nodiscard]] RecordingSummary summary() const;
+    /// True once a write error stopped the writing (until the next start()).
+    [[nodiscard]] bool writeFailed() const;
+    /// The write error in words ("" if none): "cannot write F: File too large; ...".
+    [[nodiscard]] QString lastError() const;
 
 signals:
     /// A write error (disk full, ...); the recording stops writing.
@@ -121,6 +138,11 @@ private:
     std::atomic<std::uint64_t> m_samplesDropped{0};
     std::atomic<std::uint64_t> m_gapRows{0};
     std::atomic<std::uint64_t> m_bytesWritten{0};
+    std::atomic<std::uint64_t> m_framesLost{0};
+    std::atomic<std::uint64_t> m_framesRejected{0};
+    std::atomic<std::uint64_t> m_linkGaps{0};
+    double m_firstT = 0.0;     ///< guarded by m_mutex
+    double m_lastT = 0.0;      ///< guarded by m_mutex
     QMetaObject::Connection m_samplesConn;
     QMetaObject::Connection m_paramConn;
 };

@@ -39,6 +39,8 @@ struct Sample {
     /// Frames the link lost just before this sample (telemetry sequence gap; 0 if none). Set by
     /// the protocol session; the recorder writes a '# gap ... reason=link' line for it.
     std::uint32_t lostBefore = 0;
+    /// Damaged frames (CRC, length, COBS) the host refused since the previous sample.
+    std::uint32_t rejectedBefore = 0;
 };
 
 /// Supply voltage used for the voltage_V column when nothing else is known [V].

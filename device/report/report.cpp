@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <csignal>
 #include <cmath>
 #include <cstring>
 #include <fcntl.h>
@@ -494,6 +495,8 @@ bool writeAll(int fd, const char* data, std::size_t n) {
 
 /// Write bytes to path via path.part + rename; "" or the error in words.
 QString writeFile(const QString& path, const QByteArray& bytes) {
+    // a file-size limit must fail the write (EFBIG), reported in words, not kill the process
+    (void)std::signal(SIGXFSZ, SIG_IGN);
     const QByteArray part = QFile::encodeName(path + QStringLiteral(".part"));
     const int fd = ::open(part.constData(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd < 0) {

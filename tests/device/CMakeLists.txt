@@ -43,3 +43,13 @@ add_dependencies(rwp_device_kill9_tests rwp_device_record_tool)
 rwp_add_gtest(rwp_device_bench
     SOURCES ${RWP_DEVICE_TEST_MAIN} bench_device.cpp
     LIBS rwp_device LABELS bench TIMEOUT 300)
+
+# the lab report (device/report): its tool for the file-size-limit test, and its own tests
+add_executable(rwp_report_tool report_tool.cpp)
+target_link_libraries(rwp_report_tool PRIVATE rwp_report)
+rwp_set_warnings(rwp_report_tool)
+
+add_test(NAME device_file_size_limit
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_file_size_limit.sh
+        $<TARGET_FILE:rwp_device_record_tool> $<TARGET_FILE:rwp_report_tool>)
+set_tests_properties(device_file_size_limit PROPERTIES TIMEOUT 120 LABELS device)

@@ -1,6 +1,7 @@
 // record_tool: records the SimulatedLink demo at 1 kHz to FILE.csv until killed (or for
 // --seconds S, then stops cleanly). Prints "recording <path>" once the first samples are queued.
-// Used by the kill -9 test.
+// Used by the kill -9 test and the file-size-limit test (exit 3 with the error in words when a
+// write failed; the run summary on stdout).
 #include "device/recorder.hpp"
 #include "device/simulated_link.hpp"
 
@@ -41,12 +42,30 @@ int main(int argc, char** argv) {
             std::fflush(stdout);
         }
     });
+    int status = 0;
+    auto finish = [&] {
+        link.close();
+        QString stopError;
+        const bool ok = rec.stop(&stopError);
+        std::printf("summary: %s\n", rec.summary().toText().c_str());
+        if (!ok || rec.writeFailed()) {
+            std::fprintf(stderr, "record_tool: %s\n",
+                         qPrintable(rec.writeFailed() ? rec.lastError() : stopError));
+            status = 3;
+        }
+        std::fflush(stdout);
+        app.quit();
+    };
+    // a write error ends the recording at once (the rows so far stay in the file)
+    QObject::connect(&rec, &rwp::device::Recorder::writeError, &app,
+                     [&](const QString&) { finish(); });
     if (seconds > 0.0) {
         QTimer::singleShot(static_cast<int>(seconds * 1000.0), &app, [&] {
-            link.close();
-            (void)rec.stop();
-            app.quit();
+            if (rec.isRecording()) {
+                finish();
+            }
         });
     }
-    return app.exec();
+    const int rc = app.exec();
+    return status != 0 ? status : rc;
 }

@@ -9,7 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include <sys/wait.h>
@@ -249,4 +251,100 @@ TEST(Recorder, RefusesAPathWithoutCsvSuffix) {
     QString err;
     EXPECT_FALSE(rec.start(QStringLiteral("/tmp/x.txt"), RecordingMetadata{}, &err));
     EXPECT_FALSE(err.isEmpty());
+}
+
+TEST(Recorder, LinkLossesBecomeGapLinesWithTheirSpanAndTheFooterCountsThem) {
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("lost.csv"));
+    Recorder rec;
+    ASSERT_TRUE(rec.start(path, RecordingMetadata{}));
+    SampleBatch b;
+    for (int k = 0; k < 1000; ++k) {
+        Sample s = makeSample(k);
+        if (k == 0) {
+            s.lostBefore = 7; // lost before the recording began: not a hole of this file
+            s.rejectedBefore = 7;
+        } else if (k == 300) {
+            s.lostBefore = 5;
+            s.rejectedBefore = 4;
+        } else if (k == 600) {
+            s.lostBefore = 20;
+            s.rejectedBefore = 21;
+        }
+        b.push_back(s);
+    }
+    rec.append(b);
+    ASSERT_TRUE(rec.stop());
+    const RecordingSummary sum = rec.summary();
+    EXPECT_EQ(sum.samples, 1000u);
+    EXPECT_EQ(sum.framesLost, 25u);
+    EXPECT_EQ(sum.framesRejected, 25u);
+    EXPECT_EQ(sum.linkGaps, 2u);
+    EXPECT_NEAR(sum.coverage(), 1000.0 / 1025.0, 1e-12);
+    EXPECT_FALSE(sum.writeFailed);
+    EXPECT_NE(sum.toText().find("lost 25 frames"), std::string::npos) << sum.toText();
+
+    const std::string text = readAll(path);
+    EXPECT_NE(text.find("# gap t_s=0.299 until_s=0.3 lost=5 reason=link\n0.299,,,"),
+              std::string::npos);
+    EXPECT_NE(text.find("# frames received=1000 lost=25 rejected=25 dropped=0 coverage=0.97"),
+              std::string::npos);
+    Recording r;
+    CsvError ce;
+    ASSERT_TRUE(parseRecordingFile(path.toStdString(), r, ce, false)) << ce.toString();
+    EXPECT_EQ(r.samples.size(), 1000u);
+    ASSERT_EQ(r.gaps.size(), 2u);
+    EXPECT_EQ(r.gaps[0].reason, GapReason::Link);
+    EXPECT_EQ(r.gaps[0].dropped, 5u);
+    EXPECT_DOUBLE_EQ(r.gaps[0].t_s, 0.299);
+    EXPECT_DOUBLE_EQ(r.gaps[0].untilS, 0.3);
+    EXPECT_EQ(r.gaps[1].dropped, 20u);
+    EXPECT_TRUE(r.samples[300].gap);
+    EXPECT_TRUE(r.samples[600].gap);
+    EXPECT_FALSE(r.samples[301].gap);
+    ASSERT_TRUE(r.haveFooter);
+    const RecordingSummary fs = r.summary();
+    EXPECT_EQ(fs.framesLost, 25u);
+    EXPECT_EQ(fs.framesRejected, 25u);
+    EXPECT_EQ(fs.linkGaps, 2u);
+    EXPECT_NEAR(fs.coverage(), sum.coverage(), 1e-12);
+    QString out;
+    EXPECT_EQ(pandasCheck(path, &out), 0) << out.toStdString();
+}
+
+TEST(CsvFormat, ExtraColumnsAfterTheStandardOnesAreKeptByName) {
+    std::string f = std::string(kCsvMagic) + "\n";
+    f += kCsvHeader;
+    f += ",alpha_true_rad,u_applied_duty\n";
+    const double extra[2] = {0.0691, std::numeric_limits<double>::quiet_NaN()};
+    appendCsvRow(f, makeSample(1), 12.0, extra, 2);
+    appendCsvRow(f, makeSample(2), 12.0, extra, 2);
+    Recording r;
+    CsvError err;
+    ASSERT_TRUE(parseRecording(f, r, err, false)) << err.toString();
+    ASSERT_EQ(r.extraColumns.size(), 2u);
+    EXPECT_EQ(r.extraColumn("u_applied_duty"), 1);
+    EXPECT_EQ(r.extraColumn("nope"), -1);
+    ASSERT_EQ(r.extraValues.size(), 2u);
+    EXPECT_DOUBLE_EQ(r.extraValues[1][0], 0.0691);
+    EXPECT_TRUE(std::isnan(r.extraValues[1][1]));
+    EXPECT_FLOAT_EQ(r.samples[1].alpha, makeSample(2).alpha);
+    // a row without its extra columns is an error naming the line
+    std::string g = f;
+    appendCsvRow(g, makeSample(3), 12.0);
+    EXPECT_FALSE(parseRecording(g, r, err, false));
+    EXPECT_EQ(err.line, 5u);
+}
+
+TEST(CsvFormat, OlderGapLinesWithoutAReasonStillRead) {
+    std::string f = validFile(3);
+    f += "# gap t_s=0.01 dropped=4\n0.01,,,,,,,,,,,,,,\n";
+    appendCsvRow(f, makeSample(20), 12.0);
+    Recording r;
+    CsvError err;
+    ASSERT_TRUE(parseRecording(f, r, err, false)) << err.toString();
+    ASSERT_EQ(r.gaps.size(), 1u);
+    EXPECT_EQ(r.gaps[0].reason, GapReason::Queue);
+    EXPECT_EQ(r.summary().queueDropped, 4u);
+    EXPECT_FALSE(r.haveFooter);
 }
