@@ -82,7 +82,7 @@ double tickStep(double span, int wanted) {
 void addPanel(Figure& fig, int row, const QString& yLabel, const std::vector<Series>& series,
               double t0, double t1) {
     const double left = 70.0;
-    const double top = 10.0 + row * (fig.panelH + 40.0);
+    const double top = 22.0 + row * (fig.panelH + 52.0);
     fig.frameRects.emplace_back(left, top);
     double lo = std::numeric_limits<double>::infinity();
     double hi = -lo;
@@ -129,9 +129,9 @@ void addPanel(Figure& fig, int row, const QString& yLabel, const std::vector<Ser
         fig.grid.push_back(g);
         fig.labels.push_back({px(t), top + fig.panelH + 14.0, num(t, 4), 0});
     }
-    fig.labels.push_back({12.0, top + fig.panelH / 2.0, yLabel, 1, true});
+    fig.labels.push_back({left, top - 5.0, yLabel, 1, true});
     // series, decimated to at most ~2 points per pixel column (min and max kept)
-    double legendX = left + 8.0;
+    double legendX = left + 120.0;
     for (const Series& s : series) {
         Polyline p;
         p.colour = s.colour;
@@ -166,9 +166,9 @@ void addPanel(Figure& fig, int row, const QString& yLabel, const std::vector<Ser
             Polyline key;
             key.colour = s.colour;
             key.dashed = s.dashed;
-            key.points = {{legendX, top + 10.0}, {legendX + 18.0, top + 10.0}};
+            key.points = {{legendX, top - 9.0}, {legendX + 18.0, top - 9.0}};
             fig.lines.push_back(key);
-            fig.labels.push_back({legendX + 22.0, top + 14.0, s.name, 1});
+            fig.labels.push_back({legendX + 22.0, top - 5.0, s.name, 1});
             legendX += 30.0 + 7.0 * static_cast<double>(s.name.size());
         }
     }
@@ -185,10 +185,10 @@ Figure runFigure(const ReportRun& run) {
     fig.panelW = fig.width - 90.0;
     fig.panelH = 120.0;
     const auto& samples = run.recording.samples;
-    Series alpha{{}, {}, QStringLiteral("#1f5fbf"), QStringLiteral("alpha [rad]")};
+    Series alpha{{}, {}, QStringLiteral("#1f5fbf"), QStringLiteral("alpha")};
     Series ref{{}, {}, QStringLiteral("#333333"), QStringLiteral("alpha_ref"), true};
     Series barrier{{}, {}, QStringLiteral("#2a8a3a"), QStringLiteral("barrier")};
-    Series u{{}, {}, QStringLiteral("#c0392b"), QStringLiteral("u [duty]")};
+    Series u{{}, {}, QStringLiteral("#c0392b"), QStringLiteral("u")};
     Series uNom{{}, {}, QStringLiteral("#777777"), QStringLiteral("u_nom"), true};
     Series amaxP{{}, {}, QStringLiteral("#e67e22"), QStringLiteral("+-alpha_max"), true};
     Series amaxN{{}, {}, QStringLiteral("#e67e22"), QString(), true};
@@ -225,10 +225,10 @@ Figure runFigure(const ReportRun& run) {
     amaxN.v = {-alphaMax, -alphaMax};
     zero.t = {t0, t1};
     zero.v = {0.0, 0.0};
-    addPanel(fig, 0, QStringLiteral("alpha"), {amaxP, amaxN, ref, alpha}, t0, t1);
-    addPanel(fig, 1, QStringLiteral("barrier"), {zero, barrier}, t0, t1);
-    addPanel(fig, 2, QStringLiteral("u"), {uNom, u}, t0, t1);
-    fig.height = 10.0 + 3.0 * (fig.panelH + 40.0);
+    addPanel(fig, 0, QStringLiteral("alpha [rad]"), {amaxP, amaxN, ref, alpha}, t0, t1);
+    addPanel(fig, 1, QStringLiteral("barrier [-]"), {zero, barrier}, t0, t1);
+    addPanel(fig, 2, QStringLiteral("u [duty]"), {uNom, u}, t0, t1);
+    fig.height = 22.0 + 3.0 * (fig.panelH + 52.0);
     return fig;
 }
 
@@ -340,7 +340,7 @@ QString fmtMrad(double r) { return QString::number(r * 1e3, 'f', 2); }
 
 QString pulseTable(const metrics::Report& m) {
     QString o = QStringLiteral(
-        "<table border=\"1\" cellspacing=\"0\" cellpadding=\"3\">\n<tr><th>pulse</th><th>t_on [s]</th>"
+        "<table border=\"1\" cellspacing=\"0\" cellpadding=\"3\" width=\"100%\">\n<tr><th>pulse</th><th>t_on [s]</th>"
         "<th>amplitude [mrad]</th><th>peak |alpha| [mrad]</th><th>margin [mrad]</th>"
         "<th>overshoot [%]</th><th>settling [ms]</th><th>min barrier</th><th>unsafe [ms]</th>"
         "<th>peak |u|</th><th>saturated [ms]</th><th>filter active [ms]</th></tr>\n");
@@ -358,7 +358,7 @@ QString pulseTable(const metrics::Report& m) {
             QString::number(100.0 * p.overshoot, 'f', 1),
             p.settled ? fmtMs(p.settlingTime) : QStringLiteral("not settled"));
     }
-    row(QStringLiteral("<b>whole run</b>"), m.run, QString::number(m.run.tStart, 'f', 3),
+    row(QStringLiteral("<b>run</b>"), m.run, QString::number(m.run.tStart, 'f', 3),
         QStringLiteral("-"), QStringLiteral("-"), QStringLiteral("-"));
     o += QStringLiteral("</table>\n");
     return o;
@@ -441,26 +441,36 @@ QString document(const ReportInput& in, bool forPdf) {
     if (!in.notes.isEmpty()) {
         o += QStringLiteral("<p>%1</p>\n").arg(esc(in.notes));
     }
-    o += QStringLiteral("<h2>Runs</h2>\n<table border=\"1\" cellspacing=\"0\" cellpadding=\"3\">\n"
-                        "<tr><th>run</th><th>file</th><th>mode</th><th>link</th><th>firmware</th>"
-                        "<th>app version</th><th>protocol</th><th>schema hash</th><th>start</th>"
-                        "<th>recording</th></tr>\n");
-    for (const ReportRun& r : in.runs) {
-        const device::Recording& rec = r.recording;
-        auto m = [&rec](const char* k) { return esc(QString::fromStdString(rec.meta(k))); };
-        o += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td>"
-                            "<td>%7</td><td>%8</td><td>%9</td>")
-                 .arg(esc(runLabel(r)), esc(QFileInfo(r.path).fileName()), m("mode"),
-                      m("link_kind"), m("firmware"), m("app_version"), m("protocol_version"),
-                      m("schema_hash"), m("start_time"));
-        o += QStringLiteral("<td>%1</td></tr>\n")
-                 .arg(esc(QString::fromStdString(rec.summary().toText())));
-    }
-    o += QStringLiteral("</table>\n");
     int figNo = 0;
     for (const ReportRun& r : in.runs) {
         ++figNo;
         o += QStringLiteral("<h2>Run %1: %2</h2>\n").arg(figNo).arg(esc(runLabel(r)));
+        {
+            const device::Recording& rec = r.recording;
+            auto m = [&rec](const char* k) { return esc(QString::fromStdString(rec.meta(k))); };
+            o += QStringLiteral("<table cellpadding=\"2\">\n");
+            const std::pair<QString, QString> rows[] = {
+                {QStringLiteral("File"), esc(r.path)},
+                {QStringLiteral("Mode"), m("mode")},
+                {QStringLiteral("Link"), m("link_kind") + QStringLiteral(" ") + m("link")},
+                {QStringLiteral("Firmware"), m("firmware")},
+                {QStringLiteral("App version"), m("app") + QStringLiteral(" ") + m("app_version")},
+                {QStringLiteral("Protocol / schema hash"),
+                 m("protocol_version") + QStringLiteral(" / ") + m("schema_hash")},
+                {QStringLiteral("Parameter hash"), m("param_hash")},
+                {QStringLiteral("Scenario"), m("scenario")},
+                {QStringLiteral("Started"), m("start_time")},
+                {QStringLiteral("Recording"), esc(QString::fromStdString(rec.summary().toText()))},
+            };
+            for (const auto& row : rows) {
+                if (row.second.trimmed().isEmpty() || row.second.trimmed() == QStringLiteral("/")) {
+                    continue;
+                }
+                o += QStringLiteral("<tr><td valign=\"top\"><b>%1</b></td><td>%2</td></tr>\n")
+                         .arg(row.first, row.second);
+            }
+            o += QStringLiteral("</table>\n");
+        }
         if (forPdf) {
             o += QStringLiteral("<p><img src=\"fig:%1\" width=\"640\"></p>\n").arg(figNo);
         } else {

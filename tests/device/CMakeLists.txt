@@ -53,3 +53,10 @@ add_test(NAME device_file_size_limit
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_file_size_limit.sh
         $<TARGET_FILE:rwp_device_record_tool> $<TARGET_FILE:rwp_report_tool>)
 set_tests_properties(device_file_size_limit PROPERTIES TIMEOUT 120 LABELS device)
+
+add_executable(rwp_report_tests test_report.cpp)
+target_link_libraries(rwp_report_tests PRIVATE rwp_report GTest::gtest)
+target_compile_definitions(rwp_report_tests PRIVATE RWP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+rwp_set_warnings(rwp_report_tests)
+gtest_discover_tests(rwp_report_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 120 LABELS device ENVIRONMENT QT_QPA_PLATFORM=offscreen)
