@@ -571,6 +571,11 @@ ReportResult writeReport(const ReportInput& input, const QString& htmlPath, cons
         return r;
     }
     QTextDocument doc;
+    {
+        QFont f(QStringLiteral("sans-serif"));
+        f.setPointSizeF(7.5); // the wide metrics table fits an A4 page
+        doc.setDefaultFont(f);
+    }
     int figNo = 0;
     for (const ReportRun& run : input.runs) {
         ++figNo;
