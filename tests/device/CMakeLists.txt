@@ -60,3 +60,11 @@ target_compile_definitions(rwp_report_tests PRIVATE RWP_SOURCE_DIR="${PROJECT_SO
 rwp_set_warnings(rwp_report_tests)
 gtest_discover_tests(rwp_report_tests DISCOVERY_TIMEOUT 60
     PROPERTIES TIMEOUT 120 LABELS device ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+
+# a recording over a link that damages ~1 % of the bytes states what it lost (issue 12)
+if(TARGET rwp-fw-sil)
+    add_test(NAME device_corrupting_relay
+        COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_corrupting_relay.py
+            $<TARGET_FILE:rwp-fw-sil> $<TARGET_FILE:rwp_device_record_tool>)
+    set_tests_properties(device_corrupting_relay PROPERTIES TIMEOUT 90 LABELS device)
+endif()

@@ -3,18 +3,20 @@
 // Used by the kill -9 test and the file-size-limit test (exit 3 with the error in words when a
 // write failed; the run summary on stdout).
 #include "device/recorder.hpp"
+#include "device/serial_link.hpp"
 #include "device/simulated_link.hpp"
 
 #include <QCoreApplication>
 #include <QTimer>
 
 #include <cstdio>
+#include <memory>
 
 int main(int argc, char** argv) {
     QCoreApplication app(argc, argv);
     const QStringList args = app.arguments();
     if (args.size() < 2) {
-        std::fprintf(stderr, "usage: record_tool FILE.csv [--seconds S] [--ideal]\n");
+        std::fprintf(stderr, "usage: record_tool FILE.csv [--seconds S] [--ideal] [--port PTY]\n");
         return 2;
     }
     const QString path = args.at(1);
@@ -23,9 +25,17 @@ int main(int argc, char** argv) {
     if (si > 0 && si + 1 < args.size()) {
         seconds = args.at(si + 1).toDouble();
     }
-    rwp::device::SimulatedLinkOptions options;
-    options.ideal = args.contains(QStringLiteral("--ideal"));
-    rwp::device::SimulatedLink link(options);
+    // --port PTY: a firmware process (rwp-fw-sil) over SerialLink; else the simulated board
+    const qsizetype pi = args.indexOf(QStringLiteral("--port"));
+    std::unique_ptr<rwp::device::Link> owned;
+    if (pi > 0 && pi + 1 < args.size()) {
+        owned = std::make_unique<rwp::device::SerialLink>(args.at(pi + 1));
+    } else {
+        rwp::device::SimulatedLinkOptions options;
+        options.ideal = args.contains(QStringLiteral("--ideal"));
+        owned = std::make_unique<rwp::device::SimulatedLink>(options);
+    }
+    rwp::device::Link& link = *owned;
     rwp::device::Recorder rec;
     link.open();
     QString err;
