@@ -5,6 +5,7 @@
 #include "app/rwpsim/plot.hpp"
 #include "app/rwpsim/sim_common.hpp"
 
+#include "core/protocol/version.hpp"
 #include "device/csv_format.hpp"
 
 #include <algorithm>
@@ -75,7 +76,15 @@ void writeCsv(const std::string& path, const rwp::sim::Scenario& sc, bool ideal,
     buf += '\n';
     metaLine(buf, "app", "rwpsim");
     metaLine(buf, "app_version", RWP_VERSION_STRING);
-    metaLine(buf, "firmware", "simulation (rwpsim, core/control " RWP_VERSION_STRING ")");
+    // the identity a replay shows: the simulator stands in for the firmware
+    metaLine(buf, "firmware", "rwpsim " RWP_VERSION_STRING " (simulation, core/control)");
+    metaLine(buf, "firmware_version", RWP_VERSION_STRING);
+    metaLine(buf, "protocol_version", std::to_string(rwp::protocol::kProtocolVersion));
+    {
+        char hex[16];
+        std::snprintf(hex, sizeof(hex), "0x%08x", static_cast<unsigned>(rwp::protocol::kSchemaHash));
+        metaLine(buf, "schema_hash", hex);
+    }
     metaLine(buf, "mode", rwp::control::toString(sc.mode));
     metaLine(buf, "link_kind", "simulation");
     metaLine(buf, "link", "rwpsim run --scenario " + sc.name + (ideal ? " --ideal" : ""));
