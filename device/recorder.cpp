@@ -397,12 +397,13 @@ void Recorder::writerLoop() {
             ++m_gapRows;
         } else {
             if (havePrevSample) { // before the first sample it is not a hole of this file
-                if (it.sample.lostBefore > 0) {
+                // (after a source restart the span would run backwards: counted, not marked)
+                if (it.sample.lostBefore > 0 && it.sample.t_s >= prevSampleT) {
                     appendCsvLinkGap(buf, prevSampleT, it.sample.t_s, it.sample.lostBefore);
                     ++m_gapRows;
                     ++m_linkGaps;
-                    m_framesLost += it.sample.lostBefore;
                 }
+                m_framesLost += it.sample.lostBefore;
                 m_framesRejected += it.sample.rejectedBefore;
             }
             appendCsvRow(buf, it.sample, m_supplyVoltage);
