@@ -1,6 +1,7 @@
 // CSV format, parser refusals and the Recorder (file life cycle, param lines, gap rows, pandas).
 #include "device/csv_format.hpp"
 #include "device/recorder.hpp"
+#include "device/recording_metrics.hpp"
 #include "device_test_util.hpp"
 
 #include <QDir>
@@ -347,4 +348,37 @@ TEST(CsvFormat, OlderGapLinesWithoutAReasonStillRead) {
     EXPECT_EQ(r.gaps[0].reason, GapReason::Queue);
     EXPECT_EQ(r.summary().queueDropped, 4u);
     EXPECT_FALSE(r.haveFooter);
+}
+
+TEST(RecordingMetrics, OptionsComeFromTheFileAndHolesCountAsGaps) {
+    std::string f = std::string(kCsvMagic) + "\n# param_initial alpha_max=0.05\n"
+                    "# param_initial u_max=0.8\n";
+    f += kCsvHeader;
+    f += '\n';
+    for (int k = 0; k < 1000; ++k) {
+        Sample s = makeSample(k);
+        s.alphaRef = (k >= 200 && k < 400) ? 0.03f : 0.0f;
+        s.alpha = s.alphaRef;
+        s.u = k < 100 ? 0.8f : 0.1f; // saturated at u_max = 0.8 for 0.1 s
+        s.uNom = s.u;
+        s.cbfActive = false;
+        if (k == 700) {
+            s.lostBefore = 3;
+            appendCsvLinkGap(f, makeSample(699).t_s, s.t_s, 3);
+        }
+        appendCsvRow(f, s, 12.0);
+    }
+    Recording r;
+    CsvError err;
+    ASSERT_TRUE(parseRecording(f, r, err, false)) << err.toString();
+    const rwp::metrics::Options o = metricsOptionsFor(r);
+    EXPECT_NEAR(o.alphaMax, 0.05, 1e-7);
+    EXPECT_NEAR(o.saturation, 0.8, 1e-7);
+    const rwp::metrics::Report m = analyzeRecording(r, o);
+    ASSERT_EQ(m.pulses.size(), 1u);
+    EXPECT_NEAR(m.pulses[0].tOn, 0.2, 1e-9);
+    EXPECT_NEAR(m.run.timeSaturated, 0.1, 1e-6);
+    EXPECT_EQ(m.run.gaps, 1u);
+    EXPECT_TRUE(toMetricsSample(r.samples[700]).gap);
+    EXPECT_FALSE(toMetricsSample(r.samples[701]).gap);
 }
