@@ -7,6 +7,7 @@
 #include <QFile>
 #include <QGuiApplication>
 #include <QTemporaryDir>
+#include <QXmlStreamReader>
 
 #include <gtest/gtest.h>
 
@@ -110,6 +111,16 @@ TEST(Report, HtmlAndPdfHoldFiguresTablesParametersIdentityDateAndName) {
     EXPECT_NE(h.find("rwpbench 0.1.0"), std::string::npos);
     EXPECT_EQ(count(h, "<svg "), 2u);          // one figure per run, inline
     EXPECT_GE(count(h, "<polyline"), 10u);
+    // each figure is well-formed SVG
+    for (std::size_t pos = h.find("<svg "); pos != std::string::npos; pos = h.find("<svg ", pos + 1)) {
+        const std::size_t end = h.find("</svg>", pos);
+        ASSERT_NE(end, std::string::npos);
+        QXmlStreamReader xml(QByteArray::fromStdString(h.substr(pos, end + 6 - pos)));
+        while (!xml.atEnd()) {
+            xml.readNext();
+        }
+        EXPECT_FALSE(xml.hasError()) << xml.errorString().toStdString();
+    }
     EXPECT_EQ(h.find("src=\"http"), std::string::npos); // self-contained
     EXPECT_EQ(h.find("<img"), std::string::npos);
     // metrics: two pulse rows and a whole-run row per run
