@@ -1,51 +1,58 @@
 #include "device/texts.hpp"
 
+#include <QCoreApplication>
 #include <QStringList>
 
 namespace rwp::device {
+
+/// Translation context of these words (shown in the rwpbench window, which installs the
+/// translation; rwpctl and the logs stay English): rwp::device::Texts in the .ts files.
+struct TextsTr {
+    Q_DECLARE_TR_FUNCTIONS(rwp::device::Texts)
+};
 
 QString commandResultText(protocol::CommandResult r) {
     using protocol::CommandResult;
     switch (r) {
     case CommandResult::Ok:
-        return QStringLiteral("ok");
+        return TextsTr::tr("ok");
     case CommandResult::LinkNotHealthy:
-        return QStringLiteral("refused: the link has not been healthy for 500 ms yet");
+        return TextsTr::tr("refused: the link has not been healthy for 500 ms yet");
     case CommandResult::FaultLatched:
-        return QStringLiteral("refused: a fault is latched (clear it first)");
+        return TextsTr::tr("refused: a fault is latched (clear it first)");
     case CommandResult::FaultActive:
-        return QStringLiteral("refused: the fault condition is still present");
+        return TextsTr::tr("refused: the fault condition is still present");
     case CommandResult::NotAllowedInState:
-        return QStringLiteral("refused: not allowed in the current state");
+        return TextsTr::tr("refused: not allowed in the current state");
     case CommandResult::InvalidArgument:
-        return QStringLiteral("refused: invalid argument");
+        return TextsTr::tr("refused: invalid argument");
     case CommandResult::Busy:
-        return QStringLiteral("refused: busy, a previous change is still pending");
+        return TextsTr::tr("refused: busy, a previous change is still pending");
     case CommandResult::Unsupported:
-        return QStringLiteral("refused: not supported by this firmware");
+        return TextsTr::tr("refused: not supported by this firmware");
     }
-    return QStringLiteral("refused");
+    return TextsTr::tr("refused");
 }
 
 QString bootParamsText(protocol::BootParams b) {
     using protocol::BootParams;
     switch (b) {
     case BootParams::NoStorage:
-        return QStringLiteral("this board cannot store parameters: defaults");
+        return TextsTr::tr("this board cannot store parameters: defaults");
     case BootParams::Loaded:
-        return QStringLiteral("parameters loaded from the board's memory");
+        return TextsTr::tr("parameters loaded from the board's memory");
     case BootParams::NoRecord:
-        return QStringLiteral("no saved parameters: defaults");
+        return TextsTr::tr("no saved parameters: defaults");
     case BootParams::BadCrc:
-        return QStringLiteral("saved parameters damaged (CRC): defaults");
+        return TextsTr::tr("saved parameters damaged (CRC): defaults");
     case BootParams::SchemaMismatch:
-        return QStringLiteral("saved parameters are from another firmware version: defaults");
+        return TextsTr::tr("saved parameters are from another firmware version: defaults");
     case BootParams::InvalidValue:
-        return QStringLiteral("a saved parameter is out of range: defaults");
+        return TextsTr::tr("a saved parameter is out of range: defaults");
     case BootParams::StorageError:
-        return QStringLiteral("the board's memory could not be read: defaults");
+        return TextsTr::tr("the board's memory could not be read: defaults");
     }
-    return QStringLiteral("unknown boot flag: defaults");
+    return TextsTr::tr("unknown boot flag: defaults");
 }
 
 QString paramStatusText(protocol::ParamStatus s, const protocol::ParamInfo* info) {
@@ -54,32 +61,32 @@ QString paramStatusText(protocol::ParamStatus s, const protocol::ParamInfo* info
     case ParamStatus::Ok:
         return {};
     case ParamStatus::UnknownId:
-        return QStringLiteral("unknown parameter id");
+        return TextsTr::tr("unknown parameter id");
     case ParamStatus::OutOfRange:
         if (info != nullptr) {
-            return QStringLiteral("out of range [%1, %2] %3")
+            return TextsTr::tr("out of range [%1, %2] %3")
                 .arg(static_cast<double>(info->minValue))
                 .arg(static_cast<double>(info->maxValue))
                 .arg(QString::fromLatin1(info->unit));
         }
-        return QStringLiteral("out of range");
+        return TextsTr::tr("out of range");
     case ParamStatus::NonFinite:
-        return QStringLiteral("not a finite number");
+        return TextsTr::tr("not a finite number");
     case ParamStatus::NotAllowedInState:
-        return QStringLiteral("not allowed while armed (disarm first)");
+        return TextsTr::tr("not allowed while armed (disarm first)");
     case ParamStatus::NotIntegral:
-        return QStringLiteral("must be an integer");
+        return TextsTr::tr("must be an integer");
     case ParamStatus::Busy:
-        return QStringLiteral("busy: a previous change has not taken effect yet");
+        return TextsTr::tr("busy: a previous change has not taken effect yet");
     case ParamStatus::BadBatch:
-        return QStringLiteral("not applied: the group was refused");
+        return TextsTr::tr("not applied: the group was refused");
     }
-    return QStringLiteral("refused");
+    return TextsTr::tr("refused");
 }
 
 QString faultNames(std::uint32_t faults) {
     if (faults == 0) {
-        return QStringLiteral("none");
+        return TextsTr::tr("none");
     }
     QStringList names;
     for (unsigned i = 0; i < 32; ++i) {

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Takes the README / docs screenshots of rwpbench under Xvfb (no display needed) into
 # docs/screenshots/. Each shot is the real main window on the offline demo, grabbed by
-# rwpbench itself (--screenshot) after the given number of seconds, at 1280x720 and at
-# 1920x1080: LQR only, both CBF modes, degrees, the phase portrait, the guide, and the start
-# page (disconnected).
+# rwpbench itself (--screenshot) after the given number of seconds, in English and in
+# Brazilian Portuguese (--lang), at 1280x720 and at 1920x1080: LQR only, both CBF modes, the
+# phase portrait, a fault, the start page (disconnected) and the guide.
 #   tools/screenshots.sh [BUILD_DIR]      (default: build)
+# Names: VIEW.png (English, 1280x720), VIEW-1080p.png, VIEW-pt_BR.png, VIEW-1080p-pt_BR.png.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${1:-build}
@@ -25,28 +26,44 @@ shot() { # size file seconds args...
         | grep '^screenshot:' || { echo "failed: $file" >&2; exit 1; }
 }
 
-# The pulses of the paper's reference hit at 2, 4, 6, 8 s: grab just before the window scrolls.
-for size in 1280x720 1920x1080; do
-    sfx=""
-    [ "$size" = 1920x1080 ] && sfx="-1080p"
-    shot "$size" "main-demo$sfx.png" 9.5 --demo
-    shot "$size" "mode-lqr-only$sfx.png" 9.5 --demo --mode lqr
-    shot "$size" "mode-continuous-cbf$sfx.png" 9.5 --demo --mode ccbf
-    shot "$size" "mode-discrete-cbf$sfx.png" 9.5 --demo --mode dcbf
-    shot "$size" "mode-continuous-cbf-deg$sfx.png" 9.5 --demo --mode ccbf --units deg
-    shot "$size" "phase-portrait$sfx.png" 9.5 --demo --tab phase
-    shot "$size" "phase-portrait-lqr-only$sfx.png" 9.5 --demo --mode lqr --tab phase
-    shot "$size" "phase-portrait-discrete$sfx.png" 9.5 --demo --mode dcbf --tab phase
-done
-shot 1280x720 guide.png 2 --demo --guide
-# high DPI: the same 1280x720 logical window at 150 % (1920x1080 pixels)
-QT_SCALE_FACTOR=1.5 shot 1280x720 hidpi-150.png 9.5 --demo
-
 # Without arguments: the start page (ports found + offline demo). It never connects, and
-# --screenshot waits for a connection, so the X screen is grabbed instead (ImageMagick import).
-xvfb-run -a -s "-screen 0 1280x720x24 -dpi 96" bash -c "
-    '$APP' --no-settings --size 1280x720 & pid=\$!
-    sleep 4
-    import -window root '$OUT/welcome.png'
-    kill \$pid" && echo "screenshot: $OUT/welcome.png saved"
+# --screenshot waits for a connection, so the X screen (of the window's size) is grabbed
+# instead (ImageMagick import).
+welcome() { # size file args...
+    local size=$1 file=$2
+    shift 2
+    xvfb-run -a -s "-screen 0 ${size}x24 -dpi 96" bash -c "
+        '$APP' --no-settings --size $size $* & pid=\$!
+        sleep 4
+        import -window root '$OUT/$file'
+        kill \$pid" && echo "screenshot: $OUT/$file saved"
+}
+
+# The pulses of the paper's reference hit at 2, 4, 6, 8 s: grab just before the window scrolls.
+for lang in en pt_BR; do
+    lsfx=""
+    [ "$lang" = pt_BR ] && lsfx="-pt_BR"
+    for size in 1280x720 1920x1080; do
+        sfx=""
+        [ "$size" = 1920x1080 ] && sfx="-1080p"
+        s="$sfx$lsfx"
+        shot "$size" "mode-lqr-only$s.png" 9.5 --lang "$lang" --demo --mode lqr
+        shot "$size" "mode-continuous-cbf$s.png" 9.5 --lang "$lang" --demo --mode ccbf
+        shot "$size" "mode-discrete-cbf$s.png" 9.5 --lang "$lang" --demo --mode dcbf
+        shot "$size" "phase-portrait$s.png" 9.5 --lang "$lang" --demo --tab phase
+        # A fault, honestly: the supervisor's wheel-speed limit lowered to 10 rad/s (its table
+        # minimum) through the field, as a user would; the first pulse at 2 s spins the wheel past
+        # it and the board latches wheel_overspeed and stops the motor.
+        shot "$size" "fault-overspeed$s.png" 4 --lang "$lang" --demo --mode lqr --set wheel_overspeed=10
+        welcome "$size" "welcome$s.png" --lang "$lang"
+    done
+    shot 1280x720 "guide$lsfx.png" 2 --lang "$lang" --demo --guide
+done
+# English only: the same window in degrees, the other phase portraits, the README's first view
+shot 1280x720 main-demo.png 9.5 --lang en --demo
+shot 1280x720 mode-continuous-cbf-deg.png 9.5 --lang en --demo --mode ccbf --units deg
+shot 1280x720 phase-portrait-lqr-only.png 9.5 --lang en --demo --mode lqr --tab phase
+shot 1280x720 phase-portrait-discrete.png 9.5 --lang en --demo --mode dcbf --tab phase
+# high DPI: the same 1280x720 logical window at 150 % (1920x1080 pixels)
+QT_SCALE_FACTOR=1.5 shot 1280x720 hidpi-150.png 9.5 --lang en --demo
 ls -la "$OUT"

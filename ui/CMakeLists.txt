@@ -8,7 +8,7 @@ find_package(Qt6 QUIET COMPONENTS Svg)
 
 # rwp_ui_core: the Widgets-free part (Qt Core/Gui only): the session (link, recorder, plot
 # history), the run summary, units and words. Its tests do not link Qt Widgets.
-set(RWP_UI_CORE_NAMES app_options param_words plain_words plot_history run_summary session units)
+set(RWP_UI_CORE_NAMES app_options language param_words plain_words plot_history run_summary session units)
 set(RWP_UI_CORE_SOURCES)
 foreach(n IN LISTS RWP_UI_CORE_NAMES)
     list(APPEND RWP_UI_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${n}.cpp ${CMAKE_CURRENT_SOURCE_DIR}/${n}.hpp)
@@ -36,4 +36,14 @@ if(TARGET Qt6::Svg)
 endif()
 target_compile_definitions(rwp_ui PRIVATE RWP_APP_VERSION="${PROJECT_VERSION}")
 rwp_set_warnings(rwp_ui)
+
+# Translations (docs/gui.md "Translating"): resources/translations/*.ts compiled by lrelease
+# (Debian qt6-l10n-tools; the CMake part is in qt6-tools-dev) and embedded as
+# :/rwpbench/i18n/rwpbench_<lang>.qm. tools/translations.py update refreshes the .ts from the
+# sources; the test ui_translations fails if it is out of date or unfinished.
+find_package(Qt6 REQUIRED COMPONENTS LinguistTools)
+set(RWP_TS_FILES ${PROJECT_SOURCE_DIR}/resources/translations/rwpbench_pt_BR.ts CACHE INTERNAL "")
+qt_add_lrelease(rwp_ui TS_FILES ${RWP_TS_FILES} QM_FILES_OUTPUT_VARIABLE RWP_QM_FILES)
+qt_add_resources(rwp_ui rwp_translations PREFIX /rwpbench/i18n BASE ${CMAKE_CURRENT_BINARY_DIR}
+    FILES ${RWP_QM_FILES})
 add_library(rwp::ui ALIAS rwp_ui)

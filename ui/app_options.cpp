@@ -1,5 +1,7 @@
 #include "ui/app_options.hpp"
 
+#include "ui/language.hpp"
+
 #include <QCommandLineParser>
 #include <QRegularExpression>
 
@@ -28,7 +30,10 @@ std::optional<AppOptions> parseAppOptions(const QStringList& args, QString* erro
     const QCommandLineOption speed(QStringLiteral("speed"), QStringLiteral("Demo: simulated seconds per second (default 1)."), QStringLiteral("FACTOR"));
     const QCommandLineOption noSettings(QStringLiteral("no-settings"), QStringLiteral("Neither read nor write the saved settings."));
     const QCommandLineOption guide(QStringLiteral("guide"), QStringLiteral("Open the guide (F1) at start; with --screenshot, the guide is pictured."));
-    p.addOptions({demo, port, replay, record, quit, window, units, mode, tab, shot, shotAfter, size, speed, noSettings, guide});
+    const QCommandLineOption alpha0(QStringLiteral("demo-alpha0"), QStringLiteral("Demo: the pendulum's start angle (default 0.069; beyond fallen_alpha, 0.5, the supervisor reports a fallen pendulum)."), QStringLiteral("RAD"));
+    const QCommandLineOption set(QStringLiteral("set"), QStringLiteral("Once connected, edit this parameter (table name, SI unit) and apply it, e.g. wheel_overspeed=10; repeatable."), QStringLiteral("NAME=VALUE"));
+    const QCommandLineOption lang(QStringLiteral("lang"), QStringLiteral("Language of the window: en or pt_BR (default: Help > Language, else the system locale)."), QStringLiteral("en|pt_BR"));
+    p.addOptions({demo, port, replay, record, quit, window, units, mode, tab, shot, shotAfter, size, speed, noSettings, guide, lang, alpha0, set});
     if (!p.parse(args)) {
         *error = p.errorText();
         return std::nullopt;
@@ -56,6 +61,13 @@ std::optional<AppOptions> parseAppOptions(const QStringList& args, QString* erro
     o.record = p.value(record);
     o.noSettings = p.isSet(noSettings);
     o.guide = p.isSet(guide);
+    if (p.isSet(lang)) {
+        o.lang = normalizeLanguage(p.value(lang));
+        if (o.lang.isEmpty()) {
+            *error = QStringLiteral("--lang: one of %1, got '%2'").arg(availableLanguages().join(QStringLiteral(", ")), p.value(lang));
+            return std::nullopt;
+        }
+    }
     const int sources = (o.demo ? 1 : 0) + (o.port.isEmpty() ? 0 : 1) + (o.replay.isEmpty() ? 0 : 1);
     if (sources > 1) {
         *error = QStringLiteral("--demo, --port and --replay exclude each other");
@@ -82,6 +94,28 @@ std::optional<AppOptions> parseAppOptions(const QStringList& args, QString* erro
     if (!number(quit, 0.0, 1e7, &o.quitAfter) || !number(window, 0.5, 720.0, &o.windowSeconds) ||
         !number(shotAfter, 0.0, 3600.0, &o.screenshotAfter) || !number(speed, 0.01, 100.0, &o.speed)) {
         return std::nullopt;
+    }
+    if (p.isSet(alpha0)) {
+        double a = 0.0;
+        if (!number(alpha0, -1.5, 1.5, &a)) {
+            return std::nullopt;
+        }
+        o.demoAlpha0 = a;
+    }
+    for (const QString& nv : p.values(set)) {
+        const qsizetype eq = nv.indexOf(QLatin1Char('='));
+        const QByteArray name = nv.left(eq).toLatin1();
+        const protocol::ParamInfo* info = eq > 0 ? protocol::findParamByName(name.constData()) : nullptr;
+        bool ok = false;
+        const float v = info != nullptr ? nv.mid(eq + 1).toFloat(&ok) : 0.0f;
+        if (info == nullptr || !ok || protocol::validateValue(*info, v) != protocol::ParamStatus::Ok) {
+            *error = info == nullptr ? QStringLiteral("--set %1: expected NAME=VALUE with a parameter name of the table").arg(nv)
+                                     : QStringLiteral("--set %1: expected a number in [%2, %3] %4")
+                                           .arg(nv).arg(static_cast<double>(info->minValue))
+                                           .arg(static_cast<double>(info->maxValue)).arg(QString::fromLatin1(info->unit));
+            return std::nullopt;
+        }
+        o.params.emplace_back(info->id, v);
     }
     if (p.isSet(units)) {
         const QString u = p.value(units);

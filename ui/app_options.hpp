@@ -3,12 +3,15 @@
 /// main window the way a user would).
 
 #include "core/protocol/faults.hpp"
+#include "core/protocol/params.hpp"
 
 #include <QSize>
 #include <QString>
 #include <QStringList>
 
 #include <optional>
+#include <utility>
+#include <vector>
 
 namespace rwp::ui {
 
@@ -26,8 +29,13 @@ struct AppOptions {
     double screenshotAfter = 6.0; ///< --screenshot-after S [s]
     QSize size;                 ///< --size WxH of the main window
     double speed = 1.0;         ///< --speed F: simulated seconds per second (demo)
+    std::optional<double> demoAlpha0; ///< --demo-alpha0 RAD: the demo pendulum's start angle [rad]
     bool noSettings = false;    ///< --no-settings: neither read nor write QSettings
     bool guide = false;         ///< --guide: open the in-app guide (a --screenshot then shows it)
+    /// --set NAME=VALUE (repeatable): once connected, edit these fields and Apply all, as a
+    /// user would (SI units of the parameter table; the board may still refuse).
+    std::vector<std::pair<protocol::ParamId, float>> params;
+    QString lang;               ///< --lang en|pt_BR ("" = saved choice, else the system locale)
 };
 
 /// Parses arguments (argv[0] included). @return nullopt with *error (or *helpText for --help /

@@ -44,7 +44,7 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
 
     // Presets.
     auto* presetRow = new QHBoxLayout;
-    presetRow->addWidget(new QLabel(QStringLiteral("Preset"), this));
+    presetRow->addWidget(new QLabel(tr("Preset"), this));
     m_presetCombo = new QComboBox(this);
     m_presetCombo->setObjectName(QStringLiteral("presetCombo"));
     m_presets = paperPresets();
@@ -52,17 +52,16 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
         m_presetCombo->addItem(m_presets[i].name);
         m_presetCombo->setItemData(i, m_presets[i].description, Qt::ToolTipRole);
     }
-    m_presetCombo->setPlaceholderText(QStringLiteral("paper scenario..."));
+    m_presetCombo->setPlaceholderText(tr("paper scenario..."));
     m_presetCombo->setCurrentIndex(-1);
-    auto* load = new QPushButton(QStringLiteral("Load"), this);
+    auto* load = new QPushButton(tr("Load"), this);
     load->setObjectName(QStringLiteral("loadPreset"));
-    load->setToolTip(QStringLiteral("Fill the fields with the preset (shown as edits; nothing is sent)"));
-    auto* applyAllButton = new QPushButton(QStringLiteral("Apply all"), this);
+    load->setToolTip(tr("Fill the fields with the preset (shown as edits; nothing is sent)"));
+    auto* applyAllButton = new QPushButton(tr("Apply all"), this);
     applyAllButton->setObjectName(QStringLiteral("applyAll"));
-    applyAllButton->setToolTip(QStringLiteral("Send every edited group, the selected mode and the reference (Ctrl+Return)"));
+    applyAllButton->setToolTip(tr("Send every edited group, the selected mode and the reference (Ctrl+Return)"));
     presetRow->addWidget(m_presetCombo, 1);
     presetRow->addWidget(load);
-    presetRow->addWidget(applyAllButton);
     layout->addLayout(presetRow);
     connect(load, &QPushButton::clicked, this, [this] {
         if (m_presetCombo->currentIndex() >= 0) {
@@ -73,16 +72,17 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
 
     // The board's own memory of the parameters (SAVE_PARAMS / RESTORE_DEFAULTS).
     auto* storeRow = new QHBoxLayout;
-    m_saveButton = new QPushButton(QStringLiteral("Save to board"), this);
+    m_saveButton = new QPushButton(tr("Save to board"), this);
     m_saveButton->setObjectName(QStringLiteral("saveToBoardButton"));
-    m_saveButton->setToolTip(QStringLiteral(
+    m_saveButton->setToolTip(tr(
         "Store the values in force on the board, so it starts with them after a power cycle "
         "(only while the motor is off)"));
-    m_restoreButton = new QPushButton(QStringLiteral("Restore defaults"), this);
+    m_restoreButton = new QPushButton(tr("Restore defaults"), this);
     m_restoreButton->setObjectName(QStringLiteral("restoreDefaultsButton"));
-    m_restoreButton->setToolTip(QStringLiteral(
+    m_restoreButton->setToolTip(tr(
         "Put every parameter back to its default now and forget the values saved on the board "
         "(only while the motor is off)"));
+    storeRow->addWidget(applyAllButton);
     storeRow->addStretch(1);
     storeRow->addWidget(m_saveButton);
     storeRow->addWidget(m_restoreButton);
@@ -96,7 +96,7 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
         QStringLiteral("<table cellspacing='3' cellpadding='1'><tr>"
                        "<td bgcolor='#fff3c4' style='border:1px solid #f9a825'>&nbsp;\u270E %1&nbsp;</td>"
                        "<td bgcolor='#e1f0ff' style='border:1px dashed #1565c0'>&nbsp;\u2026 %2&nbsp;</td>"
-                       "<td bgcolor='#ffd6d6' style='border:1px solid #c62828'>&nbsp;! %3&nbsp;</td>"
+                       "<td bgcolor='#ffd6d6' style='border:1px solid #c62828'>&nbsp;! %3&nbsp;</td></tr><tr>"
                        "<td bgcolor='#ffffff' style='border:2px solid #c62828'>&nbsp;\u2716 %4&nbsp;</td>"
                        "<td bgcolor='#ffffff' style='border:1px solid #9e9e9e'>&nbsp;%5&nbsp;</td>"
                        "</tr></table>")
@@ -109,7 +109,7 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
     layout->addWidget(legend);
 
     // Mode.
-    auto* modeBox = new QGroupBox(QStringLiteral("Control mode"), this);
+    auto* modeBox = new QGroupBox(tr("Control mode"), this);
     auto* modeLayout = new QVBoxLayout(modeBox);
     modeLayout->setContentsMargins(8, 6, 8, 6);
     modeLayout->setSpacing(2);
@@ -119,19 +119,19 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
                                                         protocol::ControlMode::LqrDiscreteCbf};
     auto* modeRow = new QHBoxLayout;
     for (std::size_t i = 0; i < modes.size(); ++i) {
-        const QString text = i == 0 ? QStringLiteral("LQR only")
-                             : i == 1 ? QStringLiteral("+ continuous CBF")
-                                      : QStringLiteral("+ discrete CBF");
+        const QString text = i == 0 ? tr("LQR only")
+                             : i == 1 ? tr("+ continuous CBF")
+                                      : tr("+ discrete CBF");
         auto* b = new QRadioButton(text, modeBox);
         b->setObjectName(QStringLiteral("mode%1").arg(i));
-        b->setToolTip(QStringLiteral("%1 (Alt+%2): switches at once while running").arg(modeText(modes[i])).arg(i + 1));
+        b->setToolTip(tr("%1 (Alt+%2): switches at once while running").arg(modeText(modes[i])).arg(i + 1));
         m_modeGroup->addButton(b, static_cast<int>(i));
         m_modeButtons[i] = b;
         modeRow->addWidget(b);
     }
     modeRow->addStretch(1);
     modeLayout->addLayout(modeRow);
-    m_modeLabel = new QLabel(QStringLiteral("in force: unknown"), modeBox);
+    m_modeLabel = new QLabel(tr("in force: unknown"), modeBox);
     m_modeLabel->setObjectName(QStringLiteral("modeLabel"));
     modeLayout->addWidget(m_modeLabel);
     layout->addWidget(modeBox);
@@ -140,7 +140,7 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
     });
 
     // Safety filter.
-    m_cbf = new ParamGroupBox(QStringLiteral("Safety filter (CBF)"),
+    m_cbf = new ParamGroupBox(tr("Safety filter (CBF)"),
                               {ParamId::Gamma, ParamId::C1, ParamId::C2, ParamId::AlphaMax,
                                ParamId::GammaD, ParamId::CbfStartDelay},
                               this);
@@ -148,7 +148,7 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
     layout->addWidget(m_cbf);
 
     // Gains.
-    m_gains = new ParamGroupBox(QStringLiteral("Gains"),
+    m_gains = new ParamGroupBox(tr("Gains"),
                                 {ParamId::K1, ParamId::K2, ParamId::K3, ParamId::KRef, ParamId::Kd1,
                                  ParamId::Kd2, ParamId::Kd3, ParamId::KdRef},
                                 this);
@@ -161,7 +161,7 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
     layout->addWidget(m_reference);
 
     // Timing.
-    m_timing = new ParamGroupBox(QStringLiteral("Timing"),
+    m_timing = new ParamGroupBox(tr("Timing"),
                                  {ParamId::ControlPeriod, ParamId::Ts, ParamId::TelemetryDecimation},
                                  this);
     m_timing->setObjectName(QStringLiteral("timingGroup"));
@@ -169,13 +169,13 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
 
     // Advanced (folded).
     auto* advToggle = new QToolButton(this);
-    advToggle->setText(QStringLiteral("Limits and QP"));
+    advToggle->setText(tr("Limits and QP"));
     advToggle->setCheckable(true);
     advToggle->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
     advToggle->setArrowType(Qt::RightArrow);
     advToggle->setAutoRaise(true);
     layout->addWidget(advToggle);
-    m_advanced = new ParamGroupBox(QStringLiteral("Limits and QP"),
+    m_advanced = new ParamGroupBox(tr("Limits and QP"),
                                    {ParamId::UMax, ParamId::DeadZoneComp, ParamId::FallenAlpha,
                                     ParamId::WheelOverspeed, ParamId::LinkTimeout,
                                     ParamId::QpMaxIterations, ParamId::QpTolerance},
@@ -204,9 +204,9 @@ QWidget* ControlPanel::buildGainDesigner() {
     v->setContentsMargins(0, 0, 0, 4);
     v->setSpacing(2);
     auto* choice = new QHBoxLayout;
-    m_gainsPrinted = new QRadioButton(QStringLiteral("as printed (eqs. 30, 35)"), w);
+    m_gainsPrinted = new QRadioButton(tr("as printed (eqs. 30, 35)"), w);
     m_gainsPrinted->setObjectName(QStringLiteral("gainsPrinted"));
-    m_gainsDesigned = new QRadioButton(QStringLiteral("designed from Q, R"), w);
+    m_gainsDesigned = new QRadioButton(tr("designed from Q, R"), w);
     m_gainsDesigned->setObjectName(QStringLiteral("gainsDesigned"));
     m_gainsPrinted->setChecked(true);
     choice->addWidget(m_gainsPrinted);
@@ -237,8 +237,8 @@ QWidget* ControlPanel::buildGainDesigner() {
     for (int i = 0; i < 4; ++i) {
         const double q = i < 3 ? p::kQ[i] : p::kR;
         const double qd = i < 3 ? p::kQd[i] : p::kRd;
-        m_q[static_cast<std::size_t>(i)] = weightEdit(w, q, QStringLiteral("continuous %1, eq. (29); > 0").arg(QString::fromLatin1(names[i])));
-        m_qd[static_cast<std::size_t>(i)] = weightEdit(w, qd, QStringLiteral("discrete %1, eq. (34); > 0").arg(QString::fromLatin1(names[i])));
+        m_q[static_cast<std::size_t>(i)] = weightEdit(w, q, tr("continuous %1, eq. (29); > 0").arg(QString::fromLatin1(names[i])));
+        m_qd[static_cast<std::size_t>(i)] = weightEdit(w, qd, tr("discrete %1, eq. (34); > 0").arg(QString::fromLatin1(names[i])));
         m_q[static_cast<std::size_t>(i)]->setObjectName(QStringLiteral("designQ%1").arg(i));
         m_qd[static_cast<std::size_t>(i)]->setObjectName(QStringLiteral("designQd%1").arg(i));
         grid->addWidget(m_q[static_cast<std::size_t>(i)], 1, i + 1);
@@ -250,9 +250,9 @@ QWidget* ControlPanel::buildGainDesigner() {
     m_designLabel->setObjectName(QStringLiteral("designLabel"));
     m_designLabel->setWordWrap(true);
     m_designLabel->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    auto* design = new QPushButton(QStringLiteral("Fill gains"), w);
+    auto* design = new QPushButton(tr("Fill gains"), w);
     design->setObjectName(QStringLiteral("designGains"));
-    design->setToolTip(QStringLiteral("Compute K (CARE) and K_d (DARE at Ts) from the weights, or take the printed gains, and show them as edits"));
+    design->setToolTip(tr("Compute K (CARE) and K_d (DARE at Ts) from the weights, or take the printed gains, and show them as edits"));
     row->addWidget(m_designLabel, 1);
     row->addWidget(design, 0, Qt::AlignTop);
     v->addLayout(row);
@@ -279,7 +279,8 @@ bool ControlPanel::designGains() {
         for (int i = 0; i < 4; ++i) {
             if (!parseValue(m_q[static_cast<std::size_t>(i)]->text(), &q[i]) || !(q[i] > 0.0) ||
                 !parseValue(m_qd[static_cast<std::size_t>(i)]->text(), &qd[i]) || !(qd[i] > 0.0)) {
-                m_designLabel->setText(QStringLiteral("<span style='color:#b71c1c'>weights must be numbers > 0</span>"));
+                m_designLabel->setText(QStringLiteral("<span style='color:#b71c1c'>%1</span>")
+                                           .arg(tr("weights must be numbers > 0").toHtmlEscaped()));
                 return false;
             }
         }
@@ -295,8 +296,8 @@ bool ControlPanel::designGains() {
             K = d.K;
             Kd = d.Kd;
         } catch (const std::exception& e) {
-            m_designLabel->setText(QStringLiteral("<span style='color:#b71c1c'>design failed: %1</span>")
-                                       .arg(QString::fromUtf8(e.what()).toHtmlEscaped()));
+            m_designLabel->setText(QStringLiteral("<span style='color:#b71c1c'>%1</span>")
+                                       .arg(tr("design failed: %1").arg(QString::fromUtf8(e.what())).toHtmlEscaped()));
             return false;
         }
     }
@@ -438,15 +439,17 @@ void ControlPanel::updateModeButtons() {
         return;
     }
     if (m_modeProposed) {
-        m_modeLabel->setText(QStringLiteral("<span style='background:#fff3c4'>&nbsp;preset mode selected, not applied&nbsp;</span> in force: %1")
-                                 .arg(m_modeKnown ? modeText(m_modeInForce) : QStringLiteral("unknown")));
+        m_modeLabel->setText(QStringLiteral("<span style='background:#fff3c4'>&nbsp;%1&nbsp;</span> %2")
+                                 .arg(tr("preset mode selected, not applied").toHtmlEscaped(),
+                                      tr("in force: %1").arg(m_modeKnown ? modeText(m_modeInForce) : tr("unknown"))
+                                          .toHtmlEscaped()));
         return;
     }
     if (m_modeKnown) {
         m_modeButtons[static_cast<std::size_t>(m_modeInForce)]->setChecked(true);
-        m_modeLabel->setText(QStringLiteral("in force: <b>%1</b>").arg(modeText(m_modeInForce)));
+        m_modeLabel->setText(tr("in force: <b>%1</b>").arg(modeText(m_modeInForce).toHtmlEscaped()));
     } else {
-        m_modeLabel->setText(QStringLiteral("in force: unknown"));
+        m_modeLabel->setText(tr("in force: unknown"));
     }
 }
 
@@ -457,7 +460,8 @@ bool ControlPanel::requestMode(protocol::ControlMode mode) {
     m_modeProposed = false;
     m_modeButtons[static_cast<std::size_t>(mode)]->setChecked(true);
     m_modeRequest = m_link->setMode(mode);
-    m_modeLabel->setText(QStringLiteral("<span style='background:#e1f0ff'>&nbsp;switching to %1...&nbsp;</span>").arg(modeText(mode)));
+    m_modeLabel->setText(QStringLiteral("<span style='background:#e1f0ff'>&nbsp;%1&nbsp;</span>")
+                             .arg(tr("switching to %1...").arg(modeText(mode)).toHtmlEscaped()));
     for (QRadioButton* b : m_modeButtons) {
         b->setEnabled(false);
     }
@@ -480,7 +484,7 @@ bool ControlPanel::saveToBoard() {
         return false;
     }
     m_storeRequest = m_link->saveParams();
-    emit message(QStringLiteral("saving the parameters in force on the board..."), false);
+    emit message(tr("saving the parameters in force on the board..."), false);
     updateStoreButtons();
     return true;
 }
@@ -490,7 +494,7 @@ bool ControlPanel::restoreDefaults() {
         return false;
     }
     m_storeRequest = m_link->restoreDefaults();
-    emit message(QStringLiteral("restoring the default parameters on the board..."), false);
+    emit message(tr("restoring the default parameters on the board..."), false);
     updateStoreButtons();
     return true;
 }
@@ -501,14 +505,14 @@ void ControlPanel::onCommandFinished(std::uint32_t id, const device::CommandOutc
         updateStoreButtons();
         const bool save = o.command == device::Command::SaveParams;
         if (o.ok()) {
-            emit message(save ? QStringLiteral("saved to the board: it will start with these values")
-                              : QStringLiteral("defaults restored on the board (saved values erased); "
+            emit message(save ? tr("saved to the board: it will start with these values")
+                              : tr("defaults restored on the board (saved values erased); "
                                                "the fields show the values read back"),
                          false);
         } else {
-            emit message(QStringLiteral("%1 failed: %2")
-                             .arg(save ? QStringLiteral("save to board")
-                                       : QStringLiteral("restore defaults"),
+            emit message(tr("%1 failed: %2")
+                             .arg(save ? tr("save to board")
+                                       : tr("restore defaults"),
                                   o.message),
                          true);
         }
@@ -523,13 +527,13 @@ void ControlPanel::onCommandFinished(std::uint32_t id, const device::CommandOutc
     if (o.ok()) {
         m_modeKnown = true;
         m_modeInForce = o.mode;
-        emit message(QStringLiteral("mode: %1").arg(modeText(o.mode)), false);
+        emit message(tr("mode: %1").arg(modeText(o.mode)), false);
         updateModeButtons();
     } else {
         updateModeButtons();
         m_modeLabel->setText(m_modeLabel->text() +
-                             QStringLiteral("<br><span style='color:#b71c1c'>refused: %1</span>").arg(o.message.toHtmlEscaped()));
-        emit message(QStringLiteral("mode refused: %1").arg(o.message), true);
+                             QStringLiteral("<br><span style='color:#b71c1c'>%1</span>").arg(tr("refused: %1").arg(o.message).toHtmlEscaped()));
+        emit message(tr("mode refused: %1").arg(o.message), true);
     }
 }
 
@@ -550,7 +554,7 @@ bool ControlPanel::loadPreset(const QString& name) {
         m_gainsPrinted->setChecked(true);
         m_presetCombo->setCurrentIndex(m_presetCombo->findText(name));
         updateModeButtons();
-        emit message(QStringLiteral("preset %1 loaded: review, then Apply all").arg(name), false);
+        emit message(tr("preset %1 loaded: review, then Apply all").arg(name), false);
         return true;
     }
     return false;
@@ -558,7 +562,7 @@ bool ControlPanel::loadPreset(const QString& name) {
 
 void ControlPanel::applyAll() {
     if ((m_link == nullptr)) {
-        emit message(QStringLiteral("not connected"), true);
+        emit message(tr("not connected"), true);
         return;
     }
     for (ParamGroupBox* g : {m_cbf, m_gains, m_timing, m_advanced}) {

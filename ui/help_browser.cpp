@@ -1,5 +1,7 @@
 #include "ui/help_browser.hpp"
 
+#include "ui/language.hpp"
+
 #include <QDialogButtonBox>
 #include <QPushButton>
 #include <QTextBrowser>
@@ -8,7 +10,7 @@
 
 namespace rwp::ui {
 
-QString HelpBrowser::guideUrl() { return QStringLiteral("qrc:/rwpbench/help/guide.html"); }
+QString HelpBrowser::guideUrl() { return guideUrlFor(currentLanguage()); }
 
 HelpBrowser::HelpBrowser(QWidget* parent) : QDialog(parent) {
     setObjectName(QStringLiteral("helpBrowser"));

@@ -66,6 +66,9 @@ MainWindow::MainWindow(const AppOptions& options, QWidget* parent)
     m_session->setRecordingFolder(QStandardPaths::writableLocation(QStandardPaths::DocumentsLocation) +
                                   QStringLiteral("/rwp-recordings"));
     m_session->setDemoSpeed(m_options.speed);
+    if (m_options.demoAlpha0) {
+        m_session->setDemoAlpha0(*m_options.demoAlpha0);
+    }
     m_exportFolder = m_session->recordingFolder();
     buildUi();
     buildMenus();
@@ -177,7 +180,7 @@ void MainWindow::buildUi() {
     m_dockStack->addWidget(scroll);
     dock->setWidget(m_dockStack);
     addDockWidget(Qt::RightDockWidgetArea, dock);
-    resizeDocks({dock}, {390}, Qt::Horizontal);
+    resizeDocks({dock}, {420}, Qt::Horizontal);
     connect(m_control, &ControlPanel::message, this, [this](const QString& t, bool e) { log(t, e); });
     connect(m_control, &ControlPanel::paramInForce, this, &MainWindow::onParamInForce);
     connect(m_control, &ControlPanel::helpRequested, this, &MainWindow::showHelp);

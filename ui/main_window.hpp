@@ -22,6 +22,7 @@
 #include <vector>
 
 class QLabel;
+class QMenu;
 class QPlainTextEdit;
 class QPushButton;
 class QStackedWidget;
@@ -138,6 +139,8 @@ protected:
 private:
     void buildUi();
     void buildMenus();        // main_window_menus.cpp
+    void buildLanguageMenu(QMenu* help);
+    [[nodiscard]] static QString shortcutTable();
     void connectSession();
     void onLinkChanged(device::Link* link);
     void onLinkState(device::LinkState state, const QString& reason);

@@ -22,8 +22,9 @@ QString rangeText(const protocol::ParamInfo& info, AngleUnit u) {
 ParamField::ParamField(const protocol::ParamInfo& info, QWidget* parent)
     : QLineEdit(parent), m_info(info) {
     setObjectName(QStringLiteral("param_%1").arg(QString::fromLatin1(info.name)));
-    setPlaceholderText(QStringLiteral("unknown"));
+    setPlaceholderText(tr("unknown"));
     setMinimumWidth(70);
+    setMaximumWidth(110);
     setAlignment(Qt::AlignRight | Qt::AlignVCenter);
     connect(this, &QLineEdit::textEdited, this, &ParamField::onTextEdited);
     setState(State::Unknown);
@@ -116,20 +117,20 @@ void ParamField::onTextEdited() {
     m_refusal.clear();
     double v = 0.0;
     if (!parseValue(text(), &v)) {
-        m_invalidReason = text().trimmed().isEmpty() ? QStringLiteral("empty")
-                                                     : QStringLiteral("not a number");
+        m_invalidReason = text().trimmed().isEmpty() ? tr("empty")
+                                                     : tr("not a number");
         setState(State::Invalid);
         return;
     }
     const auto si = static_cast<float>(v / factor());
     const protocol::ParamStatus st = protocol::validateValue(m_info, si);
     if (st == protocol::ParamStatus::OutOfRange) {
-        m_invalidReason = QStringLiteral("out of range %1").arg(rangeText(m_info, m_unit));
+        m_invalidReason = tr("out of range %1").arg(rangeText(m_info, m_unit));
         setState(State::Invalid);
         return;
     }
     if (st == protocol::ParamStatus::NotIntegral) {
-        m_invalidReason = QStringLiteral("must be a whole number");
+        m_invalidReason = tr("must be a whole number");
         setState(State::Invalid);
         return;
     }
@@ -176,7 +177,7 @@ void ParamField::propose(float value) {
     m_invalidReason.clear();
     showValue(value);
     if (protocol::validateValue(m_info, value) != protocol::ParamStatus::Ok) {
-        m_invalidReason = QStringLiteral("out of range %1").arg(rangeText(m_info, m_unit));
+        m_invalidReason = tr("out of range %1").arg(rangeText(m_info, m_unit));
         setState(State::Invalid);
         return;
     }
@@ -215,9 +216,9 @@ void ParamField::applyResult(const device::ParamResult& result) {
     }
     // Refused (or the readback differs): the value in force stays, with the reason.
     m_refusal = result.error.isEmpty()
-                    ? (result.haveInForce ? QStringLiteral("readback %1 differs from the request")
+                    ? (result.haveInForce ? tr("readback %1 differs from the request")
                                                 .arg(formatValue(static_cast<double>(result.inForce) * factor()))
-                                          : QStringLiteral("no readback"))
+                                          : tr("no readback"))
                     : result.error;
     if (m_inForce) {
         showValue(*m_inForce);
@@ -255,27 +256,27 @@ void ParamField::updateToolTip() {
         tip += tr("<br><i>Click the ? next to the name for the guide (F1).</i>");
     }
     if ((m_info.flags & protocol::param_flag::kInteger) != 0) {
-        tip += QStringLiteral("<br>whole numbers only");
+        tip += tr("<br>whole numbers only");
     }
     if ((m_info.flags & protocol::param_flag::kRequiresDisarmed) != 0) {
-        tip += QStringLiteral("<br>can only change while disarmed");
+        tip += tr("<br>can only change while disarmed");
     }
-    tip += QStringLiteral("<br>in force: %1")
+    tip += tr("<br>in force: %1")
                .arg(m_inForce ? formatValue(static_cast<double>(*m_inForce) * factor())
-                              : QStringLiteral("unknown"));
+                              : tr("unknown"));
     switch (m_state) {
     case State::Edited:
-        tip += QStringLiteral("<br><i>edited, not applied yet</i>");
+        tip += tr("<br><i>edited, not applied yet</i>");
         break;
     case State::Invalid:
-        tip += QStringLiteral("<br><span style='color:#b71c1c'>invalid: %1</span>")
+        tip += tr("<br><span style='color:#b71c1c'>invalid: %1</span>")
                    .arg(m_invalidReason.toHtmlEscaped());
         break;
     case State::Pending:
-        tip += QStringLiteral("<br><i>sent, waiting for the readback</i>");
+        tip += tr("<br><i>sent, waiting for the readback</i>");
         break;
     case State::Refused:
-        tip += QStringLiteral("<br><span style='color:#b71c1c'>refused: %1</span>")
+        tip += tr("<br><span style='color:#b71c1c'>refused: %1</span>")
                    .arg(m_refusal.toHtmlEscaped());
         break;
     case State::Unknown:

@@ -16,8 +16,10 @@ ParamGroupBox::ParamGroupBox(const QString& title, const QVector<protocol::Param
     outer->setContentsMargins(8, 8, 8, 6);
     outer->setSpacing(4);
     m_form = new QFormLayout;
-    m_form->setLabelAlignment(Qt::AlignRight | Qt::AlignVCenter);
-    m_form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+    m_form->setLabelAlignment(Qt::AlignLeft | Qt::AlignVCenter);
+    // the numbers are short: the fields keep a narrow width and the plain-words labels get the
+    // room (one line at 1280x720 in English, at most two in Portuguese)
+    m_form->setFieldGrowthPolicy(QFormLayout::FieldsStayAtSizeHint);
     m_form->setRowWrapPolicy(QFormLayout::WrapLongRows); // a long plain-words label puts its field below
     m_form->setHorizontalSpacing(8);
     m_form->setVerticalSpacing(3);
@@ -37,7 +39,8 @@ ParamGroupBox::ParamGroupBox(const QString& title, const QVector<protocol::Param
         m_fields.push_back(f);
         auto* label = new QLabel(this);
         label->setObjectName(QStringLiteral("label_%1").arg(QString::fromLatin1(info->name)));
-        label->setWordWrap(true);
+        // one line; a label too long for the dock puts its field on the next row (WrapLongRows)
+        label->setWordWrap(false);
         connect(label, &QLabel::linkActivated, this, [this](const QString& link) {
             emit helpRequested(link.startsWith(QStringLiteral("help:")) ? link.mid(5) : link);
         });
@@ -55,12 +58,12 @@ ParamGroupBox::ParamGroupBox(const QString& title, const QVector<protocol::Param
     m_message->setObjectName(QStringLiteral("message"));
     m_message->setWordWrap(true);
     m_message->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    m_apply = new QPushButton(QStringLiteral("Apply"), this);
+    m_apply = new QPushButton(tr("Apply"), this);
     m_apply->setObjectName(QStringLiteral("apply"));
-    m_apply->setToolTip(QStringLiteral("Send the edited values of this group as one atomic write"));
-    m_revert = new QPushButton(QStringLiteral("Revert"), this);
+    m_apply->setToolTip(tr("Send the edited values of this group as one atomic write"));
+    m_revert = new QPushButton(tr("Revert"), this);
     m_revert->setObjectName(QStringLiteral("revert"));
-    m_revert->setToolTip(QStringLiteral("Drop the edits and show the values in force"));
+    m_revert->setToolTip(tr("Drop the edits and show the values in force"));
     buttons->addWidget(m_message, 1);
     buttons->addWidget(m_revert);
     buttons->addWidget(m_apply);
@@ -93,7 +96,7 @@ void ParamGroupBox::setLink(device::Link* link) {
     }
     for (ParamField* f : m_fields) {
         if (f->state() == ParamField::State::Pending) {
-            f->markTimedOut(QStringLiteral("link changed before the readback"));
+            f->markTimedOut(tr("link changed before the readback"));
         }
     }
     updateButtons();
@@ -157,7 +160,7 @@ bool ParamGroupBox::canApply() const {
 bool ParamGroupBox::apply() {
     if (!canApply()) {
         if ((m_link == nullptr)) {
-            showMessage(QStringLiteral("not connected"), true);
+            showMessage(tr("not connected"), true);
         }
         return false;
     }
@@ -172,7 +175,7 @@ bool ParamGroupBox::apply() {
     for (ParamField* f : m_sent) {
         f->markPending();
     }
-    showMessage(QStringLiteral("sent, waiting for the readback..."), false);
+    showMessage(tr("sent, waiting for the readback..."), false);
     m_request = m_link->writeParams(group);
     updateButtons();
     return true;
@@ -197,7 +200,7 @@ void ParamGroupBox::onWriteFinished(std::uint32_t requestId,
     const QVector<ParamField*> sent = m_sent;
     m_sent.clear();
     if (result.timedOut) {
-        const QString msg = QStringLiteral("no answer from the firmware after %1 attempts")
+        const QString msg = tr("no answer from the firmware after %1 attempts")
                                 .arg(result.attempts);
         for (ParamField* f : sent) {
             f->markTimedOut(msg);
@@ -219,16 +222,16 @@ void ParamGroupBox::onWriteFinished(std::uint32_t requestId,
         // Fields the result did not mention (should not happen): back to edited.
         for (ParamField* f : sent) {
             if (f->state() == ParamField::State::Pending) {
-                f->markTimedOut(QStringLiteral("no readback for this parameter"));
+                f->markTimedOut(tr("no readback for this parameter"));
             }
         }
         if (result.ok && refused.isEmpty()) {
             showMessage(result.appliedAt_s >= 0.0
-                            ? QStringLiteral("applied at t = %1 s").arg(result.appliedAt_s, 0, 'f', 3)
-                            : QStringLiteral("applied"),
+                            ? tr("applied at t = %1 s").arg(result.appliedAt_s, 0, 'f', 3)
+                            : tr("applied"),
                         false);
         } else {
-            showMessage(QStringLiteral("refused: %1")
+            showMessage(tr("refused: %1")
                             .arg(refused.isEmpty() ? result.message : refused.join(QStringLiteral("; "))),
                         true);
         }

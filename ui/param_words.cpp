@@ -4,63 +4,64 @@
 
 namespace rwp::ui {
 
-namespace {
-QString t(const char* s) { return QCoreApplication::translate("rwp::ui::ParamWords", s); }
-} // namespace
+/// Translation context of this file (docs/gui.md "Translating"): ParamWordsTr::tr("...").
+struct ParamWordsTr {
+    Q_DECLARE_TR_FUNCTIONS(rwp::ui::ParamWords)
+};
 
 ParamWords paramWords(protocol::ParamId id) {
     using protocol::ParamId;
     switch (id) {
     case ParamId::Mode:
-        return {t("Control mode"), t("LQR alone, or LQR with the continuous or the discrete safety filter."), {}, QStringLiteral("qp")};
+        return {ParamWordsTr::tr("Control mode"), ParamWordsTr::tr("LQR alone, or LQR with the continuous or the discrete safety filter."), {}, QStringLiteral("qp")};
     case ParamId::K1:
-        return {t("LQR gain on alpha"), t("Motor duty per radian of pendulum angle in u = -K x."), t("eq. 30"), QStringLiteral("lqr")};
+        return {ParamWordsTr::tr("LQR gain on alpha"), ParamWordsTr::tr("Motor duty per radian of pendulum angle in u = -K x."), ParamWordsTr::tr("eq. 30"), QStringLiteral("lqr")};
     case ParamId::K2:
-        return {t("LQR gain on alpha rate"), t("Motor duty per rad/s of pendulum angular speed in u = -K x."), t("eq. 30"), QStringLiteral("lqr")};
+        return {ParamWordsTr::tr("LQR gain on alpha rate"), ParamWordsTr::tr("Motor duty per rad/s of pendulum angular speed in u = -K x."), ParamWordsTr::tr("eq. 30"), QStringLiteral("lqr")};
     case ParamId::K3:
-        return {t("LQR gain on wheel speed"), t("Motor duty per rad/s of wheel speed in u = -K x."), t("eq. 30"), QStringLiteral("lqr")};
+        return {ParamWordsTr::tr("LQR gain on wheel speed"), ParamWordsTr::tr("Motor duty per rad/s of wheel speed in u = -K x."), ParamWordsTr::tr("eq. 30"), QStringLiteral("lqr")};
     case ParamId::KRef:
-        return {t("Reference gain (feed-forward)"), t("Lower-case k1: multiplies the reference alpha_ref so that alpha follows it; not the LQR gain K1."), t("eq. 31"), QStringLiteral("lqr")};
+        return {ParamWordsTr::tr("Reference gain (feed-forward)"), ParamWordsTr::tr("Lower-case k1: multiplies the reference alpha_ref so that alpha follows it; not the LQR gain K1."), ParamWordsTr::tr("eq. 31"), QStringLiteral("lqr")};
     case ParamId::Kd1:
-        return {t("Discrete LQR gain on alpha"), t("The discrete controller's gain on the pendulum angle (used at the period Ts)."), t("eq. 35"), QStringLiteral("lqr")};
+        return {ParamWordsTr::tr("Discrete LQR gain on alpha"), ParamWordsTr::tr("The discrete controller's gain on the pendulum angle (used at the period Ts)."), ParamWordsTr::tr("eq. 35"), QStringLiteral("lqr")};
     case ParamId::Kd2:
-        return {t("Discrete LQR gain on alpha rate"), t("The discrete controller's gain on the pendulum angular speed."), t("eq. 35"), QStringLiteral("lqr")};
+        return {ParamWordsTr::tr("Discrete LQR gain on alpha rate"), ParamWordsTr::tr("The discrete controller's gain on the pendulum angular speed."), ParamWordsTr::tr("eq. 35"), QStringLiteral("lqr")};
     case ParamId::Kd3:
-        return {t("Discrete LQR gain on wheel speed"), t("The discrete controller's gain on the wheel speed."), t("eq. 35"), QStringLiteral("lqr")};
+        return {ParamWordsTr::tr("Discrete LQR gain on wheel speed"), ParamWordsTr::tr("The discrete controller's gain on the wheel speed."), ParamWordsTr::tr("eq. 35"), QStringLiteral("lqr")};
     case ParamId::KdRef:
-        return {t("Discrete reference gain"), t("Lower-case kd1: multiplies alpha_ref in the discrete controller."), t("eq. 36"), QStringLiteral("lqr")};
+        return {ParamWordsTr::tr("Discrete reference gain"), ParamWordsTr::tr("Lower-case kd1: multiplies alpha_ref in the discrete controller."), ParamWordsTr::tr("eq. 36"), QStringLiteral("lqr")};
     case ParamId::Gamma:
-        return {t("Barrier rate"), t("How fast the continuous safety filter lets h(x) approach zero: larger allows coming closer to the limit sooner."), t("eqs. 15, 19"), QStringLiteral("gamma")};
+        return {ParamWordsTr::tr("Barrier rate"), ParamWordsTr::tr("How fast the continuous safety filter lets h(x) approach zero: larger allows coming closer to the limit sooner."), ParamWordsTr::tr("eqs. 15, 19"), QStringLiteral("gamma")};
     case ParamId::C1:
-        return {t("Barrier weight on alpha"), t("Scales alpha^2 in the barrier h(x); with alpha_max it sets the size of the safe set."), t("eq. 32"), QStringLiteral("barrier")};
+        return {ParamWordsTr::tr("Barrier weight on alpha"), ParamWordsTr::tr("Scales alpha^2 in the barrier h(x); with alpha_max it sets the size of the safe set."), ParamWordsTr::tr("eq. 32"), QStringLiteral("barrier")};
     case ParamId::C2:
-        return {t("Barrier weight on alpha rate"), t("Scales alpha_dot^2 in h(x): larger makes fast motion towards the limit count as less safe."), t("eq. 32"), QStringLiteral("barrier")};
+        return {ParamWordsTr::tr("Barrier weight on alpha rate"), ParamWordsTr::tr("Scales alpha_dot^2 in h(x): larger makes fast motion towards the limit count as less safe."), ParamWordsTr::tr("eq. 32"), QStringLiteral("barrier")};
     case ParamId::AlphaMax:
-        return {t("Angle limit"), t("The largest pendulum angle the safety filter allows, either side of upright."), t("eqs. 32, 37"), QStringLiteral("alphamax")};
+        return {ParamWordsTr::tr("Angle limit"), ParamWordsTr::tr("The largest pendulum angle the safety filter allows, either side of upright."), ParamWordsTr::tr("eqs. 32, 37"), QStringLiteral("alphamax")};
     case ParamId::GammaD:
-        return {t("Discrete barrier rate"), t("Fraction of the remaining margin B_d the discrete filter lets be used up per step (0 to 1)."), t("eqs. 27, 39"), QStringLiteral("gammad")};
+        return {ParamWordsTr::tr("Discrete barrier rate"), ParamWordsTr::tr("Fraction of the remaining margin B_d the discrete filter lets be used up per step (0 to 1)."), ParamWordsTr::tr("eqs. 27, 39"), QStringLiteral("gammad")};
     case ParamId::CbfStartDelay:
-        return {t("Safety filter start delay"), t("Seconds after arming before the safety filter starts acting (the LQR works alone until then)."), {}, QStringLiteral("qp")};
+        return {ParamWordsTr::tr("Safety filter start delay"), ParamWordsTr::tr("Seconds after arming before the safety filter starts acting (the LQR works alone until then)."), {}, QStringLiteral("qp")};
     case ParamId::UMax:
-        return {t("Input limit"), t("Largest motor duty cycle sent, either sign (1 = full supply voltage)."), {}, QStringLiteral("qp")};
+        return {ParamWordsTr::tr("Input limit"), ParamWordsTr::tr("Largest motor duty cycle sent, either sign (1 = full supply voltage)."), {}, QStringLiteral("qp")};
     case ParamId::DeadZoneComp:
-        return {t("Dead-zone compensation"), t("Duty added in the sign of u to overcome the motor's static friction."), {}, {}};
+        return {ParamWordsTr::tr("Dead-zone compensation"), ParamWordsTr::tr("Duty added in the sign of u to overcome the motor's static friction."), {}, {}};
     case ParamId::ControlPeriod:
-        return {t("Control period"), t("Time between two control steps in the continuous modes."), {}, {}};
+        return {ParamWordsTr::tr("Control period"), ParamWordsTr::tr("Time between two control steps in the continuous modes."), {}, {}};
     case ParamId::Ts:
-        return {t("Discrete period Ts"), t("Sample time of the discrete controller and filter (the paper's Ts = 20 ms)."), {}, QStringLiteral("gammad")};
+        return {ParamWordsTr::tr("Discrete period Ts"), ParamWordsTr::tr("Sample time of the discrete controller and filter (the paper's Ts = 20 ms)."), {}, QStringLiteral("gammad")};
     case ParamId::TelemetryDecimation:
-        return {t("Telemetry every"), t("Send one telemetry frame every N control steps."), {}, {}};
+        return {ParamWordsTr::tr("Telemetry every"), ParamWordsTr::tr("Send one telemetry frame every N control steps."), {}, {}};
     case ParamId::FallenAlpha:
-        return {t("Fallen angle"), t("Beyond this angle the supervisor declares the pendulum fallen and turns the motor off."), {}, QStringLiteral("faults")};
+        return {ParamWordsTr::tr("Fallen angle"), ParamWordsTr::tr("Beyond this angle the supervisor declares the pendulum fallen and turns the motor off."), {}, QStringLiteral("faults")};
     case ParamId::WheelOverspeed:
-        return {t("Wheel speed limit"), t("Above this wheel speed the supervisor turns the motor off."), {}, QStringLiteral("faults")};
+        return {ParamWordsTr::tr("Wheel speed limit"), ParamWordsTr::tr("Above this wheel speed the supervisor turns the motor off."), {}, QStringLiteral("faults")};
     case ParamId::LinkTimeout:
-        return {t("Link timeout"), t("Without a heartbeat from this program for this long, the controller disarms."), {}, QStringLiteral("faults")};
+        return {ParamWordsTr::tr("Link timeout"), ParamWordsTr::tr("Without a heartbeat from this program for this long, the controller disarms."), {}, QStringLiteral("faults")};
     case ParamId::QpMaxIterations:
-        return {t("QP iteration limit"), t("Most iterations the safety filter's QP solver may take per step."), {}, QStringLiteral("qp")};
+        return {ParamWordsTr::tr("QP iteration limit"), ParamWordsTr::tr("Most iterations the safety filter's QP solver may take per step."), {}, QStringLiteral("qp")};
     case ParamId::QpTolerance:
-        return {t("QP tolerance"), t("How exactly the QP solver must meet its conditions before it stops."), {}, QStringLiteral("qp")};
+        return {ParamWordsTr::tr("QP tolerance"), ParamWordsTr::tr("How exactly the QP solver must meet its conditions before it stops."), {}, QStringLiteral("qp")};
     default:
         break;
     }

@@ -1,34 +1,41 @@
 #include "ui/plain_words.hpp"
 
+#include <QCoreApplication>
+
 namespace rwp::ui {
+
+/// Translation context of this file (docs/gui.md "Translating").
+struct PlainWordsTr {
+    Q_DECLARE_TR_FUNCTIONS(rwp::ui::PlainWords)
+};
 
 QStringList faultSentences(std::uint32_t faults) {
     QStringList out;
     using namespace protocol::fault;
     if ((faults & kLinkLost) != 0) {
-        out << QStringLiteral("link to the host lost (no valid frame for link_timeout)");
+        out << PlainWordsTr::tr("link to the host lost (no valid frame for link_timeout)");
     }
     if ((faults & kPendulumFallen) != 0) {
-        out << QStringLiteral("pendulum fell over (|alpha| > fallen_alpha)");
+        out << PlainWordsTr::tr("pendulum fell over (|alpha| > fallen_alpha)");
     }
     if ((faults & kWheelOverspeed) != 0) {
-        out << QStringLiteral("wheel too fast (|theta_dot| > wheel_overspeed)");
+        out << PlainWordsTr::tr("wheel too fast (|theta_dot| > wheel_overspeed)");
     }
     if ((faults & kNonFiniteState) != 0) {
-        out << QStringLiteral("sensor reading not a number");
+        out << PlainWordsTr::tr("sensor reading not a number");
     }
     if ((faults & kNonFiniteCommand) != 0) {
-        out << QStringLiteral("controller output not a number");
+        out << PlainWordsTr::tr("controller output not a number");
     }
     if ((faults & kWatchdog) != 0) {
-        out << QStringLiteral("controller was reset by its watchdog");
+        out << PlainWordsTr::tr("controller was reset by its watchdog");
     }
     if ((faults & kLoopOverrun) != 0) {
-        out << QStringLiteral("control step took longer than its period");
+        out << PlainWordsTr::tr("control step took longer than its period");
     }
     const std::uint32_t unknown = faults & ~kAllDefined;
     if (unknown != 0) {
-        out << QStringLiteral("unknown fault bits 0x%1").arg(unknown, 0, 16);
+        out << PlainWordsTr::tr("unknown fault bits 0x%1").arg(unknown, 0, 16);
     }
     return out;
 }
@@ -36,23 +43,23 @@ QStringList faultSentences(std::uint32_t faults) {
 QString supervisorText(protocol::SupervisorState s) {
     switch (s) {
     case protocol::SupervisorState::Disarmed:
-        return QStringLiteral("Disarmed: motor off");
+        return PlainWordsTr::tr("Disarmed: motor off");
     case protocol::SupervisorState::Armed:
-        return QStringLiteral("Armed: controller drives the motor");
+        return PlainWordsTr::tr("Armed: controller drives the motor");
     case protocol::SupervisorState::FaultLatched:
-        return QStringLiteral("Fault latched: motor off until the fault is cleared");
+        return PlainWordsTr::tr("Fault latched: motor off until the fault is cleared");
     }
-    return QStringLiteral("unknown state");
+    return PlainWordsTr::tr("unknown state");
 }
 
 QString supervisorShort(protocol::SupervisorState s) {
     switch (s) {
     case protocol::SupervisorState::Disarmed:
-        return QStringLiteral("DISARMED");
+        return PlainWordsTr::tr("DISARMED");
     case protocol::SupervisorState::Armed:
-        return QStringLiteral("ARMED");
+        return PlainWordsTr::tr("ARMED");
     case protocol::SupervisorState::FaultLatched:
-        return QStringLiteral("FAULT");
+        return PlainWordsTr::tr("FAULT");
     }
     return QStringLiteral("?");
 }
@@ -60,13 +67,13 @@ QString supervisorShort(protocol::SupervisorState s) {
 QString modeText(protocol::ControlMode m) {
     switch (m) {
     case protocol::ControlMode::LqrOnly:
-        return QStringLiteral("LQR only");
+        return PlainWordsTr::tr("LQR only");
     case protocol::ControlMode::LqrContinuousCbf:
-        return QStringLiteral("LQR + continuous CBF");
+        return PlainWordsTr::tr("LQR + continuous CBF");
     case protocol::ControlMode::LqrDiscreteCbf:
-        return QStringLiteral("LQR + discrete CBF");
+        return PlainWordsTr::tr("LQR + discrete CBF");
     }
-    return QStringLiteral("unknown mode");
+    return PlainWordsTr::tr("unknown mode");
 }
 
 QString modeSlug(protocol::ControlMode m) {
@@ -84,17 +91,17 @@ QString modeSlug(protocol::ControlMode m) {
 QString linkStateText(device::LinkState s) {
     switch (s) {
     case device::LinkState::Disconnected:
-        return QStringLiteral("Disconnected");
+        return PlainWordsTr::tr("Disconnected");
     case device::LinkState::Connecting:
-        return QStringLiteral("Connecting");
+        return PlainWordsTr::tr("Connecting");
     case device::LinkState::Handshaking:
-        return QStringLiteral("Handshaking");
+        return PlainWordsTr::tr("Handshaking");
     case device::LinkState::Connected:
-        return QStringLiteral("Connected");
+        return PlainWordsTr::tr("Connected");
     case device::LinkState::VersionMismatch:
-        return QStringLiteral("Version mismatch");
+        return PlainWordsTr::tr("Version mismatch");
     case device::LinkState::Lost:
-        return QStringLiteral("Link lost");
+        return PlainWordsTr::tr("Link lost");
     }
     return QStringLiteral("?");
 }
@@ -102,13 +109,13 @@ QString linkStateText(device::LinkState s) {
 QString qpStatusText(protocol::QpStatus s) {
     switch (s) {
     case protocol::QpStatus::Solved:
-        return QStringLiteral("solved");
+        return PlainWordsTr::tr("solved");
     case protocol::QpStatus::IterationLimit:
-        return QStringLiteral("iteration limit");
+        return PlainWordsTr::tr("iteration limit");
     case protocol::QpStatus::Infeasible:
-        return QStringLiteral("infeasible");
+        return PlainWordsTr::tr("infeasible");
     case protocol::QpStatus::NonFinite:
-        return QStringLiteral("not finite");
+        return PlainWordsTr::tr("not finite");
     }
     return QStringLiteral("?");
 }

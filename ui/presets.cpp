@@ -2,7 +2,14 @@
 
 #include "core/model/paper.hpp"
 
+#include <QCoreApplication>
+
 namespace rwp::ui {
+
+/// Translation context of this file (docs/gui.md "Translating").
+struct PresetsTr {
+    Q_DECLARE_TR_FUNCTIONS(rwp::ui::Presets)
+};
 
 namespace {
 
@@ -39,7 +46,7 @@ QVector<Preset> paperPresets() {
     {
         Preset s;
         s.name = QStringLiteral("paper-fig5");
-        s.description = QStringLiteral("LQR only, printed gains, 1 kHz (Fig. 5)");
+        s.description = PresetsTr::tr("LQR only, printed gains, 1 kHz (Fig. 5)");
         s.mode = protocol::ControlMode::LqrOnly;
         s.values = common();
         continuousGains(s.values);
@@ -49,7 +56,7 @@ QVector<Preset> paperPresets() {
     {
         Preset s;
         s.name = QStringLiteral("paper-fig6");
-        s.description = QStringLiteral("LQR + continuous CBF, gamma = 55, c1 = 0.5, c2 = 0.001, alpha_max = 0.087 rad (Fig. 6)");
+        s.description = PresetsTr::tr("LQR + continuous CBF, gamma = 55, c1 = 0.5, c2 = 0.001, alpha_max = 0.087 rad (Fig. 6)");
         s.mode = protocol::ControlMode::LqrContinuousCbf;
         s.values = common();
         continuousGains(s.values);
@@ -59,7 +66,7 @@ QVector<Preset> paperPresets() {
     {
         Preset s;
         s.name = QStringLiteral("paper-fig9");
-        s.description = QStringLiteral(
+        s.description = PresetsTr::tr(
             "discrete LQR without CBF: the printed K_d as the LQR gains, control period = Ts = 20 ms (Fig. 9)");
         s.mode = protocol::ControlMode::LqrOnly;
         s.values = common();
@@ -74,7 +81,7 @@ QVector<Preset> paperPresets() {
     {
         Preset s;
         s.name = QStringLiteral("paper-fig10");
-        s.description = QStringLiteral("LQR + discrete CBF, gamma_d = 0.25, Ts = 20 ms (Fig. 10)");
+        s.description = PresetsTr::tr("LQR + discrete CBF, gamma_d = 0.25, Ts = 20 ms (Fig. 10)");
         s.mode = protocol::ControlMode::LqrDiscreteCbf;
         s.values = common();
         continuousGains(s.values);

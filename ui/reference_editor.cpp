@@ -44,16 +44,16 @@ void markInvalid(QLineEdit* e, bool invalid) {
 
 } // namespace
 
-ReferenceEditor::ReferenceEditor(QWidget* parent) : QGroupBox(QStringLiteral("Reference alpha_ref"), parent) {
+ReferenceEditor::ReferenceEditor(QWidget* parent) : QGroupBox(tr("Reference alpha_ref"), parent) {
     setObjectName(QStringLiteral("referenceEditor"));
     auto* outer = new QVBoxLayout(this);
     outer->setContentsMargins(8, 8, 8, 6);
     outer->setSpacing(4);
 
     auto* modes = new QHBoxLayout;
-    m_listMode = new QRadioButton(QStringLiteral("Pulse list"), this);
+    m_listMode = new QRadioButton(tr("Pulse list"), this);
     m_listMode->setObjectName(QStringLiteral("referenceList"));
-    m_periodicMode = new QRadioButton(QStringLiteral("Periodic"), this);
+    m_periodicMode = new QRadioButton(tr("Periodic"), this);
     m_periodicMode->setObjectName(QStringLiteral("referencePeriodic"));
     m_periodicMode->setChecked(true);
     modes->addWidget(m_listMode);
@@ -71,14 +71,14 @@ ReferenceEditor::ReferenceEditor(QWidget* parent) : QGroupBox(QStringLiteral("Re
     m_table->verticalHeader()->setDefaultSectionSize(22);
     m_table->setMinimumHeight(110);
     m_table->setMaximumHeight(150);
-    m_table->setToolTip(QStringLiteral("Pulses of alpha_ref; overlapping pulses add up (at most %1)")
+    m_table->setToolTip(tr("Pulses of alpha_ref; overlapping pulses add up (at most %1)")
                             .arg(protocol::kMaxPulses));
     listLayout->addWidget(m_table);
     auto* rowButtons = new QHBoxLayout;
-    auto* add = new QPushButton(QStringLiteral("Add"), m_listPage);
-    auto* remove = new QPushButton(QStringLiteral("Remove"), m_listPage);
-    auto* paper = new QPushButton(QStringLiteral("Paper pulses"), m_listPage);
-    paper->setToolTip(QStringLiteral("+0.14, -0.14, +0.14, -0.14 rad at 2, 4, 6, 8 s, 0.2 s wide"));
+    auto* add = new QPushButton(tr("Add"), m_listPage);
+    auto* remove = new QPushButton(tr("Remove"), m_listPage);
+    auto* paper = new QPushButton(tr("Paper pulses"), m_listPage);
+    paper->setToolTip(tr("+0.14, -0.14, +0.14, -0.14 rad at 2, 4, 6, 8 s, 0.2 s wide"));
     rowButtons->addWidget(add);
     rowButtons->addWidget(remove);
     rowButtons->addStretch(1);
@@ -117,29 +117,29 @@ ReferenceEditor::ReferenceEditor(QWidget* parent) : QGroupBox(QStringLiteral("Re
     auto* form = new QFormLayout(m_periodicPage);
     form->setContentsMargins(0, 0, 0, 0);
     form->setVerticalSpacing(3);
-    m_pStart = numberEdit(m_periodicPage, QStringLiteral("First pulse [s], 0 ... 3600"));
-    m_pPeriod = numberEdit(m_periodicPage, QStringLiteral("Period [s], > width"));
-    m_pWidth = numberEdit(m_periodicPage, QStringLiteral("Pulse width [s], > 0"));
-    m_pAmplitude = numberEdit(m_periodicPage, QStringLiteral("Amplitude, |a| <= 0.5 rad"));
-    m_pAlternate = new QCheckBox(QStringLiteral("alternate sign"), m_periodicPage);
+    m_pStart = numberEdit(m_periodicPage, tr("First pulse [s], 0 ... 3600"));
+    m_pPeriod = numberEdit(m_periodicPage, tr("Period [s], > width"));
+    m_pWidth = numberEdit(m_periodicPage, tr("Pulse width [s], > 0"));
+    m_pAmplitude = numberEdit(m_periodicPage, tr("Amplitude, |a| <= 0.5 rad"));
+    m_pAlternate = new QCheckBox(tr("alternate sign"), m_periodicPage);
     m_pCount = new QSpinBox(m_periodicPage);
     m_pCount->setRange(0, 65535);
-    m_pCount->setSpecialValueText(QStringLiteral("unbounded"));
+    m_pCount->setSpecialValueText(tr("unbounded"));
     m_pAmplitudeLabel = new QLabel(m_periodicPage);
     auto* row1 = new QHBoxLayout;
     row1->addWidget(m_pStart);
-    row1->addWidget(new QLabel(QStringLiteral("every [s]"), m_periodicPage));
+    row1->addWidget(new QLabel(tr("every [s]"), m_periodicPage));
     row1->addWidget(m_pPeriod);
-    form->addRow(QStringLiteral("start [s]"), row1);
+    form->addRow(tr("start [s]"), row1);
     auto* row2 = new QHBoxLayout;
     row2->addWidget(m_pWidth);
     row2->addWidget(m_pAmplitudeLabel);
     row2->addWidget(m_pAmplitude);
-    form->addRow(QStringLiteral("width [s]"), row2);
+    form->addRow(tr("width [s]"), row2);
     auto* row3 = new QHBoxLayout;
     row3->addWidget(m_pAlternate);
     row3->addStretch(1);
-    row3->addWidget(new QLabel(QStringLiteral("count"), m_periodicPage));
+    row3->addWidget(new QLabel(tr("count"), m_periodicPage));
     row3->addWidget(m_pCount);
     form->addRow(QString(), row3);
     outer->addWidget(m_periodicPage);
@@ -158,7 +158,7 @@ ReferenceEditor::ReferenceEditor(QWidget* parent) : QGroupBox(QStringLiteral("Re
     m_preview->addGraph();
     m_preview->graph(0)->setPen(QPen(QColor(0xd3, 0x5c, 0x00), 1.5));
     m_preview->xAxis->setRange(0.0, kPreviewSeconds);
-    m_preview->xAxis->setLabel(QStringLiteral("t [s] from Send"));
+    m_preview->xAxis->setLabel(tr("t [s] from Send"));
     QFont small = font();
     small.setPointSizeF(small.pointSizeF() * 0.85);
     m_preview->xAxis->setTickLabelFont(small);
@@ -173,9 +173,9 @@ ReferenceEditor::ReferenceEditor(QWidget* parent) : QGroupBox(QStringLiteral("Re
     m_message = new QLabel(this);
     m_message->setObjectName(QStringLiteral("referenceMessage"));
     m_message->setWordWrap(true);
-    m_send = new QPushButton(QStringLiteral("Send reference"), this);
+    m_send = new QPushButton(tr("Send reference"), this);
     m_send->setObjectName(QStringLiteral("sendReference"));
-    m_send->setToolTip(QStringLiteral("Start this program now (t = 0 at the tick it takes effect)"));
+    m_send->setToolTip(tr("Start this program now (t = 0 at the tick it takes effect)"));
     sendRow->addWidget(m_message, 1);
     sendRow->addWidget(m_send);
     outer->addLayout(sendRow);
@@ -217,9 +217,9 @@ void ReferenceEditor::setAngleUnit(AngleUnit u) {
     const bool valid = program(&p);
     m_unit = u;
     m_table->setHorizontalHeaderLabels(
-        {QStringLiteral("start [s]"), QStringLiteral("width [s]"),
-         QStringLiteral("amplitude [%1]").arg(angleName(u))});
-    m_pAmplitudeLabel->setText(QStringLiteral("amplitude [%1]").arg(angleName(u)));
+        {tr("start [s]"), tr("width [s]"),
+         tr("amplitude [%1]").arg(angleName(u))});
+    m_pAmplitudeLabel->setText(tr("amplitude [%1]").arg(angleName(u)));
     m_preview->yAxis->setLabel(QStringLiteral("alpha_ref [%1]").arg(angleName(u)));
     if (valid) {
         setProgram(p);
@@ -242,10 +242,10 @@ bool ReferenceEditor::program(device::ReferenceProgram* out, QString* error) con
         double per = 0.0;
         double w = 0.0;
         double a = 0.0;
-        if (!parseValue(m_pStart->text(), &s)) return fail(QStringLiteral("start is not a number"));
-        if (!parseValue(m_pPeriod->text(), &per)) return fail(QStringLiteral("period is not a number"));
-        if (!parseValue(m_pWidth->text(), &w)) return fail(QStringLiteral("width is not a number"));
-        if (!parseValue(m_pAmplitude->text(), &a)) return fail(QStringLiteral("amplitude is not a number"));
+        if (!parseValue(m_pStart->text(), &s)) return fail(tr("start is not a number"));
+        if (!parseValue(m_pPeriod->text(), &per)) return fail(tr("period is not a number"));
+        if (!parseValue(m_pWidth->text(), &w)) return fail(tr("width is not a number"));
+        if (!parseValue(m_pAmplitude->text(), &a)) return fail(tr("amplitude is not a number"));
         p.periodicEnabled = true;
         p.periodicAlternate = m_pAlternate->isChecked();
         p.periodicCount = static_cast<std::uint16_t>(m_pCount->value());
@@ -255,7 +255,7 @@ bool ReferenceEditor::program(device::ReferenceProgram* out, QString* error) con
         p.periodicAmplitude = static_cast<float>(a / f);
     } else {
         if (m_table->rowCount() > protocol::kMaxPulses) {
-            return fail(QStringLiteral("at most %1 pulses").arg(protocol::kMaxPulses));
+            return fail(tr("at most %1 pulses").arg(protocol::kMaxPulses));
         }
         for (int r = 0; r < m_table->rowCount(); ++r) {
             double s = 0.0;
@@ -263,7 +263,7 @@ bool ReferenceEditor::program(device::ReferenceProgram* out, QString* error) con
             double a = 0.0;
             if (!cellValue(m_table, r, 0, &s) || !cellValue(m_table, r, 1, &w) ||
                 !cellValue(m_table, r, 2, &a)) {
-                return fail(QStringLiteral("row %1: not a number").arg(r + 1));
+                return fail(tr("row %1: not a number").arg(r + 1));
             }
             p.pulses.push_back(protocol::Pulse{static_cast<float>(s), static_cast<float>(w),
                                                static_cast<float>(a / f)});
@@ -273,21 +273,21 @@ bool ReferenceEditor::program(device::ReferenceProgram* out, QString* error) con
     if (protocol::validateReferenceProgram(msg) != protocol::CommandResult::Ok) {
         // Name the first rule that fails, in the editor's words.
         if (p.periodicEnabled) {
-            if (!(p.periodicWidth > 0.0f)) return fail(QStringLiteral("width must be > 0"));
-            if (!(p.periodicPeriod > p.periodicWidth)) return fail(QStringLiteral("period must be > width"));
+            if (!(p.periodicWidth > 0.0f)) return fail(tr("width must be > 0"));
+            if (!(p.periodicPeriod > p.periodicWidth)) return fail(tr("period must be > width"));
             if (std::fabs(p.periodicAmplitude) > protocol::kMaxReferenceAmplitude)
-                return fail(QStringLiteral("|amplitude| must be <= %1 %2")
+                return fail(tr("|amplitude| must be <= %1 %2")
                                 .arg(formatValue(static_cast<double>(protocol::kMaxReferenceAmplitude) * f), angleName(m_unit)));
         } else {
             for (int i = 0; i < p.pulses.size(); ++i) {
                 const protocol::Pulse& q = p.pulses[i];
-                if (!(q.width > 0.0f)) return fail(QStringLiteral("row %1: width must be > 0").arg(i + 1));
+                if (!(q.width > 0.0f)) return fail(tr("row %1: width must be > 0").arg(i + 1));
                 if (std::fabs(q.amplitude) > protocol::kMaxReferenceAmplitude)
-                    return fail(QStringLiteral("row %1: |amplitude| must be <= %2 %3").arg(i + 1)
+                    return fail(tr("row %1: |amplitude| must be <= %2 %3").arg(i + 1)
                                     .arg(formatValue(static_cast<double>(protocol::kMaxReferenceAmplitude) * f), angleName(m_unit)));
             }
         }
-        return fail(QStringLiteral("times must be within 0 ... %1 s").arg(static_cast<double>(protocol::kMaxReferenceTime)));
+        return fail(tr("times must be within 0 ... %1 s").arg(static_cast<double>(protocol::kMaxReferenceTime)));
     }
     if (out != nullptr) {
         *out = p;
@@ -387,13 +387,13 @@ bool ReferenceEditor::send() {
         return false;
     }
     if ((m_link == nullptr)) {
-        m_message->setText(QStringLiteral("not connected"));
+        m_message->setText(tr("not connected"));
         return false;
     }
     m_request = m_link->setReference(p);
     m_send->setEnabled(false);
     m_message->setStyleSheet(QString());
-    m_message->setText(QStringLiteral("sent..."));
+    m_message->setText(tr("sent..."));
     return true;
 }
 
@@ -404,13 +404,13 @@ void ReferenceEditor::onCommandFinished(std::uint32_t id, const device::CommandO
     m_request = 0;
     const bool ok = o.ok();
     m_message->setStyleSheet(ok ? QStringLiteral("color:#2e7d32;") : QStringLiteral("color:#b71c1c;"));
-    m_message->setText(ok ? (o.at_s >= 0.0 ? QStringLiteral("running since t = %1 s").arg(o.at_s, 0, 'f', 3)
-                                           : QStringLiteral("running"))
-                          : QStringLiteral("refused: %1").arg(o.message));
+    m_message->setText(ok ? (o.at_s >= 0.0 ? tr("running since t = %1 s").arg(o.at_s, 0, 'f', 3)
+                                           : tr("running"))
+                          : tr("refused: %1").arg(o.message));
     onEdited();
     if (ok) {
-        m_message->setText(o.at_s >= 0.0 ? QStringLiteral("running since t = %1 s").arg(o.at_s, 0, 'f', 3)
-                                         : QStringLiteral("running"));
+        m_message->setText(o.at_s >= 0.0 ? tr("running since t = %1 s").arg(o.at_s, 0, 'f', 3)
+                                         : tr("running"));
     }
     emit sent(ok, m_message->text());
 }

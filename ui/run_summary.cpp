@@ -5,7 +5,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include <QCoreApplication>
+
 namespace rwp::ui {
+
+/// Translation context of this file (docs/gui.md "Translating").
+struct RunSummaryTr {
+    Q_DECLARE_TR_FUNCTIONS(rwp::ui::RunSummary)
+};
 
 void RunSummary::reset() { *this = RunSummary(); }
 
@@ -45,21 +52,21 @@ double RunSummary::meanQpIterations() const {
 
 QString RunSummary::text(double alphaFactor, const QString& alphaUnit) const {
     QString t;
-    t += QStringLiteral("duration: %1 s (%2 samples)\n").arg(duration(), 0, 'f', 2).arg(m_samples);
-    t += QStringLiteral("max |alpha|: %1 %2\n").arg(m_maxAbsAlpha * alphaFactor, 0, 'g', 4).arg(alphaUnit);
-    t += QStringLiteral("time outside the safe set (barrier < 0): %1 s (%2 %)\n")
+    t += RunSummaryTr::tr("duration: %1 s (%2 samples)\n").arg(duration(), 0, 'f', 2).arg(m_samples);
+    t += RunSummaryTr::tr("max |alpha|: %1 %2\n").arg(m_maxAbsAlpha * alphaFactor, 0, 'g', 4).arg(alphaUnit);
+    t += RunSummaryTr::tr("time outside the safe set (barrier < 0): %1 s (%2 %)\n")
              .arg(m_outside, 0, 'f', 3)
              .arg(duration() > 0.0 ? 100.0 * m_outside / duration() : 0.0, 0, 'f', 1);
-    t += QStringLiteral("safety filter changed u: %1 % of ticks (%2)\n")
+    t += RunSummaryTr::tr("safety filter changed u: %1 % of ticks (%2)\n")
              .arg(100.0 * cbfActiveFraction(), 0, 'f', 1)
              .arg(m_active);
-    t += QStringLiteral("QP iterations: mean %1, max %2; not solved: %3\n")
+    t += RunSummaryTr::tr("QP iterations: mean %1, max %2; not solved: %3\n")
              .arg(meanQpIterations(), 0, 'f', 2)
              .arg(m_maxIter)
              .arg(m_notSolved);
-    t += QStringLiteral("max control-loop time: %1 us\n").arg(m_maxLoopUs);
+    t += RunSummaryTr::tr("max control-loop time: %1 us\n").arg(m_maxLoopUs);
     const QStringList f = faultSentences(m_faults);
-    t += QStringLiteral("faults: %1").arg(f.isEmpty() ? QStringLiteral("none") : f.join(QStringLiteral("; ")));
+    t += RunSummaryTr::tr("faults: %1").arg(f.isEmpty() ? RunSummaryTr::tr("none") : f.join(QStringLiteral("; ")));
     return t;
 }
 

@@ -47,6 +47,9 @@ Session::~Session() {
 void Session::startDemo() {
     device::SimulatedLinkOptions o;
     o.speed = m_demoSpeed;
+    if (m_demoAlpha0) {
+        o.alpha0 = *m_demoAlpha0;
+    }
     setLink(new device::SimulatedLink(o));
 }
 

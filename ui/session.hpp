@@ -15,6 +15,7 @@
 #include <QString>
 
 #include <cstdint>
+#include <optional>
 
 namespace rwp::ui {
 
@@ -38,6 +39,8 @@ public:
     // --- links (one at a time; a new one replaces the old) ---
     /// Simulated seconds per second of startDemo() [-].
     void setDemoSpeed(double speed) { m_demoSpeed = speed; }
+    /// The demo pendulum's start angle [rad] (the simulated board's alpha0, as rwp-fw-sil --alpha0).
+    void setDemoAlpha0(double alpha0) { m_demoAlpha0 = alpha0; }
     /// Offline demo: a SimulatedLink with the paper's scenario.
     void startDemo();
     /// A serial port or PTY path; a discovered port is followed by its USB identity.
@@ -116,6 +119,7 @@ private:
     QString m_lastRecordingPath;
     QString m_recordFolder;
     double m_demoSpeed = 1.0;
+    std::optional<double> m_demoAlpha0;
     device::Sample m_latest;
     bool m_haveSample = false;
     protocol::SupervisorState m_supervisor = protocol::SupervisorState::Disarmed;

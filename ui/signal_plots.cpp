@@ -218,7 +218,7 @@ void SignalPlots::build() {
     m_pausedText->position->setType(QCPItemPosition::ptAxisRectRatio);
     m_pausedText->position->setCoords(1.0, 0.0);
     m_pausedText->setPositionAlignment(Qt::AlignTop | Qt::AlignRight);
-    m_pausedText->setText(QStringLiteral("PAUSED VIEW: still recording; double-click or Space for live"));
+    m_pausedText->setText(tr("PAUSED VIEW: still recording; double-click or Space for live"));
     m_pausedText->setColor(Qt::white);
     m_pausedText->setBrush(QColor(0x37, 0x47, 0x4f, 210));
     m_pausedText->setPadding(QMargins(6, 2, 6, 2));
@@ -298,9 +298,9 @@ void SignalPlots::updateLabels() {
         discrete ? QStringLiteral("B_d [%1]").arg(a) : QStringLiteral("h(x) [-]"));
     m_barrier->setName(discrete ? tr("B_d (margin, eq. 37)")
                                 : tr("h(x) (margin, eq. 32)"));
-    m_rects[2].rect->axis(QCPAxis::atLeft)->setLabel(QStringLiteral("u [duty]"));
+    m_rects[2].rect->axis(QCPAxis::atLeft)->setLabel(tr("u [duty]"));
     m_rects[2].rect->axis(QCPAxis::atRight)->setLabel(tr("voltage = u × %1 V [V]").arg(m_supply, 0, 'g', 3));
-    m_rects[3].rect->axis(QCPAxis::atLeft)->setLabel(QStringLiteral("wheel [%1/s]").arg(a));
+    m_rects[3].rect->axis(QCPAxis::atLeft)->setLabel(tr("wheel [%1/s]").arg(a));
 }
 
 void SignalPlots::updateLimitItems() {
@@ -536,7 +536,7 @@ bool SignalPlots::save(const QString& path, QString* error) {
         gen.setFileName(path);
         gen.setSize(QSize(w, h));
         gen.setViewBox(QRect(0, 0, w, h));
-        gen.setTitle(QStringLiteral("RWP Bench signals"));
+        gen.setTitle(tr("RWP Bench signals"));
         QCPPainter painter;
         painter.begin(&gen);
         m_plot->toPainter(&painter, w, h);
@@ -544,18 +544,18 @@ bool SignalPlots::save(const QString& path, QString* error) {
         ok = QFileInfo::exists(path);
 #else
         if (error != nullptr) {
-            *error = QStringLiteral("SVG needs Qt Svg (qt6-svg-dev), which this build lacks; use PNG or PDF");
+            *error = tr("SVG needs Qt Svg (qt6-svg-dev), which this build lacks; use PNG or PDF");
         }
         return false;
 #endif
     } else {
         if (error != nullptr) {
-            *error = QStringLiteral("unknown format '.%1' (use .png, .pdf or .svg)").arg(ext);
+            *error = tr("unknown format '.%1' (use .png, .pdf or .svg)").arg(ext);
         }
         return false;
     }
     if (!ok && error != nullptr) {
-        *error = QStringLiteral("could not write %1").arg(path);
+        *error = tr("could not write %1").arg(path);
     }
     return ok;
 }

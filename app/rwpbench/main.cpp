@@ -4,14 +4,18 @@
 //   rwpbench --port /dev/pts/3    a Teensy or a PTY of rwp-fw-sil / rwp-fw-qemu
 //   rwpbench --replay run.csv     a recording
 //   rwpbench --demo --record run.csv --quit-after 10   a scripted recording, no interaction
+//   rwpbench --lang pt_BR         in Brazilian Portuguese (default: Help > Language, else the system locale)
 // The arguments are parsed before any display is opened: --help, --version and a wrong
 // argument answer on a terminal without X.
 #include "scripted_run.hpp"
 #include "ui/app_options.hpp"
+#include "ui/language.hpp"
 #include "ui/main_window.hpp"
 
 #include <QApplication>
+#include <QLocale>
 #include <QMessageBox>
+#include <QSettings>
 #include <QStringList>
 
 #include <clocale>
@@ -38,6 +42,13 @@ int main(int argc, char** argv) {
     QApplication::setApplicationDisplayName(QStringLiteral("RWP Bench"));
     QApplication::setDesktopFileName(QStringLiteral("rwpbench"));
     std::setlocale(LC_NUMERIC, "C"); // numbers in files and fields use '.'
+    // The language, before any window exists: --lang, else Help > Language, else the system's.
+    const QString lang = rwp::ui::chooseLanguage(
+        options->lang, options->noSettings ? QString() : QSettings().value(QStringLiteral("language")).toString(),
+        QLocale::system());
+    if (!rwp::ui::installLanguage(lang)) {
+        std::fprintf(stderr, "rwpbench: no translation for %s built in; English is used\n", qPrintable(lang));
+    }
 
     rwp::ui::MainWindow w(*options);
     rwp::app::ScriptedRun run(w, *options);

@@ -1,6 +1,8 @@
 #include "scripted_run.hpp"
 
+#include "ui/control_panel.hpp"
 #include "ui/help_browser.hpp"
+#include "ui/param_field.hpp"
 #include "ui/main_window.hpp"
 #include "ui/session.hpp"
 #include "ui/units.hpp"
@@ -81,6 +83,17 @@ void ScriptedRun::onStartupFailure(const QString& what) {
 }
 
 void ScriptedRun::onConnected() {
+    if (!m_options.params.empty()) {
+        // --set: the fields edited and applied the way a user does it (readback shown in them)
+        ui::ControlPanel* panel = m_window.controlPanel();
+        for (const auto& [id, value] : m_options.params) {
+            if (ui::ParamField* f = panel->field(id)) {
+                f->propose(value);
+            }
+        }
+        m_options.params.clear();
+        panel->applyAll();
+    }
     if (!m_options.record.isEmpty()) {
         const QString path = m_options.record;
         m_options.record.clear();

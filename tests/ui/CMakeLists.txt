@@ -12,6 +12,16 @@ rwp_add_gtest(test_ui_session
     LIBS rwp_ui_core
     LABELS ui)
 
+# The translations: fails when a .ts is out of date with the sources (a tr() string added,
+# changed or removed without tools/translations.py update) or holds an unfinished translation.
+find_program(RWP_TS_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(RWP_TS_PYTHON3 AND TARGET Qt6::lupdate)
+    add_test(NAME ui_translations
+        COMMAND ${RWP_TS_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/translations.py check
+                --lupdate $<TARGET_FILE:Qt6::lupdate>)
+    set_tests_properties(ui_translations PROPERTIES LABELS ui TIMEOUT 60)
+endif()
+
 find_program(RWP_XVFB_RUN xvfb-run)
 
 add_executable(test_ui_main_window test_main_window.cpp)

@@ -32,6 +32,12 @@
 #include <QTextBrowser>
 #include <QScrollBar>
 #include "ui/help_browser.hpp"
+#include "ui/language.hpp"
+#include "device/texts.hpp"
+#include <QAbstractButton>
+#include <QGroupBox>
+#include <QMenuBar>
+#include <QRegularExpression>
 #include <qcustomplot.h>
 
 #include <cmath>
@@ -780,6 +786,147 @@ private slots:
         for (const char* a : {"alpha", "lqr", "barrier", "gamma", "alphamax", "gammad", "qp", "faults"}) {
             QVERIFY2(html.contains(QStringLiteral("name=\"%1\"").arg(QString::fromLatin1(a))), a);
         }
+    }
+
+    void languageIsChosenFromLangThenSavedThenLocale() {
+        using rwp::ui::chooseLanguage;
+        using rwp::ui::normalizeLanguage;
+        QCOMPARE(normalizeLanguage(QStringLiteral("pt-BR")), QStringLiteral("pt_BR"));
+        QCOMPARE(normalizeLanguage(QStringLiteral("pt_PT")), QStringLiteral("pt_BR"));
+        QCOMPARE(normalizeLanguage(QStringLiteral("en_GB")), QStringLiteral("en"));
+        QCOMPARE(normalizeLanguage(QStringLiteral("de")), QString());
+        const QLocale br(QLocale::Portuguese, QLocale::Brazil);
+        const QLocale us(QLocale::English, QLocale::UnitedStates);
+        QCOMPARE(chooseLanguage({}, {}, br), QStringLiteral("pt_BR"));
+        QCOMPARE(chooseLanguage({}, {}, QLocale(QLocale::German, QLocale::Germany)), QStringLiteral("en"));
+        QCOMPARE(chooseLanguage({}, QStringLiteral("pt_BR"), us), QStringLiteral("pt_BR"));
+        QCOMPARE(chooseLanguage(QStringLiteral("en"), QStringLiteral("pt_BR"), br), QStringLiteral("en"));
+        QString err;
+        bool exitOk = true;
+        QVERIFY(!rwp::ui::parseAppOptions({QStringLiteral("rwpbench"), QStringLiteral("--lang"), QStringLiteral("xx")},
+                                          &err, &exitOk));
+        QVERIFY2(!exitOk && err.contains(QStringLiteral("pt_BR")), qPrintable(err));
+        QVERIFY(!rwp::ui::installLanguage(QStringLiteral("xx")));
+        QCOMPARE(rwp::ui::currentLanguage(), QStringLiteral("en"));
+    }
+
+    void windowStartedWithLangPtBrSpeaksPortuguese() {
+        // the way rwpbench's main() does it: --lang wins over the saved choice and the locale
+        QString err;
+        bool exitOk = false;
+        std::optional<rwp::ui::AppOptions> o = rwp::ui::parseAppOptions(
+            {QStringLiteral("rwpbench"), QStringLiteral("--demo"), QStringLiteral("--no-settings"),
+             QStringLiteral("--size"), QStringLiteral("1280x720"), QStringLiteral("--lang"), QStringLiteral("pt_BR")},
+            &err, &exitOk);
+        QVERIFY2(o.has_value(), qPrintable(err));
+        const QString lang = rwp::ui::chooseLanguage(o->lang, QStringLiteral("en"), QLocale(QLocale::English));
+        QCOMPARE(lang, QStringLiteral("pt_BR"));
+        QVERIFY(rwp::ui::installLanguage(lang)); // the compiled .qm is in the binary
+        struct BackToEnglish {
+            ~BackToEnglish() { rwp::ui::installLanguage(QStringLiteral("en")); }
+        } back;
+        rwp::ui::MainWindow w(*o);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QCOMPARE(w.stopButton()->text(), QStringLiteral("PARAR"));
+        QCOMPARE(w.menuBar()->actions().first()->text(), QStringLiteral("&Arquivo"));
+        rwp::ui::ControlPanel* c = w.controlPanel();
+        QCOMPARE(c->cbfGroup()->title(), QStringLiteral("Filtro de segurança (CBF)"));
+        auto* label = c->findChild<QLabel*>(QStringLiteral("label_gamma"));
+        QVERIFY(label != nullptr);
+        QVERIFY2(label->text().contains(QStringLiteral("Taxa da barreira")) && label->text().contains(QStringLiteral("help:gamma")),
+                 qPrintable(label->text()));
+        QVERIFY2(c->field(ParamId::Gamma)->toolTip().contains(QStringLiteral("faixa:")), qPrintable(c->field(ParamId::Gamma)->toolTip()));
+        // the supervisor and the device layer's words reach the window translated
+        QTRY_VERIFY_WITH_TIMEOUT(w.faultLabel()->text().contains(QStringLiteral("Armado")) ||
+                                     w.faultLabel()->text().contains(QStringLiteral("Desarmado")),
+                                 5000);
+        QVERIFY(rwp::device::commandResultText(rwp::protocol::CommandResult::FaultLatched).startsWith(QStringLiteral("recusado")));
+        // where the boot parameters came from (device/texts.cpp), e.g. "nenhum parâmetro salvo: valores padrão"
+        QTRY_VERIFY_WITH_TIMEOUT(w.identityLabel()->text().contains(QStringLiteral("parâmetro")) ||
+                                     w.identityLabel()->text().contains(QStringLiteral("placa")),
+                                 5000);
+        // an inactive group says why in Portuguese
+        QTRY_VERIFY_WITH_TIMEOUT(w.latest().mode == ControlMode::LqrContinuousCbf, 5000);
+        QVERIFY(c->requestMode(ControlMode::LqrOnly));
+        QTRY_VERIFY_WITH_TIMEOUT(!c->field(ParamId::Gamma)->isEnabled(), 3000);
+        QVERIFY2(c->cbfGroup()->inactiveLabel()->text().contains(QStringLiteral("Só LQR não tem filtro de segurança")),
+                 qPrintable(c->cbfGroup()->inactiveLabel()->text()));
+        // the "?" opens the Portuguese guide at the same section
+        emit label->linkActivated(QStringLiteral("help:gamma"));
+        QTRY_VERIFY_WITH_TIMEOUT(w.helpBrowser() != nullptr && w.helpBrowser()->isVisible(), 2000);
+        QTextBrowser* b = w.helpBrowser()->browser();
+        QVERIFY2(b->source().toString().contains(QStringLiteral("guide_pt_BR.html")), qPrintable(b->source().toString()));
+        QCOMPARE(b->source().fragment(), QStringLiteral("gamma"));
+        QVERIFY(b->toPlainText().contains(QStringLiteral("gamma: quão rápido a margem pode encolher")));
+        QCOMPARE(w.helpBrowser()->windowTitle(), QStringLiteral("Guia do RWP Bench"));
+    }
+
+    void noEnglishLeftInThePortugueseWindow() {
+        // Every text a student reads (labels, buttons, group titles, menus, tooltips) of a
+        // window built in Portuguese differs from the same widget's text in English, unless it
+        // is only symbols, units, names and numbers: a string shown without tr() is caught here.
+        auto texts = [](rwp::ui::MainWindow& w) {
+            QStringList out;
+            for (QWidget* x : w.findChildren<QWidget*>()) {
+                if (auto* l = qobject_cast<QLabel*>(x)) out << l->text();
+                if (auto* b = qobject_cast<QAbstractButton*>(x)) out << b->text();
+                if (auto* g = qobject_cast<QGroupBox*>(x)) out << g->title();
+                out << x->toolTip();
+            }
+            for (QAction* a : w.findChildren<QAction*>()) out << a->text() << a->toolTip();
+            return out;
+        };
+        rwp::ui::AppOptions o;
+        o.noSettings = true;
+        o.size = QSize(1280, 720);
+        QStringList en;
+        QStringList pt;
+        {
+            rwp::ui::MainWindow w(o);
+            en = texts(w);
+        }
+        QVERIFY(rwp::ui::installLanguage(QStringLiteral("pt_BR")));
+        {
+            rwp::ui::MainWindow w(o);
+            pt = texts(w);
+        }
+        QVERIFY(rwp::ui::installLanguage(QStringLiteral("en")));
+        QCOMPARE(pt.size(), en.size());
+        // words that are the same in both languages: symbols, names, units
+        static const QRegularExpression word(QStringLiteral("[A-Za-z]{4,}"));
+        static const QStringList same = {QStringLiteral("alpha"), QStringLiteral("theta"), QStringLiteral("gamma"),
+                                         QStringLiteral("Bench"), QStringLiteral("Demo"), QStringLiteral("Teensy"),
+                                         QStringLiteral("paper"), QStringLiteral("span"), QStringLiteral("style"),
+                                         QStringLiteral("color"), QStringLiteral("href"), QStringLiteral("help"),
+                                         QStringLiteral("ttyACM"), QStringLiteral("Ctrl"), QStringLiteral("Shift"),
+                                         QStringLiteral("Return"), QStringLiteral("Space"), QStringLiteral("Amplitude"),
+                                         QStringLiteral("Brasil")};
+        QStringList left;
+        int compared = 0;
+        for (int i = 0; i < en.size(); ++i) {
+            if (en[i] != pt[i] || en[i].isEmpty()) {
+                compared += en[i].isEmpty() ? 0 : 1;
+                continue;
+            }
+            if (rwp::ui::availableLanguages().contains(en[i]) ||
+                en[i] == rwp::ui::languageName(QStringLiteral("en")) ||
+                en[i] == rwp::ui::languageName(QStringLiteral("pt_BR"))) {
+                continue; // Help > Language names each language in itself
+            }
+            QString stripped = en[i];
+            stripped.remove(QRegularExpression(QStringLiteral("<[^>]*>")));
+            QRegularExpressionMatchIterator it = word.globalMatch(stripped);
+            while (it.hasNext()) {
+                const QString wd = it.next().captured(0);
+                if (!same.contains(wd, Qt::CaseInsensitive) && !wd.startsWith(QStringLiteral("paper"))) {
+                    left << en[i];
+                    break;
+                }
+            }
+        }
+        QVERIFY2(compared > 100, qPrintable(QString::number(compared)));
+        QVERIFY2(left.isEmpty(), qPrintable(left.join(QStringLiteral("\n"))));
     }
 
     void firmwareSilVersionMismatch() {
