@@ -3,23 +3,24 @@
 #include <QCoreApplication>
 #include <QFile>
 #include <QLibraryInfo>
+#include <QPointer>
 #include <QTranslator>
-
-#include <memory>
 
 namespace rwp::ui {
 
 namespace {
 QString g_current = QStringLiteral("en");
-std::unique_ptr<QTranslator> g_app;   // ours (embedded)
-std::unique_ptr<QTranslator> g_qtBase; // Qt's own dialogs and buttons (Debian qt6-translations-l10n)
+// Owned by the application object (deleted with it, never after it).
+QPointer<QTranslator> g_app;    // ours (embedded)
+QPointer<QTranslator> g_qtBase; // Qt's own dialogs and buttons (Debian qt6-translations-l10n)
 
 void removeTranslators() {
-    for (auto* t : {&g_app, &g_qtBase}) {
+    for (QPointer<QTranslator>* t : {&g_app, &g_qtBase}) {
         if (*t) {
-            QCoreApplication::removeTranslator(t->get());
-            t->reset();
+            QCoreApplication::removeTranslator(t->data());
+            delete t->data();
         }
+        *t = nullptr;
     }
 }
 } // namespace
@@ -57,25 +58,28 @@ QString chooseLanguage(const QString& asked, const QString& saved, const QLocale
 
 bool installLanguage(const QString& lang) {
     const QString n = normalizeLanguage(lang);
-    if (n.isEmpty()) {
+    QCoreApplication* app = QCoreApplication::instance();
+    if (n.isEmpty() || app == nullptr) {
         return false;
     }
     removeTranslators();
+    g_current = QStringLiteral("en");
     if (n == QLatin1String("en")) {
-        g_current = n;
         return true;
     }
-    auto app = std::make_unique<QTranslator>();
-    if (!app->load(QStringLiteral(":/rwpbench/i18n/rwpbench_%1.qm").arg(n))) {
-        g_current = QStringLiteral("en");
+    auto* ours = new QTranslator(app);
+    if (!ours->load(QStringLiteral(":/rwpbench/i18n/rwpbench_%1.qm").arg(n))) {
+        delete ours;
         return false;
     }
-    QCoreApplication::installTranslator(app.get());
-    g_app = std::move(app);
-    auto qt = std::make_unique<QTranslator>();
+    QCoreApplication::installTranslator(ours);
+    g_app = ours;
+    auto* qt = new QTranslator(app);
     if (qt->load(QStringLiteral("qtbase_%1").arg(n), QLibraryInfo::path(QLibraryInfo::TranslationsPath))) {
-        QCoreApplication::installTranslator(qt.get());
-        g_qtBase = std::move(qt);
+        QCoreApplication::installTranslator(qt);
+        g_qtBase = qt;
+    } else {
+        delete qt;
     }
     g_current = n;
     return true;

@@ -21,7 +21,8 @@ namespace rwp::ui {
 [[nodiscard]] QString chooseLanguage(const QString& asked, const QString& saved, const QLocale& system);
 /// Installs the translators of lang on the application (replacing earlier ones): ours and Qt's
 /// own (standard buttons). Numbers keep '.' in every language (fields and files). @return false
-/// if lang is unknown or its compiled translation is missing from the binary.
+/// if lang is unknown, its compiled translation is missing from the binary, or no application
+/// object exists yet (the translators are its children).
 bool installLanguage(const QString& lang);
 /// The language installed last ("en" before any).
 [[nodiscard]] QString currentLanguage();

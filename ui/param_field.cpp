@@ -135,7 +135,7 @@ void ParamField::onTextEdited() {
         return;
     }
     if (st != protocol::ParamStatus::Ok) {
-        m_invalidReason = QString::fromLatin1(protocol::paramStatusName(st));
+        m_invalidReason = tr("not a finite number");
         setState(State::Invalid);
         return;
     }

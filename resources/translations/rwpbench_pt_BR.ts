@@ -906,6 +906,10 @@ via %5</translation>
         <source>&lt;br&gt;&lt;span style=&apos;color:#b71c1c&apos;&gt;refused: %1&lt;/span&gt;</source>
         <translation>&lt;br&gt;&lt;span style=&apos;color:#b71c1c&apos;&gt;recusado: %1&lt;/span&gt;</translation>
     </message>
+    <message>
+        <source>not a finite number</source>
+        <translation>não é um número finito</translation>
+    </message>
 </context>
 <context>
     <name>rwp::ui::ParamGroupBox</name>

@@ -14,7 +14,7 @@ with tempfile.TemporaryDirectory() as d:
     path = os.path.join(d, "demo.csv")
     env = dict(os.environ, XDG_CONFIG_HOME=d, XDG_RUNTIME_DIR=d)
     r = subprocess.run([xvfb, "-a", rwpbench, "--demo", "--record", path, "--quit-after", "3",
-                        "--no-settings"], env=env, capture_output=True, text=True, timeout=90)
+                        "--no-settings", "--lang", "en"], env=env, capture_output=True, text=True, timeout=90)
     print(r.stdout)
     print(r.stderr, file=sys.stderr)
     assert r.returncode == 0, f"exit code {r.returncode}"
