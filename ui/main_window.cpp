@@ -398,7 +398,10 @@ void MainWindow::updateSupervisor() {
     }
     m_control->setBoardIdle(m_session->canCommand() &&
                             m_session->supervisor() != protocol::SupervisorState::Armed);
-    m_safetyBar->showSupervisor(m_session->supervisor(), m_session->faults(), m_session->canCommand());
+    FaultLimits limits;
+    limits.fallenAlpha = static_cast<double>(m_control->valueInForce(protocol::ParamId::FallenAlpha));
+    limits.wheelOverspeed = static_cast<double>(m_control->valueInForce(protocol::ParamId::WheelOverspeed));
+    m_safetyBar->showSupervisor(m_session->supervisor(), m_session->faults(), m_session->canCommand(), limits);
 }
 
 // ------------------------------------------------------------------------------------------

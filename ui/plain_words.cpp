@@ -9,17 +9,21 @@ struct PlainWordsTr {
     Q_DECLARE_TR_FUNCTIONS(rwp::ui::PlainWords)
 };
 
-QStringList faultSentences(std::uint32_t faults) {
+QStringList faultSentences(std::uint32_t faults, const FaultLimits& limits) {
     QStringList out;
     using namespace protocol::fault;
     if ((faults & kLinkLost) != 0) {
         out << PlainWordsTr::tr("link to the host lost (no valid frame for link_timeout)");
     }
     if ((faults & kPendulumFallen) != 0) {
-        out << PlainWordsTr::tr("pendulum fell over (|alpha| > fallen_alpha)");
+        out << (limits.fallenAlpha >= 0.0
+                    ? PlainWordsTr::tr("pendulum fell over (|alpha| > fallen_alpha = %1 rad)").arg(limits.fallenAlpha, 0, 'g', 3)
+                    : PlainWordsTr::tr("pendulum fell over (|alpha| > fallen_alpha)"));
     }
     if ((faults & kWheelOverspeed) != 0) {
-        out << PlainWordsTr::tr("wheel too fast (|theta_dot| > wheel_overspeed)");
+        out << (limits.wheelOverspeed >= 0.0
+                    ? PlainWordsTr::tr("wheel too fast (|theta_dot| > wheel_overspeed = %1 rad/s)").arg(limits.wheelOverspeed, 0, 'g', 4)
+                    : PlainWordsTr::tr("wheel too fast (|theta_dot| > wheel_overspeed)"));
     }
     if ((faults & kNonFiniteState) != 0) {
         out << PlainWordsTr::tr("sensor reading not a number");

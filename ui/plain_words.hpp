@@ -11,8 +11,14 @@
 
 namespace rwp::ui {
 
-/// One sentence per set fault bit ("the pendulum fell over (|alpha| > fallen_alpha)").
-[[nodiscard]] QStringList faultSentences(std::uint32_t faults);
+/// The supervisor's limits in force, to name them in the fault sentences (< 0: not known).
+struct FaultLimits {
+    double fallenAlpha = -1.0;    ///< fallen_alpha [rad]
+    double wheelOverspeed = -1.0; ///< wheel_overspeed [rad/s]
+};
+/// One sentence per set fault bit ("the pendulum fell over (|alpha| > fallen_alpha)"; with the
+/// limit when known: "... (|alpha| > fallen_alpha = 0.5 rad)").
+[[nodiscard]] QStringList faultSentences(std::uint32_t faults, const FaultLimits& limits = {});
 /// "Disarmed: motor off", "Armed: controller driving the motor", "Fault latched: motor off
 /// until the fault is cleared".
 [[nodiscard]] QString supervisorText(protocol::SupervisorState s);

@@ -87,7 +87,8 @@ void SafetyBar::showNoTelemetry(bool haveLink, bool commands) {
     m_stop->setEnabled(true); // always: it also works while connecting (sent when possible)
 }
 
-void SafetyBar::showSupervisor(protocol::SupervisorState state, std::uint32_t faults, bool commands) {
+void SafetyBar::showSupervisor(protocol::SupervisorState state, std::uint32_t faults, bool commands,
+                               const FaultLimits& limits) {
     PillKind kind = PillKind::Idle;
     if (state == protocol::SupervisorState::Armed) {
         kind = PillKind::Good;
@@ -96,7 +97,7 @@ void SafetyBar::showSupervisor(protocol::SupervisorState state, std::uint32_t fa
     }
     setPill(m_supervisorPill, supervisorShort(state), kind);
     m_supervisorPill->setToolTip(supervisorText(state));
-    const QStringList f = faultSentences(faults);
+    const QStringList f = faultSentences(faults, limits);
     if (f.isEmpty()) {
         m_faultText->setText(QStringLiteral("  %1").arg(supervisorText(state)));
         m_faultText->setStyleSheet(QString());

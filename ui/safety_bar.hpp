@@ -3,6 +3,7 @@
 /// the faults in words; on its right the view controls (live, window length, angle unit).
 
 #include "core/protocol/faults.hpp"
+#include "ui/plain_words.hpp"
 #include "ui/units.hpp"
 
 #include <QToolBar>
@@ -25,7 +26,8 @@ public:
     /// No link ("NO LINK") or no telemetry yet ("WAITING"); commands = the link takes commands.
     void showNoTelemetry(bool haveLink, bool commands);
     /// The supervisor's state and faults; commands = the link takes commands.
-    void showSupervisor(protocol::SupervisorState state, std::uint32_t faults, bool commands);
+    void showSupervisor(protocol::SupervisorState state, std::uint32_t faults, bool commands,
+                        const FaultLimits& limits = {});
     /// STOP was pressed: "STOPPING" until the answer.
     void showStopping();
 

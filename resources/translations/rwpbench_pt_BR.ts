@@ -1354,6 +1354,14 @@ fronteira: alpha² + c2·alpha_dot² = alpha_max²</translation>
         <source>not finite</source>
         <translation>não finito</translation>
     </message>
+    <message>
+        <source>pendulum fell over (|alpha| &gt; fallen_alpha = %1 rad)</source>
+        <translation>o pêndulo caiu (|alpha| &gt; fallen_alpha = %1 rad)</translation>
+    </message>
+    <message>
+        <source>wheel too fast (|theta_dot| &gt; wheel_overspeed = %1 rad/s)</source>
+        <translation>roda rápida demais (|theta_dot| &gt; wheel_overspeed = %1 rad/s)</translation>
+    </message>
 </context>
 <context>
     <name>rwp::ui::Presets</name>
