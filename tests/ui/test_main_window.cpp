@@ -35,6 +35,7 @@
 #include "ui/language.hpp"
 #include "device/texts.hpp"
 #include <QAbstractButton>
+#include <QAction>
 #include <QGroupBox>
 #include <QMenuBar>
 #include <QRegularExpression>
@@ -927,6 +928,21 @@ private slots:
         }
         QVERIFY2(compared > 100, qPrintable(QString::number(compared)));
         QVERIFY2(left.isEmpty(), qPrintable(left.join(QStringLiteral("\n"))));
+    }
+
+    void helpLanguageMenuOffersBothLanguages() {
+        rwp::ui::AppOptions o;
+        o.noSettings = true;
+        rwp::ui::MainWindow w(o);
+        auto* en = w.findChild<QAction*>(QStringLiteral("language_en"));
+        auto* pt = w.findChild<QAction*>(QStringLiteral("language_pt_BR"));
+        QVERIFY(en != nullptr && pt != nullptr);
+        QVERIFY(en->isChecked() && !pt->isChecked());
+        QCOMPARE(pt->text(), QStringLiteral("Português (Brasil)"));
+        pt->trigger(); // saved for the next start (not with --no-settings); this window stays English
+        QVERIFY(pt->isChecked());
+        QCOMPARE(rwp::ui::currentLanguage(), QStringLiteral("en"));
+        QCOMPARE(w.stopButton()->text(), QStringLiteral("STOP"));
     }
 
     void firmwareSilVersionMismatch() {
