@@ -30,13 +30,21 @@ shot() { # size file seconds args...
 # --screenshot waits for a connection, so the X screen (of the window's size) is grabbed
 # instead (ImageMagick import).
 welcome() { # size file args...
-    local size=$1 file=$2
+    local size=$1 file=$2 try
     shift 2
-    xvfb-run -a -s "-screen 0 ${size}x24 -dpi 96" bash -c "
-        '$APP' --no-settings --size $size $* & pid=\$!
-        sleep 4
-        import -window root '$OUT/$file'
-        kill \$pid" && echo "screenshot: $OUT/$file saved"
+    for try in 1 2 3; do # a slow start (busy machine) leaves a black screen: try again
+        xvfb-run -a -s "-screen 0 ${size}x24 -dpi 96" bash -c "
+            '$APP' --no-settings --size $size $* & pid=\$!
+            sleep $((3 + 2 * try))
+            import -window root '$OUT/$file'
+            kill \$pid"
+        if [ "$(convert "$OUT/$file" -format '%[fx:standard_deviation>0.01]' info:)" = 1 ]; then
+            echo "screenshot: $OUT/$file saved"
+            return
+        fi
+    done
+    echo "failed: $file (blank screen)" >&2
+    exit 1
 }
 
 # The pulses of the paper's reference hit at 2, 4, 6, 8 s: grab just before the window scrolls.
