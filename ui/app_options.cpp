@@ -30,7 +30,7 @@ std::optional<AppOptions> parseAppOptions(const QStringList& args, QString* erro
     const QCommandLineOption speed(QStringLiteral("speed"), QStringLiteral("Demo: simulated seconds per second (default 1)."), QStringLiteral("FACTOR"));
     const QCommandLineOption noSettings(QStringLiteral("no-settings"), QStringLiteral("Neither read nor write the saved settings."));
     const QCommandLineOption guide(QStringLiteral("guide"), QStringLiteral("Open the guide (F1) at start; with --screenshot, the guide is pictured."));
-    const QCommandLineOption alpha0(QStringLiteral("demo-alpha0"), QStringLiteral("Demo: the pendulum's start angle (default 0.069; beyond fallen_alpha, 0.5, the supervisor reports a fallen pendulum)."), QStringLiteral("RAD"));
+    const QCommandLineOption alpha0(QStringLiteral("demo-alpha0"), QStringLiteral("Demo: the pendulum's start angle (default 0.069; beyond fallen_alpha, 0.5, arming is refused)."), QStringLiteral("RAD"));
     const QCommandLineOption set(QStringLiteral("set"), QStringLiteral("Once connected, edit this parameter (table name, SI unit) and apply it, e.g. wheel_overspeed=10; repeatable."), QStringLiteral("NAME=VALUE"));
     const QCommandLineOption lang(QStringLiteral("lang"), QStringLiteral("Language of the window: en or pt_BR (default: Help > Language, else the system locale)."), QStringLiteral("en|pt_BR"));
     p.addOptions({demo, port, replay, record, quit, window, units, mode, tab, shot, shotAfter, size, speed, noSettings, guide, lang, alpha0, set});
