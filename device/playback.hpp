@@ -20,6 +20,10 @@ public:
     /// Continue from source time t_s [s] (false: not offered, e.g. a live simulation).
     [[nodiscard]] virtual bool canSeek() const { return false; }
     virtual void seek(double t_s) { (void)t_s; }
+    /// The source times a seek can reach, first and last [s] (both 0 when canSeek() is false):
+    /// a replay's first and last sample, for a seek bar over the file.
+    [[nodiscard]] virtual double seekStart() const { return 0.0; }
+    [[nodiscard]] virtual double seekEnd() const { return 0.0; }
     /// Stand the virtual pendulum up again (false: not offered, e.g. a replay).
     [[nodiscard]] virtual bool canResetPlant() const { return false; }
     virtual void resetPlant() {}

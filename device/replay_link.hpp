@@ -43,6 +43,8 @@ public:
     [[nodiscard]] bool canSeek() const override { return true; }
     /// Continue from source time t_s [s] (clamped to the file); emits no samples before it.
     void seek(double t_s) override;
+    [[nodiscard]] double seekStart() const override { return startTime(); }
+    [[nodiscard]] double seekEnd() const override { return endTime(); }
     /// Emit every remaining sample at once (tests, export).
     void playToEnd();
 

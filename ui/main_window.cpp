@@ -5,6 +5,7 @@
 #include "ui/connection_bar.hpp"
 #include "ui/control_panel.hpp"
 #include "ui/help_browser.hpp"
+#include "ui/lab_tools.hpp"
 #include "ui/phase_portrait.hpp"
 #include "ui/plain_words.hpp"
 #include "ui/safety_bar.hpp"
@@ -71,6 +72,7 @@ MainWindow::MainWindow(const AppOptions& options, QWidget* parent)
     buildMenus();
     m_stats = new StatusStats(statusBar());
     connectSession();
+    new LabTools(this); // the lab workflow hooks itself into the menus and the session
     resize(1280, 720);
     if (!m_options.noSettings) {
         loadSettings();

@@ -1,0 +1,146 @@
+#include "ui/compare_runs.hpp"
+
+#include "core/protocol/params.hpp"
+#include "ui/palette.hpp"
+#include "ui/plain_words.hpp"
+
+#include <QCoreApplication>
+#include <QFileInfo>
+
+#include <array>
+#include <cmath>
+
+namespace rwp::ui {
+
+namespace {
+constexpr float kPulseEpsilon = 1e-6f; // [rad] a reference this far from 0 is a pulse
+QString tr(const char* s) { return QCoreApplication::translate("rwp::ui::CompareRuns", s); }
+} // namespace
+
+double CompareRun::offset(CompareAlign align) const {
+    if (align == CompareAlign::FirstPulse && firstPulse) {
+        return *firstPulse;
+    }
+    return startTime();
+}
+
+std::optional<double> firstPulseTime(const std::vector<device::Sample>& samples) {
+    for (const device::Sample& s : samples) {
+        if (std::fabs(s.alphaRef) > kPulseEpsilon) {
+            return s.t_s;
+        }
+    }
+    return std::nullopt;
+}
+
+bool loadCompareRun(const QString& path, CompareRun& out, QString* error) {
+    device::Recording rec;
+    device::CsvError err;
+    if (!device::parseRecordingFile(path.toStdString(), rec, err)) {
+        if (error != nullptr) {
+            *error = QString::fromStdString(err.toString(path.toStdString()));
+        }
+        return false;
+    }
+    if (rec.samples.empty()) {
+        if (error != nullptr) {
+            *error = tr("%1: the recording holds no samples").arg(path);
+        }
+        return false;
+    }
+    out = CompareRun();
+    out.path = path;
+    out.name = QFileInfo(path).fileName();
+    out.samples = std::move(rec.samples);
+    out.gaps = std::move(rec.gaps);
+    out.mode = rec.meta("mode");
+    out.firstPulse = firstPulseTime(out.samples);
+    for (const auto& p : rec.initialParams) {
+        out.params[p.first] = p.second;
+    }
+    // changes made before the experiment started (before the first pulse) are part of its set-up
+    const double until = out.firstPulse.value_or(out.startTime());
+    for (const device::ParamEvent& e : rec.params) {
+        if (e.t_s <= until) {
+            out.params[e.name] = e.value;
+        }
+    }
+    return true;
+}
+
+CompareRun liveCompareRun(const PlotHistory& history, const device::ParamTable& params) {
+    CompareRun run;
+    run.name = tr("live session");
+    const device::SampleStore& store = history.store();
+    run.samples.reserve(store.size());
+    for (std::uint64_t i = store.firstIndex(); i < store.endIndex(); ++i) {
+        run.samples.push_back(store.at(i));
+    }
+    for (std::size_t i = 0; i < protocol::kParamCount; ++i) {
+        if (params.known[i]) {
+            run.params[protocol::kParamTable[i].name] = params.values[i];
+        }
+    }
+    if (!run.samples.empty()) {
+        run.mode = modeSlug(run.samples.back().mode).toStdString();
+    }
+    run.firstPulse = firstPulseTime(run.samples);
+    return run;
+}
+
+QStringList differingParams(const std::vector<CompareRun>& runs) {
+    QStringList out;
+    if (runs.size() < 2) {
+        return out;
+    }
+    auto differs = [&runs](const std::string& name) {
+        const auto first = runs.front().params.find(name);
+        for (const CompareRun& r : runs) {
+            const auto it = r.params.find(name);
+            const bool haveFirst = first != runs.front().params.end();
+            if ((it != r.params.end()) != haveFirst) {
+                return true;
+            }
+            if (haveFirst && it->second != first->second) {
+                return true;
+            }
+        }
+        return false;
+    };
+    for (std::size_t i = 0; i < protocol::kParamCount; ++i) {
+        const std::string name = protocol::kParamTable[i].name;
+        if (differs(name)) {
+            out << QString::fromStdString(name);
+        }
+    }
+    return out;
+}
+
+QString differenceText(const CompareRun& run, const QStringList& names) {
+    QStringList parts;
+    for (const QString& n : names) {
+        const auto it = run.params.find(n.toStdString());
+        if (n == QLatin1String("mode") && it != run.params.end()) {
+            const int m = static_cast<int>(std::lround(it->second));
+            parts << QStringLiteral("mode=%1").arg(m >= 0 && m <= 2 ? modeText(static_cast<protocol::ControlMode>(m))
+                                                                    : QString::number(m));
+            continue;
+        }
+        parts << (it != run.params.end() ? QStringLiteral("%1=%2").arg(n).arg(static_cast<double>(it->second), 0, 'g', 6)
+                                         : tr("%1 not recorded").arg(n));
+    }
+    return parts.join(QStringLiteral(", "));
+}
+
+RunStyle compareRunStyle(int index) {
+    // yellow is left out: it does not read on white
+    const std::array<QColor, 7> colors = {palette::blue(),          palette::orange(), palette::bluishGreen(),
+                                          palette::vermillion(),    palette::black(),  palette::reddishPurple(),
+                                          palette::skyBlue()};
+    const std::array<Qt::PenStyle, 5> dashes = {Qt::SolidLine, Qt::DashLine, Qt::DotLine, Qt::DashDotLine,
+                                                Qt::DashDotDotLine};
+    const auto i = static_cast<std::size_t>(index < 0 ? 0 : index);
+    return RunStyle{colors[i % colors.size()], dashes[i % dashes.size()]};
+}
+
+} // namespace rwp::ui
