@@ -46,3 +46,14 @@ else()
 endif()
 
 # The GUI benchmark lives in bench/ui (added by bench/CMakeLists.txt; not a test).
+
+# The lab workflow (issue 12): replay transport, A/B cursors, Compare, metrics, experiments.
+add_executable(test_lab_gui test_lab_gui.cpp)
+target_link_libraries(test_lab_gui PRIVATE rwp_ui Qt6::Test)
+rwp_set_warnings(test_lab_gui)
+if(RWP_XVFB_RUN)
+    add_test(NAME ui_lab_gui
+        COMMAND ${RWP_XVFB_RUN} -a -s "-screen 0 1600x1000x24"
+                $<TARGET_FILE:test_lab_gui> -platform xcb)
+    set_tests_properties(ui_lab_gui PROPERTIES LABELS gui TIMEOUT 120 ENVIRONMENT "RWP_NO_DIALOGS=1")
+endif()
