@@ -1,0 +1,518 @@
+// ExperimentRunner: executes a parsed experiment on a Link, one request at a time, each step
+// complete on its readback (docs/experiments.md "Running").
+#include "device/experiment.hpp"
+
+#include "device/texts.hpp"
+
+#include <QDir>
+#include <QFileInfo>
+
+namespace rwp::device {
+
+namespace {
+
+constexpr double kRequestWeight_s = 0.2; ///< progress weight of a request step [s]
+constexpr int kWatchdogMs = 100;
+constexpr int kArmRetryDelayMs = 100;
+
+QString pname(std::uint16_t id) {
+    const protocol::ParamInfo* info = protocol::findParam(id);
+    return info != nullptr ? QString::fromLatin1(info->name) : QString::number(id);
+}
+
+QString num(double v) { return QString::number(v, 'g', 7); }
+
+} // namespace
+
+ExperimentRunner::ExperimentRunner(Link& link, QObject* parent) : QObject(parent), m_link(link) {
+    static const bool registered = [] {
+        qRegisterMetaType<ExperimentRecording>();
+        qRegisterMetaType<ExperimentResult>();
+        return true;
+    }();
+    (void)registered;
+    m_watchdog.setInterval(kWatchdogMs);
+    connect(&m_watchdog, &QTimer::timeout, this, &ExperimentRunner::onWatchdog);
+}
+
+ExperimentRunner::~ExperimentRunner() {
+    if (m_running) {
+        // no event loop will deliver the disarm's answer: send it and close the file now
+        (void)m_link.disarm();
+        closeRecording(false);
+        for (const QMetaObject::Connection& c : m_connections) {
+            disconnect(c);
+        }
+    }
+}
+
+double ExperimentRunner::stepWeight(int i) const {
+    const ExperimentStep& s = m_experiment.steps[i];
+    switch (s.kind) {
+    case ExperimentStepKind::Wait:
+        return s.seconds + 1e-3;
+    case ExperimentStepKind::WaitReference: {
+        double end = 0.0;
+        for (int j = i - 1; j >= 0; --j) {
+            if (m_experiment.steps[j].kind == ExperimentStepKind::SetReference) {
+                end = std::max(0.0, referenceEndSeconds(m_experiment.steps[j].reference));
+                break;
+            }
+        }
+        return end + s.seconds + 1e-3;
+    }
+    default:
+        return kRequestWeight_s;
+    }
+}
+
+bool ExperimentRunner::start(const Experiment& experiment, const ExperimentRunnerOptions& options,
+                             QString* error) {
+    auto refuse = [&](const QString& why) {
+        if (!m_running) {
+            m_result = ExperimentResult{};
+            m_result.refused = true;
+            m_result.message = why;
+        }
+        if (error != nullptr) {
+            *error = why;
+        }
+        return false;
+    };
+    if (m_running) {
+        return refuse(QStringLiteral("an experiment is already running"));
+    }
+    if (experiment.steps.isEmpty()) {
+        return refuse(QStringLiteral("the experiment has no steps"));
+    }
+    QStringList locked = experiment.locked;
+    locked << options.locked;
+    locked.removeDuplicates();
+    const QStringList violations = lockedViolations(experiment, locked);
+    if (!violations.isEmpty()) {
+        return refuse(QStringLiteral("refused, nothing sent: ") + violations.join(QStringLiteral("; ")));
+    }
+    bool records = false;
+    for (const ExperimentStep& s : experiment.steps) {
+        records = records || s.kind == ExperimentStepKind::RecordStart;
+    }
+    if (records) {
+        if (options.outputDir.isEmpty()) {
+            return refuse(QStringLiteral("the experiment records: an output directory is needed"));
+        }
+        if (!QDir().mkpath(options.outputDir)) {
+            return refuse(QStringLiteral("cannot create the output directory %1").arg(options.outputDir));
+        }
+    }
+    if (m_link.state() != LinkState::Connected) {
+        return refuse(QStringLiteral("the link is not connected (%1)")
+                          .arg(QString::fromLatin1(toString(m_link.state()))));
+    }
+
+    m_experiment = experiment;
+    m_options = options;
+    m_result = ExperimentResult{};
+    m_current = ExperimentRecording{};
+    m_recordingOpen = false;
+    m_running = true;
+    m_phase = Phase::Step;
+    m_index = -1;
+    m_pending = 0;
+    m_referenceEnd_s = -1.0;
+    m_lastT_s = m_link.lastSampleTime();
+    m_runStart_s = m_lastT_s;
+    m_haveSample = false;
+    m_abortReason.clear();
+    m_totalWeight = 0.0;
+    for (int i = 0; i < m_experiment.steps.size(); ++i) {
+        m_totalWeight += stepWeight(i);
+    }
+    m_doneWeight = 0.0;
+    m_runClock.start();
+    m_sampleClock.start();
+    m_progressClock.start();
+    m_connections.clear();
+    m_connections << connect(&m_link, &Link::samplesReady, this, &ExperimentRunner::onSamples);
+    m_connections << connect(&m_link, &Link::paramWriteFinished, this, &ExperimentRunner::onParamWrite);
+    m_connections << connect(&m_link, &Link::commandFinished, this, &ExperimentRunner::onCommand);
+    m_connections << connect(&m_link, &Link::stateChanged, this, &ExperimentRunner::onState);
+    m_watchdog.start();
+    emit started(static_cast<int>(m_experiment.steps.size()));
+    QMetaObject::invokeMethod(this, [this] {
+        if (m_running && m_phase == Phase::Step && m_index < 0) {
+            m_index = 0;
+            beginStep();
+        }
+    }, Qt::QueuedConnection);
+    return true;
+}
+
+void ExperimentRunner::stop(const QString& why) { abortRun(why); }
+
+void ExperimentRunner::beginStep() {
+    const ExperimentStep& s = m_experiment.steps[m_index];
+    m_stepClock.start();
+    m_pending = 0;
+    emit stepStarted(m_index, s.text());
+    emitProgress(true);
+    switch (s.kind) {
+    case ExperimentStepKind::SetParams:
+        m_pending = m_link.writeParams(s.params);
+        break;
+    case ExperimentStepKind::SetMode:
+        m_pending = m_link.setMode(s.mode);
+        break;
+    case ExperimentStepKind::SetReference:
+        m_pending = m_link.setReference(s.reference);
+        break;
+    case ExperimentStepKind::Arm:
+        sendArm();
+        break;
+    case ExperimentStepKind::Disarm:
+        m_pending = m_link.disarm();
+        break;
+    case ExperimentStepKind::ClearFault:
+        m_pending = m_link.clearFault();
+        break;
+    case ExperimentStepKind::Wait:
+        m_waitFrom_s = m_lastT_s;
+        m_waitUntil_s = m_lastT_s + s.seconds;
+        m_sampleClock.restart();
+        if (s.seconds <= 0.0) {
+            endStep(true, QStringLiteral("done"));
+        }
+        break;
+    case ExperimentStepKind::WaitReference:
+        if (m_referenceEnd_s < 0.0) {
+            endStep(false, QStringLiteral("the reference in force never ends"));
+            return;
+        }
+        m_waitFrom_s = m_lastT_s;
+        m_waitUntil_s = m_referenceEnd_s + s.seconds;
+        m_sampleClock.restart();
+        if (m_lastT_s >= m_waitUntil_s) {
+            endStep(true, QStringLiteral("the reference had already ended"));
+        }
+        break;
+    case ExperimentStepKind::RecordStart: {
+        const QString path = QDir(m_options.outputDir).filePath(s.fileName);
+        RecordingMetadata md = RecordingMetadata::fromLink(m_link);
+        if (!m_options.appVersion.isEmpty()) {
+            md.appVersion = m_options.appVersion;
+        }
+        md.extra.push_back({QStringLiteral("experiment"), m_experiment.name});
+        md.extra.push_back({QStringLiteral("experiment_step"), s.where});
+        if (s.iteration >= 0) {
+            md.extra.push_back({QStringLiteral("experiment_iteration"), QString::number(s.iteration + 1)});
+        }
+        for (const auto& [name, value] : s.variables) {
+            md.extra.push_back({QStringLiteral("experiment_") + name, num(value)});
+        }
+        m_recorder = std::make_unique<Recorder>(m_options.recorder);
+        connect(m_recorder.get(), &Recorder::writeError, this,
+                [this](const QString& why) {
+                    m_current.writeOk = false;
+                    m_current.error = why;
+                    abortRun(QStringLiteral("recording %1 failed: %2").arg(m_current.path, why));
+                },
+                Qt::QueuedConnection);
+        m_recorder->attach(&m_link);
+        QString why;
+        if (!m_recorder->start(path, md, &why)) {
+            m_recorder->detach();
+            m_recorder.reset();
+            endStep(false, why);
+            return;
+        }
+        m_current = ExperimentRecording{};
+        m_current.path = path;
+        m_current.iteration = s.iteration;
+        m_current.variables = s.variables;
+        m_current.startT_s = m_lastT_s;
+        m_recordingOpen = true;
+        emit recordingStarted(path);
+        endStep(true, QStringLiteral("recording to %1").arg(path));
+        break;
+    }
+    case ExperimentStepKind::RecordStop: {
+        closeRecording(true);
+        const ExperimentRecording& r = m_result.recordings.isEmpty() ? m_current : m_result.recordings.back();
+        if (!r.writeOk) {
+            endStep(false, QStringLiteral("recording %1 failed: %2").arg(r.path, r.error));
+        } else {
+            endStep(true, QStringLiteral("%1: %2 rows").arg(r.path).arg(r.samples));
+        }
+        break;
+    }
+    }
+}
+
+void ExperimentRunner::sendArm() { m_pending = m_link.arm(); }
+
+void ExperimentRunner::endStep(bool ok, const QString& message) {
+    if (!m_running || m_phase != Phase::Step) {
+        return;
+    }
+    const int index = m_index;
+    m_pending = 0;
+    emit stepFinished(index, ok, message);
+    if (!ok) {
+        m_abortReason = QStringLiteral("step %1 (%2) failed: %3")
+                            .arg(index + 1)
+                            .arg(m_experiment.steps[index].text(), message);
+        abortRun(m_abortReason);
+        return;
+    }
+    m_doneWeight += stepWeight(index);
+    emitProgress(true);
+    if (index + 1 >= m_experiment.steps.size()) {
+        m_result.ok = true;
+        m_result.message = QStringLiteral("completed");
+        m_phase = Phase::Disarming;
+        m_stepClock.restart();
+        m_pending = m_link.disarm();
+        return;
+    }
+    // the next step from the event loop: a readback slot never recurses into the next request
+    QMetaObject::invokeMethod(this, [this, index] {
+        if (m_running && m_phase == Phase::Step && m_index == index) {
+            m_index = index + 1;
+            beginStep();
+        }
+    }, Qt::QueuedConnection);
+}
+
+void ExperimentRunner::abortRun(const QString& reason) {
+    if (!m_running || m_phase == Phase::Disarming) {
+        return;
+    }
+    m_result.ok = false;
+    m_result.aborted = true;
+    m_result.message = reason;
+    m_result.failedStep = m_index;
+    emit aborting(reason);
+    if (m_index >= 0 && m_pending != 0) {
+        emit stepFinished(m_index, false, reason);
+    }
+    m_phase = Phase::Disarming;
+    m_stepClock.restart();
+    m_pending = m_link.disarm();
+}
+
+void ExperimentRunner::closeRecording(bool complete) {
+    if (!m_recordingOpen || !m_recorder) {
+        return;
+    }
+    QString why;
+    const bool ok = m_recorder->stop(&why);
+    m_recorder->detach();
+    m_current.complete = complete && ok && m_current.writeOk;
+    if (!ok) {
+        m_current.writeOk = false;
+        if (m_current.error.isEmpty()) {
+            m_current.error = why;
+        }
+    }
+    m_current.samples = m_recorder->samplesWritten();
+    m_current.endT_s = m_lastT_s;
+    m_recordingOpen = false;
+    m_recorder.reset();
+    m_result.recordings.push_back(m_current);
+    emit recordingFinished(m_current);
+}
+
+void ExperimentRunner::finishRun() {
+    m_watchdog.stop();
+    closeRecording(m_result.ok);
+    for (const QMetaObject::Connection& c : m_connections) {
+        disconnect(c);
+    }
+    m_connections.clear();
+    m_result.faults = m_faults;
+    m_result.stats = m_link.stats();
+    m_result.elapsedWall_s = static_cast<double>(m_runClock.elapsed()) * 1e-3;
+    m_running = false;
+    m_phase = Phase::Idle;
+    m_pending = 0;
+    m_index = -1;
+    if (m_result.ok) {
+        emit progress(1.0, m_lastT_s - m_runStart_s);
+    }
+    emit finished(m_result);
+}
+
+void ExperimentRunner::onSamples(const SampleBatch& batch) {
+    if (!m_running || batch.isEmpty()) {
+        return;
+    }
+    m_sampleClock.restart();
+    for (const Sample& s : batch) {
+        if (m_haveSample && s.supervisor == protocol::SupervisorState::FaultLatched &&
+            m_supervisor != protocol::SupervisorState::FaultLatched) {
+            m_supervisor = s.supervisor;
+            m_faults = s.faults;
+            m_lastT_s = s.t_s;
+            abortRun(QStringLiteral("the board latched a fault at t = %1 s: %2")
+                         .arg(s.t_s, 0, 'f', 3)
+                         .arg(faultNames(s.faults)));
+            return;
+        }
+        m_supervisor = s.supervisor;
+        m_faults = s.faults;
+        m_haveSample = true;
+    }
+    m_lastT_s = batch.back().t_s;
+    if (m_runStart_s < 0.0) {
+        m_runStart_s = batch.front().t_s;
+    }
+    if (m_phase == Phase::Step && m_index >= 0) {
+        const ExperimentStepKind k = m_experiment.steps[m_index].kind;
+        if ((k == ExperimentStepKind::Wait || k == ExperimentStepKind::WaitReference) &&
+            m_stepClock.isValid() && m_lastT_s >= m_waitUntil_s) {
+            endStep(true, QStringLiteral("done at t = %1 s").arg(m_lastT_s, 0, 'f', 3));
+            return;
+        }
+    }
+    emitProgress(false);
+}
+
+void ExperimentRunner::onParamWrite(std::uint32_t id, const ParamWriteResult& r) {
+    if (!m_running || m_phase != Phase::Step || id != m_pending || id == 0) {
+        return;
+    }
+    QStringList back;
+    for (const ParamResult& p : r.results) {
+        back << QStringLiteral("%1 = %2").arg(pname(p.id),
+                                              p.haveInForce ? num(p.inForce) : QStringLiteral("?"));
+    }
+    const QString msg = (r.ok ? QStringLiteral("read back ") : r.message + QStringLiteral("; in force: ")) +
+                        back.join(QStringLiteral(", "));
+    endStep(r.ok, msg);
+}
+
+void ExperimentRunner::onCommand(std::uint32_t id, const CommandOutcome& o) {
+    if (!m_running || id != m_pending || id == 0) {
+        return;
+    }
+    if (m_phase == Phase::Disarming) {
+        m_result.disarmConfirmed = !o.timedOut && o.state != protocol::SupervisorState::Armed;
+        if (!o.timedOut) {
+            m_faults = o.faults;
+        }
+        finishRun();
+        return;
+    }
+    const ExperimentStep& s = m_experiment.steps[m_index];
+    const QString state = o.state == protocol::SupervisorState::Armed        ? QStringLiteral("armed")
+                          : o.state == protocol::SupervisorState::FaultLatched ? QStringLiteral("fault latched")
+                                                                              : QStringLiteral("disarmed");
+    switch (s.kind) {
+    case ExperimentStepKind::Arm:
+        if (o.result == protocol::CommandResult::LinkNotHealthy && !o.timedOut &&
+            m_stepClock.elapsed() < m_options.armRetryMs) {
+            // the board wants 500 ms of healthy link first: ask again shortly
+            m_pending = 0;
+            QTimer::singleShot(kArmRetryDelayMs, this, [this, index = m_index] {
+                if (m_running && m_phase == Phase::Step && m_index == index && m_pending == 0) {
+                    sendArm();
+                }
+            });
+            return;
+        }
+        endStep(o.ok() && o.state == protocol::SupervisorState::Armed,
+                o.ok() ? state : o.message);
+        return;
+    case ExperimentStepKind::Disarm:
+        endStep(o.ok() && o.state != protocol::SupervisorState::Armed, o.ok() ? state : o.message);
+        return;
+    case ExperimentStepKind::SetMode: {
+        const bool ok = o.ok() && o.mode == s.mode;
+        endStep(ok, ok ? QStringLiteral("mode in force: %1").arg(static_cast<int>(o.mode)) : o.message);
+        return;
+    }
+    case ExperimentStepKind::SetReference:
+        if (o.ok()) {
+            const double from = o.at_s >= 0.0 ? o.at_s : m_lastT_s;
+            const double end = referenceEndSeconds(s.reference);
+            m_referenceEnd_s = end >= 0.0 ? from + end : -1.0;
+            endStep(true, end >= 0.0 ? QStringLiteral("in force from t = %1 s, ends at t = %2 s")
+                                           .arg(from, 0, 'f', 3)
+                                           .arg(m_referenceEnd_s, 0, 'f', 3)
+                                     : QStringLiteral("in force from t = %1 s").arg(from, 0, 'f', 3));
+        } else {
+            endStep(false, o.message);
+        }
+        return;
+    case ExperimentStepKind::ClearFault:
+        endStep(o.ok(), o.ok() ? state : o.message);
+        return;
+    default:
+        return;
+    }
+}
+
+void ExperimentRunner::onState(LinkState s, const QString& reason) {
+    if (!m_running || s == LinkState::Connected) {
+        return;
+    }
+    if (m_phase == Phase::Disarming) {
+        m_result.disarmConfirmed = false;
+        finishRun();
+        return;
+    }
+    abortRun(QStringLiteral("the link was lost (%1): %2")
+                 .arg(QString::fromLatin1(toString(s)), reason));
+    if (m_running && m_phase == Phase::Disarming && s != LinkState::Connected) {
+        // nobody will answer the disarm; the board fails safe by its own link timeout
+        m_result.disarmConfirmed = false;
+        finishRun();
+    }
+}
+
+void ExperimentRunner::onWatchdog() {
+    if (!m_running) {
+        return;
+    }
+    if (m_phase == Phase::Disarming) {
+        if (m_stepClock.elapsed() > m_options.disarmTimeoutMs) {
+            m_result.disarmConfirmed = false;
+            finishRun();
+        }
+        return;
+    }
+    if (m_index < 0) {
+        return;
+    }
+    const ExperimentStepKind k = m_experiment.steps[m_index].kind;
+    const bool waiting = k == ExperimentStepKind::Wait || k == ExperimentStepKind::WaitReference;
+    if (waiting) {
+        if (m_options.stallTimeoutMs > 0 && m_sampleClock.elapsed() > m_options.stallTimeoutMs) {
+            abortRun(QStringLiteral("no telemetry for %1 s").arg(m_options.stallTimeoutMs / 1000.0));
+        }
+    } else if (m_stepClock.elapsed() > m_options.requestTimeoutMs &&
+               k != ExperimentStepKind::RecordStart && k != ExperimentStepKind::RecordStop) {
+        abortRun(QStringLiteral("no answer to \"%1\" within %2 s")
+                     .arg(m_experiment.steps[m_index].text())
+                     .arg(m_options.requestTimeoutMs / 1000.0));
+    }
+}
+
+void ExperimentRunner::emitProgress(bool force) {
+    if (!force && m_progressClock.elapsed() < 100) {
+        return;
+    }
+    m_progressClock.restart();
+    double partial = 0.0;
+    if (m_phase == Phase::Step && m_index >= 0 && m_index < m_experiment.steps.size()) {
+        const ExperimentStepKind k = m_experiment.steps[m_index].kind;
+        if ((k == ExperimentStepKind::Wait || k == ExperimentStepKind::WaitReference) &&
+            m_waitUntil_s > m_waitFrom_s) {
+            const double f = (m_lastT_s - m_waitFrom_s) / (m_waitUntil_s - m_waitFrom_s);
+            partial = std::clamp(f, 0.0, 1.0) * stepWeight(m_index);
+        }
+    }
+    const double frac = m_totalWeight > 0.0 ? std::clamp((m_doneWeight + partial) / m_totalWeight, 0.0, 1.0) : 0.0;
+    emit progress(frac, m_runStart_s >= 0.0 ? m_lastT_s - m_runStart_s : 0.0);
+}
+
+} // namespace rwp::device
