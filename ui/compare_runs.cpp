@@ -1,6 +1,7 @@
 #include "ui/compare_runs.hpp"
 
 #include "core/protocol/params.hpp"
+#include "device/recording_metrics.hpp"
 #include "ui/palette.hpp"
 #include "ui/plain_words.hpp"
 
@@ -12,11 +13,6 @@
 
 namespace rwp::ui {
 
-namespace {
-constexpr float kPulseEpsilon = 1e-6f; // [rad] a reference this far from 0 is a pulse
-QString tr(const char* s) { return QCoreApplication::translate("rwp::ui::CompareRuns", s); }
-} // namespace
-
 double CompareRun::offset(CompareAlign align) const {
     if (align == CompareAlign::FirstPulse && firstPulse) {
         return *firstPulse;
@@ -24,14 +20,15 @@ double CompareRun::offset(CompareAlign align) const {
     return startTime();
 }
 
-std::optional<double> firstPulseTime(const std::vector<device::Sample>& samples) {
-    for (const device::Sample& s : samples) {
-        if (std::fabs(s.alphaRef) > kPulseEpsilon) {
-            return s.t_s;
-        }
+namespace {
+/// The first pulse by the metrics' own pulse rule (one rule for the tables and the alignment).
+std::optional<double> firstPulseOf(const metrics::Report& r) {
+    if (r.pulses.empty()) {
+        return std::nullopt;
     }
-    return std::nullopt;
+    return r.pulses.front().tOn;
 }
+} // namespace
 
 bool loadCompareRun(const QString& path, CompareRun& out, QString* error) {
     device::Recording rec;
@@ -44,17 +41,18 @@ bool loadCompareRun(const QString& path, CompareRun& out, QString* error) {
     }
     if (rec.samples.empty()) {
         if (error != nullptr) {
-            *error = tr("%1: the recording holds no samples").arg(path);
+            *error = QCoreApplication::translate("rwp::ui::CompareRuns", "%1: the recording holds no samples").arg(path);
         }
         return false;
     }
     out = CompareRun();
+    out.metrics = device::analyzeRecording(rec, device::metricsOptionsFor(rec));
     out.path = path;
     out.name = QFileInfo(path).fileName();
     out.samples = std::move(rec.samples);
     out.gaps = std::move(rec.gaps);
     out.mode = rec.meta("mode");
-    out.firstPulse = firstPulseTime(out.samples);
+    out.firstPulse = firstPulseOf(out.metrics);
     for (const auto& p : rec.initialParams) {
         out.params[p.first] = p.second;
     }
@@ -70,7 +68,7 @@ bool loadCompareRun(const QString& path, CompareRun& out, QString* error) {
 
 CompareRun liveCompareRun(const PlotHistory& history, const device::ParamTable& params) {
     CompareRun run;
-    run.name = tr("live session");
+    run.name = QCoreApplication::translate("rwp::ui::CompareRuns", "live session");
     const device::SampleStore& store = history.store();
     run.samples.reserve(store.size());
     for (std::uint64_t i = store.firstIndex(); i < store.endIndex(); ++i) {
@@ -84,7 +82,20 @@ CompareRun liveCompareRun(const PlotHistory& history, const device::ParamTable& 
     if (!run.samples.empty()) {
         run.mode = modeSlug(run.samples.back().mode).toStdString();
     }
-    run.firstPulse = firstPulseTime(run.samples);
+    metrics::Options opt;
+    if (const std::optional<float> am = params.value(protocol::ParamId::AlphaMax)) {
+        opt.alphaMax = static_cast<double>(*am);
+    }
+    if (const std::optional<float> um = params.value(protocol::ParamId::UMax)) {
+        opt.saturation = static_cast<double>(*um);
+    }
+    std::vector<metrics::Sample> ms;
+    ms.reserve(run.samples.size());
+    for (const device::Sample& s : run.samples) {
+        ms.push_back(device::toMetricsSample(s));
+    }
+    run.metrics = metrics::analyze(ms, opt);
+    run.firstPulse = firstPulseOf(run.metrics);
     return run;
 }
 
@@ -127,7 +138,7 @@ QString differenceText(const CompareRun& run, const QStringList& names) {
             continue;
         }
         parts << (it != run.params.end() ? QStringLiteral("%1=%2").arg(n).arg(static_cast<double>(it->second), 0, 'g', 6)
-                                         : tr("%1 not recorded").arg(n));
+                                         : QCoreApplication::translate("rwp::ui::CompareRuns", "%1 not recorded").arg(n));
     }
     return parts.join(QStringLiteral(", "));
 }

@@ -2,9 +2,10 @@
 /// The data of File > Compare...: runs (recordings, simulated runs in the recording format,
 /// the live session) laid over each other on one time axis. A run keeps its samples, its
 /// parameters (the file's '# param_initial' lines with every '# param' change before the first
-/// pulse applied, or the live board's values in force) and its first reference pulse, so it
-/// can be aligned at t = 0 or at that pulse. Plain Qt Core (no widgets).
+/// pulse applied, or the live board's values in force) and its first reference pulse (as core/metrics finds
+/// pulses) and its metrics, so it can be aligned at t = 0 or at that pulse. Plain Qt Core (no widgets).
 
+#include "core/metrics/metrics.hpp"
 #include "device/csv_format.hpp"
 #include "device/link.hpp"
 #include "device/sample.hpp"
@@ -35,7 +36,8 @@ struct CompareRun {
     std::vector<device::GapEvent> gaps;
     std::map<std::string, float> params; ///< name -> value in force at the start of the experiment
     std::string mode;                     ///< metadata "mode" (or the live mode), "" if unknown
-    std::optional<double> firstPulse;     ///< time of the first reference pulse [s]
+    std::optional<double> firstPulse;     ///< time of the first reference pulse [s] (metrics' rule)
+    metrics::Report metrics;              ///< per-pulse and whole-run metrics (core/metrics)
     [[nodiscard]] bool isLive() const { return path.isEmpty(); }
     /// Time of the first sample [s] (0 when empty).
     [[nodiscard]] double startTime() const { return samples.empty() ? 0.0 : samples.front().t_s; }
@@ -49,8 +51,6 @@ bool loadCompareRun(const QString& path, CompareRun& out, QString* error = nullp
 /// The live session as a run: what the plot history holds and the values in force.
 [[nodiscard]] CompareRun liveCompareRun(const PlotHistory& history, const device::ParamTable& params);
 
-/// First sample where the reference leaves zero [s] (empty if it never does).
-[[nodiscard]] std::optional<double> firstPulseTime(const std::vector<device::Sample>& samples);
 
 /// Names of the parameters ("mode" among them) whose values are not the same in every run, in the
 /// parameter table's order; a parameter known in some runs only counts as differing.

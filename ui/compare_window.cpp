@@ -8,6 +8,8 @@
 #include <QComboBox>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QHeaderView>
+#include <QTableWidget>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QListWidget>
@@ -17,6 +19,7 @@
 #include <qcustomplot.h>
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <limits>
 
@@ -100,9 +103,21 @@ CompareWindow::CompareWindow(Session* live, QWidget* parent) : QWidget(parent, Q
     m_plot->setAutoAddPlottableToLegend(false);
     m_plot->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
 
+    m_metrics = new QTableWidget(this);
+    m_metrics->setObjectName(QStringLiteral("compareMetrics"));
+    m_metrics->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    m_metrics->setAlternatingRowColors(true);
+    m_metrics->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+    auto* right = new QSplitter(Qt::Vertical, this);
+    right->addWidget(m_plot);
+    right->addWidget(m_metrics);
+    right->setStretchFactor(0, 3);
+    right->setStretchFactor(1, 1);
+    right->setSizes({540, 220});
+
     auto* split = new QSplitter(Qt::Horizontal, this);
     split->addWidget(side);
-    split->addWidget(m_plot);
+    split->addWidget(right);
     split->setStretchFactor(0, 0);
     split->setStretchFactor(1, 1);
     split->setSizes({300, 980});
@@ -371,6 +386,76 @@ void CompareWindow::rebuild() {
     }
     m_remove->setEnabled(!m_shown.empty());
     m_plot->replot();
+    updateMetrics();
+}
+
+void CompareWindow::updateMetrics() {
+    const double fa = angleFactor(m_unit);
+    const QString an = angleName(m_unit);
+    const int angleDecimals = m_unit == AngleUnit::Degree ? 2 : 4;
+    struct Row {
+        QString name;
+        std::function<QString(const CompareRun&)> value;
+    };
+    auto fixed = [](double v, int d) { return std::isfinite(v) ? QString::number(v, 'f', d) : QStringLiteral("–"); };
+    std::vector<Row> rows = {
+        {tr("pulses found"), [](const CompareRun& r) { return QString::number(r.metrics.run.pulses); }},
+        {tr("peak |alpha| [%1]").arg(an), [=](const CompareRun& r) { return fixed(r.metrics.run.peakAbsAlpha * fa, angleDecimals); }},
+        {tr("safety margin alpha_max − peak [%1]").arg(an), [=](const CompareRun& r) { return fixed(r.metrics.run.margin * fa, angleDecimals); }},
+        {tr("min barrier"), [](const CompareRun& r) { return QString::number(r.metrics.run.minBarrier, 'g', 4); }},
+        {tr("time outside the safe set [s]"), [=](const CompareRun& r) { return fixed(r.metrics.run.timeUnsafe, 3); }},
+        {tr("peak |u| [duty]"), [=](const CompareRun& r) { return fixed(r.metrics.run.peakAbsU, 3); }},
+        {tr("time saturated [s]"), [=](const CompareRun& r) { return fixed(r.metrics.run.timeSaturated, 3); }},
+        {tr("time the filter changed u [s]"), [=](const CompareRun& r) { return fixed(r.metrics.run.timeFiltered, 3); }},
+    };
+    std::size_t maxPulses = 0;
+    for (const CompareRun& r : m_shown) {
+        maxPulses = std::max(maxPulses, r.metrics.pulses.size());
+    }
+    for (std::size_t k = 0; k < maxPulses; ++k) {
+        auto pulse = [k](const CompareRun& r) -> const metrics::PulseMetrics* {
+            return k < r.metrics.pulses.size() ? &r.metrics.pulses[k] : nullptr;
+        };
+        const int n = static_cast<int>(k) + 1;
+        rows.push_back({tr("pulse %1: peak |alpha| [%2]").arg(n).arg(an), [=](const CompareRun& r) {
+                            const metrics::PulseMetrics* p = pulse(r);
+                            return p != nullptr ? fixed(p->peakAbsAlpha * fa, angleDecimals) : QStringLiteral("–");
+                        }});
+        rows.push_back({tr("pulse %1: overshoot [%]").arg(n), [=](const CompareRun& r) {
+                            const metrics::PulseMetrics* p = pulse(r);
+                            return p != nullptr ? fixed(100.0 * p->overshoot, 1) : QStringLiteral("–");
+                        }});
+        rows.push_back({tr("pulse %1: settling time [s]").arg(n), [=](const CompareRun& r) {
+                            const metrics::PulseMetrics* p = pulse(r);
+                            if (p == nullptr) {
+                                return QStringLiteral("–");
+                            }
+                            return p->settled ? fixed(p->settlingTime, 3) : tr("not settled");
+                        }});
+    }
+    m_metrics->clear();
+    m_metrics->setRowCount(static_cast<int>(rows.size()));
+    m_metrics->setColumnCount(static_cast<int>(m_shown.size()));
+    for (int c = 0; c < static_cast<int>(m_shown.size()); ++c) {
+        const RunStyle st = compareRunStyle(c);
+        QPixmap swatch(28, 12);
+        swatch.fill(Qt::white);
+        QPainter p(&swatch);
+        p.setPen(QPen(st.color, 2.0, st.dash));
+        p.drawLine(0, 6, 28, 6);
+        p.end();
+        auto* head = new QTableWidgetItem(QIcon(swatch), m_shown[static_cast<std::size_t>(c)].name);
+        head->setToolTip(legendText(c));
+        m_metrics->setHorizontalHeaderItem(c, head);
+        for (int r = 0; r < static_cast<int>(rows.size()); ++r) {
+            auto* it = new QTableWidgetItem(rows[static_cast<std::size_t>(r)].value(m_shown[static_cast<std::size_t>(c)]));
+            it->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+            m_metrics->setItem(r, c, it);
+        }
+    }
+    for (int r = 0; r < static_cast<int>(rows.size()); ++r) {
+        m_metrics->setVerticalHeaderItem(r, new QTableWidgetItem(rows[static_cast<std::size_t>(r)].name));
+    }
 }
 
 bool CompareWindow::savePlot(const QString& path, QString* error) {

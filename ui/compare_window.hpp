@@ -2,7 +2,8 @@
 /// CompareWindow (File > Compare...): any number of recordings or simulated runs, and
 /// optionally the live session, on shared time axes: alpha (with +-alpha_max), the barrier and
 /// u, each run in its own colour and dash pattern (compareRunStyle), aligned at t = 0 or at the
-/// first reference pulse. The legend names each run and the parameters in which the runs differ.
+/// first reference pulse. The legend names each run and the parameters in which the runs differ;
+/// under the plots, the runs' metrics (core/metrics) side by side.
 
 #include "ui/compare_runs.hpp"
 #include "ui/units.hpp"
@@ -18,6 +19,7 @@ class QCustomPlot;
 class QLabel;
 class QListWidget;
 class QPushButton;
+class QTableWidget;
 
 namespace rwp::ui {
 
@@ -46,6 +48,9 @@ public:
     [[nodiscard]] QString legendText(int i) const;
     [[nodiscard]] QStringList differing() const { return m_differing; }
     [[nodiscard]] QCustomPlot* plot() const { return m_plot; }
+    /// The metrics of the runs side by side: one column per run, one row per metric (whole
+    /// run, then each pulse's peak, overshoot and settling time).
+    [[nodiscard]] QTableWidget* metricsTable() const { return m_metrics; }
     /// Rebuild the plot from the runs now.
     void rebuild();
     /// Save the plots (PNG/PDF by extension). @return false + *error
@@ -58,6 +63,7 @@ signals:
 private:
     void addFilesDialog();
     void updateList();
+    void updateMetrics();
 
     Session* m_live = nullptr;
     std::vector<CompareRun> m_files;
@@ -72,6 +78,7 @@ private:
     QPushButton* m_remove = nullptr;
     QLabel* m_note = nullptr;
     QCustomPlot* m_plot = nullptr;
+    QTableWidget* m_metrics = nullptr;
     QTimer m_liveTimer; ///< re-reads the live session while it is shown (1 Hz)
 };
 

@@ -2,14 +2,26 @@
 
 #include "ui/ab_cursors.hpp"
 #include "ui/compare_window.hpp"
+#include "ui/experiment_dialog.hpp"
+#include "ui/metrics_table.hpp"
+#include "device/recording_metrics.hpp"
+#include "device/report/report.hpp"
 #include "ui/main_window.hpp"
 #include "ui/replay_bar.hpp"
+#include "ui/safety_bar.hpp"
 #include "ui/signal_plots.hpp"
 
 #include <QAction>
 #include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QHBoxLayout>
+#include <QInputDialog>
+#include <QMessageBox>
+#include <QPushButton>
 #include <QHeaderView>
 #include <QLabel>
+#include <QLineEdit>
 #include <QMenu>
 #include <QMenuBar>
 #include <QTabWidget>
@@ -22,6 +34,7 @@ namespace rwp::ui {
 
 namespace {
 constexpr int kReadoutMs = 200;
+constexpr int kMetricsMs = 500;
 
 /// The menu of the menu bar holding an action with this object name or this shortcut.
 QMenu* menuWith(QMenuBar* bar, const QString& objectName, const QKeySequence& shortcut) {
@@ -60,6 +73,7 @@ LabTools::LabTools(MainWindow* window) : QObject(window), m_window(window) {
     connect(m_replay, &ReplayBar::aboutToSeek, this, [this](double) {
         // the plots start again at the new position (else a jump back reads as a clock restart)
         m_window->history().clear();
+        resetMetrics();
         m_window->signalPlots()->setLive(true);
         m_window->refreshNow();
     });
@@ -85,13 +99,52 @@ LabTools::LabTools(MainWindow* window) : QObject(window), m_window(window) {
     m_cursorTable->verticalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     cl->addWidget(m_cursorTable, 1);
     m_tabs->addTab(cursorPage, tr("A/B cursors"));
+
+    // live pulse metrics
+    auto* metricsPage = new QWidget(m_tabs);
+    auto* ml = new QVBoxLayout(metricsPage);
+    ml->setContentsMargins(4, 4, 4, 4);
+    auto* mrow = new QHBoxLayout;
+    m_metricsNote = new QLabel(metricsPage);
+    m_metricsNote->setObjectName(QStringLiteral("metricsNote"));
+    m_metricsNote->setWordWrap(true);
+    mrow->addWidget(m_metricsNote, 1);
+    auto* exportButton = new QPushButton(tr("Export as CSV..."), metricsPage);
+    exportButton->setObjectName(QStringLiteral("metricsExport"));
+    connect(exportButton, &QPushButton::clicked, this, [this] {
+        const QString path = QFileDialog::getSaveFileName(m_window, tr("Export the pulse metrics"),
+                                                          m_window->recordingFolder() + QStringLiteral("/metrics.csv"),
+                                                          tr("CSV (*.csv)"));
+        if (path.isEmpty()) {
+            return;
+        }
+        QString why;
+        if (!exportMetrics(path, &why)) {
+            m_window->reportProblem(tr("Export the pulse metrics"), why);
+        }
+    });
+    mrow->addWidget(exportButton);
+    ml->addLayout(mrow);
+    m_metricsTable = new MetricsTable(metricsPage);
+    ml->addWidget(m_metricsTable, 1);
+    m_tabs->insertTab(0, metricsPage, tr("Pulse metrics"));
+    m_tabs->setCurrentIndex(0);
+    m_metricsTimer.setInterval(kMetricsMs);
+    connect(&m_metricsTimer, &QTimer::timeout, this, [this] {
+        if (m_metricsDirty) {
+            updateMetrics();
+        }
+    });
+    m_metricsTimer.start();
+
     m_dock->setWidget(m_tabs);
     window->addDockWidget(Qt::BottomDockWidgetArea, m_dock);
+    window->resizeDocks({m_dock}, {170}, Qt::Vertical);
     m_dock->hide();
     connect(m_cursors, &AbCursors::changed, this, [this] {
         if (m_cursors->isEnabled()) {
             m_dock->show();
-            m_tabs->setCurrentIndex(0);
+            m_tabs->setCurrentIndex(m_tabs->indexOf(m_cursorTable->parentWidget()));
             m_readoutTimer.start();
         } else {
             m_readoutTimer.stop();
@@ -127,7 +180,26 @@ void LabTools::hookMenus() {
         compare->setToolTip(tr("Lay recordings, simulated runs and the live session over each other"));
         connect(compare, &QAction::triggered, this, &LabTools::showCompare);
         file->insertAction(before, compare);
+        auto* report = new QAction(tr("Lab &report from recordings..."), file);
+        report->setObjectName(QStringLiteral("reportAction"));
+        report->setToolTip(tr("One HTML and one PDF file with the figures, metrics and parameters of the recordings"));
+        connect(report, &QAction::triggered, this, &LabTools::reportDialog);
+        file->insertAction(before, report);
     }
+    // Experiment: a menu of its own, before Help
+    QMenu* help = menuWith(bar, QStringLiteral("guideAction"), QKeySequence());
+    auto* experiment = new QMenu(tr("E&xperiment"), bar);
+    experiment->setObjectName(QStringLiteral("experimentMenu"));
+    QAction* run = experiment->addAction(tr("&Run..."));
+    run->setObjectName(QStringLiteral("experimentRunAction"));
+    run->setShortcut(QKeySequence(QStringLiteral("Ctrl+Shift+X")));
+    connect(run, &QAction::triggered, this, [this] {
+        ExperimentDialog* d = experimentDialog();
+        d->show();
+        d->raise();
+        d->activateWindow();
+    });
+    bar->insertMenu(help != nullptr ? help->menuAction() : nullptr, experiment);
     // View: the cursors and the Measurements dock (next to "Legends")
     if (QMenu* view = menuWith(bar, QStringLiteral("legendsAction"), QKeySequence())) {
         m_cursorsAction = view->addAction(tr("A/B &cursors (click: A, Shift+click: B)"));
@@ -140,8 +212,75 @@ void LabTools::hookMenus() {
 }
 
 void LabTools::onLinkChanged(device::Link* link) {
+    if (m_link != nullptr) {
+        m_link->disconnect(this);
+    }
+    m_link = link;
     m_replay->setLink(link);
     m_cursors->clear();
+    resetMetrics();
+    if (link != nullptr) {
+        connect(link, &device::Link::samplesReady, this, &LabTools::onSamples);
+        connect(link, &device::Link::stateChanged, this, [this](device::LinkState st) {
+            if (st == device::LinkState::Disconnected && m_analyzer) {
+                m_analyzer->finish(); // the end of a replay (or a closed link) ends the last pulse
+                m_metricsDirty = true;
+            }
+        });
+        m_dock->show();
+    }
+}
+
+void LabTools::resetMetrics() {
+    m_analyzer.reset();
+    m_lastMetricsT = -1e300;
+    m_metricsDirty = true;
+    updateMetrics();
+}
+
+void LabTools::onSamples(const device::SampleBatch& batch) {
+    for (const device::Sample& s : batch) {
+        if (s.t_s < m_lastMetricsT) {
+            m_analyzer.reset(); // the source's clock restarted: a new run
+        }
+        if (!m_analyzer) {
+            metrics::Options o;
+            if (m_link != nullptr) {
+                const device::ParamTable p = m_link->paramValues();
+                o.alphaMax = static_cast<double>(p.value(protocol::ParamId::AlphaMax).value_or(static_cast<float>(o.alphaMax)));
+                o.saturation = static_cast<double>(p.value(protocol::ParamId::UMax).value_or(static_cast<float>(o.saturation)));
+            }
+            m_analyzer = std::make_unique<metrics::Analyzer>(o);
+        }
+        m_analyzer->add(device::toMetricsSample(s));
+        m_lastMetricsT = s.t_s;
+    }
+    m_metricsDirty = true;
+}
+
+void LabTools::updateMetrics() {
+    m_metricsDirty = false;
+    m_metricsTable->setAngleUnit(unit());
+    if (!m_analyzer) {
+        m_metricsTable->setReport(metrics::Report{});
+        m_metricsNote->setText(tr("Per-pulse metrics appear here as each reference pulse finishes."));
+        return;
+    }
+    metrics::PulseMetrics open;
+    const bool haveOpen = m_analyzer->current(open);
+    const metrics::Report r = m_analyzer->report();
+    m_metricsTable->setReport(r, haveOpen ? std::optional<metrics::PulseMetrics>(open) : std::nullopt);
+    const double fa = angleFactor(unit());
+    m_metricsNote->setText(tr("%1 pulses finished. Settling band ±%2 %3 around the reference; margin against "
+                              "alpha_max = %4 %3. A pulse's window lasts until the next pulse starts.")
+                               .arg(r.pulses.size())
+                               .arg(formatValue(r.options.band * fa), angleName(unit()),
+                                    formatValue(r.options.alphaMax * fa)));
+}
+
+bool LabTools::exportMetrics(const QString& path, QString* error) {
+    updateMetrics();
+    return m_metricsTable->exportCsv(path, error);
 }
 
 CompareWindow* LabTools::compareWindow() {
@@ -162,6 +301,75 @@ void LabTools::showCompare() {
     w->show();
     w->raise();
     w->activateWindow();
+}
+
+ExperimentDialog* LabTools::experimentDialog() {
+    if (m_experiment.isNull()) {
+        m_experiment = new ExperimentDialog(m_window->session(), m_window);
+        connect(m_experiment, &ExperimentDialog::message, m_window, [this](const QString& text, bool error) {
+            if (error) {
+                m_window->reportProblem(tr("Experiment"), text);
+            }
+        });
+        // STOP and Esc in the main window end the run as well
+        connect(m_window->safetyBar(), &SafetyBar::stopClicked, m_experiment, &ExperimentDialog::stop);
+    }
+    return m_experiment;
+}
+
+bool LabTools::writeReportFromFiles(const QStringList& csvFiles, const QString& htmlPath, const QString& student,
+                                    QString* message) {
+    report::ReportInput in;
+    in.studentName = student;
+    in.versions.push_back({tr("application"), Session::appVersion()});
+    for (const QString& f : csvFiles) {
+        report::ReportRun run;
+        QString why;
+        if (!report::loadReportRun(f, {}, run, &why)) {
+            if (message != nullptr) {
+                *message = tr("Report not written: %1").arg(why);
+            }
+            return false;
+        }
+        in.runs.push_back(std::move(run));
+    }
+    QString pdf = htmlPath;
+    if (pdf.endsWith(QLatin1String(".html"), Qt::CaseInsensitive)) {
+        pdf.chop(5);
+    }
+    pdf += QStringLiteral(".pdf");
+    const report::ReportResult r = report::writeReport(in, htmlPath, pdf);
+    if (message != nullptr) {
+        *message = r.ok() ? tr("Report written: %1 and %2").arg(r.htmlPath, r.pdfPath)
+                          : tr("Report not written: %1").arg(r.message);
+    }
+    return r.ok();
+}
+
+void LabTools::reportDialog() {
+    const QStringList files = QFileDialog::getOpenFileNames(m_window, tr("Recordings for the lab report"),
+                                                            m_window->recordingFolder(), tr("Recordings (*.csv)"));
+    if (files.isEmpty()) {
+        return;
+    }
+    bool ok = false;
+    const QString student = QInputDialog::getText(m_window, tr("Lab report"), tr("Student or group name:"),
+                                                  QLineEdit::Normal, QString(), &ok);
+    if (!ok) {
+        return;
+    }
+    const QString html = QFileDialog::getSaveFileName(
+        m_window, tr("Save the lab report"), QFileInfo(files.front()).absolutePath() + QStringLiteral("/report.html"),
+        tr("HTML (*.html)"));
+    if (html.isEmpty()) {
+        return;
+    }
+    QString msg;
+    if (writeReportFromFiles(files, html, student, &msg)) {
+        QMessageBox::information(m_window, tr("Lab report"), msg);
+    } else {
+        m_window->reportProblem(tr("Lab report"), msg);
+    }
 }
 
 void LabTools::updateReadout() {

@@ -4,11 +4,15 @@
 /// the "Measurements" dock under the plots. It hooks itself into the window's menus and
 /// session from outside (MainWindow only creates it), so the window's own code stays as it is.
 
+#include "core/metrics/metrics.hpp"
+#include "device/link.hpp"
 #include "ui/units.hpp"
 
 #include <QObject>
 #include <QPointer>
 #include <QTimer>
+
+#include <memory>
 
 class QAction;
 class QDockWidget;
@@ -25,7 +29,9 @@ namespace rwp::ui {
 
 class AbCursors;
 class CompareWindow;
+class ExperimentDialog;
 class MainWindow;
+class MetricsTable;
 class ReplayBar;
 
 class LabTools final : public QObject {
@@ -47,9 +53,27 @@ public:
     /// Refresh the cursor readout now (a 5 Hz timer does it while the cursors are on).
     void updateReadout();
 
+    /// The live pulse metrics under the plots (fed by the link's samples, incrementally).
+    [[nodiscard]] MetricsTable* metricsTable() const { return m_metricsTable; }
+    /// Show the metrics computed so far now (a 2 Hz timer does it).
+    void updateMetrics();
+    /// Export the live metrics table. @return false + *error
+    bool exportMetrics(const QString& path, QString* error = nullptr);
+    /// Start the metrics again (new link, seek, clock restart).
+    void resetMetrics();
+
+    /// Experiment > Run...: the dialog (created on first use).
+    ExperimentDialog* experimentDialog();
+    /// File > Report from recordings...: HTML + PDF next to each other (pdf = html with .pdf).
+    /// @return false with *message in words; on success *message names the files
+    bool writeReportFromFiles(const QStringList& csvFiles, const QString& htmlPath, const QString& student,
+                              QString* message = nullptr);
+
 private:
     void hookMenus();
     void onLinkChanged(device::Link* link);
+    void onSamples(const device::SampleBatch& batch);
+    void reportDialog();
     [[nodiscard]] AngleUnit unit() const;
 
     MainWindow* m_window = nullptr;
@@ -61,7 +85,15 @@ private:
     QLabel* m_cursorSummary = nullptr;
     QAction* m_cursorsAction = nullptr;
     QPointer<CompareWindow> m_compare;
+    QPointer<ExperimentDialog> m_experiment;
     QTimer m_readoutTimer;
+    MetricsTable* m_metricsTable = nullptr;
+    QLabel* m_metricsNote = nullptr;
+    std::unique_ptr<metrics::Analyzer> m_analyzer;
+    double m_lastMetricsT = -1e300; ///< newest sample fed to the analyzer [s]
+    bool m_metricsDirty = false;
+    QTimer m_metricsTimer;
+    QPointer<device::Link> m_link;
 };
 
 } // namespace rwp::ui

@@ -51,6 +51,10 @@ endif()
 add_executable(test_lab_gui test_lab_gui.cpp)
 target_link_libraries(test_lab_gui PRIVATE rwp_ui Qt6::Test)
 rwp_set_warnings(test_lab_gui)
+if(TARGET rwpsim)
+    add_dependencies(test_lab_gui rwpsim)
+    target_compile_definitions(test_lab_gui PRIVATE RWP_RWPSIM="$<TARGET_FILE:rwpsim>")
+endif()
 if(RWP_XVFB_RUN)
     add_test(NAME ui_lab_gui
         COMMAND ${RWP_XVFB_RUN} -a -s "-screen 0 1600x1000x24"

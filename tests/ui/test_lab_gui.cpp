@@ -6,7 +6,10 @@
 #include "device/csv_format.hpp"
 #include "ui/ab_cursors.hpp"
 #include "ui/compare_window.hpp"
+#include "core/metrics/metrics.hpp"
+#include "ui/experiment_dialog.hpp"
 #include "ui/lab_tools.hpp"
+#include "ui/metrics_table.hpp"
 #include "ui/main_window.hpp"
 #include "ui/replay_bar.hpp"
 #include "ui/signal_plots.hpp"
@@ -19,7 +22,13 @@
 #include <QFile>
 #include <QLabel>
 #include <QListWidget>
+#include <QListWidget>
 #include <QMouseEvent>
+#include <QFileInfo>
+#include <QProcess>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSignalSpy>
 #include <QSlider>
 #include <QStandardPaths>
 #include <QTableWidget>
@@ -47,6 +56,8 @@ struct FileSpec {
     double t0 = 0.0;       ///< first row [s]
     double duration = 10.0; ///< [s]
     double pulseAt = 2.0;  ///< the reference pulse starts here [s]
+    int pulses = 1;        ///< pulses every pulseEvery seconds from pulseAt
+    double pulseEvery = 2.0; ///< [s]
     float gamma = 55.0f;
     float uMax = 1.0f;
 };
@@ -67,7 +78,11 @@ QString writeRecording(const QString& path, const FileSpec& f) {
         s.tick = static_cast<std::uint32_t>(i);
         s.alpha = static_cast<float>(alphaOf(s.t_s));
         s.thetaDot = static_cast<float>(wheelOf(s.t_s));
-        const bool inPulse = s.t_s >= f.pulseAt && s.t_s < f.pulseAt + 0.2;
+        bool inPulse = false;
+        for (int k = 0; k < f.pulses; ++k) {
+            const double on = f.pulseAt + k * f.pulseEvery;
+            inPulse = inPulse || (s.t_s >= on - 1e-9 && s.t_s < on + 0.2 - 1e-9);
+        }
         s.alphaRef = inPulse ? 0.04f : 0.0f;
         s.u = static_cast<float>(0.5 * std::sin(2.0 * s.t_s));
         s.uNom = s.u;
@@ -343,6 +358,13 @@ private slots:
         QCOMPARE(cw->legendText(0), QStringLiteral("gamma-1.csv: gamma=1, u_max=1"));
         QCOMPARE(cw->legendText(2), QStringLiteral("gamma-55-umax.csv: gamma=55, u_max=0.8"));
         QVERIFY(!cw->legendText(1).contains(QStringLiteral("alpha_max")));
+        // the metrics side by side: one column per run, each finding its one pulse
+        QTableWidget* mt = cw->metricsTable();
+        QCOMPARE(mt->columnCount(), 3);
+        QCOMPARE(mt->horizontalHeaderItem(2)->text(), QStringLiteral("gamma-55-umax.csv"));
+        for (int col = 0; col < 3; ++col) {
+            QCOMPARE(mt->item(0, col)->text(), QStringLiteral("1"));
+        }
 
         // every run: one colour and one dash in all three plots; no two runs alike
         QCustomPlot* p = cw->plot();
@@ -411,6 +433,254 @@ private slots:
         align->setCurrentIndex(ip);
         emit align->activated(ip);
         screenshot(cw, QStringLiteral("lab-compare.png"));
+    }
+
+    void compareSimulatedRuns() {
+        // rwpsim run --csv writes the recording format: Compare lays simulated runs over each other
+#ifdef RWP_RWPSIM
+        const QString rwpsim = QStringLiteral(RWP_RWPSIM);
+#else
+        const QString rwpsim;
+#endif
+        if (rwpsim.isEmpty() || !QFileInfo::exists(rwpsim)) {
+            QSKIP("rwpsim not built");
+        }
+        QStringList files;
+        for (const char* g : {"1", "5", "55"}) {
+            const QString out = m_dir.filePath(QStringLiteral("fig6-gamma-%1.csv").arg(QLatin1String(g)));
+            QProcess p;
+            p.start(rwpsim, {QStringLiteral("run"), QStringLiteral("--scenario"), QStringLiteral("paper-fig6"),
+                             QStringLiteral("--set"), QStringLiteral("cbf.gamma=%1").arg(QLatin1String(g)),
+                             QStringLiteral("--csv"), out});
+            QVERIFY(p.waitForFinished(60000));
+            QVERIFY2(p.exitCode() == 0, p.readAllStandardError().constData());
+            files << out;
+        }
+        rwp::ui::CompareWindow cw;
+        cw.resize(1280, 760);
+        for (const QString& f : files) {
+            QString why;
+            QVERIFY2(cw.addFile(f, &why), qPrintable(why));
+        }
+        QVERIFY2(cw.differing().contains(QStringLiteral("gamma")), qPrintable(cw.differing().join(QLatin1Char(','))));
+        QVERIFY(cw.legendText(2).contains(QStringLiteral("gamma=55")));
+        // the paper's pulse train: four pulses in each run
+        for (const rwp::ui::CompareRun& r : cw.runs()) {
+            QCOMPARE(r.metrics.pulses.size(), std::size_t{4});
+        }
+        cw.setAlignment(CompareAlign::FirstPulse);
+        cw.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&cw));
+        screenshot(&cw, QStringLiteral("lab-compare-sim.png"));
+    }
+
+    void metricsTableFillsAsPulsesFinish() {
+        FileSpec spec;
+        spec.duration = 7.0;
+        spec.pulseAt = 1.0;
+        spec.pulses = 3; // at 1, 3 and 5 s
+        const QString file = writeRecording(m_dir.filePath(QStringLiteral("metrics.csv")), spec);
+        rwp::ui::MainWindow w(replayOptions(file));
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        rwp::ui::LabTools* lab = labOf(w);
+        // the table sits under the plots as soon as there is a link
+        QTRY_VERIFY_WITH_TIMEOUT(lab->measurementsDock()->isVisible(), 3000);
+        rwp::ui::MetricsTable* table = lab->metricsTable();
+        QVERIFY(table->isVisible());
+        lab->replayBar()->setSpeed(2.0);
+        // once the second pulse has started, the first one is finished and listed
+        QTRY_VERIFY_WITH_TIMEOUT(w.link()->lastSampleTime() > 3.2, 5000);
+        lab->replayBar()->setPlaying(false);
+        lab->updateMetrics();
+        QCOMPARE(table->pulseRows(), 1);
+        QCOMPARE(table->rowCount(), 3); // pulse 1, pulse 2 running, whole run
+        QVERIFY(table->item(1, 0)->text().contains(QStringLiteral("running")));
+        QCOMPARE(table->item(0, table->column(QStringLiteral("t_on")))->text(), QStringLiteral("1.000"));
+        lab->replayBar()->setSpeed(8.0);
+        lab->replayBar()->setPlaying(true);
+        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::device::LinkState::Disconnected, 5000);
+        lab->updateMetrics();
+        // the end of the replay closes the last pulse: three pulses at 1, 3, 5 s of +0.04 rad
+        QCOMPARE(table->pulseRows(), 3);
+        QCOMPARE(table->rowCount(), 4);
+        for (int k = 0; k < 3; ++k) {
+            QCOMPARE(table->item(k, table->column(QStringLiteral("t_on")))->text(), QString::number(1.0 + 2.0 * k, 'f', 3));
+            QCOMPARE(table->item(k, table->column(QStringLiteral("amplitude")))->text(), QStringLiteral("0.0400"));
+        }
+        // the whole run's peak |alpha| is the written function's maximum over the file
+        double peak = 0.0;
+        for (int i = 0; i <= 7000; ++i) {
+            peak = std::max(peak, std::fabs(static_cast<double>(static_cast<float>(alphaOf(i * kDt)))));
+        }
+        const int peakCol = table->column(QStringLiteral("peak"));
+        QCOMPARE(table->item(3, peakCol)->text(), QString::number(peak, 'f', 4));
+        QCOMPARE(table->item(3, table->column(QStringLiteral("margin")))->text(), QString::number(0.087 - peak, 'f', 4));
+        QVERIFY(table->item(3, 0)->text().contains(QStringLiteral("3 pulses")));
+        // in degrees the angle columns follow
+        w.setAngleUnit(rwp::ui::AngleUnit::Degree);
+        lab->updateMetrics();
+        QCOMPARE(table->item(3, peakCol)->text(), QString::number(peak * rwp::ui::kDegPerRad, 'f', 2));
+        QVERIFY(table->horizontalHeaderItem(peakCol)->text().contains(QStringLiteral("deg")));
+        screenshot(&w, QStringLiteral("lab-metrics-table.png"));
+
+        // export: the pulse table and the run table, in SI units
+        const QString out = m_dir.filePath(QStringLiteral("metrics-export.csv"));
+        QString why;
+        QVERIFY2(lab->exportMetrics(out, &why), qPrintable(why));
+        QFile f(out);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const QStringList lines = QString::fromUtf8(f.readAll()).split(QLatin1Char('\n'));
+        QCOMPARE(lines.value(0), QString::fromLatin1(rwp::metrics::pulseCsvHeader()));
+        QVERIFY(lines.value(1).startsWith(QStringLiteral("1,")));
+        QVERIFY(lines.value(3).startsWith(QStringLiteral("3,")));
+        QVERIFY(lines.value(4).isEmpty());
+        QCOMPARE(lines.value(5), QString::fromLatin1(rwp::metrics::runCsvHeader()));
+        // a folder that does not exist: refused in words
+        QVERIFY(!lab->exportMetrics(m_dir.filePath(QStringLiteral("no/such/dir/m.csv")), &why));
+        QVERIFY(why.contains(QStringLiteral("could not be written")));
+    }
+
+    void experimentRunsHighlightsAndReports() {
+        const QString json = m_dir.filePath(QStringLiteral("sweep.json"));
+        {
+            QFile f(json);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write(R"({"name": "gui-sweep", "title": "gamma sweep from the GUI test",
+ "steps": [
+  {"mode": "ccbf"},
+  {"repeat": {"gamma": [5, 55]}, "steps": [
+    {"record": "gamma-{gamma}.csv"},
+    {"arm": true},
+    {"wait": 0.6},
+    {"disarm": true},
+    {"stop_record": true}]}]}
+)");
+        }
+        rwp::ui::AppOptions o;
+        o.noSettings = true;
+        o.demo = true;
+        o.speed = 2.0;
+        o.size = QSize(1280, 800);
+        rwp::ui::MainWindow w(o);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::device::LinkState::Connected, 5000);
+        rwp::ui::LabTools* lab = labOf(w);
+        QAction* act = w.findChild<QAction*>(QStringLiteral("experimentRunAction"));
+        QVERIFY(act != nullptr);
+        act->trigger();
+        rwp::ui::ExperimentDialog* d = lab->experimentDialog();
+        QVERIFY(d->isVisible());
+        QVERIFY(!d->runButton()->isEnabled()); // nothing chosen yet
+        QString why;
+        QVERIFY2(d->loadFile(json, &why), qPrintable(why));
+        QCOMPARE(d->stepList()->count(), static_cast<int>(d->experiment().steps.size()));
+        QVERIFY(d->stepList()->count() >= 11);
+        const QString outDir = m_dir.filePath(QStringLiteral("sweep-out"));
+        d->setOutputDir(outDir);
+        d->setStudentName(QStringLiteral("Group 7"));
+        QTRY_VERIFY_WITH_TIMEOUT(d->runButton()->isEnabled(), 3000);
+        QVERIFY(!d->stopButton()->isEnabled());
+
+        QSignalSpy done(d, &rwp::ui::ExperimentDialog::runFinished);
+        QTest::mouseClick(d->runButton(), Qt::LeftButton);
+        QVERIFY(d->isRunning());
+        QVERIFY(d->stopButton()->isEnabled());
+        // the step in force is highlighted (bold, marked) while it runs; the wait is the long one
+        QTRY_VERIFY_WITH_TIMEOUT(d->highlightedStep() >= 0 &&
+                                     d->experiment().steps[d->highlightedStep()].kind == rwp::device::ExperimentStepKind::Wait,
+                                 5000);
+        QListWidgetItem* current = d->stepList()->item(d->highlightedStep());
+        QVERIFY(current->font().bold());
+        QVERIFY(current->text().startsWith(QStringLiteral("▶")));
+        QVERIFY(d->progressBar()->value() > 0 && d->progressBar()->value() < d->progressBar()->maximum());
+        screenshot(d, QStringLiteral("lab-experiment-running.png"));
+        QTRY_COMPARE_WITH_TIMEOUT(done.count(), 1, 20000);
+        const rwp::device::ExperimentResult r = d->lastResult();
+        QVERIFY2(r.ok, qPrintable(r.message));
+        QVERIFY(r.disarmConfirmed);
+        QCOMPARE(d->progressBar()->value(), d->progressBar()->maximum());
+        for (int i = 0; i < d->stepList()->count(); ++i) {
+            QVERIFY2(d->stepList()->item(i)->text().startsWith(QStringLiteral("✓")), qPrintable(d->stepList()->item(i)->text()));
+        }
+        // one recording per gamma value, each saying which gamma was in force
+        QCOMPARE(r.recordings.size(), qsizetype{2});
+        for (const char* g : {"5", "55"}) {
+            QFile f(QDir(outDir).filePath(QStringLiteral("gamma-%1.csv").arg(QLatin1String(g))));
+            QVERIFY2(f.open(QIODevice::ReadOnly), qPrintable(f.fileName()));
+            const QString text = QString::fromUtf8(f.readAll());
+            QVERIFY2(text.contains(QStringLiteral("gamma=%1\n").arg(QLatin1String(g))), qPrintable(f.fileName()));
+        }
+        // the lab report of the run
+        QVERIFY(d->reportButton()->isEnabled());
+        QTest::mouseClick(d->reportButton(), Qt::LeftButton);
+        QVERIFY2(d->statusLabel()->text().startsWith(QStringLiteral("Report written")), qPrintable(d->statusLabel()->text()));
+        QFile html(QDir(outDir).filePath(QStringLiteral("report.html")));
+        QVERIFY(html.open(QIODevice::ReadOnly));
+        const QString page = QString::fromUtf8(html.readAll());
+        QVERIFY(page.contains(QStringLiteral("Group 7")));
+        QVERIFY(page.contains(QStringLiteral("gamma-55.csv")));
+        QVERIFY(QFileInfo(QDir(outDir).filePath(QStringLiteral("report.pdf"))).size() > 1000);
+        screenshot(d, QStringLiteral("lab-experiment-done.png"));
+
+        // STOP aborts a run: disarmed, the current recording closed with its rows
+        const QString longJson = m_dir.filePath(QStringLiteral("long.json"));
+        {
+            QFile f(longJson);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write(R"({"name": "long", "steps": [{"mode": "lqr"}, {"record": "long.csv"}, {"arm": true},
+ {"wait": 60}, {"disarm": true}, {"stop_record": true}]})");
+        }
+        QVERIFY(d->loadFile(longJson));
+        QVERIFY(d->run(&why));
+        QTRY_VERIFY_WITH_TIMEOUT(d->highlightedStep() == 3, 5000);
+        QTest::qWait(300);
+        QTest::mouseClick(d->stopButton(), Qt::LeftButton);
+        QTRY_COMPARE_WITH_TIMEOUT(done.count(), 2, 5000);
+        const rwp::device::ExperimentResult a = d->lastResult();
+        QVERIFY(a.aborted);
+        QVERIFY(a.disarmConfirmed);
+        QCOMPARE(a.failedStep, 3);
+        QVERIFY(d->stepList()->item(3)->text().startsWith(QStringLiteral("✗")));
+        QVERIFY(d->statusLabel()->text().startsWith(QStringLiteral("Aborted")));
+        QTRY_COMPARE_WITH_TIMEOUT(w.latest().supervisor, rwp::protocol::SupervisorState::Disarmed, 2000);
+        QCOMPARE(a.recordings.size(), qsizetype{1});
+        QVERIFY(a.recordings[0].samples > 100);
+        rwp::device::Recording rec;
+        rwp::device::CsvError err;
+        QVERIFY(rwp::device::parseRecordingFile(a.recordings[0].path.toStdString(), rec, err));
+        QCOMPARE(static_cast<std::uint64_t>(rec.samples.size()), a.recordings[0].samples);
+        QVERIFY(!d->stopButton()->isEnabled());
+        QVERIFY(d->runButton()->isEnabled());
+    }
+
+    void reportFromRecordings() {
+        FileSpec a;
+        a.gamma = 1.0f;
+        FileSpec b;
+        b.gamma = 14.0f;
+        const QString fa = writeRecording(m_dir.filePath(QStringLiteral("rep-1.csv")), a);
+        const QString fb = writeRecording(m_dir.filePath(QStringLiteral("rep-14.csv")), b);
+        rwp::ui::MainWindow w(replayOptions(fa));
+        rwp::ui::LabTools* lab = labOf(w);
+        QVERIFY(w.findChild<QAction*>(QStringLiteral("reportAction")) != nullptr);
+        QString msg;
+        const QString html = m_dir.filePath(QStringLiteral("rep/lab.html"));
+        QDir().mkpath(m_dir.filePath(QStringLiteral("rep")));
+        QVERIFY2(lab->writeReportFromFiles({fa, fb}, html, QStringLiteral("Ana and Bo"), &msg), qPrintable(msg));
+        QVERIFY(msg.contains(QStringLiteral("lab.pdf")));
+        QFile f(html);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const QString page = QString::fromUtf8(f.readAll());
+        QVERIFY(page.contains(QStringLiteral("Ana and Bo")));
+        QVERIFY(page.contains(QStringLiteral("rep-14.csv")));
+        QVERIFY(QFileInfo::exists(m_dir.filePath(QStringLiteral("rep/lab.pdf"))));
+        // a broken file: nothing written, the reason in words
+        QVERIFY(!lab->writeReportFromFiles({m_dir.filePath(QStringLiteral("missing.csv"))},
+                                           m_dir.filePath(QStringLiteral("rep/none.html")), QString(), &msg));
+        QVERIFY(msg.startsWith(QStringLiteral("Report not written")));
+        QVERIFY(!QFileInfo::exists(m_dir.filePath(QStringLiteral("rep/none.html"))));
     }
 
 private:

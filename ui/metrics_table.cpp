@@ -1,0 +1,141 @@
+#include "ui/metrics_table.hpp"
+
+#include <QFile>
+#include <QHeaderView>
+#include <QSaveFile>
+
+#include <cmath>
+
+namespace rwp::ui {
+
+namespace {
+struct Column {
+    const char* key;
+    const char* title; ///< translated in rebuild()
+    const char* tip;
+};
+// the order of the table's columns
+constexpr Column kColumns[] = {
+    {"pulse", QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "pulse"), QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "reference pulse number, or the whole run")},
+    {"t_on", QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "starts [s]"), QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "time the pulse (or the run) starts")},
+    {"amplitude", QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "amplitude [%1]"), QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "reference step of the pulse")},
+    {"peak", QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "peak |alpha| [%1]"), QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "largest |alpha| in the pulse's window")},
+    {"margin", QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "margin [%1]"), QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "alpha_max - peak |alpha|; negative: the safe set was left")},
+    {"overshoot", QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "overshoot [%]"), QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "how far alpha went beyond the reference, relative to the amplitude")},
+    {"settling", QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "settling [s]"), QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "time until alpha stays within the band around the reference")},
+    {"min_barrier", QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "min barrier"), QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "smallest h(x) or B_d; below 0 is outside the safe set")},
+    {"time_unsafe", QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "unsafe [s]"), QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "time outside the safe set (barrier < 0)")},
+    {"peak_u", QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "peak |u| [duty]"), QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "largest motor command")},
+    {"time_saturated", QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "saturated [s]"), QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "time at the limit u_max")},
+    {"time_filtered", QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "filter on [s]"), QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "time the safety filter changed u")},
+};
+constexpr int kColumnCount = static_cast<int>(sizeof(kColumns) / sizeof(kColumns[0]));
+
+QString num(double v, int decimals) { return std::isfinite(v) ? QString::number(v, 'f', decimals) : QStringLiteral("–"); }
+} // namespace
+
+MetricsTable::MetricsTable(QWidget* parent) : QTableWidget(0, kColumnCount, parent) {
+    setObjectName(QStringLiteral("metricsTable"));
+    setEditTriggers(QAbstractItemView::NoEditTriggers);
+    setSelectionBehavior(QAbstractItemView::SelectRows);
+    verticalHeader()->setVisible(false);
+    horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    horizontalHeader()->setStretchLastSection(true);
+    setAlternatingRowColors(true);
+    rebuild();
+}
+
+int MetricsTable::column(const QString& key) const {
+    for (int i = 0; i < kColumnCount; ++i) {
+        if (key == QLatin1String(kColumns[i].key)) {
+            return i;
+        }
+    }
+    return -1;
+}
+
+void MetricsTable::setReport(const metrics::Report& report, const std::optional<metrics::PulseMetrics>& open) {
+    m_report = report;
+    m_open = open;
+    rebuild();
+}
+
+void MetricsTable::setAngleUnit(AngleUnit u) {
+    m_unit = u;
+    rebuild();
+}
+
+void MetricsTable::rebuild() {
+    const double fa = angleFactor(m_unit);
+    const QString an = angleName(m_unit);
+    QStringList heads;
+    for (int c = 0; c < kColumnCount; ++c) {
+        QString h = tr(kColumns[c].title);
+        if (h.contains(QLatin1String("%1"))) {
+            h = h.arg(an);
+        }
+        heads << h;
+    }
+    setHorizontalHeaderLabels(heads);
+    for (int c = 0; c < kColumnCount; ++c) {
+        horizontalHeaderItem(c)->setToolTip(tr(kColumns[c].tip));
+    }
+    const int pulses = static_cast<int>(m_report.pulses.size()) + (m_open ? 1 : 0);
+    setRowCount(pulses + 1);
+    auto put = [this](int r, int c, const QString& text, bool bold = false) {
+        QTableWidgetItem* it = item(r, c);
+        if (it == nullptr) {
+            it = new QTableWidgetItem;
+            setItem(r, c, it);
+        }
+        it->setText(text);
+        it->setTextAlignment((c == 0 ? Qt::AlignLeft : Qt::AlignRight) | Qt::AlignVCenter);
+        QFont f = font();
+        f.setBold(bold);
+        it->setFont(f);
+    };
+    auto interval = [&](int r, const metrics::IntervalMetrics& m) {
+        put(r, 1, num(m.tStart, 3));
+        put(r, 3, num(m.peakAbsAlpha * fa, m_unit == AngleUnit::Degree ? 2 : 4));
+        put(r, 4, num(m.margin * fa, m_unit == AngleUnit::Degree ? 2 : 4));
+        put(r, 7, QString::number(m.minBarrier, 'g', 4));
+        put(r, 8, num(m.timeUnsafe, 3));
+        put(r, 9, num(m.peakAbsU, 3));
+        put(r, 10, num(m.timeSaturated, 3));
+        put(r, 11, num(m.timeFiltered, 3));
+    };
+    auto pulse = [&](int r, const metrics::PulseMetrics& p, bool running) {
+        put(r, 0, running ? tr("%1 (running)").arg(p.index) : QString::number(p.index));
+        interval(r, p);
+        put(r, 2, num(p.amplitude * fa, m_unit == AngleUnit::Degree ? 2 : 4));
+        put(r, 5, num(100.0 * p.overshoot, 1));
+        put(r, 6, p.settled ? num(p.settlingTime, 3) : tr("not settled"));
+    };
+    int r = 0;
+    for (const metrics::PulseMetrics& p : m_report.pulses) {
+        pulse(r++, p, false);
+    }
+    if (m_open) {
+        pulse(r++, *m_open, true);
+    }
+    put(r, 0, tr("whole run (%1 pulses)").arg(m_report.run.pulses), true);
+    interval(r, m_report.run);
+    put(r, 2, QString());
+    put(r, 5, QString());
+    put(r, 6, QString());
+}
+
+bool MetricsTable::exportCsv(const QString& path, QString* error) const {
+    const std::string text = metrics::reportToCsv(m_report);
+    QSaveFile f(path);
+    if (!f.open(QIODevice::WriteOnly) || f.write(text.data(), static_cast<qint64>(text.size())) != static_cast<qint64>(text.size()) ||
+        !f.commit()) {
+        if (error != nullptr) {
+            *error = tr("%1 could not be written: %2").arg(path, f.errorString());
+        }
+        return false;
+    }
+    return true;
+}
+
+} // namespace rwp::ui
