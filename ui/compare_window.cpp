@@ -29,6 +29,18 @@ namespace {
 constexpr int kRows = 3; // alpha, barrier, u
 constexpr int kLiveRefreshMs = 1000;
 
+/// A short line in run i's colour and dash, for lists and table headings.
+QIcon runSwatch(int i) {
+    const RunStyle st = compareRunStyle(i);
+    QPixmap swatch(28, 12);
+    swatch.fill(Qt::white);
+    QPainter p(&swatch);
+    p.setPen(QPen(st.color, 2.0, st.dash));
+    p.drawLine(0, 6, 28, 6);
+    p.end();
+    return QIcon(swatch);
+}
+
 double alphaMaxOf(const std::vector<CompareRun>& runs) {
     for (const CompareRun& r : runs) {
         const auto it = r.params.find("alpha_max");
@@ -209,16 +221,9 @@ void CompareWindow::updateList() {
     m_list->clear();
     for (int i = 0; i < static_cast<int>(m_shown.size()); ++i) {
         const CompareRun& r = m_shown[static_cast<std::size_t>(i)];
-        const RunStyle st = compareRunStyle(i);
-        QPixmap swatch(28, 12);
-        swatch.fill(Qt::white);
-        QPainter p(&swatch);
-        p.setPen(QPen(st.color, 2.0, st.dash));
-        p.drawLine(0, 6, 28, 6);
-        p.end();
         QString pulse = r.firstPulse ? tr("first pulse at %1 s").arg(*r.firstPulse - r.startTime(), 0, 'f', 3)
                                      : tr("no reference pulse");
-        auto* item = new QListWidgetItem(QIcon(swatch), tr("%1\n%2 samples, %3 s, %4")
+        auto* item = new QListWidgetItem(runSwatch(i), tr("%1\n%2 samples, %3 s, %4")
                                                             .arg(legendText(i))
                                                             .arg(r.samples.size())
                                                             .arg(r.samples.empty() ? 0.0 : r.samples.back().t_s - r.startTime(), 0, 'f', 2)
@@ -437,14 +442,7 @@ void CompareWindow::updateMetrics() {
     m_metrics->setRowCount(static_cast<int>(rows.size()));
     m_metrics->setColumnCount(static_cast<int>(m_shown.size()));
     for (int c = 0; c < static_cast<int>(m_shown.size()); ++c) {
-        const RunStyle st = compareRunStyle(c);
-        QPixmap swatch(28, 12);
-        swatch.fill(Qt::white);
-        QPainter p(&swatch);
-        p.setPen(QPen(st.color, 2.0, st.dash));
-        p.drawLine(0, 6, 28, 6);
-        p.end();
-        auto* head = new QTableWidgetItem(QIcon(swatch), m_shown[static_cast<std::size_t>(c)].name);
+        auto* head = new QTableWidgetItem(runSwatch(c), m_shown[static_cast<std::size_t>(c)].name);
         head->setToolTip(legendText(c));
         m_metrics->setHorizontalHeaderItem(c, head);
         for (int r = 0; r < static_cast<int>(rows.size()); ++r) {

@@ -25,10 +25,14 @@ namespace rwp::ui {
 
 namespace {
 constexpr int kProgressSteps = 1000;
-const QString kPending = QStringLiteral("    ");
+const QString kPending = QStringLiteral("     ");
 const QString kRunning = QStringLiteral("▶  ");
 const QString kDone = QStringLiteral("✓  ");
 const QString kFailed = QStringLiteral("✗  ");
+constexpr int kBaseText = Qt::UserRole + 1; // the step's text without its mark
+
+/// Marks a step: mark + its own text.
+void setMark(QListWidgetItem* it, const QString& mark) { it->setText(mark + it->data(kBaseText).toString()); }
 } // namespace
 
 QString labsFolder() {
@@ -188,7 +192,9 @@ bool ExperimentDialog::loadFile(const QString& path, QString* error) {
         if (!s.label.isEmpty()) {
             text = tr("%1  (%2)").arg(text, s.label);
         }
-        auto* item = new QListWidgetItem(kPending + tr("%1. %2").arg(i + 1).arg(text));
+        auto* item = new QListWidgetItem;
+        item->setData(kBaseText, tr("%1. %2").arg(i + 1).arg(text));
+        setMark(item, kPending);
         item->setToolTip(tr("%1, line %2").arg(s.where).arg(s.line));
         m_steps->addItem(item);
     }
@@ -251,7 +257,7 @@ bool ExperimentDialog::run(QString* error) {
     opt.appVersion = Session::appVersion();
     for (int i = 0; i < m_steps->count(); ++i) {
         QListWidgetItem* it = m_steps->item(i);
-        it->setText(kPending + it->text().mid(kPending.size()));
+        setMark(it, kPending);
         it->setBackground(QBrush());
         QFont f = it->font();
         f.setBold(false);
@@ -305,7 +311,7 @@ void ExperimentDialog::highlight(int index) {
     QFont f = it->font();
     f.setBold(true);
     it->setFont(f);
-    it->setText(kRunning + it->text().mid(kPending.size()));
+    setMark(it, kRunning);
     m_steps->scrollToItem(it);
 }
 
@@ -314,7 +320,7 @@ void ExperimentDialog::markStep(int index, bool ok, const QString& text) {
         return;
     }
     QListWidgetItem* it = m_steps->item(index);
-    it->setText((ok ? kDone : kFailed) + it->text().mid(kPending.size()));
+    setMark(it, ok ? kDone : kFailed);
     if (!ok) {
         QColor bg = palette::vermillion();
         bg.setAlpha(70);
@@ -326,6 +332,10 @@ void ExperimentDialog::markStep(int index, bool ok, const QString& text) {
 void ExperimentDialog::onFinished(const device::ExperimentResult& r) {
     m_result = r;
     m_haveResult = true;
+    highlight(-1);
+    if (r.aborted && r.failedStep >= 0 && r.failedStep < m_steps->count()) {
+        markStep(r.failedStep, false, r.message); // the step in force when the run ended
+    }
     if (r.ok) {
         m_progress->setValue(kProgressSteps);
     }

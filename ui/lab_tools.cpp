@@ -267,6 +267,9 @@ void LabTools::updateMetrics() {
         return;
     }
     metrics::PulseMetrics open;
+    if (m_link != nullptr && m_link->state() == device::LinkState::Disconnected && m_analyzer->current(open)) {
+        m_analyzer->finish(); // the end of a replay (or a closed link) ends the last pulse
+    }
     const bool haveOpen = m_analyzer->current(open);
     const metrics::Report r = m_analyzer->report();
     m_metricsTable->setReport(r, haveOpen ? std::optional<metrics::PulseMetrics>(open) : std::nullopt);

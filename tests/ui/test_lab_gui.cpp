@@ -629,12 +629,15 @@ private slots:
         {
             QFile f(longJson);
             QVERIFY(f.open(QIODevice::WriteOnly));
-            f.write(R"({"name": "long", "steps": [{"mode": "lqr"}, {"record": "long.csv"}, {"arm": true},
+            f.write(R"({"name": "long", "steps": [{"clear_fault": true}, {"record": "long.csv"}, {"arm": true},
  {"wait": 60}, {"disarm": true}, {"stop_record": true}]})");
         }
         QVERIFY(d->loadFile(longJson));
-        QVERIFY(d->run(&why));
-        QTRY_VERIFY_WITH_TIMEOUT(d->highlightedStep() == 3, 5000);
+        // the disarmed demo pendulum has fallen over since: stand it up again, as a student would
+        QVERIFY(w.link()->playback() != nullptr && w.link()->playback()->canResetPlant());
+        w.link()->playback()->resetPlant();
+        QVERIFY2(d->run(&why), qPrintable(why));
+        QTRY_VERIFY2_WITH_TIMEOUT(d->highlightedStep() == 3, qPrintable(d->statusLabel()->text()), 5000);
         QTest::qWait(300);
         QTest::mouseClick(d->stopButton(), Qt::LeftButton);
         QTRY_COMPARE_WITH_TIMEOUT(done.count(), 2, 5000);
@@ -642,7 +645,9 @@ private slots:
         QVERIFY(a.aborted);
         QVERIFY(a.disarmConfirmed);
         QCOMPARE(a.failedStep, 3);
-        QVERIFY(d->stepList()->item(3)->text().startsWith(QStringLiteral("✗")));
+        QVERIFY2(d->stepList()->item(3)->text().startsWith(QStringLiteral("✗")), qPrintable(d->stepList()->item(3)->text()));
+        QVERIFY(d->stepList()->item(2)->text().startsWith(QStringLiteral("✓")));
+        QVERIFY(d->stepList()->item(4)->text().trimmed().startsWith(QStringLiteral("5.")));
         QVERIFY(d->statusLabel()->text().startsWith(QStringLiteral("Aborted")));
         QTRY_COMPARE_WITH_TIMEOUT(w.latest().supervisor, rwp::protocol::SupervisorState::Disarmed, 2000);
         QCOMPARE(a.recordings.size(), qsizetype{1});
