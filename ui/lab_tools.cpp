@@ -277,8 +277,8 @@ void LabTools::updateMetrics() {
     m_metricsNote->setText(tr("%1 pulses finished. Settling band ±%2 %3 around the reference; margin against "
                               "alpha_max = %4 %3. A pulse's window lasts until the next pulse starts.")
                                .arg(r.pulses.size())
-                               .arg(formatValue(r.options.band * fa), angleName(unit()),
-                                    formatValue(r.options.alphaMax * fa)));
+                               .arg(QString::number(r.options.band * fa, 'g', 3), angleName(unit()),
+                                    QString::number(r.options.alphaMax * fa, 'g', 4)));
 }
 
 bool LabTools::exportMetrics(const QString& path, QString* error) {

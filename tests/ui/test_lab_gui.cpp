@@ -31,6 +31,7 @@
 #include <QSignalSpy>
 #include <QSlider>
 #include <QStandardPaths>
+#include <QTabWidget>
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
@@ -65,7 +66,8 @@ struct FileSpec {
 /// Writes a recording in the device format: metadata, initial parameters, rows.
 QString writeRecording(const QString& path, const FileSpec& f) {
     std::string out = std::string(rwp::device::kCsvMagic) + "\n";
-    out += "# app=test_lab_gui\n# mode=lqr-ccbf\n# link_kind=simulated\n# supply_voltage_V=12\n";
+    out += "# app=test_lab_gui\n# firmware=rwp-fw-sim 0.1.0 (simulated), protocol v2\n# firmware_version=0.1.0\n";
+    out += "# protocol_version=2\n# mode=lqr-ccbf\n# link_kind=simulated\n# supply_voltage_V=12\n";
     out += "# param_initial mode=1\n";
     out += "# param_initial gamma=" + rwp::device::formatCsvNumber(f.gamma) + "\n";
     out += "# param_initial alpha_max=0.087\n";
@@ -205,7 +207,6 @@ private slots:
         bar->playAction()->trigger();
         QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 100, 3000);
         QVERIFY(std::fabs(w.history().firstTime() - (spec.t0 + 1.0)) < 0.01);
-        screenshot(&w, QStringLiteral("lab-replay-bar.png"));
 
         // to the end at 8x, then play again from the start
         QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::device::LinkState::Disconnected, 5000);
@@ -310,7 +311,6 @@ private slots:
         w.signalPlots()->showRange(0.0, 6.0);
         w.refreshNow();
         lab->updateReadout();
-        screenshot(&w, QStringLiteral("lab-ab-cursors.png"));
 
         // off again: lines hidden, clicks ignored
         lab->cursorsAction()->trigger();
@@ -450,7 +450,8 @@ private slots:
             const QString out = m_dir.filePath(QStringLiteral("fig6-gamma-%1.csv").arg(QLatin1String(g)));
             QProcess p;
             p.start(rwpsim, {QStringLiteral("run"), QStringLiteral("--scenario"), QStringLiteral("paper-fig6"),
-                             QStringLiteral("--set"), QStringLiteral("cbf.gamma=%1").arg(QLatin1String(g)),
+                             QStringLiteral("--ideal"), QStringLiteral("--set"),
+                             QStringLiteral("cbf.gamma=%1").arg(QLatin1String(g)),
                              QStringLiteral("--csv"), out});
             QVERIFY(p.waitForFinished(60000));
             QVERIFY2(p.exitCode() == 0, p.readAllStandardError().constData());
@@ -472,6 +473,41 @@ private slots:
         cw.show();
         QVERIFY(QTest::qWaitForWindowExposed(&cw));
         screenshot(&cw, QStringLiteral("lab-compare-sim.png"));
+
+        // the same simulated run replayed in the main window: the live table finds the same pulses
+        rwp::ui::AppOptions o = replayOptions(files[2]);
+        o.size = QSize(1280, 900);
+        rwp::ui::MainWindow w(o);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        rwp::ui::LabTools* lab = labOf(w);
+        QTRY_VERIFY_WITH_TIMEOUT(lab->replayBar()->isVisible(), 3000);
+        lab->replayBar()->setSpeed(4.0);
+        QTRY_VERIFY_WITH_TIMEOUT(w.link()->lastSampleTime() > 5.3, 10000);
+        lab->replayBar()->setPlaying(false);
+        lab->replayBar()->poll();
+        w.refreshNow();
+        screenshot(&w, QStringLiteral("lab-replay-bar.png"));
+        lab->cursors()->setCursor(0, 4.0);
+        lab->cursors()->setCursor(1, 4.25);
+        lab->updateReadout();
+        w.refreshNow();
+        screenshot(&w, QStringLiteral("lab-ab-cursors.png"));
+        QVERIFY(lab->cursorTable()->item(0, 0)->text() != QStringLiteral("–"));
+        lab->cursors()->setEnabled(false);
+        lab->replayBar()->setPlaying(true);
+        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::device::LinkState::Disconnected, 10000);
+        lab->measurementsDock()->findChild<QTabWidget*>()->setCurrentIndex(0);
+        lab->updateMetrics();
+        const rwp::metrics::Report& batch = cw.runs()[2].metrics;
+        QCOMPARE(lab->metricsTable()->pulseRows(), static_cast<int>(batch.pulses.size()));
+        for (int k = 0; k < lab->metricsTable()->pulseRows(); ++k) {
+            const int col = lab->metricsTable()->column(QStringLiteral("peak"));
+            QCOMPARE(lab->metricsTable()->item(k, col)->text(),
+                     QString::number(batch.pulses[static_cast<std::size_t>(k)].peakAbsAlpha, 'f', 4));
+        }
+        w.refreshNow();
+        screenshot(&w, QStringLiteral("lab-metrics-table.png"));
     }
 
     void metricsTableFillsAsPulsesFinish() {
@@ -522,7 +558,6 @@ private slots:
         lab->updateMetrics();
         QCOMPARE(table->item(3, peakCol)->text(), QString::number(peak * rwp::ui::kDegPerRad, 'f', 2));
         QVERIFY(table->horizontalHeaderItem(peakCol)->text().contains(QStringLiteral("deg")));
-        screenshot(&w, QStringLiteral("lab-metrics-table.png"));
 
         // export: the pulse table and the run table, in SI units
         const QString out = m_dir.filePath(QStringLiteral("metrics-export.csv"));
