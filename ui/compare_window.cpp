@@ -58,6 +58,7 @@ CompareWindow::CompareWindow(Session* live, QWidget* parent) : QWidget(parent, Q
     resize(1280, 760);
 
     auto* side = new QWidget(this);
+    side->setMaximumWidth(380);
     auto* sideLayout = new QVBoxLayout(side);
     sideLayout->setContentsMargins(6, 6, 6, 6);
     auto* help = new QLabel(tr("Lay recordings and simulated runs (rwpsim run --csv) over each other. "

@@ -28,6 +28,7 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
 
 namespace rwp::ui {
@@ -96,7 +97,7 @@ LabTools::LabTools(MainWindow* window) : QObject(window), m_window(window) {
     m_cursorTable->setHorizontalHeaderLabels({tr("at A"), tr("at B"), tr("B − A")});
     m_cursorTable->setEditTriggers(QAbstractItemView::NoEditTriggers);
     m_cursorTable->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
-    m_cursorTable->verticalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    m_cursorTable->verticalHeader()->setDefaultSectionSize(m_cursorTable->fontMetrics().height() + 6);
     cl->addWidget(m_cursorTable, 1);
     m_tabs->addTab(cursorPage, tr("A/B cursors"));
 
@@ -139,7 +140,6 @@ LabTools::LabTools(MainWindow* window) : QObject(window), m_window(window) {
 
     m_dock->setWidget(m_tabs);
     window->addDockWidget(Qt::BottomDockWidgetArea, m_dock);
-    window->resizeDocks({m_dock}, {170}, Qt::Vertical);
     m_dock->hide();
     connect(m_cursors, &AbCursors::changed, this, [this] {
         if (m_cursors->isEnabled()) {
@@ -227,7 +227,11 @@ void LabTools::onLinkChanged(device::Link* link) {
                 m_metricsDirty = true;
             }
         });
-        m_dock->show();
+        if (!m_dock->isVisible()) {
+            m_dock->show();
+            // about a quarter of the window: the note, the header and five rows of the table
+            m_window->resizeDocks({m_dock}, {std::max(170, m_window->height() / 4)}, Qt::Vertical);
+        }
     }
 }
 

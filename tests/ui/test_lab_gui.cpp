@@ -432,7 +432,6 @@ private slots:
         QVERIFY(cw->addFile(fc));
         align->setCurrentIndex(ip);
         emit align->activated(ip);
-        screenshot(cw, QStringLiteral("lab-compare.png"));
     }
 
     void compareSimulatedRuns() {
