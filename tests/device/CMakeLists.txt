@@ -43,3 +43,28 @@ add_dependencies(rwp_device_kill9_tests rwp_device_record_tool)
 rwp_add_gtest(rwp_device_bench
     SOURCES ${RWP_DEVICE_TEST_MAIN} bench_device.cpp
     LIBS rwp_device LABELS bench TIMEOUT 300)
+
+# the lab report (device/report): its tool for the file-size-limit test, and its own tests
+add_executable(rwp_report_tool report_tool.cpp)
+target_link_libraries(rwp_report_tool PRIVATE rwp_report)
+rwp_set_warnings(rwp_report_tool)
+
+add_test(NAME device_file_size_limit
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_file_size_limit.sh
+        $<TARGET_FILE:rwp_device_record_tool> $<TARGET_FILE:rwp_report_tool>)
+set_tests_properties(device_file_size_limit PROPERTIES TIMEOUT 120 LABELS device)
+
+add_executable(rwp_report_tests test_report.cpp)
+target_link_libraries(rwp_report_tests PRIVATE rwp_report GTest::gtest)
+target_compile_definitions(rwp_report_tests PRIVATE RWP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+rwp_set_warnings(rwp_report_tests)
+gtest_discover_tests(rwp_report_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 120 LABELS device ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+
+# a recording over a link that damages ~1 % of the bytes states what it lost (issue 12)
+if(TARGET rwp-fw-sil)
+    add_test(NAME device_corrupting_relay
+        COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_corrupting_relay.py
+            $<TARGET_FILE:rwp-fw-sil> $<TARGET_FILE:rwp_device_record_tool>)
+    set_tests_properties(device_corrupting_relay PROPERTIES TIMEOUT 90 LABELS device)
+endif()
