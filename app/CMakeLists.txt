@@ -12,3 +12,7 @@ rwp_set_warnings(rwpsim)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/rwpbench/CMakeLists.txt AND RWP_BUILD_QT)
     add_subdirectory(rwpbench)
 endif()
+
+if(RWP_BUILD_QT)
+    add_subdirectory(rwpctl)
+endif()

@@ -1,0 +1,7 @@
+# rwpctl: the board from a shell, Python or MATLAB (docs/rwpctl.md). Qt Core only (no Widgets).
+set(CMAKE_AUTOMOC ON)
+add_executable(rwpctl main.cpp ctl.cpp ctl.hpp report_hook.cpp report_hook.hpp)
+target_link_libraries(rwpctl PRIVATE rwp_device)
+target_compile_definitions(rwpctl PRIVATE RWP_APP_VERSION_CTL="${PROJECT_VERSION}")
+rwp_set_warnings(rwpctl)
+install(TARGETS rwpctl RUNTIME DESTINATION bin)

@@ -1,0 +1,933 @@
+#include "app/rwpctl/ctl.hpp"
+
+#include "app/rwpctl/report_hook.hpp"
+#include "core/protocol/params.hpp"
+#include "device/csv_format.hpp"
+#include "device/experiment.hpp"
+#include "device/recorder.hpp"
+#include "device/serial_link.hpp"
+#include "device/simulated_link.hpp"
+
+#include <QCoreApplication>
+#include <QDir>
+#include <QElapsedTimer>
+#include <QFile>
+#include <QFileInfo>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QSocketNotifier>
+#include <QTimer>
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <optional>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+namespace rwp::ctl {
+
+namespace {
+
+using device::Link;
+using device::LinkState;
+
+// ---------------------------------------------------------------------------------------------
+// Signals: SIGINT / SIGTERM set a flag and wake the event loop through a pipe.
+
+std::atomic<int> g_signal{0};
+int g_sigPipe[2] = {-1, -1};
+
+void onSignal(int sig) {
+    g_signal.store(sig);
+    const char c = 1;
+    if (g_sigPipe[1] >= 0) {
+        (void)!::write(g_sigPipe[1], &c, 1);
+    }
+}
+
+void installSignals() {
+    if (::pipe(g_sigPipe) == 0) {
+        ::fcntl(g_sigPipe[0], F_SETFL, O_NONBLOCK);
+        ::fcntl(g_sigPipe[1], F_SETFL, O_NONBLOCK);
+    }
+    struct sigaction sa {};
+    sa.sa_handler = onSignal;
+    sigemptyset(&sa.sa_mask);
+    ::sigaction(SIGINT, &sa, nullptr);
+    ::sigaction(SIGTERM, &sa, nullptr);
+    ::sigaction(SIGHUP, &sa, nullptr);
+    std::signal(SIGPIPE, SIG_IGN);
+}
+
+bool interrupted() { return g_signal.load() != 0; }
+
+QString signalName() {
+    switch (g_signal.load()) {
+    case SIGINT:
+        return QStringLiteral("SIGINT");
+    case SIGTERM:
+        return QStringLiteral("SIGTERM");
+    case SIGHUP:
+        return QStringLiteral("SIGHUP");
+    default:
+        return QStringLiteral("a signal");
+    }
+}
+
+/// Runs the event loop until pred() (or a signal, or timeoutMs < 0 never). @return pred()
+bool waitFor(const std::function<bool()>& pred, int timeoutMs, bool stopOnSignal = true) {
+    QElapsedTimer t;
+    t.start();
+    while (!pred()) {
+        if ((stopOnSignal && interrupted()) || (timeoutMs >= 0 && t.elapsed() > timeoutMs)) {
+            return pred();
+        }
+        QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+        if (!pred()) {
+            ::usleep(1000);
+        }
+    }
+    return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Output.
+
+/// Shortest decimal text of a float that reads back to it.
+QString fnum(float v) { return QString::fromStdString(device::formatCsvNumber(v)); }
+double jnum(float v) { return fnum(v).toDouble(); }
+
+QString paramName(std::uint16_t id) {
+    const protocol::ParamInfo* info = protocol::findParam(id);
+    return info != nullptr ? QString::fromLatin1(info->name) : QString::number(id);
+}
+
+QString stateName(protocol::SupervisorState s) {
+    switch (s) {
+    case protocol::SupervisorState::Armed:
+        return QStringLiteral("armed");
+    case protocol::SupervisorState::FaultLatched:
+        return QStringLiteral("fault_latched");
+    case protocol::SupervisorState::Disarmed:
+        break;
+    }
+    return QStringLiteral("disarmed");
+}
+
+QString modeName(protocol::ControlMode m) {
+    switch (m) {
+    case protocol::ControlMode::LqrContinuousCbf:
+        return QStringLiteral("ccbf");
+    case protocol::ControlMode::LqrDiscreteCbf:
+        return QStringLiteral("dcbf");
+    case protocol::ControlMode::LqrOnly:
+        break;
+    }
+    return QStringLiteral("lqr");
+}
+
+QString faultList(std::uint32_t f) {
+    QStringList names;
+    for (unsigned b = 0; b < protocol::fault::kCount; ++b) {
+        if ((f & (1u << b)) != 0) {
+            names << QString::fromLatin1(protocol::fault::kNames[b]);
+        }
+    }
+    return names.isEmpty() ? QStringLiteral("none") : names.join(QLatin1Char(','));
+}
+
+QJsonArray faultArray(std::uint32_t f) {
+    QJsonArray a;
+    for (unsigned b = 0; b < protocol::fault::kCount; ++b) {
+        if ((f & (1u << b)) != 0) {
+            a.append(QString::fromLatin1(protocol::fault::kNames[b]));
+        }
+    }
+    return a;
+}
+
+/// What a command prints: lines on stdout (text), or one JSON object at the end (--json).
+class Output {
+public:
+    explicit Output(bool json) : m_json(json) {}
+    void line(const QString& s) {
+        if (!m_json) {
+            std::fprintf(stdout, "%s\n", s.toUtf8().constData());
+            std::fflush(stdout);
+        }
+    }
+    void error(const QString& s) {
+        std::fprintf(stderr, "rwpctl: %s\n", s.toUtf8().constData());
+        std::fflush(stderr);
+        if (!m_json || !obj.contains(QStringLiteral("error"))) {
+            obj.insert(QStringLiteral("error"), s);
+        }
+    }
+    int finish(int code) {
+        if (m_json) {
+            obj.insert(QStringLiteral("ok"), code == kExitOk);
+            obj.insert(QStringLiteral("exit_code"), code);
+            std::fprintf(stdout, "%s\n", QJsonDocument(obj).toJson(QJsonDocument::Indented).constData());
+            std::fflush(stdout);
+        }
+        return code;
+    }
+    [[nodiscard]] bool json() const { return m_json; }
+    QJsonObject obj;
+
+private:
+    bool m_json;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Arguments.
+
+struct Options {
+    QString port;
+    bool demo = false;
+    bool json = false;
+    double speed = 1.0;
+    double timeoutS = 5.0;
+    QString instructor;
+    QString out;
+    double seconds = -1.0;
+    QString command;
+    QStringList args;
+};
+
+const char* kUsage =
+    "usage: rwpctl (--port P | --demo [--speed F]) [--json] [--timeout S] COMMAND\n"
+    "commands:\n"
+    "  info                          firmware identity, board state, link statistics\n"
+    "  get [NAME...]                 parameter values read back from the board (all by default)\n"
+    "  set NAME=VALUE...             one atomic write; prints the values in force\n"
+    "  mode lqr|ccbf|dcbf            set the control mode\n"
+    "  arm [--seconds S]             arm (and stay connected S seconds of board time)\n"
+    "  disarm                        disarm\n"
+    "  record FILE.csv --seconds S   record S seconds of board time\n"
+    "  experiment FILE --out DIR     run an experiment (docs/experiments.md), recordings and\n"
+    "             [--instructor F]   report.html / report.pdf in DIR; F locks parameters\n"
+    "exit codes: 0 ok, 2 usage, 3 link, 4 file I/O, 5 refused, 6 aborted (docs/rwpctl.md)\n";
+
+struct UsageError {
+    QString message;
+};
+
+double positiveNumber(const QString& opt, const QString& v, bool allowZero) {
+    bool ok = false;
+    const double d = v.toDouble(&ok);
+    if (!ok || !std::isfinite(d) || d < 0.0 || (!allowZero && d == 0.0)) {
+        throw UsageError{QStringLiteral("%1 takes a %2 number, got '%3'")
+                             .arg(opt, allowZero ? QStringLiteral("non-negative") : QStringLiteral("positive"), v)};
+    }
+    return d;
+}
+
+Options parseArgs(const QStringList& argv) {
+    Options o;
+    auto value = [&](int& i) -> QString {
+        if (i + 1 >= argv.size()) {
+            throw UsageError{QStringLiteral("%1 needs a value").arg(argv[i])};
+        }
+        return argv[++i];
+    };
+    for (int i = 1; i < argv.size(); ++i) {
+        const QString& a = argv[i];
+        if (a == QStringLiteral("--port")) {
+            o.port = value(i);
+        } else if (a == QStringLiteral("--demo")) {
+            o.demo = true;
+        } else if (a == QStringLiteral("--json")) {
+            o.json = true;
+        } else if (a == QStringLiteral("--speed")) {
+            o.speed = positiveNumber(a, value(i), false);
+        } else if (a == QStringLiteral("--timeout")) {
+            o.timeoutS = positiveNumber(a, value(i), false);
+        } else if (a == QStringLiteral("--instructor")) {
+            o.instructor = value(i);
+        } else if (a == QStringLiteral("--out")) {
+            o.out = value(i);
+        } else if (a == QStringLiteral("--seconds")) {
+            o.seconds = positiveNumber(a, value(i), true);
+        } else if (a == QStringLiteral("-h") || a == QStringLiteral("--help")) {
+            o.command = QStringLiteral("help");
+            return o;
+        } else if (a.startsWith(QStringLiteral("--"))) {
+            throw UsageError{QStringLiteral("unknown option %1").arg(a)};
+        } else if (o.command.isEmpty()) {
+            o.command = a;
+        } else {
+            o.args << a;
+        }
+    }
+    if (o.command.isEmpty()) {
+        throw UsageError{QStringLiteral("no command")};
+    }
+    static const QStringList kCommands = {QStringLiteral("info"),   QStringLiteral("get"),
+                                          QStringLiteral("set"),    QStringLiteral("mode"),
+                                          QStringLiteral("arm"),    QStringLiteral("disarm"),
+                                          QStringLiteral("record"), QStringLiteral("experiment")};
+    if (!kCommands.contains(o.command)) {
+        throw UsageError{QStringLiteral("unknown command '%1'").arg(o.command)};
+    }
+    if (o.demo == !o.port.isEmpty()) {
+        throw UsageError{QStringLiteral("give exactly one of --port P and --demo")};
+    }
+    if (!o.demo && o.speed != 1.0) {
+        throw UsageError{QStringLiteral("--speed is for --demo")};
+    }
+    auto noArgs = [&] {
+        if (!o.args.isEmpty()) {
+            throw UsageError{QStringLiteral("%1 takes no arguments, got '%2'").arg(o.command, o.args.join(QLatin1Char(' ')))};
+        }
+    };
+    if (o.command == QStringLiteral("info") || o.command == QStringLiteral("disarm") ||
+        o.command == QStringLiteral("arm")) {
+        noArgs();
+    } else if (o.command == QStringLiteral("set") && o.args.isEmpty()) {
+        throw UsageError{QStringLiteral("set needs NAME=VALUE")};
+    } else if (o.command == QStringLiteral("mode") && o.args.size() != 1) {
+        throw UsageError{QStringLiteral("mode takes one of lqr, ccbf, dcbf")};
+    } else if (o.command == QStringLiteral("record")) {
+        if (o.args.size() != 1 || o.seconds <= 0.0) {
+            throw UsageError{QStringLiteral("record FILE.csv --seconds S (S > 0)")};
+        }
+    } else if (o.command == QStringLiteral("experiment")) {
+        if (o.args.size() != 1 || o.out.isEmpty()) {
+            throw UsageError{QStringLiteral("experiment FILE --out DIR")};
+        }
+    }
+    if (o.seconds >= 0.0 && o.command != QStringLiteral("record") && o.command != QStringLiteral("arm")) {
+        throw UsageError{QStringLiteral("--seconds is for record and arm")};
+    }
+    if (!o.out.isEmpty() && o.command != QStringLiteral("experiment")) {
+        throw UsageError{QStringLiteral("--out is for experiment")};
+    }
+    return o;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The link.
+
+std::unique_ptr<Link> makeLink(const Options& o) {
+    if (o.demo) {
+        device::SimulatedLinkOptions s;
+        s.applyScenario = false; // a freshly booted board: defaults, disarmed, nothing queued
+        s.autoArm = false;
+        s.speed = o.speed;
+        return std::make_unique<device::SimulatedLink>(s);
+    }
+    return std::make_unique<device::SerialLink>(o.port);
+}
+
+/// Board state from the telemetry.
+struct BoardWatch {
+    explicit BoardWatch(Link& link) {
+        QObject::connect(&link, &Link::samplesReady, [this](const device::SampleBatch& b) {
+            if (!b.isEmpty()) {
+                last = b.back();
+                have = true;
+                samples += static_cast<std::uint64_t>(b.size());
+            }
+        });
+    }
+    device::Sample last;
+    bool have = false;
+    std::uint64_t samples = 0;
+};
+
+int connectLink(Link& link, const BoardWatch& watch, const Options& o, Output& out) {
+    link.open();
+    const int ms = static_cast<int>(o.timeoutS * 1000.0);
+    waitFor([&] {
+        const LinkState s = link.state();
+        return s == LinkState::Connected || s == LinkState::VersionMismatch;
+    }, ms);
+    if (interrupted()) {
+        out.error(QStringLiteral("interrupted (%1) while connecting").arg(signalName()));
+        return kExitAborted;
+    }
+    if (link.state() != LinkState::Connected) {
+        out.error(QStringLiteral("cannot connect to %1: %2 (%3)")
+                      .arg(link.description(), link.stateReason(),
+                           QString::fromLatin1(device::toString(link.state()))));
+        return kExitLink;
+    }
+    // the session reads every parameter back after the handshake; wait for them and a sample
+    if (!waitFor([&] { return link.paramValues().complete() && watch.have; }, ms)) {
+        if (interrupted()) {
+            return kExitAborted;
+        }
+        out.error(QStringLiteral("connected to %1, but the parameter readback / telemetry did not "
+                                 "come within %2 s").arg(link.description()).arg(o.timeoutS));
+        return kExitLink;
+    }
+    return kExitOk;
+}
+
+/// Waits for a command's outcome; nullopt on a lost link / signal / timeout.
+std::optional<device::CommandOutcome> waitCommand(Link& link, std::uint32_t id, int ms) {
+    std::optional<device::CommandOutcome> result;
+    const QMetaObject::Connection c = QObject::connect(
+        &link, &Link::commandFinished, [&](std::uint32_t rid, const device::CommandOutcome& oc) {
+            if (rid == id) {
+                result = oc;
+            }
+        });
+    waitFor([&] { return result.has_value() || link.state() != LinkState::Connected; }, ms);
+    QObject::disconnect(c);
+    return result;
+}
+
+int commandExit(const std::optional<device::CommandOutcome>& oc) {
+    if (!oc || oc->timedOut) {
+        return kExitLink;
+    }
+    return oc->ok() ? kExitOk : kExitRefused;
+}
+
+QStringList lockedFromInstructor(const Options& o, Output& out, int& code) {
+    QStringList locked;
+    code = kExitOk;
+    if (!o.instructor.isEmpty()) {
+        QString why;
+        if (!device::loadInstructorFile(o.instructor, locked, &why)) {
+            out.error(why);
+            code = kExitUsage;
+        }
+    }
+    return locked;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Commands.
+
+int cmdInfo(Link& link, const BoardWatch& w, Output& out) {
+    const device::FirmwareIdentity id = link.identity();
+    const device::LinkStats st = link.stats();
+    const device::ParamTable params = link.paramValues();
+    const auto mode = params.value(protocol::ParamId::Mode);
+    out.line(QStringLiteral("firmware: %1").arg(id.summary()));
+    out.line(QStringLiteral("target: %1").arg(id.targetName()));
+    out.line(QStringLiteral("version: %1").arg(id.versionString()));
+    out.line(QStringLiteral("protocol: v%1, schema 0x%2").arg(id.protocolVersion).arg(id.schemaHash, 8, 16, QLatin1Char('0')));
+    out.line(QStringLiteral("params: %1, hash 0x%2, at boot: %3").arg(id.paramCount).arg(params.hash(), 8, 16, QLatin1Char('0')).arg(id.bootParamsText()));
+    out.line(QStringLiteral("link: %1 (%2)").arg(link.description(), QString::fromLatin1(device::toString(link.state()))));
+    out.line(QStringLiteral("state: %1").arg(stateName(w.last.supervisor)));
+    out.line(QStringLiteral("mode: %1").arg(modeName(static_cast<protocol::ControlMode>(static_cast<int>(mode.value_or(0.0f))))));
+    out.line(QStringLiteral("faults: %1").arg(faultList(w.last.faults)));
+    out.line(QStringLiteral("time: %1 s").arg(w.last.t_s, 0, 'f', 3));
+    out.line(QStringLiteral("frames: %1 received, %2 lost by sequence gap, %3 rejected (bad CRC/length)")
+                 .arg(st.framesReceived).arg(st.lostBySeqGap).arg(st.badFrames));
+    QJsonObject fw;
+    fw.insert(QStringLiteral("name"), id.name);
+    fw.insert(QStringLiteral("version"), id.versionString());
+    fw.insert(QStringLiteral("target"), id.targetName());
+    fw.insert(QStringLiteral("protocol_version"), id.protocolVersion);
+    fw.insert(QStringLiteral("schema_hash"), QStringLiteral("0x%1").arg(id.schemaHash, 8, 16, QLatin1Char('0')));
+    fw.insert(QStringLiteral("param_count"), id.paramCount);
+    fw.insert(QStringLiteral("param_hash"), QStringLiteral("0x%1").arg(params.hash(), 8, 16, QLatin1Char('0')));
+    fw.insert(QStringLiteral("boot_params"), id.bootParamsText());
+    fw.insert(QStringLiteral("summary"), id.summary());
+    out.obj.insert(QStringLiteral("firmware"), fw);
+    out.obj.insert(QStringLiteral("link"), link.description());
+    out.obj.insert(QStringLiteral("link_state"), QString::fromLatin1(device::toString(link.state())));
+    out.obj.insert(QStringLiteral("state"), stateName(w.last.supervisor));
+    out.obj.insert(QStringLiteral("mode"), modeName(static_cast<protocol::ControlMode>(static_cast<int>(mode.value_or(0.0f)))));
+    out.obj.insert(QStringLiteral("faults"), faultArray(w.last.faults));
+    out.obj.insert(QStringLiteral("time_s"), w.last.t_s);
+    QJsonObject js;
+    js.insert(QStringLiteral("frames_received"), static_cast<double>(st.framesReceived));
+    js.insert(QStringLiteral("lost_by_seq_gap"), static_cast<double>(st.lostBySeqGap));
+    js.insert(QStringLiteral("bad_frames"), static_cast<double>(st.badFrames));
+    js.insert(QStringLiteral("frames_per_second"), st.framesPerSecond);
+    js.insert(QStringLiteral("rtt_ms"), st.rttMs);
+    out.obj.insert(QStringLiteral("stats"), js);
+    return kExitOk;
+}
+
+int cmdGet(Link& link, const Options& o, Output& out) {
+    std::vector<const protocol::ParamInfo*> which;
+    for (const QString& n : o.args) {
+        const protocol::ParamInfo* info = protocol::findParamByName(n.toStdString().c_str());
+        if (info == nullptr) {
+            out.error(QStringLiteral("unknown parameter '%1'").arg(n));
+            return kExitUsage;
+        }
+        which.push_back(info);
+    }
+    if (which.empty()) {
+        for (const protocol::ParamInfo& p : protocol::kParamTable) {
+            which.push_back(&p);
+        }
+    }
+    const device::ParamTable t = link.paramValues();
+    QJsonObject params;
+    for (const protocol::ParamInfo* p : which) {
+        const auto v = t.value(p->id);
+        if (!v) {
+            out.error(QStringLiteral("%1: no readback").arg(QString::fromLatin1(p->name)));
+            return kExitLink;
+        }
+        out.line(QStringLiteral("%1=%2").arg(QString::fromLatin1(p->name), fnum(*v)));
+        params.insert(QString::fromLatin1(p->name), jnum(*v));
+    }
+    out.obj.insert(QStringLiteral("params"), params);
+    return kExitOk;
+}
+
+int cmdSet(Link& link, const Options& o, Output& out) {
+    device::ParamGroupWrite group;
+    int code = kExitOk;
+    const QStringList locked = lockedFromInstructor(o, out, code);
+    if (code != kExitOk) {
+        return code;
+    }
+    for (const QString& a : o.args) {
+        const qsizetype eq = a.indexOf(QLatin1Char('='));
+        if (eq <= 0) {
+            out.error(QStringLiteral("expected NAME=VALUE, got '%1'").arg(a));
+            return kExitUsage;
+        }
+        const QString name = a.left(eq);
+        const protocol::ParamInfo* info = protocol::findParamByName(name.toStdString().c_str());
+        if (info == nullptr) {
+            out.error(QStringLiteral("unknown parameter '%1'").arg(name));
+            return kExitUsage;
+        }
+        bool ok = false;
+        const float v = a.mid(eq + 1).toFloat(&ok);
+        if (!ok) {
+            out.error(QStringLiteral("%1: '%2' is not a number").arg(name, a.mid(eq + 1)));
+            return kExitUsage;
+        }
+        for (const device::ParamWrite& w : group) {
+            if (w.id == static_cast<std::uint16_t>(info->id)) {
+                out.error(QStringLiteral("%1 given twice").arg(name));
+                return kExitUsage;
+            }
+        }
+        if (locked.contains(name)) {
+            out.error(QStringLiteral("refused, nothing sent: %1 is locked by the instructor (%2)").arg(name, o.instructor));
+            return kExitRefused;
+        }
+        group.push_back({static_cast<std::uint16_t>(info->id), v});
+    }
+    if (group.size() > protocol::kMaxBatchEntries) {
+        out.error(QStringLiteral("at most %1 parameters at once").arg(protocol::kMaxBatchEntries));
+        return kExitUsage;
+    }
+    std::optional<device::ParamWriteResult> result;
+    const std::uint32_t id = link.writeParams(group);
+    QObject::connect(&link, &Link::paramWriteFinished, [&](std::uint32_t rid, const device::ParamWriteResult& r) {
+        if (rid == id) {
+            result = r;
+        }
+    });
+    waitFor([&] { return result.has_value() || link.state() != LinkState::Connected; }, 10000);
+    if (!result) {
+        out.error(interrupted() ? QStringLiteral("interrupted (%1)").arg(signalName())
+                                : QStringLiteral("no answer: %1").arg(link.stateReason()));
+        return interrupted() ? kExitAborted : kExitLink;
+    }
+    QJsonObject params;
+    for (const device::ParamResult& p : result->results) {
+        const QString n = paramName(p.id);
+        if (p.haveInForce) {
+            out.line(QStringLiteral("%1=%2%3").arg(n, fnum(p.inForce),
+                                                   p.ok() ? QString() : QStringLiteral("  (refused: %1)").arg(p.error)));
+            params.insert(n, jnum(p.inForce));
+        } else {
+            out.line(QStringLiteral("%1=?  (no readback)").arg(n));
+            params.insert(n, QJsonValue());
+        }
+    }
+    out.obj.insert(QStringLiteral("params"), params);
+    out.obj.insert(QStringLiteral("message"), result->message);
+    if (result->timedOut) {
+        out.error(result->message);
+        return kExitLink;
+    }
+    if (!result->ok) {
+        out.error(QStringLiteral("refused: %1").arg(result->message));
+        return kExitRefused;
+    }
+    return kExitOk;
+}
+
+int reportOutcome(const std::optional<device::CommandOutcome>& oc, Output& out, const QString& what) {
+    if (!oc) {
+        out.error(interrupted() ? QStringLiteral("interrupted (%1)").arg(signalName())
+                                : QStringLiteral("%1: no answer (link lost)").arg(what));
+        return interrupted() ? kExitAborted : kExitLink;
+    }
+    out.line(QStringLiteral("state=%1").arg(stateName(oc->state)));
+    out.line(QStringLiteral("mode=%1").arg(modeName(oc->mode)));
+    out.line(QStringLiteral("faults=%1").arg(faultList(oc->faults)));
+    out.obj.insert(QStringLiteral("state"), stateName(oc->state));
+    out.obj.insert(QStringLiteral("mode"), modeName(oc->mode));
+    out.obj.insert(QStringLiteral("faults"), faultArray(oc->faults));
+    out.obj.insert(QStringLiteral("message"), oc->message);
+    const int code = commandExit(oc);
+    if (code != kExitOk) {
+        out.error(QStringLiteral("%1: %2").arg(what, oc->message));
+    }
+    return code;
+}
+
+int cmdMode(Link& link, const Options& o, Output& out) {
+    const QString m = o.args.front();
+    protocol::ControlMode mode = protocol::ControlMode::LqrOnly;
+    if (m == QStringLiteral("lqr")) {
+        mode = protocol::ControlMode::LqrOnly;
+    } else if (m == QStringLiteral("ccbf")) {
+        mode = protocol::ControlMode::LqrContinuousCbf;
+    } else if (m == QStringLiteral("dcbf")) {
+        mode = protocol::ControlMode::LqrDiscreteCbf;
+    } else {
+        out.error(QStringLiteral("mode is lqr, ccbf or dcbf, got '%1'").arg(m));
+        return kExitUsage;
+    }
+    return reportOutcome(waitCommand(link, link.setMode(mode), 10000), out, QStringLiteral("mode"));
+}
+
+int cmdDisarm(Link& link, Output& out) {
+    return reportOutcome(waitCommand(link, link.disarm(), 10000), out, QStringLiteral("disarm"));
+}
+
+int cmdArm(Link& link, const BoardWatch& w, const Options& o, Output& out) {
+    QElapsedTimer t;
+    t.start();
+    std::optional<device::CommandOutcome> oc;
+    for (;;) {
+        oc = waitCommand(link, link.arm(), 10000);
+        if (!oc || oc->result != protocol::CommandResult::LinkNotHealthy || t.elapsed() > 3000 || interrupted()) {
+            break;
+        }
+        waitFor([] { return false; }, 100);
+    }
+    int code = reportOutcome(oc, out, QStringLiteral("arm"));
+    if (code != kExitOk || o.seconds <= 0.0) {
+        return code;
+    }
+    const double until = w.last.t_s + o.seconds;
+    waitFor([&] {
+        return w.last.t_s >= until || w.last.supervisor != protocol::SupervisorState::Armed ||
+               link.state() != LinkState::Connected;
+    }, -1);
+    if (interrupted()) {
+        (void)waitCommand(link, link.disarm(), 2000);
+        out.error(QStringLiteral("interrupted (%1): disarmed").arg(signalName()));
+        return kExitAborted;
+    }
+    if (w.last.supervisor != protocol::SupervisorState::Armed || link.state() != LinkState::Connected) {
+        out.error(QStringLiteral("the board left the armed state at t = %1 s (faults: %2)")
+                      .arg(w.last.t_s, 0, 'f', 3).arg(faultList(w.last.faults)));
+        out.obj.insert(QStringLiteral("state"), stateName(w.last.supervisor));
+        out.obj.insert(QStringLiteral("faults"), faultArray(w.last.faults));
+        return kExitAborted;
+    }
+    out.line(QStringLiteral("held armed for %1 s of board time").arg(o.seconds));
+    return kExitOk;
+}
+
+QJsonObject statsJson(const device::LinkStats& st) {
+    QJsonObject js;
+    js.insert(QStringLiteral("frames_received"), static_cast<double>(st.framesReceived));
+    js.insert(QStringLiteral("samples"), static_cast<double>(st.samples));
+    js.insert(QStringLiteral("lost_by_seq_gap"), static_cast<double>(st.lostBySeqGap));
+    js.insert(QStringLiteral("bad_frames"), static_cast<double>(st.badFrames));
+    const double total = static_cast<double>(st.samples + st.lostBySeqGap);
+    js.insert(QStringLiteral("covered_fraction"), total > 0.0 ? static_cast<double>(st.samples) / total : 1.0);
+    return js;
+}
+
+/// "frames: 4993 received, 4990 lost, 12 rejected; 50.0 % of the run covered" (counts of this run).
+QString statsLine(const device::LinkStats& a, const device::LinkStats& b) {
+    const std::uint64_t samples = b.samples - a.samples;
+    const std::uint64_t lost = b.lostBySeqGap - a.lostBySeqGap;
+    const std::uint64_t bad = b.badFrames - a.badFrames;
+    const double total = static_cast<double>(samples + lost);
+    return QStringLiteral("telemetry: %1 samples received, %2 lost, %3 frames rejected; %4 % of the run covered")
+        .arg(samples).arg(lost).arg(bad)
+        .arg(total > 0.0 ? 100.0 * static_cast<double>(samples) / total : 100.0, 0, 'f', 1);
+}
+
+device::LinkStats diffStats(const device::LinkStats& a, const device::LinkStats& b) {
+    device::LinkStats d = b;
+    d.framesReceived = b.framesReceived - a.framesReceived;
+    d.samples = b.samples - a.samples;
+    d.lostBySeqGap = b.lostBySeqGap - a.lostBySeqGap;
+    d.badFrames = b.badFrames - a.badFrames;
+    return d;
+}
+
+int cmdRecord(Link& link, const BoardWatch& w, const Options& o, Output& out) {
+    const QString path = o.args.front();
+    if (!path.endsWith(QStringLiteral(".csv"))) {
+        out.error(QStringLiteral("the recording's name must end in .csv: %1").arg(path));
+        return kExitUsage;
+    }
+    device::Recorder rec;
+    QString writeError;
+    QObject::connect(&rec, &device::Recorder::writeError, [&](const QString& m) { writeError = m; });
+    rec.attach(&link);
+    const device::LinkStats before = link.stats();
+    QString why;
+    if (!rec.start(path, device::RecordingMetadata::fromLink(link), &why)) {
+        out.error(why);
+        return kExitIo;
+    }
+    const double until = w.last.t_s + o.seconds;
+    waitFor([&] { return w.last.t_s >= until || !writeError.isEmpty() || link.state() != LinkState::Connected; }, -1);
+    const bool lost = link.state() != LinkState::Connected;
+    const QString lostWhy = link.stateReason();
+    const bool stopped = rec.stop(&why);
+    rec.detach();
+    const device::LinkStats after = link.stats();
+    out.line(QStringLiteral("recorded %1: %2 rows").arg(path).arg(rec.samplesWritten()));
+    out.line(statsLine(before, after));
+    out.obj.insert(QStringLiteral("file"), path);
+    out.obj.insert(QStringLiteral("rows"), static_cast<double>(rec.samplesWritten()));
+    out.obj.insert(QStringLiteral("telemetry"), statsJson(diffStats(before, after)));
+    if (!writeError.isEmpty() || !stopped) {
+        out.error(QStringLiteral("writing %1 failed: %2 (the rows before the failure are kept)")
+                      .arg(path, writeError.isEmpty() ? why : writeError));
+        return kExitIo;
+    }
+    if (interrupted()) {
+        out.error(QStringLiteral("interrupted (%1): recording closed with its rows so far").arg(signalName()));
+        return kExitAborted;
+    }
+    if (lost) {
+        out.error(QStringLiteral("the link was lost: %1 (recording closed with its rows so far)").arg(lostWhy));
+        return kExitAborted;
+    }
+    return kExitOk;
+}
+
+QJsonObject variablesJson(const QVector<QPair<QString, double>>& vars) {
+    QJsonObject o;
+    for (const auto& [n, v] : vars) {
+        o.insert(n, v);
+    }
+    return o;
+}
+
+int cmdExperiment(Link& link, const Options& o, Output& out, const device::Experiment& exp,
+                  const QStringList& locked) {
+    device::ExperimentRunner runner(link);
+    device::ExperimentRunnerOptions ro;
+    ro.outputDir = o.out;
+    ro.locked = locked;
+    ro.appVersion = QCoreApplication::applicationVersion();
+    QJsonArray steps;
+    for (int i = 0; i < exp.steps.size(); ++i) {
+        QJsonObject s;
+        s.insert(QStringLiteral("index"), i + 1);
+        s.insert(QStringLiteral("text"), exp.steps[i].text());
+        s.insert(QStringLiteral("line"), exp.steps[i].line);
+        s.insert(QStringLiteral("where"), exp.steps[i].where);
+        s.insert(QStringLiteral("done"), false);
+        steps.append(s);
+    }
+    const int n = static_cast<int>(exp.steps.size());
+    QObject::connect(&runner, &device::ExperimentRunner::stepStarted, [&](int i, const QString& text) {
+        out.line(QStringLiteral("[%1/%2] %3").arg(i + 1).arg(n).arg(text));
+    });
+    QObject::connect(&runner, &device::ExperimentRunner::stepFinished, [&](int i, bool ok, const QString& msg) {
+        out.line(QStringLiteral("        %1 %2").arg(ok ? QStringLiteral("ok:") : QStringLiteral("FAILED:"), msg));
+        if (i >= 0 && i < steps.size()) {
+            QJsonObject s = steps[i].toObject();
+            s.insert(QStringLiteral("done"), true);
+            s.insert(QStringLiteral("ok"), ok);
+            s.insert(QStringLiteral("message"), msg);
+            steps[i] = s;
+        }
+    });
+    QObject::connect(&runner, &device::ExperimentRunner::aborting, [&](const QString& why) {
+        out.line(QStringLiteral("ABORTING: %1 (disarming)").arg(why));
+    });
+    bool done = false;
+    QObject::connect(&runner, &device::ExperimentRunner::finished, [&](const device::ExperimentResult&) { done = true; });
+    const device::LinkStats before = link.stats();
+    QString why;
+    if (!runner.start(exp, ro, &why)) {
+        out.error(why);
+        return runner.result().refused && why.startsWith(QStringLiteral("refused")) ? kExitRefused
+               : link.state() != LinkState::Connected                                  ? kExitLink
+                                                                                      : kExitIo;
+    }
+    bool stopSent = false;
+    waitFor([&] {
+        if (interrupted() && !stopSent) {
+            stopSent = true;
+            runner.stop(QStringLiteral("interrupted (%1)").arg(signalName()));
+        }
+        return done;
+    }, -1, false);
+    const device::ExperimentResult& r = runner.result();
+    const device::LinkStats after = link.stats();
+
+    QJsonArray recs;
+    for (const device::ExperimentRecording& rec : r.recordings) {
+        out.line(QStringLiteral("recording %1: %2 rows, %3").arg(rec.path).arg(rec.samples)
+                     .arg(rec.complete ? QStringLiteral("complete")
+                                       : QStringLiteral("closed by the abort (rows so far)")));
+        QJsonObject j;
+        j.insert(QStringLiteral("file"), QFileInfo(rec.path).fileName());
+        j.insert(QStringLiteral("path"), rec.path);
+        j.insert(QStringLiteral("complete"), rec.complete);
+        j.insert(QStringLiteral("rows"), static_cast<double>(rec.samples));
+        j.insert(QStringLiteral("variables"), variablesJson(rec.variables));
+        if (!rec.error.isEmpty()) {
+            j.insert(QStringLiteral("error"), rec.error);
+        }
+        recs.append(j);
+    }
+    out.line(statsLine(before, after));
+    out.line(QStringLiteral("result: %1; board %2").arg(r.message,
+        r.disarmConfirmed ? QStringLiteral("disarmed (read back)")
+                          : QStringLiteral("not confirmed disarmed (link lost: the board disarms itself "
+                                           "after its link timeout)")));
+    QJsonObject summary;
+    summary.insert(QStringLiteral("experiment"), exp.name);
+    summary.insert(QStringLiteral("title"), exp.title);
+    summary.insert(QStringLiteral("source"), exp.sourcePath);
+    summary.insert(QStringLiteral("link"), link.description());
+    summary.insert(QStringLiteral("firmware"), link.identity().summary());
+    summary.insert(QStringLiteral("completed"), r.ok);
+    summary.insert(QStringLiteral("aborted"), r.aborted);
+    summary.insert(QStringLiteral("message"), r.message);
+    summary.insert(QStringLiteral("disarm_confirmed"), r.disarmConfirmed);
+    summary.insert(QStringLiteral("faults"), faultArray(r.faults));
+    summary.insert(QStringLiteral("steps"), steps);
+    summary.insert(QStringLiteral("recordings"), recs);
+    summary.insert(QStringLiteral("telemetry"), statsJson(diffStats(before, after)));
+    summary.insert(QStringLiteral("elapsed_wall_s"), r.elapsedWall_s);
+    for (auto it = summary.begin(); it != summary.end(); ++it) {
+        out.obj.insert(it.key(), it.value());
+    }
+    int code = kExitOk;
+    QFile f(QDir(o.out).filePath(QStringLiteral("experiment.json")));
+    if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate) ||
+        f.write(QJsonDocument(summary).toJson(QJsonDocument::Indented)) < 0 || !f.flush()) {
+        out.error(QStringLiteral("cannot write %1: %2").arg(f.fileName(), f.errorString()));
+        code = kExitIo;
+    }
+    f.close();
+    // the report, from what was recorded (also after an abort: the rows so far)
+    QStringList csvs;
+    for (const device::ExperimentRecording& rec : r.recordings) {
+        csvs << rec.path;
+    }
+    ReportRequest req;
+    req.outputDir = o.out;
+    req.title = exp.title.isEmpty() ? exp.name : exp.title;
+    req.experiment = exp;
+    req.result = r;
+    req.recordings = csvs;
+    req.identity = link.identity();
+    QString reportWhy;
+    QStringList written;
+    if (!writeExperimentReport(req, &written, &reportWhy)) {
+        out.error(QStringLiteral("report not written: %1").arg(reportWhy));
+        if (code == kExitOk) {
+            code = kExitIo;
+        }
+    }
+    for (const QString& w : written) {
+        out.line(QStringLiteral("report: %1").arg(w));
+    }
+    out.obj.insert(QStringLiteral("report"), QJsonArray::fromStringList(written));
+    if (r.aborted) {
+        out.error(QStringLiteral("experiment aborted: %1").arg(r.message));
+        return kExitAborted;
+    }
+    if (!r.ok) {
+        return kExitRefused;
+    }
+    return code;
+}
+
+} // namespace
+
+int run(const QStringList& argv) {
+    Options o;
+    try {
+        o = parseArgs(argv);
+    } catch (const UsageError& e) {
+        std::fprintf(stderr, "rwpctl: %s\n%s", e.message.toUtf8().constData(), kUsage);
+        return kExitUsage;
+    }
+    if (o.command == QStringLiteral("help")) {
+        std::fputs(kUsage, stdout);
+        return kExitOk;
+    }
+    Output out(o.json);
+    out.obj.insert(QStringLiteral("command"), o.command);
+
+    // everything that can be refused without a board is checked before connecting
+    device::Experiment exp;
+    QStringList locked;
+    if (o.command == QStringLiteral("experiment")) {
+        device::ExperimentError err;
+        if (!device::loadExperimentFile(o.args.front(), exp, err)) {
+            out.error(err.toString());
+            return out.finish(kExitUsage);
+        }
+        int code = kExitOk;
+        locked = lockedFromInstructor(o, out, code);
+        if (code != kExitOk) {
+            return out.finish(code);
+        }
+        QStringList all = exp.locked;
+        all << locked;
+        const QStringList v = device::lockedViolations(exp, all);
+        if (!v.isEmpty()) {
+            out.error(QStringLiteral("refused, nothing sent: ") + v.join(QStringLiteral("; ")));
+            return out.finish(kExitRefused);
+        }
+    }
+
+    installSignals();
+    QSocketNotifier notifier(g_sigPipe[0], QSocketNotifier::Read);
+    QObject::connect(&notifier, &QSocketNotifier::activated, [] {
+        char buf[16];
+        while (::read(g_sigPipe[0], buf, sizeof buf) > 0) {
+        }
+    });
+
+    std::unique_ptr<Link> link = makeLink(o);
+    BoardWatch watch(*link);
+    int code = connectLink(*link, watch, o, out);
+    if (code == kExitOk) {
+        if (o.command == QStringLiteral("info")) {
+            code = cmdInfo(*link, watch, out);
+        } else if (o.command == QStringLiteral("get")) {
+            code = cmdGet(*link, o, out);
+        } else if (o.command == QStringLiteral("set")) {
+            code = cmdSet(*link, o, out);
+        } else if (o.command == QStringLiteral("mode")) {
+            code = cmdMode(*link, o, out);
+        } else if (o.command == QStringLiteral("arm")) {
+            code = cmdArm(*link, watch, o, out);
+        } else if (o.command == QStringLiteral("disarm")) {
+            code = cmdDisarm(*link, out);
+        } else if (o.command == QStringLiteral("record")) {
+            code = cmdRecord(*link, watch, o, out);
+        } else if (o.command == QStringLiteral("experiment")) {
+            code = cmdExperiment(*link, o, out, exp, locked);
+        }
+    }
+    link->close();
+    return out.finish(code);
+}
+
+} // namespace rwp::ctl

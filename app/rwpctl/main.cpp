@@ -1,0 +1,21 @@
+/// rwpctl: the board from a shell, Python or MATLAB (docs/rwpctl.md). Qt Core only: a
+/// device::Link (SerialLink on --port, SimulatedLink for --demo), one command, the board's
+/// readback printed (text or --json), a documented exit code.
+///
+///   rwpctl (--port P | --demo) [--json] info | get [NAME...] | set NAME=VALUE... |
+///          mode lqr|ccbf|dcbf | arm [--seconds S] | disarm | record FILE --seconds S |
+///          experiment FILE --out DIR [--instructor FILE]
+///
+/// Killing rwpctl stops the heartbeat: the board disarms itself through its link timeout
+/// (link_lost). SIGINT / SIGTERM first stop what runs (disarm, recording closed), then exit 6.
+
+#include "app/rwpctl/ctl.hpp"
+
+#include <QCoreApplication>
+
+int main(int argc, char** argv) {
+    QCoreApplication app(argc, argv);
+    QCoreApplication::setApplicationName(QStringLiteral("rwpctl"));
+    QCoreApplication::setApplicationVersion(QStringLiteral(RWP_APP_VERSION_CTL));
+    return rwp::ctl::run(QCoreApplication::arguments());
+}
