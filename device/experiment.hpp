@@ -248,6 +248,9 @@ private:
     QElapsedTimer m_runClock;
     QElapsedTimer m_progressClock;
     QTimer m_watchdog;
+    double m_lastFraction = 0.0;
+    bool m_stepOpen = false;        ///< stepStarted emitted, stepFinished not yet
+    bool m_disarmAcked = false;     ///< the final DISARM was answered; waiting for telemetry
     double m_totalWeight = 1.0;
     double m_doneWeight = 0.0;
     QString m_abortReason;

@@ -128,6 +128,8 @@ bool ExperimentRunner::start(const Experiment& experiment, const ExperimentRunne
         m_totalWeight += stepWeight(i);
     }
     m_doneWeight = 0.0;
+    m_lastFraction = 0.0;
+    m_disarmAcked = false;
     m_runClock.start();
     m_sampleClock.start();
     m_progressClock.start();
@@ -153,8 +155,10 @@ void ExperimentRunner::beginStep() {
     const ExperimentStep& s = m_experiment.steps[m_index];
     m_stepClock.start();
     m_pending = 0;
+    m_waitFrom_s = -1.0;
+    m_waitUntil_s = -1.0;
+    m_stepOpen = true;
     emit stepStarted(m_index, s.text());
-    emitProgress(true);
     switch (s.kind) {
     case ExperimentStepKind::SetParams:
         m_pending = m_link.writeParams(s.params);
@@ -255,6 +259,7 @@ void ExperimentRunner::endStep(bool ok, const QString& message) {
     }
     const int index = m_index;
     m_pending = 0;
+    m_stepOpen = false;
     emit stepFinished(index, ok, message);
     if (!ok) {
         m_abortReason = QStringLiteral("step %1 (%2) failed: %3")
@@ -291,7 +296,8 @@ void ExperimentRunner::abortRun(const QString& reason) {
     m_result.message = reason;
     m_result.failedStep = m_index;
     emit aborting(reason);
-    if (m_index >= 0 && m_pending != 0) {
+    if (m_index >= 0 && m_stepOpen) {
+        m_stepOpen = false;
         emit stepFinished(m_index, false, reason);
     }
     m_phase = Phase::Disarming;
@@ -362,6 +368,16 @@ void ExperimentRunner::onSamples(const SampleBatch& batch) {
         m_haveSample = true;
     }
     m_lastT_s = batch.back().t_s;
+    if (m_phase == Phase::Disarming && m_disarmAcked && m_supervisor != protocol::SupervisorState::Armed) {
+        m_disarmAcked = false;
+        // after the other receivers of this batch (the recorder) have it
+        QMetaObject::invokeMethod(this, [this] {
+            if (m_running && m_phase == Phase::Disarming) {
+                finishRun();
+            }
+        }, Qt::QueuedConnection);
+        return;
+    }
     if (m_runStart_s < 0.0) {
         m_runStart_s = batch.front().t_s;
     }
@@ -399,7 +415,12 @@ void ExperimentRunner::onCommand(std::uint32_t id, const CommandOutcome& o) {
         if (!o.timedOut) {
             m_faults = o.faults;
         }
-        finishRun();
+        m_pending = 0;
+        m_disarmAcked = true;
+        if (!m_result.disarmConfirmed || m_supervisor != protocol::SupervisorState::Armed) {
+            finishRun();
+        }
+        // else: finish once the telemetry shows it, so the recording ends with the disarm
         return;
     }
     const ExperimentStep& s = m_experiment.steps[m_index];
@@ -511,7 +532,9 @@ void ExperimentRunner::emitProgress(bool force) {
             partial = std::clamp(f, 0.0, 1.0) * stepWeight(m_index);
         }
     }
-    const double frac = m_totalWeight > 0.0 ? std::clamp((m_doneWeight + partial) / m_totalWeight, 0.0, 1.0) : 0.0;
+    double frac = m_totalWeight > 0.0 ? std::clamp((m_doneWeight + partial) / m_totalWeight, 0.0, 1.0) : 0.0;
+    frac = std::max(frac, m_lastFraction);
+    m_lastFraction = frac;
     emit progress(frac, m_runStart_s >= 0.0 ? m_lastT_s - m_runStart_s : 0.0);
 }
 

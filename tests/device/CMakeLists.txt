@@ -43,3 +43,9 @@ add_dependencies(rwp_device_kill9_tests rwp_device_record_tool)
 rwp_add_gtest(rwp_device_bench
     SOURCES ${RWP_DEVICE_TEST_MAIN} bench_device.cpp
     LIBS rwp_device LABELS bench TIMEOUT 300)
+
+# experiments as files and the runner on the simulated board (tests/app/test_rwpctl.py runs the
+# same runner against rwp-fw-sil through rwpctl)
+rwp_add_gtest(rwp_device_experiment_tests
+    SOURCES ${RWP_DEVICE_TEST_MAIN} test_experiment.cpp
+    LIBS rwp_device TIMEOUT 120)
