@@ -195,6 +195,7 @@ struct Options {
     double speed = 1.0;
     double timeoutS = 5.0;
     QString instructor;
+    QString student;
     QString out;
     double seconds = -1.0;
     QString command;
@@ -212,7 +213,8 @@ const char* kUsage =
     "  disarm                        disarm\n"
     "  record FILE.csv --seconds S   record S seconds of board time\n"
     "  experiment FILE --out DIR     run an experiment (docs/experiments.md), recordings and\n"
-    "             [--instructor F]   report.html / report.pdf in DIR; F locks parameters\n"
+    "             [--instructor F]   report.html / report.pdf in DIR; F locks parameters;\n"
+    "             [--student NAME]   NAME on the report\n"
     "exit codes: 0 ok, 2 usage, 3 link, 4 file I/O, 5 refused, 6 aborted (docs/rwpctl.md)\n";
 
 struct UsageError {
@@ -251,6 +253,8 @@ Options parseArgs(const QStringList& argv) {
             o.timeoutS = positiveNumber(a, value(i), false);
         } else if (a == QStringLiteral("--instructor")) {
             o.instructor = value(i);
+        } else if (a == QStringLiteral("--student")) {
+            o.student = value(i);
         } else if (a == QStringLiteral("--out")) {
             o.out = value(i);
         } else if (a == QStringLiteral("--seconds")) {
@@ -823,20 +827,20 @@ int cmdExperiment(Link& link, const Options& o, Output& out, const device::Exper
     }
     f.close();
     // the report, from what was recorded (also after an abort: the rows so far)
-    QStringList csvs;
-    for (const device::ExperimentRecording& rec : r.recordings) {
-        csvs << rec.path;
-    }
     ReportRequest req;
     req.outputDir = o.out;
     req.title = exp.title.isEmpty() ? exp.name : exp.title;
     req.experiment = exp;
     req.result = r;
-    req.recordings = csvs;
     req.identity = link.identity();
+    req.linkDescription = link.description();
+    req.appVersion = QCoreApplication::applicationVersion();
+    req.studentName = o.student;
     QString reportWhy;
     QStringList written;
-    if (!writeExperimentReport(req, &written, &reportWhy)) {
+    if (r.recordings.isEmpty()) {
+        out.line(QStringLiteral("report: none (nothing was recorded)"));
+    } else if (!writeExperimentReport(req, &written, &reportWhy)) {
         out.error(QStringLiteral("report not written: %1").arg(reportWhy));
         if (code == kExitOk) {
             code = kExitIo;

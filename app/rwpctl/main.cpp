@@ -1,4 +1,5 @@
-/// rwpctl: the board from a shell, Python or MATLAB (docs/rwpctl.md). Qt Core only: a
+/// rwpctl: the board from a shell, Python or MATLAB (docs/rwpctl.md). Qt Core (+ Gui for the
+/// report's PDF, offscreen; no Widgets): a
 /// device::Link (SerialLink on --port, SimulatedLink for --demo), one command, the board's
 /// readback printed (text or --json), a documented exit code.
 ///
@@ -11,10 +12,15 @@
 
 #include "app/rwpctl/ctl.hpp"
 
-#include <QCoreApplication>
+#include <QGuiApplication>
 
 int main(int argc, char** argv) {
-    QCoreApplication app(argc, argv);
+    // Qt Gui only for the report's PDF (QTextDocument + QPdfWriter), never a window: the
+    // offscreen platform, so rwpctl runs without a display (ssh, CI, cron).
+    if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) {
+        qputenv("QT_QPA_PLATFORM", "offscreen");
+    }
+    QGuiApplication app(argc, argv);
     QCoreApplication::setApplicationName(QStringLiteral("rwpctl"));
     QCoreApplication::setApplicationVersion(QStringLiteral(RWP_APP_VERSION_CTL));
     return rwp::ctl::run(QCoreApplication::arguments());

@@ -1,18 +1,79 @@
 #include "app/rwpctl/report_hook.hpp"
 
+#include "device/report/report.hpp"
+
+#include <QDir>
+#include <QFileInfo>
+
 namespace rwp::ctl {
 
-bool writeExperimentReport(const ReportRequest& /*request*/, QStringList* written, QString* error) {
-    // TODO(issue 12): call the lab report writer (device/report.hpp, branch labcore) once it is
-    // merged; until then rwpctl says so and exits 4, and tests/app/test_rwpctl.py fails on the
-    // missing report.html / report.pdf.
+bool writeExperimentReport(const ReportRequest& request, QStringList* written, QString* error) {
+    report::ReportInput in;
+    in.title = request.title;
+    in.studentName = request.studentName;
+    in.firmwareIdentity = request.identity.valid ? request.identity.summary() : QString();
+    in.versions.push_back({QStringLiteral("rwpctl"), request.appVersion});
+    if (request.identity.valid) {
+        in.versions.push_back({QStringLiteral("firmware version"), request.identity.versionString()});
+        in.versions.push_back({QStringLiteral("firmware target"), request.identity.targetName()});
+        in.versions.push_back({QStringLiteral("protocol"), QString::number(request.identity.protocolVersion)});
+        in.versions.push_back({QStringLiteral("schema hash"),
+                               QStringLiteral("0x%1").arg(request.identity.schemaHash, 8, 16, QLatin1Char('0'))});
+    }
+    in.versions.push_back({QStringLiteral("link"), request.linkDescription});
+    in.versions.push_back({QStringLiteral("experiment"), request.experiment.sourcePath.isEmpty()
+                                                              ? request.experiment.name
+                                                              : request.experiment.sourcePath});
+    const device::ExperimentResult& r = request.result;
+    QString notes = request.experiment.description;
+    notes += QStringLiteral("\n\nResult: %1. ").arg(r.message);
+    notes += r.disarmConfirmed ? QStringLiteral("The board was disarmed at the end (read back).")
+                               : QStringLiteral("The disarm at the end was not confirmed (link lost; the "
+                                                "board disarms itself after its link timeout).");
+    for (const device::ExperimentRecording& rec : r.recordings) {
+        if (!rec.complete) {
+            notes += QStringLiteral("\n%1 was closed by the abort: it holds the rows recorded so far.")
+                         .arg(QFileInfo(rec.path).fileName());
+        }
+    }
+    in.notes = notes;
+    for (const device::ExperimentRecording& rec : r.recordings) {
+        report::ReportRun run;
+        QString why;
+        if (!report::loadReportRun(rec.path, {}, run, &why)) {
+            if (error != nullptr) {
+                *error = why;
+            }
+            return false;
+        }
+        QStringList vars;
+        for (const auto& [name, value] : rec.variables) {
+            vars << QStringLiteral("%1 = %2").arg(name, QString::number(value, 'g', 7));
+        }
+        if (!vars.isEmpty()) {
+            run.label = vars.join(QStringLiteral(", "));
+        }
+        in.runs.push_back(std::move(run));
+    }
+    const QDir dir(request.outputDir);
+    const report::ReportResult res = report::writeReport(in, dir.filePath(QStringLiteral("report.html")),
+                                                         dir.filePath(QStringLiteral("report.pdf")));
     if (written != nullptr) {
         written->clear();
+        if (!res.htmlPath.isEmpty()) {
+            *written << res.htmlPath;
+        }
+        if (!res.pdfPath.isEmpty()) {
+            *written << res.pdfPath;
+        }
     }
-    if (error != nullptr) {
-        *error = QStringLiteral("the lab report writer is not in this build yet (TODO: issue 12)");
+    if (!res.ok()) {
+        if (error != nullptr) {
+            *error = res.message;
+        }
+        return false;
     }
-    return false;
+    return true;
 }
 
 } // namespace rwp::ctl

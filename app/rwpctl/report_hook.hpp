@@ -1,6 +1,7 @@
 #pragma once
 /// rwpctl's report after an experiment: report.html and report.pdf in the output directory,
-/// written by the lab report writer of device/ (writeReport) from the run's recordings.
+/// written by the lab report writer (device/report: rwp::report::writeReport) from the run's
+/// recordings, with the experiment's description, result and identity.
 
 #include "device/experiment.hpp"
 #include "device/link.hpp"
@@ -15,8 +16,10 @@ struct ReportRequest {
     QString title;
     device::Experiment experiment;
     device::ExperimentResult result;
-    QStringList recordings;          ///< CSV paths, in run order
     device::FirmwareIdentity identity;
+    QString linkDescription;
+    QString appVersion;
+    QString studentName;             ///< student / group name at the top (may be empty)
 };
 
 /// @param written the files written (paths)
