@@ -63,6 +63,8 @@ void installSignals() {
     ::sigaction(SIGTERM, &sa, nullptr);
     ::sigaction(SIGHUP, &sa, nullptr);
     std::signal(SIGPIPE, SIG_IGN);
+    // a file-size limit (ulimit -f) must fail the write (EFBIG, reported in words), not kill us
+    std::signal(SIGXFSZ, SIG_IGN);
 }
 
 bool interrupted() { return g_signal.load() != 0; }
@@ -852,6 +854,11 @@ int cmdExperiment(Link& link, const Options& o, Output& out, const device::Exper
     out.obj.insert(QStringLiteral("report"), QJsonArray::fromStringList(written));
     if (r.aborted) {
         out.error(QStringLiteral("experiment aborted: %1").arg(r.message));
+        for (const device::ExperimentRecording& rec : r.recordings) {
+            if (!rec.writeOk) {
+                return kExitIo; // the abort came from a write error (disk full, file-size limit)
+            }
+        }
         return kExitAborted;
     }
     if (!r.ok) {
