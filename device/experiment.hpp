@@ -19,6 +19,7 @@
 
 #include "core/protocol/faults.hpp"
 #include "device/link.hpp"
+#include "device/csv_format.hpp"
 #include "device/recorder.hpp"
 
 #include <QElapsedTimer>
@@ -131,6 +132,10 @@ struct ExperimentRecording {
     QVector<QPair<QString, double>> variables; ///< repeat variables in force
     double startT_s = -1.0;  ///< source time of the first step after the start [s]
     double endT_s = -1.0;    ///< source time at the stop [s]
+    /// What the file holds and misses (the recorder's summary: frames lost / rejected by the
+    /// link, coverage), and the same in words.
+    RecordingSummary summary;
+    QString summaryText;
 };
 
 /// How a run ended.

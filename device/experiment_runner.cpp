@@ -320,6 +320,8 @@ void ExperimentRunner::closeRecording(bool complete) {
         }
     }
     m_current.samples = m_recorder->samplesWritten();
+    m_current.summary = m_recorder->summary();
+    m_current.summaryText = QString::fromStdString(m_current.summary.toText());
     m_current.endT_s = m_lastT_s;
     m_recordingOpen = false;
     m_recorder.reset();

@@ -415,6 +415,8 @@ QStringList lockedFromInstructor(const Options& o, Output& out, int& code) {
 // Commands.
 
 int cmdInfo(Link& link, const BoardWatch& w, Output& out) {
+    // the session publishes its counters every 100 ms of its clock
+    waitFor([&] { return link.stats().framesReceived > 0; }, 1000);
     const device::FirmwareIdentity id = link.identity();
     const device::LinkStats st = link.stats();
     const device::ParamTable params = link.paramValues();
@@ -643,26 +645,35 @@ int cmdArm(Link& link, const BoardWatch& w, const Options& o, Output& out) {
     return kExitOk;
 }
 
+/// The link's own counters over the command (frames received, lost by sequence gap, rejected).
 QJsonObject statsJson(const device::LinkStats& st) {
     QJsonObject js;
     js.insert(QStringLiteral("frames_received"), static_cast<double>(st.framesReceived));
     js.insert(QStringLiteral("samples"), static_cast<double>(st.samples));
     js.insert(QStringLiteral("lost_by_seq_gap"), static_cast<double>(st.lostBySeqGap));
     js.insert(QStringLiteral("bad_frames"), static_cast<double>(st.badFrames));
-    const double total = static_cast<double>(st.samples + st.lostBySeqGap);
-    js.insert(QStringLiteral("covered_fraction"), total > 0.0 ? static_cast<double>(st.samples) / total : 1.0);
     return js;
 }
 
-/// "frames: 4993 received, 4990 lost, 12 rejected; 50.0 % of the run covered" (counts of this run).
+/// "telemetry: 9000 frames received, 1000 lost, 990 rejected" (counts of this command).
 QString statsLine(const device::LinkStats& a, const device::LinkStats& b) {
-    const std::uint64_t samples = b.samples - a.samples;
-    const std::uint64_t lost = b.lostBySeqGap - a.lostBySeqGap;
-    const std::uint64_t bad = b.badFrames - a.badFrames;
-    const double total = static_cast<double>(samples + lost);
-    return QStringLiteral("telemetry: %1 samples received, %2 lost, %3 frames rejected; %4 % of the run covered")
-        .arg(samples).arg(lost).arg(bad)
-        .arg(total > 0.0 ? 100.0 * static_cast<double>(samples) / total : 100.0, 0, 'f', 1);
+    return QStringLiteral("telemetry: %1 frames received, %2 lost by sequence gap, %3 rejected")
+        .arg(b.framesReceived - a.framesReceived)
+        .arg(b.lostBySeqGap - a.lostBySeqGap)
+        .arg(b.badFrames - a.badFrames);
+}
+
+/// A recording's summary (the recorder's: what the file holds and misses).
+QJsonObject summaryJson(const device::RecordingSummary& s) {
+    QJsonObject j;
+    j.insert(QStringLiteral("samples"), static_cast<double>(s.samples));
+    j.insert(QStringLiteral("frames_received"), static_cast<double>(s.framesReceived));
+    j.insert(QStringLiteral("frames_lost"), static_cast<double>(s.framesLost));
+    j.insert(QStringLiteral("frames_rejected"), static_cast<double>(s.framesRejected));
+    j.insert(QStringLiteral("queue_dropped"), static_cast<double>(s.queueDropped));
+    j.insert(QStringLiteral("coverage"), s.coverage());
+    j.insert(QStringLiteral("write_failed"), s.writeFailed);
+    return j;
 }
 
 device::LinkStats diffStats(const device::LinkStats& a, const device::LinkStats& b) {
@@ -697,10 +708,11 @@ int cmdRecord(Link& link, const BoardWatch& w, const Options& o, Output& out) {
     const bool stopped = rec.stop(&why);
     rec.detach();
     const device::LinkStats after = link.stats();
-    out.line(QStringLiteral("recorded %1: %2 rows").arg(path).arg(rec.samplesWritten()));
-    out.line(statsLine(before, after));
+    const device::RecordingSummary sum = rec.summary();
+    out.line(QStringLiteral("recorded %1: %2").arg(path, QString::fromStdString(sum.toText())));
     out.obj.insert(QStringLiteral("file"), path);
     out.obj.insert(QStringLiteral("rows"), static_cast<double>(rec.samplesWritten()));
+    out.obj.insert(QStringLiteral("recording"), summaryJson(sum));
     out.obj.insert(QStringLiteral("telemetry"), statsJson(diffStats(before, after)));
     if (!writeError.isEmpty() || !stopped) {
         out.error(QStringLiteral("writing %1 failed: %2 (the rows before the failure are kept)")
@@ -783,15 +795,18 @@ int cmdExperiment(Link& link, const Options& o, Output& out, const device::Exper
 
     QJsonArray recs;
     for (const device::ExperimentRecording& rec : r.recordings) {
-        out.line(QStringLiteral("recording %1: %2 rows, %3").arg(rec.path).arg(rec.samples)
-                     .arg(rec.complete ? QStringLiteral("complete")
-                                       : QStringLiteral("closed by the abort (rows so far)")));
+        out.line(QStringLiteral("recording %1 (%2): %3").arg(rec.path,
+                     rec.complete ? QStringLiteral("complete")
+                                  : QStringLiteral("closed by the abort with its rows so far"),
+                     rec.summaryText));
         QJsonObject j;
         j.insert(QStringLiteral("file"), QFileInfo(rec.path).fileName());
         j.insert(QStringLiteral("path"), rec.path);
         j.insert(QStringLiteral("complete"), rec.complete);
         j.insert(QStringLiteral("rows"), static_cast<double>(rec.samples));
         j.insert(QStringLiteral("variables"), variablesJson(rec.variables));
+        j.insert(QStringLiteral("summary"), summaryJson(rec.summary));
+        j.insert(QStringLiteral("summary_text"), rec.summaryText);
         if (!rec.error.isEmpty()) {
             j.insert(QStringLiteral("error"), rec.error);
         }

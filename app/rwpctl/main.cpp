@@ -12,15 +12,29 @@
 
 #include "app/rwpctl/ctl.hpp"
 
+#include <QCoreApplication>
 #include <QGuiApplication>
 
+#include <cstring>
+#include <memory>
+
 int main(int argc, char** argv) {
-    // Qt Gui only for the report's PDF (QTextDocument + QPdfWriter), never a window: the
-    // offscreen platform, so rwpctl runs without a display (ssh, CI, cron).
-    if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) {
-        qputenv("QT_QPA_PLATFORM", "offscreen");
+    // Qt Gui only for the report's PDF (QTextDocument + QPdfWriter) after an experiment, never a
+    // window: the offscreen platform, so rwpctl runs without a display (ssh, CI, cron). Every
+    // other command is Qt Core only.
+    bool report = false;
+    for (int i = 1; i < argc; ++i) {
+        report = report || std::strcmp(argv[i], "experiment") == 0;
     }
-    QGuiApplication app(argc, argv);
+    std::unique_ptr<QCoreApplication> app;
+    if (report) {
+        if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) {
+            qputenv("QT_QPA_PLATFORM", "offscreen");
+        }
+        app = std::make_unique<QGuiApplication>(argc, argv);
+    } else {
+        app = std::make_unique<QCoreApplication>(argc, argv);
+    }
     QCoreApplication::setApplicationName(QStringLiteral("rwpctl"));
     QCoreApplication::setApplicationVersion(QStringLiteral(RWP_APP_VERSION_CTL));
     return rwp::ctl::run(QCoreApplication::arguments());

@@ -168,6 +168,27 @@ class Demo(unittest.TestCase):
             check_sweep(self, out)
             self.assertIn("Group 3", read_text(os.path.join(out, "report.html")))
 
+    def test_lab1_and_lab3_complete_on_the_demo(self):
+        for lab, files, param in [("lab1-lqr.json", ["lqr-pulses.csv"], None),
+                                  ("lab3-discrete-cbf.json",
+                                   [f"gamma_d-{g}.csv" for g in ("0.05", "0.1", "0.25", "0.5")], "gamma_d")]:
+            with tempfile.TemporaryDirectory() as out:
+                r = rwpctl("--demo", "--speed", "10", "experiment",
+                           os.path.join(SOURCE, "resources", "labs", lab), "--out", out)
+                self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+                self.assertEqual(sorted(f for f in os.listdir(out) if f.endswith(".csv")), sorted(files))
+                for f in files:
+                    meta, initial = header(os.path.join(out, f))
+                    if param:
+                        self.assertEqual(float(initial[param]), float(meta["experiment_" + param]))
+                        self.assertEqual(initial["mode"], "2", "discrete CBF")
+                    else:
+                        self.assertEqual(initial["mode"], "0", "LQR only")
+                    d = rows(os.path.join(out, f))
+                    self.assertTrue((d.faults == 0).all())
+                    self.assertTrue((d.alpha_ref_rad.abs() > 0.1).any())
+                self.assertTrue(os.path.exists(os.path.join(out, "report.pdf")))
+
     def test_file_size_limit_aborts_in_words_and_keeps_the_rows(self):
         limit = 120 * 1024  # less than one recording of the sweep
 

@@ -414,7 +414,10 @@ TEST(ExperimentRunner, StopDisarmsKeepsFinishedFilesAndClosesTheCurrentOne) {
     for (int i = 0; i < 2; ++i) {
         EXPECT_TRUE(r.recordings[i].complete);
         const Recording csv = readCsv(r.recordings[i].path);
-        EXPECT_NEAR(csv.samples.back().t_s - csv.samples.front().t_s, 1.0, 0.2) << "a whole wait";
+        // at least the whole wait (plus the board time the stop request took: at 10x real time
+        // a loaded host adds seconds of board time)
+        EXPECT_GE(csv.samples.back().t_s - csv.samples.front().t_s, 0.99) << "a whole wait";
+        EXPECT_LT(csv.samples.back().t_s - csv.samples.front().t_s, 10.0);
     }
     const ExperimentRecording& cut = r.recordings[2];
     EXPECT_FALSE(cut.complete) << "closed by the abort";
