@@ -16,3 +16,6 @@ add_library(rwp::device ALIAS rwp_device)
 
 # the lab report (HTML + PDF): Qt Gui, no Widgets
 add_subdirectory(report)
+
+# the lab report of an experiment run (rwpctl, the GUI)
+add_subdirectory(experiment_report)

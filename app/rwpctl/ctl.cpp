@@ -1,9 +1,9 @@
 #include "app/rwpctl/ctl.hpp"
 
-#include "app/rwpctl/report_hook.hpp"
 #include "core/protocol/params.hpp"
 #include "device/csv_format.hpp"
 #include "device/experiment.hpp"
+#include "device/experiment_report/experiment_report.hpp"
 #include "device/recorder.hpp"
 #include "device/serial_link.hpp"
 #include "device/simulated_link.hpp"
@@ -844,9 +844,8 @@ int cmdExperiment(Link& link, const Options& o, Output& out, const device::Exper
     }
     f.close();
     // the report, from what was recorded (also after an abort: the rows so far)
-    ReportRequest req;
+    device::ExperimentReportRequest req;
     req.outputDir = o.out;
-    req.title = exp.title.isEmpty() ? exp.name : exp.title;
     req.experiment = exp;
     req.result = r;
     req.identity = link.identity();
@@ -857,7 +856,7 @@ int cmdExperiment(Link& link, const Options& o, Output& out, const device::Exper
     QStringList written;
     if (r.recordings.isEmpty()) {
         out.line(QStringLiteral("report: none (nothing was recorded)"));
-    } else if (!writeExperimentReport(req, &written, &reportWhy)) {
+    } else if (!device::writeExperimentReport(req, &written, &reportWhy)) {
         out.error(QStringLiteral("report not written: %1").arg(reportWhy));
         if (code == kExitOk) {
             code = kExitIo;

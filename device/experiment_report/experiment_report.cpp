@@ -1,15 +1,17 @@
-#include "app/rwpctl/report_hook.hpp"
+#include "device/experiment_report/experiment_report.hpp"
 
 #include "device/report/report.hpp"
 
 #include <QDir>
 #include <QFileInfo>
 
-namespace rwp::ctl {
+namespace rwp::device {
 
-bool writeExperimentReport(const ReportRequest& request, QStringList* written, QString* error) {
+bool writeExperimentReport(const ExperimentReportRequest& request, QStringList* written, QString* error) {
     report::ReportInput in;
-    in.title = request.title;
+    in.title = !request.title.isEmpty()            ? request.title
+               : !request.experiment.title.isEmpty() ? request.experiment.title
+                                                     : request.experiment.name;
     in.studentName = request.studentName;
     in.firmwareIdentity = request.identity.valid ? request.identity.summary() : QString();
     in.versions.push_back({QStringLiteral("rwpctl"), request.appVersion});
@@ -24,20 +26,20 @@ bool writeExperimentReport(const ReportRequest& request, QStringList* written, Q
     in.versions.push_back({QStringLiteral("experiment"), request.experiment.sourcePath.isEmpty()
                                                               ? request.experiment.name
                                                               : request.experiment.sourcePath});
-    const device::ExperimentResult& r = request.result;
+    const ExperimentResult& r = request.result;
     QString notes = request.experiment.description;
     notes += QStringLiteral("\n\nResult: %1. ").arg(r.message);
     notes += r.disarmConfirmed ? QStringLiteral("The board was disarmed at the end (read back).")
                                : QStringLiteral("The disarm at the end was not confirmed (link lost; the "
                                                 "board disarms itself after its link timeout).");
-    for (const device::ExperimentRecording& rec : r.recordings) {
+    for (const ExperimentRecording& rec : r.recordings) {
         if (!rec.complete) {
             notes += QStringLiteral("\n%1 was closed by the abort: it holds the rows recorded so far.")
                          .arg(QFileInfo(rec.path).fileName());
         }
     }
     in.notes = notes;
-    for (const device::ExperimentRecording& rec : r.recordings) {
+    for (const ExperimentRecording& rec : r.recordings) {
         report::ReportRun run;
         QString why;
         if (!report::loadReportRun(rec.path, {}, run, &why)) {
@@ -76,4 +78,4 @@ bool writeExperimentReport(const ReportRequest& request, QStringList* written, Q
     return true;
 }
 
-} // namespace rwp::ctl
+} // namespace rwp::device
