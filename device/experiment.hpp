@@ -166,7 +166,9 @@ struct ExperimentRunnerOptions {
     /// Abort when no telemetry arrived for this long while a step waits [ms] (0: never; a paused
     /// simulated link sends nothing).
     int stallTimeoutMs = 3000;
-    int disarmTimeoutMs = 2000; ///< wall-clock bound of the final disarm [ms]
+    /// Wall-clock bound of the final disarm [ms]: resent while unanswered and when a lost link
+    /// comes back within it.
+    int disarmTimeoutMs = 3000;
     RecorderOptions recorder;   ///< options of the recordings
     QString appVersion;         ///< written into the recordings (empty: this build's)
 };

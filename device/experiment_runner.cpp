@@ -413,16 +413,27 @@ void ExperimentRunner::onCommand(std::uint32_t id, const CommandOutcome& o) {
         return;
     }
     if (m_phase == Phase::Disarming) {
-        m_result.disarmConfirmed = !o.timedOut && o.state != protocol::SupervisorState::Armed;
-        if (!o.timedOut) {
-            m_faults = o.faults;
-        }
         m_pending = 0;
-        m_disarmAcked = true;
-        if (!m_result.disarmConfirmed || m_supervisor != protocol::SupervisorState::Armed) {
-            finishRun();
+        if (o.ok() && o.state != protocol::SupervisorState::Armed) {
+            m_result.disarmConfirmed = true;
+            m_faults = o.faults;
+            m_disarmAcked = true;
+            if (m_supervisor != protocol::SupervisorState::Armed) {
+                finishRun();
+            }
+            // else: finish once the telemetry shows it, so the recording ends with the disarm
+            return;
         }
-        // else: finish once the telemetry shows it, so the recording ends with the disarm
+        // not delivered (link lost, no answer): again while the link is up, else once it is
+        // back (onState), until disarmTimeoutMs
+        if (m_link.state() == LinkState::Connected) {
+            QTimer::singleShot(50, this, [this] {
+                if (m_running && m_phase == Phase::Disarming && m_pending == 0 &&
+                    !m_result.disarmConfirmed && m_link.state() == LinkState::Connected) {
+                    m_pending = m_link.disarm();
+                }
+            });
+        }
         return;
     }
     const ExperimentStep& s = m_experiment.steps[m_index];
@@ -475,21 +486,23 @@ void ExperimentRunner::onCommand(std::uint32_t id, const CommandOutcome& o) {
 }
 
 void ExperimentRunner::onState(LinkState s, const QString& reason) {
-    if (!m_running || s == LinkState::Connected) {
+    if (!m_running) {
         return;
     }
     if (m_phase == Phase::Disarming) {
-        m_result.disarmConfirmed = false;
-        finishRun();
+        // the link is back while the disarm was not confirmed: send it again
+        if (s == LinkState::Connected && !m_result.disarmConfirmed && m_pending == 0) {
+            m_pending = m_link.disarm();
+        }
         return;
     }
+    if (s == LinkState::Connected) {
+        return;
+    }
+    // the DISARM waits in the link's queue; if the link does not come back within
+    // disarmTimeoutMs the run ends unconfirmed (the board fails safe by its own link timeout)
     abortRun(QStringLiteral("the link was lost (%1): %2")
                  .arg(QString::fromLatin1(toString(s)), reason));
-    if (m_running && m_phase == Phase::Disarming && s != LinkState::Connected) {
-        // nobody will answer the disarm; the board fails safe by its own link timeout
-        m_result.disarmConfirmed = false;
-        finishRun();
-    }
 }
 
 void ExperimentRunner::onWatchdog() {
@@ -498,8 +511,7 @@ void ExperimentRunner::onWatchdog() {
     }
     if (m_phase == Phase::Disarming) {
         if (m_stepClock.elapsed() > m_options.disarmTimeoutMs) {
-            m_result.disarmConfirmed = false;
-            finishRun();
+            finishRun(); // disarmConfirmed stays as it is (an answer without the telemetry)
         }
         return;
     }

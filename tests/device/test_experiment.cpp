@@ -9,6 +9,7 @@
 #include <QDir>
 #include <QFile>
 #include <QTemporaryDir>
+#include <QTimer>
 
 #include <gtest/gtest.h>
 
@@ -478,8 +479,13 @@ TEST(ExperimentRunner, LostLinkAbortsAndTheBoardFailsSafe) {
     ASSERT_TRUE(runner.start(e, o));
     ASSERT_TRUE(waitUntil([&] { return runner.currentStep() == 2 && board.last.supervisor == proto::SupervisorState::Armed; }, 10000));
     spin(200);
+    // nothing from the board reaches the host (the board still hears the host): the link is
+    // Lost; the line comes back a moment after the runner noticed
+    QObject::connect(&runner, &ExperimentRunner::aborting, [&link] {
+        QTimer::singleShot(300, [&link] { link.setFaultInjection(FaultInjection{}); });
+    });
     FaultInjection silent;
-    silent.dropProbability = 1.0; // nothing from the board reaches the host
+    silent.dropProbability = 1.0;
     link.setFaultInjection(silent);
     ASSERT_TRUE(waitUntil([&] { return probe.done; }, 10000));
     EXPECT_TRUE(probe.result.aborted);
@@ -487,9 +493,8 @@ TEST(ExperimentRunner, LostLinkAbortsAndTheBoardFailsSafe) {
     ASSERT_EQ(probe.result.recordings.size(), 1);
     EXPECT_TRUE(QFile::exists(probe.result.recordings[0].path));
     EXPECT_GT(readCsv(probe.result.recordings[0].path).samples.size(), 50u);
-    // the line comes back: the board is not armed (disarmed by the runner or by its link timeout)
-    link.setFaultInjection(FaultInjection{});
-    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Connected; }, 10000));
+    EXPECT_TRUE(probe.result.disarmConfirmed) << "the disarm is sent again once the link is back";
+    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Connected; }, 5000));
     spin(300);
     EXPECT_NE(board.last.supervisor, proto::SupervisorState::Armed);
     link.close();
