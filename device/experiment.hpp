@@ -19,6 +19,7 @@
 
 #include "core/protocol/faults.hpp"
 #include "device/link.hpp"
+#include "device/csv_format.hpp"
 #include "device/recorder.hpp"
 
 #include <QElapsedTimer>
@@ -131,6 +132,10 @@ struct ExperimentRecording {
     QVector<QPair<QString, double>> variables; ///< repeat variables in force
     double startT_s = -1.0;  ///< source time of the first step after the start [s]
     double endT_s = -1.0;    ///< source time at the stop [s]
+    /// What the file holds and misses (the recorder's summary: frames lost / rejected by the
+    /// link, coverage), and the same in words.
+    RecordingSummary summary;
+    QString summaryText;
 };
 
 /// How a run ended.
@@ -161,7 +166,9 @@ struct ExperimentRunnerOptions {
     /// Abort when no telemetry arrived for this long while a step waits [ms] (0: never; a paused
     /// simulated link sends nothing).
     int stallTimeoutMs = 3000;
-    int disarmTimeoutMs = 2000; ///< wall-clock bound of the final disarm [ms]
+    /// Wall-clock bound of the final disarm [ms]: resent while unanswered and when a lost link
+    /// comes back within it.
+    int disarmTimeoutMs = 3000;
     RecorderOptions recorder;   ///< options of the recordings
     QString appVersion;         ///< written into the recordings (empty: this build's)
 };
@@ -248,6 +255,9 @@ private:
     QElapsedTimer m_runClock;
     QElapsedTimer m_progressClock;
     QTimer m_watchdog;
+    double m_lastFraction = 0.0;
+    bool m_stepOpen = false;        ///< stepStarted emitted, stepFinished not yet
+    bool m_disarmAcked = false;     ///< the final DISARM was answered; waiting for telemetry
     double m_totalWeight = 1.0;
     double m_doneWeight = 0.0;
     QString m_abortReason;

@@ -128,6 +128,8 @@ bool ExperimentRunner::start(const Experiment& experiment, const ExperimentRunne
         m_totalWeight += stepWeight(i);
     }
     m_doneWeight = 0.0;
+    m_lastFraction = 0.0;
+    m_disarmAcked = false;
     m_runClock.start();
     m_sampleClock.start();
     m_progressClock.start();
@@ -153,8 +155,10 @@ void ExperimentRunner::beginStep() {
     const ExperimentStep& s = m_experiment.steps[m_index];
     m_stepClock.start();
     m_pending = 0;
+    m_waitFrom_s = -1.0;
+    m_waitUntil_s = -1.0;
+    m_stepOpen = true;
     emit stepStarted(m_index, s.text());
-    emitProgress(true);
     switch (s.kind) {
     case ExperimentStepKind::SetParams:
         m_pending = m_link.writeParams(s.params);
@@ -255,6 +259,7 @@ void ExperimentRunner::endStep(bool ok, const QString& message) {
     }
     const int index = m_index;
     m_pending = 0;
+    m_stepOpen = false;
     emit stepFinished(index, ok, message);
     if (!ok) {
         m_abortReason = QStringLiteral("step %1 (%2) failed: %3")
@@ -291,7 +296,8 @@ void ExperimentRunner::abortRun(const QString& reason) {
     m_result.message = reason;
     m_result.failedStep = m_index;
     emit aborting(reason);
-    if (m_index >= 0 && m_pending != 0) {
+    if (m_index >= 0 && m_stepOpen) {
+        m_stepOpen = false;
         emit stepFinished(m_index, false, reason);
     }
     m_phase = Phase::Disarming;
@@ -314,6 +320,8 @@ void ExperimentRunner::closeRecording(bool complete) {
         }
     }
     m_current.samples = m_recorder->samplesWritten();
+    m_current.summary = m_recorder->summary();
+    m_current.summaryText = QString::fromStdString(m_current.summary.toText());
     m_current.endT_s = m_lastT_s;
     m_recordingOpen = false;
     m_recorder.reset();
@@ -362,6 +370,16 @@ void ExperimentRunner::onSamples(const SampleBatch& batch) {
         m_haveSample = true;
     }
     m_lastT_s = batch.back().t_s;
+    if (m_phase == Phase::Disarming && m_disarmAcked && m_supervisor != protocol::SupervisorState::Armed) {
+        m_disarmAcked = false;
+        // after the other receivers of this batch (the recorder) have it
+        QMetaObject::invokeMethod(this, [this] {
+            if (m_running && m_phase == Phase::Disarming) {
+                finishRun();
+            }
+        }, Qt::QueuedConnection);
+        return;
+    }
     if (m_runStart_s < 0.0) {
         m_runStart_s = batch.front().t_s;
     }
@@ -395,11 +413,27 @@ void ExperimentRunner::onCommand(std::uint32_t id, const CommandOutcome& o) {
         return;
     }
     if (m_phase == Phase::Disarming) {
-        m_result.disarmConfirmed = !o.timedOut && o.state != protocol::SupervisorState::Armed;
-        if (!o.timedOut) {
+        m_pending = 0;
+        if (o.ok() && o.state != protocol::SupervisorState::Armed) {
+            m_result.disarmConfirmed = true;
             m_faults = o.faults;
+            m_disarmAcked = true;
+            if (m_supervisor != protocol::SupervisorState::Armed) {
+                finishRun();
+            }
+            // else: finish once the telemetry shows it, so the recording ends with the disarm
+            return;
         }
-        finishRun();
+        // not delivered (link lost, no answer): again while the link is up, else once it is
+        // back (onState), until disarmTimeoutMs
+        if (m_link.state() == LinkState::Connected) {
+            QTimer::singleShot(50, this, [this] {
+                if (m_running && m_phase == Phase::Disarming && m_pending == 0 &&
+                    !m_result.disarmConfirmed && m_link.state() == LinkState::Connected) {
+                    m_pending = m_link.disarm();
+                }
+            });
+        }
         return;
     }
     const ExperimentStep& s = m_experiment.steps[m_index];
@@ -452,21 +486,23 @@ void ExperimentRunner::onCommand(std::uint32_t id, const CommandOutcome& o) {
 }
 
 void ExperimentRunner::onState(LinkState s, const QString& reason) {
-    if (!m_running || s == LinkState::Connected) {
+    if (!m_running) {
         return;
     }
     if (m_phase == Phase::Disarming) {
-        m_result.disarmConfirmed = false;
-        finishRun();
+        // the link is back while the disarm was not confirmed: send it again
+        if (s == LinkState::Connected && !m_result.disarmConfirmed && m_pending == 0) {
+            m_pending = m_link.disarm();
+        }
         return;
     }
+    if (s == LinkState::Connected) {
+        return;
+    }
+    // the DISARM waits in the link's queue; if the link does not come back within
+    // disarmTimeoutMs the run ends unconfirmed (the board fails safe by its own link timeout)
     abortRun(QStringLiteral("the link was lost (%1): %2")
                  .arg(QString::fromLatin1(toString(s)), reason));
-    if (m_running && m_phase == Phase::Disarming && s != LinkState::Connected) {
-        // nobody will answer the disarm; the board fails safe by its own link timeout
-        m_result.disarmConfirmed = false;
-        finishRun();
-    }
 }
 
 void ExperimentRunner::onWatchdog() {
@@ -475,8 +511,7 @@ void ExperimentRunner::onWatchdog() {
     }
     if (m_phase == Phase::Disarming) {
         if (m_stepClock.elapsed() > m_options.disarmTimeoutMs) {
-            m_result.disarmConfirmed = false;
-            finishRun();
+            finishRun(); // disarmConfirmed stays as it is (an answer without the telemetry)
         }
         return;
     }
@@ -511,7 +546,9 @@ void ExperimentRunner::emitProgress(bool force) {
             partial = std::clamp(f, 0.0, 1.0) * stepWeight(m_index);
         }
     }
-    const double frac = m_totalWeight > 0.0 ? std::clamp((m_doneWeight + partial) / m_totalWeight, 0.0, 1.0) : 0.0;
+    double frac = m_totalWeight > 0.0 ? std::clamp((m_doneWeight + partial) / m_totalWeight, 0.0, 1.0) : 0.0;
+    frac = std::max(frac, m_lastFraction);
+    m_lastFraction = frac;
     emit progress(frac, m_runStart_s >= 0.0 ? m_lastT_s - m_runStart_s : 0.0);
 }
 
