@@ -29,7 +29,7 @@ add_library(rwp_ui STATIC ${RWP_UI_SOURCES} ${RWP_UI_HEADERS}
     ${PROJECT_SOURCE_DIR}/resources/rwpbench.qrc)
 target_include_directories(rwp_ui PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rwp_ui PUBLIC rwp_ui_core Qt6::Widgets Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6
-    rwp_device rwp_core_design rwp_report)
+    rwp_device rwp_core_design rwp_report rwp_experiment_report)
 if(TARGET Qt6::Svg)
     target_link_libraries(rwp_ui PUBLIC Qt6::Svg)
     target_compile_definitions(rwp_ui PRIVATE RWP_HAVE_QT_SVG=1)

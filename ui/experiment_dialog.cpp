@@ -1,6 +1,6 @@
 #include "ui/experiment_dialog.hpp"
 
-#include "device/report/report.hpp"
+#include "device/experiment_report/experiment_report.hpp"
 #include "ui/palette.hpp"
 #include "ui/session.hpp"
 
@@ -371,36 +371,26 @@ bool ExperimentDialog::writeReport(QString* message) {
     if (!m_haveResult) {
         return fail(tr("No run to report on yet."));
     }
-    report::ReportInput in;
-    in.title = m_experiment.title.isEmpty() ? in.title : m_experiment.title;
-    in.studentName = m_student->text().trimmed();
-    in.notes = tr("Experiment %1 (%2): %3").arg(m_experiment.name, m_experiment.sourcePath,
-                                                  m_result.ok ? tr("completed") : tr("aborted: %1").arg(m_result.message));
-    in.versions.push_back({tr("application"), Session::appVersion()});
-    for (const device::ExperimentRecording& rec : m_result.recordings) {
-        if (rec.samples == 0) {
-            continue;
-        }
-        report::ReportRun run;
-        QString why;
-        if (!report::loadReportRun(rec.path, {}, run, &why)) {
-            return fail(tr("Report not written: %1").arg(why));
-        }
-        if (!rec.complete) {
-            run.label = tr("%1 (aborted)").arg(QFileInfo(rec.path).fileName());
-        }
-        in.runs.push_back(std::move(run));
+    // the same report as rwpctl writes after an experiment (device/experiment_report)
+    device::ExperimentReportRequest req;
+    req.outputDir = outputDir();
+    req.experiment = m_experiment;
+    req.result = m_result;
+    req.studentName = m_student->text().trimmed();
+    req.appVersion = Session::appVersion();
+    if (const device::Link* link = m_session != nullptr ? m_session->link() : nullptr) {
+        req.identity = link->identity();
+        req.linkDescription = link->description();
     }
-    const QDir dir(outputDir());
-    const report::ReportResult r = report::writeReport(in, dir.filePath(QStringLiteral("report.html")),
-                                                       dir.filePath(QStringLiteral("report.pdf")));
-    if (!r.ok()) {
-        return fail(tr("Report not written: %1").arg(r.message));
+    QStringList written;
+    QString why;
+    if (!device::writeExperimentReport(req, &written, &why)) {
+        return fail(tr("Report not written: %1").arg(why));
     }
     if (message != nullptr) {
-        *message = tr("Report written: %1 and %2").arg(r.htmlPath, r.pdfPath);
+        *message = tr("Report written: %1").arg(written.join(tr(" and ")));
     }
-    emit this->message(tr("report written: %1").arg(r.htmlPath), false);
+    emit this->message(tr("report written: %1").arg(written.join(QStringLiteral(", "))), false);
     return true;
 }
 
