@@ -608,6 +608,26 @@ private slots:
         QVERIFY(d->isVisible());
         QVERIFY(!d->runButton()->isEnabled()); // nothing chosen yet
         QString why;
+        // the shipped labs open in the dialog with every step listed
+        for (const char* labName : {"lab1-lqr", "lab2-cbf-gamma", "lab3-discrete-cbf"}) {
+            const QString path = QStringLiteral(RWP_SOURCE_DIR "/resources/labs/%1.json").arg(QLatin1String(labName));
+            QVERIFY2(d->loadFile(path, &why), qPrintable(why));
+            QCOMPARE(d->stepList()->count(), static_cast<int>(d->experiment().steps.size()));
+            QVERIFY(d->stepList()->count() > 3);
+        }
+        QVERIFY(d->loadFile(QStringLiteral(RWP_SOURCE_DIR "/resources/labs/lab2-cbf-gamma.json")));
+        screenshot(d, QStringLiteral("lab-experiment-lab2.png"));
+        // a broken file is refused with its line, and the list stays as it was
+        const QString broken = m_dir.filePath(QStringLiteral("broken.json"));
+        {
+            QFile f(broken);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write("{\"name\": \"x\",\n \"steps\": [{\"arm\": true}, {\"wait\": \"soon\"}]}\n");
+        }
+        const int before = d->stepList()->count();
+        QVERIFY(!d->loadFile(broken, &why));
+        QVERIFY2(why.contains(QStringLiteral("broken.json:2")), qPrintable(why));
+        QCOMPARE(d->stepList()->count(), before);
         QVERIFY2(d->loadFile(json, &why), qPrintable(why));
         QCOMPARE(d->stepList()->count(), static_cast<int>(d->experiment().steps.size()));
         QVERIFY(d->stepList()->count() >= 11);
