@@ -188,10 +188,7 @@ bool ExperimentDialog::loadFile(const QString& path, QString* error) {
     m_steps->clear();
     for (int i = 0; i < e.steps.size(); ++i) {
         const device::ExperimentStep& s = e.steps[i];
-        QString text = s.text();
-        if (!s.label.isEmpty()) {
-            text = tr("%1  (%2)").arg(text, s.label);
-        }
+        const QString text = s.text(); // names the step's label already
         auto* item = new QListWidgetItem;
         item->setData(kBaseText, tr("%1. %2").arg(i + 1).arg(text));
         setMark(item, kPending);
@@ -199,9 +196,12 @@ bool ExperimentDialog::loadFile(const QString& path, QString* error) {
         m_steps->addItem(item);
     }
     m_progress->setValue(0);
-    if (m_folder->text().isEmpty()) {
-        m_folder->setText(QDir(QDir::homePath()).filePath(QStringLiteral("rwp-labs/%1").arg(e.name)));
+    // a folder per experiment, unless the user chose one
+    const QString automatic = QDir(QDir::homePath()).filePath(QStringLiteral("rwp-labs/%1").arg(e.name));
+    if (m_folder->text().isEmpty() || m_folder->text() == m_automaticFolder) {
+        m_folder->setText(automatic);
     }
+    m_automaticFolder = automatic;
     m_status->setText(tr("Ready: %1 steps. Run starts them on the board; STOP ends the run at once.").arg(e.steps.size()));
     updateButtons();
     return true;

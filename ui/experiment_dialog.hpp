@@ -81,6 +81,7 @@ private:
     bool m_haveResult = false;
     std::unique_ptr<device::ExperimentRunner> m_runner;
     int m_highlight = -1;
+    QString m_automaticFolder; ///< the folder proposed for the loaded experiment
     QLabel* m_title = nullptr;
     QLabel* m_description = nullptr;
     QLineEdit* m_folder = nullptr;
