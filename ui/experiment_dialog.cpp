@@ -92,6 +92,7 @@ ExperimentDialog::ExperimentDialog(Session* session, QWidget* parent) : QDialog(
     m_steps->setObjectName(QStringLiteral("experimentSteps"));
     m_steps->setSelectionMode(QAbstractItemView::NoSelection);
     m_steps->setFocusPolicy(Qt::NoFocus);
+    m_steps->setWordWrap(true); // a long set step (the paper gains) stays readable
     layout->addWidget(m_steps, 1);
     m_progress = new QProgressBar(this);
     m_progress->setObjectName(QStringLiteral("experimentProgress"));
@@ -192,7 +193,7 @@ bool ExperimentDialog::loadFile(const QString& path, QString* error) {
         auto* item = new QListWidgetItem;
         item->setData(kBaseText, tr("%1. %2").arg(i + 1).arg(text));
         setMark(item, kPending);
-        item->setToolTip(tr("%1, line %2").arg(s.where).arg(s.line));
+        item->setToolTip(tr("%1\n%2, line %3").arg(text, s.where).arg(s.line));
         m_steps->addItem(item);
     }
     m_progress->setValue(0);
