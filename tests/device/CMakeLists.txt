@@ -44,6 +44,12 @@ rwp_add_gtest(rwp_device_bench
     SOURCES ${RWP_DEVICE_TEST_MAIN} bench_device.cpp
     LIBS rwp_device LABELS bench TIMEOUT 300)
 
+# experiments as files and the runner on the simulated board (tests/app/test_rwpctl.py runs the
+# same runner against rwp-fw-sil through rwpctl)
+rwp_add_gtest(rwp_device_experiment_tests
+    SOURCES ${RWP_DEVICE_TEST_MAIN} test_experiment.cpp
+    LIBS rwp_device TIMEOUT 120)
+
 # the lab report (device/report): its tool for the file-size-limit test, and its own tests
 add_executable(rwp_report_tool report_tool.cpp)
 target_link_libraries(rwp_report_tool PRIVATE rwp_report)
