@@ -18,6 +18,23 @@
 #include <cstring>
 #include <memory>
 
+namespace {
+
+QtMessageHandler g_previous = nullptr;
+
+/// The offscreen platform asks for XDG_RUNTIME_DIR, unset under ssh / cron / CI, and Qt says
+/// so on stderr at every start; scripts read rwpctl's stderr, so that one line is dropped.
+void messages(QtMsgType type, const QMessageLogContext& context, const QString& text) {
+    if (text.startsWith(QStringLiteral("QStandardPaths: XDG_RUNTIME_DIR not set"))) {
+        return;
+    }
+    if (g_previous != nullptr) {
+        g_previous(type, context, text);
+    }
+}
+
+} // namespace
+
 int main(int argc, char** argv) {
     // Qt Gui only for the report's PDF (QTextDocument + QPdfWriter) after an experiment, never a
     // window: the offscreen platform, so rwpctl runs without a display (ssh, CI, cron). Every
@@ -31,6 +48,7 @@ int main(int argc, char** argv) {
         if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) {
             qputenv("QT_QPA_PLATFORM", "offscreen");
         }
+        g_previous = qInstallMessageHandler(messages);
         app = std::make_unique<QGuiApplication>(argc, argv);
     } else {
         app = std::make_unique<QCoreApplication>(argc, argv);
