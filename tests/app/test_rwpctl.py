@@ -149,6 +149,14 @@ class Usage(unittest.TestCase):
         self.assertEqual(r.returncode, 2)
         self.assertIn("unknown parameter 'gama'", r.stderr)
 
+    def test_no_board_is_a_link_error(self):
+        r = rwpctl("--port", "/dev/rwpctl-no-such-port", "--timeout", "1", "--json", "get", "gamma")
+        self.assertEqual(r.returncode, 3)
+        out = json.loads(r.stdout)
+        self.assertFalse(out["ok"])
+        self.assertIn("No such file", out["error"])
+        self.assertNotIn("params", out)
+
     def test_malformed_experiment_names_line_and_step(self):
         with tempfile.TemporaryDirectory() as d:
             bad = os.path.join(d, "bad.json")
