@@ -295,14 +295,14 @@ void ExperimentRunner::abortRun(const QString& reason) {
     m_result.aborted = true;
     m_result.message = reason;
     m_result.failedStep = m_index;
+    m_phase = Phase::Disarming; // before the signals: a slot calling stop() again is a no-op
+    m_stepClock.restart();
+    m_pending = m_link.disarm();
     emit aborting(reason);
     if (m_index >= 0 && m_stepOpen) {
         m_stepOpen = false;
         emit stepFinished(m_index, false, reason);
     }
-    m_phase = Phase::Disarming;
-    m_stepClock.restart();
-    m_pending = m_link.disarm();
 }
 
 void ExperimentRunner::closeRecording(bool complete) {
