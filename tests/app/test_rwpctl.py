@@ -72,13 +72,20 @@ def wait_for(pred, timeout):
 
 
 class Sil:
-    """rwp-fw-sil --ideal; .port is its PTY."""
+    """rwp-fw-sil --ideal; .port is its PTY. rwp-fw-sil runs in real time: on a loaded test
+    machine the host's heartbeat can pause for longer than the default link_timeout (0.2 s),
+    and the board then latches link_lost (as it should), so the tests give it a longer one
+    (link_timeout is not part of the labs: they do not set it) unless link_timeout=None."""
 
-    def __init__(self):
+    def __init__(self, link_timeout=1.0):
         self.p = subprocess.Popen([SIL, "--ideal", "--quiet"], stdout=subprocess.PIPE, text=True)
         line = self.p.stdout.readline().strip()
         assert line.startswith("serial: "), line
         self.port = line[len("serial: "):]
+        if link_timeout is not None:
+            r = rwpctl("--port", self.port, "set", f"link_timeout={link_timeout}", timeout=30)
+            assert r.returncode == 0, r.stderr
+            assert float(r.stdout.strip().split("=")[1]) == link_timeout, r.stdout
 
     def kill(self, sig=signal.SIGKILL):
         if self.p.poll() is None:
@@ -226,6 +233,9 @@ class AgainstSil(unittest.TestCase):
                 r = rwpctl("--port", sil.port, "experiment", LAB2, "--out", sil_out)
                 self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
                 sil_initials = check_sweep(self, sil_out)
+                for d in (demo, sil_initials):
+                    for initial in d.values():
+                        initial.pop("link_timeout")  # the tests' own (class Sil)
                 self.assertEqual(sil_initials, demo, "the same parameters in force in every file")
                 board = info(sil.port)
                 self.assertEqual(board["state"], "disarmed")
@@ -349,7 +359,7 @@ class AgainstSil(unittest.TestCase):
             self.assertIn("pendulum_fallen", board["faults"])
 
     def test_killing_rwpctl_makes_the_board_fail_safe(self):
-        with Sil() as sil:
+        with Sil(link_timeout=None) as sil:  # the board's default: 0.2 s
             p = subprocess.Popen([RWPCTL, "--port", sil.port, "arm", "--seconds", "60"],
                                  stdout=subprocess.PIPE, text=True)
             self.assertEqual(p.stdout.readline().strip(), "state=armed")
