@@ -81,14 +81,28 @@ TEST(SerialLinkSil, EveryParameterIsReadBackAndRefusalsSurface) {
     for (const proto::ParamInfo& p : proto::kParamTable) {
         const float v = otherValue(p);
         ASSERT_EQ(proto::validateValue(p, v), proto::ParamStatus::Ok) << p.name << " " << v;
-        const ParamWriteResult r = probe.waitWrite(link.writeParams({{pid(p.id), v}}));
+        // The firmware has Kalman gains only for its default periods (docs/firmware.md): another
+        // period goes with backward Euler in the same batch, the write under test last.
+        const bool period = p.id == proto::ParamId::ControlPeriod;
+        ParamGroupWrite writes;
+        if (period) {
+            writes.append({pid(proto::ParamId::Estimator), 0.0f});
+        }
+        writes.append({pid(p.id), v});
+        const ParamWriteResult r = probe.waitWrite(link.writeParams(writes));
         EXPECT_TRUE(r.ok) << p.name << "=" << v << ": " << r.message.toStdString();
-        ASSERT_EQ(r.results.size(), 1);
-        EXPECT_TRUE(r.results[0].haveInForce) << p.name;
-        EXPECT_EQ(r.results[0].inForce, v) << p.name;
+        ASSERT_EQ(r.results.size(), writes.size());
+        EXPECT_TRUE(r.results.back().haveInForce) << p.name;
+        EXPECT_EQ(r.results.back().inForce, v) << p.name;
         EXPECT_EQ(link.paramValues().value(p.id).value_or(-12345.0f), v) << p.name;
-        // restore
-        const ParamWriteResult back = probe.waitWrite(link.writeParams({{pid(p.id), p.defaultValue}}));
+        // restore (the period first, then the default estimator that needs it)
+        ParamGroupWrite restore{{pid(p.id), p.defaultValue}};
+        if (period) {
+            const proto::ParamInfo* est = proto::findParam(proto::ParamId::Estimator);
+            ASSERT_NE(est, nullptr);
+            restore.append({pid(proto::ParamId::Estimator), est->defaultValue});
+        }
+        const ParamWriteResult back = probe.waitWrite(link.writeParams(restore));
         EXPECT_TRUE(back.ok) << p.name << ": " << back.message.toStdString();
     }
     // refused by the firmware: the reason comes back, the old value stays
