@@ -127,6 +127,194 @@
     </message>
 </context>
 <context>
+    <name>rwp::ui::CompareRuns</name>
+    <message>
+        <source>%1: the recording holds no samples</source>
+        <translation>%1: a gravação não tem amostras</translation>
+    </message>
+    <message>
+        <source>live session</source>
+        <translation>sessão ao vivo</translation>
+    </message>
+    <message>
+        <source>%1 not recorded</source>
+        <translation>%1 não gravado</translation>
+    </message>
+</context>
+<context>
+    <name>rwp::ui::CompareWindow</name>
+    <message>
+        <source>Compare runs</source>
+        <translation>Comparar ensaios</translation>
+    </message>
+    <message>
+        <source>Lay recordings and simulated runs (rwpsim run --csv) over each other. Every run keeps one colour and one line pattern in all three plots.</source>
+        <translation>Sobreponha gravações e ensaios simulados (rwpsim run --csv). Cada ensaio mantém uma cor e um padrão de linha nos três gráficos.</translation>
+    </message>
+    <message>
+        <source>Add recordings...</source>
+        <translation>Adicionar gravações...</translation>
+    </message>
+    <message>
+        <source>Remove selected</source>
+        <translation>Remover selecionadas</translation>
+    </message>
+    <message>
+        <source>Include the live session</source>
+        <translation>Incluir a sessão ao vivo</translation>
+    </message>
+    <message>
+        <source>What the plots of the main window hold now, refreshed every second</source>
+        <translation>O que os gráficos da janela principal mostram agora, atualizado a cada segundo</translation>
+    </message>
+    <message>
+        <source>Align:</source>
+        <translation>Alinhar:</translation>
+    </message>
+    <message>
+        <source>t = 0 at the start of each run</source>
+        <translation>t = 0 no início de cada ensaio</translation>
+    </message>
+    <message>
+        <source>t = 0 at the first reference pulse</source>
+        <translation>t = 0 no primeiro pulso de referência</translation>
+    </message>
+    <message>
+        <source>Compare: %1</source>
+        <translation>Comparar: %1</translation>
+    </message>
+    <message>
+        <source>Not added: %1</source>
+        <translation>Não adicionado: %1</translation>
+    </message>
+    <message>
+        <source>%1: %2</source>
+        <translation>%1: %2</translation>
+    </message>
+    <message>
+        <source>Add recordings to compare</source>
+        <translation>Adicionar gravações para comparar</translation>
+    </message>
+    <message>
+        <source>Recordings (*.csv);;All files (*)</source>
+        <translation>Gravações (*.csv);;Todos os arquivos (*)</translation>
+    </message>
+    <message>
+        <source>first pulse at %1 s</source>
+        <translation>primeiro pulso em %1 s</translation>
+    </message>
+    <message>
+        <source>no reference pulse</source>
+        <translation>sem pulso de referência</translation>
+    </message>
+    <message>
+        <source>%1
+%2 samples, %3 s, %4</source>
+        <translation>%1
+%2 amostras, %3 s, %4</translation>
+    </message>
+    <message>
+        <source>the live session</source>
+        <translation>a sessão ao vivo</translation>
+    </message>
+    <message>
+        <source>Add two or more recordings to compare them.</source>
+        <translation>Adicione duas ou mais gravações para compará-las.</translation>
+    </message>
+    <message>
+        <source>One run: add another to compare.</source>
+        <translation>Um ensaio: adicione outro para comparar.</translation>
+    </message>
+    <message>
+        <source>The runs have the same parameters.</source>
+        <translation>Os ensaios têm os mesmos parâmetros.</translation>
+    </message>
+    <message>
+        <source>They differ in: %1</source>
+        <translation>Diferem em: %1</translation>
+    </message>
+    <message>
+        <source>%1 has no reference pulse: aligned at its start.</source>
+        <translation>%1 não tem pulso de referência: alinhado no seu início.</translation>
+    </message>
+    <message>
+        <source>alpha [%1]</source>
+        <translation>alpha [%1]</translation>
+    </message>
+    <message>
+        <source>barrier h(x) or B_d</source>
+        <translation>barreira h(x) ou B_d</translation>
+    </message>
+    <message>
+        <source>u [duty]</source>
+        <translation>u [ciclo de trabalho]</translation>
+    </message>
+    <message>
+        <source>t since the first reference pulse [s]</source>
+        <translation>t desde o primeiro pulso de referência [s]</translation>
+    </message>
+    <message>
+        <source>t since the start of the run [s]</source>
+        <translation>t desde o início do ensaio [s]</translation>
+    </message>
+    <message>
+        <source>±alpha_max (safe set limit)</source>
+        <translation>±alpha_max (limite do conjunto seguro)</translation>
+    </message>
+    <message>
+        <source>pulses found</source>
+        <translation>pulsos encontrados</translation>
+    </message>
+    <message>
+        <source>peak |alpha| [%1]</source>
+        <translation>pico de |alpha| [%1]</translation>
+    </message>
+    <message>
+        <source>safety margin alpha_max − peak [%1]</source>
+        <translation>margem de segurança alpha_max − pico [%1]</translation>
+    </message>
+    <message>
+        <source>min barrier</source>
+        <translation>barreira mínima</translation>
+    </message>
+    <message>
+        <source>time outside the safe set [s]</source>
+        <translation>tempo fora do conjunto seguro [s]</translation>
+    </message>
+    <message>
+        <source>peak |u| [duty]</source>
+        <translation>pico de |u| [ciclo de trabalho]</translation>
+    </message>
+    <message>
+        <source>time saturated [s]</source>
+        <translation>tempo saturado [s]</translation>
+    </message>
+    <message>
+        <source>time the filter changed u [s]</source>
+        <translation>tempo em que o filtro alterou u [s]</translation>
+    </message>
+    <message>
+        <source>pulse %1: peak |alpha| [%2]</source>
+        <translation>pulso %1: pico de |alpha| [%2]</translation>
+    </message>
+    <message>
+        <source>pulse %1: overshoot [%]</source>
+        <translation>pulso %1: sobressinal [%]</translation>
+    </message>
+    <message>
+        <source>pulse %1: settling time [s]</source>
+        <translation>pulso %1: tempo de acomodação [s]</translation>
+    </message>
+    <message>
+        <source>not settled</source>
+        <translation>não acomodado</translation>
+    </message>
+    <message>
+        <source>%1 could not be written</source>
+        <translation>%1 não pôde ser escrito</translation>
+    </message>
+</context>
+<context>
     <name>rwp::ui::ConnectionBar</name>
     <message>
         <source>Connection</source>
@@ -455,6 +643,217 @@
         <source>not connected</source>
         <translation>não conectado</translation>
     </message>
+    <message>
+        <source>Velocity estimator</source>
+        <translation>Estimador de velocidade</translation>
+    </message>
+</context>
+<context>
+    <name>rwp::ui::ExperimentDialog</name>
+    <message>
+        <source>Run an experiment</source>
+        <translation>Executar um experimento</translation>
+    </message>
+    <message>
+        <source>No experiment chosen.</source>
+        <translation>Nenhum experimento escolhido.</translation>
+    </message>
+    <message>
+        <source>Open experiment...</source>
+        <translation>Abrir experimento...</translation>
+    </message>
+    <message>
+        <source>folder for the recordings and the report</source>
+        <translation>pasta para as gravações e o relatório</translation>
+    </message>
+    <message>
+        <source>Browse...</source>
+        <translation>Procurar...</translation>
+    </message>
+    <message>
+        <source>Save to:</source>
+        <translation>Salvar em:</translation>
+    </message>
+    <message>
+        <source>student or group name, printed on the report</source>
+        <translation>nome do aluno ou do grupo, impresso no relatório</translation>
+    </message>
+    <message>
+        <source>Student / group:</source>
+        <translation>Aluno / grupo:</translation>
+    </message>
+    <message>
+        <source>Steps (the one in force is highlighted):</source>
+        <translation>Passos (o que está em vigor fica destacado):</translation>
+    </message>
+    <message>
+        <source>%p %</source>
+        <translation>%p %</translation>
+    </message>
+    <message>
+        <source>Run</source>
+        <translation>Executar</translation>
+    </message>
+    <message>
+        <source>Not started: %1</source>
+        <translation>Não iniciado: %1</translation>
+    </message>
+    <message>
+        <source>STOP (disarm, end the run)</source>
+        <translation>PARAR (desarmar, encerrar o ensaio)</translation>
+    </message>
+    <message>
+        <source>Write lab report</source>
+        <translation>Escrever relatório do laboratório</translation>
+    </message>
+    <message>
+        <source>Close</source>
+        <translation>Fechar</translation>
+    </message>
+    <message>
+        <source>the link was changed</source>
+        <translation>o enlace foi alterado</translation>
+    </message>
+    <message>
+        <source>Open an experiment file (resources/labs has the lab&apos;s), choose a folder, then Run.</source>
+        <translation>Abra um arquivo de experimento (resources/labs tem os do laboratório), escolha uma pasta e clique em Executar.</translation>
+    </message>
+    <message>
+        <source>an experiment is running</source>
+        <translation>um experimento está em execução</translation>
+    </message>
+    <message>
+        <source>Cannot use this experiment: %1</source>
+        <translation>Não é possível usar este experimento: %1</translation>
+    </message>
+    <message>
+        <source>%1: %2</source>
+        <translation>%1: %2</translation>
+    </message>
+    <message>
+        <source>%1
+%2 steps, at least %3 s of run time.</source>
+        <translation>%1
+%2 passos, pelo menos %3 s de ensaio.</translation>
+    </message>
+    <message>
+        <source>%1. %2</source>
+        <translation>%1. %2</translation>
+    </message>
+    <message>
+        <source>%1
+%2, line %3</source>
+        <translation>%1
+%2, linha %3</translation>
+    </message>
+    <message>
+        <source>Ready: %1 steps. Run starts them on the board; STOP ends the run at once.</source>
+        <translation>Pronto: %1 passos. Executar os inicia na placa; PARAR encerra o ensaio na hora.</translation>
+    </message>
+    <message>
+        <source>experiment not started: %1</source>
+        <translation>experimento não iniciado: %1</translation>
+    </message>
+    <message>
+        <source>no experiment chosen</source>
+        <translation>nenhum experimento escolhido</translation>
+    </message>
+    <message>
+        <source>it is running already</source>
+        <translation>já está em execução</translation>
+    </message>
+    <message>
+        <source>connect to a board or start the demo first</source>
+        <translation>conecte a uma placa ou inicie a demo primeiro</translation>
+    </message>
+    <message>
+        <source>a replayed recording cannot run an experiment</source>
+        <translation>uma gravação reproduzida não pode executar um experimento</translation>
+    </message>
+    <message>
+        <source>Step %1 of %2: %3  (run time %4 s)</source>
+        <translation>Passo %1 de %2: %3  (tempo de ensaio %4 s)</translation>
+    </message>
+    <message>
+        <source>experiment: recording %1</source>
+        <translation>experimento: gravando %1</translation>
+    </message>
+    <message>
+        <source>Stopping: %1. Disarming the board...</source>
+        <translation>Parando: %1. Desarmando a placa...</translation>
+    </message>
+    <message>
+        <source>Running...</source>
+        <translation>Executando...</translation>
+    </message>
+    <message>
+        <source>experiment %1 started, recordings into %2</source>
+        <translation>experimento %1 iniciado, gravações em %2</translation>
+    </message>
+    <message>
+        <source>the board is disarmed</source>
+        <translation>a placa está desarmada</translation>
+    </message>
+    <message>
+        <source>the disarm was not confirmed: the board stops by its own link timeout</source>
+        <translation>o desarme não foi confirmado: a placa para pelo seu próprio tempo limite de enlace</translation>
+    </message>
+    <message>
+        <source>Completed: %1 recordings in %2; %3. Write lab report makes report.html and report.pdf.</source>
+        <translation>Concluído: %1 gravações em %2; %3. Escrever relatório do laboratório gera report.html e report.pdf.</translation>
+    </message>
+    <message>
+        <source>Aborted: %1. %2 complete recordings, the last one closed with its rows so far; %3.</source>
+        <translation>Abortado: %1. %2 gravações completas, a última fechada com as linhas obtidas até então; %3.</translation>
+    </message>
+    <message>
+        <source>experiment %1: %2</source>
+        <translation>experimento %1: %2</translation>
+    </message>
+    <message>
+        <source>completed</source>
+        <translation>concluído</translation>
+    </message>
+    <message>
+        <source>No run to report on yet.</source>
+        <translation>Ainda não há ensaio para o relatório.</translation>
+    </message>
+    <message>
+        <source>Report not written: %1</source>
+        <translation>Relatório não escrito: %1</translation>
+    </message>
+    <message>
+        <source>Report written: %1</source>
+        <translation>Relatório escrito: %1</translation>
+    </message>
+    <message>
+        <source> and </source>
+        <translation> e </translation>
+    </message>
+    <message>
+        <source>report written: %1</source>
+        <translation>relatório escrito: %1</translation>
+    </message>
+    <message>
+        <source>Open an experiment</source>
+        <translation>Abrir um experimento</translation>
+    </message>
+    <message>
+        <source>Experiments (*.json);;All files (*)</source>
+        <translation>Experimentos (*.json);;Todos os arquivos (*)</translation>
+    </message>
+    <message>
+        <source>Folder for the recordings and the report</source>
+        <translation>Pasta para as gravações e o relatório</translation>
+    </message>
+    <message>
+        <source>Start the steps on the board</source>
+        <translation>Iniciar os passos na placa</translation>
+    </message>
+    <message>
+        <source>Choose an experiment and connect a board (or the demo)</source>
+        <translation>Escolha um experimento e conecte uma placa (ou a demo)</translation>
+    </message>
 </context>
 <context>
     <name>rwp::ui::HelpBrowser</name>
@@ -465,6 +864,205 @@
     <message>
         <source>Back</source>
         <translation>Voltar</translation>
+    </message>
+</context>
+<context>
+    <name>rwp::ui::LabTools</name>
+    <message>
+        <source>Measurements</source>
+        <translation>Medições</translation>
+    </message>
+    <message>
+        <source>at A</source>
+        <translation>em A</translation>
+    </message>
+    <message>
+        <source>at B</source>
+        <translation>em B</translation>
+    </message>
+    <message>
+        <source>B − A</source>
+        <translation>B − A</translation>
+    </message>
+    <message>
+        <source>A/B cursors</source>
+        <translation>Cursores A/B</translation>
+    </message>
+    <message>
+        <source>Export as CSV...</source>
+        <translation>Exportar como CSV...</translation>
+    </message>
+    <message>
+        <source>Export the pulse metrics</source>
+        <translation>Exportar as métricas dos pulsos</translation>
+    </message>
+    <message>
+        <source>CSV (*.csv)</source>
+        <translation>CSV (*.csv)</translation>
+    </message>
+    <message>
+        <source>Pulse metrics</source>
+        <translation>Métricas por pulso</translation>
+    </message>
+    <message>
+        <source>&amp;Compare runs...</source>
+        <translation>&amp;Comparar ensaios...</translation>
+    </message>
+    <message>
+        <source>Lay recordings, simulated runs and the live session over each other</source>
+        <translation>Sobrepor gravações, ensaios simulados e a sessão ao vivo</translation>
+    </message>
+    <message>
+        <source>Lab &amp;report from recordings...</source>
+        <translation>&amp;Relatório do laboratório a partir de gravações...</translation>
+    </message>
+    <message>
+        <source>One HTML and one PDF file with the figures, metrics and parameters of the recordings</source>
+        <translation>Um arquivo HTML e um PDF com as figuras, métricas e parâmetros das gravações</translation>
+    </message>
+    <message>
+        <source>E&amp;xperiment</source>
+        <translation>E&amp;xperimento</translation>
+    </message>
+    <message>
+        <source>&amp;Run...</source>
+        <translation>&amp;Executar...</translation>
+    </message>
+    <message>
+        <source>A/B &amp;cursors (click: A, Shift+click: B)</source>
+        <translation>&amp;Cursores A/B (clique: A, Shift+clique: B)</translation>
+    </message>
+    <message>
+        <source>Per-pulse metrics appear here as each reference pulse finishes.</source>
+        <translation>As métricas por pulso aparecem aqui à medida que cada pulso de referência termina.</translation>
+    </message>
+    <message>
+        <source>%1 pulses finished. Settling band ±%2 %3 around the reference; margin against alpha_max = %4 %3. A pulse&apos;s window lasts until the next pulse starts.</source>
+        <translation>%1 pulsos concluídos. Faixa de acomodação ±%2 %3 em torno da referência; margem em relação a alpha_max = %4 %3. A janela de um pulso dura até o próximo pulso começar.</translation>
+    </message>
+    <message>
+        <source>Compare runs</source>
+        <translation>Comparar ensaios</translation>
+    </message>
+    <message>
+        <source>Experiment</source>
+        <translation>Experimento</translation>
+    </message>
+    <message>
+        <source>application</source>
+        <translation>aplicativo</translation>
+    </message>
+    <message>
+        <source>Report not written: %1</source>
+        <translation>Relatório não escrito: %1</translation>
+    </message>
+    <message>
+        <source>Report written: %1 and %2</source>
+        <translation>Relatório escrito: %1 e %2</translation>
+    </message>
+    <message>
+        <source>Recordings for the lab report</source>
+        <translation>Gravações para o relatório do laboratório</translation>
+    </message>
+    <message>
+        <source>Recordings (*.csv)</source>
+        <translation>Gravações (*.csv)</translation>
+    </message>
+    <message>
+        <source>Lab report</source>
+        <translation>Relatório do laboratório</translation>
+    </message>
+    <message>
+        <source>Student or group name:</source>
+        <translation>Nome do aluno ou do grupo:</translation>
+    </message>
+    <message>
+        <source>Save the lab report</source>
+        <translation>Salvar o relatório do laboratório</translation>
+    </message>
+    <message>
+        <source>HTML (*.html)</source>
+        <translation>HTML (*.html)</translation>
+    </message>
+    <message>
+        <source>alpha (pendulum)</source>
+        <translation>alpha (pêndulo)</translation>
+    </message>
+    <message>
+        <source>alpha_ref (reference)</source>
+        <translation>alpha_ref (referência)</translation>
+    </message>
+    <message>
+        <source>B_d (margin)</source>
+        <translation>B_d (margem)</translation>
+    </message>
+    <message>
+        <source>h(x) (margin)</source>
+        <translation>h(x) (margem)</translation>
+    </message>
+    <message>
+        <source>u (to the motor)</source>
+        <translation>u (para o motor)</translation>
+    </message>
+    <message>
+        <source>duty</source>
+        <translation>ciclo de trabalho</translation>
+    </message>
+    <message>
+        <source>u_nom (LQR alone)</source>
+        <translation>u_nom (só o LQR)</translation>
+    </message>
+    <message>
+        <source>theta_dot (wheel)</source>
+        <translation>theta_dot (roda)</translation>
+    </message>
+    <message>
+        <source>filter changed u</source>
+        <translation>filtro alterou u</translation>
+    </message>
+    <message>
+        <source>1 = yes</source>
+        <translation>1 = sim</translation>
+    </message>
+    <message>
+        <source>%1 [%2]</source>
+        <translation>%1 [%2]</translation>
+    </message>
+    <message>
+        <source>A/B cursors are off: View &gt; A/B cursors (Ctrl+K) turns them on.</source>
+        <translation>Os cursores A/B estão desligados: Exibir &gt; Cursores A/B (Ctrl+K) os liga.</translation>
+    </message>
+    <message>
+        <source>Click a plot to place cursor A, Shift+click to place cursor B; drag a cursor line to move it.</source>
+        <translation>Clique em um gráfico para colocar o cursor A, Shift+clique para colocar o cursor B; arraste a linha de um cursor para movê-lo.</translation>
+    </message>
+    <message>
+        <source>A at %1 s</source>
+        <translation>A em %1 s</translation>
+    </message>
+    <message>
+        <source>A not set (click)</source>
+        <translation>A não definido (clique)</translation>
+    </message>
+    <message>
+        <source>B at %1 s</source>
+        <translation>B em %1 s</translation>
+    </message>
+    <message>
+        <source>B not set (Shift+click)</source>
+        <translation>B não definido (Shift+clique)</translation>
+    </message>
+    <message>
+        <source>%1,  %2</source>
+        <translation>%1,  %2</translation>
+    </message>
+    <message>
+        <source>,  Δt = B − A = %1 s</source>
+        <translation>,  Δt = B − A = %1 s</translation>
+    </message>
+    <message>
+        <source>  (a cursor outside the data shown reads nothing)</source>
+        <translation>  (um cursor fora dos dados mostrados não lê nada)</translation>
     </message>
 </context>
 <context>
@@ -841,6 +1439,121 @@ via %5</translation>
     </message>
 </context>
 <context>
+    <name>rwp::ui::MetricsTable</name>
+    <message>
+        <source>pulse</source>
+        <translation>pulso</translation>
+    </message>
+    <message>
+        <source>reference pulse number, or the whole run</source>
+        <translation>número do pulso de referência, ou o ensaio inteiro</translation>
+    </message>
+    <message>
+        <source>starts [s]</source>
+        <translation>início [s]</translation>
+    </message>
+    <message>
+        <source>time the pulse (or the run) starts</source>
+        <translation>instante em que o pulso (ou o ensaio) começa</translation>
+    </message>
+    <message>
+        <source>amplitude [%1]</source>
+        <translation>amplitude [%1]</translation>
+    </message>
+    <message>
+        <source>reference step of the pulse</source>
+        <translation>degrau de referência do pulso</translation>
+    </message>
+    <message>
+        <source>peak |alpha| [%1]</source>
+        <translation>pico |alpha| [%1]</translation>
+    </message>
+    <message>
+        <source>largest |alpha| in the pulse&apos;s window</source>
+        <translation>maior |alpha| na janela do pulso</translation>
+    </message>
+    <message>
+        <source>margin [%1]</source>
+        <translation>margem [%1]</translation>
+    </message>
+    <message>
+        <source>alpha_max - peak |alpha|; negative: the safe set was left</source>
+        <translation>alpha_max - pico de |alpha|; negativo: o conjunto seguro foi deixado</translation>
+    </message>
+    <message>
+        <source>overshoot [%]</source>
+        <translation>sobressinal [%]</translation>
+    </message>
+    <message>
+        <source>how far alpha went beyond the reference, relative to the amplitude</source>
+        <translation>quanto alpha passou além da referência, relativo à amplitude</translation>
+    </message>
+    <message>
+        <source>settling [s]</source>
+        <translation>acomodação [s]</translation>
+    </message>
+    <message>
+        <source>time until alpha stays within the band around the reference</source>
+        <translation>tempo até alpha ficar dentro da faixa em torno da referência</translation>
+    </message>
+    <message>
+        <source>min barrier</source>
+        <translation>barreira mín.</translation>
+    </message>
+    <message>
+        <source>smallest h(x) or B_d; below 0 is outside the safe set</source>
+        <translation>menor h(x) ou B_d; abaixo de 0 está fora do conjunto seguro</translation>
+    </message>
+    <message>
+        <source>unsafe [s]</source>
+        <translation>inseguro [s]</translation>
+    </message>
+    <message>
+        <source>time outside the safe set (barrier &lt; 0)</source>
+        <translation>tempo fora do conjunto seguro (barreira &lt; 0)</translation>
+    </message>
+    <message>
+        <source>peak |u| [duty]</source>
+        <translation>pico |u| [ciclo]</translation>
+    </message>
+    <message>
+        <source>largest motor command</source>
+        <translation>maior comando do motor</translation>
+    </message>
+    <message>
+        <source>saturated [s]</source>
+        <translation>saturado [s]</translation>
+    </message>
+    <message>
+        <source>time at the limit u_max</source>
+        <translation>tempo no limite u_max</translation>
+    </message>
+    <message>
+        <source>filter on [s]</source>
+        <translation>filtro ativo [s]</translation>
+    </message>
+    <message>
+        <source>time the safety filter changed u</source>
+        <translation>tempo em que o filtro de segurança alterou u</translation>
+    </message>
+    <message>
+        <source>%1 (running)</source>
+        <translation>%1 (em andamento)</translation>
+    </message>
+    <message>
+        <source>not settled</source>
+        <translation>não acomodado</translation>
+    </message>
+    <message>
+        <source>whole run (%1 pulses)</source>
+        <translation>ensaio inteiro (%1 pulsos)</translation>
+    </message>
+    <message>
+        <source>%1 could not be written: %2</source>
+        <translation>%1 não pôde ser escrito: %2</translation>
+    </message>
+</context>
+<context>
     <name>rwp::ui::ParamField</name>
     <message>
         <source>unknown</source>
@@ -1200,6 +1913,30 @@ via %5</translation>
         <source>How exactly the QP solver must meet its conditions before it stops.</source>
         <translation>Com que precisão o solver QP deve cumprir suas condições antes de parar.</translation>
     </message>
+    <message>
+        <source>Velocity estimator</source>
+        <translation>Estimador de velocidade</translation>
+    </message>
+    <message>
+        <source>How the controller gets the two speeds from the encoder angles: 1 = Kalman filter (a model-based estimate, smooth on the real encoders), 0 = backward Euler (the paper&apos;s difference of two readings; on the real encoders at the 1 ms period one count is 3 rad/s of pendulum speed and 26 rad/s of wheel speed, so u jumps between -1 and +1 at every step and the pendulum ends in a limit cycle).</source>
+        <translation>Como o controlador obtém as duas velocidades a partir dos ângulos dos encoders: 1 = filtro de Kalman (uma estimativa baseada no modelo, suave nos encoders reais), 0 = Euler regressivo (a diferença de duas leituras do artigo; nos encoders reais, com período de 1 ms, uma contagem vale 3 rad/s de velocidade do pêndulo e 26 rad/s de velocidade da roda, então u salta entre -1 e +1 a cada passo e o pêndulo termina em um ciclo limite).</translation>
+    </message>
+    <message>
+        <source>Robust safety filter</source>
+        <translation>Filtro de segurança robusto</translation>
+    </message>
+    <message>
+        <source>1 = tighten the barrier condition by a bound on the Kalman filter&apos;s estimation error, so the true angle stays inside the limit, not only the estimate; 0 = the paper&apos;s condition. Acts with the Kalman filter only.</source>
+        <translation>1 = aperta a condição da barreira por um limite do erro de estimação do filtro de Kalman, de modo que o ângulo verdadeiro fique dentro do limite, não só a estimativa; 0 = a condição do artigo. Atua apenas com o filtro de Kalman.</translation>
+    </message>
+    <message>
+        <source>Robust margin (sigmas)</source>
+        <translation>Margem robusta (sigmas)</translation>
+    </message>
+    <message>
+        <source>How many standard deviations of the estimation error the robust safety filter covers: larger is safer and keeps the pendulum further from the limit.</source>
+        <translation>Quantos desvios-padrão do erro de estimação o filtro de segurança robusto cobre: maior é mais seguro e mantém o pêndulo mais longe do limite.</translation>
+    </message>
 </context>
 <context>
     <name>rwp::ui::PhasePortrait</name>
@@ -1539,6 +2276,49 @@ fronteira: alpha² + c2·alpha_dot² = alpha_max²</translation>
     <message>
         <source>refused: %1</source>
         <translation>recusado: %1</translation>
+    </message>
+</context>
+<context>
+    <name>rwp::ui::ReplayBar</name>
+    <message>
+        <source>Replay</source>
+        <translation>Reprodução</translation>
+    </message>
+    <message>
+        <source>Replay:</source>
+        <translation>Reproduzir:</translation>
+    </message>
+    <message>
+        <source>Pause</source>
+        <translation>Pausar</translation>
+    </message>
+    <message>
+        <source>Play or pause the recording (the plots keep what was shown)</source>
+        <translation>Reproduzir ou pausar a gravação (os gráficos mantêm o que foi mostrado)</translation>
+    </message>
+    <message>
+        <source>Playback speed: recorded seconds per second</source>
+        <translation>Velocidade de reprodução: segundos gravados por segundo</translation>
+    </message>
+    <message>
+        <source>%1x</source>
+        <translation>%1x</translation>
+    </message>
+    <message>
+        <source>Where the replay is in the file; drag or click to jump there</source>
+        <translation>Posição da reprodução no arquivo; arraste ou clique para ir até lá</translation>
+    </message>
+    <message>
+        <source>Time of the newest replayed sample / duration of the file</source>
+        <translation>Instante da amostra reproduzida mais recente / duração do arquivo</translation>
+    </message>
+    <message>
+        <source>%1 / %2</source>
+        <translation>%1 / %2</translation>
+    </message>
+    <message>
+        <source>Play</source>
+        <translation>Reproduzir</translation>
     </message>
 </context>
 <context>
