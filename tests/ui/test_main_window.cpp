@@ -32,6 +32,10 @@
 #include <QTextBrowser>
 #include <QScrollBar>
 #include "ui/help_browser.hpp"
+#include "ui/lab_tools.hpp"
+#include <QAbstractItemView>
+#include <QHeaderView>
+#include <QDockWidget>
 #include "ui/language.hpp"
 #include "device/texts.hpp"
 #include <QAbstractButton>
@@ -869,10 +873,28 @@ private slots:
         // is only symbols, units, names and numbers: a string shown without tr() is caught here.
         auto texts = [](rwp::ui::MainWindow& w) {
             QStringList out;
+            // the lab tools (Measurements dock, replay bar) and their dialogs (Compare runs,
+            // Run an experiment) are part of the window: build the dialogs so they are covered
+            auto* lab = w.findChild<rwp::ui::LabTools*>();
+            if (lab == nullptr) {
+                out << QStringLiteral("no LabTools");
+                return out;
+            }
+            lab->compareWindow();
+            lab->experimentDialog();
+            for (QAbstractItemView* v : w.findChildren<QAbstractItemView*>()) {
+                const QAbstractItemModel* m = v->model();
+                if (m == nullptr) continue;
+                for (int c = 0; c < m->columnCount(); ++c) {
+                    out << m->headerData(c, Qt::Horizontal).toString()
+                        << m->headerData(c, Qt::Horizontal, Qt::ToolTipRole).toString();
+                }
+            }
             for (QWidget* x : w.findChildren<QWidget*>()) {
                 if (auto* l = qobject_cast<QLabel*>(x)) out << l->text();
                 if (auto* b = qobject_cast<QAbstractButton*>(x)) out << b->text();
                 if (auto* g = qobject_cast<QGroupBox*>(x)) out << g->title();
+                if (x->isWindow() || qobject_cast<QDockWidget*>(x) != nullptr) out << x->windowTitle();
                 out << x->toolTip();
             }
             for (QAction* a : w.findChildren<QAction*>()) out << a->text() << a->toolTip();
