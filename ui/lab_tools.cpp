@@ -229,8 +229,11 @@ void LabTools::onLinkChanged(device::Link* link) {
         });
         if (!m_dock->isVisible()) {
             m_dock->show();
-            // about a quarter of the window: the note, the header and five rows of the table
-            m_window->resizeDocks({m_dock}, {std::max(170, m_window->height() / 4)}, Qt::Vertical);
+            // about a quarter of a tall window (the note, the header and five rows of the
+            // table); on a short one (1280x720) only the note, the header and two rows, so the
+            // four plots keep their height (the table scrolls, the dock can be dragged taller)
+            const int h = m_window->height();
+            m_window->resizeDocks({m_dock}, {h < 900 ? std::max(110, h / 7) : std::max(170, h / 4)}, Qt::Vertical);
         }
     }
 }

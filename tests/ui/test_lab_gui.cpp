@@ -9,6 +9,7 @@
 #include "core/metrics/metrics.hpp"
 #include "ui/experiment_dialog.hpp"
 #include "ui/lab_tools.hpp"
+#include "ui/language.hpp"
 #include "ui/metrics_table.hpp"
 #include "ui/main_window.hpp"
 #include "ui/replay_bar.hpp"
@@ -472,6 +473,21 @@ private slots:
         cw.show();
         QVERIFY(QTest::qWaitForWindowExposed(&cw));
         screenshot(&cw, QStringLiteral("lab-compare-sim.png"));
+        {
+            // the same comparison in Portuguese: every text of the window is translated
+            QVERIFY(rwp::ui::installLanguage(QStringLiteral("pt_BR")));
+            rwp::ui::CompareWindow pt;
+            pt.resize(1280, 760);
+            for (const QString& f : files) {
+                QVERIFY(pt.addFile(f));
+            }
+            pt.setAlignment(CompareAlign::FirstPulse);
+            pt.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&pt));
+            QVERIFY(pt.windowTitle() != cw.windowTitle());
+            screenshot(&pt, QStringLiteral("lab-compare-sim-pt_BR.png"));
+            QVERIFY(rwp::ui::installLanguage(QStringLiteral("en")));
+        }
 
         // the same simulated run replayed in the main window: the live table finds the same pulses
         rwp::ui::AppOptions o = replayOptions(files[2]);
@@ -617,6 +633,21 @@ private slots:
         }
         QVERIFY(d->loadFile(QStringLiteral(RWP_SOURCE_DIR "/resources/labs/lab2-cbf-gamma.json")));
         screenshot(d, QStringLiteral("lab-experiment-lab2.png"));
+        {
+            // the same experiment in a dialog built in Portuguese
+            QVERIFY(rwp::ui::installLanguage(QStringLiteral("pt_BR")));
+            rwp::ui::ExperimentDialog pd(w.session(), &w);
+            pd.resize(d->size());
+            QVERIFY(pd.loadFile(QStringLiteral(RWP_SOURCE_DIR "/resources/labs/lab2-cbf-gamma.json")));
+            pd.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&pd));
+            QVERIFY(pd.windowTitle() != d->windowTitle());
+            QVERIFY(pd.runButton()->text() != d->runButton()->text());
+            QCOMPARE(pd.stepList()->count(), d->stepList()->count());
+            screenshot(&pd, QStringLiteral("lab-experiment-lab2-pt_BR.png"));
+            pd.close();
+            QVERIFY(rwp::ui::installLanguage(QStringLiteral("en")));
+        }
         // a broken file is refused with its line, and the list stays as it was
         const QString broken = m_dir.filePath(QStringLiteral("broken.json"));
         {
