@@ -704,7 +704,7 @@
     </message>
     <message>
         <source>Write lab report</source>
-        <translation>Escrever relatório do laboratório</translation>
+        <translation>Escrever relatório</translation>
     </message>
     <message>
         <source>Close</source>
@@ -800,7 +800,7 @@
     </message>
     <message>
         <source>Completed: %1 recordings in %2; %3. Write lab report makes report.html and report.pdf.</source>
-        <translation>Concluído: %1 gravações em %2; %3. Escrever relatório do laboratório gera report.html e report.pdf.</translation>
+        <translation>Concluído: %1 gravações em %2; %3. Escrever relatório gera report.html e report.pdf.</translation>
     </message>
     <message>
         <source>Aborted: %1. %2 complete recordings, the last one closed with its rows so far; %3.</source>
