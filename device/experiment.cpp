@@ -19,6 +19,13 @@
 
 namespace rwp::device {
 
+/// Translation context of the step descriptions (shown in the rwpbench experiment dialog, which
+/// installs the translation; rwpctl stays English): rwp::device::Experiment in the .ts files.
+struct ExperimentTr {
+    Q_DECLARE_TR_FUNCTIONS(rwp::device::Experiment)
+};
+
+
 const char* toString(ExperimentStepKind k) {
     switch (k) {
     case ExperimentStepKind::SetParams:
@@ -80,19 +87,19 @@ namespace {
 
 QString referenceText(const ReferenceProgram& p) {
     if (p.periodicEnabled) {
-        return QStringLiteral("periodic %1 rad, %2 s every %3 s from %4 s%5")
+        return ExperimentTr::tr("periodic %1 rad, %2 s every %3 s from %4 s%5")
             .arg(number(p.periodicAmplitude), number(p.periodicWidth), number(p.periodicPeriod),
                  number(p.periodicStart),
-                 p.periodicCount == 0 ? QStringLiteral(", unbounded")
-                                      : QStringLiteral(", %1 pulses").arg(p.periodicCount));
+                 p.periodicCount == 0 ? ExperimentTr::tr(", unbounded")
+                                      : ExperimentTr::tr(", %1 pulses").arg(p.periodicCount));
     }
     if (p.pulses.isEmpty()) {
-        return QStringLiteral("none");
+        return ExperimentTr::tr("none");
     }
-    return QStringLiteral("%1 pulse%2, ends at %3 s")
-        .arg(p.pulses.size())
-        .arg(p.pulses.size() == 1 ? QString() : QStringLiteral("s"))
-        .arg(number(programEnd(p)));
+    return (p.pulses.size() == 1 ? ExperimentTr::tr("1 pulse, ends at %1 s").arg(number(programEnd(p)))
+                                 : ExperimentTr::tr("%1 pulses, ends at %2 s")
+                                       .arg(p.pulses.size())
+                                       .arg(number(programEnd(p))));
 }
 
 } // namespace
@@ -109,36 +116,36 @@ QString ExperimentStep::text() const {
                                               : QString::number(w.id),
                               number(w.value));
         }
-        t = QStringLiteral("set ") + parts.join(QStringLiteral(", "));
+        t = ExperimentTr::tr("set %1").arg(parts.join(QStringLiteral(", ")));
         break;
     }
     case ExperimentStepKind::SetMode:
-        t = QStringLiteral("mode ") + modeWord(mode);
+        t = ExperimentTr::tr("mode %1").arg(modeWord(mode));
         break;
     case ExperimentStepKind::SetReference:
-        t = QStringLiteral("reference: ") + referenceText(reference);
+        t = ExperimentTr::tr("reference: %1").arg(referenceText(reference));
         break;
     case ExperimentStepKind::Arm:
-        t = QStringLiteral("arm");
+        t = ExperimentTr::tr("arm");
         break;
     case ExperimentStepKind::Disarm:
-        t = QStringLiteral("disarm");
+        t = ExperimentTr::tr("disarm");
         break;
     case ExperimentStepKind::ClearFault:
-        t = QStringLiteral("clear faults");
+        t = ExperimentTr::tr("clear faults");
         break;
     case ExperimentStepKind::Wait:
-        t = QStringLiteral("wait %1 s").arg(number(seconds));
+        t = ExperimentTr::tr("wait %1 s").arg(number(seconds));
         break;
     case ExperimentStepKind::WaitReference:
-        t = seconds > 0.0 ? QStringLiteral("wait until the reference ends, then %1 s").arg(number(seconds))
-                          : QStringLiteral("wait until the reference ends");
+        t = seconds > 0.0 ? ExperimentTr::tr("wait until the reference ends, then %1 s").arg(number(seconds))
+                          : ExperimentTr::tr("wait until the reference ends");
         break;
     case ExperimentStepKind::RecordStart:
-        t = QStringLiteral("record ") + fileName;
+        t = ExperimentTr::tr("record %1").arg(fileName);
         break;
     case ExperimentStepKind::RecordStop:
-        t = QStringLiteral("stop recording");
+        t = ExperimentTr::tr("stop recording");
         break;
     }
     if (!label.isEmpty()) {

@@ -327,9 +327,11 @@ void MainWindow::onIdentity(const device::FirmwareIdentity& id) {
         m_connBar->showIdentity(link->description(), link->description());
         return;
     }
-    const QString text = id.bootParams
-                             ? tr("%1; %2").arg(id.summary(), id.bootParamsText())
-                             : id.summary();
+    // id.summary() is the recordings' stable English; the window says it in its language.
+    const QString who = tr("%1 %2 (%3), protocol v%4")
+                            .arg(id.name, id.versionString(), id.targetName())
+                            .arg(id.protocolVersion);
+    const QString text = id.bootParams ? tr("%1; %2").arg(who, id.bootParamsText()) : who;
     m_connBar->showIdentity(text, tr("%1\nschema 0x%2, %3 parameters, values hash 0x%4\nvia %5")
                                       .arg(text)
                                               .arg(id.schemaHash, 8, 16, QLatin1Char('0'))

@@ -63,7 +63,7 @@ ParamWords paramWords(protocol::ParamId id) {
     case ParamId::QpTolerance:
         return {ParamWordsTr::tr("QP tolerance"), ParamWordsTr::tr("How exactly the QP solver must meet its conditions before it stops."), {}, QStringLiteral("qp")};
     case ParamId::Estimator:
-        return {ParamWordsTr::tr("Velocity estimator"),
+        return {ParamWordsTr::tr("Speeds from"),
                 ParamWordsTr::tr("How the controller gets the two speeds from the encoder angles: 1 = Kalman filter "
                   "(a model-based estimate, smooth on the real encoders), 0 = backward Euler (the "
                   "paper's difference of two readings; on the real encoders at the 1 ms period one count "

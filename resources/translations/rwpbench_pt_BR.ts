@@ -20,6 +20,77 @@
     </message>
 </context>
 <context>
+    <name>rwp::device::Experiment</name>
+    <message>
+        <source>periodic %1 rad, %2 s every %3 s from %4 s%5</source>
+        <translation>periódica %1 rad, %2 s a cada %3 s a partir de %4 s%5</translation>
+    </message>
+    <message>
+        <source>, unbounded</source>
+        <translation>, sem fim</translation>
+    </message>
+    <message>
+        <source>, %1 pulses</source>
+        <translation>, %1 pulsos</translation>
+    </message>
+    <message>
+        <source>none</source>
+        <translation>nenhuma</translation>
+    </message>
+    <message>
+        <source>1 pulse, ends at %1 s</source>
+        <translation>1 pulso, termina em %1 s</translation>
+    </message>
+    <message>
+        <source>%1 pulses, ends at %2 s</source>
+        <translation>%1 pulsos, termina em %2 s</translation>
+    </message>
+    <message>
+        <source>set %1</source>
+        <translation>definir %1</translation>
+    </message>
+    <message>
+        <source>mode %1</source>
+        <translation>modo %1</translation>
+    </message>
+    <message>
+        <source>reference: %1</source>
+        <translation>referência: %1</translation>
+    </message>
+    <message>
+        <source>arm</source>
+        <translation>armar</translation>
+    </message>
+    <message>
+        <source>disarm</source>
+        <translation>desarmar</translation>
+    </message>
+    <message>
+        <source>clear faults</source>
+        <translation>limpar falhas</translation>
+    </message>
+    <message>
+        <source>wait %1 s</source>
+        <translation>esperar %1 s</translation>
+    </message>
+    <message>
+        <source>wait until the reference ends, then %1 s</source>
+        <translation>esperar o fim da referência e mais %1 s</translation>
+    </message>
+    <message>
+        <source>wait until the reference ends</source>
+        <translation>esperar o fim da referência</translation>
+    </message>
+    <message>
+        <source>record %1</source>
+        <translation>gravar %1</translation>
+    </message>
+    <message>
+        <source>stop recording</source>
+        <translation>parar a gravação</translation>
+    </message>
+</context>
+<context>
     <name>rwp::device::Texts</name>
     <message>
         <source>ok</source>
@@ -1437,6 +1508,10 @@ via %5</translation>
         <source>STOP (disarm now)	Esc</source>
         <translation>PARAR (desarmar agora)	Esc</translation>
     </message>
+    <message>
+        <source>%1 %2 (%3), protocol v%4</source>
+        <translation>%1 %2 (%3), protocolo v%4</translation>
+    </message>
 </context>
 <context>
     <name>rwp::ui::MetricsTable</name>
@@ -1914,10 +1989,6 @@ via %5</translation>
         <translation>Com que precisão o solver QP deve cumprir suas condições antes de parar.</translation>
     </message>
     <message>
-        <source>Velocity estimator</source>
-        <translation>Estimador de velocidade</translation>
-    </message>
-    <message>
         <source>How the controller gets the two speeds from the encoder angles: 1 = Kalman filter (a model-based estimate, smooth on the real encoders), 0 = backward Euler (the paper&apos;s difference of two readings; on the real encoders at the 1 ms period one count is 3 rad/s of pendulum speed and 26 rad/s of wheel speed, so u jumps between -1 and +1 at every step and the pendulum ends in a limit cycle).</source>
         <translation>Como o controlador obtém as duas velocidades a partir dos ângulos dos encoders: 1 = filtro de Kalman (uma estimativa baseada no modelo, suave nos encoders reais), 0 = Euler regressivo (a diferença de duas leituras do artigo; nos encoders reais, com período de 1 ms, uma contagem vale 3 rad/s de velocidade do pêndulo e 26 rad/s de velocidade da roda, então u salta entre -1 e +1 a cada passo e o pêndulo termina em um ciclo limite).</translation>
     </message>
@@ -1936,6 +2007,10 @@ via %5</translation>
     <message>
         <source>How many standard deviations of the estimation error the robust safety filter covers: larger is safer and keeps the pendulum further from the limit.</source>
         <translation>Quantos desvios-padrão do erro de estimação o filtro de segurança robusto cobre: maior é mais seguro e mantém o pêndulo mais longe do limite.</translation>
+    </message>
+    <message>
+        <source>Speeds from</source>
+        <translation>Velocidades por</translation>
     </message>
 </context>
 <context>
