@@ -1,4 +1,5 @@
 #include "device/recorder.hpp"
+#include "device/write_all.hpp"
 
 #include "core/control/types.hpp"
 #include "core/protocol/version.hpp"
@@ -19,22 +20,6 @@ namespace rwp::device {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-/// write() all of buf; false with errno on failure.
-bool writeAll(int fd, const char* data, std::size_t n) {
-    while (n > 0) {
-        const ssize_t w = ::write(fd, data, n);
-        if (w < 0) {
-            if (errno == EINTR) {
-                continue;
-            }
-            return false;
-        }
-        data += w;
-        n -= static_cast<std::size_t>(w);
-    }
-    return true;
-}
 
 QString modeName(protocol::ControlMode m) {
     return QString::fromLatin1(control::toString(static_cast<control::Mode>(m)));

@@ -1,6 +1,7 @@
 #include "device/report/report.hpp"
 
 #include "device/recording_metrics.hpp"
+#include "device/write_all.hpp"
 
 #include <QBuffer>
 #include <QDateTime>
@@ -488,20 +489,7 @@ QString document(const ReportInput& in, bool forPdf) {
     return o;
 }
 
-bool writeAll(int fd, const char* data, std::size_t n) {
-    while (n > 0) {
-        const ssize_t w = ::write(fd, data, n);
-        if (w < 0) {
-            if (errno == EINTR) {
-                continue;
-            }
-            return false;
-        }
-        data += w;
-        n -= static_cast<std::size_t>(w);
-    }
-    return true;
-}
+using device::writeAll;
 
 /// Write bytes to path via path.part + rename; "" or the error in words.
 QString writeFile(const QString& path, const QByteArray& bytes) {
