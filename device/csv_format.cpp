@@ -160,15 +160,22 @@ const char* toString(GapReason r) {
     return "?";
 }
 
+namespace {
+/// The row under a '# gap' line: its time and every other column empty (NaN in pandas).
+void appendEmptyRow(std::string& out, double t_s) {
+    appendNumber(out, t_s);
+    out.append(kCsvColumns - 1, ',');
+    out.push_back('\n');
+}
+} // namespace
+
 void appendCsvGap(std::string& out, double t_s, std::uint64_t dropped) {
     out += "# gap t_s=";
     appendNumber(out, t_s);
     out += " dropped=";
     appendNumber(out, dropped);
     out += " reason=queue\n";
-    appendNumber(out, t_s);
-    out.append(kCsvColumns - 1, ',');
-    out.push_back('\n');
+    appendEmptyRow(out, t_s);
 }
 
 void appendCsvLinkGap(std::string& out, double fromS, double untilS, std::uint64_t lost) {
@@ -179,9 +186,7 @@ void appendCsvLinkGap(std::string& out, double fromS, double untilS, std::uint64
     out += " lost=";
     appendNumber(out, lost);
     out += " reason=link\n";
-    appendNumber(out, fromS);
-    out.append(kCsvColumns - 1, ',');
-    out.push_back('\n');
+    appendEmptyRow(out, fromS);
 }
 
 double RecordingSummary::coverage() const {
