@@ -150,6 +150,12 @@ void appendCsvRow(std::string& out, const Sample& s, double supplyVoltage, const
     out.push_back('\n');
 }
 
+void appendCsvRowMeasured(std::string& out, const Sample& s, double supplyVoltage) {
+    const double measured[kCsvMeasuredColumns] = {static_cast<double>(s.alphaMeasured),
+                                                  static_cast<double>(s.alphaDotMeasured)};
+    appendCsvRow(out, s, supplyVoltage, measured, kCsvMeasuredColumns);
+}
+
 const char* toString(GapReason r) {
     switch (r) {
     case GapReason::Queue:
@@ -162,23 +168,24 @@ const char* toString(GapReason r) {
 
 namespace {
 /// The row under a '# gap' line: its time and every other column empty (NaN in pandas).
-void appendEmptyRow(std::string& out, double t_s) {
+void appendEmptyRow(std::string& out, double t_s, std::size_t extraColumns) {
     appendNumber(out, t_s);
-    out.append(kCsvColumns - 1, ',');
+    out.append(kCsvColumns - 1 + extraColumns, ',');
     out.push_back('\n');
 }
 } // namespace
 
-void appendCsvGap(std::string& out, double t_s, std::uint64_t dropped) {
+void appendCsvGap(std::string& out, double t_s, std::uint64_t dropped, std::size_t extraColumns) {
     out += "# gap t_s=";
     appendNumber(out, t_s);
     out += " dropped=";
     appendNumber(out, dropped);
     out += " reason=queue\n";
-    appendEmptyRow(out, t_s);
+    appendEmptyRow(out, t_s, extraColumns);
 }
 
-void appendCsvLinkGap(std::string& out, double fromS, double untilS, std::uint64_t lost) {
+void appendCsvLinkGap(std::string& out, double fromS, double untilS, std::uint64_t lost,
+                      std::size_t extraColumns) {
     out += "# gap t_s=";
     appendNumber(out, fromS);
     out += " until_s=";
@@ -186,7 +193,7 @@ void appendCsvLinkGap(std::string& out, double fromS, double untilS, std::uint64
     out += " lost=";
     appendNumber(out, lost);
     out += " reason=link\n";
-    appendEmptyRow(out, fromS);
+    appendEmptyRow(out, fromS, extraColumns);
 }
 
 double RecordingSummary::coverage() const {
@@ -418,6 +425,8 @@ bool parseRecording(const std::string& content, Recording& out, CsvError& err,
     bool restartPending = false;
     double offset = 0.0;
     double lastT = -std::numeric_limits<double>::infinity();
+    int measuredAt = -1;     // extra column index of alpha_measured_rad, if the file has it
+    int measuredRateAt = -1; // and of alpha_dot_measured_rad_s
     std::vector<std::string_view> rowFields;
     std::vector<double> rowExtra;
     std::size_t lineNo = 0;
@@ -568,6 +577,8 @@ bool parseRecording(const std::string& content, Recording& out, CsvError& err,
                 rest = c == std::string_view::npos ? std::string_view() : rest.substr(c);
             }
             haveHeader = true;
+            measuredAt = out.extraColumn("alpha_measured_rad");
+            measuredRateAt = out.extraColumn("alpha_dot_measured_rad_s");
             continue;
         }
         Sample s;
@@ -602,6 +613,13 @@ bool parseRecording(const std::string& content, Recording& out, CsvError& err,
         }
         s.gap = pendingGap;
         pendingGap = false;
+        if (measuredAt >= 0) { // NaN (an empty cell) stays NaN: not measured
+            s.alphaMeasured = static_cast<float>(rowExtra[static_cast<std::size_t>(measuredAt)]);
+        }
+        if (measuredRateAt >= 0) {
+            s.alphaDotMeasured =
+                static_cast<float>(rowExtra[static_cast<std::size_t>(measuredRateAt)]);
+        }
         out.samples.push_back(s);
         if (!out.extraColumns.empty()) {
             out.extraValues.push_back(rowExtra);

@@ -39,6 +39,12 @@ inline constexpr const char* kCsvHeader =
     "t_s,alpha_rad,alpha_dot_rad_s,theta_rad,theta_dot_rad_s,alpha_ref_rad,u_duty,u_nom_duty,"
     "voltage_V,barrier,mode,cbf_active,qp_iterations,qp_status,faults";
 inline constexpr std::size_t kCsvColumns = 15;
+/// The measured-angle columns a device recording writes after the standard ones (TELEMETRY
+/// alpha_measured / alpha_dot_measured: the encoder next to the estimate in alpha_rad and
+/// alpha_dot_rad_s). Optional for readers: a file without them reads with NaN in
+/// Sample::alphaMeasured / alphaDotMeasured.
+inline constexpr const char* kCsvMeasuredHeader = "alpha_measured_rad,alpha_dot_measured_rad_s";
+inline constexpr std::size_t kCsvMeasuredColumns = 2;
 /// First line of every recording.
 inline constexpr const char* kCsvMagic = "# rwp-recording 1";
 
@@ -51,6 +57,8 @@ void appendCsvRow(std::string& out, const Sample& s, double supplyVoltage);
 /// The same row followed by extra columns (n values; NaN is written empty).
 void appendCsvRow(std::string& out, const Sample& s, double supplyVoltage, const double* extra,
                   std::size_t n);
+/// The row followed by the measured-angle columns (kCsvMeasuredHeader), as a recorder writes it.
+void appendCsvRowMeasured(std::string& out, const Sample& s, double supplyVoltage);
 /// Why samples are missing.
 enum class GapReason : std::uint8_t {
     Queue, ///< the recorder's queue overflowed (samples dropped on the host)
@@ -59,10 +67,13 @@ enum class GapReason : std::uint8_t {
 [[nodiscard]] const char* toString(GapReason r);
 
 /// Appends the '# gap' comment and the empty marker row for a hole starting at t_s
-/// (reason=queue, the recorder's own overflow).
-void appendCsvGap(std::string& out, double t_s, std::uint64_t dropped);
+/// (reason=queue, the recorder's own overflow). extraColumns: how many columns the header has
+/// after the standard ones (the marker row leaves them empty too).
+void appendCsvGap(std::string& out, double t_s, std::uint64_t dropped,
+                  std::size_t extraColumns = 0);
 /// Appends '# gap t_s=<from> until_s=<to> lost=<n> reason=link' and the empty marker row at from.
-void appendCsvLinkGap(std::string& out, double fromS, double untilS, std::uint64_t lost);
+void appendCsvLinkGap(std::string& out, double fromS, double untilS, std::uint64_t lost,
+                      std::size_t extraColumns = 0);
 
 /// What a recording holds and what it misses (the recorder's run summary and the file footer).
 struct RecordingSummary {

@@ -25,6 +25,8 @@ Sample sampleFromTelemetry(const protocol::TelemetryMsg& m) {
     s.u = m.u;
     s.uNom = m.uNom;
     s.barrier = m.barrier;
+    s.alphaMeasured = m.alphaMeasured;
+    s.alphaDotMeasured = m.alphaDotMeasured;
     s.faults = m.faultFlags;
     s.loopTimeUs = m.loopTimeUs;
     s.loopTimeMaxUs = m.loopTimeMaxUs;

@@ -128,6 +128,8 @@ bool Recorder::start(const QString& path, const RecordingMetadata& md, QString* 
         head += line;
     }
     head += kCsvHeader;
+    head += ',';
+    head += kCsvMeasuredHeader;
     head += '\n';
     if (!writeAll(fd, head.data(), head.size()) || ::fsync(fd) != 0) {
         const QString msg = QString::fromLocal8Bit(std::strerror(errno));
@@ -378,20 +380,21 @@ void Recorder::writerLoop() {
             params.erase(params.begin());
         }
         if (it.kind == Item::Kind::Gap) {
-            appendCsvGap(buf, it.t_s, it.dropped);
+            appendCsvGap(buf, it.t_s, it.dropped, kCsvMeasuredColumns);
             ++m_gapRows;
         } else {
             if (havePrevSample) { // before the first sample it is not a hole of this file
                 // (after a source restart the span would run backwards: counted, not marked)
                 if (it.sample.lostBefore > 0 && it.sample.t_s >= prevSampleT) {
-                    appendCsvLinkGap(buf, prevSampleT, it.sample.t_s, it.sample.lostBefore);
+                    appendCsvLinkGap(buf, prevSampleT, it.sample.t_s, it.sample.lostBefore,
+                                     kCsvMeasuredColumns);
                     ++m_gapRows;
                     ++m_linkGaps;
                 }
                 m_framesLost += it.sample.lostBefore;
                 m_framesRejected += it.sample.rejectedBefore;
             }
-            appendCsvRow(buf, it.sample, m_supplyVoltage);
+            appendCsvRowMeasured(buf, it.sample, m_supplyVoltage);
             ++rowsInBuffer; // counted in m_samplesWritten once they are on disk
             {
                 const std::lock_guard<std::mutex> lock(m_mutex);

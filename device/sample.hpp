@@ -9,6 +9,7 @@
 #include "core/protocol/faults.hpp"
 
 #include <cstdint>
+#include <limits>
 
 namespace rwp::device {
 
@@ -24,6 +25,11 @@ struct Sample {
     float u = 0.0f;              ///< applied (filtered) command [duty, -1..1]
     float uNom = 0.0f;           ///< nominal LQR command [duty]
     float barrier = 0.0f;        ///< h(x) in mode 1, B_d in mode 2 (also reported in mode 0) [-]
+    /// The pendulum encoder's angle and its backward-Euler difference (TELEMETRY
+    /// alpha_measured / alpha_dot_measured); alpha and alphaDot above are the estimate the
+    /// controller used. NaN when the source does not say (an older recording).
+    float alphaMeasured = std::numeric_limits<float>::quiet_NaN();   ///< [rad]
+    float alphaDotMeasured = std::numeric_limits<float>::quiet_NaN(); ///< [rad/s]
     std::uint32_t faults = 0;    ///< protocol::fault bits
     std::uint16_t loopTimeUs = 0;    ///< duration of this control step [us]
     std::uint16_t loopTimeMaxUs = 0; ///< maximum since boot / last clear [us]

@@ -2,6 +2,7 @@
 
 #include "ui/palette.hpp"
 
+#include <QCheckBox>
 #include <QElapsedTimer>
 #include <QVBoxLayout>
 #include <qcustomplot.h>
@@ -24,9 +25,20 @@ PhasePortrait::PhasePortrait(QWidget* parent) : QWidget(parent) {
     setObjectName(QStringLiteral("phasePortrait"));
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
+    m_measuredBox = new QCheckBox(tr("Show the measurement next to the estimate (encoder angle, "
+                                     "backward-Euler rate)"), this);
+    m_measuredBox->setObjectName(QStringLiteral("phaseShowMeasured"));
+    m_measuredBox->setChecked(m_showMeasured);
+    m_measuredBox->setToolTip(
+        tr("The trajectory is the state the controller used: the Kalman filter's estimate, or "
+           "the backward-Euler difference when that estimator is chosen. The dots are what the "
+           "encoder gives, the angle against its difference over one tick: the spread of the "
+           "dots along alpha_dot is the speed noise the filter removes."));
+    connect(m_measuredBox, &QCheckBox::toggled, this, &PhasePortrait::setShowMeasured);
+    layout->addWidget(m_measuredBox);
     m_plot = new QCustomPlot(this);
     m_plot->setObjectName(QStringLiteral("phasePlot"));
-    layout->addWidget(m_plot);
+    layout->addWidget(m_plot, 1);
     m_plot->setAntialiasedElements(QCP::aePlottables | QCP::aeItems);
     m_plot->legend->setVisible(true);
     QFont small = font();
@@ -63,6 +75,16 @@ PhasePortrait::PhasePortrait(QWidget* parent) : QWidget(parent) {
         c->setPen(QPen(col, 0.8 + 0.8 * static_cast<double>(i) / kTrailSegments));
         m_segments.push_back(c);
     }
+    // the measurement under the estimate: small dots, no line (its rate is noise-dominated)
+    m_measured = new QCPCurve(m_plot->xAxis, m_plot->yAxis);
+    m_measured->setName(tr("measured: encoder angle, backward-Euler rate"));
+    m_measured->setLineStyle(QCPCurve::lsNone);
+    {
+        QColor dots = palette::grey();
+        dots.setAlpha(150);
+        m_measured->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, dots, dots, 3));
+    }
+    m_measured->setVisible(false); // shown by refresh() once there are measured points
     m_trajectory = m_segments.back();
     m_trajectory->setName(tr("trajectory, last %1 s (fainter = older)").arg(m_trail, 0, 'g', 3));
     m_trajectory->addToLegend();
@@ -129,6 +151,18 @@ void PhasePortrait::setMode(protocol::ControlMode mode) {
                            ? tr("h(x) ≥ 0 (not enforced in LQR only, eq. 32)")
                            : tr("safe set h(x) ≥ 0 (outside hatched, eq. 32)"));
     updateBoundary();
+}
+
+void PhasePortrait::setShowMeasured(bool on) {
+    if (on == m_showMeasured) {
+        return;
+    }
+    m_showMeasured = on;
+    {
+        const QSignalBlocker block(m_measuredBox);
+        m_measuredBox->setChecked(on);
+    }
+    m_dirty = true; // the next refresh draws or hides the dots
 }
 
 void PhasePortrait::setAngleUnit(AngleUnit u) {
@@ -206,11 +240,32 @@ bool PhasePortrait::refresh(double tEnd, bool force) {
     const std::uint64_t stride = std::max<std::uint64_t>(1, n / kMaxTrajectoryPoints + 1);
     QVector<QCPCurveData> pts;
     pts.reserve(static_cast<qsizetype>(n / stride + 2));
+    QVector<QCPCurveData> measured;
+    if (m_showMeasured) {
+        measured.reserve(static_cast<qsizetype>(n / stride + 1));
+    }
     double k = 0.0;
     for (std::uint64_t i = first; i < end; i += stride) {
         const device::Sample& s = m_history->store().at(i);
         pts.push_back(QCPCurveData(k, static_cast<double>(s.alpha) * f, static_cast<double>(s.alphaDot) * f));
+        if (m_showMeasured && std::isfinite(s.alphaMeasured) && std::isfinite(s.alphaDotMeasured)) {
+            measured.push_back(QCPCurveData(k, static_cast<double>(s.alphaMeasured) * f,
+                                            static_cast<double>(s.alphaDotMeasured) * f));
+        }
         k += 1.0;
+    }
+    m_measuredCount = static_cast<int>(measured.size());
+    m_measured->data()->set(measured, true);
+    // in the legend only while there is something to see (an older recording has no
+    // measurement columns)
+    const bool showDots = m_measuredCount > 0;
+    if (showDots != m_measured->visible()) {
+        m_measured->setVisible(showDots);
+        if (showDots) {
+            m_measured->addToLegend();
+        } else {
+            m_measured->removeFromLegend();
+        }
     }
     QVector<double> hx;
     QVector<double> hy;

@@ -4,6 +4,10 @@
 /// alpha^2 + c2 alpha_dot^2 <= alpha_max^2 drawn for the parameters in force; the discrete
 /// barrier's boundary B_d = 0 (eq. 37) is |alpha| = alpha_max. The live trajectory of the last
 /// few seconds (ending where the time plots end) is drawn on it, with the current state marked.
+/// Next to that state (the estimate the controller used) the measurement can be shown: the
+/// encoder angle against its backward-Euler difference (TELEMETRY alpha_measured /
+/// alpha_dot_measured), as dots, so the gap between what the sensor says and what the Kalman
+/// filter believes is visible.
 
 #include "core/protocol/faults.hpp"
 #include "ui/plot_history.hpp"
@@ -13,6 +17,7 @@
 
 #include <vector>
 
+class QCheckBox;
 class QCPCurve;
 class QCPItemLine;
 class QCPItemRect;
@@ -37,6 +42,11 @@ public:
     /// Trail length [s].
     void setTrail(double seconds);
     [[nodiscard]] double trail() const { return m_trail; }
+    /// Show the measured angle and its backward-Euler rate next to the estimate.
+    void setShowMeasured(bool on);
+    [[nodiscard]] bool showMeasured() const { return m_showMeasured; }
+    /// Measured points drawn by the last refresh (0 if hidden or the source does not send them).
+    [[nodiscard]] int measuredPointCount() const { return m_measuredCount; }
     /// Redraw the trajectory up to source time tEnd [s] if anything changed.
     bool refresh(double tEnd, bool force = false);
     [[nodiscard]] int trajectoryPointCount() const;
@@ -51,6 +61,10 @@ private:
     QCustomPlot* m_plot = nullptr;
     QCPCurve* m_ellipse = nullptr;
     QCPCurve* m_trajectory = nullptr; ///< the newest segment (in the legend)
+    QCPCurve* m_measured = nullptr;   ///< encoder angle vs backward-Euler rate (dots)
+    QCheckBox* m_measuredBox = nullptr;
+    bool m_showMeasured = true;
+    int m_measuredCount = 0;
     std::vector<QCPCurve*> m_segments;
     QCPItemRect* m_band = nullptr;
     QCPItemLine* m_arrow = nullptr;

@@ -37,7 +37,7 @@ static_assert(info(MsgId::Hello).maxPayload == 6);
 static_assert(info(MsgId::Identity).maxPayload == 36);
 static_assert(info(MsgId::Heartbeat).maxPayload == 8);
 static_assert(info(MsgId::Log).minPayload == 8 && info(MsgId::Log).maxPayload == 56);
-static_assert(info(MsgId::Telemetry).maxPayload == 60);
+static_assert(info(MsgId::Telemetry).maxPayload == 68);
 static_assert(info(MsgId::StatsRequest).maxPayload == 2);
 static_assert(info(MsgId::Stats).maxPayload == 64);
 static_assert(info(MsgId::ParamGet).maxPayload == 4);

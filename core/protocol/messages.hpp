@@ -199,7 +199,9 @@ struct TelemetryMsg {
     float alphaRef = 0.0f;        ///< [rad]
     float u = 0.0f;               ///< applied command [duty, -1..1]
     float uNom = 0.0f;            ///< nominal LQR command [duty]
-    float barrier = 0.0f;         ///< h(x) (mode 1) or B_d (mode 2); 0 in mode 0
+    /// h(x) of eq. (32) (modes 0 and 1) or B_d of eq. (37) (mode 2, and mode 0 with the
+    /// discrete nominal law): in LQR only it is reported, not enforced.
+    float barrier = 0.0f;
     std::uint32_t faultFlags = 0; ///< fault:: bits
     std::uint16_t loopTimeUs = 0;    ///< duration of this control step [us], saturating
     std::uint16_t loopTimeMaxUs = 0; ///< maximum since boot or the last CLEAR_FAULT [us]
@@ -209,6 +211,12 @@ struct TelemetryMsg {
     std::uint8_t qpIterations = 0;
     QpStatus qpStatus = QpStatus::Solved;
     SupervisorState supervisorState = SupervisorState::Disarmed;
+    /// The pendulum encoder's angle as read this tick [rad]; alpha above is the estimate the
+    /// controller used (equal to this one with estimator = backward_euler).
+    float alphaMeasured = 0.0f;
+    /// Backward-Euler difference of the pendulum encoder over the tick [rad/s] (the paper's
+    /// speed estimate, computed whichever estimator is in force; 0 on the first sample).
+    float alphaDotMeasured = 0.0f;
     [[nodiscard]] bool constraintActive() const {
         return (flags & telemetry_flag::kConstraintActive) != 0;
     }
@@ -467,7 +475,9 @@ template <> struct Schema<TelemetryMsg> {
         field("param_epoch", &TelemetryMsg::paramEpoch), field("mode", &TelemetryMsg::mode),
         field("flags", &TelemetryMsg::flags), field("qp_iterations", &TelemetryMsg::qpIterations),
         field("qp_status", &TelemetryMsg::qpStatus),
-        field("supervisor_state", &TelemetryMsg::supervisorState), reserved<std::uint8_t>());
+        field("supervisor_state", &TelemetryMsg::supervisorState), reserved<std::uint8_t>(),
+        field("alpha_measured", &TelemetryMsg::alphaMeasured),
+        field("alpha_dot_measured", &TelemetryMsg::alphaDotMeasured));
 };
 template <> struct Schema<StatsRequestMsg> {
     static constexpr auto kFields = make_tuple(field("token", &StatsRequestMsg::token));

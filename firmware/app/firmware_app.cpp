@@ -133,12 +133,14 @@ void FirmwareApp::tick() {
             const auto dw = static_cast<std::int32_t>(static_cast<std::uint32_t>(enc.wheel) -
                                                       static_cast<std::uint32_t>(m_prevWheel));
             s.thetaDot = static_cast<float>(dw) * m_wheelRatePerCount;
-            if (m_cfgp->estimator != control::Estimator::Kalman) { // else the filter's estimate
-                const auto dp = static_cast<std::int32_t>(static_cast<std::uint32_t>(enc.pendulum) -
-                                                          static_cast<std::uint32_t>(m_prevPendulum));
-                s.alphaDot = static_cast<float>(dp) * m_pendulumRatePerCount;
-            }
+            // The paper's estimate; the state unless the Kalman filter replaces it below, and
+            // reported as the measurement either way.
+            const auto dp = static_cast<std::int32_t>(static_cast<std::uint32_t>(enc.pendulum) -
+                                                      static_cast<std::uint32_t>(m_prevPendulum));
+            s.alphaDot = static_cast<float>(dp) * m_pendulumRatePerCount;
         }
+        s.alphaMeasured = s.alpha;
+        s.alphaDotMeasured = s.alphaDot;
         m_prevPendulum = enc.pendulum;
         m_prevWheel = enc.wheel;
         m_havePrevSample = true;
@@ -146,6 +148,7 @@ void FirmwareApp::tick() {
         // Unreadable encoders: a non-finite state, which the filter and the supervisor reject.
         // The next valid sample restarts the differences.
         s.alpha = s.alphaDot = s.theta = s.thetaDot = __builtin_nanf("");
+        s.alphaMeasured = s.alphaDotMeasured = s.alpha;
         m_havePrevSample = false;
     }
     // The supervisor judges the measurements (the angle, and the wheel speed as a count
@@ -198,7 +201,8 @@ void FirmwareApp::tick() {
         s.result = m_cfgp->controller.step(x, s.alphaRef);
     } else {
         // LQR only: the nominal law and the saturation of core/control, without evaluating the
-        // (unused) barrier row, which costs as much as the LQR itself in soft float.
+        // (unused) barrier row, which costs as much as the LQR itself in soft float; the
+        // barrier value alone (a few products) is reported so a student sees h(x) go negative.
         const bool finite = protocol::isFiniteFloat(s.alpha) && protocol::isFiniteFloat(s.alphaDot) &&
                             protocol::isFiniteFloat(s.thetaDot) && protocol::isFiniteFloat(s.alphaRef);
         s.result = control::FilterResult<float>{};
@@ -206,6 +210,8 @@ void FirmwareApp::tick() {
             s.result.uNom = m_cfgp->controller.nominal(x, s.alphaRef); // eq. (31)
             s.result.u = control::saturate(s.result.uNom, m_cfgp->filter.uMax);
             s.result.saturated = s.result.u != s.result.uNom;
+            const float h = m_cfgp->controller.barrier(x);
+            s.result.barrier = protocol::isFiniteFloat(h) ? h : 0.0f;
         } else {
             s.result.status = control::QpStatus::NonFinite;
             s.result.fallback = true;
@@ -339,7 +345,7 @@ void FirmwareApp::postTelemetry(const StepSnapshot& s, std::uint16_t loopUs) {
     t.alphaRef = s.alphaRef;
     t.u = s.output;
     t.uNom = s.result.uNom;
-    t.barrier = m_cfgp->mode == ControlMode::LqrOnly ? 0.0f : s.result.barrier;
+    t.barrier = s.result.barrier;
     t.faultFlags = m_supervisor.faults();
     t.loopTimeUs = loopUs;
     t.loopTimeMaxUs = saturateU16(m_loopMaxUs);
@@ -359,6 +365,8 @@ void FirmwareApp::postTelemetry(const StepSnapshot& s, std::uint16_t loopUs) {
     t.qpIterations = static_cast<std::uint8_t>(s.result.iterations > 255 ? 255 : s.result.iterations);
     t.qpStatus = static_cast<protocol::QpStatus>(static_cast<std::uint8_t>(s.result.status));
     t.supervisorState = m_supervisor.state();
+    t.alphaMeasured = s.alphaMeasured;
+    t.alphaDotMeasured = s.alphaDotMeasured;
     m_telHead.store(head + 1U, std::memory_order_release);
 }
 

@@ -54,6 +54,9 @@ struct StepSnapshot {
     float alpha = 0.0f, alphaDot = 0.0f, theta = 0.0f, thetaDot = 0.0f; ///< [rad, rad/s]
     float alphaRef = 0.0f; ///< [rad]
     float output = 0.0f;   ///< duty written to the HAL [duty]
+    /// The pendulum encoder's angle and its backward-Euler difference, whichever estimator
+    /// is in force (TELEMETRY alpha_measured / alpha_dot_measured) [rad, rad/s].
+    float alphaMeasured = 0.0f, alphaDotMeasured = 0.0f;
     control::FilterResult<float> result{};
 };
 

@@ -2047,6 +2047,18 @@ boundary: alpha² + c2·alpha_dot² = alpha_max²</source>
         <translation>alpha_max = %1 %2,  c2 = %3 s²
 fronteira: alpha² + c2·alpha_dot² = alpha_max²</translation>
     </message>
+    <message>
+        <source>Show the measurement next to the estimate (encoder angle, backward-Euler rate)</source>
+        <translation>Mostrar a medição ao lado da estimativa (ângulo do encoder, taxa por Euler regressivo)</translation>
+    </message>
+    <message>
+        <source>The trajectory is the state the controller used: the Kalman filter&apos;s estimate, or the backward-Euler difference when that estimator is chosen. The dots are what the encoder gives, the angle against its difference over one tick: the spread of the dots along alpha_dot is the speed noise the filter removes.</source>
+        <translation>A trajetória é o estado que o controlador usou: a estimativa do filtro de Kalman, ou a diferença por Euler regressivo quando esse estimador é escolhido. Os pontos são o que o encoder dá, o ângulo contra a sua diferença em um passo: o espalhamento dos pontos ao longo de alpha_dot é o ruído de velocidade que o filtro remove.</translation>
+    </message>
+    <message>
+        <source>measured: encoder angle, backward-Euler rate</source>
+        <translation>medido: ângulo do encoder, taxa por Euler regressivo</translation>
+    </message>
 </context>
 <context>
     <name>rwp::ui::PlainWords</name>

@@ -7,7 +7,8 @@ import sys
 import pandas as pd
 
 HEADER = ("t_s,alpha_rad,alpha_dot_rad_s,theta_rad,theta_dot_rad_s,alpha_ref_rad,u_duty,"
-          "u_nom_duty,voltage_V,barrier,mode,cbf_active,qp_iterations,qp_status,faults")
+          "u_nom_duty,voltage_V,barrier,mode,cbf_active,qp_iterations,qp_status,faults,"
+          "alpha_measured_rad,alpha_dot_measured_rad_s")
 
 
 def main():
@@ -25,7 +26,7 @@ def main():
         if line == HEADER:
             past_header = True
             continue
-        if not line.startswith("#") and past_header and line.count(",") != 14:
+        if not line.startswith("#") and past_header and line.count(",") != HEADER.count(","):
             print("line %d: %d columns" % (i, line.count(",") + 1))
             return 1
     df = pd.read_csv(path, comment="#")

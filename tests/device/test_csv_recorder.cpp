@@ -33,6 +33,8 @@ Sample makeSample(int k) {
     s.u = -0.25f;
     s.uNom = -0.5f;
     s.barrier = 0.0012f;
+    s.alphaMeasured = 0.0030680f * static_cast<float>(22 - k % 5); // whole encoder counts
+    s.alphaDotMeasured = k % 5 == 0 ? 12.27f : -3.068f;
     s.mode = rwp::protocol::ControlMode::LqrContinuousCbf;
     s.cbfActive = (k % 2) == 0;
     s.qpIterations = 3;
@@ -185,7 +187,8 @@ TEST(Recorder, PartFileHeaderParamLinesAndRename) {
     EXPECT_FALSE(QFile::exists(path));
     // the header is on disk before any sample
     const std::string early = readAll(path + QStringLiteral(".part"));
-    EXPECT_NE(early.find(std::string("\n") + kCsvHeader + "\n"), std::string::npos);
+    EXPECT_NE(early.find(std::string("\n") + kCsvHeader + "," + kCsvMeasuredHeader + "\n"),
+              std::string::npos);
 
     SampleBatch b;
     for (int k = 0; k < 1000; ++k) {
@@ -203,6 +206,12 @@ TEST(Recorder, PartFileHeaderParamLinesAndRename) {
     CsvError ce;
     ASSERT_TRUE(parseRecordingFile(path.toStdString(), r, ce, false)) << ce.toString();
     EXPECT_EQ(r.samples.size(), 1000u);
+    for (int k : {0, 1, 4, 999}) { // the measurement next to the estimate, exactly
+        EXPECT_EQ(r.samples[static_cast<std::size_t>(k)].alphaMeasured, makeSample(k).alphaMeasured);
+        EXPECT_EQ(r.samples[static_cast<std::size_t>(k)].alphaDotMeasured,
+                  makeSample(k).alphaDotMeasured);
+        EXPECT_EQ(r.samples[static_cast<std::size_t>(k)].alpha, makeSample(k).alpha);
+    }
     ASSERT_EQ(r.params.size(), 1u);
     EXPECT_EQ(r.params[0].name, "gamma");
     EXPECT_EQ(r.params[0].value, 10.0f);
@@ -311,6 +320,30 @@ TEST(Recorder, LinkLossesBecomeGapLinesWithTheirSpanAndTheFooterCountsThem) {
     EXPECT_NEAR(fs.coverage(), sum.coverage(), 1e-12);
     QString out;
     EXPECT_EQ(pandasCheck(path, &out), 0) << out.toStdString();
+}
+
+TEST(CsvFormat, AFileWithoutTheMeasuredColumnsReadsWithNaNThere) {
+    Recording r;
+    CsvError ce;
+    ASSERT_TRUE(parseRecording(validFile(5), r, ce, false)) << ce.toString();
+    ASSERT_EQ(r.samples.size(), 5u);
+    EXPECT_TRUE(std::isnan(r.samples[2].alphaMeasured));
+    EXPECT_TRUE(std::isnan(r.samples[2].alphaDotMeasured));
+    EXPECT_FLOAT_EQ(r.samples[2].alpha, makeSample(2).alpha);
+    // an empty measured cell (a source that did not say) is NaN too, not 0
+    std::string f = std::string(kCsvMagic) + "\n" + kCsvHeader + "," + kCsvMeasuredHeader + "\n";
+    Sample unknown = makeSample(1);
+    unknown.alphaMeasured = std::numeric_limits<float>::quiet_NaN();
+    appendCsvRowMeasured(f, makeSample(0), 12.0);
+    appendCsvRowMeasured(f, unknown, 12.0);
+    appendCsvLinkGap(f, 0.001, 0.005, 3, kCsvMeasuredColumns);
+    appendCsvRowMeasured(f, makeSample(5), 12.0);
+    ASSERT_TRUE(parseRecording(f, r, ce, false)) << ce.toString();
+    ASSERT_EQ(r.samples.size(), 3u) << "the marker row under the gap line is a hole, not a sample";
+    EXPECT_EQ(r.samples[0].alphaMeasured, makeSample(0).alphaMeasured);
+    EXPECT_TRUE(std::isnan(r.samples[1].alphaMeasured));
+    EXPECT_EQ(r.samples[1].alphaDotMeasured, makeSample(1).alphaDotMeasured);
+    EXPECT_TRUE(r.samples[2].gap);
 }
 
 TEST(CsvFormat, ExtraColumnsAfterTheStandardOnesAreKeptByName) {

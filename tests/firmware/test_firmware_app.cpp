@@ -772,3 +772,70 @@ TEST_F(App, PlantResetAfterAFallLetsClearFaultAndArmSucceed) {
 }
 
 } // namespace
+
+// TELEMETRY carries the encoder angle and its backward-Euler difference next to the state the
+// controller used: with the Kalman filter (the default) the two differ, with backward Euler
+// they are the same numbers.
+TEST_F(App, TelemetryCarriesTheMeasuredAngleNextToTheEstimate) {
+    const float rad = 2.0f * 3.14159265f / 2048.0f;
+    auto walk = [&](int ticks) {
+        for (int i = 0; i < ticks; ++i) {
+            m_hal.encoders.pendulum = ((i / 3) % 2 == 0) ? 12 : 9; // a square wave of 3 counts
+            step(true);
+        }
+    };
+    run(20000, true);
+    m_out.telemetry.clear();
+    walk(60);
+    ASSERT_GE(m_out.telemetry.size(), 50U);
+    bool estimateDiffers = false;
+    for (std::size_t i = 1; i < m_out.telemetry.size(); ++i) {
+        const proto::TelemetryMsg& t = m_out.telemetry[i];
+        const proto::TelemetryMsg& prev = m_out.telemetry[i - 1];
+        const float counts = t.alphaMeasured / rad;
+        EXPECT_NEAR(counts, std::round(counts), 1e-4f) << "the measurement is whole counts";
+        const float dtS = static_cast<float>(t.timeUs - prev.timeUs) * 1e-6f;
+        EXPECT_NEAR(t.alphaDotMeasured, (t.alphaMeasured - prev.alphaMeasured) / dtS, 1e-3f)
+            << "the backward-Euler difference of the measured angle";
+        estimateDiffers = estimateDiffers || std::fabs(t.alpha - t.alphaMeasured) > 1e-5f;
+        EXPECT_LT(std::fabs(t.alphaDot), std::fabs(3.0f * rad / dtS))
+            << "the filter's rate is not the raw difference";
+    }
+    EXPECT_TRUE(estimateDiffers) << "the Kalman estimate is reported as alpha";
+
+    ASSERT_EQ(sendParam(proto::ParamId::Estimator, 0.0f, 7).status, proto::ParamStatus::Ok);
+    m_out.telemetry.clear();
+    walk(30);
+    ASSERT_GE(m_out.telemetry.size(), 20U);
+    for (std::size_t i = 1; i < m_out.telemetry.size(); ++i) {
+        const proto::TelemetryMsg& t = m_out.telemetry[i];
+        EXPECT_EQ(t.alpha, t.alphaMeasured) << "backward Euler: the state is the measurement";
+        EXPECT_EQ(t.alphaDot, t.alphaDotMeasured);
+    }
+}
+
+// In LQR only the barrier is not enforced but still reported (eq. 32), so h(x) < 0 shows when
+// the pendulum leaves the safe set; 0 is what the firmware used to send.
+TEST_F(App, LqrOnlyReportsTheBarrierValueOfEq32) {
+    ASSERT_EQ(m_app->params().get(proto::ParamId::Mode), 0.0f) << "boots in LQR only";
+    const float rad = 2.0f * 3.14159265f / 2048.0f;
+    ASSERT_EQ(sendParam(proto::ParamId::Estimator, 0.0f, 3).status, proto::ParamStatus::Ok);
+    const float alphaMax = m_app->params().get(proto::ParamId::AlphaMax);
+    float hInside = 0.0f;
+    float hOutside = 0.0f;
+    for (const int counts : {3, 80}) { // 9 mrad inside, 245 mrad outside alpha_max
+        m_hal.encoders.pendulum = counts;
+        m_out.telemetry.clear();
+        run(20000, true);
+        ASSERT_FALSE(m_out.telemetry.empty());
+        const proto::TelemetryMsg& t = m_out.telemetry.back();
+        EXPECT_EQ(t.mode, proto::ControlMode::LqrOnly);
+        EXPECT_EQ(t.alphaDot, 0.0f) << "a still pendulum";
+        const float c1 = m_app->params().get(proto::ParamId::C1);
+        const float a = static_cast<float>(counts) * rad;
+        EXPECT_NEAR(t.barrier, c1 * (alphaMax * alphaMax - a * a), 1e-5f) << counts;
+        (counts == 3 ? hInside : hOutside) = t.barrier;
+    }
+    EXPECT_GT(hInside, 0.0f);
+    EXPECT_LT(hOutside, 0.0f);
+}

@@ -81,6 +81,8 @@ inline TelemetryMsg randomTelemetry(Rng& r) {
     m.qpStatus = static_cast<QpStatus>(randomInt<int>(r, 0, kQpStatusCount - 1));
     m.supervisorState =
         static_cast<SupervisorState>(randomInt<int>(r, 0, kSupervisorStateCount - 1));
+    m.alphaMeasured = randomFloat(r);
+    m.alphaDotMeasured = randomFloat(r);
     return m;
 }
 inline StatsRequestMsg randomStatsRequest(Rng& r) { return {randomAll<std::uint16_t>(r)}; }

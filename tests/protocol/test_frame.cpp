@@ -79,11 +79,11 @@ TEST(Frame, EncoderRefusesUnknownIdBadLengthAndSmallBuffer) {
     EXPECT_EQ(encodeFrame(MsgId::Invalid, 0, payload, 2, wire, sizeof wire), 0u);
     EXPECT_EQ(encodeFrame(static_cast<MsgId>(0x7F), 0, payload, 2, wire, sizeof wire), 0u);
     EXPECT_EQ(encodeFrame(MsgId::Arm, 0, payload, 3, wire, sizeof wire), 0u);
-    EXPECT_EQ(encodeFrame(MsgId::Telemetry, 0, payload, 59, wire, sizeof wire), 0u);
-    const std::size_t full = encodeFrame(MsgId::Telemetry, 0, payload, 60, wire, sizeof wire);
+    EXPECT_EQ(encodeFrame(MsgId::Telemetry, 0, payload, 67, wire, sizeof wire), 0u);
+    const std::size_t full = encodeFrame(MsgId::Telemetry, 0, payload, 68, wire, sizeof wire);
     ASSERT_GT(full, 0u);
     for (std::size_t cap = 0; cap < full; ++cap) {
-        EXPECT_EQ(encodeFrame(MsgId::Telemetry, 0, payload, 60, wire, cap), 0u) << cap;
+        EXPECT_EQ(encodeFrame(MsgId::Telemetry, 0, payload, 68, wire, cap), 0u) << cap;
     }
 }
 

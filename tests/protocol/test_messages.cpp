@@ -107,8 +107,10 @@ TEST(Messages, TelemetryFieldsSitAtTheirDocumentedOffsets) {
     m.qpIterations = 9;
     m.qpStatus = QpStatus::Infeasible;
     m.supervisorState = SupervisorState::FaultLatched;
+    m.alphaMeasured = -1.0f;     // 0xBF800000
+    m.alphaDotMeasured = 2.0f;   // 0x40000000
     const auto b = payloadOf(m);
-    ASSERT_EQ(b.size(), 60u);
+    ASSERT_EQ(b.size(), 68u);
     EXPECT_EQ(b[0], 0x44);
     EXPECT_EQ(b[3], 0x11);
     EXPECT_EQ(b[4], 0x08);
@@ -125,6 +127,11 @@ TEST(Messages, TelemetryFieldsSitAtTheirDocumentedOffsets) {
     EXPECT_EQ(b[57], 2);
     EXPECT_EQ(b[58], 2);
     EXPECT_EQ(b[59], 0) << "reserved is sent as 0";
+    EXPECT_EQ(b[60], 0x00) << "alpha_measured at 60";
+    EXPECT_EQ(b[62], 0x80);
+    EXPECT_EQ(b[63], 0xBF);
+    EXPECT_EQ(b[66], 0x00) << "alpha_dot_measured at 64";
+    EXPECT_EQ(b[67], 0x40);
 }
 
 TEST(Messages, DecodersRefuseOutOfRangeEnums) {
@@ -189,10 +196,10 @@ TEST(Messages, EncodersRefuseSmallBuffers) {
     Rng rng(6);
     const TelemetryMsg t = randomTelemetry(rng);
     std::uint8_t buf[kMaxPayload];
-    for (std::size_t cap = 0; cap < 60; ++cap) {
+    for (std::size_t cap = 0; cap < 68; ++cap) {
         EXPECT_EQ(encodePayload(t, buf, cap), 0u);
     }
-    EXPECT_EQ(encodePayload(t, buf, 60), 60u);
+    EXPECT_EQ(encodePayload(t, buf, 68), 68u);
     std::uint8_t wire[kMaxWireFrame];
     EXPECT_EQ(encodeMessage(t, 0, wire, 10), 0u);
 }

@@ -2,6 +2,7 @@
 """`rwpbench --demo --record FILE.csv --quit-after SECONDS` records a demo run without
 interaction; the file is complete (.csv, no .part), reads with pandas, and has ~1 kHz rows.
 usage: test_cli_record.py XVFB_RUN RWPBENCH"""
+import math
 import os
 import subprocess
 import sys
@@ -23,7 +24,8 @@ with tempfile.TemporaryDirectory() as d:
     df = pd.read_csv(path, comment="#")
     expected = ["t_s", "alpha_rad", "alpha_dot_rad_s", "theta_rad", "theta_dot_rad_s",
                 "alpha_ref_rad", "u_duty", "u_nom_duty", "voltage_V", "barrier", "mode",
-                "cbf_active", "qp_iterations", "qp_status", "faults"]
+                "cbf_active", "qp_iterations", "qp_status", "faults",
+                "alpha_measured_rad", "alpha_dot_measured_rad_s"]
     assert list(df.columns) == expected, list(df.columns)
     # The demo board boots disarmed and runs its first 0.55 s of simulated time at once (the
     # firmware accepts ARM after 0.5 s of a healthy link), then 3 s in real time.
@@ -41,5 +43,15 @@ with tempfile.TemporaryDirectory() as d:
     late = df[df["t_s"] >= 0.7]
     assert (late["u_duty"] != 0).any(), "armed after the warm-up"
     assert df["alpha_rad"].abs().max() < 0.2
+    # The demo has the realistic 2048-count pendulum encoder and the Kalman filter by default:
+    # the measured angle is a whole number of counts, the estimate is not, and the two stay
+    # within a few counts of each other.
+    count = 2 * math.pi / 2048
+    counts = df["alpha_measured_rad"] / count
+    assert ((counts - counts.round()).abs() < 1e-3).all(), "measured angle off the count grid"
+    off_grid = ((df["alpha_rad"] / count) - (df["alpha_rad"] / count).round()).abs() > 1e-3
+    assert off_grid[late.index].mean() > 0.5, "the estimate is not the raw count"
+    gap = (late["alpha_rad"] - late["alpha_measured_rad"]).abs().max()
+    assert gap < 3 * count, f"estimate {gap:.5f} rad from the encoder"
     assert "run summary" in r.stdout and "max |alpha|" in r.stdout
     print(f"ok: {n} rows, max |alpha| = {df['alpha_rad'].abs().max():.4f} rad")

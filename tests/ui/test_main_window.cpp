@@ -17,6 +17,7 @@
 #include "ui/status_stats.hpp"
 
 #include <QApplication>
+#include <QCheckBox>
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
@@ -155,6 +156,20 @@ private slots:
         w.showPhasePortrait(true);
         QTRY_VERIFY_WITH_TIMEOUT(w.phasePortrait()->trajectoryPointCount() > 100, 3000);
         QVERIFY(w.phasePortrait()->boundaryPointCount() > 100);
+        // the measurement (encoder angle, backward-Euler rate) next to the Kalman estimate: the
+        // demo board sends both; the check box hides and shows the dots
+        QTRY_VERIFY_WITH_TIMEOUT(w.phasePortrait()->measuredPointCount() > 100, 3000);
+        auto* showMeasured = w.phasePortrait()->findChild<QCheckBox*>(QStringLiteral("phaseShowMeasured"));
+        QVERIFY(showMeasured != nullptr && showMeasured->isChecked() && showMeasured->isVisible());
+        showMeasured->click();
+        QTRY_COMPARE_WITH_TIMEOUT(w.phasePortrait()->measuredPointCount(), 0, 3000);
+        QVERIFY(w.phasePortrait()->trajectoryPointCount() > 100);
+        showMeasured->click();
+        QTRY_VERIFY_WITH_TIMEOUT(w.phasePortrait()->measuredPointCount() > 100, 3000);
+        {
+            const rwp::device::Sample& last = w.history().store().at(w.history().store().size() - 1);
+            QVERIFY(std::isfinite(last.alphaMeasured) && std::isfinite(last.alphaDotMeasured));
+        }
         // status bar: frames per second polled from the link
         QTRY_VERIFY_WITH_TIMEOUT(w.statusLabel(QStringLiteral("fps"))->text().startsWith(QStringLiteral("9")) ||
                                      w.statusLabel(QStringLiteral("fps"))->text().startsWith(QStringLiteral("10")),
