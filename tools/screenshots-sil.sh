@@ -83,12 +83,15 @@ shot() { # file preset-downs estimator tab
 
 # Control > Load preset order: paper-fig5 (LQR only), paper-fig6 (continuous CBF),
 # paper-fig9, paper-fig10 (discrete CBF).
-for est in kalman backward_euler; do
+for est in ${RWP_SIL_ESTIMATORS:-kalman backward_euler}; do
     sfx=""
     [ "$est" = backward_euler ] && sfx="-backward-euler"
     shot "sil-lqr-only$sfx.png" 0 "$est" signals
     shot "sil-continuous-cbf$sfx.png" 1 "$est" signals
     shot "sil-discrete-cbf$sfx.png" 3 "$est" signals
 done
+# the phase portrait: the Kalman estimate (trajectory) over the measurement (grey dots: encoder
+# angle against its backward-Euler difference); with backward Euler the two are the same
 shot "sil-continuous-cbf-phase.png" 1 kalman phase
+shot "sil-lqr-only-phase-backward-euler.png" 0 backward_euler phase
 ls -la "$OUT"/sil-*.png

@@ -4,6 +4,7 @@
 #include <QHBoxLayout>
 #include <QLabel>
 
+#include "ui/param_choice.hpp"
 #include "ui/param_words.hpp"
 #include <QPushButton>
 
@@ -44,7 +45,16 @@ ParamGroupBox::ParamGroupBox(const QString& title, const QVector<protocol::Param
         connect(label, &QLabel::linkActivated, this, [this](const QString& link) {
             emit helpRequested(link.startsWith(QStringLiteral("help:")) ? link.mid(5) : link);
         });
-        m_form->addRow(label, f);
+        const QVector<ParamChoiceWords> choices = paramChoices(id);
+        if (choices.isEmpty()) {
+            m_form->addRow(label, f);
+        } else {
+            // a named choice: the drop-down is the row's widget, the field keeps the state
+            auto* choice = new ParamChoice(f, choices, this);
+            m_choices.insert(f, choice);
+            f->hide();
+            m_form->addRow(label, choice);
+        }
         connect(f, &ParamField::fieldStateChanged, this, &ParamGroupBox::updateButtons);
         connect(f, &QLineEdit::textChanged, this, &ParamGroupBox::updateButtons);
         connect(f, &QLineEdit::returnPressed, this, [this] {
@@ -72,6 +82,16 @@ ParamGroupBox::ParamGroupBox(const QString& title, const QVector<protocol::Param
     connect(m_revert, &QPushButton::clicked, this, &ParamGroupBox::revert);
     setAngleUnit(AngleUnit::Radian);
     updateButtons();
+}
+
+QWidget* ParamGroupBox::rowWidget(ParamField* f) const {
+    ParamChoice* c = m_choices.value(f, nullptr);
+    return c != nullptr ? static_cast<QWidget*>(c) : f;
+}
+
+ParamChoice* ParamGroupBox::choice(protocol::ParamId id) const {
+    ParamField* f = field(id);
+    return f != nullptr ? m_choices.value(f, nullptr) : nullptr;
 }
 
 ParamField* ParamGroupBox::field(protocol::ParamId id) const {
@@ -106,7 +126,7 @@ void ParamGroupBox::setAngleUnit(AngleUnit u) {
     for (int i = 0; i < m_fields.size(); ++i) {
         ParamField* f = m_fields[i];
         f->setAngleUnit(u);
-        auto* label = qobject_cast<QLabel*>(m_form->labelForField(f));
+        auto* label = qobject_cast<QLabel*>(m_form->labelForField(rowWidget(f)));
         if (label != nullptr) {
             const QString unit = f->displayUnit();
             // plain words + symbol + unit, and a "?" that opens the guide at its section
@@ -126,7 +146,8 @@ void ParamGroupBox::setInactive(const QVector<protocol::ParamId>& ids, const QSt
     for (ParamField* f : m_fields) {
         const bool inactive = ids.contains(f->info().id);
         f->setEnabled(!inactive);
-        if (QWidget* label = m_form->labelForField(f)) {
+        rowWidget(f)->setEnabled(!inactive);
+        if (QWidget* label = m_form->labelForField(rowWidget(f))) {
             label->setEnabled(!inactive);
         }
     }

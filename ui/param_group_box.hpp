@@ -8,6 +8,7 @@
 #include "ui/units.hpp"
 
 #include <QGroupBox>
+#include <QHash>
 #include <QPointer>
 #include <QVector>
 
@@ -18,6 +19,8 @@ class QLabel;
 class QPushButton;
 
 namespace rwp::ui {
+
+class ParamChoice;
 
 class ParamGroupBox final : public QGroupBox {
     Q_OBJECT
@@ -31,6 +34,8 @@ public:
     [[nodiscard]] QLabel* messageLabel() const { return m_message; }
     /// Extra rows (e.g. the gain designer) go into the form above the buttons.
     [[nodiscard]] QFormLayout* form() const { return m_form; }
+    /// The drop-down of a choice parameter (estimator, robust_cbf), or nullptr.
+    [[nodiscard]] ParamChoice* choice(protocol::ParamId id) const;
 
     void setLink(device::Link* link);
     void setAngleUnit(AngleUnit u);
@@ -61,7 +66,11 @@ private:
     void updateButtons();
     void showMessage(const QString& text, bool error);
 
+    /// The widget in the field's form row: its drop-down for a choice, else the field.
+    [[nodiscard]] QWidget* rowWidget(ParamField* f) const;
+
     QVector<ParamField*> m_fields;
+    QHash<ParamField*, ParamChoice*> m_choices;
     QFormLayout* m_form = nullptr;
     QPushButton* m_apply = nullptr;
     QPushButton* m_revert = nullptr;

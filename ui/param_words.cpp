@@ -87,6 +87,21 @@ ParamWords paramWords(protocol::ParamId id) {
     return {};
 }
 
+QVector<ParamChoiceWords> paramChoices(protocol::ParamId id) {
+    using protocol::ParamId;
+    switch (id) {
+    case ParamId::Estimator:
+        return {{1.0f, ParamWordsTr::tr("Kalman filter")},
+                {0.0f, ParamWordsTr::tr("backward Euler (paper)")}};
+    case ParamId::RobustCbf:
+        return {{1.0f, ParamWordsTr::tr("on")},
+                {0.0f, ParamWordsTr::tr("off (paper)")}};
+    default:
+        break;
+    }
+    return {};
+}
+
 QString paramLabel(protocol::ParamId id, const QString& symbol, const QString& unit) {
     const ParamWords w = paramWords(id);
     const QString head = w.label.isEmpty() ? symbol : QStringLiteral("%1 %2").arg(w.label, symbol);

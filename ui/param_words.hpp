@@ -7,6 +7,7 @@
 #include "core/protocol/params.hpp"
 
 #include <QString>
+#include <QVector>
 
 namespace rwp::ui {
 
@@ -18,6 +19,15 @@ struct ParamWords {
 };
 
 [[nodiscard]] ParamWords paramWords(protocol::ParamId id);
+/// One named value of a parameter that is a choice (estimator, robust_cbf).
+struct ParamChoiceWords {
+    float value = 0.0f;
+    QString label; ///< "Kalman filter", "backward Euler (paper)"
+};
+/// The named values of a choice parameter, in display order; empty for a number. The control
+/// panel shows these as a drop-down instead of a number field.
+[[nodiscard]] QVector<ParamChoiceWords> paramChoices(protocol::ParamId id);
+
 /// "Barrier rate gamma [1/s]" (unit "-" is left out).
 [[nodiscard]] QString paramLabel(protocol::ParamId id, const QString& symbol, const QString& unit);
 

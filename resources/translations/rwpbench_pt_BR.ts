@@ -1629,6 +1629,13 @@ via %5</translation>
     </message>
 </context>
 <context>
+    <name>rwp::ui::ParamChoice</name>
+    <message>
+        <source>unknown</source>
+        <translation>desconhecido</translation>
+    </message>
+</context>
+<context>
     <name>rwp::ui::ParamField</name>
     <message>
         <source>unknown</source>
@@ -2011,6 +2018,22 @@ via %5</translation>
     <message>
         <source>Speeds from</source>
         <translation>Velocidades por</translation>
+    </message>
+    <message>
+        <source>Kalman filter</source>
+        <translation>filtro de Kalman</translation>
+    </message>
+    <message>
+        <source>backward Euler (paper)</source>
+        <translation>Euler regressivo (artigo)</translation>
+    </message>
+    <message>
+        <source>off (paper)</source>
+        <translation>desligado (artigo)</translation>
+    </message>
+    <message>
+        <source>on</source>
+        <translation>ligado</translation>
     </message>
 </context>
 <context>

@@ -327,16 +327,27 @@ class AgainstSil(unittest.TestCase):
             self.assertEqual(board["faults"], [])
 
     def test_killed_sil_aborts_and_closes_the_recording(self):
-        with Sil() as sil, tempfile.TemporaryDirectory() as out:
-            p = self._start(sil.port, out)
-            self.assertTrue(self._second_recording_running(out))
-            time.sleep(0.3)
-            sil.kill(signal.SIGKILL)
-            stdout, stderr = p.communicate(timeout=30)
-            self.assertEqual(p.returncode, 6, stdout + stderr)
-            self.assertIn("lost", stderr)
-            summary = self._check_closed(out)
-            self.assertFalse(summary["disarm_confirmed"], "nobody left to confirm it")
+        # On a loaded machine the run can end on its own before the kill (a heartbeat timeout:
+        # aborted, disarmed and confirmed, rwpctl exits). That run says nothing about the kill,
+        # so it is tried again, twice at most.
+        for attempt in range(3):
+            with Sil() as sil, tempfile.TemporaryDirectory() as out:
+                p = self._start(sil.port, out)
+                self.assertTrue(self._second_recording_running(out))
+                time.sleep(0.3)
+                if p.poll() is not None:
+                    stdout, stderr = p.communicate()
+                    print(f"attempt {attempt + 1}: the run ended before the kill "
+                          f"(rc {p.returncode}): {stderr.strip()[-300:]}", file=sys.stderr)
+                    continue
+                sil.kill(signal.SIGKILL)
+                stdout, stderr = p.communicate(timeout=30)
+                self.assertEqual(p.returncode, 6, stdout + stderr)
+                self.assertIn("lost", stderr)
+                summary = self._check_closed(out)
+                self.assertFalse(summary["disarm_confirmed"], "nobody left to confirm it")
+                return
+        self.fail("the run ended before the kill three times")
 
     def test_board_fault_aborts_the_run(self):
         with Sil() as sil, tempfile.TemporaryDirectory() as out:

@@ -7,6 +7,7 @@
 #include "device/simulated_link.hpp"
 #include "ui/control_panel.hpp"
 #include "ui/main_window.hpp"
+#include "ui/param_choice.hpp"
 #include "ui/param_field.hpp"
 #include "ui/param_group_box.hpp"
 #include "ui/phase_portrait.hpp"
@@ -333,6 +334,54 @@ private slots:
         QTest::mouseClick(w.stopButton(), Qt::LeftButton);
         QTRY_COMPARE_WITH_TIMEOUT(w.latest().supervisor, SupervisorState::Disarmed, 1000);
         QVERIFY(w.faultLabel()->text().contains(QStringLiteral("Disarmed")));
+    }
+
+    // The estimator and the robust option are drop-downs over their fields: a pick is an edit,
+    // a refusal (armed) shows in the drop-down and snaps it back to the value in force, and an
+    // applied pick changes what the board computes (backward Euler: the state telemetered is
+    // the measurement itself).
+    void estimatorDropDownEditsAppliesAndIsRefusedWhileArmed() {
+        rwp::ui::MainWindow w(demoOptions());
+        QVERIFY(showActive(w));
+        rwp::ui::ParamGroupBox* g = w.controlPanel()->estimatorGroup();
+        rwp::ui::ParamChoice* est = g->choice(ParamId::Estimator);
+        QVERIFY(est != nullptr && est->isVisible());
+        QVERIFY(g->choice(ParamId::RobustCbf) != nullptr);
+        QVERIFY(g->choice(ParamId::RobustK) == nullptr); // a number stays a number field
+        QVERIFY(!est->field()->isVisible());
+        QTRY_COMPARE_WITH_TIMEOUT(est->field()->state(), ParamField::State::Applied, 5000);
+        QCOMPARE(est->shownValue(), 1.0f); // the firmware default: Kalman filter
+        QCOMPARE(est->currentText(), QStringLiteral("Kalman filter"));
+        QTRY_COMPARE_WITH_TIMEOUT(w.latest().supervisor, SupervisorState::Armed, 5000);
+        const int euler = est->findData(0.0);
+        QVERIFY(euler >= 0);
+        auto pick = [&](int index) {
+            est->setCurrentIndex(index);
+            emit est->activated(index); // what a user's pick sends
+        };
+        pick(euler);
+        QCOMPARE(est->field()->state(), ParamField::State::Edited);
+        QCOMPARE(est->property("fieldState").toString(), QStringLiteral("edited"));
+        QVERIFY(g->apply());
+        QTRY_COMPARE_WITH_TIMEOUT(est->field()->state(), ParamField::State::Refused, 3000);
+        QCOMPARE(est->shownValue(), 1.0f); // back to the value in force
+        QCOMPARE(est->property("fieldState").toString(), QStringLiteral("refused"));
+        QVERIFY(est->toolTip().contains(QStringLiteral("refused")));
+        // disarmed, the same pick is taken
+        QTest::mouseClick(w.stopButton(), Qt::LeftButton);
+        QTRY_COMPARE_WITH_TIMEOUT(w.latest().supervisor, SupervisorState::Disarmed, 1000);
+        pick(euler);
+        QVERIFY(g->apply());
+        QTRY_COMPARE_WITH_TIMEOUT(est->field()->state(), ParamField::State::Applied, 3000);
+        QCOMPARE(*w.link()->paramValues().value(ParamId::Estimator), 0.0f);
+        QCOMPARE(est->shownValue(), 0.0f);
+        const std::size_t from = w.history().store().size();
+        QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > from + 200, 3000);
+        const auto& store = w.history().store();
+        for (std::size_t i = store.size() - 100; i < store.size(); ++i) {
+            QCOMPARE(store.at(i).alpha, store.at(i).alphaMeasured);
+            QCOMPARE(store.at(i).alphaDot, store.at(i).alphaDotMeasured);
+        }
     }
 
     void recordAndExportCsv() {
