@@ -101,6 +101,9 @@ void SignalPlots::build() {
     m_plot->setNotAntialiasedElements(QCP::aeAll);
     m_plot->setPlottingHint(QCP::phFastPolylines, true);
     m_plot->setPlottingHint(QCP::phCacheLabels, true);
+    // drag pans time, wheel zooms it (Ctrl + wheel: the value axis under the mouse); any of them
+    // freezes the view (onXRangeChanged), double-click returns to live
+    m_plot->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
     m_plot->addLayer(QStringLiteral("shading"), m_plot->layer(QStringLiteral("grid")), QCustomPlot::limAbove);
     auto* group = new QCPMarginGroup(m_plot);
     QFont tickFont = font();

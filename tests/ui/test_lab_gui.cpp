@@ -25,6 +25,7 @@
 #include <QListWidget>
 #include <QListWidget>
 #include <QMouseEvent>
+#include <QWheelEvent>
 #include <QFileInfo>
 #include <QProcess>
 #include <QProgressBar>
@@ -294,13 +295,35 @@ private slots:
         sendMouse(plot, QEvent::MouseButtonRelease, to, Qt::LeftButton, Qt::NoButton);
         QVERIFY2(std::fabs(*cur->cursorTime(0) - 3.0) < 2.0 * secPerPx, qPrintable(QString::number(*cur->cursorTime(0))));
         QCOMPARE(plot->axisRect(0)->axis(QCPAxis::atBottom)->range().lower, xRange0);
-        if (plot->interactions().testFlag(QCP::iRangeDrag)) {
-            // a drag away from the cursors still pans
+        {
+            // a drag away from the cursors still pans time, on every plot, and freezes the view
+            QVERIFY(plot->interactions().testFlag(QCP::iRangeDrag));
             const QPointF p0 = pixelAt(plot, 5.0);
             sendMouse(plot, QEvent::MouseButtonPress, p0, Qt::LeftButton, Qt::LeftButton);
             sendMouse(plot, QEvent::MouseMove, p0 + QPointF(60, 0), Qt::NoButton, Qt::LeftButton);
             sendMouse(plot, QEvent::MouseButtonRelease, p0 + QPointF(60, 0), Qt::LeftButton, Qt::NoButton);
-            QVERIFY(plot->axisRect(0)->axis(QCPAxis::atBottom)->range().lower < xRange0 - 0.1);
+            const QCPRange panned = plot->axisRect(0)->axis(QCPAxis::atBottom)->range();
+            QVERIFY(panned.lower < xRange0 - 0.1);
+            QCOMPARE(plot->axisRect(3)->axis(QCPAxis::atBottom)->range().lower, panned.lower);
+            QVERIFY(!w.signalPlots()->isLive());
+            // the wheel zooms time; Ctrl + wheel zooms the value axis under the mouse only
+            auto wheel = [plot](QPointF at, Qt::KeyboardModifiers mods) {
+                QWheelEvent e(at, plot->mapToGlobal(at), QPoint(), QPoint(0, 120), Qt::NoButton,
+                              mods, Qt::NoScrollPhase, false);
+                QApplication::sendEvent(plot, &e);
+            };
+            const QCPRange y0 = plot->axisRect(0)->axis(QCPAxis::atLeft)->range();
+            wheel(pixelAt(plot, 5.0), Qt::NoModifier);
+            const QCPRange zoomed = plot->axisRect(0)->axis(QCPAxis::atBottom)->range();
+            QVERIFY2(zoomed.size() < 0.95 * panned.size(), qPrintable(QString::number(zoomed.size())));
+            QCOMPARE(plot->axisRect(0)->axis(QCPAxis::atLeft)->range().size(), y0.size());
+            const QCPRange y3 = plot->axisRect(3)->axis(QCPAxis::atLeft)->range();
+            wheel(pixelAt(plot, 5.0), Qt::ControlModifier);
+            QVERIFY(plot->axisRect(0)->axis(QCPAxis::atLeft)->range().size() < 0.95 * y0.size());
+            QCOMPARE(plot->axisRect(0)->axis(QCPAxis::atBottom)->range().size(), zoomed.size());
+            QCOMPARE(plot->axisRect(3)->axis(QCPAxis::atLeft)->range().size(), y3.size());
+            w.signalPlots()->showRange(0.0, 10.0);
+            w.refreshNow();
         }
         // a press-and-drag that is not a click sets no cursor
         const QPointF p0 = pixelAt(plot, 5.0);
