@@ -16,6 +16,8 @@
 #include <QUrl>
 
 #include <algorithm>
+#include <utility>
+#include <vector>
 #include <cerrno>
 #include <csignal>
 #include <cmath>
@@ -339,29 +341,64 @@ QImage image(const Figure& fig, double scale) {
 QString fmtMs(double s) { return QString::number(s * 1e3, 'f', 1); }
 QString fmtMrad(double r) { return QString::number(r * 1e3, 'f', 2); }
 
+/// The metrics with one row per quantity and one column per pulse (and the whole run): the
+/// names keep their words on an A4 page, however many quantities there are. More than
+/// kPulsesPerTable pulses continue in another table of the same rows.
 QString pulseTable(const metrics::Report& m) {
-    QString o = QStringLiteral(
-        "<table border=\"1\" cellspacing=\"0\" cellpadding=\"3\" width=\"100%\">\n<tr><th>pulse</th><th>t_on [s]</th>"
-        "<th>amplitude [mrad]</th><th>peak |alpha| [mrad]</th><th>margin [mrad]</th>"
-        "<th>overshoot [%]</th><th>settling [ms]</th><th>min barrier</th><th>unsafe [ms]</th>"
-        "<th>peak |u|</th><th>saturated [ms]</th><th>filter active [ms]</th></tr>\n");
-    auto row = [&o](const QString& name, const metrics::IntervalMetrics& x, const QString& tOn,
-                    const QString& amp, const QString& over, const QString& settle) {
-        o += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td>"
-                            "<td>%7</td><td>%8</td><td>%9</td>")
-                 .arg(name, tOn, amp, fmtMrad(x.peakAbsAlpha), fmtMrad(x.margin), over, settle,
-                      num(x.minBarrier, 4), fmtMs(x.timeUnsafe));
-        o += QStringLiteral("<td>%1</td><td>%2</td><td>%3</td></tr>\n")
-                 .arg(num(x.peakAbsU, 3), fmtMs(x.timeSaturated), fmtMs(x.timeFiltered));
+    constexpr std::size_t kPulsesPerTable = 8;
+    struct Column {
+        QString head;
+        const metrics::IntervalMetrics* x;
+        QString tOn, amp, over, settle;
     };
+    std::vector<Column> cols;
     for (const metrics::PulseMetrics& p : m.pulses) {
-        row(QString::number(p.index), p, QString::number(p.tOn, 'f', 3), fmtMrad(p.amplitude),
-            QString::number(100.0 * p.overshoot, 'f', 1),
-            p.settled ? fmtMs(p.settlingTime) : QStringLiteral("not settled"));
+        cols.push_back({QStringLiteral("pulse %1").arg(p.index), &p, QString::number(p.tOn, 'f', 3),
+                        fmtMrad(p.amplitude), QString::number(100.0 * p.overshoot, 'f', 1),
+                        p.settled ? fmtMs(p.settlingTime) : QStringLiteral("not settled")});
     }
-    row(QStringLiteral("<b>run</b>"), m.run, QString::number(m.run.tStart, 'f', 3),
-        QStringLiteral("-"), QStringLiteral("-"), QStringLiteral("-"));
-    o += QStringLiteral("</table>\n");
+    const Column run{QStringLiteral("run"), &m.run, QString::number(m.run.tStart, 'f', 3),
+                     QStringLiteral("-"), QStringLiteral("-"), QStringLiteral("-")};
+    using Cell = QString (*)(const Column&);
+    const std::pair<const char*, Cell> rows[] = {
+        {"start [s]", [](const Column& c) { return c.tOn; }},
+        {"amplitude [mrad]", [](const Column& c) { return c.amp; }},
+        {"peak |alpha| [mrad]", [](const Column& c) { return fmtMrad(c.x->peakAbsAlpha); }},
+        {"margin to alpha_max [mrad]", [](const Column& c) { return fmtMrad(c.x->margin); }},
+        {"overshoot [%]", [](const Column& c) { return c.over; }},
+        {"settling [ms]", [](const Column& c) { return c.settle; }},
+        {"min barrier", [](const Column& c) { return num(c.x->minBarrier, 4); }},
+        {"time unsafe [ms]", [](const Column& c) { return fmtMs(c.x->timeUnsafe); }},
+        {"peak |u| [duty]", [](const Column& c) { return num(c.x->peakAbsU, 3); }},
+        {"time saturated [ms]", [](const Column& c) { return fmtMs(c.x->timeSaturated); }},
+        {"filter active [ms]", [](const Column& c) { return fmtMs(c.x->timeFiltered); }},
+    };
+    QString o;
+    std::size_t from = 0;
+    do {
+        const std::size_t to = std::min(cols.size(), from + kPulsesPerTable);
+        std::vector<const Column*> part;
+        for (std::size_t i = from; i < to; ++i) {
+            part.push_back(&cols[i]);
+        }
+        if (to == cols.size()) {
+            part.push_back(&run);
+        }
+        o += QStringLiteral("<table border=\"1\" cellspacing=\"0\" cellpadding=\"3\">\n<tr><th>metric</th>");
+        for (const Column* c : part) {
+            o += QStringLiteral("<th>%1</th>").arg(c == &run ? QStringLiteral("<b>run</b>") : c->head);
+        }
+        o += QStringLiteral("</tr>\n");
+        for (const auto& [name, cell] : rows) {
+            o += QStringLiteral("<tr><td>%1</td>").arg(esc(QString::fromLatin1(name)));
+            for (const Column* c : part) {
+                o += QStringLiteral("<td align=\"right\">%1</td>").arg(cell(*c));
+            }
+            o += QStringLiteral("</tr>\n");
+        }
+        o += QStringLiteral("</table>\n");
+        from = to;
+    } while (from < cols.size());
     return o;
 }
 
@@ -445,7 +482,13 @@ QString document(const ReportInput& in, bool forPdf) {
     int figNo = 0;
     for (const ReportRun& r : in.runs) {
         ++figNo;
-        o += QStringLiteral("<h2>Run %1: %2</h2>\n").arg(figNo).arg(esc(runLabel(r)));
+        // in the PDF every run after the first starts a page: its facts, then its metrics (a
+        // table that stays whole under its heading), then its figure (one image, moved whole to
+        // the next page if it does not fit)
+        o += QStringLiteral("<h2%1>Run %2: %3</h2>\n")
+                 .arg(forPdf && figNo > 1 ? QStringLiteral(" style=\"page-break-before: always\"") : QString())
+                 .arg(figNo)
+                 .arg(esc(runLabel(r)));
         {
             const device::Recording& rec = r.recording;
             auto m = [&rec](const char* k) { return esc(QString::fromStdString(rec.meta(k))); };
@@ -472,19 +515,27 @@ QString document(const ReportInput& in, bool forPdf) {
             }
             o += QStringLiteral("</table>\n");
         }
+        o += QStringLiteral("<h3>Metrics (band %1 mrad, alpha_max %2 mrad)</h3>\n")
+                 .arg(fmtMrad(r.metrics.options.band), fmtMrad(r.metrics.options.alphaMax));
+        o += pulseTable(r.metrics);
         if (forPdf) {
-            o += QStringLiteral("<p><img src=\"fig:%1\" width=\"640\"></p>\n").arg(figNo);
+            // sized so that a run's facts, metrics and figure share one A4 page
+            const Figure fig = runFigure(r);
+            const double w = 380.0;
+            o += QStringLiteral("<p><img src=\"fig:%1\" width=\"%2\" height=\"%3\"></p>\n")
+                     .arg(figNo)
+                     .arg(static_cast<int>(w))
+                     .arg(static_cast<int>(w * fig.height / fig.width));
         } else {
             o += QStringLiteral("<figure>\n") + svg(runFigure(r)) +
                  QStringLiteral("<figcaption>Figure %1: alpha with the reference and "
                                 "&plusmn;alpha_max, the barrier, u and u_nom.</figcaption></figure>\n")
                      .arg(figNo);
         }
-        o += QStringLiteral("<h3>Metrics (band %1 mrad, alpha_max %2 mrad)</h3>\n")
-                 .arg(fmtMrad(r.metrics.options.band), fmtMrad(r.metrics.options.alphaMax));
-        o += pulseTable(r.metrics);
     }
-    o += QStringLiteral("<h2>Parameters</h2>\n") + paramsTable(in);
+    o += QStringLiteral("<h2%1>Parameters</h2>\n")
+             .arg(forPdf ? QStringLiteral(" style=\"page-break-before: always\"") : QString()) +
+         paramsTable(in);
     o += QStringLiteral("</body></html>\n");
     return o;
 }
@@ -561,7 +612,7 @@ ReportResult writeReport(const ReportInput& input, const QString& htmlPath, cons
     QTextDocument doc;
     {
         QFont f(QStringLiteral("sans-serif"));
-        f.setPointSizeF(7.5); // the wide metrics table fits an A4 page
+        f.setPointSizeF(8.5);
         doc.setDefaultFont(f);
     }
     int figNo = 0;

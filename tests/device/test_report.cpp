@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -66,6 +68,13 @@ std::string pdfText(const QString& pdf) {
         text.append(buf, n);
     }
     (void)::pclose(p);
+    // the PDF font sets "fi" and "fl" as ligatures, which pdftotext gives back as one character
+    for (const auto& [lig, letters] : {std::pair<std::string, std::string>{"\xEF\xAC\x81", "fi"},
+                                       std::pair<std::string, std::string>{"\xEF\xAC\x82", "fl"}}) {
+        for (std::size_t at = text.find(lig); at != std::string::npos; at = text.find(lig, at)) {
+            text.replace(at, lig.size(), letters);
+        }
+    }
     return text;
 }
 
@@ -123,10 +132,9 @@ TEST(Report, HtmlAndPdfHoldFiguresTablesParametersIdentityDateAndName) {
     }
     EXPECT_EQ(h.find("src=\"http"), std::string::npos); // self-contained
     EXPECT_EQ(h.find("<img"), std::string::npos);
-    // metrics: two pulse rows and a whole-run row per run
-    EXPECT_EQ(count(h, "<tr><td>1</td>"), 2u);
-    EXPECT_EQ(count(h, "<tr><td>2</td>"), 2u);
-    EXPECT_EQ(count(h, "<td><b>run</b></td>"), 2u); // the whole-run row
+    // metrics: per run one table, a column per pulse and one for the whole run
+    EXPECT_EQ(count(h, "<tr><th>metric</th><th>pulse 1</th><th>pulse 2</th><th><b>run</b></th></tr>"), 2u);
+    EXPECT_EQ(count(h, "<tr><td>peak |alpha| [mrad]</td>"), 2u);
     // every parameter, and the one that differs between the runs is marked
     EXPECT_NE(h.find("<td><b>gamma</b></td><td>5</td><td>55</td>"), std::string::npos);
     EXPECT_NE(h.find("<td>alpha_max</td><td>0.087</td><td>0.087</td>"), std::string::npos);
@@ -135,7 +143,10 @@ TEST(Report, HtmlAndPdfHoldFiguresTablesParametersIdentityDateAndName) {
     ASSERT_FALSE(t.empty()) << "pdftotext (poppler-utils) gave nothing";
     for (const char* needle : {"Group 3: Ada & Grace", "2026-12-16", "rwp-fw 0.1.0 (test board)",
                                "Run 1: gamma_5", "Run 2: gamma_55", "Metrics (band 5.00 mrad", "Parameters",
-                               "alpha_max", "u_max"}) {
+                               "alpha_max", "u_max",
+                               // the metric names read whole in the PDF (not cut into syllables)
+                               "peak |alpha| [mrad]", "margin to alpha_max [mrad]", "settling [ms]",
+                               "time saturated [ms]", "filter active [ms]"}) {
         EXPECT_NE(t.find(needle), std::string::npos) << needle;
     }
 }
