@@ -196,6 +196,14 @@ void appendCsvLinkGap(std::string& out, double fromS, double untilS, std::uint64
     appendEmptyRow(out, fromS, extraColumns);
 }
 
+void appendCsvAborted(std::string& out, const std::string& reason) {
+    out += "# aborted ";
+    for (char c : reason) {
+        out.push_back(c == '\n' || c == '\r' ? ' ' : c);
+    }
+    out.push_back('\n');
+}
+
 double RecordingSummary::coverage() const {
     const double total =
         static_cast<double>(samples) + static_cast<double>(framesLost) + static_cast<double>(queueDropped);
@@ -550,6 +558,9 @@ bool parseRecording(const std::string& content, Recording& out, CsvError& err,
                                              "'# frames received=<n> lost=<n> rejected=<n> ...')");
                 }
                 out.haveFooter = true;
+            } else if (haveHeader && body.rfind("aborted", 0) == 0) {
+                out.aborted = true;
+                out.abortReason = std::string(trim(body.substr(7)));
             } else if (body.rfind("source_restart", 0) == 0) {
                 restartPending = true;
             } else if (!haveHeader && body != "rwp-recording 1" && splitKeyValue(body, key, value)) {

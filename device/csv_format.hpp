@@ -13,6 +13,7 @@
 ///   3.1,,,,,,,,,,,,,,                 ... and an empty row marks the hole (NaN in pandas)
 ///   # gap t_s=4.2 until_s=4.205 lost=4 reason=link   the link lost 4 frames (sequence gap)
 ///   4.2,,,,,,,,,,,,,,                   between the samples at 4.2 s and 4.205 s
+///   # aborted the link was lost ...  only when the run was cut short (before the footer)
 ///   # frames received=9000 lost=1000 rejected=990 dropped=0 coverage=0.9   the footer
 ///   # source_restart previous_t_s=9.8 the source's clock restarted (a reconnected firmware):
 ///   0.001,...                          t_s may go back only right after this line
@@ -95,6 +96,9 @@ struct RecordingSummary {
 };
 /// Appends the footer '# frames received=<n> lost=<n> rejected=<n> dropped=<n> coverage=<f>'.
 void appendCsvFooter(std::string& out, const RecordingSummary& s);
+/// Appends "# aborted <reason>\n" (the reason on one line): the run this file belongs to was cut
+/// short (an experiment's STOP, fault or lost link), so the file holds less than was planned.
+void appendCsvAborted(std::string& out, const std::string& reason);
 /// Appends "# param t_s=<t> <name>=<value>\n".
 void appendCsvParam(std::string& out, double t_s, const std::string& name, float value);
 
@@ -129,6 +133,8 @@ struct Recording {
     std::vector<std::string> extraColumns;
     std::vector<std::vector<double>> extraValues; ///< [sample][extra column]
     bool haveFooter = false;      ///< the '# frames ...' footer was present
+    bool aborted = false;         ///< a '# aborted' line: the run was cut short
+    std::string abortReason;      ///< its reason, as written
     RecordingSummary footer;      ///< its numbers (received, lost, rejected, dropped)
     /// Index of an extra column, or -1.
     [[nodiscard]] int extraColumn(const std::string& name) const;

@@ -310,7 +310,12 @@ void ExperimentRunner::closeRecording(bool complete) {
         return;
     }
     QString why;
-    const bool ok = m_recorder->stop(&why);
+    const bool ok = complete ? m_recorder->stop(&why)
+                             : m_recorder->stopAborted(
+                                   m_result.message.isEmpty()
+                                       ? QStringLiteral("the run ended before this recording finished")
+                                       : m_result.message,
+                                   &why);
     m_recorder->detach();
     m_current.complete = complete && ok && m_current.writeOk;
     if (!ok) {

@@ -144,6 +144,7 @@ bool Recorder::start(const QString& path, const RecordingMetadata& md, QString* 
         m_stopRequested = false;
         m_recording = true;
         m_writeError.clear();
+        m_abortReason.clear();
         m_firstT = 0.0;
         m_lastT = 0.0;
     }
@@ -159,6 +160,16 @@ bool Recorder::start(const QString& path, const RecordingMetadata& md, QString* 
     m_bytesWritten = head.size();
     m_thread = std::thread([this] { writerLoop(); });
     return true;
+}
+
+bool Recorder::stopAborted(const QString& reason, QString* error) {
+    {
+        const std::lock_guard<std::mutex> lock(m_mutex);
+        if (m_recording) {
+            m_abortReason = reason.isEmpty() ? std::string("(no reason given)") : reason.toStdString();
+        }
+    }
+    return stop(error);
 }
 
 bool Recorder::stop(QString* error) {
@@ -470,6 +481,14 @@ void Recorder::writerLoop() {
             RecordingSummary sum = summary();
             sum.samples += rowsInBuffer; // the rows about to be written with the footer
             sum.framesReceived += rowsInBuffer;
+            std::string aborted;
+            {
+                const std::lock_guard<std::mutex> lock(m_mutex);
+                aborted = m_abortReason;
+            }
+            if (!aborted.empty()) {
+                appendCsvAborted(buf, aborted);
+            }
             appendCsvFooter(buf, sum);
             flush();
             return;

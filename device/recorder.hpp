@@ -73,6 +73,9 @@ public:
     /// Write everything queued, fsync, close, rename NAME.csv.part -> NAME.csv.
     /// @return false with *error if writing or renaming failed
     bool stop(QString* error = nullptr);
+    /// The same, for a run that was cut short: the file ends with '# aborted <reason>' before
+    /// its footer, so the file itself says it is incomplete and why.
+    bool stopAborted(const QString& reason, QString* error = nullptr);
     [[nodiscard]] bool isRecording() const;
 
     /// Follow a link: its samplesReady and paramValueChanged go into the file (disconnects the
@@ -133,6 +136,7 @@ private:
     bool m_stopRequested = false;       ///< guarded by m_mutex
     bool m_recording = false;           ///< guarded by m_mutex
     std::string m_writeError;           ///< guarded by m_mutex
+    std::string m_abortReason;          ///< guarded by m_mutex ("" unless stopAborted)
     double m_supplyVoltage = kDefaultSupplyVoltage;
     std::atomic<std::uint64_t> m_samplesWritten{0};
     std::atomic<std::uint64_t> m_samplesDropped{0};

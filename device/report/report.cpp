@@ -505,6 +505,9 @@ QString document(const ReportInput& in, bool forPdf) {
                 {QStringLiteral("Scenario"), m("scenario")},
                 {QStringLiteral("Started"), m("start_time")},
                 {QStringLiteral("Recording"), esc(QString::fromStdString(rec.summary().toText()))},
+                {QStringLiteral("Aborted"),
+                 rec.aborted ? QStringLiteral("<b>yes</b>: %1").arg(esc(QString::fromStdString(rec.abortReason)))
+                             : QString()},
             };
             for (const auto& row : rows) {
                 if (row.second.trimmed().isEmpty() || row.second.trimmed() == QStringLiteral("/")) {

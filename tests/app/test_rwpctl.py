@@ -303,6 +303,9 @@ class AgainstSil(unittest.TestCase):
         self.assertFalse(os.path.exists(os.path.join(out, "gamma-5.csv.part")), "current one closed")
         cut = rows(os.path.join(out, "gamma-5.csv"))
         self.assertGreater(len(cut), 50, "its rows so far kept")
+        with open(os.path.join(out, "gamma-5.csv")) as f:
+            aborted = [l for l in f if l.startswith("# aborted ")]
+        self.assertEqual(len(aborted), 1, "the cut file says so itself")
         _, initial = header(os.path.join(out, "gamma-5.csv"))
         self.assertEqual(float(initial["gamma"]), 5.0)
         self.assertFalse(os.path.exists(os.path.join(out, "gamma-14.csv")))

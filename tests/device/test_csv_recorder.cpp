@@ -322,6 +322,22 @@ TEST(Recorder, LinkLossesBecomeGapLinesWithTheirSpanAndTheFooterCountsThem) {
     EXPECT_EQ(pandasCheck(path, &out), 0) << out.toStdString();
 }
 
+TEST(CsvFormat, AnAbortedLineIsReadWithItsReasonOnOneLine) {
+    std::string f = validFile(3);
+    appendCsvAborted(f, "the link was lost\n(port closed)");
+    RecordingSummary sum;
+    sum.samples = 3;
+    appendCsvFooter(f, sum);
+    Recording r;
+    CsvError ce;
+    ASSERT_TRUE(parseRecording(f, r, ce, false)) << ce.toString();
+    EXPECT_EQ(r.samples.size(), 3u);
+    EXPECT_TRUE(r.aborted);
+    EXPECT_EQ(r.abortReason, "the link was lost (port closed)");
+    ASSERT_TRUE(parseRecording(validFile(3), r, ce, false));
+    EXPECT_FALSE(r.aborted);
+}
+
 TEST(CsvFormat, AFileWithoutTheMeasuredColumnsReadsWithNaNThere) {
     Recording r;
     CsvError ce;

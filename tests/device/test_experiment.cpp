@@ -415,6 +415,7 @@ TEST(ExperimentRunner, StopDisarmsKeepsFinishedFilesAndClosesTheCurrentOne) {
     for (int i = 0; i < 2; ++i) {
         EXPECT_TRUE(r.recordings[i].complete);
         const Recording csv = readCsv(r.recordings[i].path);
+        EXPECT_FALSE(csv.aborted) << "a finished recording says nothing of the later abort";
         // at least the whole wait (plus the board time the stop request took: at 10x real time
         // a loaded host adds seconds of board time)
         EXPECT_GE(csv.samples.back().t_s - csv.samples.front().t_s, 0.99) << "a whole wait";
@@ -427,6 +428,9 @@ TEST(ExperimentRunner, StopDisarmsKeepsFinishedFilesAndClosesTheCurrentOne) {
     const Recording csv = readCsv(cut.path);
     EXPECT_GT(csv.samples.size(), 50u) << "the rows so far are kept";
     EXPECT_EQ(csv.samples.size(), cut.samples);
+    EXPECT_TRUE(csv.aborted) << "the file itself says it was cut short";
+    EXPECT_EQ(csv.abortReason, "STOP pressed");
+    EXPECT_TRUE(csv.haveFooter);
     // (the CSV has no supervisor column: a disarmed board's output is exactly 0)
     EXPECT_EQ(csv.samples.back().u, 0.0f) << "the file ends after the disarm took effect";
     EXPECT_TRUE(std::any_of(csv.samples.begin(), csv.samples.end(), [](const Sample& x) { return x.u != 0.0f; }))
