@@ -26,8 +26,20 @@ LAB2 = os.path.join(SOURCE, "resources", "labs", "lab2-cbf-gamma.json")
 GAMMAS = ["1", "5", "14", "55"]
 
 
+# LeakSanitizer's own stop-the-world tracer sometimes crashes at exit on a loaded machine
+# ("Tracer caught signal 11 ... LeakSanitizer has encountered a fatal error", google/sanitizers
+# #1353): the command's work is done and no leak was found or reported (a leak reads "ERROR:
+# LeakSanitizer: detected memory leaks"). Such a run is repeated once, and says so.
+LSAN_TRACER_CRASH = "LeakSanitizer has encountered a fatal error"
+
+
 def rwpctl(*args, timeout=120, **kw):
-    return subprocess.run([RWPCTL, *args], capture_output=True, text=True, timeout=timeout, **kw)
+    r = subprocess.run([RWPCTL, *args], capture_output=True, text=True, timeout=timeout, **kw)
+    if LSAN_TRACER_CRASH in r.stderr and "detected memory leaks" not in r.stderr:
+        print(f"rwpctl {' '.join(args)}: the LeakSanitizer tracer crashed at exit; once more",
+              file=sys.stderr)
+        r = subprocess.run([RWPCTL, *args], capture_output=True, text=True, timeout=timeout, **kw)
+    return r
 
 
 def header(path):
