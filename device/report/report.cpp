@@ -522,13 +522,9 @@ QString document(const ReportInput& in, bool forPdf) {
                  .arg(fmtMrad(r.metrics.options.band), fmtMrad(r.metrics.options.alphaMax));
         o += pulseTable(r.metrics);
         if (forPdf) {
-            // sized so that a run's facts, metrics and figure share one A4 page
-            const Figure fig = runFigure(r);
-            const double w = 380.0;
-            o += QStringLiteral("<p><img src=\"fig:%1\" width=\"%2\" height=\"%3\"></p>\n")
-                     .arg(figNo)
-                     .arg(static_cast<int>(w))
-                     .arg(static_cast<int>(w * fig.height / fig.width));
+            // sized so that a run's facts, metrics and figure share one A4 page (the height
+            // follows the image's aspect)
+            o += QStringLiteral("<p><img src=\"fig:%1\" width=\"380\"></p>\n").arg(figNo);
         } else {
             o += QStringLiteral("<figure>\n") + svg(runFigure(r)) +
                  QStringLiteral("<figcaption>Figure %1: alpha with the reference and "

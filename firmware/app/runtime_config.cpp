@@ -11,14 +11,10 @@ using protocol::ParamStatus;
 
 ConfigBuilder::ConfigBuilder() {
     const model::LinearModel lm = model::linearize(model::PlantParams{}); // eq. (9) / (28)
-    for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) {
-            m_A64[i][j] = lm.A(i, j);
-            m_A(i, j) = static_cast<float>(lm.A(i, j));
-        }
-        m_B64[i] = lm.B(i);
-        m_B(i) = static_cast<float>(lm.B(i));
-    }
+    m_A64 = lm.A;
+    m_B64 = lm.B;
+    m_A = m_A64.cast<float>();
+    m_B = m_B64.cast<float>();
     m_G.setZero();
     m_H.setZero();
     m_kfPhi.setIdentity();
@@ -34,15 +30,7 @@ ParamStatus ConfigBuilder::build(const protocol::ParamSet& p, RuntimeConfig& out
     const float ts = p.get(ParamId::Ts);
     if (ts != m_cachedTs) {
         // Discretize in double: this runs rarely and G, H feed the discrete barrier directly.
-        Eigen::Matrix3d a;
-        Eigen::Vector3d b;
-        for (int i = 0; i < 3; ++i) {
-            for (int j = 0; j < 3; ++j) {
-                a(i, j) = m_A64[i][j];
-            }
-            b(i) = m_B64[i];
-        }
-        const DiscreteModel3<double> d = zohDiscretize<double>(a, b, static_cast<double>(ts));
+        const DiscreteModel3<double> d = zohDiscretize<double>(m_A64, m_B64, static_cast<double>(ts));
         m_G = d.G.cast<float>();
         m_H = d.H.cast<float>();
         m_cachedTs = ts;
@@ -97,16 +85,8 @@ ParamStatus ConfigBuilder::build(const protocol::ParamSet& p, RuntimeConfig& out
     namespace kd = control::kalman_defaults;
     if (kfPeriod > 0.0f && periodToUs(kfPeriod) == c.periodUs) {
         if (kfPeriod != m_cachedKfPeriod) {
-            Eigen::Matrix3d a;
-            Eigen::Vector3d b;
-            for (int i = 0; i < 3; ++i) {
-                for (int j = 0; j < 3; ++j) {
-                    a(i, j) = m_A64[i][j];
-                }
-                b(i) = m_B64[i];
-            }
             const DiscreteModel4<double> d =
-                zohDiscretizeWithWheelAngle<double>(a, b, static_cast<double>(kfPeriod));
+                zohDiscretizeWithWheelAngle<double>(m_A64, m_B64, static_cast<double>(kfPeriod));
             m_kfPhi = d.Phi.cast<float>();
             m_kfGamma = d.Gamma.cast<float>();
             m_cachedKfPeriod = kfPeriod;

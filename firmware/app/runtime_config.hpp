@@ -59,8 +59,8 @@ public:
 private:
     control::Mat3<float> m_A;
     control::Vec3<float> m_B;
-    double m_A64[3][3];
-    double m_B64[3];
+    control::Mat3<double> m_A64; ///< the same model in double, for the discretizations
+    control::Vec3<double> m_B64;
     float m_cachedTs = -1.0f;
     control::Mat3<float> m_G;
     control::Vec3<float> m_H;

@@ -24,6 +24,13 @@ endif()
 
 find_program(RWP_XVFB_RUN xvfb-run)
 
+# A QtTest executable in its own Xvfb (label gui; dialogs answer themselves).
+function(rwp_add_xvfb_qtest name target timeout)
+    add_test(NAME ${name}
+        COMMAND ${RWP_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:${target}> -platform xcb)
+    set_tests_properties(${name} PROPERTIES LABELS gui TIMEOUT ${timeout} ENVIRONMENT "RWP_NO_DIALOGS=1")
+endfunction()
+
 add_executable(test_ui_main_window test_main_window.cpp)
 target_link_libraries(test_ui_main_window PRIVATE rwp_ui Qt6::Test)
 target_compile_definitions(test_ui_main_window PRIVATE RWP_BINARY_DIR="${PROJECT_BINARY_DIR}")
@@ -34,11 +41,7 @@ if(TARGET rwp-fw-sil)
 endif()
 
 if(RWP_XVFB_RUN)
-    add_test(NAME ui_main_window
-        COMMAND ${RWP_XVFB_RUN} -a -s "-screen 0 1600x1000x24"
-                $<TARGET_FILE:test_ui_main_window> -platform xcb)
-    set_tests_properties(ui_main_window PROPERTIES LABELS gui TIMEOUT 300
-        ENVIRONMENT "RWP_NO_DIALOGS=1")
+    rwp_add_xvfb_qtest(ui_main_window test_ui_main_window 300)
     # Debian's python3 (python3-pandas), not a pyenv shim
     find_program(RWP_UI_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
     if(RWP_UI_PYTHON3 AND TARGET rwpbench)
@@ -67,8 +70,5 @@ if(TARGET rwpsim)
     target_compile_definitions(test_lab_gui PRIVATE RWP_RWPSIM="$<TARGET_FILE:rwpsim>")
 endif()
 if(RWP_XVFB_RUN)
-    add_test(NAME ui_lab_gui
-        COMMAND ${RWP_XVFB_RUN} -a -s "-screen 0 1600x1000x24"
-                $<TARGET_FILE:test_lab_gui> -platform xcb)
-    set_tests_properties(ui_lab_gui PROPERTIES LABELS gui TIMEOUT 120 ENVIRONMENT "RWP_NO_DIALOGS=1")
+    rwp_add_xvfb_qtest(ui_lab_gui test_lab_gui 120)
 endif()
