@@ -29,6 +29,7 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(RwpWarnings)
+include(RwpData)
 
 if(RWP_SANITIZE)
     add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -73,6 +74,14 @@ endif()
 #   rwpsim, rwpbench  app/
 # ---------------------------------------------------------------------------
 add_subdirectory(core)
+# The data folder (cmake/RwpData.cmake): staged in <build>/share/rwp-bench, installed in
+# share/rwp-bench. The translations are added by ui/ (they are compiled there).
+file(GLOB RWP_SCENARIO_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/resources/scenarios/*.json)
+file(GLOB RWP_LAB_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/resources/labs/*.json)
+file(GLOB RWP_HELP_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/resources/help/*.html)
+rwp_add_data(scenarios FILES ${RWP_SCENARIO_FILES})
+rwp_add_data(labs FILES ${RWP_LAB_FILES})
+rwp_add_data(help FILES ${RWP_HELP_FILES})
 # The Qt-free part of device/ (the recording format and metrics on recordings), built with or
 # without Qt: rwpsim writes and reads recordings with the same code as the recorder.
 include(${CMAKE_SOURCE_DIR}/device/recording_format.cmake)
@@ -92,4 +101,9 @@ if(RWP_BUILD_TESTS)
 endif()
 if(RWP_BUILD_BENCH AND EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
     add_subdirectory(bench)
+endif()
+
+# The Debian package of the whole bench (./rwp package; docs/install.md).
+if(RWP_BUILD_QT)
+    include(RwpPackage)
 endif()

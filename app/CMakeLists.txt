@@ -8,6 +8,8 @@ if(RWP_BUILD_QT)
     target_compile_definitions(rwpsim PRIVATE RWP_HAVE_QT=1)
 endif()
 rwp_set_warnings(rwpsim)
+add_dependencies(rwpsim rwp_data) # its scenarios, staged in <build>/share/rwp-bench
+install(TARGETS rwpsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/rwpbench/CMakeLists.txt AND RWP_BUILD_QT)
     add_subdirectory(rwpbench)

@@ -6,6 +6,7 @@
 #   sim/       plant is MCU-safe; simulator, scenarios are host-only -> rwp_core_sim
 #   design/    host-only, may allocate       -> rwp_core_design
 #   metrics/   host-only, no Eigen needed    -> rwp_core_metrics
+#   platform/  host-only: executable location, data folder, fsync (POSIX and Windows) -> rwp_core_platform
 # The firmware builds compile the MCU-safe sources of these folders themselves.
 
 function(rwp_core_component name)
@@ -36,8 +37,9 @@ rwp_core_component(control DEPS rwp_core_model)
 rwp_core_component(protocol) # the wire layer needs no control law (control_bridge.hpp: see there)
 rwp_core_component(sim DEPS rwp_core_control rwp_core_design)
 rwp_core_component(metrics) # host only: per-pulse metrics (docs/metrics.md)
+rwp_core_component(platform) # host only: where the program and its data files are
 
 add_library(rwp_core INTERFACE)
 target_link_libraries(rwp_core INTERFACE rwp_core_model rwp_core_design rwp_core_control
-    rwp_core_protocol rwp_core_sim rwp_core_metrics)
+    rwp_core_protocol rwp_core_sim rwp_core_metrics rwp_core_platform)
 add_library(rwp::core ALIAS rwp_core)

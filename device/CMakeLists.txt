@@ -8,7 +8,7 @@ file(GLOB RWP_DEVICE_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp
 list(REMOVE_ITEM RWP_DEVICE_SOURCES ${RWP_RECORDING_SOURCES}) # in rwp_recording (Qt-free)
 add_library(rwp_device STATIC ${RWP_DEVICE_SOURCES} ${RWP_DEVICE_HEADERS})
 target_include_directories(rwp_device PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rwp_device PUBLIC Qt6::Core Qt6::SerialPort rwp_recording rwp_core_protocol rwp_core_control
+target_link_libraries(rwp_device PUBLIC Qt6::Core Qt6::SerialPort rwp_recording rwp_core_protocol rwp_core_platform rwp_core_control
     rwp_core_sim rwp_core_model rwp_fw_app)
 target_compile_definitions(rwp_device PRIVATE RWP_APP_VERSION="${PROJECT_VERSION}")
 rwp_set_warnings(rwp_device)

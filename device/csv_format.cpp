@@ -162,6 +162,8 @@ const char* toString(GapReason r) {
         return "queue";
     case GapReason::Link:
         return "link";
+    case GapReason::LinkDown:
+        return "link_down";
     }
     return "?";
 }
@@ -196,6 +198,27 @@ void appendCsvLinkGap(std::string& out, double fromS, double untilS, std::uint64
     appendEmptyRow(out, fromS, extraColumns);
 }
 
+void appendCsvLinkLost(std::string& out, double t_s, const std::string& why, std::size_t extraColumns) {
+    out += "# link_lost t_s=";
+    appendNumber(out, t_s);
+    out += " reason=";
+    for (char c : why) {
+        out.push_back(c == '\n' || c == '\r' ? ' ' : c);
+    }
+    out.push_back('\n');
+    appendEmptyRow(out, t_s, extraColumns);
+}
+
+void appendCsvLinkRestored(std::string& out, double t_s, double downS) {
+    out += "# link_restored t_s=";
+    appendNumber(out, t_s);
+    out += " down_s=";
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%.3f", downS);
+    out += buf;
+    out.push_back('\n');
+}
+
 void appendCsvAborted(std::string& out, const std::string& reason) {
     out += "# aborted ";
     for (char c : reason) {
@@ -205,8 +228,9 @@ void appendCsvAborted(std::string& out, const std::string& reason) {
 }
 
 double RecordingSummary::coverage() const {
-    const double total =
-        static_cast<double>(samples) + static_cast<double>(framesLost) + static_cast<double>(queueDropped);
+    const double total = static_cast<double>(samples) + static_cast<double>(framesLost) +
+                         static_cast<double>(queueDropped) + static_cast<double>(missingFrames) +
+                         static_cast<double>(unwritten);
     return total > 0.0 ? static_cast<double>(samples) / total : 0.0;
 }
 
@@ -223,6 +247,18 @@ std::string RecordingSummary::toText() const {
                   static_cast<unsigned long long>(queueDropped),
                   static_cast<unsigned long long>(queueGaps), 100.0 * coverage());
     std::string o = buf;
+    if (linkDowns > 0) {
+        std::snprintf(buf, sizeof(buf),
+                      " The link was lost %llu time(s), %.3f s without it (about %llu frames missing).",
+                      static_cast<unsigned long long>(linkDowns), linkDownSeconds,
+                      static_cast<unsigned long long>(missingFrames));
+        o += buf;
+    }
+    if (unwritten > 0) {
+        std::snprintf(buf, sizeof(buf), " %llu samples received after the write error are not in the file.",
+                      static_cast<unsigned long long>(unwritten));
+        o += buf;
+    }
     if (writeFailed) {
         o += " WRITE ERROR: " + (writeError.empty() ? std::string("unknown") : writeError);
     }
@@ -238,11 +274,28 @@ void appendCsvFooter(std::string& out, const RecordingSummary& s) {
     appendNumber(out, s.framesRejected);
     out += " dropped=";
     appendNumber(out, s.queueDropped);
+    if (s.linkDowns > 0) {
+        out += " link_down=";
+        appendNumber(out, s.linkDowns);
+        char b[32];
+        std::snprintf(b, sizeof(b), " link_down_s=%.3f", s.linkDownSeconds);
+        out += b;
+        out += " missing=";
+        appendNumber(out, s.missingFrames);
+    }
     out += " coverage=";
     char buf[32];
     std::snprintf(buf, sizeof(buf), "%.6f", s.coverage());
     out += buf;
     out.push_back('\n');
+}
+
+void appendCsvSupervisor(std::string& out, double t_s, protocol::SupervisorState state) {
+    out += "# supervisor t_s=";
+    appendNumber(out, t_s);
+    out += state == protocol::SupervisorState::Armed          ? " state=armed\n"
+           : state == protocol::SupervisorState::FaultLatched ? " state=fault_latched\n"
+                                                              : " state=disarmed\n";
 }
 
 void appendCsvParam(std::string& out, double t_s, const std::string& name, float value) {
@@ -296,7 +349,11 @@ RecordingSummary Recording::summary() const {
     std::uint64_t lost = 0;
     std::uint64_t dropped = 0;
     for (const GapEvent& g : gaps) {
-        if (g.reason == GapReason::Link) {
+        if (g.reason == GapReason::LinkDown) {
+            if (!haveFooter) {
+                ++s.linkDowns;
+            }
+        } else if (g.reason == GapReason::Link) {
             ++s.linkGaps;
             lost += g.dropped;
         } else {
@@ -430,6 +487,8 @@ bool parseRecording(const std::string& content, Recording& out, CsvError& err,
     }
     bool haveHeader = false;
     bool pendingGap = false;
+    bool haveSupervisor = false; // '# supervisor' lines give the state (else derived per row)
+    protocol::SupervisorState supervisor = protocol::SupervisorState::Disarmed;
     bool restartPending = false;
     double offset = 0.0;
     double lastT = -std::numeric_limits<double>::infinity();
@@ -539,7 +598,7 @@ bool parseRecording(const std::string& content, Recording& out, CsvError& err,
                 forEachToken(body.substr(7), [&](std::string_view k, std::string_view v) {
                     std::uint64_t n = 0;
                     const bool isCount = k == "received" || k == "lost" || k == "rejected" ||
-                                         k == "dropped";
+                                         k == "dropped" || k == "link_down" || k == "missing";
                     if (isCount && !parseUnsigned(v, n)) {
                         bad = true;
                     }
@@ -551,6 +610,12 @@ bool parseRecording(const std::string& content, Recording& out, CsvError& err,
                         f.framesRejected = n;
                     } else if (k == "dropped") {
                         f.queueDropped = n;
+                    } else if (k == "link_down") {
+                        f.linkDowns = n;
+                    } else if (k == "missing") {
+                        f.missingFrames = n;
+                    } else if (k == "link_down_s") {
+                        bad = bad || !parseDouble(v, f.linkDownSeconds);
                     }
                 });
                 if (bad) {
@@ -558,6 +623,56 @@ bool parseRecording(const std::string& content, Recording& out, CsvError& err,
                                              "'# frames received=<n> lost=<n> rejected=<n> ...')");
                 }
                 out.haveFooter = true;
+            } else if (haveHeader && body.rfind("link_lost ", 0) == 0) {
+                GapEvent g;
+                g.reason = GapReason::LinkDown;
+                bool haveT = false;
+                forEachToken(body.substr(10), [&](std::string_view k, std::string_view v) {
+                    if (k == "t_s") {
+                        haveT = parseDouble(v, g.t_s);
+                    }
+                });
+                if (!haveT) {
+                    return fail(err, lineNo, "malformed '# link_lost' line (expected "
+                                             "'# link_lost t_s=<s> reason=<why>')");
+                }
+                g.t_s += offset;
+                g.beforeSample = out.samples.size();
+                out.gaps.push_back(g);
+                pendingGap = true;
+            } else if (haveHeader && body.rfind("supervisor ", 0) == 0) {
+                bool ok = false;
+                forEachToken(body.substr(11), [&](std::string_view k, std::string_view v) {
+                    if (k == "state") {
+                        ok = true;
+                        if (v == "armed") {
+                            supervisor = protocol::SupervisorState::Armed;
+                        } else if (v == "fault_latched") {
+                            supervisor = protocol::SupervisorState::FaultLatched;
+                        } else if (v == "disarmed") {
+                            supervisor = protocol::SupervisorState::Disarmed;
+                        } else {
+                            ok = false;
+                        }
+                    }
+                });
+                if (!ok) {
+                    return fail(err, lineNo, "malformed '# supervisor' line (expected "
+                                             "'# supervisor t_s=<s> state=disarmed|armed|fault_latched')");
+                }
+                haveSupervisor = true;
+            } else if (haveHeader && body.rfind("link_restored ", 0) == 0) {
+                double t = 0.0;
+                forEachToken(body.substr(14), [&](std::string_view k, std::string_view v) {
+                    if (k == "t_s" && parseDouble(v, t)) {
+                        for (auto it = out.gaps.rbegin(); it != out.gaps.rend(); ++it) {
+                            if (it->reason == GapReason::LinkDown) {
+                                it->untilS = t; // (a restart after it shifts the samples, not this)
+                                break;
+                            }
+                        }
+                    }
+                });
             } else if (haveHeader && body.rfind("aborted", 0) == 0) {
                 out.aborted = true;
                 out.abortReason = std::string(trim(body.substr(7)));
@@ -624,6 +739,9 @@ bool parseRecording(const std::string& content, Recording& out, CsvError& err,
         }
         s.gap = pendingGap;
         pendingGap = false;
+        if (haveSupervisor) {
+            s.supervisor = supervisor;
+        }
         if (measuredAt >= 0) { // NaN (an empty cell) stays NaN: not measured
             s.alphaMeasured = static_cast<float>(rowExtra[static_cast<std::size_t>(measuredAt)]);
         }

@@ -26,6 +26,7 @@
 ///
 /// pandas.read_csv(path, comment='#') and MATLAB readtable(path, 'CommentStyle', '#') read it.
 
+#include "core/protocol/faults.hpp"
 #include "device/sample.hpp"
 
 #include <cstddef>
@@ -64,6 +65,7 @@ void appendCsvRowMeasured(std::string& out, const Sample& s, double supplyVoltag
 enum class GapReason : std::uint8_t {
     Queue, ///< the recorder's queue overflowed (samples dropped on the host)
     Link,  ///< the link lost frames (telemetry sequence numbers skipped)
+    LinkDown, ///< the link itself was lost ('# link_lost'): nothing came until '# link_restored'
 };
 [[nodiscard]] const char* toString(GapReason r);
 
@@ -76,6 +78,13 @@ void appendCsvGap(std::string& out, double t_s, std::uint64_t dropped,
 void appendCsvLinkGap(std::string& out, double fromS, double untilS, std::uint64_t lost,
                       std::size_t extraColumns = 0);
 
+/// Appends '# link_lost t_s=<t> <why>' and the empty marker row at t: the link was lost after the
+/// sample at t (a killed board, a pulled cable); nothing follows until '# link_restored'.
+void appendCsvLinkLost(std::string& out, double t_s, const std::string& why,
+                       std::size_t extraColumns = 0);
+/// Appends '# link_restored t_s=<t> down_s=<s>': the link is back, t is its first sample.
+void appendCsvLinkRestored(std::string& out, double t_s, double downS);
+
 /// What a recording holds and what it misses (the recorder's run summary and the file footer).
 struct RecordingSummary {
     std::uint64_t samples = 0;        ///< data rows written
@@ -85,11 +94,19 @@ struct RecordingSummary {
     std::uint64_t queueDropped = 0;   ///< samples dropped by the recorder's full queue
     std::uint64_t linkGaps = 0;       ///< '# gap reason=link' lines
     std::uint64_t queueGaps = 0;      ///< '# gap reason=queue' lines
+    std::uint64_t linkDowns = 0;      ///< '# link_lost' lines (the link itself was lost)
+    double linkDownSeconds = 0.0;     ///< wall time without a link while recording [s]
+    /// Frames that would have come while the link was down (its wall time times the rate seen
+    /// before), an estimate: footer key missing=.
+    std::uint64_t missingFrames = 0;
+    /// Samples received but not in the file because a write error had stopped the writing.
+    std::uint64_t unwritten = 0;
     double firstT = 0.0;              ///< first sample [s]
     double lastT = 0.0;               ///< last sample [s]
     bool writeFailed = false;         ///< a write error stopped the recording
     std::string writeError;           ///< in words, "" if none
-    /// samples / (samples + framesLost + queueDropped): the fraction of the run in the file.
+    /// samples / (samples + framesLost + queueDropped + missingFrames + unwritten): the fraction
+    /// of the run in the file.
     [[nodiscard]] double coverage() const;
     /// One paragraph for a user: duration, rows, lost / rejected frames, coverage, write error.
     [[nodiscard]] std::string toText() const;
@@ -99,6 +116,11 @@ void appendCsvFooter(std::string& out, const RecordingSummary& s);
 /// Appends "# aborted <reason>\n" (the reason on one line): the run this file belongs to was cut
 /// short (an experiment's STOP, fault or lost link), so the file holds less than was planned.
 void appendCsvAborted(std::string& out, const std::string& reason);
+/// Appends "# supervisor t_s=<t> state=disarmed|armed|fault_latched\n": the board's supervisor
+/// state from the sample at t on (written before the first sample and at every change; readers
+/// give it to Sample::supervisor; a file without such lines reads as before: fault_latched
+/// where a fault bit is set, else armed).
+void appendCsvSupervisor(std::string& out, double t_s, protocol::SupervisorState state);
 /// Appends "# param t_s=<t> <name>=<value>\n".
 void appendCsvParam(std::string& out, double t_s, const std::string& name, float value);
 

@@ -3,6 +3,7 @@
 #include "device/experiment.hpp"
 
 #include "core/model/paper.hpp"
+#include "core/platform/platform.hpp"
 #include "core/protocol/reference_schedule.hpp"
 #include "core/sim/json.hpp"
 #include "core/sim/scenario.hpp"
@@ -169,6 +170,75 @@ double Experiment::plannedSeconds() const {
     return total;
 }
 
+double Experiment::recordedSeconds() const {
+    double total = 0.0;
+    double refEnd = 0.0;
+    bool recording = false;
+    for (const ExperimentStep& s : steps) {
+        if (s.kind == ExperimentStepKind::RecordStart) {
+            recording = true;
+        } else if (s.kind == ExperimentStepKind::RecordStop) {
+            recording = false;
+        } else if (s.kind == ExperimentStepKind::SetReference) {
+            refEnd = std::max(0.0, programEnd(s.reference));
+        } else if (recording && s.kind == ExperimentStepKind::Wait) {
+            total += s.seconds;
+        } else if (recording && s.kind == ExperimentStepKind::WaitReference) {
+            total += refEnd + s.seconds;
+        }
+    }
+    return total;
+}
+
+int Experiment::recordingCount() const {
+    int n = 0;
+    for (const ExperimentStep& s : steps) {
+        n += s.kind == ExperimentStepKind::RecordStart ? 1 : 0;
+    }
+    return n;
+}
+
+double Experiment::estimatedOutputBytes() const {
+    namespace L = experiment_limits;
+    return recordedSeconds() * L::kMaxRowsPerSecond * L::kRowBytes +
+           recordingCount() * L::kReportBytesPerRecording;
+}
+
+QString recordingNameProblem(const QString& name) {
+    if (name.isEmpty()) {
+        return QStringLiteral("the name is empty");
+    }
+    const QByteArray utf8 = name.toUtf8();
+    if (utf8.size() > experiment_limits::kMaxFileNameBytes) {
+        return QStringLiteral("the name is %1 bytes long (at most %2)")
+            .arg(utf8.size())
+            .arg(experiment_limits::kMaxFileNameBytes);
+    }
+    for (const QChar c : name) {
+        const char16_t u = c.unicode();
+        const bool ok = (u >= 'A' && u <= 'Z') || (u >= 'a' && u <= 'z') || (u >= '0' && u <= '9') ||
+                        u == '.' || u == '_' || u == '-' || u == '+';
+        if (!ok) {
+            return u < 0x20 || u == 0x7f
+                       ? QStringLiteral("a control character (U+%1) in the name")
+                             .arg(static_cast<int>(u), 4, 16, QLatin1Char('0'))
+                   : u == '/' || u == '\\'
+                       ? QStringLiteral("a directory separator '%1' in the name").arg(c)
+                       : QStringLiteral("the character '%1' (U+%2) is not portable in a file name (use "
+                                        "A-Z a-z 0-9 . _ - +)")
+                             .arg(c)
+                             .arg(static_cast<int>(u), 4, 16, QLatin1Char('0'));
+        }
+    }
+    if (name.startsWith(QLatin1Char('.')) || name.startsWith(QLatin1Char('-'))) {
+        return QStringLiteral("the name starts with '%1'").arg(name.front());
+    }
+    if (!name.endsWith(QStringLiteral(".csv")) || name.size() <= 4) {
+        return QStringLiteral("the name must end in .csv");
+    }
+    return {};
+}
+
 QString ExperimentError::toString() const {
     QString out = source.isEmpty() ? QStringLiteral("experiment") : source;
     if (line > 0) {
@@ -190,14 +260,10 @@ QStringList defaultScenarioDirs(const QString& experimentPath) {
     if (!experimentPath.isEmpty()) {
         dirs << QFileInfo(experimentPath).absoluteDir().filePath(QStringLiteral("../scenarios"));
     }
-    const QFileInfo exe(QStringLiteral("/proc/self/exe"));
-    const QString exeDir = QFileInfo(exe.symLinkTarget()).absolutePath();
-    if (!exeDir.isEmpty()) {
-        dirs << exeDir + QStringLiteral("/../resources/scenarios")
-             << exeDir + QStringLiteral("/../../resources/scenarios")
-             << exeDir + QStringLiteral("/../share/rwpbench/scenarios");
+    const std::string data = platform::findData("scenarios");
+    if (!data.empty()) {
+        dirs << QString::fromStdString(data);
     }
-    dirs << QStringLiteral("resources/scenarios");
     return dirs;
 }
 
@@ -461,10 +527,19 @@ private:
     QString pattern(const JsonValue& v, const QString& where, const std::vector<Binding>& vars,
                     int iteration) const {
         const QString raw = string(v, where);
+        auto printable = [](const QString& n) {
+            QString o;
+            for (const QChar c : n) {
+                o += c.unicode() < 0x20 || c.unicode() == 0x7f
+                         ? QStringLiteral("\\u%1").arg(static_cast<int>(c.unicode()), 4, 16, QLatin1Char('0'))
+                         : QString(c);
+            }
+            return o.size() > 60 ? o.left(57) + QStringLiteral("...") : o;
+        };
         if (raw.isEmpty() || raw.contains(QLatin1Char('/')) || raw.contains(QLatin1Char('\\')) ||
             raw.startsWith(QLatin1Char('.'))) {
             fail(v, where, QStringLiteral("a recording is a plain file name in the output directory "
-                                          "(no '/', not starting with '.'): \"%1\"").arg(raw));
+                                          "(no '/', not starting with '.'): \"%1\"").arg(printable(raw)));
         }
         static const QRegularExpression re(QStringLiteral("\\{([^{}]*)\\}"));
         QString out;
@@ -496,7 +571,11 @@ private:
         }
         out += raw.mid(last);
         if (!out.endsWith(QStringLiteral(".csv"))) {
-            fail(v, where, QStringLiteral("a recording's name must end in .csv: \"%1\"").arg(raw));
+            fail(v, where, QStringLiteral("a recording's name must end in .csv: \"%1\"").arg(printable(raw)));
+        }
+        const QString problem = recordingNameProblem(out);
+        if (!problem.isEmpty()) {
+            fail(v, where, QStringLiteral("\"%1\" is not a portable file name: %2").arg(printable(out), problem));
         }
         return out;
     }
@@ -520,9 +599,47 @@ private:
         for (const Binding& b : vars) {
             s.variables.push_back({b.name, b.value});
         }
+        namespace L = experiment_limits;
+        if (m_out.steps.size() >= L::kMaxSteps) {
+            fail(at, where, QStringLiteral("the experiment has more than %1 steps with its repeats "
+                                           "expanded (limit: %1 steps)").arg(L::kMaxSteps));
+        }
         if (s.kind == ExperimentStepKind::SetReference) {
             m_haveFiniteReference = programEnd(s.reference) >= 0.0;
             m_haveReference = true;
+            m_refEnd = std::max(0.0, programEnd(s.reference));
+        }
+        if (s.kind == ExperimentStepKind::RecordStart) {
+            m_recordings += 1;
+            m_recordingOpen = true;
+            if (m_recordings > L::kMaxRecordings) {
+                fail(at, where, QStringLiteral("the experiment makes more than %1 recordings with its "
+                                               "repeats expanded (limit: %1 recordings)").arg(L::kMaxRecordings));
+            }
+        } else if (s.kind == ExperimentStepKind::RecordStop) {
+            m_recordingOpen = false;
+        }
+        if (s.kind == ExperimentStepKind::Wait || s.kind == ExperimentStepKind::WaitReference) {
+            const double d = s.kind == ExperimentStepKind::Wait ? s.seconds : m_refEnd + s.seconds;
+            m_boardSeconds += d;
+            if (m_recordingOpen) {
+                m_recordedSeconds += d;
+            }
+            if (m_boardSeconds > L::kMaxBoardSeconds) {
+                fail(at, where, QStringLiteral("the experiment waits more than %1 s of board time in all "
+                                               "(limit: %1 s)").arg(L::kMaxBoardSeconds));
+            }
+        }
+        const double bytes = m_recordedSeconds * L::kMaxRowsPerSecond * L::kRowBytes +
+                             m_recordings * L::kReportBytesPerRecording;
+        if (bytes > L::kMaxOutputBytes) {
+            fail(at, where, QStringLiteral("the experiment's output would reach about %1 MiB (%2 s recorded "
+                                           "at up to %3 rows/s, %4 recordings; limit: %5 MiB)")
+                                .arg(bytes / (1024.0 * 1024.0), 0, 'f', 0)
+                                .arg(m_recordedSeconds, 0, 'f', 1)
+                                .arg(L::kMaxRowsPerSecond)
+                                .arg(m_recordings)
+                                .arg(L::kMaxOutputBytes / (1024.0 * 1024.0), 0, 'f', 0));
         }
         if (s.kind == ExperimentStepKind::RecordStart) {
             for (const QString& f : m_files) {
@@ -748,6 +865,11 @@ private:
         add(ParamId::CbfStartDelay, sc.cbfStartS);
         add(ParamId::QpMaxIterations, sc.maxIterations);
         add(ParamId::QpTolerance, sc.tolerance);
+        // the scenario's barrier (a paper scenario runs eq. (32) / (37), whatever the board's
+        // default form is)
+        add(ParamId::CbfForm, sc.cbfForm == control::CbfForm::Ecbf ? 1.0 : 0.0);
+        add(ParamId::CbfP1, sc.cbfP1);
+        add(ParamId::ModelError, sc.cbfModelError);
         if (dcbf) {
             add(ParamId::Ts, sc.controllerPeriodS);
         } else {
@@ -787,6 +909,12 @@ private:
     bool m_recording = false;
     bool m_haveReference = false;
     bool m_haveFiniteReference = false;
+    // running totals for the limits (experiment_limits)
+    double m_refEnd = 0.0;
+    int m_recordings = 0;
+    bool m_recordingOpen = false;
+    double m_boardSeconds = 0.0;
+    double m_recordedSeconds = 0.0;
 };
 
 } // namespace

@@ -70,6 +70,22 @@ struct ExperimentStep {
     [[nodiscard]] QString text() const;
 };
 
+/// Limits an experiment file cannot exceed, checked when it is parsed (docs/experiments.md
+/// "Limits"): a file that would exhaust the machine or the disk is refused before anything is
+/// sent.
+namespace experiment_limits {
+inline constexpr int kMaxSteps = 10000;        ///< steps of the plan, repeats expanded
+inline constexpr int kMaxRecordings = 200;     ///< record steps, repeats expanded
+inline constexpr double kMaxBoardSeconds = 7200.0; ///< planned board time (sum of the waits) [s]
+/// Estimated output (recordings at the fastest telemetry rate, 2 kHz at control_period =
+/// 0.5 ms, kRowBytes each, plus kReportBytesPerRecording of report per recording) [bytes].
+inline constexpr double kMaxOutputBytes = 1024.0 * 1024.0 * 1024.0;
+inline constexpr double kRowBytes = 256.0;      ///< upper bound of one CSV row [bytes]
+inline constexpr double kMaxRowsPerSecond = 2000.0; ///< fastest telemetry [1/s]
+inline constexpr double kReportBytesPerRecording = 1024.0 * 1024.0; ///< report share [bytes]
+inline constexpr int kMaxFileNameBytes = 200;  ///< a recording's name, UTF-8 [bytes]
+} // namespace experiment_limits
+
 /// A parsed experiment.
 struct Experiment {
     QString name;        ///< "lab2-cbf-gamma" (the file's "name", else the file's base name)
@@ -81,7 +97,17 @@ struct Experiment {
     /// Sum of the waits (reference waits use the program's end) [s]: a lower bound of the run
     /// time in source seconds.
     [[nodiscard]] double plannedSeconds() const;
+    /// Board seconds during which a recording is open (waits between record and stop_record)
+    /// [s], and the output size estimated from it (experiment_limits) [bytes].
+    [[nodiscard]] double recordedSeconds() const;
+    [[nodiscard]] double estimatedOutputBytes() const;
+    [[nodiscard]] int recordingCount() const;
 };
+
+/// Why a recording name is not a portable file name ("" when it is one): not empty, at most
+/// experiment_limits::kMaxFileNameBytes bytes, only the characters A-Z a-z 0-9 . _ - + (no
+/// control character, no separator, no space), not starting with '.' or '-', ending in ".csv".
+[[nodiscard]] QString recordingNameProblem(const QString& name);
 
 /// A malformed experiment: the line and the step where, and what is wrong.
 struct ExperimentError {
@@ -95,8 +121,8 @@ struct ExperimentError {
 
 /// Where scenario names ("paper-fig6") are looked up: $RWP_SCENARIO_DIR (colon-separated),
 /// the directory "scenarios" next to the experiment's directory (resources/labs ->
-/// resources/scenarios), the directories next to the executable (../resources/scenarios,
-/// ../../resources/scenarios, ../share/rwpbench/scenarios) and ./resources/scenarios.
+/// resources/scenarios), then the data folder's scenarios/ (rwp::platform::findData:
+/// <exe>/../share/rwp-bench/scenarios, installed, in the build tree or unpacked anywhere).
 [[nodiscard]] QStringList defaultScenarioDirs(const QString& experimentPath = {});
 
 /// Parse an experiment text. Every error names the line and the step.
@@ -220,6 +246,8 @@ private:
     void abortRun(const QString& reason);
     void finishRun();
     void sendArm();
+    /// A wait that ends at source time t_s is followed by stop_record: nothing after t_s goes in.
+    void endRecordingAtWait(double t_s);
     void closeRecording(bool complete);
     void onSamples(const SampleBatch& batch);
     void onParamWrite(std::uint32_t id, const ParamWriteResult& r);
@@ -245,6 +273,7 @@ private:
     double m_waitFrom_s = -1.0;     ///< source time at which a wait started [s]
     double m_waitUntil_s = -1.0;    ///< source time at which a wait ends [s]
     double m_referenceEnd_s = -1.0; ///< source time at which the reference in force ends [s]
+    double m_stepDoneT_s = -1.0;    ///< source time at which the last step ended (waits count from it) [s]
     double m_runStart_s = -1.0;
     double m_lastT_s = -1.0;
     protocol::SupervisorState m_supervisor = protocol::SupervisorState::Disarmed;

@@ -96,13 +96,12 @@ bool ExperimentRunner::start(const Experiment& experiment, const ExperimentRunne
     for (const ExperimentStep& s : experiment.steps) {
         records = records || s.kind == ExperimentStepKind::RecordStart;
     }
-    if (records) {
-        if (options.outputDir.isEmpty()) {
-            return refuse(QStringLiteral("the experiment records: an output directory is needed"));
-        }
-        if (!QDir().mkpath(options.outputDir)) {
-            return refuse(QStringLiteral("cannot create the output directory %1").arg(options.outputDir));
-        }
+    if (records && options.outputDir.isEmpty()) {
+        return refuse(QStringLiteral("the experiment records: an output directory is needed"));
+    }
+    // created before anything is sent, also when nothing is recorded (the results go there)
+    if (!options.outputDir.isEmpty() && !QDir().mkpath(options.outputDir)) {
+        return refuse(QStringLiteral("cannot create the output directory %1").arg(options.outputDir));
     }
     if (m_link.state() != LinkState::Connected) {
         return refuse(QStringLiteral("the link is not connected (%1)")
@@ -121,6 +120,7 @@ bool ExperimentRunner::start(const Experiment& experiment, const ExperimentRunne
     m_referenceEnd_s = -1.0;
     m_lastT_s = m_link.lastSampleTime();
     m_runStart_s = m_lastT_s;
+    m_stepDoneT_s = -1.0;
     m_haveSample = false;
     m_abortReason.clear();
     m_totalWeight = 0.0;
@@ -179,10 +179,14 @@ void ExperimentRunner::beginStep() {
         m_pending = m_link.clearFault();
         break;
     case ExperimentStepKind::Wait:
-        m_waitFrom_s = m_lastT_s;
-        m_waitUntil_s = m_lastT_s + s.seconds;
+        // board time from the end of the step before (the host's time to get here, which grows
+        // with a simulated board's speed, is part of the wait, not added to it)
+        m_waitFrom_s = m_stepDoneT_s >= 0.0 ? std::min(m_stepDoneT_s, m_lastT_s) : m_lastT_s;
+        m_waitUntil_s = m_waitFrom_s + s.seconds;
         m_sampleClock.restart();
-        if (s.seconds <= 0.0) {
+        if (s.seconds <= 0.0 || m_lastT_s >= m_waitUntil_s) {
+            // (already there: the samples that came since the step before cover it)
+            endRecordingAtWait(m_waitUntil_s + 1e-6); // (board time is whole microseconds)
             endStep(true, QStringLiteral("done"));
         }
         break;
@@ -253,6 +257,16 @@ void ExperimentRunner::beginStep() {
 
 void ExperimentRunner::sendArm() { m_pending = m_link.arm(); }
 
+void ExperimentRunner::endRecordingAtWait(double t_s) {
+    const int next = m_index + 1;
+    if (m_recordingOpen && m_recorder && next < m_experiment.steps.size() &&
+        m_experiment.steps[next].kind == ExperimentStepKind::RecordStop) {
+        // the recording ends where the wait does, not where the board had got to when the
+        // batch came (a simulated board runs ahead by the host's reaction time x its speed)
+        m_recorder->setEndTime(t_s);
+    }
+}
+
 void ExperimentRunner::endStep(bool ok, const QString& message) {
     if (!m_running || m_phase != Phase::Step) {
         return;
@@ -269,6 +283,7 @@ void ExperimentRunner::endStep(bool ok, const QString& message) {
         return;
     }
     m_doneWeight += stepWeight(index);
+    m_stepDoneT_s = m_lastT_s;
     emitProgress(true);
     if (index + 1 >= m_experiment.steps.size()) {
         m_result.ok = true;
@@ -392,7 +407,16 @@ void ExperimentRunner::onSamples(const SampleBatch& batch) {
         const ExperimentStepKind k = m_experiment.steps[m_index].kind;
         if ((k == ExperimentStepKind::Wait || k == ExperimentStepKind::WaitReference) &&
             m_stepClock.isValid() && m_lastT_s >= m_waitUntil_s) {
-            endStep(true, QStringLiteral("done at t = %1 s").arg(m_lastT_s, 0, 'f', 3));
+            // the wait ends with the first sample at or after its target (a batch may go on)
+            double at = m_lastT_s;
+            for (const Sample& s : batch) {
+                if (s.t_s >= m_waitUntil_s) {
+                    at = s.t_s;
+                    break;
+                }
+            }
+            endRecordingAtWait(at);
+            endStep(true, QStringLiteral("done at t = %1 s").arg(at, 0, 'f', 3));
             return;
         }
     }

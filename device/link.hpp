@@ -105,6 +105,8 @@ struct LinkStats {
     double loopTimeUs = 0.0;          ///< last control-step duration [us]
     double loopTimeMaxUs = 0.0;       ///< maximum control-step duration reported [us]
     double lastFrameAgeMs = -1.0;     ///< time since the last valid frame [ms], -1 if none
+    protocol::StatsMsg firmware{};    ///< the firmware's last STATS answer, every counter
+    bool haveFirmwareStats = false;   ///< a STATS answer has come on this link
 };
 
 /// One parameter of a write group.

@@ -350,6 +350,8 @@ void ProtocolSession::handleFrame(const protocol::FrameView& f) {
             m_stats.firmwareRxBad = std::uint64_t{m.rxBadCrc} + m.rxBadLength + m.rxUnknownId +
                                     m.rxOverflow + m.rxCobsError;
             m_stats.firmwareLoopOverruns = m.loopOverruns;
+            m_stats.firmware = m;
+            m_stats.haveFirmwareStats = true;
         }
         break;
     }
@@ -428,6 +430,10 @@ void ProtocolSession::onIdentity(const protocol::IdentityMsg& m) {
     }
     m_identity = id;
     emit identity(id);
+    // a board that rebooted (or another one) behind a reconnect: the values it has now are
+    // read back with the time of its first sample, so a recording shows what changed
+    m_refreshOnFirstSample = m_wasLost;
+    m_epochKnown = false;
     if (m_wasLost) {
         ++m_stats.reconnects;
         m_wasLost = false;
@@ -435,7 +441,9 @@ void ProtocolSession::onIdentity(const protocol::IdentityMsg& m) {
     m_haveLastSample = false;
     setState(LinkState::Connected,
              QStringLiteral("connected to %1 on %2").arg(id.summary(), m_where));
-    refresh();
+    if (!m_refreshOnFirstSample) {
+        refresh(); // (after a reconnect the first sample reads them back with its time)
+    }
     requestStats();
     m_hashAttempts = 0;
     requestBootFlag();
@@ -482,6 +490,19 @@ void ProtocolSession::onTelemetry(const protocol::TelemetryMsg& m) {
     }
     m_lastSample = s;
     m_haveLastSample = true;
+    // param_epoch counts every change applied on the board, whoever asked: a change we did not
+    // make (another client on the port, a reboot) is read back and published with this time
+    if (!m_epochKnown) {
+        m_epochKnown = true;
+        m_epoch = m.paramEpoch;
+        if (m_refreshOnFirstSample) {
+            m_refreshOnFirstSample = false;
+            scheduleRefresh(s.t_s);
+        }
+    } else if (m.paramEpoch != m_epoch) {
+        m_epoch = m.paramEpoch;
+        scheduleRefresh(s.t_s);
+    }
     m_stats.loopTimeUs = m.loopTimeUs;
     m_stats.loopTimeMaxUs = std::max(m_stats.loopTimeMaxUs, static_cast<double>(m.loopTimeMaxUs));
     ++m_stats.samples;
@@ -489,14 +510,44 @@ void ProtocolSession::onTelemetry(const protocol::TelemetryMsg& m) {
     m_batch.push_back(s);
 }
 
+void ProtocolSession::scheduleRefresh(double t_s) {
+    Request r;
+    r.kind = Request::Kind::Refresh;
+    r.atS = t_s;
+    for (const protocol::ParamInfo& p : protocol::kParamTable) {
+        r.readbackPending[static_cast<std::uint16_t>(p.id)] = true;
+    }
+    enqueue(std::move(r), false);
+}
+
 void ProtocolSession::onParamValue(const protocol::ParamValueMsg& m) {
     const protocol::ParamInfo* info = protocol::findParam(m.id);
+    if (m_current && m_current->kind == Request::Kind::Refresh && m.token == m_current->token) {
+        auto it = m_current->readbackPending.find(m.id);
+        if (it != m_current->readbackPending.end() && it->second) {
+            it->second = false;
+            if (info != nullptr) {
+                emit paramValue(m.id, m.value, m.paramEpoch, m_current->atS);
+            }
+        }
+        const bool done = std::none_of(m_current->readbackPending.begin(),
+                                       m_current->readbackPending.end(),
+                                       [](const auto& kv) { return kv.second; });
+        if (done) {
+            m_current.reset();
+            pump();
+        }
+        return;
+    }
     const bool ownReadback = m_current && m_current->kind == Request::Kind::Params &&
                              m_current->phase == Request::Phase::Readback &&
                              m.token == m_current->token && m_current->batchOk;
-    if (info != nullptr && !ownReadback) {
+    const bool ours = m.token == 0 || (m_current && m.token == m_current->token);
+    if (info != nullptr && !ownReadback && ours) {
         // value in force (also when a write was refused: the old value stays); the readback
-        // of an applied group is published by finishParams() with the time it took effect
+        // of an applied group is published by finishParams() with the time it took effect.
+        // An answer to another client (a token we did not send) is not taken: its change
+        // comes with the param_epoch it bumps, read back with the time it took effect.
         emit paramValue(m.id, m.value, m.paramEpoch, -1.0);
     }
     if (m_current && m_current->kind == Request::Kind::Params &&
@@ -565,16 +616,39 @@ void ProtocolSession::onBatchAck(const protocol::ParamBatchAckMsg& m) {
         }
         pr.results.push_back(x);
     }
+    if (r.batchOk && m_epochKnown && m.paramEpoch == static_cast<std::uint16_t>(m_epoch + 1U)) {
+        m_epoch = m.paramEpoch; // our own change: its readback publishes it (finishParams)
+    }
     if (r.batchOk) {
         pr.appliedAt_s = tickToTime(m.tick);
         pr.appliedTick = m.tick;
         pr.message = QStringLiteral("applied");
     } else {
+        // the parameter, the value and the rule (the firmware names the parameter that decides,
+        // also when it is a value in force outside the group)
         const protocol::ParamInfo* info = protocol::findParam(m.failedId);
-        pr.message = QStringLiteral("%1: %2").arg(
-            info != nullptr ? QString::fromLatin1(info->name)
-                            : QStringLiteral("id %1").arg(m.failedId),
-            paramStatusText(m.status, info));
+        QString what = info != nullptr ? QString::fromLatin1(info->name)
+                                       : m.failedId != 0 ? QStringLiteral("id %1").arg(m.failedId)
+                                                         : QStringLiteral("the group");
+        bool inGroup = false;
+        for (const ParamWrite& w : r.group) {
+            if (info != nullptr && w.id == m.failedId) {
+                what += QStringLiteral(" = %1").arg(static_cast<double>(w.value));
+                inGroup = true;
+                break;
+            }
+        }
+        if (info != nullptr && !inGroup) {
+            what += QStringLiteral(" (the value in force)");
+        }
+        pr.message = QStringLiteral("%1: %2").arg(what, paramStatusText(m.status, info));
+        if (!inGroup && info != nullptr) {
+            // the refusal is about a value outside the group: every member carries the reason
+            for (ParamResult& x : pr.results) {
+                x.status = m.status;
+                x.error = pr.message;
+            }
+        }
     }
     // read back every parameter of the group: the values in force decide
     r.phase = Request::Phase::Readback;
@@ -637,6 +711,11 @@ void ProtocolSession::onCommandAck(const protocol::CommandAckMsg& m) {
     o.at_s = tickToTime(m.tick);
     o.tick = m.tick;
     o.message = commandResultText(m.result);
+    if (r.command == Command::ClearFault && m.result == protocol::CommandResult::FaultActive &&
+        m.faultFlags != 0U) {
+        // the firmware names the conditions still present in the answer's fault flags
+        o.message += QStringLiteral(": %1").arg(faultNames(m.faultFlags));
+    }
     if (r.command == Command::SetMode && m.result == protocol::CommandResult::Ok) {
         emit paramValue(static_cast<std::uint16_t>(protocol::ParamId::Mode),
                         static_cast<float>(m.mode), m_lastSample.paramEpoch, o.at_s);
@@ -664,6 +743,15 @@ void ProtocolSession::startCommandReadback() {
 }
 
 void ProtocolSession::enqueue(Request&& r, bool front) {
+    if (front && m_current && m_current->kind == Request::Kind::Refresh) {
+        // a refresh never delays STOP: it starts again, whole, after the request in front
+        Request again = std::move(*m_current);
+        m_current.reset();
+        for (auto& kv : again.readbackPending) {
+            kv.second = true;
+        }
+        m_queue.push_front(std::move(again));
+    }
     if (front) {
         m_queue.push_front(std::move(r));
     } else {
@@ -680,7 +768,8 @@ void ProtocolSession::pump() {
     m_current = std::move(m_queue.front());
     m_queue.pop_front();
     m_current->token = nextToken();
-    m_current->phase = Request::Phase::Send;
+    m_current->phase = m_current->kind == Request::Kind::Refresh ? Request::Phase::Readback
+                                                                 : Request::Phase::Send;
     m_current->attempts = 0;
     sendCurrent();
 }
@@ -782,6 +871,12 @@ void ProtocolSession::checkTimeouts() {
 }
 
 void ProtocolSession::failRequest(Request& r, const QString& why, bool timedOut) {
+    if (r.kind == Request::Kind::Refresh) {
+        if (timedOut) {
+            emit log(1, QStringLiteral("reading the parameters back after a change on the board: %1").arg(why));
+        }
+        return;
+    }
     if (r.kind == Request::Kind::Params) {
         ParamWriteResult& pr = r.paramResult;
         pr.requestId = r.requestId;

@@ -91,7 +91,10 @@ signals:
 
 private:
     struct Request {
-        enum class Kind : std::uint8_t { Params, Command } kind = Kind::Params;
+        /// Refresh: PARAM_GET of the whole table after the board's param_epoch changed without a
+        /// write of ours (another client, a reboot): the values that differ are published with
+        /// the time of the first sample of the new epoch (atS).
+        enum class Kind : std::uint8_t { Params, Command, Refresh } kind = Kind::Params;
         enum class Phase : std::uint8_t { Send, Readback } phase = Phase::Send;
         std::uint32_t requestId = 0;
         std::uint16_t token = 0;
@@ -106,6 +109,7 @@ private:
         std::map<std::uint16_t, bool> readbackPending; ///< id -> still waiting
         bool batchOk = false;
         CommandOutcome outcome; ///< SAVE_PARAMS / RESTORE_DEFAULTS: the ACK, held for the readback
+        double atS = -1.0;      ///< Refresh: source time of the change [s]
     };
 
     [[nodiscard]] std::uint64_t nowUs() const { return m_transport->nowUs(); }
@@ -125,6 +129,8 @@ private:
     void onCommandAck(const protocol::CommandAckMsg& m);
     void onParamHash(const protocol::ParamHashMsg& m);
     void requestBootFlag();
+    /// Read every parameter back; the values that changed are published at source time t_s.
+    void scheduleRefresh(double t_s);
     /// A command that changes the values in force: read back every parameter before it is done.
     void startCommandReadback();
     void enqueue(Request&& r, bool front);
@@ -170,6 +176,9 @@ private:
     std::uint64_t m_lostSinceSample = 0;  ///< frames lost by sequence gap since the last sample
     std::uint64_t m_badAtLastSample = 0;  ///< m_stats.badFrames at the last sample
     double m_periodS = 0.001;
+    bool m_epochKnown = false;       ///< m_epoch holds the epoch of this connection
+    std::uint16_t m_epoch = 0;       ///< the param_epoch whose values the cache holds
+    bool m_refreshOnFirstSample = false; ///< a reconnect: read back with the first sample's time
 
     std::optional<Request> m_current;
     std::deque<Request> m_queue;

@@ -1,19 +1,19 @@
 #include "device/recorder.hpp"
-#include "device/write_all.hpp"
 
 #include "core/control/types.hpp"
+#include "core/platform/platform.hpp"
 #include "core/protocol/version.hpp"
 #include "device/csv_format.hpp"
 
 #include <QDateTime>
 #include <QFile>
 
+#include <algorithm>
+#include <cmath>
+
 #include <cerrno>
 #include <chrono>
-#include <csignal>
 #include <cstring>
-#include <fcntl.h>
-#include <unistd.h>
 
 namespace rwp::device {
 
@@ -75,9 +75,9 @@ bool Recorder::start(const QString& path, const RecordingMetadata& md, QString* 
     }
     // A file-size limit (ulimit -f) must make write() fail with EFBIG, reported in words, not
     // kill the process with SIGXFSZ.
-    (void)std::signal(SIGXFSZ, SIG_IGN);
+    platform::reportFileSizeLimitAsError();
     const QByteArray part = QFile::encodeName(path + QStringLiteral(".part"));
-    const int fd = ::open(part.constData(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    const int fd = platform::openForWrite(part.toStdString());
     if (fd < 0) {
         return fail(QStringLiteral("cannot create %1: %2")
                         .arg(QString::fromLocal8Bit(part), QString::fromLocal8Bit(std::strerror(errno))));
@@ -119,6 +119,9 @@ bool Recorder::start(const QString& path, const RecordingMetadata& md, QString* 
     }
     for (std::size_t i = 0; i < protocol::kParamCount; ++i) {
         const protocol::ParamInfo& info = protocol::kParamTable[i];
+        if (!md.params.known[i]) {
+            continue; // never read back: the file does not claim a value (params_read_back=N/47)
+        }
         std::string line = "# param_initial ";
         line += info.name;
         line += '=';
@@ -131,9 +134,9 @@ bool Recorder::start(const QString& path, const RecordingMetadata& md, QString* 
     head += ',';
     head += kCsvMeasuredHeader;
     head += '\n';
-    if (!writeAll(fd, head.data(), head.size()) || ::fsync(fd) != 0) {
+    if (!platform::writeAll(fd, head.data(), head.size()) || platform::syncFile(fd) != 0) {
         const QString msg = QString::fromLocal8Bit(std::strerror(errno));
-        ::close(fd);
+        (void)platform::closeFile(fd);
         return fail(QStringLiteral("cannot write %1: %2").arg(QString::fromLocal8Bit(part), msg));
     }
     {
@@ -147,7 +150,12 @@ bool Recorder::start(const QString& path, const RecordingMetadata& md, QString* 
         m_abortReason.clear();
         m_firstT = 0.0;
         m_lastT = 0.0;
+        m_linkDownS = 0.0;
+        m_appendedT = -1.0;
+        m_linkUp = true;
+        m_haveEnd = false;
     }
+    m_startWall = Clock::now();
     m_fd = fd;
     m_path = path;
     m_supplyVoltage = md.supplyVoltage;
@@ -157,6 +165,10 @@ bool Recorder::start(const QString& path, const RecordingMetadata& md, QString* 
     m_framesLost = 0;
     m_framesRejected = 0;
     m_linkGaps = 0;
+    m_unwritten = 0;
+    m_linkDowns = 0;
+    m_missing = 0;
+    m_appended = 0;
     m_bytesWritten = head.size();
     m_thread = std::thread([this] { writerLoop(); });
     return true;
@@ -198,27 +210,21 @@ bool Recorder::stop(QString* error) {
         err = m_writeError;
     }
     bool ok = err.empty();
-    if (::fsync(m_fd) != 0 && ok) {
-        err = std::strerror(errno);
+    if (const int e = platform::syncFile(m_fd); e != 0 && ok) {
+        err = std::strerror(e);
         ok = false;
     }
-    ::close(m_fd);
+    (void)platform::closeFile(m_fd);
     m_fd = -1;
     const QByteArray part = QFile::encodeName(m_path + QStringLiteral(".part"));
     const QByteArray final = QFile::encodeName(m_path);
     // after a write error the rows written so far are still the recording: give it its name
-    if (::rename(part.constData(), final.constData()) != 0 && ok) {
-        err = std::strerror(errno);
+    if (const int e = platform::replaceFile(part.toStdString(), final.toStdString()); e != 0 && ok) {
+        err = std::strerror(e);
         ok = false;
     }
     if (ok) {
-        // make the rename durable too
-        const QByteArray dir = QFile::encodeName(m_path.left(m_path.lastIndexOf(QLatin1Char('/')) + 1));
-        const int dfd = ::open(dir.isEmpty() ? "." : dir.constData(), O_RDONLY | O_DIRECTORY);
-        if (dfd >= 0) {
-            (void)::fsync(dfd);
-            ::close(dfd);
-        }
+        platform::syncFolderOf(final.toStdString()); // make the rename durable too
     }
     if (!ok && error != nullptr) {
         *error = QString::fromStdString(err);
@@ -230,14 +236,18 @@ RecordingSummary Recorder::summary() const {
     RecordingSummary s;
     s.samples = m_samplesWritten.load();
     s.queueDropped = m_samplesDropped.load();
-    s.framesReceived = s.samples + s.queueDropped;
+    s.unwritten = m_unwritten.load();
+    s.framesReceived = s.samples + s.queueDropped + s.unwritten;
     s.framesLost = m_framesLost.load();
     s.framesRejected = m_framesRejected.load();
     s.linkGaps = m_linkGaps.load();
-    s.queueGaps = m_gapRows.load() - s.linkGaps;
+    s.linkDowns = m_linkDowns.load();
+    s.queueGaps = m_gapRows.load() - s.linkGaps - s.linkDowns;
+    s.missingFrames = m_missing.load();
     const std::lock_guard<std::mutex> lock(m_mutex);
     s.firstT = m_firstT;
     s.lastT = m_lastT;
+    s.linkDownSeconds = m_linkDownS;
     s.writeFailed = !m_writeError.empty();
     s.writeError = m_writeError;
     return s;
@@ -271,11 +281,39 @@ void Recorder::attach(Link* link) {
                                   noteParam(t, id, v);
                               }
                           });
+    m_stateConn = connect(link, &Link::stateChanged, this, [this](LinkState st, const QString& why) {
+        noteLinkState(st == LinkState::Connected, why);
+    });
 }
 
 void Recorder::detach() {
     disconnect(m_samplesConn);
     disconnect(m_paramConn);
+    disconnect(m_stateConn);
+}
+
+void Recorder::setEndTime(double t_s) {
+    const std::lock_guard<std::mutex> lock(m_mutex);
+    m_endT = t_s;
+    m_haveEnd = true;
+}
+
+void Recorder::noteLinkState(bool connected, const QString& why) {
+    const std::lock_guard<std::mutex> lock(m_mutex);
+    if (!m_recording || m_stopRequested || connected == m_linkUp) {
+        return;
+    }
+    m_linkUp = connected;
+    Item it;
+    it.kind = connected ? Item::Kind::LinkUp : Item::Kind::LinkDown;
+    it.t_s = m_appendedT;
+    // what happened, not what the link does next: whether it came back is '# link_restored'
+    QString what = why;
+    what.remove(QStringLiteral("; reconnecting"));
+    it.text = what.toStdString();
+    it.wall = Clock::now();
+    it.dropped = m_appended.load(); // samples so far: the rate before the loss
+    m_queue.push_back(std::move(it));
 }
 
 void Recorder::pushLocked(Item&& item) {
@@ -308,11 +346,18 @@ void Recorder::append(const SampleBatch& batch) {
             return;
         }
         for (const Sample& s : batch) {
+            if (m_haveEnd && s.t_s > m_endT) {
+                continue; // after the end set by setEndTime
+            }
             Item it;
             it.sample = s;
             it.t_s = s.t_s;
             pushLocked(std::move(it));
         }
+        if (!batch.isEmpty()) {
+            m_appendedT = batch.back().t_s;
+        }
+        m_appended += static_cast<std::uint64_t>(batch.size());
     }
 }
 
@@ -348,8 +393,17 @@ void Recorder::writerLoop() {
         Item item;
         Clock::time_point arrived;
     };
+    /// A row in the buffer not yet on disk: where it ends and what it counts.
+    struct RowMark {
+        std::size_t end = 0;      ///< offset in buf just after its '\n'
+        double t_s = 0.0;
+        enum class Kind : std::uint8_t { SampleRow, QueueGap, LinkGap, LinkDown } kind = Kind::SampleRow;
+        std::uint64_t lost = 0;     ///< frames the link lost before this sample
+        std::uint64_t rejected = 0; ///< frames it refused before this sample
+    };
     std::deque<Held> held;         // samples and gaps waiting out the hold-back
     std::vector<Item> params;      // parameter events not written yet, by time
+    std::vector<RowMark> marks;    // rows in buf
     std::string buf;
     buf.reserve(1 << 16);
     const auto flushEvery = std::chrono::milliseconds(m_options.flushIntervalMs);
@@ -358,6 +412,8 @@ void Recorder::writerLoop() {
     auto lastFlush = Clock::now();
     auto lastSync = Clock::now();
     bool failed = false;
+    bool haveDiskSample = false;   // a sample row is on disk (m_firstT is set)
+    std::uint64_t fileOffset = m_bytesWritten.load();
 
     auto writeParamLine = [&](const Item& p) {
         const protocol::ParamInfo* info = protocol::findParam(p.id);
@@ -366,10 +422,50 @@ void Recorder::writerLoop() {
     };
     double lastT = -1.0;
     bool havePrevSample = false;
-    std::uint64_t rowsInBuffer = 0;
     double prevSampleT = 0.0;
+    protocol::SupervisorState prevSupervisor = protocol::SupervisorState::Disarmed;
+    bool linkDown = false;           // a '# link_lost' is written, no '# link_restored' yet
+    Clock::time_point downSince{};
+    double downS = 0.0;              // finished outages [s]
+    // frames that would have come during an outage of d seconds: the rate received while the
+    // link was up (samples per wall second, set at each loss)
+    double rate = 0.0;
+    double upWall = 0.0;            // wall seconds with a link, up to the last loss
+    std::uint64_t upSamples = 0;    // samples received in them
+    Clock::time_point upSince = m_startWall;
+    auto expectedFrames = [&](double d) -> std::uint64_t {
+        return static_cast<std::uint64_t>(std::llround(std::max(0.0, d) * rate));
+    };
+    auto emitLinkUp = [&](double t_s, Clock::time_point wall) {
+        const double d = std::chrono::duration<double>(wall - downSince).count();
+        downS += d;
+        m_missing += expectedFrames(d);
+        {
+            const std::lock_guard<std::mutex> lock(m_mutex);
+            m_linkDownS = downS;
+        }
+        appendCsvLinkRestored(buf, t_s, d);
+        linkDown = false;
+        upSince = wall;
+    };
     auto emitItem = [&](const Item& it) {
-        if (lastT >= 0.0 && it.t_s < lastT) {
+        if (it.kind == Item::Kind::LinkDown) {
+            if (!linkDown) {
+                const double at = havePrevSample ? prevSampleT : std::max(0.0, it.t_s);
+                appendCsvLinkLost(buf, at, it.text, kCsvMeasuredColumns);
+                marks.push_back({buf.size(), at, RowMark::Kind::LinkDown});
+                linkDown = true;
+                downSince = it.wall;
+                upWall += std::chrono::duration<double>(it.wall - upSince).count();
+                upSamples = it.dropped;
+                rate = upWall > 0.0 ? static_cast<double>(upSamples) / upWall : 0.0;
+            }
+            return;
+        }
+        if (it.kind == Item::Kind::LinkUp) {
+            return; // written with the first sample after it (its time is that sample's)
+        }
+        if (it.t_s < lastT && lastT >= 0.0) {
             // the source restarted (a reconnected firmware counts from 0 again): say so, so
             // that readers accept the jump back (csv_format.hpp "# source_restart")
             buf += "# source_restart previous_t_s=";
@@ -392,37 +488,112 @@ void Recorder::writerLoop() {
         }
         if (it.kind == Item::Kind::Gap) {
             appendCsvGap(buf, it.t_s, it.dropped, kCsvMeasuredColumns);
-            ++m_gapRows;
+            marks.push_back({buf.size(), it.t_s, RowMark::Kind::QueueGap});
         } else {
+            RowMark row;
             if (havePrevSample) { // before the first sample it is not a hole of this file
                 // (after a source restart the span would run backwards: counted, not marked)
-                if (it.sample.lostBefore > 0 && it.sample.t_s >= prevSampleT) {
+                if (it.sample.lostBefore > 0 && it.sample.t_s >= prevSampleT && !linkDown) {
                     appendCsvLinkGap(buf, prevSampleT, it.sample.t_s, it.sample.lostBefore,
                                      kCsvMeasuredColumns);
-                    ++m_gapRows;
-                    ++m_linkGaps;
+                    marks.push_back({buf.size(), prevSampleT, RowMark::Kind::LinkGap});
                 }
-                m_framesLost += it.sample.lostBefore;
-                m_framesRejected += it.sample.rejectedBefore;
+                row.lost = it.sample.lostBefore;
+                row.rejected = it.sample.rejectedBefore;
+            }
+            if (!havePrevSample || it.sample.supervisor != prevSupervisor) {
+                // the supervisor state is not a column: a line where it changes (a replay of
+                // a disarmed run must not show ARMED)
+                appendCsvSupervisor(buf, it.sample.t_s, it.sample.supervisor);
+                prevSupervisor = it.sample.supervisor;
             }
             appendCsvRowMeasured(buf, it.sample, m_supplyVoltage);
-            ++rowsInBuffer; // counted in m_samplesWritten once they are on disk
-            {
-                const std::lock_guard<std::mutex> lock(m_mutex);
-                if (!havePrevSample) {
-                    m_firstT = it.sample.t_s;
-                }
-                m_lastT = it.sample.t_s;
-            }
+            row.end = buf.size();
+            row.t_s = it.sample.t_s;
+            marks.push_back(row);
             havePrevSample = true;
             prevSampleT = it.sample.t_s;
         }
     };
+    // rows of marks[0, n) are on disk now: count them
+    auto commit = [&](std::size_t n) {
+        std::uint64_t samples = 0;
+        std::uint64_t lost = 0;
+        std::uint64_t rejected = 0;
+        std::uint64_t gaps = 0;
+        std::uint64_t linkGaps = 0;
+        std::uint64_t downs = 0;
+        double first = 0.0;
+        double last = 0.0;
+        bool any = false;
+        for (std::size_t i = 0; i < n; ++i) {
+            const RowMark& m = marks[i];
+            switch (m.kind) {
+            case RowMark::Kind::SampleRow:
+                if (!any) {
+                    first = m.t_s;
+                }
+                any = true;
+                last = m.t_s;
+                ++samples;
+                lost += m.lost;
+                rejected += m.rejected;
+                break;
+            case RowMark::Kind::QueueGap:
+                ++gaps;
+                break;
+            case RowMark::Kind::LinkGap:
+                ++gaps;
+                ++linkGaps;
+                break;
+            case RowMark::Kind::LinkDown:
+                ++gaps;
+                ++downs;
+                break;
+            }
+        }
+        m_framesLost += lost;
+        m_framesRejected += rejected;
+        m_gapRows += gaps;
+        m_linkGaps += linkGaps;
+        m_linkDowns += downs;
+        if (any) {
+            const std::lock_guard<std::mutex> lock(m_mutex);
+            if (!haveDiskSample) {
+                m_firstT = first;
+            }
+            m_lastT = last;
+        }
+        haveDiskSample = haveDiskSample || any;
+        m_samplesWritten += samples;
+        // the samples of the rows that did not make it are not in the file
+        for (std::size_t i = n; i < marks.size(); ++i) {
+            if (failed && marks[i].kind == RowMark::Kind::SampleRow) {
+                ++m_unwritten;
+            }
+        }
+        marks.clear();
+    };
     auto flush = [&]() {
         if (!buf.empty() && !failed) {
-            if (!writeAll(m_fd, buf.data(), buf.size())) {
+            std::size_t written = 0;
+            if (!platform::writeAll(m_fd, buf.data(), buf.size(), &written)) {
                 failed = true;
                 const int e = errno;
+                // the file ends with the last complete line (a full disk can take half a row):
+                // what a reader finds is then exactly what the summary counts
+                const std::size_t nl = written == 0 ? std::string::npos : buf.rfind('\n', written - 1);
+                const std::size_t keep = nl == std::string::npos ? 0 : nl + 1;
+                if (keep != written) {
+                    (void)platform::truncateFile(m_fd, static_cast<std::uint64_t>(fileOffset + keep));
+                }
+                fileOffset += keep;
+                m_bytesWritten += keep;
+                std::size_t n = 0;
+                while (n < marks.size() && marks[n].end <= keep) {
+                    ++n;
+                }
+                commit(n);
                 std::string msg = "cannot write " + QFile::encodeName(m_path).toStdString() +
                                   ".part: " + std::strerror(e) +
                                   " (the recording stopped writing here; every row written "
@@ -435,15 +606,20 @@ void Recorder::writerLoop() {
                     this, [this, msg] { emit writeError(QString::fromStdString(msg)); },
                     Qt::QueuedConnection);
             } else {
+                fileOffset += buf.size();
                 m_bytesWritten += buf.size();
-                m_samplesWritten += rowsInBuffer;
+                commit(marks.size());
             }
+        } else if (failed) {
+            commit(0); // nothing of it reaches the file
         }
-        rowsInBuffer = 0;
+        marks.clear();
         buf.clear();
         lastFlush = Clock::now();
     };
 
+    bool haveEnd = false;  // setEndTime: samples queued before it and after its time are dropped
+    double endT = 0.0;
     for (;;) {
         std::deque<Item> incoming;
         bool stopping = false;
@@ -456,6 +632,8 @@ void Recorder::writerLoop() {
             incoming.swap(m_queue);
             m_queuedSamples = 0;
             stopping = m_stopRequested;
+            haveEnd = m_haveEnd;
+            endT = m_endT;
         }
         const auto now = Clock::now();
         for (Item& it : incoming) {
@@ -470,7 +648,21 @@ void Recorder::writerLoop() {
             }
         }
         while (!held.empty() && (stopping || now - held.front().arrived >= holdback)) {
-            emitItem(held.front().item);
+            Held& h = held.front();
+            if (h.item.kind == Item::Kind::LinkUp && linkDown) {
+                // '# link_restored' goes before the first sample after it
+                auto next = std::find_if(held.begin(), held.end(), [](const Held& x) {
+                    return x.item.kind == Item::Kind::SampleItem;
+                });
+                if (next == held.end() && !stopping) {
+                    break; // wait for that sample
+                }
+                emitLinkUp(next != held.end() ? next->item.t_s : prevSampleT, h.item.wall);
+            }
+            if (!(haveEnd && (h.item.kind == Item::Kind::SampleItem || h.item.kind == Item::Kind::Gap) &&
+                  h.item.t_s > endT)) {
+                emitItem(h.item);
+            }
             held.pop_front();
         }
         if (stopping) {
@@ -478,9 +670,25 @@ void Recorder::writerLoop() {
                 writeParamLine(p);
             }
             params.clear();
+            if (linkDown) { // still without a link at the end
+                const double d = std::chrono::duration<double>(Clock::now() - downSince).count();
+                downS += d;
+                m_missing += expectedFrames(d);
+                const std::lock_guard<std::mutex> lock(m_mutex);
+                m_linkDownS = downS;
+            }
+            // the footer counts what is on disk plus the rows written with it
             RecordingSummary sum = summary();
-            sum.samples += rowsInBuffer; // the rows about to be written with the footer
-            sum.framesReceived += rowsInBuffer;
+            for (const RowMark& m : marks) {
+                if (m.kind == RowMark::Kind::SampleRow) {
+                    ++sum.samples;
+                    ++sum.framesReceived;
+                    sum.framesLost += m.lost;
+                    sum.framesRejected += m.rejected;
+                } else if (m.kind == RowMark::Kind::LinkDown) {
+                    ++sum.linkDowns;
+                }
+            }
             std::string aborted;
             {
                 const std::lock_guard<std::mutex> lock(m_mutex);
@@ -489,7 +697,9 @@ void Recorder::writerLoop() {
             if (!aborted.empty()) {
                 appendCsvAborted(buf, aborted);
             }
-            appendCsvFooter(buf, sum);
+            if (!failed) {
+                appendCsvFooter(buf, sum);
+            }
             flush();
             return;
         }
@@ -498,7 +708,7 @@ void Recorder::writerLoop() {
         }
         if (now - lastSync >= syncEvery) {
             if (!failed) {
-                (void)::fdatasync(m_fd);
+                (void)platform::syncFile(m_fd);
             }
             lastSync = Clock::now();
         }

@@ -26,6 +26,7 @@
 #include <QVector>
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <deque>
 #include <mutex>
@@ -88,6 +89,15 @@ public:
     void append(const Sample& s);
     /// A parameter took effect at source time t_s [s] (thread-safe).
     void noteParam(double t_s, std::uint16_t id, float value);
+    /// The link left Connected (connected = false, why in words) or came back (thread-safe):
+    /// the file gets '# link_lost' after the last sample (and an empty marker row), then
+    /// '# link_restored' with the next sample; the footer counts the time without a link and
+    /// the frames that would have come in it (attach() does this for a Link).
+    void noteLinkState(bool connected, const QString& why);
+    /// From now on, samples after source time t_s are not written (thread-safe): an
+    /// experiment's wait that ends the recording ends it at its own target time, however far
+    /// the board ran before the stop came (the simulated board's batches grow with its speed).
+    void setEndTime(double t_s);
 
     /// NAME.csv (the final name).
     [[nodiscard]] QString path() const;
@@ -114,12 +124,14 @@ signals:
 
 private:
     struct Item {
-        enum class Kind : std::uint8_t { SampleItem, Param, Gap } kind = Kind::SampleItem;
+        enum class Kind : std::uint8_t { SampleItem, Param, Gap, LinkDown, LinkUp } kind = Kind::SampleItem;
         Sample sample{};
         double t_s = 0.0;
         std::uint16_t id = 0;
         float value = 0.0f;
         std::uint64_t dropped = 0;
+        std::string text;                         ///< LinkDown: why
+        std::chrono::steady_clock::time_point wall{}; ///< LinkDown / LinkUp: when
     };
     void writerLoop();
     void pushLocked(Item&& item);
@@ -145,10 +157,23 @@ private:
     std::atomic<std::uint64_t> m_framesLost{0};
     std::atomic<std::uint64_t> m_framesRejected{0};
     std::atomic<std::uint64_t> m_linkGaps{0};
+    std::atomic<std::uint64_t> m_unwritten{0};   ///< samples after a write error
+    std::atomic<std::uint64_t> m_linkDowns{0};   ///< '# link_lost' lines on disk
+    std::atomic<std::uint64_t> m_missing{0};     ///< estimated frames missed without a link
+    std::atomic<std::uint64_t> m_appended{0};    ///< samples handed to append()
+    // (the counts above, m_samplesWritten and the times below describe the file on disk: they
+    // change only after a successful write, so a summary never names a row the file lacks)
     double m_firstT = 0.0;     ///< guarded by m_mutex
     double m_lastT = 0.0;      ///< guarded by m_mutex
+    double m_linkDownS = 0.0;  ///< guarded by m_mutex
+    double m_appendedT = -1.0; ///< guarded by m_mutex: the last sample appended
+    double m_endT = 0.0;       ///< guarded by m_mutex: setEndTime (when m_haveEnd)
+    bool m_haveEnd = false;    ///< guarded by m_mutex
+    bool m_linkUp = true;      ///< guarded by m_mutex
+    std::chrono::steady_clock::time_point m_startWall{};
     QMetaObject::Connection m_samplesConn;
     QMetaObject::Connection m_paramConn;
+    QMetaObject::Connection m_stateConn;
 };
 
 } // namespace rwp::device

@@ -1,5 +1,10 @@
 #include "device/serial_transport.hpp"
 
+#include "device/port_diagnosis.hpp"
+
+#include <QDir>
+#include <QFile>
+#include <QLockFile>
 #include <QFileInfo>
 #include <QObject>
 #include <QSerialPortInfo>
@@ -8,6 +13,44 @@
 #include <algorithm>
 
 namespace rwp::device {
+
+bool serialPortInUse(const QString& path, QString* holder) {
+    // the lock file QSerialPort takes on open (UUCP style, LCK..<name>, in the first writable
+    // lock directory, else the temporary directory), held by a live process
+    QString dir;
+    for (const char* d : {"/var/lock", "/etc/locks", "/var/spool/locks", "/var/spool/uucp"}) {
+        const QFileInfo fi(QString::fromLatin1(d));
+        if (fi.isDir() && fi.isWritable()) {
+            dir = fi.filePath();
+            break;
+        }
+    }
+    if (dir.isEmpty()) {
+        dir = QDir::tempPath();
+    }
+    QString name = QFileInfo(path).isSymLink() ? QFileInfo(path).symLinkTarget() : path;
+    if (name.startsWith(QStringLiteral("/dev/"))) {
+        name = name.mid(5);
+    }
+    name.replace(QLatin1Char('/'), QLatin1Char('_'));
+    QLockFile lock(dir + QStringLiteral("/LCK..") + name);
+    if (lock.tryLock(0)) {
+        lock.unlock(); // free: leave it to the client that opens it
+        return false;
+    }
+    if (lock.error() != QLockFile::LockFailedError) {
+        return false; // no lock directory we may use: nothing to tell
+    }
+    if (holder != nullptr) {
+        qint64 pid = 0;
+        QString host;
+        QString app;
+        *holder = lock.getLockInfo(&pid, &host, &app)
+                      ? QStringLiteral("%1 (pid %2)").arg(app.isEmpty() ? QStringLiteral("a process") : app).arg(pid)
+                      : QStringLiteral("another process");
+    }
+    return true;
+}
 
 SerialTransport::SerialTransport(const SerialTransportOptions& options, const PortInfo& port)
     : m_o(options), m_portInfo(port) {
@@ -103,9 +146,16 @@ void SerialTransport::tryOpen() {
         target = fi.symLinkTarget();
     }
     m_port->setPortName(target);
+    // One client per port (docs/device.md "A second client"): QSerialPort takes an exclusive
+    // flock() on the device, so a second client's open fails; it is told so in words.
     if (!m_port->open(QIODevice::ReadWrite)) {
+        // another client of ours (its lock file names it), else what the system can tell
+        QString holder;
         m_events->transportWaiting(
-            QStringLiteral("cannot open %1: %2 (retrying)").arg(path, m_port->errorString()));
+            serialPortInUse(target, &holder)
+                ? QStringLiteral("cannot open %1: %2, by %3 (retrying)").arg(path, QString::fromLatin1(kPortInUse), holder)
+                : QStringLiteral("%1 (retrying)")
+                      .arg(describeOpenFailure(path, target, m_port->error(), m_port->errorString())));
         m_port->clearError();
         scheduleReconnect();
         return;

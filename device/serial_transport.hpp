@@ -17,6 +17,13 @@ class QTimer;
 
 namespace rwp::device {
 
+/// The words of a port held by another client ("the port is in use by another client").
+inline constexpr const char* kPortInUse =
+    "the port is in use by another client (one client per port: docs/device.md)";
+/// True when another live process holds the port (the UUCP lock file LCK..<name> that
+/// QSerialPort takes on open): the second-client policy is "refused". holder: "rwpctl (pid 42)".
+[[nodiscard]] bool serialPortInUse(const QString& path, QString* holder = nullptr);
+
 struct SerialTransportOptions {
     qint32 baudRate = 115200;             ///< ignored by USB CDC and PTYs, set anyway
     int reconnectIntervalMs = 200;        ///< retry period while the port cannot be opened [ms]

@@ -109,7 +109,19 @@ public:
         m_events->flushSamples();
         m_wall.start();
         rebase();
-        m_timer->start(m_o.freeRun ? 0 : std::max(1, m_o.batchIntervalMs));
+        m_timer->start(paceIntervalMs());
+    }
+    /// The pacing tick [ms]: batchIntervalMs of wall time at speed 1, and shorter at a higher
+    /// speed (at least 1 ms), so that a batch holds at most batchIntervalMs of board time up to
+    /// speed batchIntervalMs: what the host sees of the board, and how far the board runs
+    /// before a request can reach it (an experiment's wait of 1 ms), does not grow with the
+    /// speed factor.
+    [[nodiscard]] int paceIntervalMs() const {
+        if (m_o.freeRun) {
+            return 0;
+        }
+        const double ms = static_cast<double>(m_o.batchIntervalMs) / std::max(1.0, m_o.speed);
+        return std::max(1, static_cast<int>(std::lround(ms)));
     }
     void stop() override {
         if (m_timer != nullptr) {
@@ -135,6 +147,9 @@ public:
         if (f > 0.0 && std::isfinite(f)) {
             rebase();
             m_o.speed = f;
+            if (m_timer != nullptr && m_timer->isActive()) {
+                m_timer->setInterval(paceIntervalMs());
+            }
         }
     }
     void setPaused(bool p) {

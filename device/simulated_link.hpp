@@ -46,7 +46,9 @@ struct SimulatedLinkOptions {
     double speed = 1.0;                ///< simulated seconds per wall-clock second (> 0)
     bool startPaused = false;
     bool freeRun = false;              ///< no pacing: as fast as possible (tests, benchmarks)
-    int batchIntervalMs = 10;          ///< pacing tick: one samplesReady per tick [ms]
+    /// pacing tick at speed 1: one samplesReady per tick [ms]; at speed F the tick is
+    /// batchIntervalMs / F (at least 1 ms), so a batch is batchIntervalMs of board time
+    int batchIntervalMs = 10;
     std::uint16_t protocolVersion = 0; ///< 0: this build's; another value fakes a mismatch
     FaultInjection faults{};
     /// The same rig as rwp-fw-sil with these options.

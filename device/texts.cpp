@@ -80,6 +80,11 @@ QString paramStatusText(protocol::ParamStatus s, const protocol::ParamInfo* info
         return TextsTr::tr("busy: a previous change has not taken effect yet");
     case ParamStatus::BadBatch:
         return TextsTr::tr("not applied: the group was refused");
+    case ParamStatus::NoEstimatorGains:
+        return TextsTr::tr("the Kalman estimator has no gains for this period (built in for 1 ms "
+                           "and 20 ms; else set kf_period to it and kf_L*, or estimator = 0)");
+    case ParamStatus::InvalidCombination:
+        return TextsTr::tr("in range, but not a valid controller with the other values in force");
     }
     return TextsTr::tr("refused");
 }

@@ -16,10 +16,15 @@ rwp_set_warnings(rwp_fw_app)
 add_library(rwp::firmware ALIAS rwp_fw_app)
 
 # --- host software-in-the-loop -------------------------------------------------------------
-file(GLOB RWP_FW_SIL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sil/*.cpp)
-add_executable(rwp-fw-sil ${RWP_FW_SIL_SOURCES})
-target_link_libraries(rwp-fw-sil PRIVATE rwp_fw_app)
-rwp_set_warnings(rwp-fw-sil)
+# Its serial port is a POSIX pseudo-terminal: not on Windows (docs/install.md; the application
+# itself, rwp_fw_app, builds and is tested there over the fake HAL).
+if(NOT WIN32)
+    file(GLOB RWP_FW_SIL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sil/*.cpp)
+    add_executable(rwp-fw-sil ${RWP_FW_SIL_SOURCES})
+    target_link_libraries(rwp-fw-sil PRIVATE rwp_fw_app)
+    rwp_set_warnings(rwp-fw-sil)
+    install(TARGETS rwp-fw-sil RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 
 # --- QEMU mps2-an386 -----------------------------------------------------------------------
 set(RWP_FW_QEMU_AVAILABLE OFF)
@@ -58,6 +63,10 @@ if(RWP_FW_QEMU_AVAILABLE)
 
     add_executable(rwp-fw-qemu qemu/launcher/rwp_fw_qemu.cpp)
     target_compile_definitions(rwp-fw-qemu PRIVATE RWP_FW_QEMU_ELF="rwp-fw-qemu.elf")
+    target_link_libraries(rwp-fw-qemu PRIVATE rwp_core_platform)
     rwp_set_warnings(rwp-fw-qemu)
     add_dependencies(rwp-fw-qemu rwp_fw_qemu_image)
+    install(TARGETS rwp-fw-qemu RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    # the emulated board's image is not a host program: beside the tools, off PATH
+    install(FILES ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/rwp-fw-qemu.elf DESTINATION ${CMAKE_INSTALL_LIBDIR}/rwp-bench)
 endif()

@@ -38,12 +38,12 @@ target_compile_definitions(rwp_ui PRIVATE RWP_APP_VERSION="${PROJECT_VERSION}")
 rwp_set_warnings(rwp_ui)
 
 # Translations (docs/gui.md "Translating"): resources/translations/*.ts compiled by lrelease
-# (Debian qt6-l10n-tools; the CMake part is in qt6-tools-dev) and embedded as
-# :/rwpbench/i18n/rwpbench_<lang>.qm. tools/translations.py update refreshes the .ts from the
-# sources; the test ui_translations fails if it is out of date or unfinished.
+# (Debian qt6-l10n-tools; the CMake part is in qt6-tools-dev). tools/translations.py update
+# refreshes the .ts from the sources; the test ui_translations fails if it is out of date or
+# unfinished. The .qm files go to the data folder's translations/ (ui/language.cpp loads them).
 find_package(Qt6 REQUIRED COMPONENTS LinguistTools)
 set(RWP_TS_FILES ${PROJECT_SOURCE_DIR}/resources/translations/rwpbench_pt_BR.ts CACHE INTERNAL "")
 qt_add_lrelease(rwp_ui TS_FILES ${RWP_TS_FILES} QM_FILES_OUTPUT_VARIABLE RWP_QM_FILES)
-qt_add_resources(rwp_ui rwp_translations PREFIX /rwpbench/i18n BASE ${CMAKE_CURRENT_BINARY_DIR}
-    FILES ${RWP_QM_FILES})
+# ... into the data folder's translations/ (staged in the build tree, installed with the rest).
+rwp_add_data(translations FILES ${RWP_QM_FILES} DEPENDS rwp_ui_lrelease)
 add_library(rwp::ui ALIAS rwp_ui)

@@ -413,6 +413,10 @@ void CompareWindow::updateMetrics() {
         {tr("peak |u| [duty]"), [=](const CompareRun& r) { return fixed(r.metrics.run.peakAbsU, 3); }},
         {tr("time saturated [s]"), [=](const CompareRun& r) { return fixed(r.metrics.run.timeSaturated, 3); }},
         {tr("time the filter changed u [s]"), [=](const CompareRun& r) { return fixed(r.metrics.run.timeFiltered, 3); }},
+        {tr("u steps while the filter acts: mean / p99 [duty]"), [=](const CompareRun& r) {
+             return QStringLiteral("%1 / %2").arg(fixed(r.metrics.run.duActiveMean, 3), fixed(r.metrics.run.duActiveP99, 3));
+         }},
+        {tr("u steps > 0.5 while the filter acts"), [](const CompareRun& r) { return QString::number(r.metrics.run.duActiveOver); }},
     };
     std::size_t maxPulses = 0;
     for (const CompareRun& r : m_shown) {

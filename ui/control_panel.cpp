@@ -141,8 +141,9 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
 
     // Safety filter.
     m_cbf = new ParamGroupBox(tr("Safety filter (CBF)"),
-                              {ParamId::Gamma, ParamId::C1, ParamId::C2, ParamId::AlphaMax,
-                               ParamId::GammaD, ParamId::CbfStartDelay},
+                              {ParamId::CbfForm, ParamId::Gamma, ParamId::C1, ParamId::C2,
+                               ParamId::AlphaMax, ParamId::GammaD, ParamId::CbfP1,
+                               ParamId::ModelError, ParamId::CbfStartDelay},
                               this);
     m_cbf->setObjectName(QStringLiteral("cbfGroup"));
     layout->addWidget(m_cbf);

@@ -1,5 +1,6 @@
 #include "ui/experiment_dialog.hpp"
 
+#include "core/platform/platform.hpp"
 #include "device/experiment_report/experiment_report.hpp"
 #include "ui/palette.hpp"
 #include "ui/session.hpp"
@@ -36,15 +37,8 @@ void setMark(QListWidgetItem* it, const QString& mark) { it->setText(mark + it->
 } // namespace
 
 QString labsFolder() {
-    const QString app = QCoreApplication::applicationDirPath();
-    const QStringList candidates = {app + QStringLiteral("/../resources/labs"), app + QStringLiteral("/../../resources/labs"),
-                                    app + QStringLiteral("/../share/rwpbench/labs"), QStringLiteral("resources/labs")};
-    for (const QString& c : candidates) {
-        if (QFileInfo(c).isDir()) {
-            return QDir(c).absolutePath();
-        }
-    }
-    return {};
+    const std::string dir = platform::findData("labs");
+    return dir.empty() ? QString() : QDir(QString::fromStdString(dir)).absolutePath();
 }
 
 ExperimentDialog::ExperimentDialog(Session* session, QWidget* parent) : QDialog(parent), m_session(session) {
@@ -147,7 +141,10 @@ ExperimentDialog::ExperimentDialog(Session* session, QWidget* parent) : QDialog(
         });
         connect(m_session, &Session::linkStateChanged, this, [this] { updateButtons(); });
     }
-    m_status->setText(tr("Open an experiment file (resources/labs has the lab's), choose a folder, then Run."));
+    const QString labs = labsFolder();
+    m_status->setText(labs.isEmpty() ? tr("Open an experiment file, choose a folder, then Run.")
+                                     : tr("Open an experiment file (the shipped labs are in %1), choose a folder, then Run.")
+                                           .arg(QDir::toNativeSeparators(labs)));
     updateButtons();
 }
 

@@ -95,7 +95,8 @@ private:
     QPushButton* m_report = nullptr;
 };
 
-/// The folder of the shipped lab experiments (resources/labs) if it can be found, else "".
+/// The folder of the shipped lab experiments (the data folder's labs/: <exe>/../share/rwp-bench/labs,
+/// staged from resources/labs in the build tree) if it can be found, else "".
 [[nodiscard]] QString labsFolder();
 
 } // namespace rwp::ui

@@ -1,7 +1,9 @@
 #include "ui/help_browser.hpp"
 
+#include "core/platform/platform.hpp"
 #include "ui/language.hpp"
 
+#include <QDebug>
 #include <QDialogButtonBox>
 #include <QPushButton>
 #include <QTextBrowser>
@@ -19,7 +21,7 @@ HelpBrowser::HelpBrowser(QWidget* parent) : QDialog(parent) {
     m_browser = new QTextBrowser(this);
     m_browser->setObjectName(QStringLiteral("helpText"));
     m_browser->setOpenExternalLinks(false);
-    m_browser->setSource(QUrl(guideUrl()));
+    showGuideAt({});
     layout->addWidget(m_browser);
     auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close, this);
     auto* back = buttons->addButton(tr("Back"), QDialogButtonBox::ActionRole);
@@ -29,8 +31,16 @@ HelpBrowser::HelpBrowser(QWidget* parent) : QDialog(parent) {
     resize(720, 640);
 }
 
-void HelpBrowser::showSection(const QString& anchor) {
-    QUrl url(guideUrl());
+void HelpBrowser::showGuideAt(const QString& anchor) {
+    const QString guide = guideUrl();
+    if (guide.isEmpty()) {
+        // an incomplete installation: say where the guide should be instead of an empty page
+        const QString where = QString::fromStdString(platform::searchedFor("help/guide.html"));
+        qWarning("rwpbench: the guide is not installed: looked for %s", qPrintable(where));
+        m_browser->setPlainText(tr("The guide is not installed: looked for %1.").arg(where));
+        return;
+    }
+    QUrl url(guide);
     if (!anchor.isEmpty()) {
         url.setFragment(anchor);
     }
@@ -38,6 +48,10 @@ void HelpBrowser::showSection(const QString& anchor) {
     if (!anchor.isEmpty()) {
         m_browser->scrollToAnchor(anchor);
     }
+}
+
+void HelpBrowser::showSection(const QString& anchor) {
+    showGuideAt(anchor);
     show();
     raise();
     activateWindow();

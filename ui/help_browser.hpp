@@ -1,5 +1,6 @@
 #pragma once
-/// The in-app guide (F1, Help > Guide): resources/help/guide.html, bundled in the binary,
+/// The in-app guide (F1, Help > Guide): resources/help/guide.html, installed in the data folder's
+/// help/ (core/platform findData; staged in the build tree),
 /// shown in a QTextBrowser that can open at a section (the "?" next to a field).
 
 #include <QDialog>
@@ -15,10 +16,11 @@ public:
     /// Show the guide at the section anchor ("" = top).
     void showSection(const QString& anchor);
     [[nodiscard]] QTextBrowser* browser() const { return m_browser; }
-    /// The resource of the guide.
+    /// The guide of the current language as a file:// URL ("" when it is not installed).
     static QString guideUrl();
 
 private:
+    void showGuideAt(const QString& anchor);
     QTextBrowser* m_browser = nullptr;
 };
 

@@ -1,17 +1,20 @@
 #include "ui/language.hpp"
 
+#include "core/platform/platform.hpp"
+
 #include <QCoreApplication>
 #include <QFile>
 #include <QLibraryInfo>
 #include <QPointer>
 #include <QTranslator>
+#include <QUrl>
 
 namespace rwp::ui {
 
 namespace {
 QString g_current = QStringLiteral("en");
 // Owned by the application object (deleted with it, never after it).
-QPointer<QTranslator> g_app;    // ours (embedded)
+QPointer<QTranslator> g_app;    // ours (the data folder's translations/)
 QPointer<QTranslator> g_qtBase; // Qt's own dialogs and buttons (Debian qt6-translations-l10n)
 
 void removeTranslators() {
@@ -68,7 +71,8 @@ bool installLanguage(const QString& lang) {
         return true;
     }
     auto* ours = new QTranslator(app);
-    if (!ours->load(QStringLiteral(":/rwpbench/i18n/rwpbench_%1.qm").arg(n))) {
+    const std::string qm = platform::findData("translations/rwpbench_" + n.toStdString() + ".qm");
+    if (qm.empty() || !ours->load(QString::fromStdString(qm))) {
         delete ours;
         return false;
     }
@@ -88,13 +92,14 @@ bool installLanguage(const QString& lang) {
 QString currentLanguage() { return g_current; }
 
 QString guideUrlFor(const QString& lang) {
+    std::string path;
     if (lang != QLatin1String("en")) {
-        const QString path = QStringLiteral(":/rwpbench/help/guide_%1.html").arg(lang);
-        if (QFile::exists(path)) {
-            return QStringLiteral("qrc") + path;
-        }
+        path = platform::findData("help/guide_" + lang.toStdString() + ".html");
     }
-    return QStringLiteral("qrc:/rwpbench/help/guide.html");
+    if (path.empty()) {
+        path = platform::findData("help/guide.html");
+    }
+    return path.empty() ? QString() : QUrl::fromLocalFile(QString::fromStdString(path)).toString();
 }
 
 } // namespace rwp::ui

@@ -1,6 +1,7 @@
 #pragma once
 /// The window's language: English (the source strings) or Brazilian Portuguese
-/// (resources/translations/rwpbench_pt_BR.ts, compiled by lrelease into the binary). Chosen
+/// (resources/translations/rwpbench_pt_BR.ts, compiled by lrelease into the data folder's
+/// translations/rwpbench_pt_BR.qm: core/platform findData). Chosen
 /// once at start-up, before any window exists: --lang, else the choice saved from
 /// Help > Language, else the system locale (pt_* -> pt_BR), else English.
 
@@ -21,12 +22,13 @@ namespace rwp::ui {
 [[nodiscard]] QString chooseLanguage(const QString& asked, const QString& saved, const QLocale& system);
 /// Installs the translators of lang on the application (replacing earlier ones): ours and Qt's
 /// own (standard buttons). Numbers keep '.' in every language (fields and files). @return false
-/// if lang is unknown, its compiled translation is missing from the binary, or no application
+/// if lang is unknown, its compiled translation is missing from the data folder, or no application
 /// object exists yet (the translators are its children).
 bool installLanguage(const QString& lang);
 /// The language installed last ("en" before any).
 [[nodiscard]] QString currentLanguage();
-/// The in-app guide of the current language (qrc:/rwpbench/help/guide[_pt_BR].html).
+/// The in-app guide of lang as a file:// URL (the data folder's help/guide[_pt_BR].html; English
+/// if lang has none), "" if the data folder has no guide.
 [[nodiscard]] QString guideUrlFor(const QString& lang);
 
 } // namespace rwp::ui

@@ -26,6 +26,7 @@
 #include <QMessageBox>
 #include <QPlainTextEdit>
 #include <QPushButton>
+#include <QScreen>
 #include <QScrollArea>
 #include <QSettings>
 #include <QStackedWidget>
@@ -36,6 +37,7 @@
 #include <qcustomplot.h>
 
 #include <algorithm>
+#include <cmath>
 
 static void rwpInitResources() { Q_INIT_RESOURCE(rwpbench); }
 
@@ -50,7 +52,7 @@ void initResources() {
 }
 
 namespace {
-constexpr int kPlotIntervalMs = 25;    // 40 Hz replot timer
+constexpr double kMaxFrameRateHz = 60.0; // plot frames: the display's rate, at most 60 Hz
 constexpr int kStatsIntervalMs = 1000; // link statistics poll
 } // namespace
 
@@ -80,11 +82,19 @@ MainWindow::MainWindow(const AppOptions& options, QWidget* parent)
     if (!m_options.noSettings) {
         loadSettings();
     }
+    // One frame per refresh of the display (at most 60 Hz), on deadlines 1/rate apart (a
+    // single-shot timer set to the next deadline each frame: 16 and 17 ms intervals average to
+    // 60 Hz); a frame draws only if the samples or the view changed (SignalPlots::refresh).
+    if (const QScreen* screen = QGuiApplication::primaryScreen(); screen != nullptr && screen->refreshRate() >= 30.0) {
+        m_frameRateHz = std::min(kMaxFrameRateHz, screen->refreshRate());
+    }
     m_plotTimer.setTimerType(Qt::PreciseTimer);
-    m_plotTimer.setInterval(kPlotIntervalMs);
+    m_plotTimer.setSingleShot(true);
     connect(&m_plotTimer, &QTimer::timeout, this, &MainWindow::onPlotTick);
-    m_plotTimer.start();
     m_tickClock.start();
+    m_frameClock.start();
+    m_nextFrameMs = 1000.0 / m_frameRateHz;
+    m_plotTimer.start(static_cast<int>(std::ceil(m_nextFrameMs)));
     m_statsTimer.setInterval(kStatsIntervalMs);
     connect(&m_statsTimer, &QTimer::timeout, this, &MainWindow::onStatsTick);
     m_statsTimer.start();
@@ -421,7 +431,18 @@ void MainWindow::refreshNow() {
     }
 }
 
+void MainWindow::scheduleFrame() {
+    const double now = static_cast<double>(m_frameClock.nsecsElapsed()) * 1e-6;
+    const double period = 1000.0 / m_frameRateHz;
+    m_nextFrameMs += period;
+    if (m_nextFrameMs < now) {
+        m_nextFrameMs = now + period; // a frame was missed (busy machine): no burst to catch up
+    }
+    m_plotTimer.start(static_cast<int>(std::ceil(m_nextFrameMs - now)));
+}
+
 void MainWindow::onPlotTick() {
+    scheduleFrame();
     const double gap = static_cast<double>(m_tickClock.nsecsElapsed()) * 1e-6;
     m_tickClock.restart();
     m_frames.maxTickGapMs = std::max(m_frames.maxTickGapMs, gap);

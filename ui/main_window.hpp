@@ -3,7 +3,8 @@
 /// link, recorder and plot history; the ConnectionBar, SafetyBar, StatusStats and StartPage
 /// show them; SignalPlots, PhasePortrait and the ControlPanel are the views and the editor.
 /// Data path (conventions 8-9): Link::samplesReady appends to the bounded PlotHistory (in the
-/// Session); a 40 Hz timer replots once from it; the link's statistics are polled at 1 Hz. The
+/// Session); a frame timer at the display's rate (at most 60 Hz) replots once from it, only
+/// when samples arrived or the view changed; the link's statistics are polled at 1 Hz. The
 /// window sees only device::Link, never a serial port. Scripted runs (--record, --quit-after,
 /// --screenshot) are driven from app/rwpbench.
 
@@ -110,8 +111,8 @@ public:
     [[nodiscard]] FrameStats& frameStats() { return m_frames; }
     [[nodiscard]] const device::Sample& latest() const { return m_session->latest(); }
     [[nodiscard]] protocol::SupervisorState supervisorState() const { return m_session->supervisor(); }
-    /// Plot timer period [ms] (25 = 40 Hz).
-    [[nodiscard]] int plotIntervalMs() const { return m_plotTimer.interval(); }
+    /// Plot frames per second the timer runs at [Hz] (the display's rate, at most 60).
+    [[nodiscard]] double plotFrameRate() const { return m_frameRateHz; }
     /// Refresh the visible plot now (tests, screenshots).
     void refreshNow();
     /// The guide (F1), at a section ("" = top).
@@ -126,6 +127,9 @@ public slots:
     void disarm();
     void clearFault();
     void refreshPorts();
+    /// Board > Update firmware...: disarms, lets go of the port, runs the firmware dialog, and
+    /// connects again to the same port afterwards.
+    void updateFirmware();
 
 signals:
     /// A recording was stopped and summarized.
@@ -149,6 +153,7 @@ private:
     void onRecordingStopped(const QString& path, bool ok);
     void onParamInForce(protocol::ParamId id, float value);
     void onPlotTick();
+    void scheduleFrame();
     void onStatsTick();
     void updateRecordInfo();
     void updateSupervisor();
@@ -175,6 +180,9 @@ private:
     QTimer m_plotTimer;
     QTimer m_statsTimer;
     QElapsedTimer m_tickClock;
+    QElapsedTimer m_frameClock;
+    double m_frameRateHz = 60.0;
+    double m_nextFrameMs = 0.0; ///< deadline of the next frame on m_frameClock [ms]
     FrameStats m_frames;
 
     // parts

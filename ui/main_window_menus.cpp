@@ -4,7 +4,9 @@
 #include "core/protocol/version.hpp"
 #include "device/link.hpp"
 #include "device/playback.hpp"
+#include "ui/connection_bar.hpp"
 #include "ui/control_panel.hpp"
+#include "ui/firmware_dialog.hpp"
 #include "ui/language.hpp"
 #include "ui/plain_words.hpp"
 #include "ui/presets.hpp"
@@ -75,6 +77,25 @@ void MainWindow::buildLanguageMenu(QMenu* help) {
     }
 }
 
+void MainWindow::updateFirmware() {
+    device::Link* l = link();
+    const bool serial = l != nullptr && l->kind() == device::LinkKind::Serial;
+    const QString port = serial ? m_connBar->portPath() : QString();
+    if (serial) {
+        if (m_session->supervisor() == protocol::SupervisorState::Armed) {
+            emergencyStop(); // the board restarts: never while it drives the motor
+        }
+        disconnectLink(); // the loader needs the port
+    }
+    FirmwareDialog dialog(port, this);
+    dialog.exec();
+    log(dialog.succeeded() ? tr("firmware updated on %1").arg(port.isEmpty() ? tr("the Teensy") : port)
+                           : tr("firmware not updated"));
+    if (!port.isEmpty()) {
+        connectPort(port); // back to the board (the new firmware, or the old one if nothing was written)
+    }
+}
+
 void MainWindow::buildMenus() {
     QMenu* file = menuBar()->addMenu(tr("&File"));
     QAction* demo = file->addAction(tr("Start offline &demo"), this, &MainWindow::startDemo);
@@ -136,6 +157,10 @@ void MainWindow::buildMenus() {
                                         [this, name] { (void)m_control->loadPreset(name); });
         Q_UNUSED(a)
     }
+
+    QMenu* board = menuBar()->addMenu(tr("&Board"));
+    QAction* update = board->addAction(tr("&Update firmware..."), this, &MainWindow::updateFirmware);
+    update->setObjectName(QStringLiteral("updateFirmwareAction"));
 
     QMenu* view = menuBar()->addMenu(tr("&View"));
     view->addAction(tr("Live / frozen view"), QKeySequence(Qt::Key_Space), this,

@@ -28,8 +28,11 @@ constexpr Column kColumns[] = {
     {"peak_u", QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "peak |u| [duty]"), QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "largest motor command")},
     {"time_saturated", QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "saturated [s]"), QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "time at the limit u_max")},
     {"time_filtered", QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "filter on [s]"), QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "time the safety filter changed u")},
+    {"du_active", QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "u steps while the filter acts: mean / p99 [duty]"), QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "|u_k - u_k-1| between controller ticks of which one had the barrier active (the active ticks plus one either side): mean and 99th percentile; a smooth filter keeps them small")},
+    {"du_active_large", QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "u steps > 0.5"), QT_TRANSLATE_NOOP("rwp::ui::MetricsTable", "steps larger than half the range while the filter acts (a 6 V swing per tick at 12 V: bang-bang)")},
 };
 constexpr int kColumnCount = static_cast<int>(sizeof(kColumns) / sizeof(kColumns[0]));
+constexpr int kSizedRows = 64; ///< rows the column widths are fitted to (plus the visible ones)
 
 QString num(double v, int decimals) { return std::isfinite(v) ? QString::number(v, 'f', decimals) : QStringLiteral("–"); }
 } // namespace
@@ -41,6 +44,9 @@ MetricsTable::MetricsTable(QWidget* parent) : QTableWidget(0, kColumnCount, pare
     verticalHeader()->setVisible(false);
     verticalHeader()->setDefaultSectionSize(fontMetrics().height() + 6);
     horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    // the columns fit the first kSizedRows rows and the visible ones, not all of a long
+    // session's pulses (a resize measures every row it considers)
+    horizontalHeader()->setResizeContentsPrecision(kSizedRows);
     horizontalHeader()->setStretchLastSection(true);
     setAlternatingRowColors(true);
     rebuild();
@@ -67,33 +73,45 @@ void MetricsTable::setAngleUnit(AngleUnit u) {
 }
 
 void MetricsTable::rebuild() {
+    // Only what changed is set: a finished pulse's row stays as it is, and while the columns
+    // are sized to their contents every changed cell makes the header measure its column.
+    // During the update the columns keep their widths; they are fitted once at the end.
+    QHeaderView* header = horizontalHeader();
+    header->setSectionResizeMode(QHeaderView::Interactive);
     const double fa = angleFactor(m_unit);
     const QString an = angleName(m_unit);
-    QStringList heads;
     for (int c = 0; c < kColumnCount; ++c) {
         QString h = tr(kColumns[c].title);
         if (h.contains(QLatin1String("%1"))) {
             h = h.arg(an);
         }
-        heads << h;
-    }
-    setHorizontalHeaderLabels(heads);
-    for (int c = 0; c < kColumnCount; ++c) {
-        horizontalHeaderItem(c)->setToolTip(tr(kColumns[c].tip));
+        QTableWidgetItem* head = horizontalHeaderItem(c);
+        if (head == nullptr || head->text() != h) {
+            head = new QTableWidgetItem(h);
+            head->setToolTip(tr(kColumns[c].tip));
+            setHorizontalHeaderItem(c, head);
+        }
     }
     const int pulses = static_cast<int>(m_report.pulses.size()) + (m_open ? 1 : 0);
-    setRowCount(pulses + 1);
-    auto put = [this](int r, int c, const QString& text, bool bold = false) {
+    if (rowCount() != pulses + 1) {
+        setRowCount(pulses + 1);
+    }
+    const QFont plain = font();
+    QFont boldFont = plain;
+    boldFont.setBold(true);
+    auto put = [&](int r, int c, const QString& text, bool bold = false) {
         QTableWidgetItem* it = item(r, c);
         if (it == nullptr) {
             it = new QTableWidgetItem;
+            it->setTextAlignment((c == 0 ? Qt::AlignLeft : Qt::AlignRight) | Qt::AlignVCenter);
             setItem(r, c, it);
         }
-        it->setText(text);
-        it->setTextAlignment((c == 0 ? Qt::AlignLeft : Qt::AlignRight) | Qt::AlignVCenter);
-        QFont f = font();
-        f.setBold(bold);
-        it->setFont(f);
+        if (it->text() != text) {
+            it->setText(text);
+        }
+        if (it->font().bold() != bold) {
+            it->setFont(bold ? boldFont : plain);
+        }
     };
     auto interval = [&](int r, const metrics::IntervalMetrics& m) {
         put(r, 1, num(m.tStart, 3));
@@ -104,6 +122,9 @@ void MetricsTable::rebuild() {
         put(r, 9, num(m.peakAbsU, 3));
         put(r, 10, num(m.timeSaturated, 3));
         put(r, 11, num(m.timeFiltered, 3));
+        put(r, 12, m.duActiveSteps == 0 ? QStringLiteral("–")
+                                        : QStringLiteral("%1 / %2").arg(num(m.duActiveMean, 3), num(m.duActiveP99, 3)));
+        put(r, 13, QString::number(m.duActiveOver));
     };
     auto pulse = [&](int r, const metrics::PulseMetrics& p, bool running) {
         put(r, 0, running ? tr("%1 (running)").arg(p.index) : QString::number(p.index));
@@ -124,6 +145,7 @@ void MetricsTable::rebuild() {
     put(r, 2, QString());
     put(r, 5, QString());
     put(r, 6, QString());
+    header->setSectionResizeMode(QHeaderView::ResizeToContents);
 }
 
 bool MetricsTable::exportCsv(const QString& path, QString* error) const {

@@ -76,6 +76,23 @@ ParamWords paramWords(protocol::ParamId id) {
                   "error, so the true angle stays inside the limit, not only the estimate; 0 = the "
                   "paper's condition. Acts with the Kalman filter only."),
                 ParamWordsTr::tr("eqs. 32, 37"), QStringLiteral("barrier")};
+    case ParamId::CbfForm:
+        return {ParamWordsTr::tr("Barrier"),
+                ParamWordsTr::tr("1 = exponential CBF on the angle limit: u stays a smooth function of the "
+                  "state while the filter acts (no bang-bang at the limit), and it allows for the dead "
+                  "zone and the model error below; 0 = the paper's barrier (eq. 32 / eq. 37)."),
+                ParamWordsTr::tr("docs/model.md"), QStringLiteral("barrier")};
+    case ParamId::CbfP1:
+        return {ParamWordsTr::tr("Approach rate"),
+                ParamWordsTr::tr("Exponential CBF: the pendulum may approach the limit at most this many times "
+                  "its distance from it per second; gamma (gamma_d) is the rate of the second stage."),
+                ParamWordsTr::tr("docs/model.md"), QStringLiteral("barrier")};
+    case ParamId::ModelError:
+        return {ParamWordsTr::tr("Model error covered"),
+                ParamWordsTr::tr("Exponential CBF: the relative error of every plant parameter it allows for "
+                  "(0.1 = +-10 %); larger is safer on a poorly known rig and keeps the pendulum further "
+                  "from the limit."),
+                ParamWordsTr::tr("docs/model.md"), QStringLiteral("barrier")};
     case ParamId::RobustK:
         return {ParamWordsTr::tr("Robust margin (sigmas)"),
                 ParamWordsTr::tr("How many standard deviations of the estimation error the robust safety filter "
@@ -96,6 +113,9 @@ QVector<ParamChoiceWords> paramChoices(protocol::ParamId id) {
     case ParamId::RobustCbf:
         return {{1.0f, ParamWordsTr::tr("on")},
                 {0.0f, ParamWordsTr::tr("off (paper)")}};
+    case ParamId::CbfForm:
+        return {{1.0f, ParamWordsTr::tr("exponential CBF")},
+                {0.0f, ParamWordsTr::tr("paper (eq. 32 / 37)")}};
     default:
         break;
     }

@@ -1,6 +1,7 @@
 #include "ui/phase_portrait.hpp"
 
 #include "ui/palette.hpp"
+#include "ui/plot_lines.hpp"
 
 #include <QCheckBox>
 #include <QElapsedTimer>
@@ -8,6 +9,7 @@
 #include <qcustomplot.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace rwp::ui {
@@ -15,8 +17,9 @@ namespace rwp::ui {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kEllipsePoints = 240;
-constexpr int kMaxTrajectoryPoints = 4000;
-constexpr int kTrailSegments = 6;
+constexpr std::uint64_t kMaxScanSamples = 24000; ///< samples read a frame (a 24 s trail at 1 kHz)
+constexpr double kMinStepPixels = 0.5;            ///< a trajectory point moves the line by this much
+constexpr unsigned char kDotsPerCell = 3;         ///< measured dots stacked in one cell at most
 constexpr double kViewX = 2.0; ///< the view spans +-kViewX alpha_max ...
 constexpr double kViewY = 1.6; ///< ... and +-kViewY alpha_max / sqrt(c2)
 } // namespace
@@ -69,7 +72,7 @@ PhasePortrait::PhasePortrait(QWidget* parent) : QWidget(parent) {
 
     // the trajectory in segments, older ones lighter: time reads as colour and as line width
     for (int i = 0; i < kTrailSegments; ++i) {
-        auto* c = new QCPCurve(m_plot->xAxis, m_plot->yAxis);
+        auto* c = new ChunkedCurve(m_plot->xAxis, m_plot->yAxis); // ui/plot_lines.hpp
         QColor col = palette::blue();
         col.setAlphaF(static_cast<float>(0.2 + 0.8 * static_cast<double>(i + 1) / kTrailSegments));
         c->setPen(QPen(col, 0.8 + 0.8 * static_cast<double>(i) / kTrailSegments));
@@ -80,9 +83,20 @@ PhasePortrait::PhasePortrait(QWidget* parent) : QWidget(parent) {
     m_measured->setName(tr("measured: encoder angle, backward-Euler rate"));
     m_measured->setLineStyle(QCPCurve::lsNone);
     {
+        // one dot drawn once into a pixmap, then copied: a few thousand antialiased ellipses a
+        // frame were a third of the phase portrait's replot
         QColor dots = palette::grey();
         dots.setAlpha(150);
-        m_measured->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, dots, dots, 3));
+        const QCPScatterStyle disc(QCPScatterStyle::ssDisc, dots, dots, 3);
+        QPixmap dot(6, 6);
+        dot.fill(Qt::transparent);
+        {
+            QCPPainter painter(&dot);
+            painter.setAntialiasing(true);
+            disc.applyTo(&painter, QPen(dots));
+            disc.drawShape(&painter, 3.0, 3.0);
+        }
+        m_measured->setScatterStyle(QCPScatterStyle(dot));
     }
     m_measured->setVisible(false); // shown by refresh() once there are measured points
     m_trajectory = m_segments.back();
@@ -237,24 +251,77 @@ bool PhasePortrait::refresh(double tEnd, bool force) {
     std::uint64_t end = 0;
     m_history->indexRange(tEnd - m_trail, tEnd, &first, &end);
     const std::uint64_t n = end - first;
-    const std::uint64_t stride = std::max<std::uint64_t>(1, n / kMaxTrajectoryPoints + 1);
-    QVector<QCPCurveData> pts;
-    pts.reserve(static_cast<qsizetype>(n / stride + 2));
+    // A long trail is read with a stride (at most kMaxScanSamples samples a frame) ...
+    const std::uint64_t stride = std::max<std::uint64_t>(1, (n + kMaxScanSamples - 1) / kMaxScanSamples);
+    // ... and reduced to what the pixels resolve: a trajectory point closer than
+    // kMinStepPixels to the last one kept adds nothing to the line; a measurement in a
+    // kDotCellPixels cell that has kDotsPerCell dots already adds nothing to the cloud (the
+    // translucent dots stacked that often are as dark as a dense stack). So the dots drawn are
+    // bounded by the plot's pixels and the line's points by its length in pixels (and the
+    // stride), whatever the history.
+    QCPAxis* xa = m_plot->xAxis;
+    QCPAxis* ya = m_plot->yAxis;
+    const QRect area = m_plot->axisRect()->rect();
+    const bool laidOut = area.width() > 1 && area.height() > 1; // else (never drawn yet): keep all
+    const int cellsX = std::max(1, area.width() / kDotCellPixels + 1);
+    const int cellsY = std::max(1, area.height() / kDotCellPixels + 1);
+    m_dotCells.assign(static_cast<std::size_t>(cellsX) * static_cast<std::size_t>(cellsY), 0);
+    // the trail in kTrailSegments parts of equal duration, oldest first (sharing end points)
+    std::array<QVector<QCPCurveData>, kTrailSegments> parts;
+    const double t0 = tEnd - m_trail;
     QVector<QCPCurveData> measured;
-    if (m_showMeasured) {
-        measured.reserve(static_cast<qsizetype>(n / stride + 1));
-    }
-    double k = 0.0;
+    int shownMeasured = 0;
+    int kept = 0;
+    double lastPx = 0.0;
+    double lastPy = 0.0;
+    int lastPart = -1;
+    QCPCurveData lastPoint;
     for (std::uint64_t i = first; i < end; i += stride) {
-        const device::Sample& s = m_history->store().at(i);
-        pts.push_back(QCPCurveData(k, static_cast<double>(s.alpha) * f, static_cast<double>(s.alphaDot) * f));
-        if (m_showMeasured && std::isfinite(s.alphaMeasured) && std::isfinite(s.alphaDotMeasured)) {
-            measured.push_back(QCPCurveData(k, static_cast<double>(s.alphaMeasured) * f,
-                                            static_cast<double>(s.alphaDotMeasured) * f));
+        const bool newest = i + stride >= end;
+        const device::Sample& s = m_history->store().at(newest ? end - 1 : i);
+        const double x = static_cast<double>(s.alpha) * f;
+        const double y = static_cast<double>(s.alphaDot) * f;
+        const double px = xa->coordToPixel(x);
+        const double py = ya->coordToPixel(y);
+        const int part = std::clamp(static_cast<int>(std::floor((s.t_s - t0) / m_trail * kTrailSegments)), 0,
+                                    kTrailSegments - 1);
+        const QCPCurveData point(static_cast<double>(kept), x, y);
+        if (part != lastPart) {
+            if (lastPart >= 0) {
+                parts[static_cast<std::size_t>(part)].push_back(lastPoint); // joins the parts
+            }
+            lastPart = part;
         }
-        k += 1.0;
+        if (!laidOut || kept == 0 || newest || std::fabs(px - lastPx) >= kMinStepPixels ||
+            std::fabs(py - lastPy) >= kMinStepPixels) {
+            parts[static_cast<std::size_t>(part)].push_back(point);
+            lastPoint = point;
+            lastPx = px;
+            lastPy = py;
+            ++kept;
+        }
+        if (m_showMeasured && std::isfinite(s.alphaMeasured) && std::isfinite(s.alphaDotMeasured)) {
+            ++shownMeasured;
+            const double mx = static_cast<double>(s.alphaMeasured) * f;
+            const double my = static_cast<double>(s.alphaDotMeasured) * f;
+            const double cx = std::floor((xa->coordToPixel(mx) - area.left()) / kDotCellPixels);
+            const double cy = std::floor((ya->coordToPixel(my) - area.top()) / kDotCellPixels);
+            if (!laidOut) {
+                measured.push_back(QCPCurveData(static_cast<double>(measured.size()), mx, my));
+            } else if (cx >= 0.0 && cy >= 0.0 && cx < cellsX && cy < cellsY) { // outside: clipped anyway
+                unsigned char& cell = m_dotCells[static_cast<std::size_t>(cy) * static_cast<std::size_t>(cellsX) +
+                                                 static_cast<std::size_t>(cx)];
+                if (cell < kDotsPerCell) {
+                    ++cell;
+                    measured.push_back(QCPCurveData(static_cast<double>(measured.size()), mx, my));
+                }
+            }
+        }
     }
-    m_measuredCount = static_cast<int>(measured.size());
+    m_pointCount = static_cast<int>(n / stride + (n % stride != 0 ? 1 : 0));
+    m_drawnPoints = kept;
+    m_measuredCount = shownMeasured;
+    m_measuredDots = static_cast<int>(measured.size());
     m_measured->data()->set(measured, true);
     // in the legend only while there is something to see (an older recording has no
     // measurement columns)
@@ -267,37 +334,25 @@ bool PhasePortrait::refresh(double tEnd, bool force) {
             m_measured->removeFromLegend();
         }
     }
+    for (int i = 0; i < kTrailSegments; ++i) {
+        m_segments[static_cast<std::size_t>(i)]->data()->set(parts[static_cast<std::size_t>(i)], true);
+    }
     QVector<double> hx;
     QVector<double> hy;
+    m_arrow->setVisible(false);
     if (end > first) {
         const device::Sample& s = m_history->store().at(end - 1);
-        if (pts.isEmpty() || (end - 1 - first) % stride != 0) {
-            pts.push_back(QCPCurveData(k, static_cast<double>(s.alpha) * f, static_cast<double>(s.alphaDot) * f));
-        }
         hx << static_cast<double>(s.alpha) * f;
         hy << static_cast<double>(s.alphaDot) * f;
-    }
-    // split into segments (sharing their end points), oldest first
-    const qsizetype total = pts.size();
-    m_pointCount = static_cast<int>(total);
-    for (int i = 0; i < kTrailSegments; ++i) {
-        const qsizetype from = total * i / kTrailSegments;
-        const qsizetype to = std::min(total, total * (i + 1) / kTrailSegments + 1);
-        QVector<QCPCurveData> part = to > from ? pts.mid(from, to - from) : QVector<QCPCurveData>();
-        m_segments[static_cast<std::size_t>(i)]->data()->set(part, true);
+        // the arrow points along the motion of the last ~50 samples (50 ms at 1 kHz)
+        const device::Sample& b = m_history->store().at(end - 1 - std::min<std::uint64_t>(n - 1, 50));
+        const double bx = static_cast<double>(b.alpha) * f;
+        const double by = static_cast<double>(b.alphaDot) * f;
+        m_arrow->start->setCoords(bx, by);
+        m_arrow->end->setCoords(hx.front(), hy.front());
+        m_arrow->setVisible(bx != hx.front() || by != hy.front());
     }
     m_head->setData(hx, hy, true);
-    // the arrow points along the motion of the last ~50 ms
-    if (total >= 2) {
-        const qsizetype back = std::max<qsizetype>(0, total - 1 - std::max<qsizetype>(1, static_cast<qsizetype>(50 / stride)));
-        const QCPCurveData& p0 = pts[back];
-        const QCPCurveData& p1 = pts[total - 1];
-        m_arrow->start->setCoords(p0.key, p0.value);
-        m_arrow->end->setCoords(p1.key, p1.value);
-        m_arrow->setVisible(p0.key != p1.key || p0.value != p1.value);
-    } else {
-        m_arrow->setVisible(false);
-    }
     m_plot->replot(QCustomPlot::rpImmediateRefresh);
     m_drawnEnd = tEnd;
     m_dirty = false;

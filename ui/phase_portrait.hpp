@@ -45,11 +45,21 @@ public:
     /// Show the measured angle and its backward-Euler rate next to the estimate.
     void setShowMeasured(bool on);
     [[nodiscard]] bool showMeasured() const { return m_showMeasured; }
-    /// Measured points drawn by the last refresh (0 if hidden or the source does not send them).
+    /// Measurements shown by the last refresh (0 if hidden or the source does not send them).
     [[nodiscard]] int measuredPointCount() const { return m_measuredCount; }
+    /// Dots drawn for them: at most three per kDotCellPixels x kDotCellPixels cell of the plot.
+    [[nodiscard]] int measuredDotCount() const { return m_measuredDots; }
+    /// Cell of the measured dots [px].
+    static constexpr int kDotCellPixels = 2;
+    /// Trajectory parts of equal duration, older ones fainter.
+    static constexpr int kTrailSegments = 6;
     /// Redraw the trajectory up to source time tEnd [s] if anything changed.
     bool refresh(double tEnd, bool force = false);
+    /// Samples of the trail the trajectory went through in the last refresh.
     [[nodiscard]] int trajectoryPointCount() const;
+    /// Trajectory points handed to QCustomPlot: a sample that moves the line by less than half
+    /// a pixel is left out, so this grows with the line's length in pixels, not with the rate.
+    [[nodiscard]] int trajectoryDrawnPoints() const { return m_drawnPoints; }
     [[nodiscard]] QCustomPlot* plot() const { return m_plot; }
     /// Points of the h = 0 boundary in display units (tests).
     [[nodiscard]] int boundaryPointCount() const;
@@ -65,6 +75,9 @@ private:
     QCheckBox* m_measuredBox = nullptr;
     bool m_showMeasured = true;
     int m_measuredCount = 0;
+    int m_measuredDots = 0;
+    int m_drawnPoints = 0;
+    std::vector<unsigned char> m_dotCells; ///< scratch: cells holding a dot this frame
     std::vector<QCPCurve*> m_segments;
     QCPItemRect* m_band = nullptr;
     QCPItemLine* m_arrow = nullptr;

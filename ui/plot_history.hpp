@@ -79,7 +79,9 @@ public:
     void indexRange(double t0, double t1, std::uint64_t* first, std::uint64_t* end) const;
 
     /// Samples per bucket of the pyramid levels (level 0 = raw samples).
-    static constexpr std::array<std::uint64_t, 3> kLevels = {1, 32, 1024};
+    /// (Every 8x: a window is read from the level with 2-16 buckets per pixel column, so a
+    /// column costs at most 16 reads, the 10 s window as the full history.)
+    static constexpr std::array<std::uint64_t, 5> kLevels = {1, 8, 64, 512, 4096};
 
 private:
     struct Bucket {
@@ -101,7 +103,7 @@ private:
     mutable std::vector<float> m_colLo;
     mutable std::vector<float> m_colHi;
     mutable std::vector<unsigned char> m_colHas;
-    std::array<Level, 2> m_levels; ///< kLevels[1], kLevels[2]
+    std::array<Level, kLevels.size() - 1> m_levels; ///< kLevels[1], kLevels[2], ...
 };
 
 } // namespace rwp::ui

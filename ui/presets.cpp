@@ -26,7 +26,27 @@ QVector<std::pair<ParamId, float>> common() {
         {ParamId::Kd1, f(p::kKd[0])},       {ParamId::Kd2, f(p::kKd[1])},
         {ParamId::Kd3, f(p::kKd[2])},       {ParamId::KdRef, f(p::kKd1)},
         {ParamId::Ts, f(p::kTs)},           {ParamId::UMax, 1.0f},
+        {ParamId::CbfForm, 0.0f}, // the paper's barrier, eqs. (32) / (37)
     };
+}
+
+/// The firmware's defaults of the barrier and the estimator (issue 21: the exponential CBF).
+void benchDefaults(QVector<std::pair<ParamId, float>>& v) {
+    for (const ParamId id : {ParamId::CbfForm, ParamId::CbfP1, ParamId::ModelError, ParamId::Estimator,
+                             ParamId::RobustCbf, ParamId::RobustK, ParamId::CbfStartDelay}) {
+        if (const protocol::ParamInfo* info = protocol::findParam(id)) {
+            bool replaced = false;
+            for (auto& kv : v) {
+                if (kv.first == id) {
+                    kv.second = info->defaultValue;
+                    replaced = true;
+                }
+            }
+            if (!replaced) {
+                v.push_back({id, info->defaultValue});
+            }
+        }
+    }
 }
 
 void continuousGains(QVector<std::pair<ParamId, float>>& v) {
@@ -85,6 +105,30 @@ QVector<Preset> paperPresets() {
         s.mode = protocol::ControlMode::LqrDiscreteCbf;
         s.values = common();
         continuousGains(s.values);
+        s.reference = device::ReferenceProgram::paperPulses();
+        out.push_back(s);
+    }
+    {
+        Preset s;
+        s.name = QStringLiteral("bench-fig6");
+        s.description = PresetsTr::tr(
+            "the Fig. 6 pulses with the firmware's defaults: exponential CBF, gamma = 55, Kalman filter, robust margin");
+        s.mode = protocol::ControlMode::LqrContinuousCbf;
+        s.values = common();
+        continuousGains(s.values);
+        benchDefaults(s.values);
+        s.reference = device::ReferenceProgram::paperPulses();
+        out.push_back(s);
+    }
+    {
+        Preset s;
+        s.name = QStringLiteral("bench-fig10");
+        s.description = PresetsTr::tr(
+            "the Fig. 10 pulses with the firmware's defaults: exponential CBF, gamma_d = 0.25, Ts = 20 ms, Kalman filter, robust margin");
+        s.mode = protocol::ControlMode::LqrDiscreteCbf;
+        s.values = common();
+        continuousGains(s.values);
+        benchDefaults(s.values);
         s.reference = device::ReferenceProgram::paperPulses();
         out.push_back(s);
     }

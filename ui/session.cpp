@@ -1,5 +1,6 @@
 #include "ui/session.hpp"
 
+#include "device/csv_format.hpp"
 #include "device/replay_link.hpp"
 #include "device/serial_link.hpp"
 #include "device/simulated_link.hpp"
@@ -7,6 +8,7 @@
 
 #include <QDateTime>
 #include <QDir>
+#include <QFile>
 #include <QFileInfo>
 
 #include <algorithm>
@@ -255,6 +257,15 @@ bool Session::stopRecording(QString* error) {
     const bool ok = m_recorder.stop(&why);
     m_recorder.detach();
     m_lastSummary = m_summary;
+    if (m_recorder.summary().writeFailed) {
+        // a write error: the run summary describes the file as it is on disk (issue 24)
+        device::Recording onDisk;
+        device::CsvError ce;
+        if (device::parseRecordingFile(QFile::encodeName(path).toStdString(), onDisk, ce, true)) {
+            m_lastSummary.reset();
+            m_lastSummary.addAll(onDisk.samples);
+        }
+    }
     m_lastRecordingPath = path;
     if (!ok) {
         emit message(tr("recording %1 failed: %2").arg(path, why), true);

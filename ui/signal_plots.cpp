@@ -1,6 +1,7 @@
 #include "ui/signal_plots.hpp"
 
 #include "ui/palette.hpp"
+#include "ui/plot_lines.hpp"
 
 #include <QElapsedTimer>
 #include <QFileInfo>
@@ -160,7 +161,8 @@ void SignalPlots::build() {
     m_plot->plotLayout()->setColumnStretchFactor(1, 0.001); // the legends take only what they need
     auto graph = [this](int row, const QString& name, const QPen& pen, bool legend) {
         QCPAxisRect* r = m_rects[static_cast<std::size_t>(row)].rect;
-        QCPGraph* g = m_plot->addGraph(r->axis(QCPAxis::atBottom), r->axis(QCPAxis::atLeft));
+        // dense min/max lines are stroked in short pieces (ui/plot_lines.hpp)
+        QCPGraph* g = new ChunkedGraph(r->axis(QCPAxis::atBottom), r->axis(QCPAxis::atLeft));
         g->setName(name);
         g->setPen(pen);
         g->setAdaptiveSampling(false); // the history decimates already

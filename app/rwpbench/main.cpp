@@ -7,6 +7,7 @@
 //   rwpbench --lang pt_BR         in Brazilian Portuguese (default: Help > Language, else the system locale)
 // The arguments are parsed before any display is opened: --help, --version and a wrong
 // argument answer on a terminal without X.
+#include "core/platform/platform.hpp"
 #include "scripted_run.hpp"
 #include "ui/app_options.hpp"
 #include "ui/language.hpp"
@@ -47,7 +48,8 @@ int main(int argc, char** argv) {
         options->lang, options->noSettings ? QString() : QSettings().value(QStringLiteral("language")).toString(),
         QLocale::system());
     if (!rwp::ui::installLanguage(lang)) {
-        std::fprintf(stderr, "rwpbench: no translation for %s built in; English is used\n", qPrintable(lang));
+        std::fprintf(stderr, "rwpbench: no translation for %s (looked for %s); English is used\n", qPrintable(lang),
+                     rwp::platform::searchedFor("translations/rwpbench_" + lang.toStdString() + ".qm").c_str());
     }
 
     rwp::ui::MainWindow w(*options);

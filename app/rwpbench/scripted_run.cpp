@@ -31,16 +31,32 @@ ScriptedRun::ScriptedRun(ui::MainWindow& window, const ui::AppOptions& options)
             [session, &window](const QString& path, bool ok, const QString& error) {
                 if (!ok) {
                     std::fprintf(stderr, "rwpbench: recording %s failed: %s\n", qPrintable(path), qPrintable(error));
-                    return;
+                    // the rows before the error are the recording: its summary follows
                 }
                 const ui::AngleUnit u = window.angleUnit();
-                std::printf("recorded: %s (%llu samples)\nrun summary:\n%s\n", qPrintable(path),
-                            static_cast<unsigned long long>(session->recorder().samplesWritten()),
+                // the recorder's numbers describe the file on disk (rows, times, what it lacks)
+                const device::RecordingSummary file = session->recorder().summary();
+                std::printf("recorded: %s (%llu samples)\nfile: %s\nrun summary:\n%s\n", qPrintable(path),
+                            static_cast<unsigned long long>(file.samples), file.toText().c_str(),
                             qPrintable(session->lastRunSummary().text(ui::angleFactor(u), ui::angleName(u))));
                 std::fflush(stdout);
             });
     const bool linkAsked = m_options.demo || !m_options.port.isEmpty() || !m_options.replay.isEmpty();
     connect(session, &ui::Session::linkStateChanged, this, [this, linkAsked](device::LinkState s, const QString& why) {
+        if (m_connected && s != device::LinkState::Connected && !m_linkLost &&
+            m_window.isRecording()) {
+            // the board died (or the cable): say so now; the recording marks the cut
+            // ('# link_lost') and the exit code will say it (7)
+            m_linkLost = true;
+            const device::Link* link = m_window.link();
+            m_lostWhy = QStringLiteral("the link to %1 was lost at t = %2 s: %3")
+                            .arg(link != nullptr ? link->description() : QString())
+                            .arg(link != nullptr ? link->lastSampleTime() : -1.0, 0, 'f', 3)
+                            .arg(why);
+            std::fprintf(stderr, "rwpbench: %s; the recording marks the cut (# link_lost)\n",
+                         qPrintable(m_lostWhy));
+            std::fflush(stderr);
+        }
         if (s == device::LinkState::Connected) {
             if (!m_connected) {
                 m_connected = true;
@@ -95,6 +111,14 @@ void ScriptedRun::onConnected() {
         panel->applyAll();
     }
     if (!m_options.record.isEmpty()) {
+        // the file's '# param_initial' lines are the board's readback: wait for it (at most 3 s;
+        // what is still unknown then is left out and params_read_back says how many are in)
+        const device::Link* link = m_window.link();
+        if (link != nullptr && !link->paramValues().complete() && m_readbackWaitMs < 3000) {
+            m_readbackWaitMs += 20;
+            QTimer::singleShot(20, this, &ScriptedRun::onConnected);
+            return;
+        }
         const QString path = m_options.record;
         m_options.record.clear();
         QString error;
@@ -110,6 +134,12 @@ void ScriptedRun::onConnected() {
         QTimer::singleShot(static_cast<int>(s * 1000.0), this, [this] {
             const bool ok = !m_window.isRecording() || m_window.stopRecording();
             std::fflush(stdout);
+            if (ok && m_linkLost) {
+                std::fprintf(stderr, "rwpbench: the run was cut short: %s (exit 7)\n", qPrintable(m_lostWhy));
+                std::fflush(stderr);
+                QApplication::exit(7);
+                return;
+            }
             QApplication::exit(ok ? 0 : 4);
         });
     }

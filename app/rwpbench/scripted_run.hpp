@@ -4,7 +4,8 @@
 /// --quit-after S, --screenshot FILE after --screenshot-after S. Results go to stdout
 /// ("recording: ...", "recorded: ... run summary: ...", "screenshot: ... saved"), failures to
 /// stderr with the exit codes 2 (start-up link), 3 (recording not started), 4 (recording
-/// failed), 5 (screenshot not saved), 6 (never connected).
+/// failed), 5 (screenshot not saved), 6 (never connected), 7 (the link was lost during the
+/// recording: the file marks the cut with '# link_lost', the footer counts the time without it).
 
 #include "ui/app_options.hpp"
 
@@ -32,6 +33,9 @@ private:
     bool m_unattended = false;
     bool m_connected = false;
     bool m_reported = false;
+    bool m_linkLost = false;   ///< the link was lost while recording (exit 7)
+    QString m_lostWhy;
+    int m_readbackWaitMs = 0;  ///< waited so far for the parameter readback before --record
 };
 
 } // namespace rwp::app

@@ -1,11 +1,13 @@
 #include "app/rwpctl/ctl.hpp"
 
+#include "core/platform/platform.hpp"
 #include "core/protocol/params.hpp"
 #include "device/csv_format.hpp"
 #include "device/experiment.hpp"
 #include "device/experiment_report/experiment_report.hpp"
 #include "device/recorder.hpp"
 #include "device/serial_link.hpp"
+#include "device/serial_transport.hpp"
 #include "device/simulated_link.hpp"
 
 #include <QCoreApplication>
@@ -20,15 +22,16 @@
 #include <QTimer>
 
 #include <atomic>
+#include <chrono>
+#include <thread>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <functional>
 #include <memory>
 #include <optional>
+#include <utility>
 
-#include <fcntl.h>
-#include <unistd.h>
 
 namespace rwp::ctl {
 
@@ -38,49 +41,11 @@ using device::Link;
 using device::LinkState;
 
 // ---------------------------------------------------------------------------------------------
-// Signals: SIGINT / SIGTERM set a flag and wake the event loop through a pipe.
+// Signals (core/platform): SIGINT / SIGTERM / SIGHUP set a flag and wake the event loop.
 
-std::atomic<int> g_signal{0};
-int g_sigPipe[2] = {-1, -1};
+bool interrupted() { return platform::stopRequest() != 0; }
 
-void onSignal(int sig) {
-    g_signal.store(sig);
-    const char c = 1;
-    if (g_sigPipe[1] >= 0) {
-        (void)!::write(g_sigPipe[1], &c, 1);
-    }
-}
-
-void installSignals() {
-    if (::pipe(g_sigPipe) == 0) {
-        ::fcntl(g_sigPipe[0], F_SETFL, O_NONBLOCK);
-        ::fcntl(g_sigPipe[1], F_SETFL, O_NONBLOCK);
-    }
-    struct sigaction sa {};
-    sa.sa_handler = onSignal;
-    sigemptyset(&sa.sa_mask);
-    ::sigaction(SIGINT, &sa, nullptr);
-    ::sigaction(SIGTERM, &sa, nullptr);
-    ::sigaction(SIGHUP, &sa, nullptr);
-    std::signal(SIGPIPE, SIG_IGN);
-    // a file-size limit (ulimit -f) must fail the write (EFBIG, reported in words), not kill us
-    std::signal(SIGXFSZ, SIG_IGN);
-}
-
-bool interrupted() { return g_signal.load() != 0; }
-
-QString signalName() {
-    switch (g_signal.load()) {
-    case SIGINT:
-        return QStringLiteral("SIGINT");
-    case SIGTERM:
-        return QStringLiteral("SIGTERM");
-    case SIGHUP:
-        return QStringLiteral("SIGHUP");
-    default:
-        return QStringLiteral("a signal");
-    }
-}
+QString signalName() { return QString::fromLatin1(platform::stopRequestName()); }
 
 /// Runs the event loop until pred() (or a signal, or timeoutMs < 0 never). @return pred()
 bool waitFor(const std::function<bool()>& pred, int timeoutMs, bool stopOnSignal = true) {
@@ -92,7 +57,7 @@ bool waitFor(const std::function<bool()>& pred, int timeoutMs, bool stopOnSignal
         }
         QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
         if (!pred()) {
-            ::usleep(1000);
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
         }
     }
     return true;
@@ -213,10 +178,14 @@ const char* kUsage =
     "  mode lqr|ccbf|dcbf            set the control mode\n"
     "  arm [--seconds S]             arm (and stay connected S seconds of board time)\n"
     "  disarm                        disarm\n"
+    "  clear-fault [NAME...]         clear latched faults (all, or the named ones: link_lost,\n"
+    "                                pendulum_fallen, wheel_overspeed, ...)\n"
     "  record FILE.csv --seconds S   record S seconds of board time\n"
     "  experiment FILE --out DIR     run an experiment (docs/experiments.md), recordings and\n"
     "             [--instructor F]   report.html / report.pdf in DIR; F locks parameters;\n"
     "             [--student NAME]   NAME on the report\n"
+    "  flash [FILE.hex] [--loader P] write the Teensy image (default: the packaged one) and check\n"
+    "                                the board that comes back (rwpctl flash --help)\n"
     "exit codes: 0 ok, 2 usage, 3 link, 4 file I/O, 5 refused, 6 aborted (docs/rwpctl.md)\n";
 
 struct UsageError {
@@ -278,7 +247,8 @@ Options parseArgs(const QStringList& argv) {
     static const QStringList kCommands = {QStringLiteral("info"),   QStringLiteral("get"),
                                           QStringLiteral("set"),    QStringLiteral("mode"),
                                           QStringLiteral("arm"),    QStringLiteral("disarm"),
-                                          QStringLiteral("record"), QStringLiteral("experiment")};
+                                          QStringLiteral("record"), QStringLiteral("experiment"),
+                                          QStringLiteral("clear-fault")};
     if (!kCommands.contains(o.command)) {
         throw UsageError{QStringLiteral("unknown command '%1'").arg(o.command)};
     }
@@ -456,6 +426,34 @@ int cmdInfo(Link& link, const BoardWatch& w, Output& out) {
     js.insert(QStringLiteral("bad_frames"), static_cast<double>(st.badFrames));
     js.insert(QStringLiteral("frames_per_second"), st.framesPerSecond);
     js.insert(QStringLiteral("rtt_ms"), st.rttMs);
+    // the firmware's own counters (STATS): what the board received from us, first thing to read
+    // when a cable is bad
+    waitFor([&] { return link.stats().haveFirmwareStats; }, 1500);
+    const device::LinkStats fst = link.stats();
+    if (fst.haveFirmwareStats) {
+        const protocol::StatsMsg& f = fst.firmware;
+        const std::pair<const char*, std::uint32_t> counters[] = {
+            {"frames_sent", f.framesSent},       {"tx_dropped", f.txDropped},
+            {"rx_ok", f.rxOk},                   {"rx_bad_crc", f.rxBadCrc},
+            {"rx_bad_length", f.rxBadLength},    {"rx_unknown_id", f.rxUnknownId},
+            {"rx_overflow", f.rxOverflow},       {"rx_cobs_error", f.rxCobsError},
+            {"rx_seq_lost", f.rxSeqLost},        {"rx_runts", f.rxRunts},
+            {"rx_seq_repeated", f.rxSeqRepeated}, {"rx_not_host", f.rxNotHost},
+            {"rx_bad_payload", f.rxBadPayload},  {"loop_overruns", f.loopOverruns},
+            {"telemetry_decimation", f.telemetryDecimation}, {"tick", f.tick},
+        };
+        QJsonObject fj;
+        QStringList words;
+        for (const auto& [name, value] : counters) {
+            fj.insert(QString::fromLatin1(name), static_cast<double>(value));
+            words << QStringLiteral("%1=%2").arg(QString::fromLatin1(name)).arg(value);
+        }
+        out.line(QStringLiteral("firmware STATS: %1").arg(words.join(QLatin1Char(' '))));
+        out.obj.insert(QStringLiteral("firmware_stats"), fj);
+    } else {
+        out.line(QStringLiteral("firmware STATS: no answer"));
+        out.obj.insert(QStringLiteral("firmware_stats"), QJsonValue());
+    }
     out.obj.insert(QStringLiteral("stats"), js);
     return kExitOk;
 }
@@ -605,6 +603,37 @@ int cmdMode(Link& link, const Options& o, Output& out) {
     return reportOutcome(waitCommand(link, link.setMode(mode), 10000), out, QStringLiteral("mode"));
 }
 
+int cmdClearFault(Link& link, const BoardWatch& w, const Options& o, Output& out) {
+    std::uint32_t mask = 0;
+    for (const QString& n : o.args) {
+        bool found = false;
+        for (unsigned b = 0; b < protocol::fault::kCount; ++b) {
+            if (n == QString::fromLatin1(protocol::fault::kNames[b])) {
+                mask |= 1u << b;
+                found = true;
+            }
+        }
+        if (!found) {
+            QStringList all;
+            for (const char* k : protocol::fault::kNames) {
+                all << QString::fromLatin1(k);
+            }
+            out.error(QStringLiteral("unknown fault '%1' (faults: %2)").arg(n, all.join(QStringLiteral(", "))));
+            return kExitUsage;
+        }
+    }
+    if (o.args.isEmpty()) {
+        mask = protocol::fault::kAllDefined;
+    }
+    const std::optional<device::CommandOutcome> oc = waitCommand(link, link.clearFault(mask), 10000);
+    if (oc && oc->result == protocol::CommandResult::FaultActive) {
+        // the firmware names the conditions still present in the answer's fault flags
+        out.obj.insert(QStringLiteral("still_present"), faultArray(oc->faults));
+    }
+    (void)w;
+    return reportOutcome(oc, out, QStringLiteral("clear-fault"));
+}
+
 int cmdDisarm(Link& link, Output& out) {
     return reportOutcome(waitCommand(link, link.disarm(), 10000), out, QStringLiteral("disarm"));
 }
@@ -673,6 +702,13 @@ QJsonObject summaryJson(const device::RecordingSummary& s) {
     j.insert(QStringLiteral("queue_dropped"), static_cast<double>(s.queueDropped));
     j.insert(QStringLiteral("coverage"), s.coverage());
     j.insert(QStringLiteral("write_failed"), s.writeFailed);
+    // what the file on disk holds: its first and last sample, its empty (gap) rows
+    j.insert(QStringLiteral("first_t_s"), s.samples > 0 ? QJsonValue(s.firstT) : QJsonValue());
+    j.insert(QStringLiteral("last_t_s"), s.samples > 0 ? QJsonValue(s.lastT) : QJsonValue());
+    j.insert(QStringLiteral("gap_rows"), static_cast<double>(s.linkGaps + s.queueGaps + s.linkDowns));
+    j.insert(QStringLiteral("link_downs"), static_cast<double>(s.linkDowns));
+    j.insert(QStringLiteral("missing_frames"), static_cast<double>(s.missingFrames));
+    j.insert(QStringLiteral("unwritten"), static_cast<double>(s.unwritten));
     return j;
 }
 
@@ -684,6 +720,44 @@ device::LinkStats diffStats(const device::LinkStats& a, const device::LinkStats&
     d.badFrames = b.badFrames - a.badFrames;
     return d;
 }
+
+/// A link's reason as rwpctl reports it: rwpctl does not reconnect (it exits), so the link's
+/// "; reconnecting" is not so here.
+QString withoutReconnecting(QString why) {
+    why.remove(QStringLiteral("; reconnecting"));
+    why.remove(QStringLiteral(" (retrying)"));
+    return why;
+}
+
+/// A results file written like a recording: NAME.part first, renamed when complete (a full
+/// disk leaves no half file). open() early, so a directory that cannot take it is found before
+/// the run; commit() at the end.
+class ResultFile {
+public:
+    explicit ResultFile(QString path) : m_path(std::move(path)), m_file(QFile::encodeName(m_path).toStdString()) {}
+    bool open(QString* error) {
+        if (!m_file.open()) {
+            *error = QStringLiteral("cannot create %1: %2").arg(QString::fromStdString(m_file.partPath()),
+                                                                QString::fromLocal8Bit(std::strerror(m_file.error())));
+            return false;
+        }
+        return true;
+    }
+    bool commit(const QByteArray& bytes, QString* error) {
+        if (!m_file.write(bytes.constData(), static_cast<std::size_t>(bytes.size())) || !m_file.commit()) {
+            *error = QStringLiteral("cannot write %1: %2 (not written; the recordings are kept)")
+                         .arg(m_path, QString::fromLocal8Bit(std::strerror(m_file.error())));
+            m_file.discard();
+            return false;
+        }
+        return true;
+    }
+    void discard() { m_file.discard(); }
+
+private:
+    QString m_path;
+    platform::PartFile m_file;
+};
 
 int cmdRecord(Link& link, const BoardWatch& w, const Options& o, Output& out) {
     const QString path = o.args.front();
@@ -704,8 +778,12 @@ int cmdRecord(Link& link, const BoardWatch& w, const Options& o, Output& out) {
     const double until = w.last.t_s + o.seconds;
     waitFor([&] { return w.last.t_s >= until || !writeError.isEmpty() || link.state() != LinkState::Connected; }, -1);
     const bool lost = link.state() != LinkState::Connected;
-    const QString lostWhy = link.stateReason();
-    const bool stopped = rec.stop(&why);
+    const QString lostWhy = withoutReconnecting(link.stateReason());
+    // cut short (a signal, a lost link): the file says so ('# aborted'), like an experiment's
+    const QString cut = interrupted() ? QStringLiteral("interrupted (%1)").arg(signalName())
+                        : lost        ? QStringLiteral("the link was lost: %1").arg(lostWhy)
+                                      : QString();
+    const bool stopped = cut.isEmpty() ? rec.stop(&why) : rec.stopAborted(cut, &why);
     rec.detach();
     const device::LinkStats after = link.stats();
     const device::RecordingSummary sum = rec.summary();
@@ -739,7 +817,7 @@ QJsonObject variablesJson(const QVector<QPair<QString, double>>& vars) {
 }
 
 int cmdExperiment(Link& link, const Options& o, Output& out, const device::Experiment& exp,
-                  const QStringList& locked) {
+                  const QStringList& locked, ResultFile& resultFile) {
     device::ExperimentRunner runner(link);
     device::ExperimentRunnerOptions ro;
     ro.outputDir = o.out;
@@ -760,17 +838,18 @@ int cmdExperiment(Link& link, const Options& o, Output& out, const device::Exper
         out.line(QStringLiteral("[%1/%2] %3").arg(i + 1).arg(n).arg(text));
     });
     QObject::connect(&runner, &device::ExperimentRunner::stepFinished, [&](int i, bool ok, const QString& msg) {
-        out.line(QStringLiteral("        %1 %2").arg(ok ? QStringLiteral("ok:") : QStringLiteral("FAILED:"), msg));
+        out.line(QStringLiteral("        %1 %2").arg(ok ? QStringLiteral("ok:") : QStringLiteral("FAILED:"),
+                                                    withoutReconnecting(msg)));
         if (i >= 0 && i < steps.size()) {
             QJsonObject s = steps[i].toObject();
             s.insert(QStringLiteral("done"), true);
             s.insert(QStringLiteral("ok"), ok);
-            s.insert(QStringLiteral("message"), msg);
+            s.insert(QStringLiteral("message"), withoutReconnecting(msg));
             steps[i] = s;
         }
     });
     QObject::connect(&runner, &device::ExperimentRunner::aborting, [&](const QString& why) {
-        out.line(QStringLiteral("ABORTING: %1 (disarming)").arg(why));
+        out.line(QStringLiteral("ABORTING: %1 (disarming)").arg(withoutReconnecting(why)));
     });
     bool done = false;
     QObject::connect(&runner, &device::ExperimentRunner::finished, [&](const device::ExperimentResult&) { done = true; });
@@ -813,7 +892,7 @@ int cmdExperiment(Link& link, const Options& o, Output& out, const device::Exper
         recs.append(j);
     }
     out.line(statsLine(before, after));
-    out.line(QStringLiteral("result: %1; board %2").arg(r.message,
+    out.line(QStringLiteral("result: %1; board %2").arg(withoutReconnecting(r.message),
         r.disarmConfirmed ? QStringLiteral("disarmed (read back)")
                           : QStringLiteral("not confirmed disarmed (link lost: the board disarms itself "
                                            "after its link timeout)")));
@@ -825,7 +904,7 @@ int cmdExperiment(Link& link, const Options& o, Output& out, const device::Exper
     summary.insert(QStringLiteral("firmware"), link.identity().summary());
     summary.insert(QStringLiteral("completed"), r.ok);
     summary.insert(QStringLiteral("aborted"), r.aborted);
-    summary.insert(QStringLiteral("message"), r.message);
+    summary.insert(QStringLiteral("message"), withoutReconnecting(r.message));
     summary.insert(QStringLiteral("disarm_confirmed"), r.disarmConfirmed);
     summary.insert(QStringLiteral("faults"), faultArray(r.faults));
     summary.insert(QStringLiteral("steps"), steps);
@@ -836,14 +915,8 @@ int cmdExperiment(Link& link, const Options& o, Output& out, const device::Exper
         out.obj.insert(it.key(), it.value());
     }
     int code = kExitOk;
-    QFile f(QDir(o.out).filePath(QStringLiteral("experiment.json")));
-    if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate) ||
-        f.write(QJsonDocument(summary).toJson(QJsonDocument::Indented)) < 0 || !f.flush()) {
-        out.error(QStringLiteral("cannot write %1: %2").arg(f.fileName(), f.errorString()));
-        code = kExitIo;
-    }
-    f.close();
-    // the report, from what was recorded (also after an abort: the rows so far)
+    // the report, from what was recorded (also after an abort: the rows so far), one run at a
+    // time; never after a signal (SIGINT / SIGTERM / SIGHUP end the run at once)
     device::ExperimentReportRequest req;
     req.outputDir = o.out;
     req.experiment = exp;
@@ -852,22 +925,45 @@ int cmdExperiment(Link& link, const Options& o, Output& out, const device::Exper
     req.linkDescription = link.description();
     req.appVersion = QCoreApplication::applicationVersion();
     req.studentName = o.student;
+    req.cancelled = [] { return interrupted(); };
     QString reportWhy;
     QStringList written;
-    if (r.recordings.isEmpty()) {
-        out.line(QStringLiteral("report: none (nothing was recorded)"));
+    QString reportNote;
+    if (interrupted()) {
+        reportNote = QStringLiteral("none (interrupted by %1)").arg(signalName());
+    } else if (r.recordings.isEmpty()) {
+        reportNote = QStringLiteral("none (nothing was recorded)");
     } else if (!device::writeExperimentReport(req, &written, &reportWhy)) {
-        out.error(QStringLiteral("report not written: %1").arg(reportWhy));
-        if (code == kExitOk) {
+        if (interrupted()) {
+            reportNote = QStringLiteral("none (interrupted by %1)").arg(signalName());
+        } else {
+            out.error(QStringLiteral("report not written: %1").arg(reportWhy));
             code = kExitIo;
         }
+    }
+    if (!reportNote.isEmpty()) {
+        out.line(QStringLiteral("report: %1").arg(reportNote));
+        summary.insert(QStringLiteral("report_note"), reportNote);
     }
     for (const QString& w : written) {
         out.line(QStringLiteral("report: %1").arg(w));
     }
     out.obj.insert(QStringLiteral("report"), QJsonArray::fromStringList(written));
+    summary.insert(QStringLiteral("report"), QJsonArray::fromStringList(written));
+    summary.insert(QStringLiteral("interrupted"), interrupted());
+    {
+        QString jsonWhy;
+        if (!resultFile.commit(QJsonDocument(summary).toJson(QJsonDocument::Indented), &jsonWhy)) {
+            out.error(jsonWhy);
+            code = kExitIo;
+        }
+    }
+    if (interrupted()) {
+        out.error(QStringLiteral("interrupted (%1): %2").arg(signalName(), r.aborted ? r.message : QStringLiteral("the run had ended; no report")));
+        return kExitAborted;
+    }
     if (r.aborted) {
-        out.error(QStringLiteral("experiment aborted: %1").arg(r.message));
+        out.error(QStringLiteral("experiment aborted: %1").arg(withoutReconnecting(r.message)));
         for (const device::ExperimentRecording& rec : r.recordings) {
             if (!rec.writeOk) {
                 return kExitIo; // the abort came from a write error (disk full, file-size limit)
@@ -921,14 +1017,34 @@ int run(const QStringList& argv) {
         }
     }
 
-    installSignals();
-    QSocketNotifier notifier(g_sigPipe[0], QSocketNotifier::Read);
-    QObject::connect(&notifier, &QSocketNotifier::activated, [] {
-        char buf[16];
-        while (::read(g_sigPipe[0], buf, sizeof buf) > 0) {
+    // the results file's directory exists and takes a file before anything is sent
+    std::unique_ptr<ResultFile> resultFile;
+    if (o.command == QStringLiteral("experiment")) {
+        if (!QDir().mkpath(o.out)) {
+            out.error(QStringLiteral("cannot create the output directory %1").arg(o.out));
+            return out.finish(kExitIo);
         }
-    });
+        resultFile = std::make_unique<ResultFile>(QDir(o.out).filePath(QStringLiteral("experiment.json")));
+        QString why;
+        if (!resultFile->open(&why)) {
+            out.error(why);
+            return out.finish(kExitIo);
+        }
+    }
 
+    platform::installStopHandler();
+    std::unique_ptr<QSocketNotifier> notifier;
+    if (platform::stopWakeFd() >= 0) { // wakes the event loop at once (POSIX)
+        notifier = std::make_unique<QSocketNotifier>(platform::stopWakeFd(), QSocketNotifier::Read);
+        QObject::connect(notifier.get(), &QSocketNotifier::activated, [] { platform::drainStopWake(); });
+    }
+
+    // one client per port (docs/device.md "A second client"): refused at once, in words
+    QString holder;
+    if (!o.port.isEmpty() && device::serialPortInUse(o.port, &holder)) {
+        out.error(QStringLiteral("cannot connect to %1: %2, by %3").arg(o.port, QString::fromLatin1(device::kPortInUse), holder));
+        return out.finish(kExitLink);
+    }
     std::unique_ptr<Link> link = makeLink(o);
     BoardWatch watch(*link);
     int code = connectLink(*link, watch, o, out);
@@ -945,10 +1061,12 @@ int run(const QStringList& argv) {
             code = cmdArm(*link, watch, o, out);
         } else if (o.command == QStringLiteral("disarm")) {
             code = cmdDisarm(*link, out);
+        } else if (o.command == QStringLiteral("clear-fault")) {
+            code = cmdClearFault(*link, watch, o, out);
         } else if (o.command == QStringLiteral("record")) {
             code = cmdRecord(*link, watch, o, out);
         } else if (o.command == QStringLiteral("experiment")) {
-            code = cmdExperiment(*link, o, out, exp, locked);
+            code = cmdExperiment(*link, o, out, exp, locked, *resultFile);
         }
     }
     link->close();

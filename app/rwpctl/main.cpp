@@ -11,6 +11,7 @@
 /// (link_lost). SIGINT / SIGTERM first stop what runs (disarm, recording closed), then exit 6.
 
 #include "app/rwpctl/ctl.hpp"
+#include "app/rwpctl/flash.hpp"
 
 #include <QCoreApplication>
 #include <QGuiApplication>
@@ -55,5 +56,9 @@ int main(int argc, char** argv) {
     }
     QCoreApplication::setApplicationName(QStringLiteral("rwpctl"));
     QCoreApplication::setApplicationVersion(QStringLiteral(RWP_APP_VERSION_CTL));
-    return rwp::ctl::run(QCoreApplication::arguments());
+    const QStringList args = QCoreApplication::arguments();
+    if (rwp::ctl::isFlashCommand(args)) {
+        return rwp::ctl::runFlash(args); // no link first: the board may be in its bootloader
+    }
+    return rwp::ctl::run(args);
 }

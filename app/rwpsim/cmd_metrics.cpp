@@ -43,6 +43,11 @@ void interval(JsonWriter& w, const rwp::metrics::IntervalMetrics& m) {
     w.key("peak_abs_u").value(m.peakAbsU);
     w.key("time_saturated_s").value(m.timeSaturated);
     w.key("time_filtered_s").value(m.timeFiltered);
+    w.key("du_active_steps").value(static_cast<long long>(m.duActiveSteps));
+    w.key("du_active_mean").value(m.duActiveMean);
+    w.key("du_active_p99").value(m.duActiveP99);
+    w.key("du_active_max").value(m.duActiveMax);
+    w.key("du_active_over_0p5").value(static_cast<long long>(m.duActiveOver));
 }
 
 std::string pad(const std::string& s, std::size_t n) {
@@ -153,7 +158,7 @@ int cmdMetrics(const Args& args) {
     o << pad("pulse", 7) << pad("t_on[s]", 9) << pad("ampl[mrad]", 11) << pad("peak[mrad]", 11)
       << pad("margin[mrad]", 13) << pad("overshoot[%]", 13) << pad("settle[ms]", 11)
       << pad("min_h", 12) << pad("unsafe[ms]", 11) << pad("peak|u|", 9) << pad("sat[ms]", 9)
-      << "filter[ms]\n";
+      << pad("filter[ms]", 11) << "u steps while the filter acts: n / mean / p99 / max / >0.5\n";
     auto row = [&o](const std::string& name, const rwp::metrics::IntervalMetrics& m,
                     const std::string& tOn, const std::string& amp, const std::string& over,
                     const std::string& settle) {
@@ -161,7 +166,9 @@ int cmdMetrics(const Args& args) {
           << pad(fmt(m.margin * 1e3, 5), 13) << pad(over, 13) << pad(settle, 11)
           << pad(fmt(m.minBarrier, 4), 12) << pad(fmt(m.timeUnsafe * 1e3, 5), 11)
           << pad(fmt(m.peakAbsU, 4), 9) << pad(fmt(m.timeSaturated * 1e3, 5), 9)
-          << fmt(m.timeFiltered * 1e3, 5) << "\n";
+          << pad(fmt(m.timeFiltered * 1e3, 5), 11) << m.duActiveSteps << " / " << fmt(m.duActiveMean, 3)
+          << " / " << fmt(m.duActiveP99, 3) << " / " << fmt(m.duActiveMax, 3) << " / "
+          << m.duActiveOver << "\n";
     };
     for (const auto& p : r.pulses) {
         row(std::to_string(p.index), p, fmt(p.tOn, 5), fmt(p.amplitude * 1e3, 4),

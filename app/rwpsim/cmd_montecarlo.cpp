@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cmath>
 #include <iostream>
+#include <mutex>
 
 namespace rwpsim {
 namespace {
@@ -109,6 +111,17 @@ int cmdMontecarlo(const Args& args) {
     std::vector<RunSummary> results(n);
     rwp::sim::RunOptions ro;
     ro.keepLog = false;
+    // Pooled u-step statistics while the filter acts: a histogram of 0.0005-duty bins merged
+    // under a lock (exact mean, max and count > 0.5; the 99th percentile to one bin).
+    constexpr double kBin = 0.0005;
+    constexpr std::size_t kBins = 4402; // steps up to 2 u_max + a margin; the last bin catches the rest
+    std::vector<long long> hist(kBins, 0);
+    double duSum = 0.0;
+    long long duCount = 0;
+    double duMax = 0.0;
+    long long duOver = 0;
+    double duP99WorstRun = 0.0;
+    std::mutex histMutex;
     const auto t0 = std::chrono::steady_clock::now();
     parallelFor(
         n, threads,
@@ -131,7 +144,30 @@ int cmdMontecarlo(const Args& args) {
                 }
             }
             s.seed = rng.next();
-            results[i].metrics = rwp::sim::simulate(s, cfg, ro).metrics;
+            rwp::sim::RunOptions roi = ro;
+            roi.keepDuSteps = true;
+            rwp::sim::Metrics mi = rwp::sim::simulate(s, cfg, roi).metrics;
+            std::vector<long long> local(kBins, 0);
+            double sum = 0.0;
+            for (const double d : mi.duActiveSteps) {
+                auto b = static_cast<std::size_t>(d / kBin);
+                local[b < kBins ? b : kBins - 1] += 1;
+                sum += d;
+            }
+            {
+                const std::lock_guard<std::mutex> lock(histMutex);
+                for (std::size_t b = 0; b < kBins; ++b) {
+                    hist[b] += local[b];
+                }
+                duSum += sum;
+                duCount += static_cast<long long>(mi.duActiveSteps.size());
+                duMax = mi.duActiveMax > duMax ? mi.duActiveMax : duMax;
+                duOver += mi.duActiveOver;
+                duP99WorstRun = mi.duActiveP99 > duP99WorstRun ? mi.duActiveP99 : duP99WorstRun;
+            }
+            mi.duActiveSteps.clear();
+            mi.duActiveSteps.shrink_to_fit();
+            results[i].metrics = std::move(mi);
             results[i].seed = runSeed;
             results[i].alpha0 = s.x0(0);
         },
@@ -162,6 +198,20 @@ int cmdMontecarlo(const Args& args) {
     auto quantile = [&](double q) { return quantileOf(maxAlpha, q); };
     const double safeFraction = static_cast<double>(safe) / static_cast<double>(n);
     const rwp::sim::Metrics& wm = results[worst].metrics;
+    // pooled 99th percentile (nearest rank), as the upper edge of its bin
+    double duP99 = 0.0;
+    if (duCount > 0) {
+        auto rank = static_cast<long long>(std::ceil(0.99 * static_cast<double>(duCount)));
+        long long acc = 0;
+        for (std::size_t b = 0; b < kBins; ++b) {
+            acc += hist[b];
+            if (acc >= rank) {
+                duP99 = std::min(static_cast<double>(b + 1) * kBin, duMax);
+                break;
+            }
+        }
+    }
+    const double duMean = duCount > 0 ? duSum / static_cast<double>(duCount) : 0.0;
 
     if (json) {
         JsonWriter w;
@@ -180,6 +230,12 @@ int cmdMontecarlo(const Args& args) {
         w.key("max_abs_alpha_max").value(maxAlpha.back());
         w.key("mean_abs_du_p50").value(quantileOf(meanDu, 0.5));
         w.key("mean_abs_du_p95").value(quantileOf(meanDu, 0.95));
+        w.key("du_active_steps").value(duCount);
+        w.key("du_active_mean").value(duMean);
+        w.key("du_active_p99").value(duP99);
+        w.key("du_active_p99_worst_run").value(duP99WorstRun);
+        w.key("du_active_max").value(duMax);
+        w.key("du_active_over_0p5").value(duOver);
         w.key("fallbacks").value(fallbacks);
         w.key("wall_s").value(wall);
         w.endObject();
@@ -195,6 +251,9 @@ int cmdMontecarlo(const Args& args) {
         std::printf("  max |alpha| p50/p95  %.6g / %.6g rad\n", quantile(0.5), quantile(0.95));
         std::printf("  mean |du| p50/p95    %.6g / %.6g duty\n", quantileOf(meanDu, 0.5),
                     quantileOf(meanDu, 0.95));
+        std::printf("  u steps while the filter acts: %lld, mean %.4g, p99 %.4g (worst run %.4g), "
+                    "max %.4g, > 0.5: %lld\n",
+                    duCount, duMean, duP99, duP99WorstRun, duMax, duOver);
         std::printf("  QP fallbacks         %lld\n", fallbacks);
     }
     return 0;

@@ -34,6 +34,7 @@ options:
   --plot FILE         draw the paper's figure layout (.png or .pdf): alpha with +-alpha_max and
                       the reference, the barrier, u and u_nom
   --title TEXT        figure title (default: scenario name and description)
+  --plot-window T0:T1 plot only the samples with T0 <= t <= T1 [s] (e.g. one pulse)
   --json              print exactly one JSON object with the metrics (see docs/scenarios.md)
 )";
 
@@ -117,6 +118,9 @@ void writeCsv(const std::string& path, const rwp::sim::Scenario& sc, bool ideal,
     paramLine(buf, "Ts", sc.controllerPeriodS);
     paramLine(buf, "qp_max_iterations", static_cast<double>(sc.maxIterations));
     paramLine(buf, "qp_tolerance", sc.tolerance);
+    paramLine(buf, "cbf_form", static_cast<double>(static_cast<int>(sc.cbfForm)));
+    paramLine(buf, "cbf_p1", sc.cbfP1);
+    paramLine(buf, "model_error", sc.cbfModelError);
     // ... and the scenario keys of docs/scenarios.md for everything else
     paramLine(buf, "duration_s", sc.durationS);
     paramLine(buf, "max_plant_step_s", sc.maxPlantStepS);
@@ -198,6 +202,9 @@ int cmdRun(const Args& args) {
     std::string plotPath;
     std::string title;
     bool json = false;
+    bool haveWindow = false;
+    double windowFrom = 0.0;
+    double windowTo = 0.0;
     for (std::size_t i = 0; i < args.size(); ++i) {
         const std::string& o = args[i];
         if (o == "--help" || o == "-h") {
@@ -218,6 +225,18 @@ int cmdRun(const Args& args) {
             }
         } else if (o == "--title") {
             title = optionValue(args, i);
+        } else if (o == "--plot-window") {
+            const std::string v = optionValue(args, i);
+            const auto colon = v.find(':');
+            if (colon == std::string::npos) {
+                throw UsageError("option --plot-window: expected T0:T1, got '" + v + "'");
+            }
+            windowFrom = parseNumber(o, v.substr(0, colon));
+            windowTo = parseNumber(o, v.substr(colon + 1));
+            if (!(windowTo > windowFrom)) {
+                throw UsageError("option --plot-window: T1 must be larger than T0");
+            }
+            haveWindow = true;
         } else if (o == "--json") {
             json = true;
         } else {
@@ -259,7 +278,21 @@ int cmdRun(const Args& args) {
         const std::string t = !title.empty() ? title
                               : s.description.empty() ? s.name
                                                       : s.name + ": " + s.description;
-        plotRun(s, r, plotPath, t);
+        if (haveWindow) {
+            rwp::sim::RunResult part;
+            part.metrics = r.metrics;
+            for (const auto& smp : r.log) {
+                if (smp.t >= windowFrom && smp.t <= windowTo) {
+                    part.log.push_back(smp);
+                }
+            }
+            if (part.log.empty()) {
+                throw UsageError("option --plot-window: no samples in the window");
+            }
+            plotRun(s, part, plotPath, t);
+        } else {
+            plotRun(s, r, plotPath, t);
+        }
     }
     return 0;
 }

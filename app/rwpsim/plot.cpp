@@ -185,10 +185,11 @@ void plotRun(const rwp::sim::Scenario& s, const rwp::sim::RunResult& r, const st
     ra->axis(QCPAxis::atLeft)->setRange(padded(ra->axis(QCPAxis::atLeft)->range(), 0.16));
 
     // the barrier axis always shows some of the negative (unsafe) side
-    QCPAxisRect* rb = addRect(plot, 1, group, discrete ? "B_d [rad]" : "h(x)", t0, t1, false);
+    const bool ecbf = s.cbfForm == rwp::control::CbfForm::Ecbf;
+    QCPAxisRect* rb = addRect(plot, 1, group, ecbf ? "alpha_max - |alpha| [rad]" : discrete ? "B_d [rad]" : "h(x)", t0, t1, false);
     QCPLegend* lb = addLegend(plot, 1);
     addGraph(plot, rb, lb, "0 (below: unsafe)", t, zero, QPen(kVermillion, 1.0, Qt::DashDotLine));
-    addGraph(plot, rb, lb, discrete ? "B_d (eq. 37)" : "h(x) (eq. 32)", t, barrier, QPen(kGreen, 1.6));
+    addGraph(plot, rb, lb, ecbf ? "h0 = alpha_max - |alpha| (ECBF)" : discrete ? "B_d (eq. 37)" : "h(x) (eq. 32)", t, barrier, QPen(kGreen, 1.6));
     rb->axis(QCPAxis::atLeft)->rescale();
     {
         const QCPRange br = rb->axis(QCPAxis::atLeft)->range();

@@ -2,6 +2,7 @@
 
 #include "app/rwpsim/cli.hpp"
 #include "core/design/design.hpp"
+#include "core/platform/platform.hpp"
 #include "core/sim/json.hpp"
 
 #include <atomic>
@@ -12,13 +13,12 @@
 #include <mutex>
 #include <sstream>
 #include <thread>
-#include <unistd.h>
 
 namespace rwpsim {
 
 const char* const kScenarioOptionsHelp =
     R"(scenario options:
-  --scenario NAME|FILE  scenario name (resources/scenarios/NAME.json) or a JSON file (required)
+  --scenario NAME|FILE  a shipped scenario's name (share/rwp-bench/scenarios) or a JSON file (required)
   --ideal               exact full-state measurement, no dead zone (saturation stays)
   --set key=value       override one scenario key, e.g. cbf.gamma=30, plant.m_p=0.12,
                         mode=lqr+dcbf, controller_period_s=0.02 (repeatable; see docs/scenarios.md)
@@ -37,17 +37,10 @@ std::vector<std::string> scenarioSearchDirs() {
             }
         }
     }
-    char buf[4096];
-    const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof(buf) - 1);
-    if (n > 0) {
-        std::string exe(buf, static_cast<std::size_t>(n));
-        const std::size_t slash = exe.rfind('/');
-        const std::string dir = slash == std::string::npos ? "." : exe.substr(0, slash);
-        dirs.push_back(dir + "/../resources/scenarios");
-        dirs.push_back(dir + "/../../resources/scenarios");
-        dirs.push_back(dir + "/../share/rwpbench/scenarios");
+    const std::string data = rwp::platform::findData("scenarios");
+    if (!data.empty()) {
+        dirs.push_back(data);
     }
-    dirs.emplace_back("resources/scenarios");
     return dirs;
 }
 
@@ -130,6 +123,11 @@ void writeMetrics(JsonWriter& w, const rwp::sim::Metrics& m) {
     w.key("min_barrier").value(m.minBarrier);
     w.key("max_abs_u").value(m.maxAbsU);
     w.key("mean_abs_du").value(m.meanAbsDu);
+    w.key("du_active_steps").value(m.duActiveCount);
+    w.key("du_active_mean").value(m.duActiveMean);
+    w.key("du_active_p99").value(m.duActiveP99);
+    w.key("du_active_max").value(m.duActiveMax);
+    w.key("du_active_over_0p5").value(m.duActiveOver);
     w.key("final_alpha").value(m.finalAlpha);
     w.key("qp_active_fraction").value(m.qpActiveFraction);
     w.key("max_qp_iterations").value(static_cast<long long>(m.maxQpIterations));
@@ -157,6 +155,9 @@ std::string formatMetrics(const rwp::sim::Metrics& m) {
        << "  min barrier                 " << fmt(m.minBarrier) << "\n"
        << "  max |u|                     " << fmt(m.maxAbsU) << "\n"
        << "  mean |u_k - u_k-1|          " << fmt(m.meanAbsDu) << "\n"
+       << "  u steps while the filter acts " << m.duActiveCount << ": mean " << fmt(m.duActiveMean)
+       << ", p99 " << fmt(m.duActiveP99) << ", max " << fmt(m.duActiveMax) << ", > 0.5: "
+       << m.duActiveOver << "\n"
        << "  final alpha                 " << fmt(m.finalAlpha) << " rad\n"
        << "  QP active fraction          " << fmt(m.qpActiveFraction) << "\n"
        << "  max QP iterations           " << m.maxQpIterations << "\n"
@@ -183,7 +184,7 @@ void parallelFor(std::size_t n, unsigned threads, const std::function<void(std::
     std::atomic<bool> failed{false};
     std::exception_ptr firstError;
     std::mutex errorMutex;
-    const bool tty = ::isatty(STDERR_FILENO) != 0;
+    const bool tty = rwp::platform::isTerminal(stderr);
     const auto t0 = std::chrono::steady_clock::now();
 
     auto worker = [&]() {

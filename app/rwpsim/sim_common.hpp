@@ -14,8 +14,9 @@ namespace rwpsim {
 
 class JsonWriter;
 
-/// Where NAME scenarios are looked up: $RWP_SCENARIO_DIR (colon-separated), then
-/// <exe>/../resources/scenarios, <exe>/../../resources/scenarios, ./resources/scenarios.
+/// Where NAME scenarios are looked up: $RWP_SCENARIO_DIR (colon-separated), then the data
+/// folder's scenarios/ (rwp::platform::findData: <exe>/../share/rwp-bench/scenarios, installed,
+/// in the build tree or unpacked anywhere; never the source tree or the working directory).
 [[nodiscard]] std::vector<std::string> scenarioSearchDirs();
 
 /// The options every simulation command shares.

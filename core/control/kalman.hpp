@@ -97,6 +97,10 @@ public:
         m_g = g;
         reset();
     }
+    /// New gains for the same plant, keeping the estimate (e.g. an armed switch between the 1 ms
+    /// and the 20 ms period: the state [alpha, alpha_dot, theta, theta_dot] is physical and does
+    /// not depend on the period; only Phi, Gamma and L do). Call at a tick boundary.
+    void changeGainsKeepingState(const KalmanGains<S>& g) { m_g = g; }
     [[nodiscard]] const KalmanGains<S>& gains() const { return m_g; }
     [[nodiscard]] S period() const { return m_g.period; }
 

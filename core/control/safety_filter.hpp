@@ -15,6 +15,13 @@
 ///    With the robust option in the continuous mode the direction is taken over a horizon
 ///    1/gamma instead (see recoveryInput()): the first-order choice flips with the sign of
 ///    alpha_dot, which a velocity estimate cannot resolve near alpha_dot = 0.
+///
+/// FilterConfig::form = Ecbf (issue 21, docs/model.md "A barrier with uniform relative degree"):
+/// the exponential CBF on both sides alpha_max -+ alpha instead of eqs. (32) / (37). Its rows
+/// are two bounds lo(x) <= u <= hi(x), continuous and piecewise smooth in x, so the QP is the
+/// projection u = clamp(clamp(u_nom, lo, hi), -u_max, u_max) in closed form (ecbfBounds()). Where
+/// no |u| <= u_max meets them (beyond the braking authority) the same clamp gives the full brake,
+/// reported as Infeasible with fallback = true; it stays continuous in x.
 
 #include "core/control/hildreth.hpp"
 #include "core/control/saturation.hpp"
@@ -25,6 +32,7 @@ namespace rwp::control {
 /// Parameters of the control law. All physical quantities in the units of eq. (9):
 /// angles [rad], rates [rad/s], input u [duty, -1..1].
 template <typename S> struct FilterConfig {
+    static S absv(S v) { return v >= S(0) ? v : -v; }
     Mode mode = Mode::LqrOnly;             ///< which safety filter
     Nominal nominal = Nominal::Continuous; ///< which nominal LQR computes u_nom
     bool cbfEnabled = true;                ///< false: nominal (saturated) only, whatever the mode
@@ -62,6 +70,28 @@ template <typename S> struct FilterConfig {
     /// design's Q_w(0,0)): the discrete row constrains alpha_{k+1}, which it also moves.
     S stepNoiseVar = S(0);
 
+    /// Barrier form (docs/model.md, "A barrier with uniform relative degree"). Paper: eq. (32) /
+    /// eq. (37) with the fields above. Ecbf: the two one-sided barriers h0 = alpha_max -+ alpha,
+    /// continuous: exponential CBF h1 = h0_dot + p1 h0, h1_dot + gamma h1 >= 0; discrete:
+    /// B_{k+1} >= (1 - gamma_d) B_k for both sides at once; each accounting for the dead zone
+    /// below and the model-error ranges below (and the estimation margin when robust).
+    CbfForm form = CbfForm::Paper;
+    S p1 = S(24);        ///< inner rate of the ECBF [1/s], > 0 (gamma / gamma_d the outer one)
+    S deadZone = S(0);   ///< identified actuator dead zone the Ecbf rows allow for [duty], [0, uMax)
+    /// Model-error ranges the Ecbf rows cover (ratios true / model of the pendulum row
+    /// alpha_ddot = a alpha + beta (u_a - rho theta_dot), core/control/model_error.hpp).
+    S aErr = S(0);       ///< max |a_true / a - 1|, >= 0
+    S betaLo = S(1);     ///< min beta_true / beta, > 0
+    S betaHi = S(1);     ///< max beta_true / beta, >= betaLo
+    S rhoErr = S(0);     ///< max |rho_true / rho - 1|, >= 0
+    /// Robust Ecbf only: the signed mean of the estimation error x - x_hat (a floor-quantizing
+    /// encoder reads half a count low on average: the estimator's response to that; 0 for
+    /// zero-mean sensor noise). The Ecbf takes it with its sign for each side, and covers an
+    /// angle error of max(robustK sigma_alpha, |meanError(0)|) around it (the residual of a
+    /// quantized reading, which a slowly moving pendulum does not average out). The paper
+    /// form's margin uses estBias as a +- bound instead.
+    Vec3<S> meanError = Vec3<S>::Zero();
+
     /// Name of the first invalid field, or nullptr when the configuration is valid.
     [[nodiscard]] const char* firstInvalidField() const {
         if (!(gamma > S(0)) || !isFinite(gamma)) return "gamma";
@@ -80,7 +110,16 @@ template <typename S> struct FilterConfig {
         if (!allFinite(estCov) || !(estCov(0, 0) >= S(0)) || !(estCov(1, 1) >= S(0)) ||
             !(estCov(2, 2) >= S(0))) return "est_cov";
         if (!(stepNoiseVar >= S(0)) || !isFinite(stepNoiseVar)) return "step_noise_var";
-        if (!allFinite(estBias)) return "est_bias";
+        if (!allFinite(estBias) || !allFinite(meanError)) return "est_bias";
+        if (form != CbfForm::Paper && form != CbfForm::Ecbf) return "cbf_form";
+        if (!(p1 > S(0)) || !isFinite(p1)) return "cbf_p1";
+        if (!(deadZone >= S(0)) || !(deadZone < uMax)) return "dead_zone";
+        if (!(aErr >= S(0)) || !isFinite(aErr) || !(betaLo > S(0)) || !(betaHi >= betaLo) ||
+            !isFinite(betaHi) || !(rhoErr >= S(0)) || !isFinite(rhoErr)) return "model_error";
+        if (form == CbfForm::Ecbf && mode == Mode::LqrContinuousCbf && !(absv(A.row(0).dot(B)) > S(0)))
+            return "A"; // the ECBF needs the input in alpha_ddot
+        if (form == CbfForm::Ecbf && mode == Mode::LqrDiscreteCbf && !(absv(H(1)) > S(0)))
+            return "G"; // ... and in alpha_dot_{k+1}
         return nullptr;
     }
 };
@@ -159,6 +198,9 @@ public:
             r.saturated = (r.u != uNom);
             r.status = QpStatus::Solved;
             return r;
+        }
+        if (m_cfg.form == CbfForm::Ecbf) {
+            return filterEcbf(x, uNom, r);
         }
         const CbfRow<S> row = discrete ? discreteConstraint(x) : continuousConstraint(x);
         r.barrier = isFinite(row.barrier) ? row.barrier : S(0);
@@ -264,8 +306,114 @@ public:
         return row;
     }
 
-    /// Barrier value of the active barrier kind (for telemetry in LqrOnly too).
+    /// Bounds on u of the Ecbf form (docs/model.md, "A barrier with uniform relative degree"):
+    /// the barrier conditions of both sides hold for every model in the configured error ranges
+    /// (and, when robust, every estimation error of the error set) iff lo <= u <= hi. Both are
+    /// piecewise-linear, continuous functions of x (Lipschitz), so the projection of u_nom onto
+    /// [lo, hi] is too. lo > hi: no input satisfies both sides.
+    struct EcbfBounds {
+        S lo = S(0);
+        S hi = S(0);
+    };
+    [[nodiscard]] EcbfBounds ecbfBounds(const Vec3<S>& x) const {
+        const EcbfTerms& t = m_ecbf;
+        if (t.discrete) {
+            return ecbfBoundsDiscrete(x);
+        }
+        const S y = t.wt0 * x(0) + t.wt1 * x(1) + t.wt2 * x(2);          // w~'x
+        const S m = t.ma * std::fabs(x(0)) + t.mc * std::fabs(x(2)); // state-dependent margins
+        const S qUp = t.kkUp - m - y;     // upper side alpha <= alpha_max:  s = +1
+        const S qDown = t.kkDown - m + y; // lower side alpha >= -alpha_max: s = -1
+        // sigma v <= Q / (lambda |beta|), lambda the worst input-gain ratio for the sign of Q
+        const S vUp = qUp * (qUp >= S(0) ? t.ihi : t.ilo);
+        const S vDown = qDown * (qDown >= S(0) ? t.ihi : t.ilo);
+        // beta < 0 (the rig): the upper side bounds v from below, the lower side from above
+        const S vLo = t.betaNeg ? -vUp : -vDown;
+        const S vHi = t.betaNeg ? vDown : vUp;
+        const S rt = t.rho * x(2);
+        const S cLo = vLo + rt; // bounds on the duty that reaches the motor
+        const S cHi = vHi + rt;
+        return deadZoneBounds(cLo, cHi);
+    }
+
+    /// Discrete Ecbf (docs/model.md): for each side s, B1 = -s alpha_dot + phi(e), e = alpha_max -
+    /// s alpha, phi the braking curve p1 e / (1 + e / e_s) (slope p1 at the boundary; e_s =
+    /// 8 a_b / p1^2 keeps phi(e)^2 / (2 e) <= a_b, so a speed on the curve can be braked at a_b),
+    /// and B1(x_{k+1}) >= (1 - gamma_d) B1(x_k) with phi linearized at e_k. Per side:
+    ///   s (w_s'x + beta_s u_a) <= gamma_d phi(e_k),
+    ///   w_s = G_1 - (1 - gamma_d) e_2 + phi'(e_k) (G_0 - e_1),  beta_s = H_1 + phi'(e_k) H_0
+    /// (rows 0, 1 of G, H: alpha, alpha_dot), with the margins of the continuous form scaled by
+    /// the response of B1 to a constant acceleration error over one period (bounded with
+    /// phi' <= p1). With D = 1 + e / e_s, phi = p1 e / D and phi' = p1 / D^2, so each side's bound
+    /// is one division: multiplied through by D^2.
+    [[nodiscard]] EcbfBounds ecbfBoundsDiscrete(const Vec3<S>& x) const {
+        const EcbfTerms& t = m_ecbf;
+        // w_s'x + beta_s rho theta_dot + w_s'mean = a1 + phi' b1 (v-form, mean included); the
+        // coefficients are fused by configure(): a1 = qa'x + mean2, p1 b1 = qb'x + p1 mean1
+        const S a1 = t.qa0 * x(0) + t.qa1 * x(1) + t.qa2 * x(2) + t.mean2;
+        const S pb1 = t.qb0 * x(0) + t.qb1 * x(1) + t.qb2 * x(2) + t.pmean1;
+        // margins (acceleration error over the period, angle spread), with phi' <= p1
+        const S m = t.fma * std::fabs(x(0)) + t.fmc * std::fabs(x(2)) + t.fmk;
+        const S xs = x(0) * t.ies;
+        S vb[2];
+        for (int side = 0; side < 2; ++side) {
+            const bool up = side == 0;
+            const S e = up ? t.alphaMax - x(0) : t.alphaMax + x(0);
+            S num;
+            S den;
+            if (signClear(e)) {
+                const S D = up ? t.dk - xs : t.dk + xs; // 1 + e / e_s
+                const S D2 = D * D;
+                const S sy = a1 * D2 + pb1; // (a1 + phi' b1) D^2
+                num = t.kp * e * D - m * D2 - (up ? sy : -sy);
+                den = t.h1 * D2 + t.p1h0; // beta_s D^2 (< 0 on the rig)
+            } else { // outside: the linear continuation phi = p1 e
+                const S sy = a1 + pb1;
+                num = t.kp * e - m - (up ? sy : -sy);
+                den = t.h1 + t.p1h0;
+            }
+            den = std::fabs(den);
+            vb[side] = num * (signClear(num) ? t.ihiR : t.iloR) / den; // s sign(beta) v <= vb
+        }
+        // beta < 0: the upper side bounds v from below, the lower side from above
+        const S rt = t.rho * x(2);
+        return deadZoneBounds(rt - vb[0], rt + vb[1]);
+    }
+
+    /// The duty bounds for bounds [cLo, cHi] on the duty that reaches the motor: a continuous
+    /// over-approximation of the dead zone's inverse (a ramp of slope 1 + 2 dz / r over [-r, 0]).
+    [[nodiscard]] EcbfBounds deadZoneBounds(S cLo, S cHi) const {
+        const EcbfTerms& t = m_ecbf;
+        EcbfBounds b;
+        if (t.dz > S(0)) {
+            // lo = cLo + dz clamp(1 + cLo idz, -1, 1), written as three pieces (one product)
+            if (signClear(cLo)) {
+                b.lo = cLo + t.dz;
+            } else if (cLo <= t.negRamp) {
+                b.lo = cLo - t.dz;
+            } else {
+                b.lo = cLo * t.rampSlope + t.dz;
+            }
+            if (!signClear(cHi)) {
+                b.hi = cHi - t.dz;
+            } else if (cHi >= -t.negRamp) {
+                b.hi = cHi + t.dz;
+            } else {
+                b.hi = cHi * t.rampSlope - t.dz;
+            }
+        } else {
+            b.lo = cLo;
+            b.hi = cHi;
+        }
+        return b;
+    }
+
+    /// Barrier value of the active barrier kind (for telemetry in LqrOnly too). Ecbf form:
+    /// alpha_max - |alpha| [rad] in every mode.
     [[nodiscard]] S barrier(const Vec3<S>& x) const {
+        if (m_cfg.form == CbfForm::Ecbf) {
+            return m_cfg.alphaMax - (x(0) >= S(0) ? x(0) : -x(0));
+        }
         if (usesDiscreteBarrier()) {
             return m_cfg.alphaMax - (x(0) >= S(0) ? x(0) : -x(0)); // eq. (37)
         }
@@ -300,7 +448,182 @@ private:
         S rd0 = S(0), rd1 = S(0);
     };
 
+    /// Ecbf form, both modes: |w~'x + beta v| <= K0 with v = u_a - rho theta_dot (see
+    /// prepareEcbf()); kkUp / kkDown = K0 minus the constant margins of each side, ma |alpha| + mc |theta_dot| the
+    /// state-dependent ones, ihi / ilo = 1 / (|beta| betaHi / betaLo).
+    struct EcbfTerms {
+        S wt0 = S(0), wt1 = S(0), wt2 = S(0);
+        S kkUp = S(0), kkDown = S(0);
+        S ma = S(0), mc = S(0);
+        S ihi = S(0), ilo = S(0);
+        S rho = S(0);
+        S dz = S(0), idz = S(0);
+        S rampSlope = S(1), negRamp = S(0); ///< dead-zone ramp: 1 + dz idz over [negRamp, 0]
+        bool betaNeg = true;
+        // discrete form (ecbfBoundsDiscrete)
+        bool discrete = false;
+        S alphaMax = S(0), p1 = S(0), keep = S(0), keepc = S(0);
+        S ies = S(0), dk = S(0), kp = S(0), p1h0 = S(0), h1 = S(0);
+        S qa0 = S(0), qa1 = S(0), qa2 = S(0), qb0 = S(0), qb1 = S(0), qb2 = S(0);
+        S fma = S(0), fmc = S(0), fmk = S(0), mean2 = S(0), pmean1 = S(0);
+        S ihiR = S(1), iloR = S(1);
+    };
+
     static S absS(S v) { return v >= S(0) ? v : -v; }
+
+    /// The Ecbf projection: u = clamp(u_nom, lo, hi), then |u| <= u_max. Where no input
+    /// satisfies the barrier conditions (lo > hi, or the bound beyond u_max) the result is still
+    /// that continuous clamp (the side of the estimate's alpha wins when lo > hi), reported as
+    /// Infeasible with fallback = true.
+    [[nodiscard]] FilterResult<S> filterEcbf(const Vec3<S>& x, S uNom, FilterResult<S> r) const {
+        const EcbfBounds b = ecbfBounds(x);
+        r.barrier = m_cfg.alphaMax - (x(0) >= S(0) ? x(0) : -x(0));
+        if (!isFinite(b.lo) || !isFinite(b.hi)) {
+            r.u = S(0);
+            r.barrier = isFinite(r.barrier) ? r.barrier : S(0);
+            r.fallback = true;
+            r.status = QpStatus::NonFinite;
+            return r;
+        }
+        S u = uNom;
+        bool infeasible = false;
+        if (b.lo > b.hi) {
+            infeasible = true;
+            u = x(0) >= S(0) ? (m_ecbf.betaNeg ? b.lo : b.hi) : (m_ecbf.betaNeg ? b.hi : b.lo);
+            r.active = true;
+        } else if (uNom < b.lo) {
+            u = b.lo;
+            r.active = true;
+        } else if (uNom > b.hi) {
+            u = b.hi;
+            r.active = true;
+        }
+        const S us = saturate(u, m_cfg.uMax);
+        if (us != u) {
+            r.saturated = true;
+            // the barrier wanted more than |u| <= u_max gives (or the nominal was clipped)
+            infeasible = infeasible || r.active;
+        }
+        r.u = us;
+        r.iterations = r.active ? 1 : 0;
+        r.status = infeasible ? QpStatus::Infeasible : QpStatus::Solved;
+        r.fallback = infeasible;
+        return r;
+    }
+
+    /// Ecbf terms (docs/model.md). Continuous: h0 = alpha_max - s alpha (s = +-1), h1 = h0_dot +
+    /// p1 h0, condition h1_dot + gamma h1 >= 0 on x_dot = A x + B u_a:
+    ///   s (w'x + beta u_a) <= K0,  w' = A_0 A + (p1 + gamma) A_0 + p1 gamma e_1',
+    ///   beta = A_0 B, K0 = p1 gamma alpha_max   (A_0 = first row of A = e_2'),
+    /// in v-form w'x + beta u_a = w~'x + beta v, v = u_a - rho theta_dot, rho = -c / beta = K_e / V
+    /// (the back-EMF share of the duty), w~ = w + beta rho e_3. Discrete: see
+    /// ecbfBoundsDiscrete(). Margins: model error on the alpha_ddot row
+    ///   |Delta| <= aErr |a| |alpha| + betaHi rhoErr |c| |theta_dot| + max(1-betaLo, betaHi-1) |c| e_3
+    /// with the input-gain ratio in [betaLo, betaHi] taken by the sign of the requirement (at 20 ms
+    /// times the response of B1 to a constant acceleration error over a period); estimation
+    /// (robust): the signed mean error meanError per side and an angle spread max(k sigma_alpha,
+    /// |meanError_alpha|) times |w_alpha|.
+    void prepareEcbf() {
+        m_ecbf = EcbfTerms{};
+        const FilterConfig<S>& c = m_cfg;
+        const bool discrete = usesDiscreteBarrier();
+        const Eigen::Matrix<S, 1, 3> a0 = c.A.row(0);
+        const Eigen::Matrix<S, 1, 3> r = a0 * c.A; // alpha_ddot row: [a, ., c]
+        const S betaC = a0.dot(c.B);
+        const S aC = r(0);
+        const S cC = r(2);
+        const S rho = (betaC != S(0)) ? -cC / betaC : S(0);
+        EcbfTerms& t = m_ecbf;
+        t.rho = rho;
+        t.dz = c.deadZone;
+        // dead-zone ramp over [-r, 0], idz = 2 / r: r = 8 dz (slope 1.25) continuous, 2 dz (slope
+        // 2) discrete, whose band is narrower (a wide ramp would eat it)
+        t.idz = c.deadZone > S(0) ? (discrete ? S(1) : S(0.25)) / c.deadZone : S(0);
+        t.rampSlope = S(1) + c.deadZone * t.idz;
+        t.negRamp = t.idz > S(0) ? S(-2) / t.idz : S(0);
+        const S betaSpread = (S(1) - c.betaLo) > (c.betaHi - S(1)) ? (S(1) - c.betaLo) : (c.betaHi - S(1));
+        // estimation error (robust): the angle spread around the mean error, k sigma but at least
+        // the mean's angle (a floor-quantized reading is off by up to a whole count, half of it
+        // the mean, and a slowly moving pendulum does not average the other half out); the mean
+        // on every component, with its sign per side; the velocity error's zero-mean fluctuation
+        // is left to the barrier's second-order response (docs/model.md) and to the Monte Carlo
+        S angleSpread = S(0);
+        S e0 = S(0);
+        S e2 = S(0);
+        if (c.robust) {
+            const S ks = c.robustK * sqrtPos(c.estCov(0, 0));
+            angleSpread = ks > absS(c.meanError(0)) ? ks : absS(c.meanError(0));
+            e0 = absS(c.meanError(0)) + angleSpread;
+            e2 = absS(c.meanError(2)) + c.robustK * sqrtPos(c.estCov(2, 2));
+        }
+        // acceleration error bound at the true state: aErr |a| |alpha| + betaHi rhoErr |c| |theta_dot|
+        // + (input-gain spread) |c| e2 (the back-EMF share of v taken at the estimate)
+        const S mA = c.aErr * absS(aC);
+        const S mC = c.betaHi * c.rhoErr * absS(cC);
+        const S mK = mA * e0 + mC * e2 + betaSpread * absS(cC) * e2;
+        if (discrete) {
+            t.discrete = true;
+            t.alphaMax = c.alphaMax;
+            t.p1 = c.p1;
+            // outer rate: gamma_d per period, as in eq. (37)
+            t.keep = S(1) - c.gammaD;
+            t.keepc = c.gammaD;
+            // braking curve: half of what the weakest plant's motor can do at alpha_max beyond
+            // the strongest gravity, after the dead zone (never below 0.1 rad/s^2)
+            S ab = S(0.5) * (c.betaLo * absS(betaC) * (c.uMax - c.deadZone) - c.aErr * absS(aC) * c.alphaMax -
+                             absS(aC) * c.alphaMax);
+            ab = ab > S(0.1) ? ab : S(0.1);
+            const S es = S(8) * ab / (c.p1 * c.p1); // phi(e)^2 / (2 e) peaks at a_b, at e = e_s
+            t.ies = S(1) / es;
+            t.dk = S(1) + c.alphaMax * t.ies;
+            t.kp = t.keepc * c.p1;
+            t.h1 = c.H(1);
+            t.p1h0 = c.p1 * c.H(0);
+            // a1 = (G_1 - keep e_2 + H_1 rho e_3)'x, b1 = (G_0 - e_1 + H_0 rho e_3)'x (v-form)
+            t.qa0 = c.G(1, 0);
+            t.qa1 = c.G(1, 1) - t.keep;
+            t.qa2 = c.G(1, 2) + c.H(1) * rho;
+            t.qb0 = c.p1 * (c.G(0, 0) - S(1));
+            t.qb1 = c.p1 * c.G(0, 1);
+            t.qb2 = c.p1 * (c.G(0, 2) + c.H(0) * rho);
+            // a constant alpha_ddot error d over one period moves alpha_dot by d sinh(sqrt(a) Ts) /
+            // sqrt(a) = d G_01 and alpha by d (cosh(sqrt(a) Ts) - 1) / a = d (G_00 - 1) / a; B1 by
+            // at most d (G_01 + p1 (G_00 - 1) / a) since 0 < phi' <= p1
+            const S fa = (aC > S(0)) ? (c.G(0, 0) - S(1)) / aC : S(0);
+            const S fMax = c.G(0, 1) + c.p1 * absS(fa);
+            t.fma = fMax * mA;
+            t.fmc = fMax * mC;
+            t.fmk = fMax * mK + angleSpread * (absS(c.G(1, 0)) + c.p1 * absS(c.G(0, 0) - S(1)));
+            const Vec3<S> g0 = c.G.row(0).transpose();
+            const Vec3<S> g1 = c.G.row(1).transpose();
+            t.pmean1 = c.robust ? c.p1 * (g0.dot(c.meanError) - c.meanError(0)) : S(0);
+            t.mean2 = c.robust ? g1.dot(c.meanError) - t.keep * c.meanError(1) : S(0);
+            t.ihiR = S(1) / c.betaHi;
+            t.iloR = S(1) / c.betaLo;
+            t.betaNeg = true;
+            return;
+        }
+        // continuous: s (w'x + beta u_a) <= K0 (see above), in v-form w~ = w + beta rho e_3
+        const S g = c.gamma;
+        Eigen::Matrix<S, 1, 3> w = r + (c.p1 + g) * a0;
+        w(0) += c.p1 * g;
+        const S beta = betaC;
+        const S k0 = c.p1 * g * c.alphaMax;
+        t.wt0 = w(0);
+        t.wt1 = w(1);
+        t.wt2 = w(2) + beta * rho;
+        const S ab = absS(beta);
+        t.betaNeg = beta < S(0);
+        t.ihi = ab > S(0) ? S(1) / (ab * c.betaHi) : S(0);
+        t.ilo = ab > S(0) ? S(1) / (ab * c.betaLo) : S(0);
+        t.ma = mA;
+        t.mc = mC;
+        const Vec3<S> wv = w.transpose();
+        const S mConst = angleSpread * absS(wv(0)) + mK;
+        const S meanShift = c.robust ? wv.dot(c.meanError) : S(0); // the upper side loses it
+        t.kkUp = k0 - mConst - meanShift;
+        t.kkDown = k0 - mConst + meanShift;
+    }
     static S sqrtPos(S v) { return v > S(0) ? std::sqrt(v) : S(0); }
 
     /// Continuous row: Psi(x, u) = a(x) + b(x) u with a = gamma c1 am^2 + x'N x (quadratic) and
@@ -314,6 +637,7 @@ private:
     /// Discrete row: exact linear dependence on e through v = G_1' - (1 - gamma_d) e_1, plus the
     /// process noise w_0 on alpha_{k+1}: k sqrt(v'S v + var(w_0)) + |v'bias| (a constant).
     void prepareTerms() {
+        prepareEcbf();
         m_rob = RobustTerms{};
         const FilterConfig<S>& c = m_cfg;
         Mat3<S> D = Mat3<S>::Zero();
@@ -405,6 +729,7 @@ private:
 
     FilterConfig<S> m_cfg{};
     RobustTerms m_rob{};
+    EcbfTerms m_ecbf{};
 };
 
 } // namespace rwp::control

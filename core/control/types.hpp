@@ -32,6 +32,13 @@ enum class Nominal : std::uint8_t {
     Discrete = 1,   ///< u_k = -K_d x_k + k_d1 alpha_ref, eq. (36)
 };
 
+/// Which barrier the safety filter enforces (docs/model.md, "A barrier with uniform relative
+/// degree").
+enum class CbfForm : std::uint8_t {
+    Paper = 0, ///< eq. (32) (continuous) and eq. (37) (discrete), as printed
+    Ecbf = 1,  ///< exponential CBF on alpha_max -+ alpha: both sides, dead zone and model error
+};
+
 /// Outcome of a QP solve. An inactive constraint set is still Solved (with active = false).
 enum class QpStatus : std::uint8_t {
     Solved = 0,         ///< converged; every constraint holds to the tolerance
@@ -49,6 +56,17 @@ enum class QpStatus : std::uint8_t {
         return "lqr+ccbf";
     case Mode::LqrDiscreteCbf:
         return "lqr+dcbf";
+    }
+    return "?";
+}
+
+/// Short lower-case name, as the scenario key cbf.form spells it (static storage, never null).
+[[nodiscard]] constexpr const char* toString(CbfForm f) {
+    switch (f) {
+    case CbfForm::Paper:
+        return "paper";
+    case CbfForm::Ecbf:
+        return "ecbf";
     }
     return "?";
 }
@@ -82,6 +100,18 @@ template <typename S> [[nodiscard]] inline bool isFinite(S v) {
         return (bits & 0x7FF0000000000000ull) != 0x7FF0000000000000ull;
     } else {
         return std::isfinite(v);
+    }
+}
+
+/// True when the sign bit of v is clear (v >= +0, or a NaN without sign): a sign test without a
+/// soft-float compare on the Cortex-M4 of the Teensy (an integer test of the bit pattern).
+template <typename S> [[nodiscard]] inline bool signClear(S v) {
+    if constexpr (std::is_same_v<S, float> && sizeof(float) == 4) {
+        std::uint32_t bits = 0;
+        std::memcpy(&bits, &v, sizeof bits);
+        return (bits & 0x80000000u) == 0u;
+    } else {
+        return !std::signbit(v);
     }
 }
 

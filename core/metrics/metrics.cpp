@@ -29,11 +29,20 @@ void appendInterval(std::string& out, const IntervalMetrics& m) {
     out += std::to_string(m.samples);
     out.push_back(',');
     out += std::to_string(m.gaps);
+    out.push_back(',');
+    out += std::to_string(m.duActiveSteps);
+    for (const double v : {m.duActiveMean, m.duActiveP99, m.duActiveMax}) {
+        out.push_back(',');
+        appendNumber(out, v);
+    }
+    out.push_back(',');
+    out += std::to_string(m.duActiveOver);
 }
 
 constexpr const char* kIntervalColumns =
     "t_start_s,t_end_s,peak_abs_alpha_rad,t_peak_abs_alpha_s,margin_rad,min_barrier,"
-    "time_unsafe_s,peak_abs_u_duty,time_saturated_s,time_filtered_s,samples,gaps";
+    "time_unsafe_s,peak_abs_u_duty,time_saturated_s,time_filtered_s,samples,gaps,"
+    "du_active_steps,du_active_mean_duty,du_active_p99_duty,du_active_max_duty,du_active_over_0p5";
 
 } // namespace
 
@@ -85,6 +94,29 @@ void Analyzer::addInterval(Acc& a, const Sample& from, double dt) const {
     }
 }
 
+void Analyzer::addStep(Acc& a, double du) {
+    a.duSteps.push_back(du);
+    a.duSum += du;
+    IntervalMetrics& m = a.m;
+    m.duActiveSteps = a.duSteps.size();
+    m.duActiveMax = du > m.duActiveMax ? du : m.duActiveMax;
+    m.duActiveOver += du > kLargeDuStep ? 1U : 0U;
+    m.duActiveMean = a.duSum / static_cast<double>(a.duSteps.size());
+}
+
+void Analyzer::finishSteps(const Acc& a, IntervalMetrics& m) {
+    if (a.duSteps.empty()) {
+        m.duActiveP99 = 0.0;
+        return;
+    }
+    std::vector<double> v = a.duSteps;
+    const std::size_t n = v.size();
+    auto rank = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(n)));
+    rank = std::min(std::max<std::size_t>(rank, 1U), n);
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(rank - 1), v.end());
+    m.duActiveP99 = v[rank - 1];
+}
+
 void Analyzer::add(const Sample& s) {
     // 1. the interval [prev.t, s.t) belongs to the previous sample (and to its window)
     if (m_havePrev && !s.gap) {
@@ -94,6 +126,18 @@ void Analyzer::add(const Sample& s) {
             if (m_haveOpen) {
                 addInterval(m_open.acc, m_prev, dt);
             }
+        }
+    }
+    // 1b. the u step from the previous controller tick, while the filter acts
+    bool step = false;
+    double du = 0.0;
+    if (m_havePrev && !s.gap && std::isfinite(s.u) && std::isfinite(m_prev.u) &&
+        (s.cbfActive || m_prev.cbfActive)) {
+        const bool held = s.u == m_prev.u && s.uNom == m_prev.uNom;
+        if (!held) {
+            step = true;
+            du = std::fabs(s.u - m_prev.u);
+            addStep(m_run, du);
         }
     }
     // 2. does s start a pulse?
@@ -111,6 +155,9 @@ void Analyzer::add(const Sample& s) {
     if (m_haveOpen) {
         OpenPulse& op = m_open;
         addPoint(op.acc, s);
+        if (step) {
+            addStep(op.acc, du);
+        }
         if (op.inPulse) {
             if (off) {
                 const double a = s.alphaRef - m_options.restingReference;
@@ -145,6 +192,7 @@ void Analyzer::add(const Sample& s) {
 PulseMetrics Analyzer::finalize(const OpenPulse& op) const {
     PulseMetrics p = op.p;
     static_cast<IntervalMetrics&>(p) = op.acc.m;
+    finishSteps(op.acc, p);
     const double amp = std::fabs(p.amplitude);
     p.peakRatio = (amp > 0.0 && op.haveExcursion) ? op.peakExcursion / amp : 0.0;
     p.overshoot = std::max(0.0, p.peakRatio - 1.0);
@@ -187,6 +235,7 @@ Report Analyzer::report() const {
     r.options = m_options;
     r.pulses = m_done;
     static_cast<IntervalMetrics&>(r.run) = m_run.m;
+    finishSteps(m_run, r.run);
     r.run.pulses = m_done.size();
     return r;
 }

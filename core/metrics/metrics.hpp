@@ -34,6 +34,9 @@ struct Sample {
     bool gap = false;        ///< samples are missing just before this one
 };
 
+/// A u step larger than this counts as large (duActiveOver) [duty].
+inline constexpr double kLargeDuStep = 0.5;
+
 struct Options {
     double band = 0.005;              ///< settling band around the reference [rad]
     double alphaMax = 0.087;          ///< safety bound for the margin [rad]
@@ -57,6 +60,16 @@ struct IntervalMetrics {
     double peakAbsU = 0.0;       ///< max |u| [duty]
     double timeSaturated = 0.0;  ///< time with |u| >= saturation [s]
     double timeFiltered = 0.0;   ///< time the safety filter changed u [s]
+    /// u steps while the filter acts (issue 21): |u_k - u_{k-1}| between consecutive controller
+    /// ticks of which at least one had cbf_active (the active ticks plus one either side). A
+    /// sample with the same u and u_nom as the previous one continues that tick (a zero-order
+    /// hold logged faster than the controller, as rwpsim's 1 ms log of a 20 ms controller) and
+    /// is no step; no step is taken across a gap or a NaN.
+    std::size_t duActiveSteps = 0;
+    double duActiveMean = 0.0;   ///< their mean [duty] (0 when none)
+    double duActiveP99 = 0.0;    ///< 99th percentile, nearest rank [duty]
+    double duActiveMax = 0.0;    ///< the largest [duty]
+    std::size_t duActiveOver = 0; ///< those > kLargeDuStep
     [[nodiscard]] double duration() const { return tEnd - tStart; }
 };
 
@@ -111,6 +124,8 @@ private:
         bool haveAlpha = false;
         bool haveBarrier = false;
         bool haveU = false;
+        std::vector<double> duSteps; ///< the u steps while the filter acts (for the percentile)
+        double duSum = 0.0;
     };
     struct OpenPulse {
         PulseMetrics p;
@@ -122,6 +137,8 @@ private:
     };
     void addPoint(Acc& a, const Sample& s) const;
     void addInterval(Acc& a, const Sample& from, double dt) const;
+    static void addStep(Acc& a, double du);
+    static void finishSteps(const Acc& a, IntervalMetrics& m);
     void closeOpen();
     [[nodiscard]] PulseMetrics finalize(const OpenPulse& op) const;
     [[nodiscard]] bool offRest(double alphaRef) const;

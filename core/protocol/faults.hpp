@@ -87,7 +87,13 @@ enum class ParamStatus : std::uint8_t {
     NotIntegral = 5,       ///< integer parameter with a fractional value
     Busy = 6,              ///< a previous change has not reached its tick yet
     BadBatch = 7,          ///< batch empty, too long, or the same id twice
+    /// The estimator is the Kalman filter and no gain set exists for the period in force (the
+    /// culprit is the period parameter: control_period, or Ts in the discrete mode)
+    NoEstimatorGains = 8,
+    /// Each value is in its range but together they are not a valid controller (the culprit is
+    /// the first parameter the safety filter or the estimator refuses, e.g. gamma_d > 1)
+    InvalidCombination = 9,
 };
-inline constexpr std::uint8_t kParamStatusCount = 8;
+inline constexpr std::uint8_t kParamStatusCount = 10;
 
 } // namespace rwp::protocol

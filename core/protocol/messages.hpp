@@ -293,8 +293,12 @@ struct ParamBatchAckMsg {
     static constexpr MsgId kId = MsgId::ParamBatchAck;
     std::uint16_t token = 0;
     ParamStatus status = ParamStatus::Ok; ///< of the first failing entry, or Ok
-    std::uint8_t failedIndex = 0xFF;  ///< index of that entry, 0xFF if none
-    std::uint16_t failedId = 0;       ///< its id, 0 if none
+    /// index of that entry, 0xFF if none (or, for no_estimator_gains / invalid_combination,
+    /// when the deciding parameter is not in the batch)
+    std::uint8_t failedIndex = 0xFF;
+    /// its id, 0 if none; for no_estimator_gains / invalid_combination the parameter that
+    /// decides (the period in force, the first value the controller refuses)
+    std::uint16_t failedId = 0;
     std::uint16_t paramEpoch = 0;
     std::uint32_t tick = 0;           ///< tick at which the batch took effect (ok), else now
     std::uint32_t paramHash = 0;      ///< values hash in force after the batch
@@ -394,7 +398,9 @@ struct CommandAckMsg {
     std::uint16_t token = 0;
     MsgId command = MsgId::Invalid; ///< id of the acknowledged message
     CommandResult result = CommandResult::Ok;
-    std::uint32_t faultFlags = 0;   ///< after the command
+    /// after the command; for a CLEAR_FAULT refused with fault_active: the conditions still
+    /// present among the bits asked (the latched word is unchanged, TELEMETRY has it)
+    std::uint32_t faultFlags = 0;
     std::uint32_t tick = 0;         ///< tick at which it took effect (ok), else now
     SupervisorState state = SupervisorState::Disarmed;
     ControlMode mode = ControlMode::LqrOnly;

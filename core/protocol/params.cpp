@@ -110,6 +110,10 @@ const char* paramStatusName(ParamStatus s) {
         return "busy";
     case ParamStatus::BadBatch:
         return "bad_batch";
+    case ParamStatus::NoEstimatorGains:
+        return "no_estimator_gains";
+    case ParamStatus::InvalidCombination:
+        return "invalid_combination";
     }
     return "?";
 }

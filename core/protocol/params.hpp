@@ -61,6 +61,10 @@ enum class ParamId : std::uint16_t {
     KfCov11 = 100, KfCov12 = 101, KfCov13 = 102, KfCov22 = 103, KfCov23 = 104, KfCov33 = 105,
     KfBias1 = 106, KfBias2 = 107, KfBias3 = 108,
     KfStepNoiseVar = 109,
+    // barrier form (issue 21): the paper's eqs. (32)/(37) or the exponential CBF
+    CbfForm = 36,    ///< 0 paper, 1 exponential CBF (default)
+    CbfP1 = 37,      ///< inner rate of the exponential CBF
+    ModelError = 38, ///< relative plant-parameter error the exponential CBF covers
 };
 
 /// Functional group (GUI sections; parameters of one group are typically sent as one batch).
@@ -104,7 +108,7 @@ constexpr float f(double v) { return static_cast<float>(v); }
 } // namespace detail
 
 /// The parameter table, in wire order (the order of the values hash).
-inline constexpr std::array<ParamInfo, 47> kParamTable = {{
+inline constexpr std::array<ParamInfo, 50> kParamTable = {{
     {ParamId::Mode, "mode", "-", 0.0f, 0.0f, 2.0f, ParamGroup::Mode, param_flag::kInteger,
      "0 LQR only, 1 LQR + continuous CBF, 2 LQR + discrete CBF"},
     {ParamId::K1, "K1", "duty/rad", detail::f(model::paper::kK[0]), -100.0f, 100.0f,
@@ -201,6 +205,13 @@ inline constexpr std::array<ParamInfo, 47> kParamTable = {{
      param_flag::kRequiresDisarmed, "estimation-error bias bound on theta_dot of the kf_period set"},
     {ParamId::KfStepNoiseVar, "kf_step_noise_var", "rad^2", 0.0f, 0.0f, 1.0f, ParamGroup::Estimator,
      param_flag::kRequiresDisarmed, "process-noise variance on alpha over one kf_period"},
+    {ParamId::CbfForm, "cbf_form", "-", 1.0f, 0.0f, 1.0f, ParamGroup::Cbf, param_flag::kInteger,
+     "barrier: 0 the paper's eqs. (32) / (37), 1 exponential CBF on alpha_max -+ alpha (uniform "
+     "relative degree, dead zone and model error covered; docs/model.md)"},
+    {ParamId::CbfP1, "cbf_p1", "1/s", 24.0f, 0.5f, 500.0f, ParamGroup::Cbf, 0,
+     "inner rate p1 of the exponential CBF, h1 = h0_dot + p1 h0 (cbf_form = 1; gamma / gamma_d the outer)"},
+    {ParamId::ModelError, "model_error", "-", 0.1f, 0.0f, 0.5f, ParamGroup::Cbf, 0,
+     "relative error of every plant parameter the exponential CBF covers (0.1 = +-10 %)"},
 }};
 
 /// Number of parameters (PARAM_HASH.count, IDENTITY.param_count).

@@ -6,11 +6,11 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <dirent.h>
+#include <filesystem>
+#include <map>
 #include <fstream>
 #include <functional>
 #include <sstream>
-#include <sys/stat.h>
 #include <system_error>
 
 namespace rwp::sim {
@@ -277,6 +277,13 @@ const std::vector<Option>& options() {
         {"cbf.robust",
          [](Scenario& s, const std::string& k, const OptValue& v) { s.cbfRobust = toBool(k, v); }},
         {"cbf.robust_k", RWP_NUM(robustSigmas)},
+        {"cbf.form",
+         [](Scenario& s, const std::string& k, const OptValue& v) {
+             s.cbfForm = toEnum<control::CbfForm>(
+                 k, v, {{"paper", control::CbfForm::Paper}, {"ecbf", control::CbfForm::Ecbf}});
+         }},
+        {"cbf.p1", RWP_NUM(cbfP1)},
+        {"cbf.model_error", RWP_NUM(cbfModelError)},
         {"kalman.input_noise_density", RWP_NUM(kalmanInputNoiseDensity)},
         {"kalman.accel_noise", RWP_NUM(kalmanAccelNoise)},
         {"kalman.dead_zone",
@@ -382,12 +389,13 @@ void apply(Scenario& s, const std::string& key, const OptValue& v) {
 }
 
 void walk(Scenario& s, const JsonValue& obj, const std::string& prefix,
-          const std::string& source) {
+          const std::string& source, std::map<std::string, int>& lines) {
     for (const auto& kv : obj.object) {
         const std::string key = prefix + kv.first;
         const JsonValue& v = kv.second;
+        lines[key] = v.line; // for the errors of validate() (a range, a combination)
         if (v.type == JsonValue::Type::Object) {
-            walk(s, v, key + ".", source);
+            walk(s, v, key + ".", source, lines);
             continue;
         }
         OptValue ov;
@@ -402,8 +410,8 @@ void walk(Scenario& s, const JsonValue& obj, const std::string& prefix,
 }
 
 bool isRegularFile(const std::string& path) {
-    struct stat st {};
-    return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+    std::error_code ec;
+    return std::filesystem::is_regular_file(std::filesystem::path(path), ec);
 }
 
 } // namespace
@@ -438,6 +446,10 @@ void validate(const Scenario& s) {
     }
     if (!(s.cbfStartS >= 0.0) || !std::isfinite(s.cbfStartS)) {
         bad("cbf.start_s", "must be finite and >= 0");
+    }
+    positive("cbf.p1", s.cbfP1);
+    if (!(s.cbfModelError >= 0.0 && s.cbfModelError < 1.0)) {
+        bad("cbf.model_error", "must be in [0, 1)");
     }
     positive("u_max", s.uMax);
     positive("qp.tolerance", s.tolerance);
@@ -498,11 +510,26 @@ Scenario parseScenario(const std::string& jsonText, const std::string& sourceNam
                             ": a scenario must be a JSON object");
     }
     Scenario s;
-    walk(s, root, "", sourceName);
+    std::map<std::string, int> lines;
+    walk(s, root, "", sourceName, lines);
     try {
         validate(s);
     } catch (const ScenarioError& e) {
-        throw ScenarioError(sourceName + ": " + e.what());
+        // "key 'cbf.gamma_d': ..." -> the line of that key (or of its object) in the file
+        const std::string what = e.what();
+        std::string key;
+        if (what.rfind("key '", 0) == 0) {
+            key = what.substr(5, what.find('\'', 5) - 5);
+        }
+        for (std::string k = key; !k.empty();) {
+            const auto it = lines.find(k);
+            if (it != lines.end()) {
+                throw ScenarioError(sourceName + ":" + std::to_string(it->second) + ": " + what);
+            }
+            const std::size_t dot = k.find_last_of(".[");
+            k = dot == std::string::npos ? std::string() : k.substr(0, dot);
+        }
+        throw ScenarioError(sourceName + ": " + what);
     }
     return s;
 }
@@ -542,17 +569,14 @@ Scenario loadScenario(const std::string& nameOrPath, const std::vector<std::stri
 std::vector<std::string> listScenarios(const std::vector<std::string>& searchDirs) {
     std::vector<std::string> names;
     for (const std::string& d : searchDirs) {
-        DIR* dir = ::opendir(d.c_str());
-        if (dir == nullptr) {
-            continue;
-        }
-        while (const dirent* e = ::readdir(dir)) {
-            const std::string n = e->d_name;
+        std::error_code ec;
+        for (std::filesystem::directory_iterator it(std::filesystem::path(d), ec), end; !ec && it != end;
+             it.increment(ec)) {
+            const std::string n = it->path().filename().string();
             if (n.size() > 5 && n.compare(n.size() - 5, 5, ".json") == 0) {
                 names.push_back(n.substr(0, n.size() - 5));
             }
         }
-        ::closedir(dir);
     }
     std::sort(names.begin(), names.end());
     names.erase(std::unique(names.begin(), names.end()), names.end());

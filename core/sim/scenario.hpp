@@ -73,6 +73,10 @@ struct Scenario {
     /// by a margin from the velocity estimator's error model.
     bool cbfRobust = false;
     double robustSigmas = design::kDefaultRobustSigmas; ///< cbf.robust_k
+    /// cbf.form: the paper's barriers (eqs. 32, 37) or the exponential CBF of docs/model.md.
+    control::CbfForm cbfForm = control::CbfForm::Paper;
+    double cbfP1 = 24.0;        ///< cbf.p1: inner rate of the continuous ECBF [1/s]
+    double cbfModelError = 0.1; ///< cbf.model_error: relative plant-parameter error the ECBF covers
 
     /// Kalman filter process noise (core/design/estimator_design.hpp).
     double kalmanInputNoiseDensity = design::kDefaultInputNoiseDensity; ///< kalman.input_noise_density [duty^2 s]

@@ -2,10 +2,12 @@
 
 #include "core/control/estimator.hpp"
 #include "core/control/kalman.hpp"
+#include "core/control/model_error.hpp"
 #include "core/control/reference.hpp"
 #include "core/design/pendulum_design.hpp"
 #include "core/model/paper.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace rwp::sim {
@@ -91,15 +93,53 @@ control::FilterConfig<double> buildFilterConfig(const Scenario& s) {
         break;
     }
     }
+    // The mean estimation error the Ecbf takes with its sign: a floor-quantizing encoder reads
+    // half a count low on average (estBias is the estimator's response to that); the uniform
+    // noise of Section V has zero mean.
+    c.meanError = s.sensor == SensorModel::Quantize ? c.estBias : Eigen::Vector3d::Zero();
     if (s.sensor == SensorModel::Exact) {
         c.estCov.setZero();
         c.estBias.setZero();
         c.stepNoiseVar = 0.0;
     }
+    c.form = s.cbfForm;
+    c.p1 = s.cbfP1;
+    // The Ecbf rows allow for the identified dead zone (the actuator's; the Monte Carlo does not
+    // vary it) and for the model error range of cbf.model_error around the controller's model.
+    c.deadZone = s.deadZone;
+    const control::ModelErrorRange mer = control::modelErrorRange(s.modelPlant, s.cbfModelError);
+    c.aErr = std::max(mer.aHi - 1.0, 1.0 - mer.aLo);
+    c.betaLo = mer.betaLo;
+    c.betaHi = mer.betaHi;
+    c.rhoErr = mer.rhoErr;
     if (const char* bad = c.firstInvalidField()) {
         throw ScenarioError(std::string("filter configuration: invalid ") + bad);
     }
     return c;
+}
+
+void summarizeSteps(std::vector<double>& steps, double large, double& mean, double& p99,
+                    double& max, long long& over) {
+    mean = 0.0;
+    p99 = 0.0;
+    max = 0.0;
+    over = 0;
+    if (steps.empty()) {
+        return;
+    }
+    double sum = 0.0;
+    for (const double d : steps) {
+        sum += d;
+        max = d > max ? d : max;
+        over += d > large ? 1 : 0;
+    }
+    mean = sum / static_cast<double>(steps.size());
+    // nearest rank: the smallest step with at least 99 % of the steps <= it
+    const auto n = steps.size();
+    auto rank = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(n)));
+    rank = rank < 1 ? 1 : (rank > n ? n : rank);
+    std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(rank - 1), steps.end());
+    p99 = steps[rank - 1];
 }
 
 const char* csvHeader() {
@@ -163,6 +203,9 @@ RunResult simulate(const Scenario& s, const control::FilterConfig<double>& cfg,
     long long activeAfterStart = 0;
     double sumAbsDu = 0.0;
     double uPrev = 0.0;
+    bool activePrev = false;
+    std::vector<double> duActive;
+    duActive.reserve(static_cast<std::size_t>(nSteps / 4 + 16));
     Sample smp;
     smp.mode = s.mode;
 
@@ -225,9 +268,13 @@ RunResult simulate(const Scenario& s, const control::FilterConfig<double>& cfg,
             if (r.active) {
                 ++activeAfterStart;
             }
+            if ((r.active || activePrev) && k > 0) {
+                duActive.push_back(std::fabs(u - uPrev));
+            }
         }
         ++m.steps;
         uPrev = u;
+        activePrev = r.active;
 
         smp.alphaHat = static_cast<double>(xhat(0));
         smp.alphaDotHat = static_cast<double>(xhat(1));
@@ -258,6 +305,12 @@ RunResult simulate(const Scenario& s, const control::FilterConfig<double>& cfg,
     if (m.minBarrier == HUGE_VAL) {
         m.minBarrier = 0.0;
     }
+    m.duActiveCount = static_cast<long long>(duActive.size());
+    if (opt.keepDuSteps) {
+        m.duActiveSteps = duActive;
+    }
+    summarizeSteps(duActive, Metrics::kLargeDuStep, m.duActiveMean, m.duActiveP99, m.duActiveMax,
+                   m.duActiveOver);
     return out;
 }
 

@@ -55,6 +55,17 @@ struct Metrics {
     double minBarrier = 0.0;       ///< min barrier of the true state after start
     double maxAbsU = 0.0;          ///< max |u| over the run [duty]
     double meanAbsDu = 0.0;        ///< mean |u_k - u_{k-1}| over the controller ticks after start [duty]
+    /// u steps while the filter acts: the steps |u_k - u_{k-1}| after start with tick k or tick
+    /// k-1 active (the barrier row bound u: the active ticks plus one either side) [duty]
+    long long duActiveCount = 0;   ///< number of such steps
+    double duActiveMean = 0.0;     ///< their mean (0 when none)
+    double duActiveP99 = 0.0;      ///< their 99th percentile (nearest rank; 0 when none)
+    double duActiveMax = 0.0;      ///< the largest
+    long long duActiveOver = 0;    ///< those > kLargeDuStep
+    /// Step size counted as "large" by duActiveOver (a 12 V swing of 6 V per tick) [duty].
+    static constexpr double kLargeDuStep = 0.5;
+    /// The steps themselves (only with RunOptions::keepDuSteps), for pooled statistics.
+    std::vector<double> duActiveSteps;
     double finalAlpha = 0.0;       ///< alpha at the end [rad]
     double qpActiveFraction = 0.0; ///< controller steps with the barrier active / steps after start
     int maxQpIterations = 0;       ///< over the run
@@ -75,7 +86,13 @@ struct RunResult {
 
 struct RunOptions {
     bool keepLog = true;
+    bool keepDuSteps = false; ///< fill Metrics::duActiveSteps
 };
+
+/// Statistics of u steps (mean, nearest-rank 99th percentile, max, count above a threshold) of a
+/// list of steps; the list is reordered.
+void summarizeSteps(std::vector<double>& steps, double large, double& mean, double& p99,
+                    double& max, long long& over);
 
 /// The filter configuration the scenario implies, in double: model A, B from linearizing
 /// modelPlant (eq. 9), G, H by ZOH at the controller period (eq. 21), gains as printed
@@ -114,6 +131,14 @@ template <typename T> [[nodiscard]] control::FilterConfig<T> castConfig(const co
     o.estCov = c.estCov.cast<T>();
     o.estBias = c.estBias.cast<T>();
     o.stepNoiseVar = static_cast<T>(c.stepNoiseVar);
+    o.form = c.form;
+    o.p1 = static_cast<T>(c.p1);
+    o.deadZone = static_cast<T>(c.deadZone);
+    o.aErr = static_cast<T>(c.aErr);
+    o.betaLo = static_cast<T>(c.betaLo);
+    o.betaHi = static_cast<T>(c.betaHi);
+    o.rhoErr = static_cast<T>(c.rhoErr);
+    o.meanError = c.meanError.cast<T>();
     return o;
 }
 

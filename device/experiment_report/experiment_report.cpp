@@ -39,13 +39,12 @@ bool writeExperimentReport(const ExperimentReportRequest& request, QStringList* 
         }
     }
     in.notes = notes;
-    for (const ExperimentRecording& rec : r.recordings) {
-        report::ReportRun run;
-        QString why;
-        if (!report::loadReportRun(rec.path, {}, run, &why)) {
-            if (error != nullptr) {
-                *error = why;
-            }
+    // one run at a time: the memory does not grow with the number of recordings
+    report::ReportSource source;
+    source.count = static_cast<std::size_t>(r.recordings.size());
+    source.load = [&r](std::size_t i, report::ReportRun& run, QString* why) {
+        const ExperimentRecording& rec = r.recordings[static_cast<qsizetype>(i)];
+        if (!report::loadReportRun(rec.path, {}, run, why)) {
             return false;
         }
         QStringList vars;
@@ -55,10 +54,11 @@ bool writeExperimentReport(const ExperimentReportRequest& request, QStringList* 
         if (!vars.isEmpty()) {
             run.label = vars.join(QStringLiteral(", "));
         }
-        in.runs.push_back(std::move(run));
-    }
+        return true;
+    };
+    source.cancelled = request.cancelled;
     const QDir dir(request.outputDir);
-    const report::ReportResult res = report::writeReport(in, dir.filePath(QStringLiteral("report.html")),
+    const report::ReportResult res = report::writeReport(in, source, dir.filePath(QStringLiteral("report.html")),
                                                          dir.filePath(QStringLiteral("report.pdf")));
     if (written != nullptr) {
         written->clear();

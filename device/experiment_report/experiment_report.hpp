@@ -12,6 +12,8 @@
 #include <QString>
 #include <QStringList>
 
+#include <functional>
+
 namespace rwp::device {
 
 struct ExperimentReportRequest {
@@ -23,6 +25,8 @@ struct ExperimentReportRequest {
     QString linkDescription;
     QString appVersion;
     QString studentName;             ///< student / group name at the top (may be empty)
+    /// Asked before each run is written (optional): true stops, and no report file is left.
+    std::function<bool()> cancelled;
 };
 
 /// @param written the files written (complete files only)

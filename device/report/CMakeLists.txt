@@ -2,6 +2,6 @@
 # never Widgets.
 add_library(rwp_report STATIC report.cpp report.hpp)
 target_include_directories(rwp_report PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rwp_report PUBLIC rwp_recording Qt6::Core Qt6::Gui)
+target_link_libraries(rwp_report PUBLIC rwp_recording rwp_core_platform Qt6::Core Qt6::Gui)
 rwp_set_warnings(rwp_report)
 add_library(rwp::report ALIAS rwp_report)

@@ -23,6 +23,7 @@
 #include <QString>
 #include <QVector>
 
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -56,6 +57,8 @@ enum class ReportStatus {
     NoRuns,          ///< nothing to report
     HtmlWriteFailed, ///< the HTML file could not be written (message says why: disk full, ...)
     PdfWriteFailed,  ///< the PDF could not be written
+    RunUnreadable,   ///< a run of a ReportSource could not be read (message: file:line: what)
+    Cancelled,       ///< ReportSource::cancelled said stop: nothing was written
 };
 
 struct ReportResult {
@@ -73,6 +76,21 @@ struct ReportResult {
 
 /// The whole report as one HTML document (inline SVG figures, no external resource).
 [[nodiscard]] QString renderHtml(const ReportInput& input);
+
+/// Where the runs of a streamed report come from: count runs, loaded one at a time by load(i)
+/// (and dropped once written), so the memory of writeReport(header, source, ...) does not grow
+/// with the number of runs (only each run's label and initial parameters are kept, for the
+/// parameter table). cancelled (optional) is asked before each run: true stops, nothing is left.
+struct ReportSource {
+    std::size_t count = 0;
+    std::function<bool(std::size_t index, ReportRun& out, QString* error)> load;
+    std::function<bool()> cancelled;
+};
+
+/// The report of header (its runs are ignored) with the runs of source, streamed: the HTML and
+/// the PDF are written as the runs are loaded (NAME.part, renamed when complete).
+[[nodiscard]] ReportResult writeReport(const ReportInput& header, const ReportSource& source,
+                                       const QString& htmlPath, const QString& pdfPath);
 
 /// Write htmlPath and, unless pdfPath is empty, pdfPath. A write error (full disk, file-size
 /// limit) is returned in words; a file that could not be completed is removed, never left half.

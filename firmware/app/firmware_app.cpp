@@ -277,7 +277,13 @@ void FirmwareApp::applyRequest(Request& r, std::uint32_t conditions) {
         m_cfgp = r.config;
         r.config = previous; // poll() builds the next request there
         if (r.resetKalman) {
-            m_kf.setGains(m_cfgp->kalman); // new period or gain set: the old state means nothing
+            if (r.keepKalmanState) {
+                // the same estimator on the same rig at another period: the estimate carries over
+                // (a restart at zero velocity would step u through the barrier rows, issue 21)
+                m_kf.changeGainsKeepingState(m_cfgp->kalman);
+            } else {
+                m_kf.setGains(m_cfgp->kalman); // estimator or gain source changed: start afresh
+            }
         }
         m_cfgp->controller.setCbfEnabled(cbf); // re-evaluated by the step below
         const bool decimationChanged = r.decimationChanged;
@@ -324,7 +330,10 @@ void FirmwareApp::applyRequest(Request& r, std::uint32_t conditions) {
     }
     r.tick = m_tick;
     r.epoch = m_paramEpoch.load(std::memory_order_relaxed);
-    r.faults = m_supervisor.faults();
+    // a refused CLEAR_FAULT names the conditions still present (COMMAND_ACK.fault_flags)
+    r.faults = r.kind == RequestKind::ClearFault && r.result == CommandResult::FaultActive
+                   ? (conditions & r.mask & kTrippingFaults)
+                   : m_supervisor.faults();
     r.state = m_supervisor.state();
     r.mode = m_cfgp->mode;
 }
@@ -813,6 +822,9 @@ void FirmwareApp::postRequest() {
         m_request.resetKalman = m_request.periodChanged || n.kalmanSource != o.kalmanSource ||
                                 n.estimator != o.estimator || n.kalman.L != o.kalman.L ||
                                 n.kalman.uMax != o.kalman.uMax;
+        m_request.keepKalmanState = n.estimator == control::Estimator::Kalman &&
+                                    o.estimator == control::Estimator::Kalman && n.kalmanSource != 0 &&
+                                    o.kalmanSource != 0 && n.kalmanSource == o.kalmanSource;
     }
     m_mail.store(kMailPosted, std::memory_order_release);
 }
@@ -864,13 +876,20 @@ void FirmwareApp::handleParamBatch(const protocol::ParamBatchMsg& m) {
             failed = i;
         }
     }
+    std::uint16_t culprit = 0;
     if (status == ParamStatus::Ok) {
-        status = m_builder.build(m_proposed, *m_request.config);
+        status = m_builder.build(m_proposed, *m_request.config, &culprit);
+        // the parameter that decides, and where it is in the batch (0xFF: a value in force)
+        for (std::uint8_t i = 0; status != ParamStatus::Ok && i < m.count; ++i) {
+            if (m.entries[i].id == culprit) {
+                failed = i;
+            }
+        }
     }
     if (status != ParamStatus::Ok) {
         ack.status = status;
         ack.failedIndex = failed;
-        ack.failedId = failed < m.count ? m.entries[failed].id : std::uint16_t{0};
+        ack.failedId = failed < m.count ? m.entries[failed].id : culprit;
         ack.paramHash = m_committed.hash();
         sendFromPoll(ack);
         return;

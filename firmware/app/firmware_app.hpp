@@ -122,6 +122,7 @@ private:
         RuntimeConfig* config = nullptr;
         bool periodChanged = false;     ///< config vs the one in force (set by postRequest())
         bool resetKalman = false;       ///< new period, gain set or estimator
+        bool keepKalmanState = false;   ///< ... but the same estimator and gain source: keep the estimate
         bool decimationChanged = false;
         ReferenceT reference{};
         // results

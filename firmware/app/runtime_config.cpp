@@ -1,6 +1,7 @@
 #include "firmware/app/runtime_config.hpp"
 
 #include "core/control/kalman_defaults.hpp"
+#include "core/control/model_error.hpp"
 #include "core/model/plant.hpp"
 #include "firmware/app/zoh.hpp"
 
@@ -26,7 +27,62 @@ std::uint32_t ConfigBuilder::periodToUs(float seconds) {
     return us < 1.0f ? 1U : static_cast<std::uint32_t>(us);
 }
 
-ParamStatus ConfigBuilder::build(const protocol::ParamSet& p, RuntimeConfig& out) {
+namespace {
+
+/// The parameter behind a field name of FilterConfig::firstInvalidField() or
+/// KalmanGains::firstInvalidField().
+[[gnu::noinline]] ParamId paramOfField(const char* field, bool kalman) {
+    struct Entry {
+        const char* field;
+        ParamId id;
+    };
+    static constexpr Entry kFilter[] = {
+        {"gamma", ParamId::Gamma},         {"c1", ParamId::C1},
+        {"c2", ParamId::C2},               {"alpha_max", ParamId::AlphaMax},
+        {"gamma_d", ParamId::GammaD},      {"u_max", ParamId::UMax},
+        {"K", ParamId::K1},                {"Kd", ParamId::Kd1},
+        {"G", ParamId::Ts},                {"max_iterations", ParamId::QpMaxIterations},
+        {"tolerance", ParamId::QpTolerance}, {"robust_k", ParamId::RobustK},
+        {"est_cov", ParamId::KfCov11},     {"step_noise_var", ParamId::KfStepNoiseVar},
+        {"est_bias", ParamId::KfBias1},     {"cbf_form", ParamId::CbfForm},
+        {"cbf_p1", ParamId::CbfP1},        {"dead_zone", ParamId::DeadZoneComp},
+        {"model_error", ParamId::ModelError},
+    };
+    static constexpr Entry kKalman[] = {
+        {"Phi", ParamId::KfPeriod}, {"Gamma", ParamId::KfPeriod}, {"L", ParamId::KfL11},
+        {"period", ParamId::KfPeriod}, {"u_max", ParamId::UMax}, {"dead_zone", ParamId::UMax},
+    };
+    // (a loop of its own: the C library's strcmp costs the Teensy image 700 bytes)
+    const auto same = [](const char* a, const char* b) {
+        while (*a != '\0' && *a == *b) {
+            ++a;
+            ++b;
+        }
+        return *a == *b;
+    };
+    const auto find = [field, &same](const auto& table, ParamId fallback) {
+        for (const Entry& e : table) {
+            if (same(e.field, field)) {
+                return e.id;
+            }
+        }
+        return fallback;
+    };
+    return kalman ? find(kKalman, ParamId::KfPeriod) : find(kFilter, ParamId::Mode);
+}
+
+} // namespace
+
+ParamStatus ConfigBuilder::build(const protocol::ParamSet& p, RuntimeConfig& out, std::uint16_t* culprit) {
+    const auto refuse = [culprit](ParamStatus s, ParamId id) {
+        if (culprit != nullptr) {
+            *culprit = static_cast<std::uint16_t>(id);
+        }
+        return s;
+    };
+    if (culprit != nullptr) {
+        *culprit = 0;
+    }
     const float ts = p.get(ParamId::Ts);
     if (ts != m_cachedTs) {
         // Discretize in double: this runs rarely and G, H feed the discrete barrier directly.
@@ -71,8 +127,8 @@ ParamStatus ConfigBuilder::build(const protocol::ParamSet& p, RuntimeConfig& out
     f.H = m_H;
     f.maxIterations = static_cast<int>(p.get(ParamId::QpMaxIterations));
     f.tolerance = p.get(ParamId::QpTolerance);
-    if (f.firstInvalidField() != nullptr) {
-        return ParamStatus::OutOfRange;
+    if (const char* bad = f.firstInvalidField()) {
+        return refuse(ParamStatus::InvalidCombination, paramOfField(bad, false));
     }
 
     c.periodUs = periodToUs(c.mode == protocol::ControlMode::LqrDiscreteCbf
@@ -118,8 +174,10 @@ ParamStatus ConfigBuilder::build(const protocol::ParamSet& p, RuntimeConfig& out
         c.kalmanSource = 1;
     } else {
         c.kalmanSource = 0;
-        if (c.estimator == control::Estimator::Kalman) {
-            return ParamStatus::OutOfRange; // no gain set designed for this period
+        if (c.estimator == control::Estimator::Kalman) { // no gain set designed for this period
+            return refuse(ParamStatus::NoEstimatorGains,
+                          c.mode == protocol::ControlMode::LqrDiscreteCbf ? ParamId::Ts
+                                                                          : ParamId::ControlPeriod);
         }
     }
     c.kalman.uMax = f.uMax;
@@ -128,9 +186,33 @@ ParamStatus ConfigBuilder::build(const protocol::ParamSet& p, RuntimeConfig& out
     }
     f.robustK = p.get(ParamId::RobustK);
     f.robust = p.get(ParamId::RobustCbf) >= 0.5f && c.estimator == control::Estimator::Kalman;
-    if (f.firstInvalidField() != nullptr ||
-        (c.kalmanSource != 0 && c.kalman.firstInvalidField() != nullptr)) {
-        return ParamStatus::OutOfRange;
+    // Barrier form (issue 21). The exponential CBF allows for the identified dead zone (less
+    // what deadzone_comp adds back), the model error range of model_error around the model and,
+    // robust, the estimation error with its sign: the board's encoders quantize (floor), so the
+    // error model's bias is the mean error.
+    f.form = p.get(ParamId::CbfForm) >= 0.5f ? control::CbfForm::Ecbf : control::CbfForm::Paper;
+    f.p1 = p.get(ParamId::CbfP1);
+    const float dzLeft = static_cast<float>(kd::kDeadZone) - p.get(ParamId::DeadZoneComp);
+    f.deadZone = dzLeft > 0.0f ? dzLeft : 0.0f;
+    const float modelError = p.get(ParamId::ModelError);
+    if (modelError != m_cachedModelError) {
+        m_modelErrorRange = control::modelErrorRange(model::PlantParams{}, static_cast<double>(modelError));
+        m_cachedModelError = modelError;
+    }
+    const control::ModelErrorRange& mer = m_modelErrorRange;
+    const double aErr = mer.aHi - 1.0 > 1.0 - mer.aLo ? mer.aHi - 1.0 : 1.0 - mer.aLo;
+    f.aErr = static_cast<float>(aErr);
+    f.betaLo = static_cast<float>(mer.betaLo);
+    f.betaHi = static_cast<float>(mer.betaHi);
+    f.rhoErr = static_cast<float>(mer.rhoErr);
+    f.meanError = f.estBias;
+    if (const char* bad = f.firstInvalidField()) {
+        return refuse(ParamStatus::InvalidCombination, paramOfField(bad, false));
+    }
+    if (c.kalmanSource != 0) {
+        if (const char* bad = c.kalman.firstInvalidField()) {
+            return refuse(ParamStatus::InvalidCombination, paramOfField(bad, true));
+        }
     }
 
     c.telemetryDecimation = static_cast<std::uint32_t>(p.get(ParamId::TelemetryDecimation));

@@ -4,6 +4,7 @@
 /// the tick, which swaps it in as a whole at one tick boundary (atomic group apply).
 
 #include "core/control/kalman.hpp"
+#include "core/control/model_error.hpp"
 #include "core/control/safety_filter.hpp"
 #include "core/protocol/params.hpp"
 #include "firmware/app/supervisor.hpp"
@@ -49,9 +50,14 @@ public:
     /// estimator and no gain set for the period, the set is refused (OutOfRange): a gain set
     /// is designed for one period and used at no other. robust_cbf acts with the Kalman
     /// estimator only (the margin is that filter's error model; with backward Euler it is off).
-    /// @return Ok, or OutOfRange if the combination is invalid for the safety filter
-    ///         (FilterConfig::firstInvalidField(), e.g. u_max = 0) or has no Kalman gains
-    [[nodiscard]] protocol::ParamStatus build(const protocol::ParamSet& params, RuntimeConfig& out);
+    /// @return Ok, InvalidCombination if the combination is invalid for the safety filter
+    ///         (FilterConfig::firstInvalidField(), e.g. u_max = 0) or the estimator, or
+    ///         NoEstimatorGains if the Kalman estimator has no gains for the period
+    /// @param culprit (optional) the parameter that decides a refusal: the period in force for
+    ///        NoEstimatorGains, the first one the safety filter / estimator refuses for
+    ///        InvalidCombination (0 when Ok)
+    [[nodiscard]] protocol::ParamStatus build(const protocol::ParamSet& params, RuntimeConfig& out,
+                                              std::uint16_t* culprit = nullptr);
 
     /// Convert a period [s] to whole microseconds (rounded, >= 1).
     [[nodiscard]] static std::uint32_t periodToUs(float seconds);
@@ -64,6 +70,8 @@ private:
     float m_cachedTs = -1.0f;
     control::Mat3<float> m_G;
     control::Vec3<float> m_H;
+    float m_cachedModelError = -1.0f;          ///< model_error of m_modelErrorRange
+    control::ModelErrorRange m_modelErrorRange; ///< corner scan, 512 plants (thread context)
     float m_cachedKfPeriod = -1.0f;
     control::Mat4<float> m_kfPhi;
     control::Vec4<float> m_kfGamma;

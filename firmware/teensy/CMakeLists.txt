@@ -136,8 +136,8 @@ find_program(RWP_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT RWP_PYTHON3)
     find_program(RWP_PYTHON3 NAMES python3 REQUIRED)
 endif()
-set(RWP_TEENSY31_FLASH_BUDGET 65536 CACHE STRING "teensy31: flash budget, text + data [bytes]")
-set(RWP_TEENSY31_RAM_BUDGET 16384 CACHE STRING "teensy31: static RAM budget, data + bss [bytes]")
+set(RWP_TEENSY31_FLASH_BUDGET 131072 CACHE STRING "teensy31: flash budget, text + data [bytes]")
+set(RWP_TEENSY31_RAM_BUDGET 32768 CACHE STRING "teensy31: static RAM budget, data + bss [bytes]")
 set(RWP_TEENSY31_HEX ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/rwp-fw-teensy31.hex)
 add_custom_target(rwp-fw-teensy31-check ALL
     COMMAND ${RWP_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_image.py

@@ -196,6 +196,14 @@
         <source>none</source>
         <translation>nenhuma</translation>
     </message>
+    <message>
+        <source>the Kalman estimator has no gains for this period (built in for 1 ms and 20 ms; else set kf_period to it and kf_L*, or estimator = 0)</source>
+        <translation>o estimador de Kalman não tem ganhos para este período (embutidos para 1 ms e 20 ms; senão defina kf_period com ele e kf_L*, ou estimator = 0)</translation>
+    </message>
+    <message>
+        <source>in range, but not a valid controller with the other values in force</source>
+        <translation>dentro da faixa, mas não forma um controlador válido com os outros valores em vigor</translation>
+    </message>
 </context>
 <context>
     <name>rwp::ui::CompareRuns</name>
@@ -383,6 +391,14 @@
     <message>
         <source>%1 could not be written</source>
         <translation>%1 não pôde ser escrito</translation>
+    </message>
+    <message>
+        <source>u steps while the filter acts: mean / p99 [duty]</source>
+        <translation>passos de u enquanto o filtro age: média / p99 [duty]</translation>
+    </message>
+    <message>
+        <source>u steps &gt; 0.5 while the filter acts</source>
+        <translation>passos de u &gt; 0,5 enquanto o filtro age</translation>
     </message>
 </context>
 <context>
@@ -786,10 +802,6 @@
         <translation>o enlace foi alterado</translation>
     </message>
     <message>
-        <source>Open an experiment file (resources/labs has the lab&apos;s), choose a folder, then Run.</source>
-        <translation>Abra um arquivo de experimento (resources/labs tem os do laboratório), escolha uma pasta e clique em Executar.</translation>
-    </message>
-    <message>
         <source>an experiment is running</source>
         <translation>um experimento está em execução</translation>
     </message>
@@ -925,6 +937,97 @@
         <source>Choose an experiment and connect a board (or the demo)</source>
         <translation>Escolha um experimento e conecte uma placa (ou a demo)</translation>
     </message>
+    <message>
+        <source>Open an experiment file, choose a folder, then Run.</source>
+        <translation>Abra um arquivo de experimento, escolha uma pasta e clique em Executar.</translation>
+    </message>
+    <message>
+        <source>Open an experiment file (the shipped labs are in %1), choose a folder, then Run.</source>
+        <translation>Abra um arquivo de experimento (os do laboratório estão em %1), escolha uma pasta e clique em Executar.</translation>
+    </message>
+</context>
+<context>
+    <name>rwp::ui::FirmwareDialog</name>
+    <message>
+        <source>Update the board&apos;s firmware</source>
+        <translation>Atualizar o firmware da placa</translation>
+    </message>
+    <message>
+        <source>Writes a new firmware image to the Teensy 3.2 over USB, then reconnects and checks that the board runs it. The board is disarmed and the motor stays off while it is written.</source>
+        <translation>Grava uma nova imagem de firmware no Teensy 3.2 pela USB, depois reconecta e confere se a placa a executa. A placa é desarmada e o motor fica desligado durante a gravação.</translation>
+    </message>
+    <message>
+        <source>Browse...</source>
+        <translation>Procurar...</translation>
+    </message>
+    <message>
+        <source>Image</source>
+        <translation>Imagem</translation>
+    </message>
+    <message>
+        <source>the Teensy&apos;s USB serial port (found by its USB ids)</source>
+        <translation>a porta serial USB do Teensy (encontrada pelos seus ids USB)</translation>
+    </message>
+    <message>
+        <source>Board</source>
+        <translation>Placa</translation>
+    </message>
+    <message>
+        <source>Loader</source>
+        <translation>Gravador</translation>
+    </message>
+    <message>
+        <source>Choose the image, then Update.</source>
+        <translation>Escolha a imagem e clique em Atualizar.</translation>
+    </message>
+    <message>
+        <source>Update</source>
+        <translation>Atualizar</translation>
+    </message>
+    <message>
+        <source>Waiting for the Teensy&apos;s bootloader. If nothing happens within a few seconds, press the button on the Teensy once.</source>
+        <translation>Aguardando o bootloader do Teensy. Se nada acontecer em alguns segundos, aperte uma vez o botão do Teensy.</translation>
+    </message>
+    <message>
+        <source>Writing the image: do not unplug the board.</source>
+        <translation>Gravando a imagem: não desconecte a placa.</translation>
+    </message>
+    <message>
+        <source>Written. Waiting for the board to come back...</source>
+        <translation>Gravado. Aguardando a placa voltar...</translation>
+    </message>
+    <message>
+        <source>Close</source>
+        <translation>Fechar</translation>
+    </message>
+    <message>
+        <source>Done: the board runs %1.</source>
+        <translation>Pronto: a placa executa %1.</translation>
+    </message>
+    <message>
+        <source>Firmware image</source>
+        <translation>Imagem de firmware</translation>
+    </message>
+    <message>
+        <source>Intel HEX (*.hex)</source>
+        <translation>Intel HEX (*.hex)</translation>
+    </message>
+    <message>
+        <source>No image: the packaged one is not installed; choose a .hex file.</source>
+        <translation>Sem imagem: a do pacote não está instalada; escolha um arquivo .hex.</translation>
+    </message>
+    <message>
+        <source>RWP Bench firmware %1, %2 bytes</source>
+        <translation>Firmware RWP Bench %1, %2 bytes</translation>
+    </message>
+    <message>
+        <source>Refused: %1</source>
+        <translation>Recusada: %1</translation>
+    </message>
+    <message>
+        <source>Cancel</source>
+        <translation>Cancelar</translation>
+    </message>
 </context>
 <context>
     <name>rwp::ui::HelpBrowser</name>
@@ -935,6 +1038,10 @@
     <message>
         <source>Back</source>
         <translation>Voltar</translation>
+    </message>
+    <message>
+        <source>The guide is not installed: looked for %1.</source>
+        <translation>O guia não está instalado: procurado em %1.</translation>
     </message>
 </context>
 <context>
@@ -1512,6 +1619,26 @@ via %5</translation>
         <source>%1 %2 (%3), protocol v%4</source>
         <translation>%1 %2 (%3), protocolo v%4</translation>
     </message>
+    <message>
+        <source>firmware updated on %1</source>
+        <translation>firmware atualizado em %1</translation>
+    </message>
+    <message>
+        <source>the Teensy</source>
+        <translation>o Teensy</translation>
+    </message>
+    <message>
+        <source>firmware not updated</source>
+        <translation>firmware não atualizado</translation>
+    </message>
+    <message>
+        <source>&amp;Board</source>
+        <translation>&amp;Placa</translation>
+    </message>
+    <message>
+        <source>&amp;Update firmware...</source>
+        <translation>&amp;Atualizar firmware...</translation>
+    </message>
 </context>
 <context>
     <name>rwp::ui::MetricsTable</name>
@@ -1626,6 +1753,22 @@ via %5</translation>
     <message>
         <source>%1 could not be written: %2</source>
         <translation>%1 não pôde ser escrito: %2</translation>
+    </message>
+    <message>
+        <source>u steps while the filter acts: mean / p99 [duty]</source>
+        <translation>passos de u enquanto o filtro age: média / p99 [duty]</translation>
+    </message>
+    <message>
+        <source>|u_k - u_k-1| between controller ticks of which one had the barrier active (the active ticks plus one either side): mean and 99th percentile; a smooth filter keeps them small</source>
+        <translation>|u_k - u_k-1| entre passos do controlador dos quais um teve a barreira ativa (os passos ativos mais um de cada lado): média e percentil 99; um filtro suave os mantém pequenos</translation>
+    </message>
+    <message>
+        <source>u steps &gt; 0.5</source>
+        <translation>passos de u &gt; 0,5</translation>
+    </message>
+    <message>
+        <source>steps larger than half the range while the filter acts (a 6 V swing per tick at 12 V: bang-bang)</source>
+        <translation>passos maiores que metade da faixa enquanto o filtro age (uma variação de 6 V por passo a 12 V: bang-bang)</translation>
     </message>
 </context>
 <context>
@@ -2035,6 +2178,42 @@ via %5</translation>
         <source>on</source>
         <translation>ligado</translation>
     </message>
+    <message>
+        <source>Barrier</source>
+        <translation>Barreira</translation>
+    </message>
+    <message>
+        <source>1 = exponential CBF on the angle limit: u stays a smooth function of the state while the filter acts (no bang-bang at the limit), and it allows for the dead zone and the model error below; 0 = the paper&apos;s barrier (eq. 32 / eq. 37).</source>
+        <translation>1 = CBF exponencial no limite do ângulo: u continua uma função suave do estado enquanto o filtro age (sem bang-bang no limite) e considera a zona morta e o erro de modelo abaixo; 0 = a barreira do artigo (eq. 32 / eq. 37).</translation>
+    </message>
+    <message>
+        <source>docs/model.md</source>
+        <translation>docs/model.md</translation>
+    </message>
+    <message>
+        <source>Approach rate</source>
+        <translation>Taxa de aproximação</translation>
+    </message>
+    <message>
+        <source>Exponential CBF: the pendulum may approach the limit at most this many times its distance from it per second; gamma (gamma_d) is the rate of the second stage.</source>
+        <translation>CBF exponencial: o pêndulo pode se aproximar do limite no máximo esta quantidade de vezes a sua distância dele por segundo; gamma (gamma_d) é a taxa do segundo estágio.</translation>
+    </message>
+    <message>
+        <source>Model error covered</source>
+        <translation>Erro de modelo coberto</translation>
+    </message>
+    <message>
+        <source>Exponential CBF: the relative error of every plant parameter it allows for (0.1 = +-10 %); larger is safer on a poorly known rig and keeps the pendulum further from the limit.</source>
+        <translation>CBF exponencial: o erro relativo de cada parâmetro da planta que ela considera (0,1 = +-10 %); maior é mais seguro numa bancada mal conhecida e mantém o pêndulo mais longe do limite.</translation>
+    </message>
+    <message>
+        <source>exponential CBF</source>
+        <translation>CBF exponencial</translation>
+    </message>
+    <message>
+        <source>paper (eq. 32 / 37)</source>
+        <translation>artigo (eq. 32 / 37)</translation>
+    </message>
 </context>
 <context>
     <name>rwp::ui::PhasePortrait</name>
@@ -2227,6 +2406,14 @@ fronteira: alpha² + c2·alpha_dot² = alpha_max²</translation>
     <message>
         <source>LQR + discrete CBF, gamma_d = 0.25, Ts = 20 ms (Fig. 10)</source>
         <translation>LQR + CBF discreta, gamma_d = 0.25, Ts = 20 ms (Fig. 10)</translation>
+    </message>
+    <message>
+        <source>the Fig. 6 pulses with the firmware&apos;s defaults: exponential CBF, gamma = 55, Kalman filter, robust margin</source>
+        <translation>os pulsos da Fig. 6 com os padrões do firmware: CBF exponencial, gamma = 55, filtro de Kalman, margem robusta</translation>
+    </message>
+    <message>
+        <source>the Fig. 10 pulses with the firmware&apos;s defaults: exponential CBF, gamma_d = 0.25, Ts = 20 ms, Kalman filter, robust margin</source>
+        <translation>os pulsos da Fig. 10 com os padrões do firmware: CBF exponencial, gamma_d = 0,25, Ts = 20 ms, filtro de Kalman, margem robusta</translation>
     </message>
 </context>
 <context>

@@ -360,6 +360,13 @@ class AgainstSil(unittest.TestCase):
                 self.assertEqual(p.returncode, 6, stdout + stderr)
                 self.assertIn("lost", stderr)
                 summary = self._check_closed(out)
+                if summary["disarm_confirmed"] and attempt < 2:
+                    # the board answered a DISARM, so the run was already ending before the kill
+                    # (a heartbeat lapse under a sanitizer or load aborts it, the link comes back
+                    # and the disarm is confirmed): that run says nothing about the kill either
+                    print(f"attempt {attempt + 1}: disarmed before the kill: {stderr.strip()[-300:]}",
+                          file=sys.stderr)
+                    continue
                 self.assertFalse(summary["disarm_confirmed"], "nobody left to confirm it")
                 return
         self.fail("the run ended before the kill three times")

@@ -50,6 +50,11 @@ rwp_add_gtest(rwp_device_experiment_tests
     SOURCES ${RWP_DEVICE_TEST_MAIN} test_experiment.cpp
     LIBS rwp_device TIMEOUT 120)
 
+# a second client that ignores the one-client-per-port lock (issue 24: changes under a recording)
+add_executable(rwp_param_poke param_poke.cpp)
+target_link_libraries(rwp_param_poke PRIVATE rwp_core_protocol)
+rwp_set_warnings(rwp_param_poke)
+
 # the lab report (device/report): its tool for the file-size-limit test, and its own tests
 add_executable(rwp_report_tool report_tool.cpp)
 target_link_libraries(rwp_report_tool PRIVATE rwp_report)

@@ -57,7 +57,12 @@ int main(int argc, char** argv) {
         link.close();
         QString stopError;
         const bool ok = rec.stop(&stopError);
-        std::printf("summary: %s\n", rec.summary().toText().c_str());
+        const rwp::device::RecordingSummary sum = rec.summary();
+        std::printf("summary: %s\n", sum.toText().c_str());
+        // the same numbers for a script (they describe the file on disk)
+        std::printf("counts: samples=%llu first_t=%.17g last_t=%.17g gap_rows=%llu\n",
+                    static_cast<unsigned long long>(sum.samples), sum.firstT, sum.lastT,
+                    static_cast<unsigned long long>(sum.linkGaps + sum.queueGaps + sum.linkDowns));
         if (!ok || rec.writeFailed()) {
             std::fprintf(stderr, "record_tool: %s\n",
                          qPrintable(rec.writeFailed() ? rec.lastError() : stopError));

@@ -106,11 +106,18 @@ def main():
             assert rec.returncode == 0, (rec.returncode, err)
             text = open(path).read()
             gaps = re.findall(r"^# gap t_s=(\S+) until_s=(\S+) lost=(\d+) reason=link$", text, re.M)
-            foot = re.search(r"^# frames received=(\d+) lost=(\d+) rejected=(\d+) dropped=(\d+) "
-                             r"coverage=(\S+)$", text, re.M)
+            # the handshake can be hit too: the link is then lost for a moment ('# link_lost',
+            # an empty row; the footer says how long and the frames missing meanwhile)
+            downs = re.findall(r"^# link_lost t_s=", text, re.M)
+            foot = re.search(r"^# frames received=(\d+) lost=(\d+) rejected=(\d+) dropped=(\d+)"
+                             r"(?: link_down=(\d+) link_down_s=\S+ missing=(\d+))? coverage=(\S+)$",
+                             text, re.M)
             assert foot, "no '# frames' footer"
             received, lost, rejected, dropped = map(int, foot.groups()[:4])
-            coverage = float(foot.group(5))
+            link_down = int(foot.group(5) or 0)
+            missing = int(foot.group(6) or 0)
+            coverage = float(foot.group(7))
+            assert link_down == len(downs), "footer and link_lost lines disagree"
             lost_in_gaps = sum(int(g[2]) for g in gaps)
             df = pd.read_csv(path, comment="#")
             rows = int(df.alpha_rad.notna().sum())
@@ -122,7 +129,7 @@ def main():
                   f"{lost} (in gaps {lost_in_gaps}), rejected {rejected}, coverage {coverage}")
             assert relay.damaged_frames > 500, "the relay damaged too little to judge"
             assert lost == lost_in_gaps, "footer and gap lines disagree"
-            assert holes == len(gaps), "one empty row per gap"
+            assert holes == len(gaps) + len(downs), "one empty row per gap"
             assert dropped == 0
             assert received == rows
             # one frame lost per damaged frame, one rejected per damaged piece the host sees
@@ -132,7 +139,7 @@ def main():
                 (lost, relay.damaged_frames)
             assert abs(rejected - relay.bad_pieces) <= 0.05 * relay.bad_pieces, \
                 (rejected, relay.bad_pieces)
-            assert abs(coverage - rows / (rows + lost)) < 1e-5
+            assert abs(coverage - rows / (rows + lost + missing)) < 1e-5
             assert 0.3 < coverage < 0.8, coverage
             # every gap spans real time, in order, between two recorded samples
             for a, b, n in gaps:

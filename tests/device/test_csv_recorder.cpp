@@ -5,6 +5,7 @@
 #include "device_test_util.hpp"
 
 #include <QDir>
+#include <QElapsedTimer>
 #include <QFile>
 #include <QTemporaryDir>
 
@@ -14,6 +15,8 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <thread>
+#include <chrono>
 
 #include <sys/wait.h>
 
@@ -181,6 +184,7 @@ TEST(Recorder, PartFileHeaderParamLinesAndRename) {
     md.protocolVersion = 1;
     md.mode = QStringLiteral("lqr+ccbf");
     md.linkKind = QStringLiteral("simulated");
+    md.params.known.fill(true); // every value read back
     QString err;
     ASSERT_TRUE(rec.start(path, md, &err)) << err.toStdString();
     EXPECT_TRUE(QFile::exists(path + QStringLiteral(".part")));
@@ -430,4 +434,121 @@ TEST(RecordingMetrics, OptionsComeFromTheFileAndHolesCountAsGaps) {
     EXPECT_EQ(m.run.gaps, 1u);
     EXPECT_TRUE(toMetricsSample(r.samples[700]).gap);
     EXPECT_FALSE(toMetricsSample(r.samples[701]).gap);
+}
+
+// Issue 24: the file never claims a value it did not read back: params_read_back=N/47 and
+// exactly N '# param_initial' lines.
+TEST(Recorder, ParamInitialLinesAreOnlyTheValuesReadBack) {
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("partial.csv"));
+    Recorder rec;
+    RecordingMetadata md;
+    md.params.known[0] = true;
+    md.params.known[3] = true;
+    ASSERT_TRUE(rec.start(path, md));
+    ASSERT_TRUE(rec.stop());
+    Recording r;
+    CsvError ce;
+    ASSERT_TRUE(parseRecordingFile(path.toStdString(), r, ce, false)) << ce.toString();
+    EXPECT_EQ(r.meta("params_read_back"), "2/" + std::to_string(rwp::protocol::kParamCount));
+    ASSERT_EQ(r.initialParams.size(), 2u);
+    EXPECT_EQ(r.initialParams[0].first, rwp::protocol::kParamTable[0].name);
+    EXPECT_EQ(r.initialParams[1].first, rwp::protocol::kParamTable[3].name);
+}
+
+// Issue 24: a link that is lost during a recording (a killed board) is marked where it was cut,
+// and the footer's coverage counts the time without it, so it matches the rows.
+TEST(Recorder, ALostLinkIsMarkedInTheFileAndCountedInTheFooter) {
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("cut.csv"));
+    RecorderOptions ro;
+    ro.holdbackMs = 0;
+    Recorder rec(ro);
+    ASSERT_TRUE(rec.start(path, RecordingMetadata{}));
+    // 1 kHz for 0.3 s of wall time, then no link for 0.3 s, then 0.1 s more
+    QElapsedTimer wall;
+    wall.start();
+    int k = 0;
+    while (wall.elapsed() < 300) {
+        rec.append(makeSample(k++));
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    const int before = k;
+    const double cutAt = makeSample(k - 1).t_s;
+    rec.noteLinkState(false, QStringLiteral("port failed (/dev/pts/9: Input/output error)"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    rec.noteLinkState(true, QStringLiteral("connected"));
+    for (int i = 0; i < 100; ++i) {
+        rec.append(makeSample(k++));
+    }
+    ASSERT_TRUE(rec.stop());
+    const RecordingSummary sum = rec.summary();
+    EXPECT_EQ(sum.samples, static_cast<std::uint64_t>(k));
+    EXPECT_EQ(sum.linkDowns, 1u);
+    EXPECT_GE(sum.linkDownSeconds, 0.29);
+    // the rate before the loss was about 1 per ms: roughly 300 frames missing, so the coverage
+    // is about k / (k + 300), never 1
+    EXPECT_GT(sum.missingFrames, 100u) << sum.toText();
+    EXPECT_LT(sum.coverage(), 0.9) << sum.toText();
+    EXPECT_NE(sum.toText().find("The link was lost 1 time(s)"), std::string::npos) << sum.toText();
+
+    const std::string text = readAll(path);
+    const std::string mark = "# link_lost t_s=" + formatCsvNumber(cutAt) +
+                             " reason=port failed (/dev/pts/9: Input/output error)\n" +
+                             formatCsvNumber(cutAt) + ",,,";
+    EXPECT_NE(text.find(mark), std::string::npos) << text.substr(text.size() > 2000 ? text.size() - 2000 : 0);
+    EXPECT_NE(text.find("# link_restored t_s=" + formatCsvNumber(makeSample(before).t_s)), std::string::npos);
+    Recording r;
+    CsvError ce;
+    ASSERT_TRUE(parseRecordingFile(path.toStdString(), r, ce, false)) << ce.toString();
+    EXPECT_EQ(r.samples.size(), static_cast<std::size_t>(k));
+    ASSERT_EQ(r.gaps.size(), 1u);
+    EXPECT_EQ(r.gaps[0].reason, GapReason::LinkDown);
+    EXPECT_DOUBLE_EQ(r.gaps[0].t_s, cutAt);
+    EXPECT_DOUBLE_EQ(r.gaps[0].untilS, makeSample(before).t_s);
+    EXPECT_TRUE(r.samples[static_cast<std::size_t>(before)].gap);
+    ASSERT_TRUE(r.haveFooter);
+    const RecordingSummary fs = r.summary();
+    EXPECT_EQ(fs.missingFrames, sum.missingFrames);
+    EXPECT_EQ(fs.linkDowns, 1u);
+    EXPECT_NEAR(fs.coverage(), sum.coverage(), 1e-12);
+    QString out;
+    EXPECT_EQ(pandasCheck(path, &out, 0.0), 0) << out.toStdString();
+}
+
+// Issue 24: the replay of a disarmed recording must not show ARMED: the recorder writes the
+// supervisor state where it changes, the reader gives it to every sample.
+TEST(Recorder, TheSupervisorStateIsRecordedWhereItChanges) {
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("sup.csv"));
+    RecorderOptions ro;
+    ro.holdbackMs = 0;
+    Recorder rec(ro);
+    ASSERT_TRUE(rec.start(path, RecordingMetadata{}));
+    SampleBatch b;
+    for (int k = 0; k < 300; ++k) {
+        Sample s = makeSample(k);
+        s.faults = 0;
+        s.supervisor = k < 100 ? rwp::protocol::SupervisorState::Disarmed
+                       : k < 200 ? rwp::protocol::SupervisorState::Armed
+                                 : rwp::protocol::SupervisorState::Disarmed;
+        b.push_back(s);
+    }
+    rec.append(b);
+    ASSERT_TRUE(rec.stop());
+    const std::string text = readAll(path);
+    EXPECT_NE(text.find("# supervisor t_s=" + formatCsvNumber(makeSample(100).t_s) + " state=armed\n"),
+              std::string::npos);
+    Recording r;
+    CsvError ce;
+    ASSERT_TRUE(parseRecordingFile(path.toStdString(), r, ce, false)) << ce.toString();
+    ASSERT_EQ(r.samples.size(), 300u);
+    for (std::size_t k : {0u, 99u, 100u, 199u, 200u, 299u}) {
+        EXPECT_EQ(r.samples[k].supervisor, b[static_cast<qsizetype>(k)].supervisor) << k;
+    }
+    // a file without such lines (older recordings, rwpsim) reads as before
+    Recording old;
+    ASSERT_TRUE(parseRecording(validFile(3), old, ce)) << ce.toString();
+    EXPECT_EQ(old.samples[0].supervisor, old.samples[0].faults != 0 ? rwp::protocol::SupervisorState::FaultLatched
+                                                                    : rwp::protocol::SupervisorState::Armed);
 }

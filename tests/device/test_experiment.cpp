@@ -8,6 +8,7 @@
 
 #include <QDir>
 #include <QFile>
+#include <QFileInfo>
 #include <QTemporaryDir>
 #include <QTimer>
 
@@ -517,4 +518,148 @@ TEST(ExperimentRunner, RefusesWithoutAConnectedLinkOrOutputDirectory) {
     EXPECT_FALSE(runner.start(e, ExperimentRunnerOptions{}, &why));
     EXPECT_TRUE(why.contains(QStringLiteral("output directory"))) << why.toStdString();
     link.close();
+}
+
+// Issue 24: an experiment cannot exhaust the machine. The limits are checked while the file is
+// parsed (repeats expanded), with the line and the step of the first step beyond them.
+namespace {
+
+/// {"repeat": {"gamma": [1, 2, ..., n]}, "steps": [record, wait, stop_record]} on line 3.
+std::string sweepOf(int n, double waitS) {
+    std::string values;
+    for (int i = 1; i <= n; ++i) {
+        values += (i > 1 ? "," : "") + std::to_string(i);
+    }
+    return "{\"steps\": [\n {\"arm\": true},\n {\"repeat\": {\"gamma\": [" + values +
+           "]}, \"steps\": [{\"record\": \"g-{n}.csv\"}, {\"wait\": " + std::to_string(waitS) +
+           "}, {\"stop_record\": true}]}\n]}";
+}
+
+} // namespace
+
+TEST(ExperimentLimits, TheFiveThousandRecordingSweepIsRefusedWithItsLimit) {
+    namespace L = experiment_limits;
+    const std::string text = sweepOf(5000, 0.001);
+    const ExperimentError err = parseBad(text.c_str());
+    EXPECT_EQ(err.line, 3) << err.toString().toStdString();
+    EXPECT_TRUE(err.message.contains(QStringLiteral("limit: %1 recordings").arg(L::kMaxRecordings)))
+        << err.toString().toStdString();
+    // the step that would make recording kMaxRecordings + 1
+    EXPECT_EQ(err.where.toStdString(), "steps[1].steps[0]");
+}
+
+TEST(ExperimentLimits, AnExperimentAtTheLimitParses) {
+    namespace L = experiment_limits;
+    const std::string text = sweepOf(L::kMaxRecordings, 0.001);
+    const Experiment e = parseOk(text.c_str());
+    EXPECT_EQ(e.recordingCount(), L::kMaxRecordings);
+    EXPECT_LE(e.steps.size(), L::kMaxSteps);
+    EXPECT_LE(e.estimatedOutputBytes(), L::kMaxOutputBytes);
+}
+
+TEST(ExperimentLimits, StepsBoardTimeAndOutputSizeAreBounded) {
+    namespace L = experiment_limits;
+    // steps: 2 per iteration (the repeat's set and one wait) -> more than kMaxSteps
+    std::string values;
+    for (int i = 0; i < L::kMaxSteps / 2 + 1; ++i) {
+        values += (i > 0 ? "," : "") + std::to_string(1 + i % 100);
+    }
+    const std::string steps = "{\"steps\": [\n {\"repeat\": {\"gamma\": [" + values +
+                              "]}, \"steps\": [{\"wait\": 0}]}\n]}";
+    ExperimentError err = parseBad(steps.c_str());
+    EXPECT_TRUE(err.message.contains(QStringLiteral("limit: %1 steps").arg(L::kMaxSteps)))
+        << err.toString().toStdString();
+    // board time: three waits of an hour
+    err = parseBad("{\"steps\": [\n {\"wait\": 3600},\n {\"wait\": 3600},\n {\"wait\": 3600}\n]}");
+    EXPECT_EQ(err.line, 4);
+    EXPECT_TRUE(err.message.contains(QStringLiteral("limit: %1 s").arg(L::kMaxBoardSeconds)))
+        << err.toString().toStdString();
+    // output: an hour recorded at up to 2 kHz is more than the output limit
+    err = parseBad("{\"steps\": [\n {\"record\": \"long.csv\"},\n {\"wait\": 3600},\n {\"stop_record\": true}\n]}");
+    EXPECT_EQ(err.line, 3);
+    EXPECT_TRUE(err.message.contains(QStringLiteral("limit: %1 MiB").arg(L::kMaxOutputBytes / (1024.0 * 1024.0), 0, 'f', 0)))
+        << err.toString().toStdString();
+    // the shipped labs are far inside every limit
+    for (const char* lab : {"lab1-lqr.json", "lab2-cbf-gamma.json", "lab3-discrete-cbf.json"}) {
+        Experiment e;
+        ASSERT_TRUE(loadExperimentFile(kLabs + QString::fromLatin1(lab), e, err)) << err.toString().toStdString();
+        EXPECT_LT(e.estimatedOutputBytes(), L::kMaxOutputBytes / 10.0) << lab;
+    }
+}
+
+TEST(ExperimentLimits, RecordingNamesArePortableFileNamesCheckedAtParseTime) {
+    struct Case {
+        std::string name;
+        const char* words;
+    };
+    const std::string longName = std::string(300, 'a') + ".csv";
+    const Case bad[] = {
+        {"a\\u0000b.csv", "control character"},   // NUL: it used to write out/a
+        {"a\\nb.csv", "control character"},
+        {"a\\u001fb.csv", "control character"},
+        {longName, "at most 200"},
+        {"a b.csv", "not portable"},
+        {"a:b.csv", "not portable"},
+        {"-x.csv", "starts with '-'"},
+        {".csv", "plain file name"},
+    };
+    for (const Case& c : bad) {
+        const std::string text = "{\"steps\": [\n {\"record\": \"" + c.name + "\"},\n {\"stop_record\": true}\n]}";
+        const ExperimentError err = parseBad(text.c_str());
+        EXPECT_EQ(err.line, 2) << c.name;
+        EXPECT_TRUE(err.message.contains(QString::fromLatin1(c.words))) << c.name << " -> " << err.toString().toStdString();
+    }
+    // what the shipped labs and the numbers of a sweep give is accepted
+    for (const char* ok : {"gamma-1e+06.csv", "gamma_d-0.05.csv", "run-{n}.csv"}) {
+        const std::string text = std::string("{\"steps\": [{\"repeat\": {\"gamma\": [1]}, \"steps\": [{\"record\": \"") +
+                                 ok + "\"}, {\"stop_record\": true}]}]}";
+        (void)parseOk(text.c_str());
+    }
+    EXPECT_TRUE(recordingNameProblem(QStringLiteral("gamma-5.csv")).isEmpty());
+    EXPECT_FALSE(recordingNameProblem(QString(201, QLatin1Char('b')) + QStringLiteral(".csv")).isEmpty());
+}
+
+TEST(ExperimentRunner, TheOutputDirectoryIsCreatedAlsoWithoutARecording) {
+    SimulatedLink link(demo());
+    ASSERT_TRUE(connect(link));
+    QTemporaryDir dir;
+    const QString out = dir.filePath(QStringLiteral("not/yet/there"));
+    const Experiment e = parseOk(R"({"steps": [{"wait": 0.01}]})");
+    ExperimentRunner runner(link);
+    ExperimentRunnerOptions o;
+    o.outputDir = out;
+    QString why;
+    ASSERT_TRUE(runner.start(e, o, &why)) << why.toStdString();
+    EXPECT_TRUE(QFileInfo(out).isDir()) << "created before anything is sent: the results go there";
+    ASSERT_TRUE(waitUntil([&] { return !runner.isRunning(); }, 10000));
+    link.close();
+}
+
+// Issue 24: a board-time wait does not depend on the simulated board's speed factor: it counts
+// from the end of the step before, and a recording that it ends ends at its target ("wait 0.001"
+// used to record 10 ms at speed 1 and 100-200 ms at speed 10: a batch is 10 ms x speed).
+TEST(ExperimentRunner, AShortWaitRecordsAboutTheSameBoardTimeAtSpeed1And10) {
+    const Experiment e = parseOk(R"({"steps": [{"arm": true}, {"repeat": {"gamma": [1, 2, 3]}, "steps": [
+        {"record": "g-{n}.csv"}, {"wait": 0.001}, {"stop_record": true}]}]})");
+    for (double speed : {1.0, 10.0}) {
+        SimulatedLinkOptions so = demo();
+        so.speed = speed;
+        SimulatedLink link(so);
+        ASSERT_TRUE(connect(link));
+        QTemporaryDir dir;
+        ExperimentRunner runner(link);
+        RunnerProbe probe(runner);
+        ExperimentRunnerOptions o;
+        o.outputDir = dir.path();
+        ASSERT_TRUE(runner.start(e, o));
+        ASSERT_TRUE(waitUntil([&] { return probe.done; }, 30000));
+        ASSERT_TRUE(probe.result.ok) << probe.result.message.toStdString();
+        ASSERT_EQ(probe.result.recordings.size(), 3);
+        for (const ExperimentRecording& rec : probe.result.recordings) {
+            const double span = rec.summary.samples > 0 ? rec.summary.lastT - rec.summary.firstT : 0.0;
+            EXPECT_LE(span, 0.001 + 1e-9) << "speed " << speed << ": " << rec.summaryText.toStdString();
+            EXPECT_LE(rec.summary.samples, 2u) << "speed " << speed << ": " << rec.summaryText.toStdString();
+        }
+        link.close();
+    }
 }

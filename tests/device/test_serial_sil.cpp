@@ -169,7 +169,13 @@ TEST(SerialLinkSil, KilledFirmwareIsLostQuicklyAndARestartReconnectsWhileRecordi
     const QString csv = dir.filePath(QStringLiteral("across.csv"));
     ASSERT_TRUE(rec.start(csv, RecordingMetadata::fromLink(link)));
     rec.attach(&link);
-    spin(1000);
+    spin(500);
+    // a change of ours before the board dies: the restarted board boots on its defaults, and
+    // the recording must say so (issue 24: whoever changes a parameter, a reboot included)
+    const ParamWriteResult w =
+        probe.waitWrite(link.writeParams({{pid(proto::ParamId::Gamma), 20.0f}}));
+    ASSERT_TRUE(w.ok) << w.message.toStdString();
+    spin(500);
     const std::size_t before = probe.samples.size();
     ASSERT_GT(before, 500u);
 
@@ -210,6 +216,23 @@ TEST(SerialLinkSil, KilledFirmwareIsLostQuicklyAndARestartReconnectsWhileRecordi
     EXPECT_GT(r.samples.size(), 1000u) << "the recording continued across the reconnect";
     if (!r.restarts.empty()) {
         EXPECT_GT(r.samples.size() - r.restarts[0].first, 500u);
+        std::vector<std::pair<float, std::size_t>> gamma;
+        for (const ParamEvent& e : r.params) {
+            if (e.name == "gamma") {
+                gamma.emplace_back(e.value, e.beforeSample);
+            }
+        }
+        ASSERT_EQ(gamma.size(), 2u) << "our change, then the rebooted board's default";
+        EXPECT_EQ(gamma[0].first, 20.0f);
+        EXPECT_LT(gamma[0].second, r.restarts[0].first);
+        EXPECT_EQ(gamma[1].first, 55.0f);
+        EXPECT_GE(gamma[1].second, r.restarts[0].first) << "with the first samples of the new board";
+        EXPECT_LE(gamma[1].second, r.restarts[0].first + 5);
     }
+    bool marked = false;
+    for (const GapEvent& g : r.gaps) {
+        marked = marked || g.reason == GapReason::LinkDown;
+    }
+    EXPECT_TRUE(marked) << "the cut is marked (# link_lost)";
     link.close();
 }

@@ -11,18 +11,20 @@ rwp_add_gtest(test_firmware_app
     LIBS rwp_fw_app
     LABELS firmware)
 
-add_library(rwp_fw_test_client STATIC fw_client.cpp)
-target_link_libraries(rwp_fw_test_client PUBLIC rwp_core_protocol)
-target_include_directories(rwp_fw_test_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-rwp_set_warnings(rwp_fw_test_client)
+if(NOT WIN32) # a real PTY against rwp-fw-sil (POSIX)
+    add_library(rwp_fw_test_client STATIC fw_client.cpp)
+    target_link_libraries(rwp_fw_test_client PUBLIC rwp_core_protocol)
+    target_include_directories(rwp_fw_test_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+    rwp_set_warnings(rwp_fw_test_client)
 
-rwp_add_gtest(test_fw_sil_pty
-    SOURCES test_fw_pty.cpp
-    LIBS rwp_fw_test_client
-    LABELS firmware
-    TIMEOUT 120)
-target_compile_definitions(test_fw_sil_pty PRIVATE RWP_FW_UNDER_TEST="rwp-fw-sil")
-add_dependencies(test_fw_sil_pty rwp-fw-sil)
+    rwp_add_gtest(test_fw_sil_pty
+        SOURCES test_fw_pty.cpp
+        LIBS rwp_fw_test_client
+        LABELS firmware
+        TIMEOUT 120)
+    target_compile_definitions(test_fw_sil_pty PRIVATE RWP_FW_UNDER_TEST="rwp-fw-sil")
+    add_dependencies(test_fw_sil_pty rwp-fw-sil)
+endif()
 
 find_program(RWP_QEMU_SYSTEM_ARM_FOR_TESTS qemu-system-arm)
 if(RWP_FW_QEMU_AVAILABLE AND RWP_QEMU_SYSTEM_ARM_FOR_TESTS)

@@ -410,7 +410,7 @@ TEST_F(App, ParameterWritesAreValidatedAndAnsweredWithTheValueInForce) {
     EXPECT_EQ(m_out.paramValues.back().status, proto::ParamStatus::UnknownId);
     // u_max = 0 is inside the table's range but makes the filter invalid: refused.
     auto zero = sendParam(proto::ParamId::UMax, 0.0f, 5);
-    EXPECT_EQ(zero.status, proto::ParamStatus::OutOfRange);
+    EXPECT_EQ(zero.status, proto::ParamStatus::InvalidCombination) << "in range, but not a controller";
     EXPECT_FLOAT_EQ(zero.value, 1.0f);
     EXPECT_FLOAT_EQ(m_app->runtimeConfig().filter.gamma, 20.0f);
     EXPECT_EQ(m_app->params().get(proto::ParamId::Gamma), 20.0f);
@@ -422,6 +422,53 @@ TEST_F(App, RequiresDisarmedParametersAreRefusedWhileArmed) {
     EXPECT_EQ(v.status, proto::ParamStatus::NotAllowedInState);
     EXPECT_FLOAT_EQ(v.value, 0.001f);
     EXPECT_EQ(m_app->tickPeriodUs(), 1000U);
+}
+
+// Issue 24: a refusal names the parameter that decides and why, also when every value is in
+// its range (a period without Kalman gains; a value in force that the new ones make invalid).
+TEST_F(App, BatchRefusalsNameTheDecidingParameterAndTheReason) {
+    run(5000, true);
+    proto::ParamBatchMsg b;
+    b.token = 20;
+    b.count = 2;
+    b.entries[0] = {static_cast<std::uint16_t>(proto::ParamId::Gamma), 30.0f};
+    b.entries[1] = {static_cast<std::uint16_t>(proto::ParamId::ControlPeriod), 0.002f};
+    ASSERT_TRUE(m_hal.injectMessage(b));
+    run(3000, true);
+    ASSERT_EQ(m_out.batchAcks.size(), 1U);
+    EXPECT_EQ(m_out.batchAcks[0].status, proto::ParamStatus::NoEstimatorGains);
+    EXPECT_EQ(m_out.batchAcks[0].failedId, static_cast<std::uint16_t>(proto::ParamId::ControlPeriod));
+    EXPECT_EQ(m_out.batchAcks[0].failedIndex, 1U);
+    EXPECT_EQ(m_app->tickPeriodUs(), 1000U) << "nothing applied";
+    // backward Euler at 2 ms, then the Kalman estimator: the culprit is the period in force,
+    // which is not in the batch (failed_index 0xFF)
+    b.token = 21;
+    b.count = 2;
+    b.entries[0] = {static_cast<std::uint16_t>(proto::ParamId::Estimator), 0.0f};
+    b.entries[1] = {static_cast<std::uint16_t>(proto::ParamId::ControlPeriod), 0.002f};
+    ASSERT_TRUE(m_hal.injectMessage(b));
+    run(3000, true);
+    ASSERT_EQ(m_out.batchAcks.size(), 2U);
+    ASSERT_EQ(m_out.batchAcks[1].status, proto::ParamStatus::Ok);
+    b.token = 22;
+    b.count = 1;
+    b.entries[0] = {static_cast<std::uint16_t>(proto::ParamId::Estimator), 1.0f};
+    ASSERT_TRUE(m_hal.injectMessage(b));
+    run(3000, true);
+    ASSERT_EQ(m_out.batchAcks.size(), 3U);
+    EXPECT_EQ(m_out.batchAcks[2].status, proto::ParamStatus::NoEstimatorGains);
+    EXPECT_EQ(m_out.batchAcks[2].failedId, static_cast<std::uint16_t>(proto::ParamId::ControlPeriod));
+    EXPECT_EQ(m_out.batchAcks[2].failedIndex, 0xFFU);
+    // in range, not a controller: u_max = 0 is named
+    b.token = 23;
+    b.count = 1;
+    b.entries[0] = {static_cast<std::uint16_t>(proto::ParamId::UMax), 0.0f};
+    ASSERT_TRUE(m_hal.injectMessage(b));
+    run(3000, true);
+    ASSERT_EQ(m_out.batchAcks.size(), 4U);
+    EXPECT_EQ(m_out.batchAcks[3].status, proto::ParamStatus::InvalidCombination);
+    EXPECT_EQ(m_out.batchAcks[3].failedId, static_cast<std::uint16_t>(proto::ParamId::UMax));
+    EXPECT_EQ(m_out.batchAcks[3].failedIndex, 0U);
 }
 
 TEST_F(App, BatchIsAppliedAtOneTickOrNotAtAll) {
@@ -820,6 +867,8 @@ TEST_F(App, LqrOnlyReportsTheBarrierValueOfEq32) {
     ASSERT_EQ(m_app->params().get(proto::ParamId::Mode), 0.0f) << "boots in LQR only";
     const float rad = 2.0f * 3.14159265f / 2048.0f;
     ASSERT_EQ(sendParam(proto::ParamId::Estimator, 0.0f, 3).status, proto::ParamStatus::Ok);
+    ASSERT_EQ(sendParam(proto::ParamId::CbfForm, 0.0f, 4).status, proto::ParamStatus::Ok)
+        << "eq. (32) is the paper form's barrier (the exponential CBF reports alpha_max - |alpha|)";
     const float alphaMax = m_app->params().get(proto::ParamId::AlphaMax);
     float hInside = 0.0f;
     float hOutside = 0.0f;
@@ -838,4 +887,14 @@ TEST_F(App, LqrOnlyReportsTheBarrierValueOfEq32) {
     }
     EXPECT_GT(hInside, 0.0f);
     EXPECT_LT(hOutside, 0.0f);
+    // the exponential CBF (the default form) reports its safe set's function alpha_max - |alpha|
+    ASSERT_EQ(sendParam(proto::ParamId::CbfForm, 1.0f, 5).status, proto::ParamStatus::Ok);
+    for (const int counts : {3, -80}) {
+        m_hal.encoders.pendulum = counts;
+        m_out.telemetry.clear();
+        run(20000, true);
+        ASSERT_FALSE(m_out.telemetry.empty());
+        const float a = static_cast<float>(counts) * rad;
+        EXPECT_NEAR(m_out.telemetry.back().barrier, alphaMax - std::fabs(a), 1e-5f) << counts;
+    }
 }

@@ -287,7 +287,7 @@ TEST_F(Store, EstimatorParametersAreValidatedLikeEveryOther) {
             proto::ParamStatus::NonFinite);
     refused(proto::ParamId::KfCov11, -1.0f, proto::ParamStatus::OutOfRange);
     // a period without a gain set, with the Kalman estimator: refused (no gains designed for it)
-    refused(proto::ParamId::ControlPeriod, 0.002f, proto::ParamStatus::OutOfRange);
+    refused(proto::ParamId::ControlPeriod, 0.002f, proto::ParamStatus::NoEstimatorGains);
     EXPECT_EQ(m_app->tickPeriodUs(), 1000U);
     // with backward Euler any period is fine
     setParam(proto::ParamId::Estimator, 0.0f, 51);

@@ -198,6 +198,56 @@ TEST(Metrics, IncrementalEqualsBatchAndReportsPulsesAsTheirWindowsClose) {
     EXPECT_EQ(inc.run.peakAbsAlpha, batch.run.peakAbsAlpha);
 }
 
+TEST(Metrics, UStepsWhileTheFilterActsCountTicksNextToActiveOnesOnly) {
+    // ticks every 1 ms; u steps of known size; the filter active on ticks 3..5
+    //   tick:   0    1    2    3    4    5    6    7    8
+    //   u:      0   0.1  0.2  0.9  0.2  0.3  0.35 1.0  1.0
+    //   active: -    -    -    x    x    x    -    -    -
+    // counted: 2->3 (0.7), 3->4 (0.7), 4->5 (0.1), 5->6 (0.05); not 6->7 (0.65: no active end)
+    const double u[] = {0.0, 0.1, 0.2, 0.9, 0.2, 0.3, 0.35, 1.0, 1.0};
+    std::vector<Sample> v;
+    for (int k = 0; k < 9; ++k) {
+        Sample s;
+        s.t = 1e-3 * k;
+        s.u = u[k];
+        s.uNom = u[k] + 0.01 * k; // a new controller tick: u_nom changes
+        s.cbfActive = k >= 3 && k <= 5;
+        v.push_back(s);
+    }
+    const auto r = rwp::metrics::analyze(v);
+    EXPECT_EQ(r.run.duActiveSteps, 4U);
+    EXPECT_NEAR(r.run.duActiveMean, (0.7 + 0.7 + 0.1 + 0.05) / 4.0, 1e-12);
+    EXPECT_NEAR(r.run.duActiveMax, 0.7, 1e-12);
+    EXPECT_NEAR(r.run.duActiveP99, 0.7, 1e-12) << "nearest rank of 4 steps: the largest";
+    EXPECT_EQ(r.run.duActiveOver, 2U);
+
+    // the same run logged at 5x the controller rate (zero-order hold) gives the same steps,
+    // and a gap before a sample drops the step into it
+    std::vector<Sample> held;
+    for (const Sample& s : v) {
+        for (int j = 0; j < 5; ++j) {
+            Sample h = s;
+            h.t = s.t * 5.0 + 1e-3 * j;
+            held.push_back(h);
+        }
+    }
+    const auto rh = rwp::metrics::analyze(held);
+    EXPECT_EQ(rh.run.duActiveSteps, 4U);
+    EXPECT_NEAR(rh.run.duActiveMean, r.run.duActiveMean, 1e-12);
+    v[4].gap = true;
+    const auto rg = rwp::metrics::analyze(v);
+    EXPECT_EQ(rg.run.duActiveSteps, 3U) << "no step across the gap before tick 4";
+    // incremental equals batch, and the columns reach the CSV
+    Analyzer a;
+    for (const Sample& s : v) {
+        a.add(s);
+    }
+    a.finish();
+    EXPECT_EQ(a.report().run.duActiveSteps, rg.run.duActiveSteps);
+    EXPECT_EQ(a.report().run.duActiveP99, rg.run.duActiveP99);
+    EXPECT_NE(std::string(rwp::metrics::runCsvHeader()).find("du_active_p99_duty"), std::string::npos);
+}
+
 TEST(Metrics, CsvTablesHaveOneRowPerPulseAndTheHeaderColumnCount) {
     const auto series = firstOrderPulses({{1.0, 0.05}, {3.0, -0.05}}, 0.3, 0.05, 4.0);
     const auto r = rwp::metrics::analyze(series);

@@ -11,7 +11,7 @@
 namespace rwp::protocol::doc {
 namespace {
 
-std::string fmt(const char* f, ...) __attribute__((format(printf, 1, 2)));
+std::string fmt(const char* f, ...) __attribute__((format(gnu_printf, 1, 2)));
 std::string fmt(const char* f, ...) {
     char buf[512];
     va_list ap;

@@ -52,7 +52,7 @@ TEST(Params, TableRowsAreWellFormed) {
         EXPECT_EQ(findParam(p.id), &p);
         EXPECT_EQ(findParamByName(p.name), &p);
     }
-    EXPECT_EQ(kParamCount, 47u);
+    EXPECT_EQ(kParamCount, 50u);
 }
 
 TEST(Params, EveryTunableOfTheIssueIsPresent) {
@@ -62,7 +62,7 @@ TEST(Params, EveryTunableOfTheIssueIsPresent) {
           "wheel_overspeed", "cbf_start_delay", "qp_max_iterations", "qp_tolerance",
           "deadzone_comp", "mode", "link_timeout", "estimator", "robust_cbf", "robust_k",
           "kf_period", "kf_L11", "kf_L42", "kf_cov11", "kf_cov33", "kf_bias1", "kf_bias3",
-          "kf_step_noise_var"}) {
+          "kf_step_noise_var", "cbf_form", "cbf_p1", "model_error"}) {
         EXPECT_NE(findParamByName(name), nullptr) << name;
     }
     EXPECT_EQ(findParamByName("GAMMA"), nullptr) << "names are case-sensitive";
@@ -124,6 +124,24 @@ TEST(Params, EstimatorAndRobustBarrierRowsDefaultToTheRealisticRigChoice) {
     EXPECT_EQ(validateParamWrite(static_cast<std::uint16_t>(ParamId::RobustCbf), 0.0f,
                                  SupervisorState::Armed),
               ParamStatus::Ok);
+}
+
+TEST(Params, TheExponentialBarrierIsTheDefaultAndThePaperFormOneValueAway) {
+    const ParamSet p;
+    EXPECT_EQ(p.get(ParamId::CbfForm), 1.0f) << "exponential CBF by default (issue 21)";
+    EXPECT_EQ(p.get(ParamId::ModelError), 0.1f) << "covers the +-10 % of the Monte Carlo";
+    const ParamInfo& form = *findParam(ParamId::CbfForm);
+    EXPECT_EQ(validateValue(form, 0.0f), ParamStatus::Ok) << "the paper's barrier";
+    EXPECT_EQ(validateValue(form, 0.5f), ParamStatus::NotIntegral);
+    EXPECT_EQ(validateValue(form, 2.0f), ParamStatus::OutOfRange);
+    EXPECT_EQ(validateValue(*findParam(ParamId::CbfP1), 0.0f), ParamStatus::OutOfRange);
+    EXPECT_EQ(validateValue(*findParam(ParamId::ModelError), -0.01f), ParamStatus::OutOfRange);
+    for (ParamId id : {ParamId::CbfForm, ParamId::CbfP1, ParamId::ModelError}) {
+        EXPECT_EQ(validateParamWrite(static_cast<std::uint16_t>(id), findParam(id)->defaultValue,
+                                     SupervisorState::Armed),
+                  ParamStatus::Ok)
+            << "barrier settings may change while armed, like gamma";
+    }
 }
 
 TEST(Params, SetKeepsOldValueOnRefusal) {

@@ -72,10 +72,10 @@ TEST(Scenario, ErrorsNameTheKeyAndTheLine) {
               "s.json:1: key 'cbf.gamma': expected a number, got string");
     EXPECT_EQ(errorOf("{\"mode\": \"lqr+xcbf\"}"),
               "s.json:1: key 'mode': unknown value 'lqr+xcbf' (one of: lqr, lqr+ccbf, lqr+dcbf)");
-    EXPECT_EQ(errorOf("{\"cbf\": {\"gamma_d\": 1.5}}"), "s.json: key 'cbf.gamma_d': must be in (0, 1]");
+    EXPECT_EQ(errorOf("{\"cbf\": {\"gamma_d\": 1.5}}"), "s.json:1: key 'cbf.gamma_d': must be in (0, 1]");
     EXPECT_EQ(errorOf("{\"plant\": {\"m_x\": 1}}").rfind("s.json:1: key 'plant.m_x': unknown plant parameter", 0),
               0U);
-    EXPECT_EQ(errorOf("{\"plant\": {\"R_m\": -1}}"), "s.json: key 'plant.R_m': must be finite and positive");
+    EXPECT_EQ(errorOf("{\"plant\": {\"R_m\": -1}}"), "s.json:1: key 'plant.R_m': must be finite and positive");
     EXPECT_EQ(errorOf("{\"reference\": {\"pulses\": [{\"start_s\": 1, \"width_s\": 0.2}]}}"),
               "s.json:1: key 'reference.pulses[0]': needs start_s, width_s and amplitude_rad");
     EXPECT_EQ(errorOf("{\"seed\": -3}"), "s.json:1: key 'seed': expected a non-negative integer, got '-3'");
@@ -122,4 +122,19 @@ TEST(Scenario, ResolveReportsWhereItLooked) {
     } catch (const ScenarioError& e) {
         EXPECT_NE(std::string(e.what()).find("no-such-scenario.json"), std::string::npos);
     }
+}
+
+// Issue 24: a range or combination error found after the file is read (validate) names the
+// line of its key, like every other scenario error.
+TEST(Scenario, RangeErrorsNameTheLineOfTheirKey) {
+    EXPECT_NE(errorOf("{\n \"name\": \"x\",\n \"cbf\": {\n  \"gamma_d\": 2\n }\n}").find("s.json:4: key 'cbf.gamma_d'"),
+              std::string::npos)
+        << errorOf("{\n \"name\": \"x\",\n \"cbf\": {\n  \"gamma_d\": 2\n }\n}");
+    const std::string pulses =
+        "{\n \"reference\": {\n  \"pulses\": [{\"start_s\": 1, \"width_s\": 0, \"amplitude_rad\": 0.1}]\n }\n}";
+    EXPECT_NE(errorOf(pulses).find("s.json:3: key 'reference.pulses[0].width_s'"), std::string::npos)
+        << errorOf(pulses);
+    const std::string deadZone = "{\n \"u_max\": 0.1,\n \"actuator\": {\"dead_zone\": 0.2}\n}";
+    EXPECT_NE(errorOf(deadZone).find("s.json:3: key 'actuator.dead_zone'"), std::string::npos)
+        << errorOf(deadZone);
 }

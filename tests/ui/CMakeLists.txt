@@ -58,6 +58,20 @@ else()
     message(STATUS "xvfb-run not found (Debian package xvfb): GUI tests not registered")
 endif()
 
+# Board > Update firmware... with the stand-in loader and rwp-fw-sil as the board that comes back.
+if(TARGET rwp-fw-sil)
+    add_executable(test_firmware_dialog test_firmware_dialog.cpp)
+    target_link_libraries(test_firmware_dialog PRIVATE rwp_ui Qt6::Test)
+    rwp_set_warnings(test_firmware_dialog)
+    add_dependencies(test_firmware_dialog rwp-fw-sil)
+    target_compile_definitions(test_firmware_dialog PRIVATE RWP_FW_SIL="$<TARGET_FILE:rwp-fw-sil>"
+        RWP_TEENSY_HEX="${RWP_TEENSY_HEX}"
+        RWP_STANDIN_LOADER="${PROJECT_SOURCE_DIR}/tests/common/stand_in_teensy_loader.py")
+    if(RWP_XVFB_RUN)
+        rwp_add_xvfb_qtest(ui_firmware_dialog test_firmware_dialog 120)
+    endif()
+endif()
+
 # The GUI benchmark lives in bench/ui (added by bench/CMakeLists.txt; not a test).
 
 # The lab workflow (issue 12): replay transport, A/B cursors, Compare, metrics, experiments.
@@ -71,4 +85,13 @@ if(TARGET rwpsim)
 endif()
 if(RWP_XVFB_RUN)
     rwp_add_xvfb_qtest(ui_lab_gui test_lab_gui 120)
+endif()
+
+# The live plots' frames (issue 25): drawing bounded whatever the history, the dense-line
+# drawing inks where QCustomPlot does, bounded phase-portrait dots, nothing drawn at rest.
+add_executable(test_ui_plot_frames test_plot_frames.cpp)
+target_link_libraries(test_ui_plot_frames PRIVATE rwp_ui Qt6::Test)
+rwp_set_warnings(test_ui_plot_frames)
+if(RWP_XVFB_RUN)
+    rwp_add_xvfb_qtest(ui_plot_frames test_ui_plot_frames 180)
 endif()

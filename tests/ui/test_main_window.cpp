@@ -145,7 +145,7 @@ private slots:
         QVERIFY(QTest::qWaitForWindowExposed(&w));
         QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::device::LinkState::Connected, 5000);
         QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 3000, 10000);
-        // the 40 Hz timer drew the signals by itself
+        // the frame timer (60 Hz) drew the signals by itself
         QTRY_VERIFY_WITH_TIMEOUT(w.frameStats().frames > 20, 5000);
         rwp::ui::SignalPlots* p = w.signalPlots();
         for (int g = 0; g < 6; ++g) {

@@ -15,6 +15,8 @@
 /// are passed to the image as its semihosting command line (-append).
 /// Everything QEMU prints after the PTY line (semihosting console) goes to stderr.
 
+#include "core/platform/platform.hpp"
+
 #include <sys/prctl.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -44,17 +46,18 @@ void onSignal(int /*sig*/) {
     }
 }
 
-/// Directory of this executable (to find the image installed next to it).
-std::string selfDir() {
-    char buf[4096];
-    const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-    if (n <= 0) {
-        return ".";
+/// The firmware image: next to this executable (build tree) or in ../lib/rwp-bench (installed,
+/// or a package unpacked anywhere). The first that is readable; else the first candidate, for
+/// the error message.
+std::string defaultElf() {
+    const std::vector<std::string> dirs = rwp::platform::libexecCandidates();
+    for (const std::string& d : dirs) {
+        const std::string p = d + "/" + RWP_FW_QEMU_ELF;
+        if (rwp::platform::isReadableFile(p)) {
+            return p;
+        }
     }
-    buf[n] = '\0';
-    std::string path(buf);
-    const auto slash = path.rfind('/');
-    return slash == std::string::npos ? "." : path.substr(0, slash);
+    return dirs.empty() ? std::string(RWP_FW_QEMU_ELF) : dirs.front() + "/" + RWP_FW_QEMU_ELF;
 }
 
 void usage() {
@@ -67,7 +70,7 @@ void usage() {
 } // namespace
 
 int main(int argc, char** argv) {
-    std::string elf = selfDir() + "/" + RWP_FW_QEMU_ELF;
+    std::string elf = defaultElf();
     std::string qemu = "qemu-system-arm";
     bool icount = false;
     std::string append;

@@ -3,6 +3,7 @@
 /// is the background task (host frames, USB transmit drain).
 
 #include "firmware/app/firmware_app.hpp"
+#include "firmware/app/image_identity.hpp"
 #include "hal_teensy.hpp"
 #include "pins.hpp"
 
@@ -44,7 +45,13 @@ void controlTick() {
 
 } // namespace
 
+/// What this image is, readable in the .hex before it is flashed (firmware/app/image_identity.hpp).
+/// setup() takes its address so --gc-sections keeps it (this toolchain has no `retain`).
+extern "C" __attribute__((used)) const rwp::fw::ImageIdentity rwp_image_identity =
+    rwp::fw::makeImageIdentity(rwp::protocol::FirmwareTarget::Teensy31);
+
 void setup() {
+    asm volatile("" : : "r"(&rwp_image_identity)); // keep the identity record in the image
     Serial.begin(115200); // USB CDC: the baud rate is ignored
     g_hal.begin();
     static FirmwareApp app(g_hal, makeConfig());
