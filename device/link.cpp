@@ -104,14 +104,13 @@ protocol::ReferenceProgramMsg ReferenceProgram::toMessage() const {
     for (qsizetype i = 0; i < n; ++i) {
         m.pulses[static_cast<std::size_t>(i)] = pulses[i];
     }
-    std::uint8_t flags = 0;
-    if (periodicEnabled) {
-        flags = static_cast<std::uint8_t>(flags | protocol::reference_flag::kPeriodic);
+    if (!periodicEnabled) {
+        return m; // a train or zero: the periodic fields stay 0 (the firmware refuses others)
     }
+    m.flags = protocol::reference_flag::kPeriodic;
     if (periodicAlternate) {
-        flags = static_cast<std::uint8_t>(flags | protocol::reference_flag::kAlternate);
+        m.flags = static_cast<std::uint8_t>(m.flags | protocol::reference_flag::kAlternate);
     }
-    m.flags = flags;
     m.periodicCount = periodicCount;
     m.periodicStart = periodicStart;
     m.periodicPeriod = periodicPeriod;

@@ -30,6 +30,10 @@ QString commandResultText(protocol::CommandResult r) {
         return TextsTr::tr("refused: busy, a previous change is still pending");
     case CommandResult::Unsupported:
         return TextsTr::tr("refused: not supported by this firmware");
+    case CommandResult::NoEstimatorGains:
+        return TextsTr::tr("refused: the Kalman estimator has no gains for the period of this mode");
+    case CommandResult::InvalidCombination:
+        return TextsTr::tr("refused: this mode with the values in force is not a valid controller");
     }
     return TextsTr::tr("refused");
 }

@@ -61,8 +61,12 @@ enum class CommandResult : std::uint8_t {
     Busy = 6,             ///< a previous change is still waiting for its tick
     Unsupported = 7,      ///< not implemented by this firmware / target (e.g. PLANT_RESET on
                           ///< the board, SAVE_PARAMS without a working parameter store)
+    NoEstimatorGains = 8, ///< MODE_SET refused: the Kalman estimator has no gains for the
+                          ///< period of the new mode (ParamStatus::NoEstimatorGains)
+    InvalidCombination = 9, ///< MODE_SET refused: the new mode with the values in force is not
+                            ///< a valid controller (ParamStatus::InvalidCombination)
 };
-inline constexpr std::uint8_t kCommandResultCount = 8;
+inline constexpr std::uint8_t kCommandResultCount = 10;
 
 /// Where the parameter values in force at boot came from (PARAM_HASH.boot_params): the saved
 /// record, or the defaults and why.

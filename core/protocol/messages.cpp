@@ -356,8 +356,15 @@ bool decodePayload(const std::uint8_t* data, std::size_t n, ReferenceProgramMsg&
 
 CommandResult validateReferenceProgram(const ReferenceProgramMsg& m) {
     const bool periodic = (m.flags & reference_flag::kPeriodic) != 0;
+    // exactly one of the three forms (docs/protocol.md, section 7): the fields of the other
+    // forms are 0, and kAlternate belongs to the periodic form only
     if (m.pulseCount > kMaxPulses || (m.flags & ~reference_flag::kAllDefined) != 0 ||
         (periodic && m.pulseCount != 0)) {
+        return CommandResult::InvalidArgument;
+    }
+    if (!periodic && ((m.flags & reference_flag::kAlternate) != 0 || m.periodicCount != 0 ||
+                      m.periodicStart != 0.0f || m.periodicPeriod != 0.0f ||
+                      m.periodicWidth != 0.0f || m.periodicAmplitude != 0.0f)) {
         return CommandResult::InvalidArgument;
     }
     auto timeOk = [](float t) { return isFiniteNonNegative(t) && t <= kMaxReferenceTime; };
@@ -368,6 +375,23 @@ CommandResult validateReferenceProgram(const ReferenceProgramMsg& m) {
     for (std::size_t i = 0; i < m.pulseCount; ++i) {
         const Pulse& p = m.pulses[i];
         if (!timeOk(p.start) || !widthOk(p.width) || !ampOk(p.amplitude)) {
+            return CommandResult::InvalidArgument;
+        }
+    }
+    // Overlapping pulses add up: the limit holds for alpha_ref itself. The sum is piecewise
+    // constant and changes only at pulse edges, so its extremes are at pulse starts; the edges
+    // are compared in whole microseconds, exactly as ReferenceSchedule evaluates them.
+    for (std::size_t i = 0; i < m.pulseCount; ++i) {
+        const std::uint32_t at = ReferenceSchedule::toMicros(m.pulses[i].start);
+        float sum = 0.0f;
+        for (std::size_t j = 0; j < m.pulseCount; ++j) {
+            const std::uint32_t start = ReferenceSchedule::toMicros(m.pulses[j].start);
+            const std::uint32_t end = start + ReferenceSchedule::toMicros(m.pulses[j].width);
+            if (at >= start && at < end) {
+                sum += m.pulses[j].amplitude;
+            }
+        }
+        if (!ampOk(sum)) {
             return CommandResult::InvalidArgument;
         }
     }

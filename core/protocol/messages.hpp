@@ -366,9 +366,10 @@ inline constexpr float kMaxReferenceAmplitude = 0.5f;
 /// Largest start, width or period of a reference program [s].
 inline constexpr float kMaxReferenceTime = 3600.0f;
 
-/// Semantic check of a reference program: pulse list and periodic form not both, no reserved
-/// flag, all values finite, times in [0, 3600] s, widths > 0, period > width,
-/// |amplitude| <= 0.5 rad. InvalidArgument or Ok.
+/// Semantic check of a reference program: exactly one of the three forms (the fields of the
+/// other forms 0; kAlternate only with kPeriodic), no reserved flag, all values finite, times
+/// in [0, 3600] s, widths > 0, period > width, |alpha_ref| <= 0.5 rad at every instant
+/// (overlapping pulses summed). InvalidArgument or Ok.
 [[nodiscard]] CommandResult validateReferenceProgram(const ReferenceProgramMsg& m);
 
 /// alpha_ref of a (validated) program at t seconds after it took effect [rad], with the

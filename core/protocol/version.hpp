@@ -14,7 +14,7 @@
 namespace rwp::protocol {
 
 /// Bump on any change of framing, layouts, ids, meaning of a field, or the parameter table.
-inline constexpr std::uint16_t kProtocolVersion = 3;
+inline constexpr std::uint16_t kProtocolVersion = 4;
 
 /// FNV-1a 32 over the canonical description of the schema: the protocol version, then for
 /// every message row id, name, direction, layout, element, max elements, then for every

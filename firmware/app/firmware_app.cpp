@@ -330,10 +330,14 @@ void FirmwareApp::applyRequest(Request& r, std::uint32_t conditions) {
     }
     r.tick = m_tick;
     r.epoch = m_paramEpoch.load(std::memory_order_relaxed);
-    // a refused CLEAR_FAULT names the conditions still present (COMMAND_ACK.fault_flags)
-    r.faults = r.kind == RequestKind::ClearFault && r.result == CommandResult::FaultActive
-                   ? (conditions & r.mask & kTrippingFaults)
-                   : m_supervisor.faults();
+    // a refused CLEAR_FAULT or ARM names the conditions present now (COMMAND_ACK.fault_flags):
+    // among the bits asked for CLEAR_FAULT, all of them for ARM
+    if (r.result == CommandResult::FaultActive &&
+        (r.kind == RequestKind::ClearFault || r.kind == RequestKind::Arm)) {
+        r.faults = conditions & (r.kind == RequestKind::ClearFault ? r.mask : ~0U) & kTrippingFaults;
+    } else {
+        r.faults = m_supervisor.faults();
+    }
     r.state = m_supervisor.state();
     r.mode = m_cfgp->mode;
 }
@@ -906,8 +910,14 @@ void FirmwareApp::handleModeSet(const protocol::ModeSetMsg& m) {
     const ParamStatus v = protocol::validateParamWrite(id, value, m_supervisor.state());
     m_proposed = m_committed;
     static_cast<void>(m_proposed.set(id, value));
-    if (v != ParamStatus::Ok || m_builder.build(m_proposed, *m_request.config) != ParamStatus::Ok) {
-        sendCommandAck(MsgId::ModeSet, m.token, CommandResult::InvalidArgument, m_tick);
+    const ParamStatus b = v == ParamStatus::Ok ? m_builder.build(m_proposed, *m_request.config) : v;
+    if (b != ParamStatus::Ok) {
+        // the reasons a parameter write names, as a command result (docs/protocol.md, 7)
+        const CommandResult r = b == ParamStatus::NoEstimatorGains     ? CommandResult::NoEstimatorGains
+                                : b == ParamStatus::InvalidCombination ? CommandResult::InvalidCombination
+                                : b == ParamStatus::NotAllowedInState  ? CommandResult::NotAllowedInState
+                                                                       : CommandResult::InvalidArgument;
+        sendCommandAck(MsgId::ModeSet, m.token, r, m_tick);
         return;
     }
     m_request.kind = RequestKind::Config;

@@ -204,6 +204,14 @@
         <source>in range, but not a valid controller with the other values in force</source>
         <translation>dentro da faixa, mas não forma um controlador válido com os outros valores em vigor</translation>
     </message>
+    <message>
+        <source>refused: the Kalman estimator has no gains for the period of this mode</source>
+        <translation>recusado: o estimador de Kalman não tem ganhos para o período deste modo</translation>
+    </message>
+    <message>
+        <source>refused: this mode with the values in force is not a valid controller</source>
+        <translation>recusado: este modo, com os valores em vigor, não é um controlador válido</translation>
+    </message>
 </context>
 <context>
     <name>rwp::ui::CompareRuns</name>

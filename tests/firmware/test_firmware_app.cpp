@@ -8,6 +8,8 @@
 
 #include "core/control/paper_config.hpp"
 #include "core/model/plant.hpp"
+#include "core/protocol/cobs.hpp"
+#include "core/protocol/crc32.hpp"
 #include "core/protocol/version.hpp"
 
 #include <gtest/gtest.h>
@@ -897,4 +899,241 @@ TEST_F(App, LqrOnlyReportsTheBarrierValueOfEq32) {
         const float a = static_cast<float>(counts) * rad;
         EXPECT_NEAR(m_out.telemetry.back().barrier, alphaMax - std::fabs(a), 1e-5f) << counts;
     }
+}
+
+// ---- docs/protocol.md contract points (issue 18: what a client written from the page alone
+// found undefined or different)
+
+TEST_F(App, ModeSetNamesWhyTheNewModeCannotBeBuilt) {
+    run(5000, true);
+    // Ts = 10 ms is in range and not used in mode 0: accepted
+    ASSERT_EQ(sendParam(proto::ParamId::Ts, 0.01f, 5).status, proto::ParamStatus::Ok);
+    // mode 2 would run the Kalman filter at 10 ms, for which it has no gains
+    proto::ModeSetMsg ms;
+    ms.token = 6;
+    ms.mode = proto::ControlMode::LqrDiscreteCbf;
+    ASSERT_TRUE(m_hal.injectMessage(ms));
+    run(3000, true);
+    EXPECT_EQ(ackFor(6).result, proto::CommandResult::NoEstimatorGains);
+    EXPECT_EQ(m_app->runtimeConfig().mode, proto::ControlMode::LqrOnly);
+    // the same through PARAM_SET mode: the parameter status of the same reason
+    EXPECT_EQ(sendParam(proto::ParamId::Mode, 2.0f, 7).status, proto::ParamStatus::NoEstimatorGains);
+    // u_max = 0 is refused outright (not a controller) whatever the mode: PARAM_SET says so
+    EXPECT_EQ(sendParam(proto::ParamId::UMax, 0.0f, 8).status, proto::ParamStatus::InvalidCombination);
+    // back at 20 ms the switch works
+    ASSERT_EQ(sendParam(proto::ParamId::Ts, 0.02f, 9).status, proto::ParamStatus::Ok);
+    ms.token = 10;
+    ASSERT_TRUE(m_hal.injectMessage(ms));
+    run(60000, true);
+    EXPECT_EQ(ackFor(10).result, proto::CommandResult::Ok);
+    EXPECT_EQ(m_app->runtimeConfig().mode, proto::ControlMode::LqrDiscreteCbf);
+}
+
+TEST_F(App, StatusPrecedenceIsTheDocumentedOrder) {
+    armHealthy();
+    // mode: integer in [0, 2]; 2.5 is out of range before it is fractional
+    EXPECT_EQ(sendParam(proto::ParamId::Mode, 2.5f, 20).status, proto::ParamStatus::OutOfRange);
+    EXPECT_EQ(sendParam(proto::ParamId::Mode, 1.5f, 21).status, proto::ParamStatus::NotIntegral);
+    // a disarmed-only parameter while Armed: non_finite and out_of_range come first
+    EXPECT_EQ(sendParam(proto::ParamId::ControlPeriod, std::numeric_limits<float>::quiet_NaN(), 22).status,
+              proto::ParamStatus::NonFinite);
+    EXPECT_EQ(sendParam(proto::ParamId::ControlPeriod, 100.0f, 23).status, proto::ParamStatus::OutOfRange);
+    EXPECT_EQ(sendParam(proto::ParamId::ControlPeriod, 0.001f, 24).status,
+              proto::ParamStatus::NotAllowedInState);
+    EXPECT_EQ(sendParam(static_cast<proto::ParamId>(0x7777), 1.0f, 25).status, proto::ParamStatus::UnknownId);
+}
+
+TEST_F(App, BatchAckFieldsOnSuccessAndRefusalAndTheDuplicateEntry) {
+    run(5000, true);
+    const std::uint32_t hashBefore = m_app->params().hash();
+    proto::ParamBatchMsg b;
+    b.token = 30;
+    b.count = 3;
+    b.entries[0] = {static_cast<std::uint16_t>(proto::ParamId::Gamma), 30.0f};
+    b.entries[1] = {static_cast<std::uint16_t>(proto::ParamId::C1), 0.4f};
+    b.entries[2] = {static_cast<std::uint16_t>(proto::ParamId::Gamma), 31.0f};
+    ASSERT_TRUE(m_hal.injectMessage(b));
+    run(3000, true);
+    ASSERT_EQ(m_out.batchAcks.size(), 1U);
+    const proto::ParamBatchAckMsg refused = m_out.batchAcks[0];
+    EXPECT_EQ(refused.status, proto::ParamStatus::BadBatch);
+    EXPECT_EQ(refused.failedIndex, 2U) << "the second occurrence of the id";
+    EXPECT_EQ(refused.failedId, static_cast<std::uint16_t>(proto::ParamId::Gamma));
+    EXPECT_EQ(refused.paramHash, hashBefore) << "the values in force, unchanged";
+    ASSERT_FALSE(m_out.telemetry.empty());
+    EXPECT_EQ(refused.paramEpoch, m_out.telemetry.back().paramEpoch) << "the epoch in force";
+    EXPECT_LE(refused.tick, m_out.telemetry.back().tick);
+    EXPECT_GE(refused.tick + 5U, m_out.telemetry.back().tick) << "the tick of the refusal, not 0";
+
+    b.token = 31;
+    b.count = 2;
+    ASSERT_TRUE(m_hal.injectMessage(b));
+    run(3000, true);
+    ASSERT_EQ(m_out.batchAcks.size(), 2U);
+    const proto::ParamBatchAckMsg ok = m_out.batchAcks[1];
+    EXPECT_EQ(ok.status, proto::ParamStatus::Ok);
+    EXPECT_EQ(ok.failedIndex, 0xFFU);
+    EXPECT_EQ(ok.failedId, 0U);
+    EXPECT_EQ(ok.paramHash, m_app->params().hash());
+    EXPECT_NE(ok.paramHash, hashBefore);
+    EXPECT_EQ(static_cast<std::uint16_t>(ok.paramEpoch), static_cast<std::uint16_t>(refused.paramEpoch + 1U));
+}
+
+TEST_F(App, ParamGetCarriesTheTickAndEpochInForce) {
+    run(5000, true);
+    ASSERT_EQ(sendParam(proto::ParamId::Gamma, 20.0f, 40).status, proto::ParamStatus::Ok);
+    run(10000, true);
+    proto::ParamGetMsg g;
+    g.id = static_cast<std::uint16_t>(proto::ParamId::Gamma);
+    g.token = 41;
+    ASSERT_TRUE(m_hal.injectMessage(g));
+    const std::size_t telBefore = m_out.telemetry.size();
+    step(true);
+    const proto::ParamValueMsg* v = nullptr;
+    for (const auto& pv : m_out.paramValues) {
+        if (pv.token == 41) {
+            v = &pv;
+        }
+    }
+    ASSERT_NE(v, nullptr);
+    EXPECT_FLOAT_EQ(v->value, 20.0f);
+    ASSERT_GT(telBefore, 0U);
+    const proto::TelemetryMsg& last = m_out.telemetry[telBefore - 1];
+    EXPECT_EQ(v->paramEpoch, last.paramEpoch);
+    EXPECT_EQ(v->tick, last.tick) << "the last tick computed when the request was read";
+}
+
+TEST_F(App, LinkTimeoutBoundaryIsInclusiveAndTheHealthyClockStartsAfterAGap) {
+    armHealthy();
+    m_hal.encoders.pendulum = 10;
+    // step without heartbeats, injecting one frame at a known time, then count exactly
+    proto::HeartbeatMsg hb;
+    ASSERT_TRUE(m_hal.injectMessage(hb));
+    step(false); // read at m_now
+    const std::uint32_t last = m_now;
+    while (m_now - last < kLinkTimeoutUs) {
+        step(false);
+        ASSERT_EQ(m_app->supervisorState(), proto::SupervisorState::Armed)
+            << "gap " << (m_now - last) << " us <= link_timeout is alive";
+    }
+    ASSERT_EQ(m_now - last, kLinkTimeoutUs) << "a tick lands exactly on the timeout";
+    step(false); // one tick more: link_timeout + 1 ms
+    EXPECT_NE(m_app->faults() & proto::fault::kLinkLost, 0U);
+    // the healthy clock: heartbeats every 150 ms (< timeout) keep one clock running; a HELLO
+    // does not restart it
+    proto::ClearFaultMsg clear;
+    clear.token = 50;
+    ASSERT_TRUE(m_hal.injectMessage(clear));
+    step(false);
+    std::uint32_t first = 0;
+    for (int i = 0; i < 5; ++i) {
+        ASSERT_TRUE(m_hal.injectMessage(proto::HeartbeatMsg{}));
+        step(false);
+        if (first == 0) {
+            first = m_now;
+        }
+        if (i == 2) {
+            proto::HelloMsg hello;
+            hello.protocolVersion = proto::kProtocolVersion;
+            ASSERT_TRUE(m_hal.injectMessage(hello));
+        }
+        run(150000 - kDtUs, false);
+    }
+    // 600 ms after the first frame of the run of frames, each within the timeout: healthy
+    ASSERT_GE(m_now - first, 500000U);
+    EXPECT_EQ(sendArm(51, false).result, proto::CommandResult::Ok);
+}
+
+TEST_F(App, ArmOnALyingPendulumIsFaultActiveAndNamesTheCondition) {
+    run(600000, true);
+    m_hal.encoders.pendulum = 600; // ~1.84 rad: lying on the table, nothing latched
+    run(5000, true);
+    ASSERT_EQ(m_app->faults(), 0U);
+    const proto::CommandAckMsg arm = sendArm(60, true);
+    EXPECT_EQ(arm.result, proto::CommandResult::FaultActive);
+    EXPECT_EQ(arm.faultFlags, proto::fault::kPendulumFallen) << "the condition present, not the latched word (0)";
+    EXPECT_EQ(m_app->supervisorState(), proto::SupervisorState::Disarmed);
+    // CLEAR_FAULT with every bit: refused on the present (unlatched) condition; with the latched
+    // bits only (none here) it succeeds
+    proto::ClearFaultMsg all;
+    all.token = 61;
+    ASSERT_TRUE(m_hal.injectMessage(all));
+    run(3000, true);
+    EXPECT_EQ(ackFor(61).result, proto::CommandResult::FaultActive);
+    EXPECT_EQ(ackFor(61).faultFlags, proto::fault::kPendulumFallen);
+    proto::ClearFaultMsg latchedOnly;
+    latchedOnly.token = 62;
+    latchedOnly.mask = proto::fault::kLinkLost;
+    ASSERT_TRUE(m_hal.injectMessage(latchedOnly));
+    run(3000, true);
+    EXPECT_EQ(ackFor(62).result, proto::CommandResult::Ok);
+}
+
+TEST_F(App, FramesDroppedByTheFramingStillUseUpAHostSequenceNumber) {
+    run(5000, true);
+    const proto::StatsMsg before = stats(70);
+    // a HEARTBEAT with the next host number, one byte near its end corrupted (still non-zero):
+    // the framing drops it (bad CRC or COBS error), and the host's counter has moved on
+    std::uint8_t payload[16];
+    std::uint8_t wire[proto::kMaxWireFrame];
+    const std::size_t pn = proto::encodePayload(proto::HeartbeatMsg{}, payload, sizeof payload);
+    const std::size_t fn =
+        proto::encodeFrame(proto::MsgId::Heartbeat, m_hal.nextHostSeq(), payload, pn, wire, sizeof wire);
+    ASSERT_GT(fn, 2U);
+    wire[fn - 2] = static_cast<std::uint8_t>(wire[fn - 2] == 0x40 ? 0x41 : wire[fn - 2] ^ 0x40);
+    m_hal.consumeHostSeq();
+    ASSERT_TRUE(m_hal.injectBytes(wire, fn));
+    step(false);
+    // a frame the message decoder refuses (MODE_SET mode 3) passes the framing: it keeps its number
+    const std::uint8_t bad[] = {0x22, 0x00, 0x03, 0x00};
+    ASSERT_TRUE(m_hal.injectPayload(proto::MsgId::ModeSet, bad, sizeof bad));
+    step(false);
+    const proto::StatsMsg after = stats(71);
+    const std::uint32_t dropped = (after.rxBadCrc - before.rxBadCrc) + (after.rxCobsError - before.rxCobsError) +
+                                  (after.rxBadLength - before.rxBadLength) + (after.rxRunts - before.rxRunts);
+    EXPECT_EQ(dropped, 1U) << "the corrupted frame is dropped by the framing";
+    EXPECT_EQ(after.rxSeqLost, before.rxSeqLost + 1U) << "and counted as a lost number";
+    EXPECT_EQ(after.rxBadPayload, before.rxBadPayload + 1U);
+}
+
+TEST_F(App, HostReceiverTakesBodiesOfTheLargestFrameBodyAndNoMore) {
+    run(5000, true);
+    const proto::StatsMsg before = stats(80);
+    // 223 bytes: a REFERENCE_PROGRAM of 16 pulses (the largest host message) is accepted
+    proto::ReferenceProgramMsg big;
+    big.token = 81;
+    big.pulseCount = proto::kMaxPulses;
+    for (std::size_t i = 0; i < proto::kMaxPulses; ++i) {
+        big.pulses[i] = {1.0f + 0.5f * static_cast<float>(i), 0.2f, 0.05f};
+    }
+    ASSERT_TRUE(m_hal.injectMessage(big));
+    run(3000, true);
+    EXPECT_EQ(ackFor(81).result, proto::CommandResult::Ok);
+    EXPECT_EQ(proto::kMaxFrameBody, 223U);
+    // 224 bytes: a hand-built body one byte longer (valid CRC) overflows the receiver
+    std::uint8_t body[proto::kMaxFrameBody + 1];
+    std::uint8_t payload[proto::kMaxPayload];
+    const std::size_t pn = proto::encodePayload(big, payload, sizeof payload);
+    ASSERT_EQ(pn + 7U, proto::kMaxFrameBody);
+    const std::uint16_t seq = m_hal.nextHostSeq();
+    body[0] = static_cast<std::uint8_t>(proto::MsgId::ReferenceProgram);
+    body[1] = static_cast<std::uint8_t>(seq & 0xFF);
+    body[2] = static_cast<std::uint8_t>(seq >> 8);
+    for (std::size_t i = 0; i < pn; ++i) {
+        body[3 + i] = payload[i];
+    }
+    body[3 + pn] = 0x5A; // the extra byte
+    const std::uint32_t crc = rwp::protocol::crc32(body, 4 + pn);
+    for (int i = 0; i < 4; ++i) {
+        body[4 + pn + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(crc >> (8 * i));
+    }
+    std::uint8_t wire[proto::kMaxWireFrame + 8];
+    const std::size_t wn = proto::cobsEncode(body, sizeof body, wire, sizeof wire - 1);
+    ASSERT_GT(wn, 0U);
+    wire[wn] = 0x00;
+    m_hal.consumeHostSeq();
+    ASSERT_TRUE(m_hal.injectBytes(wire, wn + 1));
+    run(3000, true);
+    const proto::StatsMsg after = stats(82);
+    EXPECT_EQ(after.rxOverflow, before.rxOverflow + 1U);
 }

@@ -349,3 +349,51 @@ TEST_F(Store, HostGainSetIsUsedAtItsPeriodWithTheFirmwaresOwnZohAndIsPersisted) 
     EXPECT_EQ(m_app->runtimeConfig().kalmanSource, 2U);
     EXPECT_FLOAT_EQ(m_app->runtimeConfig().kalman.L(3, 1), static_cast<float>(0.9 * kd::kL1ms[7]));
 }
+
+namespace {
+
+// docs/protocol.md, section 6: RESTORE_DEFAULTS on a target without a store answers ok and puts
+// the defaults in force (nothing to erase); boot_params keeps describing this boot.
+TEST_F(Store, RestoreDefaultsWithoutAStoreAppliesTheDefaultsAndSaysOk) {
+    m_hal.storageBytes = 0;
+    boot();
+    setParam(proto::ParamId::Gamma, 12.0f, 30);
+    ASSERT_NE(m_app->params().hash(), proto::ParamSet{}.hash());
+    const std::uint16_t epoch = paramHash().paramEpoch;
+    EXPECT_EQ(command(proto::RestoreDefaultsMsg{31}).result, proto::CommandResult::Ok);
+    EXPECT_EQ(m_app->params().hash(), proto::ParamSet{}.hash());
+    const proto::ParamHashMsg h = paramHash();
+    EXPECT_NE(h.paramEpoch, epoch) << "a new epoch, like a batch";
+    EXPECT_EQ(h.bootParams, proto::BootParams::NoStorage);
+    EXPECT_EQ(m_hal.storageWrites, 0U);
+}
+
+TEST_F(Store, BootParamsDescribeThisBootUntilTheNext) {
+    saveTunedSet();
+    boot();
+    ASSERT_EQ(paramHash().bootParams, proto::BootParams::Loaded);
+    EXPECT_EQ(command(proto::RestoreDefaultsMsg{40}).result, proto::CommandResult::Ok);
+    EXPECT_EQ(paramHash().bootParams, proto::BootParams::Loaded) << "still what this boot loaded";
+    boot();
+    EXPECT_EQ(paramHash().bootParams, proto::BootParams::NoRecord) << "the next boot: erased";
+    EXPECT_EQ(command(proto::SaveParamsMsg{41}).result, proto::CommandResult::Ok);
+    EXPECT_EQ(paramHash().bootParams, proto::BootParams::NoRecord) << "a save changes the next boot";
+}
+
+TEST_F(Store, RecordSizeIsSixteenPlusSixBytesPerParameter) {
+    saveTunedSet();
+    // the record ends exactly where the documented size says: the bytes after it are untouched
+    EXPECT_EQ(kParamRecordSize, 16U + 6U * proto::kParamCount);
+    for (std::size_t i = kParamRecordSize; i < FakeHal::kStorageCapacity; ++i) {
+        ASSERT_EQ(m_hal.storage[i], 0xFF) << "byte " << i << " past the record was written";
+    }
+    // ... and its last 4 bytes are the CRC-32 of everything before them
+    std::uint32_t stored = 0;
+    for (int i = 0; i < 4; ++i) {
+        stored |= std::uint32_t{m_hal.storage[kParamRecordSize - 4 + static_cast<std::size_t>(i)]}
+                  << (8 * i);
+    }
+    EXPECT_EQ(stored, proto::crc32(m_hal.storage, kParamRecordSize - 4));
+}
+
+} // namespace

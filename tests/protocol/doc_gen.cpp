@@ -1,6 +1,7 @@
 #include "doc_gen.hpp"
 
 #include "core/protocol/protocol.hpp"
+#include "firmware/app/param_store.hpp"
 
 #include <cstdarg>
 #include <cstdio>
@@ -126,6 +127,8 @@ std::string generate() {
     s += fmt("| largest payload | %zu bytes |\n", kMaxPayload);
     s += fmt("| largest frame body | %zu bytes |\n", kMaxFrameBody);
     s += fmt("| largest wire frame (COBS + delimiter) | %zu bytes |\n", kMaxWireFrame);
+    s += fmt("| stored parameter record (section 6) | %zu bytes (16 + 6 per parameter) |\n",
+             rwp::fw::kParamRecordSize);
     s += "\n### Message ids\n\n";
     s += "| id | name | direction | payload bytes |\n|---|---|---|---|\n";
     for (const MessageInfo& m : kMessageTable) {

@@ -248,6 +248,65 @@ TEST(Messages, ReferenceProgramValidation) {
     EXPECT_EQ(validateReferenceProgram(r), CommandResult::InvalidArgument) << "reserved flag";
 }
 
+TEST(Messages, ReferenceProgramIsExactlyOneOfTheThreeDocumentedForms) {
+    // zero: nothing set
+    ReferenceProgramMsg zero;
+    EXPECT_EQ(validateReferenceProgram(zero), CommandResult::Ok);
+    // alternate without periodic, or any periodic field outside the periodic form: refused
+    ReferenceProgramMsg altOnly;
+    altOnly.flags = reference_flag::kAlternate;
+    EXPECT_EQ(validateReferenceProgram(altOnly), CommandResult::InvalidArgument);
+    ReferenceProgramMsg train;
+    train.pulseCount = 1;
+    train.pulses[0] = {1.0f, 0.2f, 0.1f};
+    EXPECT_EQ(validateReferenceProgram(train), CommandResult::Ok);
+    for (int field = 0; field < 6; ++field) {
+        for (const ReferenceProgramMsg* base : {&zero, &train}) {
+            ReferenceProgramMsg m = *base;
+            switch (field) {
+            case 0: m.periodicCount = 3; break;
+            case 1: m.periodicStart = 1.0f; break;
+            case 2: m.periodicPeriod = 2.0f; break;
+            case 3: m.periodicWidth = 0.5f; break;
+            case 4: m.periodicAmplitude = 0.1f; break;
+            default: m.flags = reference_flag::kAlternate; break;
+            }
+            EXPECT_EQ(validateReferenceProgram(m), CommandResult::InvalidArgument)
+                << "field " << field << " of the periodic form in a " << (base == &zero ? "zero" : "train")
+                << " program";
+        }
+    }
+    // periodic with pulses: refused
+    ReferenceProgramMsg both = train;
+    both.flags = reference_flag::kPeriodic;
+    both.periodicPeriod = 2.0f;
+    both.periodicWidth = 0.5f;
+    EXPECT_EQ(validateReferenceProgram(both), CommandResult::InvalidArgument);
+}
+
+TEST(Messages, ReferenceAmplitudeLimitHoldsForTheSumOfOverlappingPulses) {
+    ReferenceProgramMsg m;
+    m.pulseCount = 2;
+    m.pulses[0] = {1.0f, 0.5f, 0.3f};
+    m.pulses[1] = {1.2f, 0.5f, 0.3f}; // overlaps [1.2, 1.5): alpha_ref = 0.6 there
+    EXPECT_EQ(validateReferenceProgram(m), CommandResult::InvalidArgument);
+    m.pulses[1].start = 1.5f; // back to back: never more than 0.3 at once
+    EXPECT_EQ(validateReferenceProgram(m), CommandResult::Ok);
+    EXPECT_FLOAT_EQ(evaluateReference(m, 1.49f), 0.3f);
+    EXPECT_FLOAT_EQ(evaluateReference(m, 1.5f), 0.3f);
+    m.pulses[1] = {1.2f, 0.5f, -0.3f}; // overlapping, opposite signs: 0 there, fine
+    EXPECT_EQ(validateReferenceProgram(m), CommandResult::Ok);
+    // the sum limit holds at every pulse start, with three pulses piling up
+    m.pulseCount = 3;
+    m.pulses[0] = {1.0f, 1.0f, 0.2f};
+    m.pulses[1] = {1.1f, 1.0f, 0.2f};
+    m.pulses[2] = {1.2f, 0.1f, 0.2f};
+    EXPECT_EQ(validateReferenceProgram(m), CommandResult::InvalidArgument);
+    m.pulses[2].amplitude = 0.1f;
+    EXPECT_EQ(validateReferenceProgram(m), CommandResult::Ok);
+    EXPECT_FLOAT_EQ(evaluateReference(m, 1.25f), 0.5f);
+}
+
 TEST(Messages, ReferenceProgramMapsOntoControlReference) {
     ReferenceProgramMsg train;
     train.pulseCount = 2;
