@@ -6,6 +6,7 @@
 /// "Source owns time": t_s is the firmware's (or the simulated plant's) clock at the sensor
 /// sample. The host never re-stamps a sample.
 
+#include "core/model/paper.hpp"
 #include "core/protocol/faults.hpp"
 
 #include <cstdint>
@@ -50,6 +51,6 @@ struct Sample {
 };
 
 /// Supply voltage used for the voltage_V column when nothing else is known [V].
-inline constexpr double kDefaultSupplyVoltage = 12.0;
+inline constexpr double kDefaultSupplyVoltage = model::paper::kSupplyVoltage;
 
 } // namespace rwp::device

@@ -11,6 +11,7 @@
 /// sample while live; dragging or zooming the time axis (or pause) freezes the view while the
 /// history keeps collecting; double-click returns to live.
 
+#include "core/model/paper.hpp"
 #include "core/protocol/faults.hpp"
 #include "ui/plot_history.hpp"
 #include "ui/units.hpp"
@@ -132,7 +133,7 @@ private:
     double m_window = 10.0;
     double m_alphaMax = 0.087;
     double m_uMax = 1.0;
-    double m_supply = 12.0;
+    double m_supply = model::paper::kSupplyVoltage;
     bool m_live = true;
     bool m_settingRange = false;
     bool m_dirty = true;

@@ -20,6 +20,7 @@
 /// Q_w = (q / Ts) Gamma Gamma' + sigma_a^2 Ts diag(0, 1, 0, 1) (a small acceleration random walk,
 /// unmodelled friction torque, that also keeps the pair detectable), L = P C'(C P C' + R)^-1.
 
+#include "core/model/paper.hpp"
 #include "core/control/kalman.hpp"
 #include "core/design/design.hpp"
 
@@ -40,8 +41,8 @@ struct KalmanDesignInputs {
     Eigen::Matrix3d A = Eigen::Matrix3d::Zero(); ///< eq. (9), reduced state
     Eigen::Vector3d B = Eigen::Vector3d::Zero();
     double Ts = 0.001;                           ///< controller period [s]
-    double pendulumCountsPerRev = 2048.0;
-    double wheelCountsPerRev = 237.6;
+    double pendulumCountsPerRev = model::paper::kPendulumCountsPerRev;
+    double wheelCountsPerRev = model::paper::kWheelCountsPerRev;
     double inputNoiseDensity = kDefaultInputNoiseDensity; ///< q [duty^2 s]
     double accelNoise = kDefaultAccelNoise;       ///< sigma_a [rad/s^2/sqrt(Hz)]
     double uMax = 1.0;                            ///< [duty]

@@ -1,5 +1,7 @@
 #pragma once
-/// Numbers as printed in the paper (Section V), for the "as printed" gain option and for tests.
+/// Numbers as printed in the paper (Section V), for the "as printed" gain option and for tests,
+/// and the paper rig's constants (encoder resolutions, dead zone, supply): named here once and
+/// used by name everywhere, the Teensy pins file included.
 /// See docs/model.md for which of them the software reproduces and which it does not.
 
 namespace rwp::model::paper {
@@ -32,5 +34,6 @@ inline constexpr double kGammaDExp = 0.1;  ///< discrete CBF rate, experiments (
 inline constexpr double kPendulumCountsPerRev = 2048.0;
 inline constexpr double kWheelCountsPerRev = 237.6;
 inline constexpr double kDeadZone = 0.13; ///< [duty]
+inline constexpr double kSupplyVoltage = 12.0; ///< [V], V_m = 12 V * u (docs/model.md)
 
 } // namespace rwp::model::paper

@@ -10,6 +10,7 @@
 ///
 /// Header-only and allocation-free: the firmware's virtual plant compiles it too.
 
+#include "core/model/paper.hpp"
 #include <Eigen/Core>
 
 #include <cmath>
@@ -28,7 +29,7 @@ struct PlantParams {
     double K_m = 0.0601;      ///< motor torque constant [N m/A] (printed "Nm/V")
     double K_e = 0.1836;      ///< back-EMF constant [V s/rad]
     double R_m = 2.44;        ///< armature resistance [ohm]
-    double V_supply = 12.0;   ///< supply voltage; V_m = V_supply * u [V]
+    double V_supply = paper::kSupplyVoltage;   ///< supply voltage; V_m = V_supply * u [V]
 
     /// Pendulum-side inertia about the pivot, without the wheel's own J_r [kg m^2].
     [[nodiscard]] double pendulumInertia() const { return m_p * l_cp * l_cp + m_r * l_p * l_p + J_p; }

@@ -6,6 +6,7 @@
 /// plant and the QEMU firmware's virtual plant compile this same file. Plant arithmetic is double
 /// (the plant is the "truth"; it is not the controller's scalar).
 
+#include "core/model/paper.hpp"
 #include "core/control/saturation.hpp"
 #include "core/model/plant.hpp"
 
@@ -85,7 +86,7 @@ private:
 /// effective duty at uMax - dz.)
 struct Actuator {
     double uMax = 1.0;      ///< [duty]
-    double deadZone = 0.13; ///< [duty], 0 = ideal actuator
+    double deadZone = model::paper::kDeadZone; ///< [duty], 0 = ideal actuator
 
     /// Effective duty seen by the motor for a command u [duty]. NaN commands give 0.
     [[nodiscard]] double apply(double u) const {
@@ -110,7 +111,7 @@ enum class SensorModel : std::uint8_t {
 
 /// One optical encoder with countsPerRev counts per revolution (2048 pendulum, 237.6 wheel).
 struct Encoder {
-    double countsPerRev = 2048.0;
+    double countsPerRev = model::paper::kPendulumCountsPerRev;
     SensorModel model = SensorModel::UniformNoise;
 
     /// Resolution 2 pi / countsPerRev [rad].
@@ -178,8 +179,8 @@ public:
     void setState(const model::FullState& x) { m_x = x; }
     void reseed(std::uint64_t seed) { m_rng.reseed(seed); }
 
-    Encoder pendulumEncoder{2048.0, SensorModel::UniformNoise};
-    Encoder wheelEncoder{237.6, SensorModel::UniformNoise};
+    Encoder pendulumEncoder{model::paper::kPendulumCountsPerRev, SensorModel::UniformNoise};
+    Encoder wheelEncoder{model::paper::kWheelCountsPerRev, SensorModel::UniformNoise};
     Actuator actuator{};
 
     [[nodiscard]] const model::FullState& state() const { return m_x; }

@@ -4,6 +4,7 @@
 /// `rwpsim run --set key=value`. Every error names the key (and the file line when it came from
 /// a file).
 
+#include "core/model/paper.hpp"
 #include "core/control/types.hpp"
 #include "core/design/estimator_design.hpp"
 #include "core/model/plant.hpp"
@@ -94,13 +95,13 @@ struct Scenario {
     PeriodicSpec periodic;
 
     SensorModel sensor = SensorModel::UniformNoise;
-    double pendulumCountsPerRev = 2048.0;
-    double wheelCountsPerRev = 237.6;
+    double pendulumCountsPerRev = model::paper::kPendulumCountsPerRev;
+    double wheelCountsPerRev = model::paper::kWheelCountsPerRev;
     VelocitySource velocity = VelocitySource::BackwardEuler;
     /// Noise held for this long before a new draw [s]; 0 = a new draw at every controller sample.
     /// (The paper does not say; Simulink's Uniform Random Number block has its own sample time.)
     double noiseHoldS = 0.0;
-    double deadZone = 0.13; ///< [duty]
+    double deadZone = model::paper::kDeadZone; ///< [duty]
 
     model::PlantParams plant;      ///< the simulated (true) plant
     model::PlantParams modelPlant; ///< the controller's model (design, CBF Lie derivatives)

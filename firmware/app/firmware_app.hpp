@@ -22,6 +22,7 @@
 /// blocks: a frame that does not fit into the HAL's transmit buffer is
 /// dropped whole and counted (STATS.tx_dropped), the sequence number is not consumed.
 
+#include "core/model/paper.hpp"
 #include "core/control/kalman.hpp"
 #include "core/control/safety_filter.hpp"
 #include "core/protocol/frame.hpp"
@@ -44,8 +45,8 @@ struct FirmwareConfig {
     const char* name = "rwp-fw";                                       ///< IDENTITY.name
     protocol::FirmwareTarget target = protocol::FirmwareTarget::Unknown; ///< IDENTITY.target
     std::uint16_t protocolVersion = 0; ///< IDENTITY.protocol_version; 0 = this build's version
-    float pendulumCountsPerRev = 2048.0f; ///< [counts/rev] (Section V)
-    float wheelCountsPerRev = 237.6f;     ///< [counts/rev] (Section V)
+    float pendulumCountsPerRev = static_cast<float>(model::paper::kPendulumCountsPerRev); ///< [counts/rev]
+    float wheelCountsPerRev = static_cast<float>(model::paper::kWheelCountsPerRev); ///< [counts/rev]
     std::uint32_t bootFaults = 0;         ///< fault bits to report from boot (e.g. watchdog)
 };
 

@@ -18,6 +18,7 @@
 /// returns 1 (the ctest fails) above it, and also if the estimator or the robust option is
 /// not the one measured.
 
+#include "core/model/paper.hpp"
 #include "core/control/kalman_defaults.hpp"
 #include "core/control/paper_config.hpp"
 #include "core/protocol/params.hpp"
@@ -99,7 +100,7 @@ Stats measure(std::uint32_t overheadCounts, bool excludeTelemetryTicks) {
     for (int k = 0; k < 5; ++k) { // warm-up: a decimation change sends one telemetry frame first
         hostTick();
     }
-    constexpr double kRadPerCount = 6.283185307179586 / 2048.0;
+    constexpr double kRadPerCount = 6.283185307179586 / rwp::model::paper::kPendulumCountsPerRev;
     for (int k = 0; k < kTicks; ++k) {
         const double alpha = 0.095 * std::sin(6.283185307179586 * k / 400.0);
         g_hal.encoders.pendulum = static_cast<std::int32_t>(std::lround(alpha / kRadPerCount));
@@ -158,7 +159,7 @@ Stats measure(std::uint32_t overheadCounts, bool excludeTelemetryTicks) {
 std::uint32_t applyTickMax(std::uint32_t overheadCounts, proto::ParamId id, float v0, float v1,
                            int n) {
     std::uint32_t maxI = 0;
-    constexpr double kRadPerCount = 6.283185307179586 / 2048.0;
+    constexpr double kRadPerCount = 6.283185307179586 / rwp::model::paper::kPendulumCountsPerRev;
     for (int k = 0; k < n; ++k) {
         const double alpha = 0.095 * std::sin(6.283185307179586 * k / 7.0);
         g_hal.encoders.pendulum = static_cast<std::int32_t>(std::lround(alpha / kRadPerCount));

@@ -12,6 +12,7 @@
 /// translations exist when the real application's first tick comes. It does not touch the real application, its
 /// counters or its overrun check: a genuinely slow step still latches loop_overrun.
 
+#include "core/model/paper.hpp"
 #include "firmware/app/firmware_app.hpp"
 #include "firmware/hal/fake_hal.hpp"
 #include "firmware/qemu/cmsdk_uart.hpp"
@@ -71,7 +72,7 @@ int tokenize(char* line, char** tokens, int maxTokens) {
 FirmwareApp* g_warmApp = nullptr;
 constexpr int kWarmTicks = 12; ///< 4 control steps in each mode
 volatile int g_warmTick = 0;
-float g_warmCountsPerRad = 2048.0f / 6.2831853f;
+float g_warmCountsPerRad = static_cast<float>(rwp::model::paper::kPendulumCountsPerRev / 6.283185307179586);
 
 void warmUpBegin(const FirmwareConfig& fw) {
     g_warmCountsPerRad = fw.pendulumCountsPerRev / 6.2831853f;

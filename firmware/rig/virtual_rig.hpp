@@ -13,6 +13,7 @@
 /// firmware first drives the motor (the first non-zero duty), so that it can be armed. With
 /// hold = false it falls from boot.
 
+#include "core/model/paper.hpp"
 #include "core/sim/plant.hpp"
 #include "firmware/hal/hal.hpp"
 
@@ -39,7 +40,7 @@ public:
     explicit VirtualRig(const RigOptions& o)
         : m_options(o),
           m_plant(model::PlantParams{}, initialState(o.alpha0), o.seed) {
-        m_plant.actuator.deadZone = o.ideal ? 0.0 : 0.13;
+        m_plant.actuator.deadZone = o.ideal ? 0.0 : model::paper::kDeadZone;
         // Counts are produced here from the exact angle; the plant's own encoder noise is off.
         m_plant.pendulumEncoder.model = sim::SensorModel::Exact;
         m_plant.wheelEncoder.model = sim::SensorModel::Exact;
@@ -47,10 +48,10 @@ public:
     }
 
     [[nodiscard]] double pendulumCountsPerRev() const {
-        return m_options.ideal ? kIdealPendulumCpr : 2048.0;
+        return m_options.ideal ? kIdealPendulumCpr : model::paper::kPendulumCountsPerRev;
     }
     [[nodiscard]] double wheelCountsPerRev() const {
-        return m_options.ideal ? kIdealWheelCpr : 237.6;
+        return m_options.ideal ? kIdealWheelCpr : model::paper::kWheelCountsPerRev;
     }
 
     /// Apply a duty from the firmware (NaN -> 0; the driver clamps to [-1, 1]).

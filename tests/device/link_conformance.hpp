@@ -317,7 +317,21 @@ TYPED_TEST_P(LinkConformance, ModeSwitchChangesThePeriodWhileArmed) {
     }, 10000));
     const auto& s = probe.samples;
     // the tick spacing in board time: exact on the simulated boards, with some jitter in QEMU
-    // (its clock follows the host's); every interval within one period, the mean within 2 %
+    // (its clock follows the host's: on a loaded host a late timer is caught up with a short
+    // interval after a long one); every interval within one period (QEMU: all but 2 %, each
+    // one counted), the mean within 2 %
+    constexpr bool kHostClock = TypeParam::kTarget == proto::FirmwareTarget::QemuMps2;
+    std::size_t offPeriod = 0;
+    std::size_t intervals = 0;
+    auto spacing = [&](double dt, double expected, double tol, const char* what) {
+        ++intervals;
+        if (std::fabs(dt - expected) > tol) {
+            ++offPeriod;
+            if (!kHostClock) {
+                ADD_FAILURE() << what << ": interval " << dt << " s, expected " << expected;
+            }
+        }
+    };
     std::size_t discrete = 0;
     std::size_t continuousAfter = 0;
     double discreteDt = 0.0;
@@ -339,16 +353,18 @@ TYPED_TEST_P(LinkConformance, ModeSwitchChangesThePeriodWhileArmed) {
             ++discrete;
             discreteDt += dt;
             discreteTicks += dticks;
-            EXPECT_NEAR(dt, static_cast<double>(ts) * dticks, 0.95 * static_cast<double>(ts))
-                << "the tick is Ts in the discrete mode";
+            spacing(dt, static_cast<double>(ts) * dticks, 0.95 * static_cast<double>(ts),
+                    "the tick is Ts in the discrete mode");
         } else if (seenDiscrete && s[i].mode == proto::ControlMode::LqrContinuousCbf &&
                    s[i - 1].mode == s[i].mode) {
             ++continuousAfter;
             continuousDt += dt;
             continuousTicks += dticks;
-            EXPECT_NEAR(dt, 0.001 * dticks, 0.00095);
+            spacing(dt, 0.001 * dticks, 0.00095, "the tick is 1 ms in the continuous mode");
         }
     }
+    EXPECT_LE(static_cast<double>(offPeriod), 0.02 * static_cast<double>(intervals))
+        << offPeriod << " of " << intervals << " intervals off their period";
     ASSERT_GT(discreteTicks, 0.0);
     ASSERT_GT(continuousTicks, 0.0);
     EXPECT_NEAR(discreteDt / discreteTicks, static_cast<double>(ts), 0.02 * static_cast<double>(ts));

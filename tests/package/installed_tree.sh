@@ -28,7 +28,7 @@ failed=0
 ok() { echo "ok   $*"; passed=$((passed + 1)); }
 bad() { echo "FAIL $*"; failed=$((failed + 1)); }
 # the tools run with a clean environment: nothing points at the build or the source tree
-run() { (cd "$work/cwd" && env -i PATH=/usr/bin:/bin HOME="$work" QT_QPA_PLATFORM="${QT_QPA_PLATFORM:-}" \
+run() { (cd "$work/cwd" && exec env -i PATH=/usr/bin:/bin HOME="$work" QT_QPA_PLATFORM="${QT_QPA_PLATFORM:-}" \
     DISPLAY="${DISPLAY:-}" XAUTHORITY="${XAUTHORITY:-}" "$@"); }
 
 # 1. Files the package must hold, named from the source tree.

@@ -13,6 +13,7 @@
 ///  VNH5019 EN/DIAG        10          input with pull-up: low = driver fault (read only)
 ///  status LED             13          on while armed
 
+#include "core/model/paper.hpp"
 #include <cstdint>
 
 namespace rwp::fw::teensy31::pins {
@@ -29,10 +30,10 @@ inline constexpr std::uint8_t kLed = 13;
 inline constexpr std::uint32_t kPwmFrequencyHz = 20000; ///< above hearing, VNH5019 max 20 kHz
 inline constexpr std::uint8_t kPwmResolutionBits = 10;  ///< 20 kHz at F_BUS 36 MHz allows ~10 bits
 
-/// Encoder resolutions of the paper's rig (Section V) [counts/rev], as counted by the
-/// quadrature decoder. If your encoders differ, change them here.
-inline constexpr float kPendulumCountsPerRev = 2048.0f;
-inline constexpr float kWheelCountsPerRev = 237.6f;
+/// Encoder resolutions [counts/rev], as counted by the quadrature decoder: the paper's rig
+/// (Section V, core/model/paper.hpp). If your encoders differ, change them here.
+inline constexpr float kPendulumCountsPerRev = static_cast<float>(rwp::model::paper::kPendulumCountsPerRev);
+inline constexpr float kWheelCountsPerRev = static_cast<float>(rwp::model::paper::kWheelCountsPerRev);
 /// +1 or -1 so that alpha > 0 and theta > 0 match docs/model.md (check with the bring-up list).
 inline constexpr int kPendulumSign = 1;
 inline constexpr int kWheelSign = 1;
