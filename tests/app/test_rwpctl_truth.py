@@ -164,7 +164,11 @@ class Limits(TestCase):
             took = time.monotonic() - t0
             print(f"exit {p.returncode} {took:.3f} s after SIGTERM", file=sys.stderr)
             self.assertEqual(p.returncode, 6, stdout + stderr)
-            self.assertLess(took, 1.0)
+            # a second on the release build; AddressSanitizer runs the same code 2-3x slower,
+            # on a CI machine that runs two suites at once (it used to take 127 s)
+            with open(RWPCTL, "rb") as f:
+                bound = 3.0 if b"__asan_init" in f.read() else 1.0
+            self.assertLess(took, bound)
             self.assertIn("interrupted (SIGTERM)", stderr)
             self.assertFalse(os.path.exists(os.path.join(out, "report.html")), "no report")
             self.assertFalse(os.path.exists(os.path.join(out, "report.pdf")), "no report")
