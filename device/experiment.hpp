@@ -197,6 +197,13 @@ struct ExperimentRunnerOptions {
     int disarmTimeoutMs = 3000;
     RecorderOptions recorder;   ///< options of the recordings
     QString appVersion;         ///< written into the recordings (empty: this build's)
+    /// A record step of an armed board first waits until the pendulum is still (|alpha_dot|
+    /// below settleRate for settleHold_s of board time), at most settleTimeout_s of board time
+    /// (then the step fails, saying so): a sweep's runs start from rest, not from the one
+    /// before (issue 23). settleTimeout_s = 0: no wait.
+    double settleRate = 0.05;      ///< [rad/s]
+    double settleHold_s = 0.3;     ///< [s]
+    double settleTimeout_s = 10.0; ///< [s]
 };
 
 /// Runs an Experiment on a Link. See the file comment.
@@ -258,6 +265,21 @@ private:
     [[nodiscard]] double stepWeight(int i) const;
 
     enum class Phase : std::uint8_t { Idle, Step, Disarming };
+    /// What the current step waits for besides its own request (issue 23: labs from any state).
+    enum class Prep : std::uint8_t {
+        None,
+        DisarmForWrite, ///< SetParams: a value that changes only while disarmed; DISARM first
+        PlantReset,     ///< Arm refused for a fault: stand the virtual pendulum up
+        ClearFault,     ///< then clear the fault
+        Rearm,          ///< then ARM again (once)
+        Settle,         ///< RecordStart: wait until the pendulum is still
+    };
+    Prep m_prep = Prep::None;
+    ParamGroupWrite m_group;        ///< SetParams: the entries that change a value in force
+    QString m_prepNote;             ///< what the preparation did, for the step's message
+    double m_settleFrom_s = -1.0;   ///< Settle: board time of the wait's start [s]
+    double m_stillSince_s = -1.0;   ///< Settle: board time since which it is still [s]
+    void startRecording();
 
     Link& m_link;
     Experiment m_experiment;

@@ -7,6 +7,9 @@
 #include <QDir>
 #include <QFileInfo>
 
+#include <cmath>
+#include <optional>
+
 namespace rwp::device {
 
 namespace {
@@ -158,11 +161,31 @@ void ExperimentRunner::beginStep() {
     m_waitFrom_s = -1.0;
     m_waitUntil_s = -1.0;
     m_stepOpen = true;
+    m_prep = Prep::None;
+    m_prepNote.clear();
     emit stepStarted(m_index, s.text());
     switch (s.kind) {
-    case ExperimentStepKind::SetParams:
-        m_pending = m_link.writeParams(s.params);
+    case ExperimentStepKind::SetParams: {
+        // a value already in force is not written again: a scenario's control_period equal to
+        // the one in force must not be refused while armed (issue 23)
+        const ParamTable inForce = m_link.paramValues();
+        m_group.clear();
+        QStringList same;
+        for (const ParamWrite& w : s.params) {
+            const std::optional<float> v = inForce.value(w.id);
+            if (v && *v == w.value) {
+                same << QStringLiteral("%1 = %2").arg(pname(w.id), num(w.value));
+            } else {
+                m_group.push_back(w);
+            }
+        }
+        if (m_group.isEmpty()) {
+            endStep(true, QStringLiteral("already in force: %1").arg(same.join(QStringLiteral(", "))));
+            return;
+        }
+        m_pending = m_link.writeParams(m_group);
         break;
+    }
     case ExperimentStepKind::SetMode:
         m_pending = m_link.setMode(s.mode);
         break;
@@ -202,46 +225,17 @@ void ExperimentRunner::beginStep() {
             endStep(true, QStringLiteral("the reference had already ended"));
         }
         break;
-    case ExperimentStepKind::RecordStart: {
-        const QString path = QDir(m_options.outputDir).filePath(s.fileName);
-        RecordingMetadata md = RecordingMetadata::fromLink(m_link);
-        if (!m_options.appVersion.isEmpty()) {
-            md.appVersion = m_options.appVersion;
-        }
-        md.extra.push_back({QStringLiteral("experiment"), m_experiment.name});
-        md.extra.push_back({QStringLiteral("experiment_step"), s.where});
-        if (s.iteration >= 0) {
-            md.extra.push_back({QStringLiteral("experiment_iteration"), QString::number(s.iteration + 1)});
-        }
-        for (const auto& [name, value] : s.variables) {
-            md.extra.push_back({QStringLiteral("experiment_") + name, num(value)});
-        }
-        m_recorder = std::make_unique<Recorder>(m_options.recorder);
-        connect(m_recorder.get(), &Recorder::writeError, this,
-                [this](const QString& why) {
-                    m_current.writeOk = false;
-                    m_current.error = why;
-                    abortRun(QStringLiteral("recording %1 failed: %2").arg(m_current.path, why));
-                },
-                Qt::QueuedConnection);
-        m_recorder->attach(&m_link);
-        QString why;
-        if (!m_recorder->start(path, md, &why)) {
-            m_recorder->detach();
-            m_recorder.reset();
-            endStep(false, why);
+    case ExperimentStepKind::RecordStart:
+        if (m_supervisor == protocol::SupervisorState::Armed && m_options.settleTimeout_s > 0.0) {
+            // the run starts from rest, not from what the step before left moving
+            m_prep = Prep::Settle;
+            m_settleFrom_s = m_lastT_s;
+            m_stillSince_s = -1.0;
+            m_sampleClock.restart();
             return;
         }
-        m_current = ExperimentRecording{};
-        m_current.path = path;
-        m_current.iteration = s.iteration;
-        m_current.variables = s.variables;
-        m_current.startT_s = m_lastT_s;
-        m_recordingOpen = true;
-        emit recordingStarted(path);
-        endStep(true, QStringLiteral("recording to %1").arg(path));
+        startRecording();
         break;
-    }
     case ExperimentStepKind::RecordStop: {
         closeRecording(true);
         const ExperimentRecording& r = m_result.recordings.isEmpty() ? m_current : m_result.recordings.back();
@@ -253,6 +247,48 @@ void ExperimentRunner::beginStep() {
         break;
     }
     }
+}
+
+void ExperimentRunner::startRecording() {
+    const ExperimentStep& s = m_experiment.steps[m_index];
+    const QString path = QDir(m_options.outputDir).filePath(s.fileName);
+    RecordingMetadata md = RecordingMetadata::fromLink(m_link);
+    if (!m_options.appVersion.isEmpty()) {
+        md.appVersion = m_options.appVersion;
+    }
+    md.extra.push_back({QStringLiteral("experiment"), m_experiment.name});
+    md.extra.push_back({QStringLiteral("experiment_step"), s.where});
+    if (s.iteration >= 0) {
+        md.extra.push_back({QStringLiteral("experiment_iteration"), QString::number(s.iteration + 1)});
+    }
+    for (const auto& [name, value] : s.variables) {
+        md.extra.push_back({QStringLiteral("experiment_") + name, num(value)});
+    }
+    m_recorder = std::make_unique<Recorder>(m_options.recorder);
+    connect(m_recorder.get(), &Recorder::writeError, this,
+            [this](const QString& why) {
+                m_current.writeOk = false;
+                m_current.error = why;
+                abortRun(QStringLiteral("recording %1 failed: %2").arg(m_current.path, why));
+            },
+            Qt::QueuedConnection);
+    m_recorder->attach(&m_link);
+    QString why;
+    if (!m_recorder->start(path, md, &why)) {
+        m_recorder->detach();
+        m_recorder.reset();
+        endStep(false, why);
+        return;
+    }
+    m_current = ExperimentRecording{};
+    m_current.path = path;
+    m_current.iteration = s.iteration;
+    m_current.variables = s.variables;
+    m_current.startT_s = m_lastT_s;
+    m_recordingOpen = true;
+    emit recordingStarted(path);
+    endStep(true, m_prepNote.isEmpty() ? QStringLiteral("recording to %1").arg(path)
+                                       : QStringLiteral("recording to %1 (%2)").arg(path, m_prepNote));
 }
 
 void ExperimentRunner::sendArm() { m_pending = m_link.arm(); }
@@ -390,6 +426,33 @@ void ExperimentRunner::onSamples(const SampleBatch& batch) {
         m_haveSample = true;
     }
     m_lastT_s = batch.back().t_s;
+    if (m_phase == Phase::Step && m_prep == Prep::Settle && m_index >= 0) {
+        for (const Sample& s : batch) {
+            if (std::fabs(static_cast<double>(s.alphaDot)) < m_options.settleRate) {
+                if (m_stillSince_s < 0.0) {
+                    m_stillSince_s = s.t_s;
+                }
+                if (s.t_s - m_stillSince_s >= m_options.settleHold_s) {
+                    m_prep = Prep::None;
+                    m_prepNote = QStringLiteral("started once the pendulum was still, after %1 s")
+                                     .arg(s.t_s - m_settleFrom_s, 0, 'f', 2);
+                    startRecording();
+                    return;
+                }
+            } else {
+                m_stillSince_s = -1.0;
+            }
+            if (s.t_s - m_settleFrom_s > m_options.settleTimeout_s) {
+                endStep(false, QStringLiteral("the pendulum did not come to rest within %1 s of board time "
+                                              "(alpha_dot = %2 rad/s; still means below %3 rad/s for %4 s)")
+                                   .arg(m_options.settleTimeout_s, 0, 'g', 3)
+                                   .arg(static_cast<double>(s.alphaDot), 0, 'f', 3)
+                                   .arg(m_options.settleRate, 0, 'g', 3)
+                                   .arg(m_options.settleHold_s, 0, 'g', 3));
+                return;
+            }
+        }
+    }
     if (m_phase == Phase::Disarming && m_disarmAcked && m_supervisor != protocol::SupervisorState::Armed) {
         m_disarmAcked = false;
         // after the other receivers of this batch (the recorder) have it
@@ -427,14 +490,32 @@ void ExperimentRunner::onParamWrite(std::uint32_t id, const ParamWriteResult& r)
     if (!m_running || m_phase != Phase::Step || id != m_pending || id == 0) {
         return;
     }
+    if (!r.ok && m_prepNote.isEmpty() && m_supervisor == protocol::SupervisorState::Armed) {
+        // a value that changes only while disarmed: the experiment disarms first (its arm step
+        // arms again), instead of failing on a rule the board states
+        for (const ParamResult& p : r.results) {
+            if (p.status == protocol::ParamStatus::NotAllowedInState) {
+                m_prep = Prep::DisarmForWrite;
+                m_prepNote = QStringLiteral("disarmed first: %1 changes only while disarmed").arg(pname(p.id));
+                m_pending = m_link.disarm();
+                return;
+            }
+        }
+    }
+    if (!r.ok) {
+        endStep(false, r.message); // names the one parameter and the reason, not the whole group
+        return;
+    }
     QStringList back;
     for (const ParamResult& p : r.results) {
         back << QStringLiteral("%1 = %2").arg(pname(p.id),
                                               p.haveInForce ? num(p.inForce) : QStringLiteral("?"));
     }
-    const QString msg = (r.ok ? QStringLiteral("read back ") : r.message + QStringLiteral("; in force: ")) +
-                        back.join(QStringLiteral(", "));
-    endStep(r.ok, msg);
+    QString msg = QStringLiteral("read back ") + back.join(QStringLiteral(", "));
+    if (!m_prepNote.isEmpty()) {
+        msg += QStringLiteral(" (%1)").arg(m_prepNote);
+    }
+    endStep(true, msg);
 }
 
 void ExperimentRunner::onCommand(std::uint32_t id, const CommandOutcome& o) {
@@ -469,8 +550,52 @@ void ExperimentRunner::onCommand(std::uint32_t id, const CommandOutcome& o) {
     const QString state = o.state == protocol::SupervisorState::Armed        ? QStringLiteral("armed")
                           : o.state == protocol::SupervisorState::FaultLatched ? QStringLiteral("fault latched")
                                                                               : QStringLiteral("disarmed");
+    if (m_prep == Prep::DisarmForWrite) {
+        m_prep = Prep::None;
+        if (!o.ok() || o.state == protocol::SupervisorState::Armed) {
+            endStep(false, QStringLiteral("disarming before the write: %1").arg(o.message));
+            return;
+        }
+        m_supervisor = o.state;
+        m_pending = m_link.writeParams(m_group);
+        return;
+    }
     switch (s.kind) {
     case ExperimentStepKind::Arm:
+        if (m_prep == Prep::PlantReset) {
+            if (o.ok()) {
+                m_prep = Prep::ClearFault;
+                m_pending = m_link.clearFault();
+            } else if (o.result == protocol::CommandResult::Unsupported) {
+                // a real board: a person has to do it
+                endStep(false, QStringLiteral("the pendulum is down or a fault is latched (%1): stand the pendulum up "
+                                              "by hand and hold it still, press Clear fault, then run the experiment "
+                                              "again")
+                                   .arg(m_faults != 0 ? faultNames(m_faults) : QStringLiteral("arm refused")));
+            } else {
+                endStep(false, QStringLiteral("standing the virtual pendulum up: %1").arg(o.message));
+            }
+            return;
+        }
+        if (m_prep == Prep::ClearFault) {
+            if (!o.ok()) {
+                endStep(false, QStringLiteral("clearing the fault after standing the pendulum up: %1").arg(o.message));
+                return;
+            }
+            m_prep = Prep::Rearm;
+            m_prepNote = QStringLiteral("the virtual pendulum was stood up and the fault cleared first");
+            sendArm();
+            return;
+        }
+        if (!o.ok() && !o.timedOut && m_prep == Prep::None &&
+            (o.result == protocol::CommandResult::FaultLatched || o.result == protocol::CommandResult::FaultActive)) {
+            // the pendulum fell (a fault latched, or its condition is present): a virtual board
+            // stands it up (PLANT_RESET), a real one says what the student must do
+            m_faults = o.faults != 0 ? o.faults : m_faults;
+            m_prep = Prep::PlantReset;
+            m_pending = m_link.plantReset();
+            return;
+        }
         if (o.result == protocol::CommandResult::LinkNotHealthy && !o.timedOut &&
             m_stepClock.elapsed() < m_options.armRetryMs) {
             // the board wants 500 ms of healthy link first: ask again shortly
@@ -483,7 +608,7 @@ void ExperimentRunner::onCommand(std::uint32_t id, const CommandOutcome& o) {
             return;
         }
         endStep(o.ok() && o.state == protocol::SupervisorState::Armed,
-                o.ok() ? state : o.message);
+                o.ok() ? (m_prepNote.isEmpty() ? state : QStringLiteral("%1 (%2)").arg(state, m_prepNote)) : o.message);
         return;
     case ExperimentStepKind::Disarm:
         endStep(o.ok() && o.state != protocol::SupervisorState::Armed, o.ok() ? state : o.message);
@@ -548,7 +673,8 @@ void ExperimentRunner::onWatchdog() {
         return;
     }
     const ExperimentStepKind k = m_experiment.steps[m_index].kind;
-    const bool waiting = k == ExperimentStepKind::Wait || k == ExperimentStepKind::WaitReference;
+    const bool waiting = k == ExperimentStepKind::Wait || k == ExperimentStepKind::WaitReference ||
+                         (k == ExperimentStepKind::RecordStart && m_prep == Prep::Settle);
     if (waiting) {
         if (m_options.stallTimeoutMs > 0 && m_sampleClock.elapsed() > m_options.stallTimeoutMs) {
             abortRun(QStringLiteral("no telemetry for %1 s").arg(m_options.stallTimeoutMs / 1000.0));

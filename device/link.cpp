@@ -60,6 +60,8 @@ const char* toString(Command c) {
         return "save parameters";
     case Command::RestoreDefaults:
         return "restore defaults";
+    case Command::PlantReset:
+        return "stand the pendulum up";
     }
     return "?";
 }
@@ -286,6 +288,13 @@ std::uint32_t Link::saveParams() {
     const std::uint32_t id = nextRequestId();
     refuseCommandLater(id, Command::SaveParams, protocol::CommandResult::Unsupported,
                        QStringLiteral("refused: this source has no board to store parameters on"));
+    return id;
+}
+
+std::uint32_t Link::plantReset() {
+    const std::uint32_t id = nextRequestId();
+    refuseCommandLater(id, Command::PlantReset, protocol::CommandResult::Unsupported,
+                       QStringLiteral("refused: this source has no pendulum to stand up"));
     return id;
 }
 

@@ -148,6 +148,7 @@ enum class Command : std::uint8_t {
     ClearFault = 4,
     SaveParams = 5,      ///< store the values in force on the board (then every value is re-read)
     RestoreDefaults = 6, ///< defaults in force, stored record erased (then every value is re-read)
+    PlantReset = 7,      ///< stand the virtual pendulum up (PLANT_RESET: simulated boards only)
 };
 [[nodiscard]] const char* toString(Command c);
 
@@ -252,6 +253,11 @@ public:
     /// @return request id of the commandFinished that will follow
     virtual std::uint32_t saveParams();
     virtual std::uint32_t restoreDefaults();
+    /// PLANT_RESET: a virtual board (the demo, rwp-fw-sil, rwp-fw-qemu) puts its pendulum back
+    /// upright, held until the first drive; refused while armed (not_allowed_in_state) and by a
+    /// real board (unsupported: a student stands it up). A link without a board refuses at once.
+    /// @return request id of the commandFinished that will follow
+    virtual std::uint32_t plantReset();
 
     /// Teaching controls (pause, step, speed, seek, plant reset) if this link offers them
     /// (simulated board, replay), else nullptr (a real board). Owned by the link.
@@ -271,6 +277,11 @@ signals:
     void commandFinished(std::uint32_t requestId, const rwp::device::CommandOutcome& outcome);
     /// A LOG message of the firmware, or a link event worth showing (level: protocol::LogLevel).
     void logMessage(int level, const QString& text);
+    /// The board that answered after a reconnect is not the boot of the board before the loss
+    /// (another firmware, a reboot, another board on the same path); why in words. Emitted
+    /// before its first sample: what follows is another run (a Recorder attached to the link
+    /// ends its file at the loss, docs/device.md "Same board, same boot").
+    void boardReplaced(const QString& why);
 
 protected:
     // For implementations; thread-safe. The set* functions emit the matching signal only when

@@ -84,6 +84,7 @@ void ProtocolSession::setState(LinkState s, const QString& reason) {
 }
 
 void ProtocolSession::dropConnection(LinkState next, const QString& reason, bool reconnect) {
+    rememberBoard();
     m_open = false;
     flushBatch();
     failAll(reason);
@@ -121,6 +122,7 @@ void ProtocolSession::transportFailed(const QString& reason) {
     if (m_stopped) {
         return;
     }
+    rememberBoard();
     m_open = false;
     flushBatch();
     failAll(reason);
@@ -428,8 +430,21 @@ void ProtocolSession::onIdentity(const protocol::IdentityMsg& m) {
         dropConnection(LinkState::VersionMismatch, why, false);
         return;
     }
+    const bool sameFirmware = id.name == m_before.identity.name && id.major == m_before.identity.major &&
+                              id.minor == m_before.identity.minor && id.patch == m_before.identity.patch &&
+                              id.target == m_before.identity.target &&
+                              id.schemaHash == m_before.identity.schemaHash;
+    const bool reconnect = m_wasLost && m_before.valid;
     m_identity = id;
     emit identity(id);
+    m_checkBootOnFirstSample = false;
+    if (reconnect && !sameFirmware) {
+        m_before.valid = false;
+        emit boardReplaced(QStringLiteral("another firmware answered on %1 after the link loss (%2, was %3)")
+                               .arg(m_where, id.summary(), m_before.identity.summary()));
+    } else if (reconnect) {
+        m_checkBootOnFirstSample = true;
+    }
     // a board that rebooted (or another one) behind a reconnect: the values it has now are
     // read back with the time of its first sample, so a recording shows what changed
     m_refreshOnFirstSample = m_wasLost;
@@ -473,8 +488,49 @@ void ProtocolSession::onParamHash(const protocol::ParamHashMsg& m) {
     emit identity(m_identity);
 }
 
+void ProtocolSession::rememberBoard() {
+    if (m_state == LinkState::Connected && m_haveLastSample) {
+        m_before.valid = true;
+        m_before.identity = m_identity;
+        m_before.lastT_s = m_lastSample.t_s;
+        m_before.atUs = m_last.valid;
+    }
+}
+
+/// The board's clock counts from its boot. The same boot of the same board has run on while
+/// the link was down: its clock advanced by no more than the time that passed here (less if it
+/// stalled). A clock that went back is a reboot (or another board, up for less time); one that
+/// ran ahead of the time that passed is another board (up for longer).
+void ProtocolSession::checkSameBoot(const Sample& s) {
+    m_checkBootOnFirstSample = false;
+    const double wall = static_cast<double>(nowUs() - m_before.atUs) * 1e-6;
+    const double board = s.t_s - m_before.lastT_s;
+    QString why;
+    if (board < 0.0) {
+        why = QStringLiteral("the board on %1 counts from t = %2 s again (it was at %3 s before the link loss): it "
+                             "rebooted, or another board answered")
+                  .arg(m_where)
+                  .arg(s.t_s, 0, 'f', 3)
+                  .arg(m_before.lastT_s, 0, 'f', 3);
+    } else if (board > 1.0 + 1.1 * wall) {
+        why = QStringLiteral("the board on %1 is at t = %2 s, %3 s after its last sample, though only %4 s passed: "
+                             "another board answered")
+                  .arg(m_where)
+                  .arg(s.t_s, 0, 'f', 3)
+                  .arg(board, 0, 'f', 3)
+                  .arg(wall, 0, 'f', 3);
+    }
+    if (!why.isEmpty()) {
+        m_before.valid = false;
+        emit boardReplaced(why);
+    }
+}
+
 void ProtocolSession::onTelemetry(const protocol::TelemetryMsg& m) {
     Sample s = sampleFromTelemetry(m);
+    if (m_checkBootOnFirstSample) {
+        checkSameBoot(s); // before this sample goes anywhere
+    }
     // what the link lost or refused since the previous sample, so a recording can mark the hole
     s.lostBefore = static_cast<std::uint32_t>(std::min<std::uint64_t>(m_lostSinceSample, 0xFFFFFFFFu));
     s.rejectedBefore = static_cast<std::uint32_t>(
@@ -849,6 +905,12 @@ void ProtocolSession::sendCurrent() {
     }
     case Command::RestoreDefaults: {
         protocol::RestoreDefaultsMsg m;
+        m.token = r.token;
+        (void)send(m);
+        break;
+    }
+    case Command::PlantReset: {
+        protocol::PlantResetMsg m;
         m.token = r.token;
         (void)send(m);
         break;

@@ -88,6 +88,11 @@ signals:
     void paramWriteDone(std::uint32_t requestId, const rwp::device::ParamWriteResult& r);
     void commandDone(std::uint32_t requestId, const rwp::device::CommandOutcome& o);
     void log(int level, const QString& text);
+    /// After a reconnect the board is not the one (or not the boot) of before the loss: another
+    /// firmware answered, or its clock went back (it rebooted, or another board took the path) or
+    /// ran ahead of the time that passed (another board, up longer). Emitted before the first
+    /// sample of the new board, so a recording can end before anything of it is appended.
+    void boardReplaced(const QString& why);
 
 private:
     struct Request {
@@ -142,6 +147,10 @@ private:
     void failAll(const QString& why);
     void requestStats();
     void publishStats();
+    /// The link went down: remember what the board was, to check it after a reconnect.
+    void rememberBoard();
+    /// First sample after a reconnect: the same boot of the same board? (emits boardReplaced)
+    void checkSameBoot(const Sample& s);
 
     SessionOptions m_o;
     std::unique_ptr<ByteTransport> m_transport;
@@ -179,6 +188,14 @@ private:
     bool m_epochKnown = false;       ///< m_epoch holds the epoch of this connection
     std::uint16_t m_epoch = 0;       ///< the param_epoch whose values the cache holds
     bool m_refreshOnFirstSample = false; ///< a reconnect: read back with the first sample's time
+    /// The board before the last loss (docs/device.md "Same board, same boot").
+    struct BoardBefore {
+        bool valid = false;        ///< a connection with samples came before
+        FirmwareIdentity identity; ///< its IDENTITY
+        double lastT_s = 0.0;      ///< its last sample's time [s] (its clock since boot)
+        std::uint64_t atUs = 0;    ///< session clock when that sample came [us]
+    } m_before;
+    bool m_checkBootOnFirstSample = false; ///< a reconnect to the same firmware: check its clock
 
     std::optional<Request> m_current;
     std::deque<Request> m_queue;

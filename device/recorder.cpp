@@ -153,6 +153,7 @@ bool Recorder::start(const QString& path, const RecordingMetadata& md, QString* 
         m_linkDownS = 0.0;
         m_appendedT = -1.0;
         m_linkUp = true;
+        m_sealed = false;
         m_haveEnd = false;
     }
     m_startWall = Clock::now();
@@ -284,12 +285,28 @@ void Recorder::attach(Link* link) {
     m_stateConn = connect(link, &Link::stateChanged, this, [this](LinkState st, const QString& why) {
         noteLinkState(st == LinkState::Connected, why);
     });
+    m_replacedConn = connect(link, &Link::boardReplaced, this, [this](const QString& why) { noteSourceReplaced(why); });
+}
+
+void Recorder::noteSourceReplaced(const QString& why) {
+    const std::lock_guard<std::mutex> lock(m_mutex);
+    if (!m_recording || m_stopRequested || m_sealed) {
+        return;
+    }
+    m_sealed = true;
+    m_abortReason = (QStringLiteral("the recording ends at the link loss: ") + why).simplified().toStdString();
+}
+
+bool Recorder::sourceReplaced() const {
+    const std::lock_guard<std::mutex> lock(m_mutex);
+    return m_sealed;
 }
 
 void Recorder::detach() {
     disconnect(m_samplesConn);
     disconnect(m_paramConn);
     disconnect(m_stateConn);
+    disconnect(m_replacedConn);
 }
 
 void Recorder::setEndTime(double t_s) {
@@ -300,7 +317,7 @@ void Recorder::setEndTime(double t_s) {
 
 void Recorder::noteLinkState(bool connected, const QString& why) {
     const std::lock_guard<std::mutex> lock(m_mutex);
-    if (!m_recording || m_stopRequested || connected == m_linkUp) {
+    if (!m_recording || m_stopRequested || m_sealed || connected == m_linkUp) {
         return;
     }
     m_linkUp = connected;
@@ -342,7 +359,7 @@ void Recorder::pushLocked(Item&& item) {
 void Recorder::append(const SampleBatch& batch) {
     {
         const std::lock_guard<std::mutex> lock(m_mutex);
-        if (!m_recording || m_stopRequested) {
+        if (!m_recording || m_stopRequested || m_sealed) {
             return;
         }
         for (const Sample& s : batch) {
@@ -370,7 +387,7 @@ void Recorder::append(const Sample& s) {
 void Recorder::noteParam(double t_s, std::uint16_t id, float value) {
     {
         const std::lock_guard<std::mutex> lock(m_mutex);
-        if (!m_recording || m_stopRequested) {
+        if (!m_recording || m_stopRequested || m_sealed) {
             return;
         }
         Item it;

@@ -94,6 +94,13 @@ public:
     /// '# link_restored' with the next sample; the footer counts the time without a link and
     /// the frames that would have come in it (attach() does this for a Link).
     void noteLinkState(bool connected, const QString& why);
+    /// The board behind the link is another one (or rebooted) since the loss (thread-safe;
+    /// attach() does this on Link::boardReplaced): nothing more is appended (the file ends at
+    /// the loss, its '# link_lost' the last mark), and stop() writes '# aborted <why>' before
+    /// the footer, so the file itself says why it ends there.
+    void noteSourceReplaced(const QString& why);
+    /// noteSourceReplaced() came: samples and parameter events are refused until the next start().
+    [[nodiscard]] bool sourceReplaced() const;
     /// From now on, samples after source time t_s are not written (thread-safe): an
     /// experiment's wait that ends the recording ends it at its own target time, however far
     /// the board ran before the stop came (the simulated board's batches grow with its speed).
@@ -170,10 +177,12 @@ private:
     double m_endT = 0.0;       ///< guarded by m_mutex: setEndTime (when m_haveEnd)
     bool m_haveEnd = false;    ///< guarded by m_mutex
     bool m_linkUp = true;      ///< guarded by m_mutex
+    bool m_sealed = false;     ///< guarded by m_mutex: noteSourceReplaced came
     std::chrono::steady_clock::time_point m_startWall{};
     QMetaObject::Connection m_samplesConn;
     QMetaObject::Connection m_paramConn;
     QMetaObject::Connection m_stateConn;
+    QMetaObject::Connection m_replacedConn;
 };
 
 } // namespace rwp::device

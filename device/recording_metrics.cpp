@@ -11,6 +11,7 @@ metrics::Sample toMetricsSample(const Sample& s) {
     m.uNom = static_cast<double>(s.uNom);
     m.barrier = static_cast<double>(s.barrier);
     m.cbfActive = s.cbfActive;
+    m.filterCanAct = filterCanAct(s);
     m.gap = s.gap || s.lostBefore > 0;
     return m;
 }

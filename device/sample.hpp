@@ -49,6 +49,16 @@ struct Sample {
     std::uint32_t rejectedBefore = 0;
 };
 
+/// The safety filter can change u at this tick: armed, no fault latched, in a CBF mode. (Disarmed
+/// or faulted, u is 0 whatever u_nom; in LQR only u is u_nom: the filter changed nothing.)
+[[nodiscard]] inline bool filterCanAct(const Sample& s) {
+    return s.supervisor == protocol::SupervisorState::Armed && s.faults == 0 &&
+           s.mode != protocol::ControlMode::LqrOnly;
+}
+
+/// The filter changed u at this tick (the plots' "filter changed u" strip, the run summary).
+[[nodiscard]] inline bool filterChangedU(const Sample& s) { return s.cbfActive && filterCanAct(s); }
+
 /// Supply voltage used for the voltage_V column when nothing else is known [V].
 inline constexpr double kDefaultSupplyVoltage = 12.0;
 

@@ -77,6 +77,13 @@ void SessionLink::open() {
             [this, relay](std::uint32_t rid, const CommandOutcome& o) {
                 relay([this, rid, o] { emit commandFinished(rid, o); });
             }, Qt::DirectConnection);
+    connect(s, &ProtocolSession::boardReplaced, s, [this, relay](const QString& why) {
+        relay([this, why] {
+            if (running()) {
+                emit boardReplaced(why);
+            }
+        });
+    }, Qt::DirectConnection);
     connect(s, &ProtocolSession::log, s, [this, relay](int level, const QString& text) {
         relay([this, level, text] { emit logMessage(level, text); });
     }, Qt::DirectConnection);
@@ -187,6 +194,7 @@ std::uint32_t SessionLink::saveParams() { return sendCommand(Command::SaveParams
 std::uint32_t SessionLink::restoreDefaults() {
     return sendCommand(Command::RestoreDefaults, 0, {});
 }
+std::uint32_t SessionLink::plantReset() { return sendCommand(Command::PlantReset, 0, {}); }
 std::uint32_t SessionLink::clearFault(std::uint32_t mask) {
     return sendCommand(Command::ClearFault, mask, {});
 }

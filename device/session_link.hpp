@@ -38,6 +38,7 @@ public:
     std::uint32_t clearFault(std::uint32_t mask = 0xFFFFFFFFu) override;
     std::uint32_t saveParams() override;
     std::uint32_t restoreDefaults() override;
+    std::uint32_t plantReset() override;
 
 protected:
     SessionLink(const SessionOptions& session, int joinTimeoutMs, QObject* parent);

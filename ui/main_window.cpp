@@ -222,6 +222,17 @@ void MainWindow::connectSession() {
     connect(m_session, &Session::identityChanged, this, &MainWindow::onIdentity);
     connect(m_session, &Session::commandFinished, this, &MainWindow::onCommandFinished);
     connect(m_session, &Session::message, this, &MainWindow::log);
+    connect(m_session, &Session::boardReplaced, this, [this](const QString& why, const QString& ended) {
+        // a lasting mark, not only the status bar's 10 s: the recording ended at the loss, and why
+        if (!ended.isEmpty()) {
+            m_connBar->showRecordInfo(tr(" \u26A0 %1 ended at the link loss ").arg(QFileInfo(ended).fileName()),
+                                      tr("%1\nended at the link loss: another board or boot answered after it (%2); "
+                                         "nothing of it was appended")
+                                          .arg(ended, why),
+                                      true);
+        }
+        updateSupervisor();
+    });
     connect(m_session, &Session::recordingStarted, this, [this] {
         m_connBar->showRecording(true);
         updateRecordInfo();
@@ -285,6 +296,7 @@ void MainWindow::disconnectLink() {
 
 void MainWindow::onLinkChanged(device::Link* link) {
     m_startupDone = false;
+    m_boardSeen = false;
     m_plots->setLive(true);
     m_control->setLink(link);
     m_dockStack->setCurrentIndex(link != nullptr ? 1 : 0);
@@ -307,6 +319,9 @@ void MainWindow::updateConnection() {
 }
 
 void MainWindow::onLinkState(device::LinkState state, const QString& reason) {
+    if (state == device::LinkState::Connected) {
+        m_boardSeen = true;
+    }
     m_connBar->showLinkState(state, reason);
     if (state == device::LinkState::VersionMismatch) {
         m_connBar->showMismatch(
@@ -405,6 +420,24 @@ void MainWindow::clearFault() {
 }
 
 void MainWindow::updateSupervisor() {
+    const device::Link* link = m_session->link();
+    if (link != nullptr && link->kind() == device::LinkKind::Replay) {
+        m_safetyBar->showReplay(); // a file holds no board state (issue 23)
+        m_control->setBoardIdle(false);
+        return;
+    }
+    if (link != nullptr && link->state() == device::LinkState::Disconnected) {
+        m_safetyBar->showNoTelemetry(false, false); // closed: no board state to show
+        m_control->setBoardIdle(false);
+        return;
+    }
+    if (link != nullptr && link->state() != device::LinkState::Connected &&
+        link->state() != device::LinkState::VersionMismatch && m_boardSeen) {
+        // one source of truth: the board's state is what its telemetry says, and there is none
+        m_safetyBar->showLinkLost(static_cast<double>(m_control->valueInForce(protocol::ParamId::LinkTimeout)));
+        m_control->setBoardIdle(false);
+        return;
+    }
     if (m_session->link() == nullptr || !m_session->haveSample()) {
         m_safetyBar->showNoTelemetry(m_session->link() != nullptr, m_session->canCommand());
         m_control->setBoardIdle(false);

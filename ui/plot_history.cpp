@@ -23,7 +23,7 @@ float channelValue(const device::Sample& s, Channel c) {
     case Channel::ThetaDot:
         return s.thetaDot;
     case Channel::CbfActive:
-        return s.cbfActive ? 1.0f : 0.0f;
+        return device::filterChangedU(s) ? 1.0f : 0.0f;
     case Channel::Count:
         break;
     }

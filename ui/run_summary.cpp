@@ -30,7 +30,7 @@ void RunSummary::add(const device::Sample& s) {
     m_tLast = s.t_s;
     m_maxAbsAlpha = std::max(m_maxAbsAlpha, std::fabs(static_cast<double>(s.alpha)));
     m_lastOutside = s.barrier < 0.0f;
-    if (s.cbfActive) {
+    if (device::filterChangedU(s)) {
         ++m_active;
     }
     m_iterSum += s.qpIterations;

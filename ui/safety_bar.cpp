@@ -112,6 +112,33 @@ void SafetyBar::showSupervisor(protocol::SupervisorState state, std::uint32_t fa
     m_stop->setEnabled(true);
 }
 
+void SafetyBar::showLinkLost(double linkTimeout) {
+    setPill(m_supervisorPill, tr("LINK LOST"), PillKind::Bad);
+    const QString t = tr("link lost: the board stops the motor by itself after link_timeout (%1 s); state unknown")
+                          .arg(linkTimeout, 0, 'g', 3);
+    m_supervisorPill->setToolTip(t);
+    m_faultText->setText(QStringLiteral("  %1").arg(t));
+    m_faultText->setToolTip(t);
+    m_faultText->setStyleSheet(QStringLiteral("color:#b03c00; font-weight:bold;"));
+    m_arm->setEnabled(false);
+    m_disarm->setEnabled(false);
+    m_clear->setEnabled(false);
+    m_stop->setEnabled(true);
+}
+
+void SafetyBar::showReplay() {
+    setPill(m_supervisorPill, tr("REPLAY"), PillKind::Idle);
+    const QString t = tr("a recording is shown: no board is connected");
+    m_supervisorPill->setToolTip(t);
+    m_faultText->setText(QStringLiteral("  %1").arg(t));
+    m_faultText->setToolTip(t);
+    m_faultText->setStyleSheet(QString());
+    m_arm->setEnabled(false);
+    m_disarm->setEnabled(false);
+    m_clear->setEnabled(false);
+    m_stop->setEnabled(false);
+}
+
 void SafetyBar::showStopping() { setPill(m_supervisorPill, tr("STOPPING"), PillKind::Bad); }
 
 void SafetyBar::setLive(bool live) {

@@ -28,6 +28,12 @@ public:
     /// The supervisor's state and faults; commands = the link takes commands.
     void showSupervisor(protocol::SupervisorState state, std::uint32_t faults, bool commands,
                         const FaultLimits& limits = {});
+    /// The link to a board that was seen is down: its state is not known ("LINK LOST"), the
+    /// firmware's own failsafe stops the motor after linkTimeout [s]; Arm/Disarm/Clear are off,
+    /// STOP stays on (sent when the link is back).
+    void showLinkLost(double linkTimeout);
+    /// A recording is shown: there is no board ("REPLAY"), every command is off.
+    void showReplay();
     /// STOP was pressed: "STOPPING" until the answer.
     void showStopping();
 

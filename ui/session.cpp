@@ -117,6 +117,7 @@ void Session::setLink(device::Link* link) {
     connect(link, &device::Link::identityChanged, this, &Session::identityChanged);
     connect(link, &device::Link::samplesReady, this, &Session::onSamples);
     connect(link, &device::Link::commandFinished, this, &Session::onCommandFinished);
+    connect(link, &device::Link::boardReplaced, this, &Session::onBoardReplaced);
     connect(link, &device::Link::logMessage, this, [this](int level, const QString& text) {
         emit message(tr("firmware: %1").arg(text), level >= 2);
     });
@@ -173,6 +174,27 @@ void Session::onCommandFinished(std::uint32_t id, const device::CommandOutcome& 
         m_faults = o.faults;
     }
     emit commandFinished(id, o);
+}
+
+void Session::onBoardReplaced(const QString& why) {
+    // Emitted before the new board's first sample: the file ends at the loss (its last mark is
+    // the '# link_lost'), '# aborted <why>' says why, and the window says so.
+    m_haveSample = false; // the state shown is the new board's, from its first sample on
+    m_supervisor = protocol::SupervisorState::Disarmed;
+    m_faults = 0;
+    if (!m_recorder.isRecording()) {
+        emit message(tr("after the link loss: %1").arg(why), true);
+        emit boardReplaced(why, QString());
+        return;
+    }
+    m_recorder.noteSourceReplaced(why); // (idempotent) nothing of the new board goes in
+    const QString path = m_recorder.path();
+    (void)stopRecording();
+    emit message(tr("recording %1 ended at the link loss, nothing after it appended: %2. Start a new recording "
+                    "for this board.")
+                     .arg(path, why),
+                 true);
+    emit boardReplaced(why, path);
 }
 
 bool Session::syncSupervisorFromLatest() {

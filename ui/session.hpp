@@ -106,10 +106,14 @@ signals:
     void recordingStarted(const QString& path);
     /// ok = false: *error text in errorText.
     void recordingStopped(const QString& path, bool ok, const QString& errorText);
+    /// The link came back to another board or another boot (Link::boardReplaced): why, and the
+    /// recording that was ended at the loss ("" if none was running).
+    void boardReplaced(const QString& why, const QString& endedRecording);
 
 private:
     void onSamples(const device::SampleBatch& batch);
     void onCommandFinished(std::uint32_t id, const device::CommandOutcome& o);
+    void onBoardReplaced(const QString& why);
 
     PlotHistory m_history;
     device::Link* m_link = nullptr; ///< owned (child of this session)

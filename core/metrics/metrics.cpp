@@ -89,7 +89,7 @@ void Analyzer::addInterval(Acc& a, const Sample& from, double dt) const {
     }
     const double sat = m_options.saturation;
     const double uNomClamped = std::clamp(from.uNom, -sat, sat);
-    if (from.cbfActive || std::fabs(from.u - uNomClamped) > m_options.filterEps) {
+    if (from.filterCanAct && (from.cbfActive || std::fabs(from.u - uNomClamped) > m_options.filterEps)) {
         m.timeFiltered += dt;
     }
 }
@@ -132,7 +132,7 @@ void Analyzer::add(const Sample& s) {
     bool step = false;
     double du = 0.0;
     if (m_havePrev && !s.gap && std::isfinite(s.u) && std::isfinite(m_prev.u) &&
-        (s.cbfActive || m_prev.cbfActive)) {
+        ((s.filterCanAct && s.cbfActive) || (m_prev.filterCanAct && m_prev.cbfActive))) {
         const bool held = s.u == m_prev.u && s.uNom == m_prev.uNom;
         if (!held) {
             step = true;

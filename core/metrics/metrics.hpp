@@ -31,6 +31,10 @@ struct Sample {
     double uNom = 0.0;       ///< nominal command [duty]
     double barrier = 0.0;    ///< h(x) or B_d [-]; < 0 outside the safe set
     bool cbfActive = false;  ///< the barrier constraint was active
+    /// The filter can change u at this tick: armed, no fault, in a CBF mode (issue 23). A tick
+    /// without (disarmed or faulted: u = 0; LQR only: u = clamp(u_nom)) never counts as
+    /// filtered, whatever cbfActive and u - u_nom say.
+    bool filterCanAct = true;
     bool gap = false;        ///< samples are missing just before this one
 };
 

@@ -663,3 +663,71 @@ TEST(ExperimentRunner, AShortWaitRecordsAboutTheSameBoardTimeAtSpeed1And10) {
         link.close();
     }
 }
+
+namespace {
+
+/// Runs one shipped lab to its end on the link; every step must succeed.
+void runLabToCompletion(Link& link, const QString& file, QStringList* messages = nullptr) {
+    Experiment e;
+    ExperimentError err;
+    ASSERT_TRUE(loadExperimentFile(kLabs + file, e, err)) << err.toString().toStdString();
+    QTemporaryDir dir;
+    ExperimentRunner runner(link);
+    RunnerProbe probe(runner);
+    ExperimentRunnerOptions o;
+    o.outputDir = dir.path();
+    QString why;
+    ASSERT_TRUE(runner.start(e, o, &why)) << file.toStdString() << ": " << why.toStdString();
+    ASSERT_TRUE(waitUntil([&] { return probe.done; }, 90000)) << file.toStdString();
+    EXPECT_TRUE(probe.result.ok) << file.toStdString() << ": " << probe.result.message.toStdString();
+    for (std::size_t i = 0; i < probe.finished.size(); ++i) {
+        EXPECT_TRUE(probe.finished[i].second)
+            << file.toStdString() << " step " << i + 1 << ": " << probe.messages[static_cast<int>(i)].toStdString();
+    }
+    EXPECT_EQ(probe.started.size(), static_cast<std::size_t>(e.steps.size())) << file.toStdString();
+    for (const ExperimentRecording& rec : probe.result.recordings) {
+        EXPECT_TRUE(rec.complete) << rec.path.toStdString();
+    }
+    if (messages != nullptr) {
+        *messages = probe.messages;
+    }
+}
+
+} // namespace
+
+// Issue 23: the demo as the window starts it (the paper's scenario, armed at once): every
+// shipped lab runs to its end from there, one after the other (lab 2 writes control_period,
+// which cannot change while armed: it is equal to the one in force, so it is not written).
+TEST(ExperimentRunner, ShippedLabsRunFromTheDemosFirstScreen) {
+    SimulatedLinkOptions o; // the GUI's demo: scenario applied, armed by itself
+    o.speed = 10.0;
+    SimulatedLink link(o);
+    ASSERT_TRUE(connect(link));
+    BoardState board(link);
+    ASSERT_TRUE(waitUntil([&] { return board.last.supervisor == proto::SupervisorState::Armed; }, 5000));
+    for (const char* lab : {"lab1-lqr.json", "lab2-cbf-gamma.json", "lab3-discrete-cbf.json"}) {
+        runLabToCompletion(link, QString::fromLatin1(lab));
+    }
+    link.close();
+}
+
+// Issue 23: a board that was armed and whose pendulum then fell (disarmed: it lies on its
+// stop, ARM is refused while the condition is present): the experiment stands the virtual
+// pendulum up (PLANT_RESET), clears the fault and arms, and says so in the arm step.
+TEST(ExperimentRunner, ShippedLabsStandAFallenVirtualPendulumUp) {
+    SimulatedLinkOptions o;
+    o.speed = 10.0;
+    SimulatedLink link(o);
+    ASSERT_TRUE(connect(link));
+    BoardState board(link);
+    ASSERT_TRUE(waitUntil([&] { return board.last.supervisor == proto::SupervisorState::Armed; }, 5000));
+    for (const char* lab : {"lab1-lqr.json", "lab2-cbf-gamma.json", "lab3-discrete-cbf.json"}) {
+        (void)link.disarm();
+        ASSERT_TRUE(waitUntil([&] { return std::fabs(board.last.alpha) > 0.6f; }, 10000)) << "the pendulum falls past fallen_alpha";
+        QStringList messages;
+        runLabToCompletion(link, QString::fromLatin1(lab), &messages);
+        EXPECT_TRUE(messages.join(QLatin1Char('\n')).contains(QStringLiteral("stood up")))
+            << lab << ": " << messages.join(QLatin1Char('\n')).toStdString();
+    }
+    link.close();
+}

@@ -1,11 +1,13 @@
 // SimulatedLink: the demo (the real firmware on the simulated board), teaching controls, faults
 // in the pipe. What every link must do is in test_link_conformance.cpp.
 #include "core/protocol/version.hpp"
+#include "device/recording_metrics.hpp"
 #include "device/simulated_link.hpp"
 #include "device_test_util.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace rwp::device;
@@ -302,4 +304,38 @@ TEST(SimulatedLink, FakeVersionMismatchNamesBothVersions) {
     EXPECT_TRUE(why.contains(QStringLiteral("v%1").arg(proto::kProtocolVersion))) << why.toStdString();
     link.close();
     EXPECT_EQ(link.state(), LinkState::Disconnected);
+}
+
+// Issue 23: "filter on" counts only ticks where the filter can act (armed, no fault, a CBF mode).
+// An LQR-only session that starts disarmed (u = 0 while u_nom is not: the rule before counted
+// those) and then runs armed shows filter on = 0, and so does the run's summary strip.
+TEST(SimulatedLink, LqrOnlySessionShowsNoTimeWithTheFilterOn) {
+    SimulatedLinkOptions o;
+    o.mode = proto::ControlMode::LqrOnly;
+    o.freeRun = true;
+    SimulatedLink link(o);
+    Collector c(link);
+    link.open();
+    ASSERT_TRUE(waitUntil([&] {
+        return !c.samples.empty() && c.samples.back().t_s > 3.0;
+    }, 20000));
+    link.close();
+    std::size_t disarmedDiffering = 0;
+    std::size_t armed = 0;
+    Recording r;
+    for (const Sample& s : c.samples) {
+        ASSERT_EQ(s.mode, proto::ControlMode::LqrOnly);
+        if (s.supervisor != proto::SupervisorState::Armed &&
+            std::fabs(s.u - std::clamp(s.uNom, -1.0f, 1.0f)) > 1e-3f) {
+            ++disarmedDiffering; // what the old rule counted as "the filter changed u"
+        }
+        armed += s.supervisor == proto::SupervisorState::Armed ? 1U : 0U;
+        EXPECT_FALSE(filterChangedU(s));
+        r.samples.push_back(s);
+    }
+    ASSERT_GT(disarmedDiffering, 10u) << "the session must have disarmed ticks with u != u_nom";
+    ASSERT_GT(armed, 1000u) << "and armed ones";
+    const rwp::metrics::Report rep = analyzeRecording(r, rwp::metrics::Options{});
+    EXPECT_EQ(rep.run.timeFiltered, 0.0);
+    EXPECT_EQ(rep.run.duActiveSteps, 0u);
 }

@@ -20,6 +20,7 @@
 #include <QApplication>
 #include <QCheckBox>
 #include <QDir>
+#include <QElapsedTimer>
 #include <QFile>
 #include <QFileInfo>
 #include <QLabel>
@@ -30,6 +31,7 @@
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QThread>
 #include <QComboBox>
 #include <QTextBrowser>
 #include <QScrollBar>
@@ -1029,6 +1031,177 @@ private slots:
         QVERIFY(pt->isChecked());
         QCOMPARE(rwp::ui::currentLanguage(), QStringLiteral("en"));
         QCOMPARE(w.stopButton()->text(), QStringLiteral("STOP"));
+    }
+
+    /// Issue 23: the SIL is killed while armed and recording, another one starts behind the same
+    /// path (a symlink, the way a restarted PTY or a re-plugged Teensy reuses a name). The pill
+    /// leaves ARMED when the window learns of the loss (and that is within 100 ms of it), the
+    /// file ends with the loss mark and a closing reason, and nothing of the second board is in it.
+    void linkLossShowsNoBoardStateAndAnotherBoardEndsTheRecording() {
+        QTemporaryDir dir;
+        QVERIFY(dir.isValid());
+        const QString board = dir.filePath(QStringLiteral("board"));
+        auto pointBoardAt = [&](const QString& pty) {
+            (void)QFile::remove(board);
+            return QFile::link(pty, board);
+        };
+        auto fw1 = std::make_unique<SilProcess>();
+        if (!fw1->start({QStringLiteral("--quiet")})) {
+#ifdef RWP_FW_SIL
+            QFAIL(qPrintable(QStringLiteral("rwp-fw-sil did not start: %1").arg(sil())));
+#else
+            QSKIP("rwp-fw-sil not built");
+#endif
+        }
+        QVERIFY(pointBoardAt(fw1->pty));
+        rwp::ui::AppOptions o = demoOptions();
+        o.demo = false;
+        o.port = board;
+        rwp::ui::MainWindow w(o);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->property("pillText").toString(), QStringLiteral("Connected"), 5000);
+        // arm (refused until the link was healthy for 500 ms)
+        QSignalSpy acks(w.link(), &rwp::device::Link::commandFinished);
+        rwp::device::CommandOutcome armed;
+        for (int i = 0; i < 30; ++i) {
+            const std::uint32_t id = w.link()->arm();
+            QTRY_VERIFY_WITH_TIMEOUT(!acks.isEmpty() && acks.back().at(0).value<std::uint32_t>() == id, 3000);
+            armed = acks.back().at(1).value<rwp::device::CommandOutcome>();
+            if (armed.result != rwp::protocol::CommandResult::LinkNotHealthy) {
+                break;
+            }
+            QTest::qWait(100);
+        }
+        QVERIFY2(armed.ok(), qPrintable(armed.message));
+        QTRY_COMPARE_WITH_TIMEOUT(w.supervisorLabel()->property("pillText").toString(), QStringLiteral("ARMED"), 3000);
+        const QString path = dir.filePath(QStringLiteral("run.csv"));
+        QVERIFY(w.startRecording(path));
+        QTest::qWait(1500);
+        // what the window shows at the moment it learns of the loss (this slot runs after the
+        // window's own: it was connected later)
+        QElapsedTimer clock;
+        qint64 killedAt = -1;
+        qint64 lostAt = -1;
+        QString pillAtLoss;
+        QStringList reasons;
+        QObject::connect(w.link(), &rwp::device::Link::stateChanged, &w,
+                         [&](rwp::device::LinkState st, const QString& why) {
+                             reasons << why;
+                             if (st != rwp::device::LinkState::Connected && lostAt < 0 && killedAt >= 0) {
+                                 lostAt = clock.elapsed();
+                                 pillAtLoss = w.supervisorLabel()->property("pillText").toString();
+                             }
+                         });
+        clock.start();
+        killedAt = clock.elapsed();
+        fw1->proc.kill();
+        QVERIFY(fw1->proc.waitForFinished(3000));
+        QTRY_VERIFY_WITH_TIMEOUT(lostAt >= 0, 3000);
+        QVERIFY2(pillAtLoss != QStringLiteral("ARMED"), qPrintable(pillAtLoss));
+        QCOMPARE(w.supervisorLabel()->property("pillText").toString(), QStringLiteral("LINK LOST"));
+        QVERIFY2(w.faultLabel()->text().contains(QStringLiteral("stops the motor by itself after link_timeout")),
+                 qPrintable(w.faultLabel()->text()));
+        // the loss itself: the port failing (or at worst the 250 ms liveness timeout)
+        QVERIFY2(lostAt - killedAt <= 350, qPrintable(QStringLiteral("loss seen %1 ms after the kill").arg(lostAt - killedAt)));
+        QVERIFY(w.isRecording());
+        // another board behind the same path
+        SilProcess fw2;
+        QVERIFY(fw2.start({QStringLiteral("--quiet")}));
+        QVERIFY(pointBoardAt(fw2.pty));
+        QTRY_VERIFY_WITH_TIMEOUT(!w.isRecording(), 8000);
+        QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->property("pillText").toString(), QStringLiteral("Connected"), 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.recordLabel()->text().contains(QStringLiteral("ended at the link loss")), 2000);
+        QTRY_COMPARE_WITH_TIMEOUT(w.supervisorLabel()->property("pillText").toString(), QStringLiteral("DISARMED"), 3000);
+        for (const QString& r : reasons) {
+            QVERIFY2(!r.contains(QStringLiteral("ermission")), qPrintable(r)); // the port vanished
+        }
+        QTest::qWait(500); // anything of the second board would be written by now
+        QFile f(path);
+        QVERIFY2(f.open(QIODevice::ReadOnly), qPrintable(path));
+        const QStringList lines = QString::fromUtf8(f.readAll()).split(QLatin1Char('\n'), Qt::SkipEmptyParts);
+        int lostLine = -1;
+        int abortedLine = -1;
+        double lastT = -1.0;
+        int rowsAfterLoss = 0;
+        for (int i = 0; i < lines.size(); ++i) {
+            const QString& l = lines[i];
+            QVERIFY2(!l.startsWith(QStringLiteral("# source_restart")), qPrintable(l));
+            QVERIFY2(!l.startsWith(QStringLiteral("# link_restored")), qPrintable(l));
+            if (l.startsWith(QStringLiteral("# link_lost"))) {
+                lostLine = i;
+            } else if (l.startsWith(QStringLiteral("# aborted"))) {
+                abortedLine = i;
+                QVERIFY2(l.contains(QStringLiteral("link loss")) && l.contains(QStringLiteral("rebooted")), qPrintable(l));
+            } else if (!l.startsWith(QLatin1Char('#')) && !l.startsWith(QStringLiteral("t_s")) && l.at(0).isDigit()) {
+                const double t = l.section(QLatin1Char(','), 0, 0).toDouble();
+                QVERIFY2(t >= lastT, qPrintable(l)); // one time base: nothing from t = 0 again
+                lastT = t;
+                if (lostLine >= 0) {
+                    ++rowsAfterLoss;
+                }
+            }
+        }
+        QVERIFY2(lostLine > 0, "no '# link_lost' mark");
+        QVERIFY2(abortedLine > lostLine, "no closing reason after the loss");
+        QCOMPARE(rowsAfterLoss, 0);
+        QVERIFY(lines.back().startsWith(QStringLiteral("# frames received=")));
+        QVERIFY(lastT > 1.0);
+    }
+
+    /// Issue 23: the heartbeat runs in the link's worker thread, not the GUI's: a GUI thread
+    /// blocked for 1.5 s (a long replot, a slow dialog) does not let the board's link_timeout
+    /// (0.2 s) trip; the board is still armed, with no fault, after it.
+    void heartbeatDoesNotDependOnTheGuiThread() {
+        SilProcess fw;
+        if (!fw.start({QStringLiteral("--quiet")})) {
+#ifdef RWP_FW_SIL
+            QFAIL(qPrintable(QStringLiteral("rwp-fw-sil did not start: %1").arg(sil())));
+#else
+            QSKIP("rwp-fw-sil not built");
+#endif
+        }
+        rwp::ui::AppOptions o = demoOptions();
+        o.demo = false;
+        o.port = fw.pty;
+        rwp::ui::MainWindow w(o);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->property("pillText").toString(), QStringLiteral("Connected"), 5000);
+        QSignalSpy acks(w.link(), &rwp::device::Link::commandFinished);
+        rwp::device::CommandOutcome armed;
+        for (int i = 0; i < 30; ++i) {
+            const std::uint32_t id = w.link()->arm();
+            QTRY_VERIFY_WITH_TIMEOUT(!acks.isEmpty() && acks.back().at(0).value<std::uint32_t>() == id, 3000);
+            armed = acks.back().at(1).value<rwp::device::CommandOutcome>();
+            if (armed.result != rwp::protocol::CommandResult::LinkNotHealthy) {
+                break;
+            }
+            QTest::qWait(100);
+        }
+        QVERIFY2(armed.ok(), qPrintable(armed.message));
+        QTRY_COMPARE_WITH_TIMEOUT(w.supervisorLabel()->property("pillText").toString(), QStringLiteral("ARMED"), 3000);
+        QTest::qWait(300);
+        const double before = w.history().lastTime();
+        QThread::msleep(1500); // the GUI thread does nothing else for 1.5 s
+        QTest::qWait(500);
+        const rwp::device::SampleStore& st = w.history().store();
+        std::size_t after = 0;
+        for (std::uint64_t i = st.firstIndex(); i < st.endIndex(); ++i) {
+            const rwp::device::Sample& smp = st.at(i);
+            if (smp.t_s <= before) {
+                continue;
+            }
+            ++after;
+            QVERIFY2(smp.supervisor == SupervisorState::Armed && smp.faults == 0,
+                     qPrintable(QStringLiteral("t = %1 s: state %2, faults 0x%3")
+                                    .arg(smp.t_s)
+                                    .arg(static_cast<int>(smp.supervisor))
+                                    .arg(smp.faults, 0, 16)));
+        }
+        QVERIFY2(after > 1500, qPrintable(QStringLiteral("%1 samples after the block").arg(after)));
+        QCOMPARE(w.link()->state(), rwp::device::LinkState::Connected);
+        qInfo("heartbeat with the GUI thread blocked 1.5 s: rtt max %.1f ms", w.link()->stats().rttMaxMs);
     }
 
     void firmwareSilVersionMismatch() {
