@@ -69,6 +69,7 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
         }
     });
     connect(applyAllButton, &QPushButton::clicked, this, &ControlPanel::applyAll);
+    m_applyAllButton = applyAllButton;
 
     // The board's own memory of the parameters (SAVE_PARAMS / RESTORE_DEFAULTS).
     auto* storeRow = new QHBoxLayout;
@@ -338,6 +339,8 @@ void ControlPanel::setLink(device::Link* link) {
         g->setLink(link);
     }
     m_reference->setLink(link);
+    // a recording has no board to send anything to (issue 23): Apply all is off, not only inert
+    m_applyAllButton->setEnabled(link == nullptr || link->kind() != device::LinkKind::Replay);
     if (link != nullptr) {
         m_conns << connect(link, &device::Link::paramValueChanged, this, &ControlPanel::onParamValueChanged);
         m_conns << connect(link, &device::Link::commandFinished, this, &ControlPanel::onCommandFinished);

@@ -122,6 +122,7 @@ private:
     std::array<QLineEdit*, 4> m_q{};  ///< Q11, Q22, Q33, R
     std::array<QLineEdit*, 4> m_qd{}; ///< Qd11, Qd22, Qd33, Rd
     QLabel* m_designLabel = nullptr;
+    QPushButton* m_applyAllButton = nullptr;
     QPushButton* m_saveButton = nullptr;
     QPushButton* m_restoreButton = nullptr;
     bool m_boardIdle = false;

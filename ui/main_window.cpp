@@ -13,7 +13,10 @@
 #include "ui/start_page.hpp"
 #include "ui/status_stats.hpp"
 
+#include <QAbstractSpinBox>
 #include <QApplication>
+#include <QComboBox>
+#include <QScrollBar>
 #include <QCloseEvent>
 #include <QDateTime>
 #include <QDir>
@@ -54,6 +57,28 @@ void initResources() {
 namespace {
 constexpr double kMaxFrameRateHz = 60.0; // plot frames: the display's rate, at most 60 Hz
 constexpr int kStatsIntervalMs = 1000; // link statistics poll
+
+/// Issue 23: the wheel over the control dock scrolls the dock; only a drop-down or spin box the
+/// user clicked into (it has the focus) takes the wheel.
+class WheelOnlyWhenFocused final : public QObject {
+public:
+    WheelOnlyWhenFocused(QScrollArea* scroll, QObject* parent) : QObject(parent), m_scroll(scroll) {}
+    bool eventFilter(QObject* o, QEvent* e) override {
+        if (e->type() != QEvent::Wheel) {
+            return false;
+        }
+        auto* w = qobject_cast<QWidget*>(o);
+        if (w == nullptr || w->hasFocus() ||
+            (qobject_cast<QComboBox*>(w) == nullptr && qobject_cast<QAbstractSpinBox*>(w) == nullptr)) {
+            return false;
+        }
+        QCoreApplication::sendEvent(m_scroll->verticalScrollBar(), e);
+        return true;
+    }
+
+private:
+    QScrollArea* m_scroll;
+};
 } // namespace
 
 MainWindow::MainWindow(const AppOptions& options, QWidget* parent)
@@ -179,6 +204,13 @@ void MainWindow::buildUi() {
     m_control = new ControlPanel(scroll);
     scroll->setWidget(m_control);
     scroll->setMinimumWidth(360);
+    auto* wheelGuard = new WheelOnlyWhenFocused(scroll, this);
+    for (QWidget* field : m_control->findChildren<QWidget*>()) {
+        if (qobject_cast<QComboBox*>(field) != nullptr || qobject_cast<QAbstractSpinBox*>(field) != nullptr) {
+            field->setFocusPolicy(Qt::StrongFocus); // a click focuses; the wheel alone does not
+            field->installEventFilter(wheelGuard);
+        }
+    }
     // without a link there are no values to show: say so instead of a wall of "unknown"
     m_dockStack = new QStackedWidget(dock);
     auto* noLink = new QLabel(tr("Connect to a controller or start the offline demo to see and change its "
@@ -297,6 +329,7 @@ void MainWindow::disconnectLink() {
 void MainWindow::onLinkChanged(device::Link* link) {
     m_startupDone = false;
     m_boardSeen = false;
+    m_plots->setReplay(link != nullptr && link->kind() == device::LinkKind::Replay);
     m_plots->setLive(true);
     m_control->setLink(link);
     m_dockStack->setCurrentIndex(link != nullptr ? 1 : 0);

@@ -223,7 +223,7 @@ void SignalPlots::build() {
     m_pausedText->position->setType(QCPItemPosition::ptAxisRectRatio);
     m_pausedText->position->setCoords(1.0, 0.0);
     m_pausedText->setPositionAlignment(Qt::AlignTop | Qt::AlignRight);
-    m_pausedText->setText(tr("PAUSED VIEW: still recording; double-click or Space for live"));
+    m_pausedText->setText(tr("PAUSED VIEW: data keeps coming in; double-click or Space for live"));
     m_pausedText->setColor(Qt::white);
     m_pausedText->setBrush(QColor(0x37, 0x47, 0x4f, 210));
     m_pausedText->setPadding(QMargins(6, 2, 6, 2));
@@ -325,12 +325,19 @@ void SignalPlots::updateLimitItems() {
     m_dirty = true;
 }
 
+void SignalPlots::setReplay(bool replay) {
+    // a file does not record anything: no "still recording" overlay over it (issue 23)
+    m_replay = replay;
+    m_pausedText->setVisible(!m_live && !m_replay);
+    m_dirty = true;
+}
+
 void SignalPlots::setLive(bool live) {
     if (live == m_live) {
         return;
     }
     m_live = live;
-    m_pausedText->setVisible(!live);
+    m_pausedText->setVisible(!live && !m_replay);
     m_dirty = true;
     emit liveChanged(live);
 }

@@ -59,6 +59,9 @@ public:
 
     /// Follow the newest sample (true) or keep the current view (false).
     void setLive(bool live);
+    /// The source is a recording: the paused-view overlay (which says data keeps coming in) is
+    /// not shown.
+    void setReplay(bool replay);
     [[nodiscard]] bool isLive() const { return m_live; }
     /// Shows [t0, t1] and leaves live mode.
     void showRange(double t0, double t1);
@@ -133,6 +136,7 @@ private:
     double m_alphaMax = 0.087;
     double m_uMax = 1.0;
     double m_supply = 12.0;
+    bool m_replay = false;
     bool m_live = true;
     bool m_settingRange = false;
     bool m_dirty = true;

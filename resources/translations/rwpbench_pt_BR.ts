@@ -791,7 +791,7 @@
     </message>
     <message>
         <source>Write lab report</source>
-        <translation>Escrever relatório</translation>
+        <translation>Gerar relatório</translation>
     </message>
     <message>
         <source>Close</source>
@@ -831,7 +831,7 @@
     </message>
     <message>
         <source>Ready: %1 steps. Run starts them on the board; STOP ends the run at once.</source>
-        <translation>Pronto: %1 passos. Executar os inicia na placa; PARAR encerra o ensaio na hora.</translation>
+        <translation>Pronto: %1 passos. Executar envia os passos à placa; PARAR encerra o ensaio na hora.</translation>
     </message>
     <message>
         <source>experiment not started: %1</source>
@@ -883,7 +883,7 @@
     </message>
     <message>
         <source>Completed: %1 recordings in %2; %3. Write lab report makes report.html and report.pdf.</source>
-        <translation>Concluído: %1 gravações em %2; %3. Escrever relatório gera report.html e report.pdf.</translation>
+        <translation>Concluído: %1 gravações em %2; %3. Gerar relatório cria report.html e report.pdf.</translation>
     </message>
     <message>
         <source>Aborted: %1. %2 complete recordings, the last one closed with its rows so far; %3.</source>
@@ -1638,6 +1638,16 @@ via %5</translation>
     <message>
         <source>&amp;Update firmware...</source>
         <translation>&amp;Atualizar firmware...</translation>
+    </message>
+    <message>
+        <source> ⚠ %1 ended at the link loss </source>
+        <translation> ⚠ %1 encerrada na perda do enlace </translation>
+    </message>
+    <message>
+        <source>%1
+ended at the link loss: another board or boot answered after it (%2); nothing of it was appended</source>
+        <translation>%1
+encerrada na perda do enlace: depois dela respondeu outra placa ou outra inicialização (%2); nada dela foi acrescentado</translation>
     </message>
 </context>
 <context>
@@ -2755,6 +2765,22 @@ fronteira: alpha² + c2·alpha_dot² = alpha_max²</translation>
         <source>STOPPING</source>
         <translation>PARANDO</translation>
     </message>
+    <message>
+        <source>LINK LOST</source>
+        <translation>ENLACE PERDIDO</translation>
+    </message>
+    <message>
+        <source>link lost: the board stops the motor by itself after link_timeout (%1 s); state unknown</source>
+        <translation>enlace perdido: a placa desliga o motor sozinha após link_timeout (%1 s); estado desconhecido</translation>
+    </message>
+    <message>
+        <source>REPLAY</source>
+        <translation>REPRODUÇÃO</translation>
+    </message>
+    <message>
+        <source>a recording is shown: no board is connected</source>
+        <translation>mostrando uma gravação: nenhuma placa conectada</translation>
+    </message>
 </context>
 <context>
     <name>rwp::ui::Session</name>
@@ -2826,6 +2852,14 @@ fronteira: alpha² + c2·alpha_dot² = alpha_max²</translation>
         <source>exported %1 samples (%2 ... %3 s) to %4</source>
         <translation>exportadas %1 amostras (%2 ... %3 s) para %4</translation>
     </message>
+    <message>
+        <source>after the link loss: %1</source>
+        <translation>após a perda do enlace: %1</translation>
+    </message>
+    <message>
+        <source>recording %1 ended at the link loss, nothing after it appended: %2. Start a new recording for this board.</source>
+        <translation>gravação %1 encerrada na perda do enlace, nada depois dela acrescentado: %2. Inicie uma nova gravação para esta placa.</translation>
+    </message>
 </context>
 <context>
     <name>rwp::ui::SignalPlots</name>
@@ -2866,10 +2900,6 @@ fronteira: alpha² + c2·alpha_dot² = alpha_max²</translation>
         <translation>theta_dot (roda)</translation>
     </message>
     <message>
-        <source>PAUSED VIEW: still recording; double-click or Space for live</source>
-        <translation>VISTA PAUSADA: a gravação continua; clique duplo ou Espaço para ao vivo</translation>
-    </message>
-    <message>
         <source>B_d (margin, eq. 37)</source>
         <translation>B_d (margem, eq. 37)</translation>
     </message>
@@ -2904,6 +2934,10 @@ fronteira: alpha² + c2·alpha_dot² = alpha_max²</translation>
     <message>
         <source>could not write %1</source>
         <translation>não foi possível gravar %1</translation>
+    </message>
+    <message>
+        <source>PAUSED VIEW: data keeps coming in; double-click or Space for live</source>
+        <translation>VISTA PAUSADA: os dados continuam chegando; clique duplo ou Espaço para ao vivo</translation>
     </message>
 </context>
 <context>
