@@ -213,8 +213,14 @@ void SerialTransport::onError(QSerialPort::SerialPortError e) {
     if ((e == QSerialPort::ResourceError || e == QSerialPort::PermissionError ||
          e == QSerialPort::DeviceNotFoundError) &&
         m_port->isOpen()) {
-        const QString why = QStringLiteral("%1: %2").arg(m_openPath, m_port->errorString());
+        const QString qtText = m_port->errorString();
+        const QString dev = m_port->portName().startsWith(QLatin1Char('/')) ? m_port->portName() : m_openPath;
         closePort();
+        // a port that vanished (unplugged, the board's program ended: a PTY's node goes with its
+        // last user) is said so, not by the errno the last read happened to get (issue 23)
+        const QString why = !QFileInfo::exists(dev) || !QFileInfo::exists(m_openPath)
+                                ? QStringLiteral("%1 is gone: unplugged, or the board's program ended").arg(m_openPath)
+                                : QStringLiteral("%1: %2").arg(m_openPath, qtText);
         m_events->transportFailed(QStringLiteral("port failed (%1); reconnecting").arg(why));
         scheduleReconnect();
     }
