@@ -197,12 +197,13 @@ struct ExperimentRunnerOptions {
     int disarmTimeoutMs = 3000;
     RecorderOptions recorder;   ///< options of the recordings
     QString appVersion;         ///< written into the recordings (empty: this build's)
-    /// A record step of an armed board first waits until the pendulum is still (|alpha_dot|
-    /// below settleRate for settleHold_s of board time), at most settleTimeout_s of board time
+    /// A record step of an armed board first waits until the pendulum is still (alpha stays
+    /// within a band settleBand wide for settleHold_s of board time: encoder noise and the
+    /// estimator's alpha_dot do not count as motion), at most settleTimeout_s of board time
     /// (then the step fails, saying so): a sweep's runs start from rest, not from the one
     /// before (issue 23). settleTimeout_s = 0: no wait.
-    double settleRate = 0.05;      ///< [rad/s]
-    double settleHold_s = 0.3;     ///< [s]
+    double settleBand = 0.01;      ///< max - min of alpha over the hold [rad]
+    double settleHold_s = 0.5;     ///< [s]
     double settleTimeout_s = 10.0; ///< [s]
 };
 
@@ -279,6 +280,8 @@ private:
     QString m_prepNote;             ///< what the preparation did, for the step's message
     double m_settleFrom_s = -1.0;   ///< Settle: board time of the wait's start [s]
     double m_stillSince_s = -1.0;   ///< Settle: board time since which it is still [s]
+    float m_stillMin = 0.0f;        ///< Settle: alpha range since then [rad]
+    float m_stillMax = 0.0f;
     void startRecording();
 
     Link& m_link;

@@ -428,10 +428,11 @@ void ExperimentRunner::onSamples(const SampleBatch& batch) {
     m_lastT_s = batch.back().t_s;
     if (m_phase == Phase::Step && m_prep == Prep::Settle && m_index >= 0) {
         for (const Sample& s : batch) {
-            if (std::fabs(static_cast<double>(s.alphaDot)) < m_options.settleRate) {
-                if (m_stillSince_s < 0.0) {
-                    m_stillSince_s = s.t_s;
-                }
+            const float lo = std::min(m_stillMin, s.alpha);
+            const float hi = std::max(m_stillMax, s.alpha);
+            if (m_stillSince_s >= 0.0 && static_cast<double>(hi - lo) <= m_options.settleBand) {
+                m_stillMin = lo;
+                m_stillMax = hi;
                 if (s.t_s - m_stillSince_s >= m_options.settleHold_s) {
                     m_prep = Prep::None;
                     m_prepNote = QStringLiteral("started once the pendulum was still, after %1 s")
@@ -440,15 +441,17 @@ void ExperimentRunner::onSamples(const SampleBatch& batch) {
                     return;
                 }
             } else {
-                m_stillSince_s = -1.0;
+                m_stillSince_s = s.t_s; // a new window from this sample
+                m_stillMin = s.alpha;
+                m_stillMax = s.alpha;
             }
             if (s.t_s - m_settleFrom_s > m_options.settleTimeout_s) {
                 endStep(false, QStringLiteral("the pendulum did not come to rest within %1 s of board time "
-                                              "(alpha_dot = %2 rad/s; still means below %3 rad/s for %4 s)")
+                                              "(still means alpha within %2 rad for %3 s; now alpha = %4 rad)")
                                    .arg(m_options.settleTimeout_s, 0, 'g', 3)
-                                   .arg(static_cast<double>(s.alphaDot), 0, 'f', 3)
-                                   .arg(m_options.settleRate, 0, 'g', 3)
-                                   .arg(m_options.settleHold_s, 0, 'g', 3));
+                                   .arg(m_options.settleBand, 0, 'g', 3)
+                                   .arg(m_options.settleHold_s, 0, 'g', 3)
+                                   .arg(static_cast<double>(s.alpha), 0, 'f', 4));
                 return;
             }
         }

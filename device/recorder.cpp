@@ -637,6 +637,7 @@ void Recorder::writerLoop() {
 
     bool haveEnd = false;  // setEndTime: samples queued before it and after its time are dropped
     double endT = 0.0;
+    bool sealed = false; // noteSourceReplaced came (read with the queue)
     for (;;) {
         std::deque<Item> incoming;
         bool stopping = false;
@@ -649,6 +650,7 @@ void Recorder::writerLoop() {
             incoming.swap(m_queue);
             m_queuedSamples = 0;
             stopping = m_stopRequested;
+            sealed = m_sealed;
             haveEnd = m_haveEnd;
             endT = m_endT;
         }
@@ -666,6 +668,10 @@ void Recorder::writerLoop() {
         }
         while (!held.empty() && (stopping || now - held.front().arrived >= holdback)) {
             Held& h = held.front();
+            if (h.item.kind == Item::Kind::LinkUp && sealed) {
+                held.pop_front(); // the link came back to another board: not this file's link
+                continue;
+            }
             if (h.item.kind == Item::Kind::LinkUp && linkDown) {
                 // '# link_restored' goes before the first sample after it
                 auto next = std::find_if(held.begin(), held.end(), [](const Held& x) {

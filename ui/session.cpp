@@ -180,8 +180,7 @@ void Session::onBoardReplaced(const QString& why) {
     // Emitted before the new board's first sample: the file ends at the loss (its last mark is
     // the '# link_lost'), '# aborted <why>' says why, and the window says so.
     m_haveSample = false; // the state shown is the new board's, from its first sample on
-    m_supervisor = protocol::SupervisorState::Disarmed;
-    m_faults = 0;
+    m_supervisorStale = true;
     if (!m_recorder.isRecording()) {
         emit message(tr("after the link loss: %1").arg(why), true);
         emit boardReplaced(why, QString());
@@ -201,7 +200,8 @@ bool Session::syncSupervisorFromLatest() {
     if (!m_haveSample) {
         return false;
     }
-    const bool changed = m_latest.supervisor != m_supervisor || m_latest.faults != m_faults;
+    const bool changed = m_supervisorStale || m_latest.supervisor != m_supervisor || m_latest.faults != m_faults;
+    m_supervisorStale = false;
     m_supervisor = m_latest.supervisor;
     m_faults = m_latest.faults;
     return changed;

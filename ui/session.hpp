@@ -128,6 +128,7 @@ private:
     bool m_haveSample = false;
     protocol::SupervisorState m_supervisor = protocol::SupervisorState::Disarmed;
     std::uint32_t m_faults = 0;
+    bool m_supervisorStale = false; ///< another board since: show its first sample's state
     SecondAggregates m_second;
 };
 

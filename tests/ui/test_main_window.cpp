@@ -1085,7 +1085,8 @@ private slots:
         qint64 lostAt = -1;
         QString pillAtLoss;
         QStringList reasons;
-        QObject::connect(w.link(), &rwp::device::Link::stateChanged, &w,
+        QObject watcher; // destroyed before the variables above (and before the window)
+        QObject::connect(w.link(), &rwp::device::Link::stateChanged, &watcher,
                          [&](rwp::device::LinkState st, const QString& why) {
                              reasons << why;
                              if (st != rwp::device::LinkState::Connected && lostAt < 0 && killedAt >= 0) {
@@ -1104,6 +1105,7 @@ private slots:
                  qPrintable(w.faultLabel()->text()));
         // the loss itself: the port failing (or at worst the 250 ms liveness timeout)
         QVERIFY2(lostAt - killedAt <= 350, qPrintable(QStringLiteral("loss seen %1 ms after the kill").arg(lostAt - killedAt)));
+        qInfo("link loss seen %lld ms after the kill; pill at that moment: %s", lostAt - killedAt, qPrintable(pillAtLoss));
         QVERIFY(w.isRecording());
         // another board behind the same path
         SilProcess fw2;
@@ -1123,7 +1125,7 @@ private slots:
         int lostLine = -1;
         int abortedLine = -1;
         double lastT = -1.0;
-        int rowsAfterLoss = 0;
+        QStringList rowsAfterLoss;
         for (int i = 0; i < lines.size(); ++i) {
             const QString& l = lines[i];
             QVERIFY2(!l.startsWith(QStringLiteral("# source_restart")), qPrintable(l));
@@ -1133,18 +1135,19 @@ private slots:
             } else if (l.startsWith(QStringLiteral("# aborted"))) {
                 abortedLine = i;
                 QVERIFY2(l.contains(QStringLiteral("link loss")) && l.contains(QStringLiteral("rebooted")), qPrintable(l));
-            } else if (!l.startsWith(QLatin1Char('#')) && !l.startsWith(QStringLiteral("t_s")) && l.at(0).isDigit()) {
+            } else if (!l.startsWith(QLatin1Char('#')) && !l.startsWith(QStringLiteral("t_s")) && l.at(0).isDigit() &&
+                       !l.section(QLatin1Char(','), 1, 1).isEmpty()) { // (an empty row marks the cut)
                 const double t = l.section(QLatin1Char(','), 0, 0).toDouble();
                 QVERIFY2(t >= lastT, qPrintable(l)); // one time base: nothing from t = 0 again
                 lastT = t;
                 if (lostLine >= 0) {
-                    ++rowsAfterLoss;
+                    rowsAfterLoss << l;
                 }
             }
         }
         QVERIFY2(lostLine > 0, "no '# link_lost' mark");
         QVERIFY2(abortedLine > lostLine, "no closing reason after the loss");
-        QCOMPARE(rowsAfterLoss, 0);
+        QVERIFY2(rowsAfterLoss.isEmpty(), qPrintable(rowsAfterLoss.join(QLatin1Char('\n')) + QStringLiteral("\n---\n") + lines.mid(lostLine - 3).join(QLatin1Char('\n'))));
         QVERIFY(lines.back().startsWith(QStringLiteral("# frames received=")));
         QVERIFY(lastT > 1.0);
     }
