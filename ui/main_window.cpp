@@ -544,6 +544,7 @@ void MainWindow::onPlotTick() {
 
 void MainWindow::onStatsTick() {
     updateRecordInfo();
+    updateFilterNotice();
     const device::Link* link = m_session->link();
     const SecondAggregates second = m_session->takeSecond();
     if (link == nullptr || link->state() == device::LinkState::Disconnected) {
@@ -557,6 +558,46 @@ void MainWindow::onStatsTick() {
         link->paramValues().value(discrete ? protocol::ParamId::Ts : protocol::ParamId::ControlPeriod);
     m_stats->show(link->stats(), second, m_session->latest(), h.lastTime() - h.firstTime(),
                   static_cast<double>(period.value_or(0.0f)));
+}
+
+/// Issue 23, item 13: a filter that changes u nearly all the time while alpha stays off the
+/// reference is holding the pendulum away from it; the safety bar says so (1 Hz, last 2 s).
+void MainWindow::updateFilterNotice() {
+    QString notice;
+    const device::Link* link = m_session->link();
+    const device::SampleStore& st = m_session->history().store();
+    if (link != nullptr && link->kind() != device::LinkKind::Replay && st.size() > 0) {
+        const double until = st.newest().t_s;
+        std::uint64_t n = 0;
+        std::uint64_t changed = 0;
+        double err = 0.0;
+        for (std::uint64_t i = st.endIndex(); i > st.firstIndex(); --i) {
+            const device::Sample& s = st.at(i - 1);
+            if (s.t_s < until - 2.0) {
+                break;
+            }
+            if (!device::filterCanAct(s)) {
+                n = 0;
+                break; // not armed in a CBF mode throughout: nothing to say
+            }
+            ++n;
+            changed += device::filterChangedU(s) ? 1U : 0U;
+            err += static_cast<double>(s.alpha - s.alphaRef);
+        }
+        if (n > 100 && static_cast<double>(changed) > 0.9 * static_cast<double>(n) &&
+            std::fabs(err / static_cast<double>(n)) > 0.01) {
+            notice = tr("the safety filter is holding the pendulum away from the reference (it changed u in %1 % of "
+                        "the last 2 s; alpha - alpha_ref = %2 %3)")
+                         .arg(100.0 * static_cast<double>(changed) / static_cast<double>(n), 0, 'f', 0)
+                         .arg(err / static_cast<double>(n) * angleFactor(m_unit), 0, 'f', 3)
+                         .arg(angleName(m_unit));
+        }
+    }
+    if (notice != m_filterNotice) {
+        m_filterNotice = notice;
+        m_safetyBar->setNotice(notice);
+        updateSupervisor();
+    }
 }
 
 // ------------------------------------------------------------------------------------------

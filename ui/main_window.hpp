@@ -175,7 +175,9 @@ private:
     QString m_startupError;
     AngleUnit m_unit = AngleUnit::Radian;
     bool m_startupDone = false;
-    bool m_boardSeen = false; ///< this link was connected once (a loss then hides the board's state)
+    bool m_boardSeen = false;
+    QString m_filterNotice; ///< the safety bar's notice in force
+    void updateFilterNotice(); ///< this link was connected once (a loss then hides the board's state)
     bool m_summaryDialogs = true;
 
     QTimer m_plotTimer;

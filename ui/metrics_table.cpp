@@ -3,6 +3,7 @@
 #include <QFile>
 #include <QHeaderView>
 #include <QSaveFile>
+#include <QScrollBar>
 
 #include <cmath>
 
@@ -93,6 +94,10 @@ void MetricsTable::rebuild() {
         }
     }
     const int pulses = static_cast<int>(m_report.pulses.size()) + (m_open ? 1 : 0);
+    // follow new rows while the user looks at the newest ones (issue 23: 11 pulses finished,
+    // rows 1-3 visible); a user who scrolled up to read an older pulse keeps that view
+    const bool atBottom = verticalScrollBar()->value() >= verticalScrollBar()->maximum();
+    const bool grew = rowCount() < pulses + 1;
     if (rowCount() != pulses + 1) {
         setRowCount(pulses + 1);
     }
@@ -146,6 +151,9 @@ void MetricsTable::rebuild() {
     put(r, 5, QString());
     put(r, 6, QString());
     header->setSectionResizeMode(QHeaderView::ResizeToContents);
+    if (grew && atBottom) {
+        scrollToBottom();
+    }
 }
 
 bool MetricsTable::exportCsv(const QString& path, QString* error) const {

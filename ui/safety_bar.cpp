@@ -98,7 +98,10 @@ void SafetyBar::showSupervisor(protocol::SupervisorState state, std::uint32_t fa
     setPill(m_supervisorPill, supervisorShort(state), kind);
     m_supervisorPill->setToolTip(supervisorText(state));
     const QStringList f = faultSentences(faults, limits);
-    if (f.isEmpty()) {
+    if (f.isEmpty() && !m_notice.isEmpty() && state == protocol::SupervisorState::Armed) {
+        m_faultText->setText(QStringLiteral("  %1: \u26A0 %2").arg(supervisorText(state), m_notice));
+        m_faultText->setStyleSheet(QStringLiteral("color:#6a1b9a; font-weight:bold;")); // the filter's purple
+    } else if (f.isEmpty()) {
         m_faultText->setText(QStringLiteral("  %1").arg(supervisorText(state)));
         m_faultText->setStyleSheet(QString());
     } else {

@@ -34,6 +34,10 @@ public:
     void showLinkLost(double linkTimeout);
     /// A recording is shown: there is no board ("REPLAY"), every command is off.
     void showReplay();
+    /// A sentence shown after the supervisor's while there is no fault ("" = none): what the
+    /// board is doing that a student would otherwise not see (issue 23: the filter holding the
+    /// pendulum away from the reference).
+    void setNotice(const QString& notice) { m_notice = notice; }
     /// STOP was pressed: "STOPPING" until the answer.
     void showStopping();
 
@@ -62,6 +66,7 @@ private:
     QPushButton* m_clear = nullptr;
     QLabel* m_supervisorPill = nullptr;
     QLabel* m_faultText = nullptr;
+    QString m_notice;
     QToolButton* m_live = nullptr;
     QDoubleSpinBox* m_windowSpin = nullptr;
     QComboBox* m_unitCombo = nullptr;

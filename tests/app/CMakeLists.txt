@@ -35,6 +35,11 @@ if(TARGET rwpctl AND TARGET rwp-fw-sil)
         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_rwpctl_truth.py $<TARGET_FILE:rwpctl>
                 $<TARGET_FILE:rwp-fw-sil> $<TARGET_FILE:rwp_param_poke>)
     set_tests_properties(rwpctl_truth PROPERTIES TIMEOUT 480 LABELS app)
+    # issue 23: labs 1-3 from the demo and from a board left armed and fallen (about 60 s)
+    add_test(NAME rwpctl_labs_any_state
+        COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_rwpctl_labs.py $<TARGET_FILE:rwpctl>
+                $<TARGET_FILE:rwp-fw-sil> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(rwpctl_labs_any_state PROPERTIES TIMEOUT 400 LABELS app)
 endif()
 if(TARGET rwpbench AND TARGET rwp-fw-sil)
     # issue 24: rwpbench --port --record --quit-after with the board killed mid-run (about 10 s;
