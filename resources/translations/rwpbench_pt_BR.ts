@@ -1649,6 +1649,10 @@ ended at the link loss: another board or boot answered after it (%2); nothing of
         <translation>%1
 encerrada na perda do enlace: depois dela respondeu outra placa ou outra inicialização (%2); nada dela foi acrescentado</translation>
     </message>
+    <message>
+        <source>the safety filter is holding the pendulum away from the reference (it changed u in %1 % of the last 2 s; alpha - alpha_ref = %2 %3)</source>
+        <translation>o filtro de segurança está mantendo o pêndulo longe da referência (alterou u em %1 % dos últimos 2 s; alpha - alpha_ref = %2 %3)</translation>
+    </message>
 </context>
 <context>
     <name>rwp::ui::MetricsTable</name>

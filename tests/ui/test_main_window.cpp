@@ -130,6 +130,20 @@ struct SilProcess {
     }
 };
 
+/// Saves a picture when RWP_LAB_SCREENSHOTS names a folder (tools/screenshots-lab.sh).
+void screenshot(QWidget* w, const QString& name) {
+    const QString dir = qEnvironmentVariable("RWP_LAB_SCREENSHOTS");
+    if (dir.isEmpty()) {
+        return;
+    }
+    QDir().mkpath(dir);
+    QApplication::processEvents();
+    const QString path = QDir(dir).filePath(name);
+    if (w->grab().save(path)) {
+        qInfo("screenshot: %s saved", qPrintable(path));
+    }
+}
+
 } // namespace
 
 class TestMainWindow : public QObject {
@@ -1106,6 +1120,7 @@ private slots:
         // the loss itself: the port failing (or at worst the 250 ms liveness timeout)
         QVERIFY2(lostAt - killedAt <= 350, qPrintable(QStringLiteral("loss seen %1 ms after the kill").arg(lostAt - killedAt)));
         qInfo("link loss seen %lld ms after the kill; pill at that moment: %s", lostAt - killedAt, qPrintable(pillAtLoss));
+        screenshot(&w, QStringLiteral("link-lost.png"));
         QVERIFY(w.isRecording());
         // another board behind the same path
         SilProcess fw2;
@@ -1115,6 +1130,7 @@ private slots:
         QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->property("pillText").toString(), QStringLiteral("Connected"), 5000);
         QTRY_VERIFY_WITH_TIMEOUT(w.recordLabel()->text().contains(QStringLiteral("ended at the link loss")), 2000);
         QTRY_COMPARE_WITH_TIMEOUT(w.supervisorLabel()->property("pillText").toString(), QStringLiteral("DISARMED"), 3000);
+        screenshot(&w, QStringLiteral("link-lost-another-board.png"));
         for (const QString& r : reasons) {
             QVERIFY2(!r.contains(QStringLiteral("ermission")), qPrintable(r)); // the port vanished
         }
@@ -1205,6 +1221,53 @@ private slots:
         QVERIFY2(after > 1500, qPrintable(QStringLiteral("%1 samples after the block").arg(after)));
         QCOMPARE(w.link()->state(), rwp::device::LinkState::Connected);
         qInfo("heartbeat with the GUI thread blocked 1.5 s: rtt max %.1f ms", w.link()->stats().rttMaxMs);
+    }
+
+    /// Issue 23: the link-loss state in Portuguese: the pill and its sentence are translated
+    /// (the screenshot link-lost-pt_BR.png comes from here).
+    void linkLossIsSaidInPortuguese() {
+        SilProcess fw;
+        if (!fw.start({QStringLiteral("--quiet")})) {
+#ifdef RWP_FW_SIL
+            QFAIL(qPrintable(QStringLiteral("rwp-fw-sil did not start: %1").arg(sil())));
+#else
+            QSKIP("rwp-fw-sil not built");
+#endif
+        }
+        QVERIFY(rwp::ui::installLanguage(QStringLiteral("pt_BR")));
+        struct Back {
+            ~Back() { (void)rwp::ui::installLanguage(QStringLiteral("en")); }
+        } back;
+        const QString lost = QCoreApplication::translate("rwp::ui::SafetyBar", "LINK LOST");
+        QVERIFY2(lost != QStringLiteral("LINK LOST"), qPrintable(lost));
+        rwp::ui::AppOptions o = demoOptions();
+        o.demo = false;
+        o.port = fw.pty;
+        rwp::ui::MainWindow w(o);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::device::LinkState::Connected, 5000);
+        QSignalSpy acks(w.link(), &rwp::device::Link::commandFinished);
+        rwp::device::CommandOutcome armed;
+        for (int i = 0; i < 30; ++i) {
+            const std::uint32_t id = w.link()->arm();
+            QTRY_VERIFY_WITH_TIMEOUT(!acks.isEmpty() && acks.back().at(0).value<std::uint32_t>() == id, 3000);
+            armed = acks.back().at(1).value<rwp::device::CommandOutcome>();
+            if (armed.result != rwp::protocol::CommandResult::LinkNotHealthy) {
+                break;
+            }
+            QTest::qWait(100);
+        }
+        QVERIFY2(armed.ok(), qPrintable(armed.message));
+        QTest::qWait(1500);
+        fw.proc.kill();
+        QVERIFY(fw.proc.waitForFinished(3000));
+        QTRY_COMPARE_WITH_TIMEOUT(w.supervisorLabel()->property("pillText").toString(), lost, 2000);
+        QVERIFY2(w.faultLabel()->text().contains(QStringLiteral("link_timeout")) &&
+                     !w.faultLabel()->text().contains(QStringLiteral("stops the motor")),
+                 qPrintable(w.faultLabel()->text()));
+        QTest::qWait(300);
+        screenshot(&w, QStringLiteral("link-lost-pt_BR.png"));
     }
 
     void firmwareSilVersionMismatch() {
