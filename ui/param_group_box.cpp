@@ -55,6 +55,28 @@ ParamGroupBox::ParamGroupBox(const QString& title, const QVector<protocol::Param
             f->hide();
             m_form->addRow(label, choice);
         }
+        // the reason of an invalid or refused value, next to the field (issue 23: not only on
+        // hover); the row exists only while there is something to say
+        auto* reason = new QLabel(this);
+        reason->setObjectName(QStringLiteral("reason_%1").arg(QString::fromLatin1(info->name)));
+        reason->setWordWrap(true);
+        reason->setStyleSheet(QStringLiteral("color:#b71c1c;"));
+        m_form->addRow(QString(), reason);
+        const int reasonRow = m_form->rowCount() - 1;
+        m_form->setRowVisible(reasonRow, false);
+        auto showReason = [this, f, reason, reasonRow] {
+            const ParamField::State st = f->state();
+            QString why;
+            if (st == ParamField::State::Invalid) {
+                why = tr("invalid: %1").arg(f->invalidReason());
+            } else if ((st == ParamField::State::Refused || st == ParamField::State::Edited) && !f->refusal().isEmpty()) {
+                why = tr("refused: %1").arg(f->refusal());
+            }
+            reason->setText(why);
+            m_form->setRowVisible(reasonRow, !why.isEmpty());
+        };
+        connect(f, &ParamField::fieldStateChanged, this, showReason);
+        connect(f, &QLineEdit::textEdited, this, showReason); // (another reason, same state; after the field's own slot)
         connect(f, &ParamField::fieldStateChanged, this, &ParamGroupBox::updateButtons);
         connect(f, &QLineEdit::textChanged, this, &ParamGroupBox::updateButtons);
         connect(f, &QLineEdit::returnPressed, this, [this] {

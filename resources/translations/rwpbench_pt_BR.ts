@@ -1917,6 +1917,10 @@ encerrada na perda do enlace: depois dela respondeu outra placa ou outra inicial
         <source>refused: %1</source>
         <translation>recusado: %1</translation>
     </message>
+    <message>
+        <source>invalid: %1</source>
+        <translation>inválido: %1</translation>
+    </message>
 </context>
 <context>
     <name>rwp::ui::ParamWords</name>
@@ -2034,7 +2038,7 @@ encerrada na perda do enlace: depois dela respondeu outra placa ou outra inicial
     </message>
     <message>
         <source>Barrier weight on alpha rate</source>
-        <translation>Peso da barreira na velocidade de alpha</translation>
+        <translation>Peso de alpha_dot</translation>
     </message>
     <message>
         <source>Scales alpha_dot^2 in h(x): larger makes fast motion towards the limit count as less safe.</source>
