@@ -105,6 +105,28 @@ QString referenceText(const ReferenceProgram& p) {
 
 } // namespace
 
+QString textLanguage() {
+    //: The code of this translation's language (as in rwpbench_<code>.ts, e.g. pt_BR): a lab
+    //: file's title_<code>, description_<code> and label_<code> are shown in this language.
+    return ExperimentTr::tr("en");
+}
+
+namespace {
+QString localOf(const QString& english, const QHash<QString, QString>& tr) {
+    const QString lang = textLanguage();
+    if (lang != QLatin1String("en")) {
+        if (const auto it = tr.constFind(lang); it != tr.constEnd() && !it->isEmpty()) {
+            return *it;
+        }
+    }
+    return english;
+}
+} // namespace
+
+QString ExperimentStep::localLabel() const { return localOf(label, labelTr); }
+QString Experiment::localTitle() const { return localOf(title, titleTr); }
+QString Experiment::localDescription() const { return localOf(description, descriptionTr); }
+
 QString ExperimentStep::text() const {
     QString t;
     switch (kind) {
@@ -149,8 +171,8 @@ QString ExperimentStep::text() const {
         t = ExperimentTr::tr("stop recording");
         break;
     }
-    if (!label.isEmpty()) {
-        t = label + QStringLiteral(": ") + t;
+    if (const QString l = localLabel(); !l.isEmpty()) {
+        t = l + QStringLiteral(": ") + t;
     }
     return t;
 }
@@ -295,6 +317,7 @@ struct Binding {
 
 class Parser {
 public:
+    QHash<QString, QString> m_curLabels; ///< label_<lang> of the step being parsed
     Parser(const QStringList& scenarioDirs, Experiment& out) : m_dirs(scenarioDirs), m_out(out) {}
 
     void parseTop(const JsonValue& root) {
@@ -309,13 +332,17 @@ public:
                 m_out.title = string(v, QStringLiteral("title"));
             } else if (key == "description") {
                 m_out.description = string(v, QStringLiteral("description"));
+            } else if (key.rfind("title_", 0) == 0 && key.size() > 6) {
+                m_out.titleTr.insert(qs(key.substr(6)), string(v, qs(key)));
+            } else if (key.rfind("description_", 0) == 0 && key.size() > 12) {
+                m_out.descriptionTr.insert(qs(key.substr(12)), string(v, qs(key)));
             } else if (key == "locked") {
                 m_out.locked = paramNames(v, QStringLiteral("locked"));
             } else if (key == "steps") {
                 steps = &v;
             } else {
                 fail(v, {}, QStringLiteral("unknown key '%1' (expected name, title, description, "
-                                           "locked, steps)")
+                                           "title_<lang>, description_<lang>, locked, steps)")
                                 .arg(qs(key)));
             }
         }
@@ -595,6 +622,7 @@ private:
         s.line = at.line;
         s.where = where;
         s.label = label;
+        s.labelTr = m_curLabels;
         s.iteration = iteration;
         for (const Binding& b : vars) {
             s.variables.push_back({b.name, b.value});
@@ -664,6 +692,7 @@ private:
         const std::string* action = nullptr;
         const JsonValue* arg = nullptr;
         QString label;
+        QHash<QString, QString> labelTr;
         const JsonValue* extra = nullptr;
         const JsonValue* body = nullptr;
         for (const auto& [key, x] : v.object) {
@@ -680,6 +709,8 @@ private:
                 arg = &x;
             } else if (key == "label") {
                 label = string(x, where + QStringLiteral(".label"));
+            } else if (key.rfind("label_", 0) == 0 && key.size() > 6) {
+                labelTr.insert(qs(key.substr(6)), string(x, where + QStringLiteral(".") + qs(key)));
             } else if (key == "plus_s") {
                 extra = &x;
             } else if (key == "steps") {
@@ -694,6 +725,13 @@ private:
             fail(v, where, QStringLiteral("the step has no action (scenario, set, mode, reference, arm, "
                                           "disarm, clear_fault, wait, record, stop_record, repeat)"));
         }
+        // the steps this one pushes carry its translated labels (restored for the caller's)
+        struct LabelScope {
+            QHash<QString, QString>& cur;
+            QHash<QString, QString> saved;
+            ~LabelScope() { cur = saved; }
+        } scope{m_curLabels, m_curLabels};
+        m_curLabels = labelTr;
         const std::string& a = *action;
         if (body != nullptr && a != "repeat") {
             fail(*body, where, QStringLiteral("\"steps\" belongs to a repeat step"));

@@ -25,6 +25,7 @@
 #include <QElapsedTimer>
 #include <QObject>
 #include <QPair>
+#include <QHash>
 #include <QString>
 #include <QStringList>
 #include <QTimer>
@@ -34,6 +35,11 @@
 #include <memory>
 
 namespace rwp::device {
+
+/// The language of the step words in force ("en", or the code of the installed translation:
+/// the translators give it), which picks a lab file's title_<code>, description_<code> and
+/// label_<code>.
+[[nodiscard]] QString textLanguage();
 
 /// What one planned step does.
 enum class ExperimentStepKind : std::uint8_t {
@@ -58,6 +64,10 @@ struct ExperimentStep {
     int line = 0;        ///< line of the step in the experiment file (1-based, 0 if unknown)
     QString where;       ///< JSON path of the step in the file, e.g. "steps[3].steps[1]"
     QString label;       ///< the file's "label" of the step, or empty
+    /// "label_<lang>" of the file (issue 23: lab text in the window's language), by language code
+    QHash<QString, QString> labelTr;
+    /// The label in the window's language (textLanguage()), else the English one.
+    [[nodiscard]] QString localLabel() const;
     ParamGroupWrite params;  ///< SetParams: the group (table units)
     protocol::ControlMode mode = protocol::ControlMode::LqrOnly; ///< SetMode
     ReferenceProgram reference; ///< SetReference
@@ -91,6 +101,12 @@ struct Experiment {
     QString name;        ///< "lab2-cbf-gamma" (the file's "name", else the file's base name)
     QString title;       ///< one line for a window title / the report
     QString description;
+    /// "title_<lang>", "description_<lang>" of the file, by language code ("pt_BR")
+    QHash<QString, QString> titleTr;
+    QHash<QString, QString> descriptionTr;
+    /// The title and the description in the window's language (textLanguage()), else English.
+    [[nodiscard]] QString localTitle() const;
+    [[nodiscard]] QString localDescription() const;
     QString sourcePath;  ///< the file it came from (empty when parsed from text)
     QStringList locked;  ///< parameter names the experiment itself locks
     QVector<ExperimentStep> steps; ///< the flat plan, in execution order

@@ -177,9 +177,10 @@ bool ExperimentDialog::loadFile(const QString& path, QString* error) {
     m_loaded = true;
     m_haveResult = false;
     m_highlight = -1;
-    m_title->setText(e.title.isEmpty() ? e.name : tr("%1: %2").arg(e.name, e.title));
+    const QString title = e.localTitle(); // the lab file's title_<lang> in the window's language
+    m_title->setText(title.isEmpty() ? e.name : tr("%1: %2").arg(e.name, title));
     m_description->setText(tr("%1\n%2 steps, at least %3 s of run time.")
-                               .arg(e.description)
+                               .arg(e.localDescription())
                                .arg(e.steps.size())
                                .arg(e.plannedSeconds(), 0, 'f', 1)
                                .trimmed());

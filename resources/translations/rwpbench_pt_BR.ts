@@ -89,6 +89,11 @@
         <source>stop recording</source>
         <translation>parar a gravação</translation>
     </message>
+    <message>
+        <source>en</source>
+        <extracomment>The code of this translation&apos;s language (as in rwpbench_&lt;code&gt;.ts, e.g. pt_BR): a lab file&apos;s title_&lt;code&gt;, description_&lt;code&gt; and label_&lt;code&gt; are shown in this language.</extracomment>
+        <translation>pt_BR</translation>
+    </message>
 </context>
 <context>
     <name>rwp::device::Texts</name>

@@ -667,6 +667,17 @@ private slots:
             QVERIFY(pd.windowTitle() != d->windowTitle());
             QVERIFY(pd.runButton()->text() != d->runButton()->text());
             QCOMPARE(pd.stepList()->count(), d->stepList()->count());
+            // issue 23: the lab file's own text in the window's language (title_pt_BR, label_pt_BR)
+            QCOMPARE(rwp::device::textLanguage(), QStringLiteral("pt_BR"));
+            QVERIFY2(pd.findChild<QLabel*>(QStringLiteral("experimentTitle"))->text().contains(QStringLiteral("Laboratório 2")),
+                     qPrintable(pd.findChild<QLabel*>(QStringLiteral("experimentTitle"))->text()));
+            bool ptLabel = false;
+            for (int i = 0; i < pd.stepList()->count(); ++i) {
+                ptLabel = ptLabel || pd.stepList()->item(i)->text().contains(QStringLiteral("configuração do artigo"));
+                QVERIFY2(!pd.stepList()->item(i)->text().contains(QStringLiteral("paper settings")),
+                         qPrintable(pd.stepList()->item(i)->text()));
+            }
+            QVERIFY(ptLabel);
             screenshot(&pd, QStringLiteral("lab-experiment-lab2-pt_BR.png"));
             pd.close();
             QVERIFY(rwp::ui::installLanguage(QStringLiteral("en")));
