@@ -153,7 +153,7 @@ ReferenceEditor::ReferenceEditor(QWidget* parent) : QGroupBox(tr("Reference alph
     // Preview.
     m_preview = new QCustomPlot(this);
     m_preview->setObjectName(QStringLiteral("referencePreview"));
-    m_preview->setMinimumHeight(90);
+    m_preview->setMinimumHeight(130); // the rotated "alpha_ref [rad]" fits (issue 23: it was cut at 90 px)
     m_preview->setMaximumHeight(110);
     m_preview->addGraph();
     m_preview->graph(0)->setPen(QPen(QColor(0xd3, 0x5c, 0x00), 1.5));

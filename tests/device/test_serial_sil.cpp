@@ -152,7 +152,10 @@ TEST(SerialLinkSil, CommandsArmDisarmModeReference) {
     link.close();
 }
 
-TEST(SerialLinkSil, KilledFirmwareIsLostQuicklyAndARestartReconnectsWhileRecording) {
+// Issue 23: a restarted firmware behind the same path is another boot: the link reconnects, says
+// so (boardReplaced, before the new board's first sample), and the recording ends at the loss
+// instead of splicing the new board's run onto the old one.
+TEST(SerialLinkSil, KilledFirmwareIsLostQuicklyAndARestartedBoardEndsTheRecordingAtTheLoss) {
     FirmwareProcess fw1(binaryPath("rwp-fw-sil"));
     RWP_REQUIRE_BINARY(fw1);
     QTemporaryDir dir;
@@ -163,6 +166,12 @@ TEST(SerialLinkSil, KilledFirmwareIsLostQuicklyAndARestartReconnectsWhileRecordi
     ASSERT_TRUE(QFile::link(fw1.path(), stable));
     SerialLink link(stable);
     LinkProbe probe(link);
+    QStringList replaced;
+    std::size_t samplesAtReplaced = 0;
+    QObject::connect(&link, &Link::boardReplaced, [&](const QString& why) {
+        replaced << why;
+        samplesAtReplaced = probe.samples.size();
+    });
     Recorder rec;
     link.open();
     ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Connected; }, 3000));
@@ -207,28 +216,33 @@ TEST(SerialLinkSil, KilledFirmwareIsLostQuicklyAndARestartReconnectsWhileRecordi
     spin(1000);
     EXPECT_GT(probe.samples.size(), before + 500) << "telemetry flows again";
     EXPECT_EQ(link.stats().reconnects, 1u);
+    ASSERT_EQ(replaced.size(), 1) << "the restarted board is another boot";
+    EXPECT_TRUE(replaced[0].contains(QStringLiteral("again"))) << replaced[0].toStdString();
+    ASSERT_LT(samplesAtReplaced, probe.samples.size());
+    EXPECT_LT(probe.samples[samplesAtReplaced].t_s, probe.samples[samplesAtReplaced - 1].t_s)
+        << "said before the new board's first sample";
+    EXPECT_TRUE(rec.sourceReplaced());
     rec.detach();
     ASSERT_TRUE(rec.stop());
     Recording r;
     CsvError err;
     ASSERT_TRUE(parseRecordingFile(csv.toStdString(), r, err, false)) << err.toString();
-    EXPECT_EQ(r.restarts.size(), 1u) << "the firmware's clock restarted inside one recording";
-    EXPECT_GT(r.samples.size(), 1000u) << "the recording continued across the reconnect";
-    if (!r.restarts.empty()) {
-        EXPECT_GT(r.samples.size() - r.restarts[0].first, 500u);
-        std::vector<std::pair<float, std::size_t>> gamma;
-        for (const ParamEvent& e : r.params) {
-            if (e.name == "gamma") {
-                gamma.emplace_back(e.value, e.beforeSample);
-            }
-        }
-        ASSERT_EQ(gamma.size(), 2u) << "our change, then the rebooted board's default";
-        EXPECT_EQ(gamma[0].first, 20.0f);
-        EXPECT_LT(gamma[0].second, r.restarts[0].first);
-        EXPECT_EQ(gamma[1].first, 55.0f);
-        EXPECT_GE(gamma[1].second, r.restarts[0].first) << "with the first samples of the new board";
-        EXPECT_LE(gamma[1].second, r.restarts[0].first + 5);
+    EXPECT_TRUE(r.restarts.empty()) << "nothing of the new board is appended";
+    EXPECT_GT(r.samples.size(), 500u) << "the rows before the loss are there";
+    EXPECT_LE(r.samples.size(), samplesAtReplaced);
+    for (std::size_t i = 1; i < r.samples.size(); ++i) {
+        ASSERT_GT(r.samples[i].t_s, r.samples[i - 1].t_s) << "one time base: row " << i;
     }
+    EXPECT_TRUE(r.aborted);
+    EXPECT_NE(r.abortReason.find("ends at the link loss"), std::string::npos) << r.abortReason;
+    std::size_t gammaEvents = 0;
+    for (const ParamEvent& e : r.params) {
+        if (e.name == "gamma") {
+            ++gammaEvents;
+            EXPECT_EQ(e.value, 20.0f) << "only our change: the new board's values are not this run's";
+        }
+    }
+    EXPECT_EQ(gammaEvents, 1u);
     bool marked = false;
     for (const GapEvent& g : r.gaps) {
         marked = marked || g.reason == GapReason::LinkDown;
