@@ -548,6 +548,61 @@ private slots:
         screenshot(&w, QStringLiteral("lab-metrics-table.png"));
     }
 
+    /// Issue 23: a replay at 1280x720 shows no board state (REPLAY pill, Apply all off, no
+    /// "still recording" overlay), and the pulse table follows its new rows: after 11 pulses the
+    /// newest ones are on screen, not rows 1-3. In both languages (the screenshots come from here).
+    void replayAtTheLabSizeShowsNoBoardAndThePulseTableFollows() {
+        FileSpec spec;
+        spec.duration = 24.0;
+        spec.pulseAt = 1.0;
+        spec.pulses = 11; // at 1, 3, ..., 21 s
+        const QString file = writeRecording(m_dir.filePath(QStringLiteral("eleven.csv")), spec);
+        for (const QString lang : {QStringLiteral("en"), QStringLiteral("pt_BR")}) {
+            QVERIFY(rwp::ui::installLanguage(lang));
+            const QString sfx = lang == QLatin1String("en") ? QString() : QStringLiteral("-pt_BR");
+            rwp::ui::AppOptions o = replayOptions(file);
+            o.size = QSize(1280, 720);
+            rwp::ui::MainWindow w(o);
+            w.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&w));
+            rwp::ui::LabTools* lab = labOf(w);
+            QTRY_VERIFY_WITH_TIMEOUT(lab->replayBar()->isVisible(), 3000);
+            QCOMPARE(w.supervisorLabel()->property("pillText").toString(),
+                     QCoreApplication::translate("rwp::ui::SafetyBar", "REPLAY"));
+            QPushButton* applyAll = w.findChild<QPushButton*>(QStringLiteral("applyAll"));
+            QVERIFY(applyAll != nullptr && !applyAll->isEnabled());
+            QVERIFY(!w.stopButton()->isEnabled()); // nothing to stop in a file
+            lab->replayBar()->setSpeed(4.0);
+            QTRY_VERIFY_WITH_TIMEOUT(w.link()->lastSampleTime() > 5.3, 10000);
+            lab->replayBar()->setPlaying(false);
+            lab->replayBar()->poll();
+            lab->cursors()->setCursor(0, 3.0);
+            lab->cursors()->setCursor(1, 3.3);
+            lab->updateReadout();
+            w.refreshNow();
+            QVERIFY(lab->cursorTable()->item(0, 0)->text() != QStringLiteral("–"));
+            screenshot(&w, QStringLiteral("lab-replay-cursors%1.png").arg(sfx));
+            lab->cursors()->setEnabled(false);
+            lab->replayBar()->setSpeed(16.0);
+            lab->replayBar()->setPlaying(true);
+            lab->measurementsDock()->findChild<QTabWidget*>()->setCurrentIndex(0);
+            rwp::ui::MetricsTable* table = lab->metricsTable();
+            QTRY_VERIFY_WITH_TIMEOUT((lab->updateMetrics(), table->pulseRows() >= 11 ||
+                                      w.link()->state() == rwp::device::LinkState::Disconnected), 20000);
+            QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::device::LinkState::Disconnected, 20000);
+            lab->updateMetrics();
+            QCOMPARE(table->pulseRows(), 11);
+            // the newest rows are in view: the last pulse row is inside the viewport
+            const int last = table->pulseRows() - 1;
+            const int y = table->rowViewportPosition(last);
+            QVERIFY2(y >= 0 && y + table->rowHeight(last) <= table->viewport()->height() + 1,
+                     qPrintable(QStringLiteral("row %1 at y = %2, viewport %3").arg(last + 1).arg(y).arg(table->viewport()->height())));
+            w.refreshNow();
+            screenshot(&w, QStringLiteral("lab-pulse-table-11%1.png").arg(sfx));
+        }
+        QVERIFY(rwp::ui::installLanguage(QStringLiteral("en")));
+    }
+
     void metricsTableFillsAsPulsesFinish() {
         FileSpec spec;
         spec.duration = 7.0;
