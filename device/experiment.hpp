@@ -299,6 +299,9 @@ private:
     float m_stillMin = 0.0f;        ///< Settle: alpha range since then [rad]
     float m_stillMax = 0.0f;
     void startRecording();
+    /// An answered ARM / DISARM: its state is the board's from its tick on.
+    void noteAnsweredState(const CommandOutcome& o);
+    double m_stateAt_s = -1.0;      ///< board time of the last answered state [s]
 
     Link& m_link;
     Experiment m_experiment;

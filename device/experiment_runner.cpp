@@ -125,6 +125,7 @@ bool ExperimentRunner::start(const Experiment& experiment, const ExperimentRunne
     m_runStart_s = m_lastT_s;
     m_stepDoneT_s = -1.0;
     m_haveSample = false;
+    m_stateAt_s = -1.0;
     m_abortReason.clear();
     m_totalWeight = 0.0;
     for (int i = 0; i < m_experiment.steps.size(); ++i) {
@@ -293,6 +294,13 @@ void ExperimentRunner::startRecording() {
 
 void ExperimentRunner::sendArm() { m_pending = m_link.arm(); }
 
+void ExperimentRunner::noteAnsweredState(const CommandOutcome& o) {
+    // the answer is newer than the telemetry of the same read chunk (delivered after it)
+    m_supervisor = o.state;
+    m_faults = o.faults;
+    m_stateAt_s = o.at_s >= 0.0 ? o.at_s : m_lastT_s;
+}
+
 void ExperimentRunner::endRecordingAtWait(double t_s) {
     const int next = m_index + 1;
     if (m_recordingOpen && m_recorder && next < m_experiment.steps.size() &&
@@ -421,8 +429,10 @@ void ExperimentRunner::onSamples(const SampleBatch& batch) {
                          .arg(faultNames(s.faults)));
             return;
         }
-        m_supervisor = s.supervisor;
-        m_faults = s.faults;
+        if (s.t_s >= m_stateAt_s) { // (samples from before an answered ARM/DISARM are older news)
+            m_supervisor = s.supervisor;
+            m_faults = s.faults;
+        }
         m_haveSample = true;
     }
     m_lastT_s = batch.back().t_s;
@@ -559,7 +569,7 @@ void ExperimentRunner::onCommand(std::uint32_t id, const CommandOutcome& o) {
             endStep(false, QStringLiteral("disarming before the write: %1").arg(o.message));
             return;
         }
-        m_supervisor = o.state;
+        noteAnsweredState(o);
         m_pending = m_link.writeParams(m_group);
         return;
     }
@@ -610,10 +620,16 @@ void ExperimentRunner::onCommand(std::uint32_t id, const CommandOutcome& o) {
             });
             return;
         }
+        if (o.ok()) {
+            noteAnsweredState(o);
+        }
         endStep(o.ok() && o.state == protocol::SupervisorState::Armed,
                 o.ok() ? (m_prepNote.isEmpty() ? state : QStringLiteral("%1 (%2)").arg(state, m_prepNote)) : o.message);
         return;
     case ExperimentStepKind::Disarm:
+        if (o.ok()) {
+            noteAnsweredState(o);
+        }
         endStep(o.ok() && o.state != protocol::SupervisorState::Armed, o.ok() ? state : o.message);
         return;
     case ExperimentStepKind::SetMode: {

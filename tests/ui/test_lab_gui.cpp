@@ -557,7 +557,7 @@ private slots:
         spec.pulseAt = 1.0;
         spec.pulses = 11; // at 1, 3, ..., 21 s
         const QString file = writeRecording(m_dir.filePath(QStringLiteral("eleven.csv")), spec);
-        for (const QString lang : {QStringLiteral("en"), QStringLiteral("pt_BR")}) {
+        for (const QString& lang : {QStringLiteral("en"), QStringLiteral("pt_BR")}) {
             QVERIFY(rwp::ui::installLanguage(lang));
             const QString sfx = lang == QLatin1String("en") ? QString() : QStringLiteral("-pt_BR");
             rwp::ui::AppOptions o = replayOptions(file);
@@ -592,11 +592,13 @@ private slots:
             QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::device::LinkState::Disconnected, 20000);
             lab->updateMetrics();
             QCOMPARE(table->pulseRows(), 11);
-            // the newest rows are in view: the last pulse row is inside the viewport
+            // the table followed its new rows: the newest pulse is (at least partly) in view, the
+            // first one scrolled out (the dock is short at 1280x720: about two rows)
             const int last = table->pulseRows() - 1;
             const int y = table->rowViewportPosition(last);
-            QVERIFY2(y >= 0 && y + table->rowHeight(last) <= table->viewport()->height() + 1,
+            QVERIFY2(y < table->viewport()->height() && y + table->rowHeight(last) > 0,
                      qPrintable(QStringLiteral("row %1 at y = %2, viewport %3").arg(last + 1).arg(y).arg(table->viewport()->height())));
+            QVERIFY(table->rowViewportPosition(0) < 0);
             w.refreshNow();
             screenshot(&w, QStringLiteral("lab-pulse-table-11%1.png").arg(sfx));
         }

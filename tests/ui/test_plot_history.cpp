@@ -24,6 +24,8 @@ Sample sampleAt(std::uint64_t i) {
     s.alpha = static_cast<float>(std::sin(0.37 * static_cast<double>(i)) * 0.1 + 0.0001 * static_cast<double>(i % 1000));
     s.u = static_cast<float>(static_cast<double>(i % 7) * 0.1);
     s.cbfActive = (i / 500) % 4 == 1; // active for 0.5 s every 2 s
+    s.supervisor = rwp::protocol::SupervisorState::Armed; // where the filter can act at all
+    s.mode = rwp::protocol::ControlMode::LqrContinuousCbf;
     return s;
 }
 
@@ -119,6 +121,28 @@ TEST(PlotHistory, FlagSegmentsCoverActiveTimes) {
         if (!std::isnan(p.v)) {
             const double phase = std::fmod(p.t, 2.0);
             EXPECT_TRUE(phase >= 0.49 && phase <= 1.01) << p.t;
+        }
+    }
+}
+
+// Issue 23: the "filter changed u" strip shows only ticks where the filter can act: the same
+// flags while disarmed, or in LQR only, draw nothing.
+TEST(PlotHistory, FlagStripIsEmptyWhereTheFilterCannotAct) {
+    for (int variant = 0; variant < 2; ++variant) {
+        PlotHistory h(100000);
+        for (std::uint64_t i = 0; i < 10000; ++i) {
+            Sample s = sampleAt(i);
+            if (variant == 0) {
+                s.supervisor = rwp::protocol::SupervisorState::Disarmed;
+            } else {
+                s.mode = rwp::protocol::ControlMode::LqrOnly;
+            }
+            (void)h.append(s);
+        }
+        std::vector<PlotPoint> out;
+        (void)h.decimateFlag(Channel::CbfActive, 0.0, 10.0, 1000, 1.1, out);
+        for (const PlotPoint& p : out) {
+            EXPECT_TRUE(std::isnan(p.v) || p.v < 0.5) << "variant " << variant << " t = " << p.t;
         }
     }
 }
