@@ -286,6 +286,8 @@ private:
     enum class Prep : std::uint8_t {
         None,
         DisarmForWrite, ///< SetParams: a value that changes only while disarmed; DISARM first
+        ResetBeforeArm, ///< Arm of a disarmed board whose pendulum is not at rest upright:
+                        ///< a virtual board stands it up first (a real one says unsupported)
         PlantReset,     ///< Arm refused for a fault: stand the virtual pendulum up
         ClearFault,     ///< then clear the fault
         Rearm,          ///< then ARM again (once)
@@ -302,6 +304,8 @@ private:
     /// An answered ARM / DISARM: its state is the board's from its tick on.
     void noteAnsweredState(const CommandOutcome& o);
     double m_stateAt_s = -1.0;      ///< board time of the last answered state [s]
+    float m_lastAlpha = 0.0f;       ///< newest sample's alpha [rad] and alpha_dot [rad/s]
+    float m_lastAlphaDot = 0.0f;
 
     Link& m_link;
     Experiment m_experiment;

@@ -13,6 +13,12 @@
 namespace rwp::device {
 
 namespace {
+/// A disarmed pendulum within these is at rest upright: ARM as it is [rad], [rad/s].
+constexpr float kUprightAlpha = 0.1f;
+constexpr float kUprightRate = 1.0f;
+} // namespace
+
+namespace {
 
 constexpr double kRequestWeight_s = 0.2; ///< progress weight of a request step [s]
 constexpr int kWatchdogMs = 100;
@@ -194,6 +200,15 @@ void ExperimentRunner::beginStep() {
         m_pending = m_link.setReference(s.reference);
         break;
     case ExperimentStepKind::Arm:
+        if (m_haveSample && m_supervisor != protocol::SupervisorState::Armed &&
+            (std::fabs(m_lastAlpha) > kUprightAlpha || std::fabs(m_lastAlphaDot) > kUprightRate)) {
+            // a disarmed pendulum that is falling (or lies on its stop) is no start for a run:
+            // a virtual board stands it up first; a real one answers unsupported and is armed
+            // as it is (its student holds it)
+            m_prep = Prep::ResetBeforeArm;
+            m_pending = m_link.plantReset();
+            break;
+        }
         sendArm();
         break;
     case ExperimentStepKind::Disarm:
@@ -429,11 +444,18 @@ void ExperimentRunner::onSamples(const SampleBatch& batch) {
                          .arg(faultNames(s.faults)));
             return;
         }
-        if (s.t_s >= m_stateAt_s) { // (samples from before an answered ARM/DISARM are older news)
+        // samples from before an answered ARM/DISARM are older news; and after an answered
+        // DISARM only our next ARM arms the board (a sample of the same chunk that still says
+        // armed is from the ticks before)
+        const bool staleArmed = m_stateAt_s >= 0.0 && s.supervisor == protocol::SupervisorState::Armed &&
+                                m_supervisor != protocol::SupervisorState::Armed;
+        if (s.t_s >= m_stateAt_s && !staleArmed) {
             m_supervisor = s.supervisor;
             m_faults = s.faults;
         }
         m_haveSample = true;
+        m_lastAlpha = s.alpha;
+        m_lastAlphaDot = s.alphaDot;
     }
     m_lastT_s = batch.back().t_s;
     if (m_phase == Phase::Step && m_prep == Prep::Settle && m_index >= 0) {
@@ -575,6 +597,14 @@ void ExperimentRunner::onCommand(std::uint32_t id, const CommandOutcome& o) {
     }
     switch (s.kind) {
     case ExperimentStepKind::Arm:
+        if (m_prep == Prep::ResetBeforeArm) {
+            m_prep = Prep::None;
+            if (o.ok()) {
+                m_prepNote = QStringLiteral("the virtual pendulum was stood up first");
+            }
+            sendArm();
+            return;
+        }
         if (m_prep == Prep::PlantReset) {
             if (o.ok()) {
                 m_prep = Prep::ClearFault;

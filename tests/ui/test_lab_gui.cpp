@@ -679,6 +679,7 @@ private slots:
             f.write(R"({"name": "gui-sweep", "title": "gamma sweep from the GUI test",
  "steps": [
   {"mode": "ccbf"},
+  {"reference": "none"},
   {"repeat": {"gamma": [5, 55]}, "steps": [
     {"record": "gamma-{gamma}.csv"},
     {"arm": true},
@@ -774,7 +775,15 @@ private slots:
         screenshot(d, QStringLiteral("lab-experiment-running.png"));
         QTRY_COMPARE_WITH_TIMEOUT(done.count(), 1, 20000);
         const rwp::device::ExperimentResult r = d->lastResult();
-        QVERIFY2(r.ok, qPrintable(r.message));
+        if (!r.ok) {
+            for (int i = 0; i < d->stepList()->count(); ++i) {
+                qInfo("%s | %s", qPrintable(d->stepList()->item(i)->text()), qPrintable(d->stepList()->item(i)->toolTip()));
+            }
+        }
+        QVERIFY2(r.ok, qPrintable(QStringLiteral("%1 (step %2: %3)")
+                                      .arg(r.message)
+                                      .arg(r.failedStep + 1)
+                                      .arg(r.failedStep >= 0 ? d->experiment().steps[r.failedStep].text() : QString())));
         QVERIFY(r.disarmConfirmed);
         QCOMPARE(d->progressBar()->value(), d->progressBar()->maximum());
         for (int i = 0; i < d->stepList()->count(); ++i) {
