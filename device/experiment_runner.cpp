@@ -200,7 +200,7 @@ void ExperimentRunner::beginStep() {
         m_pending = m_link.setReference(s.reference);
         break;
     case ExperimentStepKind::Arm:
-        if (m_haveSample && m_supervisor != protocol::SupervisorState::Armed &&
+        if (m_haveSample && m_supervisor == protocol::SupervisorState::Disarmed && // (a latched fault: below)
             (std::fabs(m_lastAlpha) > kUprightAlpha || std::fabs(m_lastAlphaDot) > kUprightRate)) {
             // a disarmed pendulum that is falling (or lies on its stop) is no start for a run:
             // a virtual board stands it up first; a real one answers unsupported and is armed
