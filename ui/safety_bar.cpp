@@ -117,11 +117,12 @@ void SafetyBar::showSupervisor(protocol::SupervisorState state, std::uint32_t fa
 
 void SafetyBar::showLinkLost(double linkTimeout) {
     setPill(m_supervisorPill, tr("LINK LOST"), PillKind::Bad);
-    const QString t = tr("link lost: the board stops the motor by itself after link_timeout (%1 s); state unknown")
-                          .arg(linkTimeout, 0, 'g', 3);
-    m_supervisorPill->setToolTip(t);
+    // short enough for 1280x720; the tooltip has the number
+    const QString t = tr("link lost: the board stops the motor by itself after link_timeout; state unknown");
+    const QString tip = tr("%1\nlink_timeout in force: %2 s").arg(t).arg(linkTimeout, 0, 'g', 3);
+    m_supervisorPill->setToolTip(tip);
     m_faultText->setText(QStringLiteral("  %1").arg(t));
-    m_faultText->setToolTip(t);
+    m_faultText->setToolTip(tip);
     m_faultText->setStyleSheet(QStringLiteral("color:#b03c00; font-weight:bold;"));
     m_arm->setEnabled(false);
     m_disarm->setEnabled(false);

@@ -2783,16 +2783,22 @@ fronteira: alpha² + c2·alpha_dot² = alpha_max²</translation>
         <translation>ENLACE PERDIDO</translation>
     </message>
     <message>
-        <source>link lost: the board stops the motor by itself after link_timeout (%1 s); state unknown</source>
-        <translation>enlace perdido: a placa desliga o motor sozinha após link_timeout (%1 s); estado desconhecido</translation>
-    </message>
-    <message>
         <source>REPLAY</source>
         <translation>REPRODUÇÃO</translation>
     </message>
     <message>
         <source>a recording is shown: no board is connected</source>
         <translation>mostrando uma gravação: nenhuma placa conectada</translation>
+    </message>
+    <message>
+        <source>link lost: the board stops the motor by itself after link_timeout; state unknown</source>
+        <translation>enlace perdido: a placa para o motor após link_timeout; estado incerto</translation>
+    </message>
+    <message>
+        <source>%1
+link_timeout in force: %2 s</source>
+        <translation>%1
+link_timeout em vigor: %2 s</translation>
     </message>
 </context>
 <context>
