@@ -31,6 +31,7 @@
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QWheelEvent>
 #include <QThread>
 #include <QComboBox>
 #include <QTextBrowser>
@@ -301,8 +302,14 @@ private slots:
         QVERIFY(gamma->invalidReason().contains(QStringLiteral("out of range")));
         QVERIFY(!c->cbfGroup()->applyButton()->isEnabled());
         QVERIFY(!c->cbfGroup()->apply());
+        // issue 23: the reason is on screen next to the field, not only in its tooltip
+        QLabel* reason = c->findChild<QLabel*>(QStringLiteral("reason_gamma"));
+        QVERIFY(reason != nullptr);
+        QVERIFY(reason->isVisible());
+        QVERIFY2(reason->text().contains(QStringLiteral("out of range")), qPrintable(reason->text()));
         typeInto(gamma, QStringLiteral("abc"));
         QCOMPARE(gamma->state(), ParamField::State::Invalid);
+        QVERIFY2(reason->text().contains(QStringLiteral("not a number")), qPrintable(reason->text()));
         ParamField* iters = c->field(ParamId::QpMaxIterations);
         typeInto(iters, QStringLiteral("12.5"));
         QCOMPARE(iters->state(), ParamField::State::Invalid); // integer parameter
@@ -310,6 +317,7 @@ private slots:
         c->cbfGroup()->revert();
         QCOMPARE(gamma->state(), ParamField::State::Applied);
         QCOMPARE(gamma->text(), QStringLiteral("55"));
+        QVERIFY(!reason->isVisible()); // nothing to say any more
         // firmware-side: control_period can only change while disarmed; the reason is shown
         // and the old value stays
         ParamField* period = c->field(ParamId::ControlPeriod);
@@ -1268,6 +1276,38 @@ private slots:
                  qPrintable(w.faultLabel()->text()));
         QTest::qWait(300);
         screenshot(&w, QStringLiteral("link-lost-pt_BR.png"));
+    }
+
+    /// Issue 23: the wheel over the control dock scrolls the dock; a drop-down takes it only
+    /// once a click gave it the focus.
+    void wheelOverTheDockChangesOnlyAFocusedField() {
+        rwp::ui::MainWindow w(demoOptions());
+        QVERIFY(showActive(w));
+        rwp::ui::ControlPanel* c = w.controlPanel();
+        QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::device::LinkState::Connected, 5000);
+        QComboBox* combo = nullptr;
+        for (QComboBox* cb : c->findChildren<QComboBox*>()) {
+            if (cb->isVisible() && cb->isEnabled() && cb->count() > 1 && cb != c->presetCombo()) {
+                combo = cb;
+                break;
+            }
+        }
+        QVERIFY(combo != nullptr);
+        auto wheel = [&](QWidget* target) {
+            const QPoint at = target->rect().center();
+            QWheelEvent e(QPointF(at), QPointF(target->mapToGlobal(at)), QPoint(), QPoint(0, -120), Qt::NoButton,
+                          Qt::NoModifier, Qt::NoScrollPhase, false);
+            QApplication::sendEvent(target, &e);
+        };
+        w.signalPlots()->plot()->setFocus();
+        QTRY_VERIFY(!combo->hasFocus());
+        const int before = combo->currentIndex();
+        wheel(combo);
+        QCOMPARE(combo->currentIndex(), before); // not focused: the dock scrolls instead
+        combo->setFocus();
+        QTRY_VERIFY(combo->hasFocus());
+        wheel(combo);
+        QVERIFY(combo->currentIndex() != before); // focused: the wheel changes it
     }
 
     void firmwareSilVersionMismatch() {
