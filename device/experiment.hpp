@@ -25,6 +25,7 @@
 #include <QElapsedTimer>
 #include <QObject>
 #include <QPair>
+#include <QHash>
 #include <QString>
 #include <QStringList>
 #include <QTimer>
@@ -34,6 +35,11 @@
 #include <memory>
 
 namespace rwp::device {
+
+/// The language of the step words in force ("en", or the code of the installed translation:
+/// the translators give it), which picks a lab file's title_<code>, description_<code> and
+/// label_<code>.
+[[nodiscard]] QString textLanguage();
 
 /// What one planned step does.
 enum class ExperimentStepKind : std::uint8_t {
@@ -58,6 +64,10 @@ struct ExperimentStep {
     int line = 0;        ///< line of the step in the experiment file (1-based, 0 if unknown)
     QString where;       ///< JSON path of the step in the file, e.g. "steps[3].steps[1]"
     QString label;       ///< the file's "label" of the step, or empty
+    /// "label_<lang>" of the file (issue 23: lab text in the window's language), by language code
+    QHash<QString, QString> labelTr;
+    /// The label in the window's language (textLanguage()), else the English one.
+    [[nodiscard]] QString localLabel() const;
     ParamGroupWrite params;  ///< SetParams: the group (table units)
     protocol::ControlMode mode = protocol::ControlMode::LqrOnly; ///< SetMode
     ReferenceProgram reference; ///< SetReference
@@ -91,6 +101,12 @@ struct Experiment {
     QString name;        ///< "lab2-cbf-gamma" (the file's "name", else the file's base name)
     QString title;       ///< one line for a window title / the report
     QString description;
+    /// "title_<lang>", "description_<lang>" of the file, by language code ("pt_BR")
+    QHash<QString, QString> titleTr;
+    QHash<QString, QString> descriptionTr;
+    /// The title and the description in the window's language (textLanguage()), else English.
+    [[nodiscard]] QString localTitle() const;
+    [[nodiscard]] QString localDescription() const;
     QString sourcePath;  ///< the file it came from (empty when parsed from text)
     QStringList locked;  ///< parameter names the experiment itself locks
     QVector<ExperimentStep> steps; ///< the flat plan, in execution order
@@ -197,6 +213,14 @@ struct ExperimentRunnerOptions {
     int disarmTimeoutMs = 3000;
     RecorderOptions recorder;   ///< options of the recordings
     QString appVersion;         ///< written into the recordings (empty: this build's)
+    /// A record step of an armed board first waits until the pendulum is still (alpha stays
+    /// within a band settleBand wide for settleHold_s of board time: encoder noise and the
+    /// estimator's alpha_dot do not count as motion), at most settleTimeout_s of board time
+    /// (then the step fails, saying so): a sweep's runs start from rest, not from the one
+    /// before (issue 23). settleTimeout_s = 0: no wait.
+    double settleBand = 0.01;      ///< max - min of alpha over the hold [rad]
+    double settleHold_s = 0.5;     ///< [s]
+    double settleTimeout_s = 10.0; ///< [s]
 };
 
 /// Runs an Experiment on a Link. See the file comment.
@@ -258,6 +282,30 @@ private:
     [[nodiscard]] double stepWeight(int i) const;
 
     enum class Phase : std::uint8_t { Idle, Step, Disarming };
+    /// What the current step waits for besides its own request (issue 23: labs from any state).
+    enum class Prep : std::uint8_t {
+        None,
+        DisarmForWrite, ///< SetParams: a value that changes only while disarmed; DISARM first
+        ResetBeforeArm, ///< Arm of a disarmed board whose pendulum is not at rest upright:
+                        ///< a virtual board stands it up first (a real one says unsupported)
+        PlantReset,     ///< Arm refused for a fault: stand the virtual pendulum up
+        ClearFault,     ///< then clear the fault
+        Rearm,          ///< then ARM again (once)
+        Settle,         ///< RecordStart: wait until the pendulum is still
+    };
+    Prep m_prep = Prep::None;
+    ParamGroupWrite m_group;        ///< SetParams: the entries that change a value in force
+    QString m_prepNote;             ///< what the preparation did, for the step's message
+    double m_settleFrom_s = -1.0;   ///< Settle: board time of the wait's start [s]
+    double m_stillSince_s = -1.0;   ///< Settle: board time since which it is still [s]
+    float m_stillMin = 0.0f;        ///< Settle: alpha range since then [rad]
+    float m_stillMax = 0.0f;
+    void startRecording();
+    /// An answered ARM / DISARM: its state is the board's from its tick on.
+    void noteAnsweredState(const CommandOutcome& o);
+    double m_stateAt_s = -1.0;      ///< board time of the last answered state [s]
+    float m_lastAlpha = 0.0f;       ///< newest sample's alpha [rad] and alpha_dot [rad/s]
+    float m_lastAlphaDot = 0.0f;
 
     Link& m_link;
     Experiment m_experiment;

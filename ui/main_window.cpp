@@ -13,7 +13,10 @@
 #include "ui/start_page.hpp"
 #include "ui/status_stats.hpp"
 
+#include <QAbstractSpinBox>
 #include <QApplication>
+#include <QComboBox>
+#include <QScrollBar>
 #include <QCloseEvent>
 #include <QDateTime>
 #include <QDir>
@@ -54,6 +57,28 @@ void initResources() {
 namespace {
 constexpr double kMaxFrameRateHz = 60.0; // plot frames: the display's rate, at most 60 Hz
 constexpr int kStatsIntervalMs = 1000; // link statistics poll
+
+/// Issue 23: the wheel over the control dock scrolls the dock; only a drop-down or spin box the
+/// user clicked into (it has the focus) takes the wheel.
+class WheelOnlyWhenFocused final : public QObject {
+public:
+    WheelOnlyWhenFocused(QScrollArea* scroll, QObject* parent) : QObject(parent), m_scroll(scroll) {}
+    bool eventFilter(QObject* o, QEvent* e) override {
+        if (e->type() != QEvent::Wheel) {
+            return false;
+        }
+        auto* w = qobject_cast<QWidget*>(o);
+        if (w == nullptr || w->hasFocus() ||
+            (qobject_cast<QComboBox*>(w) == nullptr && qobject_cast<QAbstractSpinBox*>(w) == nullptr)) {
+            return false;
+        }
+        QCoreApplication::sendEvent(m_scroll->verticalScrollBar(), e);
+        return true;
+    }
+
+private:
+    QScrollArea* m_scroll;
+};
 } // namespace
 
 MainWindow::MainWindow(const AppOptions& options, QWidget* parent)
@@ -179,6 +204,13 @@ void MainWindow::buildUi() {
     m_control = new ControlPanel(scroll);
     scroll->setWidget(m_control);
     scroll->setMinimumWidth(360);
+    auto* wheelGuard = new WheelOnlyWhenFocused(scroll, this);
+    for (QWidget* field : m_control->findChildren<QWidget*>()) {
+        if (qobject_cast<QComboBox*>(field) != nullptr || qobject_cast<QAbstractSpinBox*>(field) != nullptr) {
+            field->setFocusPolicy(Qt::StrongFocus); // a click focuses; the wheel alone does not
+            field->installEventFilter(wheelGuard);
+        }
+    }
     // without a link there are no values to show: say so instead of a wall of "unknown"
     m_dockStack = new QStackedWidget(dock);
     auto* noLink = new QLabel(tr("Connect to a controller or start the offline demo to see and change its "
@@ -222,6 +254,17 @@ void MainWindow::connectSession() {
     connect(m_session, &Session::identityChanged, this, &MainWindow::onIdentity);
     connect(m_session, &Session::commandFinished, this, &MainWindow::onCommandFinished);
     connect(m_session, &Session::message, this, &MainWindow::log);
+    connect(m_session, &Session::boardReplaced, this, [this](const QString& why, const QString& ended) {
+        // a lasting mark, not only the status bar's 10 s: the recording ended at the loss, and why
+        if (!ended.isEmpty()) {
+            m_connBar->showRecordInfo(tr(" \u26A0 %1 ended at the link loss ").arg(QFileInfo(ended).fileName()),
+                                      tr("%1\nended at the link loss: another board or boot answered after it (%2); "
+                                         "nothing of it was appended")
+                                          .arg(ended, why),
+                                      true);
+        }
+        updateSupervisor();
+    });
     connect(m_session, &Session::recordingStarted, this, [this] {
         m_connBar->showRecording(true);
         updateRecordInfo();
@@ -285,6 +328,8 @@ void MainWindow::disconnectLink() {
 
 void MainWindow::onLinkChanged(device::Link* link) {
     m_startupDone = false;
+    m_boardSeen = false;
+    m_plots->setReplay(link != nullptr && link->kind() == device::LinkKind::Replay);
     m_plots->setLive(true);
     m_control->setLink(link);
     m_dockStack->setCurrentIndex(link != nullptr ? 1 : 0);
@@ -307,6 +352,9 @@ void MainWindow::updateConnection() {
 }
 
 void MainWindow::onLinkState(device::LinkState state, const QString& reason) {
+    if (state == device::LinkState::Connected) {
+        m_boardSeen = true;
+    }
     m_connBar->showLinkState(state, reason);
     if (state == device::LinkState::VersionMismatch) {
         m_connBar->showMismatch(
@@ -405,6 +453,24 @@ void MainWindow::clearFault() {
 }
 
 void MainWindow::updateSupervisor() {
+    const device::Link* link = m_session->link();
+    if (link != nullptr && link->kind() == device::LinkKind::Replay) {
+        m_safetyBar->showReplay(); // a file holds no board state (issue 23)
+        m_control->setBoardIdle(false);
+        return;
+    }
+    if (link != nullptr && link->state() == device::LinkState::Disconnected) {
+        m_safetyBar->showNoTelemetry(false, false); // closed: no board state to show
+        m_control->setBoardIdle(false);
+        return;
+    }
+    if (link != nullptr && link->state() != device::LinkState::Connected &&
+        link->state() != device::LinkState::VersionMismatch && m_boardSeen) {
+        // one source of truth: the board's state is what its telemetry says, and there is none
+        m_safetyBar->showLinkLost(static_cast<double>(m_control->valueInForce(protocol::ParamId::LinkTimeout)));
+        m_control->setBoardIdle(false);
+        return;
+    }
     if (m_session->link() == nullptr || !m_session->haveSample()) {
         m_safetyBar->showNoTelemetry(m_session->link() != nullptr, m_session->canCommand());
         m_control->setBoardIdle(false);
@@ -478,6 +544,7 @@ void MainWindow::onPlotTick() {
 
 void MainWindow::onStatsTick() {
     updateRecordInfo();
+    updateFilterNotice();
     const device::Link* link = m_session->link();
     const SecondAggregates second = m_session->takeSecond();
     if (link == nullptr || link->state() == device::LinkState::Disconnected) {
@@ -491,6 +558,46 @@ void MainWindow::onStatsTick() {
         link->paramValues().value(discrete ? protocol::ParamId::Ts : protocol::ParamId::ControlPeriod);
     m_stats->show(link->stats(), second, m_session->latest(), h.lastTime() - h.firstTime(),
                   static_cast<double>(period.value_or(0.0f)));
+}
+
+/// Issue 23, item 13: a filter that changes u nearly all the time while alpha stays off the
+/// reference is holding the pendulum away from it; the safety bar says so (1 Hz, last 2 s).
+void MainWindow::updateFilterNotice() {
+    QString notice;
+    const device::Link* link = m_session->link();
+    const device::SampleStore& st = m_session->history().store();
+    if (link != nullptr && link->kind() != device::LinkKind::Replay && st.size() > 0) {
+        const double until = st.newest().t_s;
+        std::uint64_t n = 0;
+        std::uint64_t changed = 0;
+        double err = 0.0;
+        for (std::uint64_t i = st.endIndex(); i > st.firstIndex(); --i) {
+            const device::Sample& s = st.at(i - 1);
+            if (s.t_s < until - 2.0) {
+                break;
+            }
+            if (!device::filterCanAct(s)) {
+                n = 0;
+                break; // not armed in a CBF mode throughout: nothing to say
+            }
+            ++n;
+            changed += device::filterChangedU(s) ? 1U : 0U;
+            err += static_cast<double>(s.alpha - s.alphaRef);
+        }
+        if (n > 100 && static_cast<double>(changed) > 0.9 * static_cast<double>(n) &&
+            std::fabs(err / static_cast<double>(n)) > 0.01) {
+            notice = tr("the safety filter is holding the pendulum away from the reference (it changed u in %1 % of "
+                        "the last 2 s; alpha - alpha_ref = %2 %3)")
+                         .arg(100.0 * static_cast<double>(changed) / static_cast<double>(n), 0, 'f', 0)
+                         .arg(err / static_cast<double>(n) * angleFactor(m_unit), 0, 'f', 3)
+                         .arg(angleName(m_unit));
+        }
+    }
+    if (notice != m_filterNotice) {
+        m_filterNotice = notice;
+        m_safetyBar->setNotice(notice);
+        updateSupervisor();
+    }
 }
 
 // ------------------------------------------------------------------------------------------

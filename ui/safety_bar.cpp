@@ -98,7 +98,10 @@ void SafetyBar::showSupervisor(protocol::SupervisorState state, std::uint32_t fa
     setPill(m_supervisorPill, supervisorShort(state), kind);
     m_supervisorPill->setToolTip(supervisorText(state));
     const QStringList f = faultSentences(faults, limits);
-    if (f.isEmpty()) {
+    if (f.isEmpty() && !m_notice.isEmpty() && state == protocol::SupervisorState::Armed) {
+        m_faultText->setText(QStringLiteral("  %1: \u26A0 %2").arg(supervisorText(state), m_notice));
+        m_faultText->setStyleSheet(QStringLiteral("color:#6a1b9a; font-weight:bold;")); // the filter's purple
+    } else if (f.isEmpty()) {
         m_faultText->setText(QStringLiteral("  %1").arg(supervisorText(state)));
         m_faultText->setStyleSheet(QString());
     } else {
@@ -110,6 +113,34 @@ void SafetyBar::showSupervisor(protocol::SupervisorState state, std::uint32_t fa
     m_disarm->setEnabled(commands && state == protocol::SupervisorState::Armed);
     m_clear->setEnabled(commands && faults != 0);
     m_stop->setEnabled(true);
+}
+
+void SafetyBar::showLinkLost(double linkTimeout) {
+    setPill(m_supervisorPill, tr("LINK LOST"), PillKind::Bad);
+    // short enough for 1280x720; the tooltip has the number
+    const QString t = tr("link lost: the board stops the motor by itself after link_timeout; state unknown");
+    const QString tip = tr("%1\nlink_timeout in force: %2 s").arg(t).arg(linkTimeout, 0, 'g', 3);
+    m_supervisorPill->setToolTip(tip);
+    m_faultText->setText(QStringLiteral("  %1").arg(t));
+    m_faultText->setToolTip(tip);
+    m_faultText->setStyleSheet(QStringLiteral("color:#b03c00; font-weight:bold;"));
+    m_arm->setEnabled(false);
+    m_disarm->setEnabled(false);
+    m_clear->setEnabled(false);
+    m_stop->setEnabled(true);
+}
+
+void SafetyBar::showReplay() {
+    setPill(m_supervisorPill, tr("REPLAY"), PillKind::Idle);
+    const QString t = tr("a recording is shown: no board is connected");
+    m_supervisorPill->setToolTip(t);
+    m_faultText->setText(QStringLiteral("  %1").arg(t));
+    m_faultText->setToolTip(t);
+    m_faultText->setStyleSheet(QString());
+    m_arm->setEnabled(false);
+    m_disarm->setEnabled(false);
+    m_clear->setEnabled(false);
+    m_stop->setEnabled(false);
 }
 
 void SafetyBar::showStopping() { setPill(m_supervisorPill, tr("STOPPING"), PillKind::Bad); }
