@@ -27,6 +27,8 @@
 #include "core/control/saturation.hpp"
 #include "core/control/types.hpp"
 
+#include <cmath>
+
 namespace rwp::control {
 
 /// Parameters of the control law. All physical quantities in the units of eq. (9):
@@ -312,8 +314,11 @@ public:
     /// piecewise-linear, continuous functions of x (Lipschitz), so the projection of u_nom onto
     /// [lo, hi] is too. lo > hi: no input satisfies both sides.
     struct EcbfBounds {
-        S lo = S(0);
+        S lo = S(0);  ///< safety rows: every model of the error ranges, every estimation error
         S hi = S(0);
+        bool shaped = false; ///< discrete form: the shaping rows below apply (subordinate)
+        S loN = S(0); ///< shaping rows: the nominal model at the rate gamma_d
+        S hiN = S(0);
     };
     [[nodiscard]] EcbfBounds ecbfBounds(const Vec3<S>& x) const {
         const EcbfTerms& t = m_ecbf;
@@ -336,48 +341,54 @@ public:
         return deadZoneBounds(cLo, cHi);
     }
 
-    /// Discrete Ecbf (docs/model.md): for each side s, B1 = -s alpha_dot + phi(e), e = alpha_max -
-    /// s alpha, phi the braking curve p1 e / (1 + e / e_s) (slope p1 at the boundary; e_s =
-    /// 8 a_b / p1^2 keeps phi(e)^2 / (2 e) <= a_b, so a speed on the curve can be braked at a_b),
-    /// and B1(x_{k+1}) >= (1 - gamma_d) B1(x_k) with phi linearized at e_k. Per side:
-    ///   s (w_s'x + beta_s u_a) <= gamma_d phi(e_k),
-    ///   w_s = G_1 - (1 - gamma_d) e_2 + phi'(e_k) (G_0 - e_1),  beta_s = H_1 + phi'(e_k) H_0
-    /// (rows 0, 1 of G, H: alpha, alpha_dot), with the margins of the continuous form scaled by
-    /// the response of B1 to a constant acceleration error over one period (bounded with
-    /// phi' <= p1). With D = 1 + e / e_s, phi = p1 e / D and phi' = p1 / D^2, so each side's bound
-    /// is one division: multiplied through by D^2.
+    /// Discrete Ecbf (docs/model.md "Discrete form"): for each side s, e = alpha_max - s alpha,
+    /// v_a = s alpha_dot, evaluated one step ahead on the ZOH model (e_f, a1: the free response).
+    /// Safety rows, for every model of the error ranges and every estimation error of the set:
+    /// B1s = gamma e - v_a (a straight line: exact one step ahead), B1s_{k+1} >= e^{-gamma Ts} B1s_k.
+    /// Shaping rows, nominal model: B1n = phi(e) - v_a with phi(e) = gamma e / (1 + e / e_s)
+    /// (speed cap gamma e_s), B1n_{k+1} >= (1 - gamma_d) B1n_k, phi tangent at e_f. The shaping
+    /// bounds are applied first and the safety bounds win where they disagree (filterEcbf()).
+    /// With D = 1 + e / e_s, phi = gamma e / D and phi' = gamma / D^2: one division per side and
+    /// row kind (the safety row's divisor is a constant).
     [[nodiscard]] EcbfBounds ecbfBoundsDiscrete(const Vec3<S>& x) const {
         const EcbfTerms& t = m_ecbf;
-        // w_s'x + beta_s rho theta_dot + w_s'mean = a1 + phi' b1 (v-form, mean included); the
-        // coefficients are fused by configure(): a1 = qa'x + mean2, p1 b1 = qb'x + p1 mean1
+        // one step of the ZOH model at v = 0 (v-form, the estimator's mean error included):
+        // a1 = alpha_dot_{k+1}, b1 = alpha_{k+1} - alpha_k; the input adds H_1 v and H_0 v
         const S a1 = t.qa0 * x(0) + t.qa1 * x(1) + t.qa2 * x(2) + t.mean2;
-        const S pb1 = t.qb0 * x(0) + t.qb1 * x(1) + t.qb2 * x(2) + t.pmean1;
-        // margins (acceleration error over the period, angle spread), with phi' <= p1
+        const S b1 = t.qb0 * x(0) + t.qb1 * x(1) + t.qb2 * x(2) + t.mean1b;
+        const S a1n = a1 - t.keep * (x(1) + t.mean1); // shaping row: minus keep alpha_dot_k
+        const S a1r = a1 - t.keepR * (x(1) + t.mean1); // safety row
+        // safety margins (acceleration error over the period, angle spread)
         const S m = t.fma * std::fabs(x(0)) + t.fmc * std::fabs(x(2)) + t.fmk;
-        const S xs = x(0) * t.ies;
         S vb[2];
+        S vn[2];
         for (int side = 0; side < 2; ++side) {
             const bool up = side == 0;
-            const S e = up ? t.alphaMax - x(0) : t.alphaMax + x(0);
-            S num;
-            S den;
-            if (signClear(e)) {
-                const S D = up ? t.dk - xs : t.dk + xs; // 1 + e / e_s
-                const S D2 = D * D;
-                const S sy = a1 * D2 + pb1; // (a1 + phi' b1) D^2
-                num = t.kp * e * D - m * D2 - (up ? sy : -sy);
-                den = t.h1 * D2 + t.p1h0; // beta_s D^2 (< 0 on the rig)
-            } else { // outside: the linear continuation phi = p1 e
-                const S sy = a1 + pb1;
-                num = t.kp * e - m - (up ? sy : -sy);
-                den = t.h1 + t.p1h0;
-            }
-            den = std::fabs(den);
-            vb[side] = num * (signClear(num) ? t.ihiR : t.iloR) / den; // s sign(beta) v <= vb
+            const S e = up ? t.alphaMax - x(0) : t.alphaMax + x(0); // e_k
+            const S ef = up ? e - b1 : e + b1;                       // e_{k+1} at v = 0
+            const S san = up ? a1n : -a1n;
+            // phi(e) = p1 e / D, phi'(e) = p1 / D^2 with D = 1 + e / e_s (e > 0), 1 (e <= 0)
+            const S Dk = signClear(e) ? S(1) + e * t.ies : S(1);
+            const S Df = signClear(ef) ? S(1) + ef * t.ies : S(1);
+            // safety row, every model: B1s_{k+1} >= 0 on the straight line phi_s(e) = p1 e
+            // (exact one step ahead: the line has no curvature)
+            const S numR = t.p1 * (ef - t.keepR * e) - ((up ? a1r : -a1r) + m);
+            vb[side] = numR * (signClear(numR) ? t.ihiR : t.iloR) * t.ih1p; // s sign(beta) v <= vb
+            // shaping row, nominal model: B1_{k+1} >= (1 - gamma_d) B1_k, phi tangent at e_f;
+            // multiplied through by Df^2 Dk
+            const S Df2 = Df * Df;
+            const S numN = t.p1n * (ef * Df * Dk - t.keep * e * Df2) - san * Df2 * Dk;
+            const S denN = (t.h1a * Df2 + t.p1h0a) * Dk;
+            vn[side] = numN / denN;
         }
         // beta < 0: the upper side bounds v from below, the lower side from above
         const S rt = t.rho * x(2);
-        return deadZoneBounds(rt - vb[0], rt + vb[1]);
+        EcbfBounds b = deadZoneBounds(rt - vb[0], rt + vb[1]);
+        const EcbfBounds n = deadZoneBounds(rt - vn[0], rt + vn[1]);
+        b.shaped = true;
+        b.loN = n.lo;
+        b.hiN = n.hi;
+        return b;
     }
 
     /// The duty bounds for bounds [cLo, cHi] on the duty that reaches the motor: a continuous
@@ -462,14 +473,28 @@ private:
         bool betaNeg = true;
         // discrete form (ecbfBoundsDiscrete)
         bool discrete = false;
-        S alphaMax = S(0), p1 = S(0), keep = S(0), keepc = S(0);
-        S ies = S(0), dk = S(0), kp = S(0), p1h0 = S(0), h1 = S(0);
+        S alphaMax = S(0), p1 = S(0), p1n = S(0), keep = S(0), keepR = S(0), ies = S(0);
         S qa0 = S(0), qa1 = S(0), qa2 = S(0), qb0 = S(0), qb1 = S(0), qb2 = S(0);
-        S fma = S(0), fmc = S(0), fmk = S(0), mean2 = S(0), pmean1 = S(0);
+        S fma = S(0), fmc = S(0), fmk = S(0), mean2 = S(0);
         S ihiR = S(1), iloR = S(1);
+        S mean1 = S(0), mean1b = S(0), h1a = S(0), ih1p = S(0), p1h0a = S(0);
     };
 
     static S absS(S v) { return v >= S(0) ? v : -v; }
+
+    /// Discrete Ecbf: the largest push (duty) the shaping rows allow in the first sample from
+    /// rest at alpha = 0, gamma_d v_cap / |H_1| (docs/model.md "Discrete form"): 2/3 of the 0.25
+    /// per-sample step budget of issue 21, the rest for the dead-zone ramp and the estimate.
+    static constexpr S kOnsetStep = S(1) / S(6);
+
+public:
+    /// Ecbf form: the filter counts as acting (FilterResult::active, the firmware's
+    /// cbf_active flag, the u-step windows of the metrics) when it moves u by at least one count
+    /// of the Teensy's 10-bit motor PWM from the saturated nominal input [duty]. A smaller trim
+    /// does not reach the motor.
+    static constexpr S kActingTolerance = S(1) / S(1023);
+
+private:
 
     /// The Ecbf projection: u = clamp(u_nom, lo, hi), then |u| <= u_max. Where no input
     /// satisfies the barrier conditions (lo > hi, or the bound beyond u_max) the result is still
@@ -485,25 +510,30 @@ private:
             r.status = QpStatus::NonFinite;
             return r;
         }
+        // shaping rows first (discrete form: the nominal model at the rate gamma_d), then the
+        // safety rows, which win where the two disagree: a clamp of a clamp, continuous in x
         S u = uNom;
+        if (b.shaped && b.loN <= b.hiN) {
+            u = u < b.loN ? b.loN : (u > b.hiN ? b.hiN : u);
+        }
         bool infeasible = false;
         if (b.lo > b.hi) {
             infeasible = true;
             u = x(0) >= S(0) ? (m_ecbf.betaNeg ? b.lo : b.hi) : (m_ecbf.betaNeg ? b.hi : b.lo);
-            r.active = true;
-        } else if (uNom < b.lo) {
+        } else if (u < b.lo) {
             u = b.lo;
-            r.active = true;
-        } else if (uNom > b.hi) {
+        } else if (u > b.hi) {
             u = b.hi;
-            r.active = true;
         }
         const S us = saturate(u, m_cfg.uMax);
         if (us != u) {
             r.saturated = true;
-            // the barrier wanted more than |u| <= u_max gives (or the nominal was clipped)
-            infeasible = infeasible || r.active;
         }
+        // acting: the filter moved the input by at least what the actuator resolves (below
+        // kActingTolerance the motor gets the nominal's PWM count anyway)
+        r.active = infeasible || absS(us - saturate(uNom, m_cfg.uMax)) >= kActingTolerance;
+        // the safety rows want more than |u| <= u_max gives
+        infeasible = infeasible || b.lo > m_cfg.uMax || b.hi < -m_cfg.uMax;
         r.u = us;
         r.iterations = r.active ? 1 : 0;
         r.status = infeasible ? QpStatus::Infeasible : QpStatus::Solved;
@@ -564,40 +594,47 @@ private:
         if (discrete) {
             t.discrete = true;
             t.alphaMax = c.alphaMax;
-            t.p1 = c.p1;
-            // outer rate: gamma_d per period, as in eq. (37)
+            // shaping rows: the paper's rate gamma_d per period on the nominal model
             t.keep = S(1) - c.gammaD;
-            t.keepc = c.gammaD;
-            // braking curve: half of what the weakest plant's motor can do at alpha_max beyond
-            // the strongest gravity, after the dead zone (never below 0.1 rad/s^2)
-            S ab = S(0.5) * (c.betaLo * absS(betaC) * (c.uMax - c.deadZone) - c.aErr * absS(aC) * c.alphaMax -
-                             absS(aC) * c.alphaMax);
-            ab = ab > S(0.1) ? ab : S(0.1);
-            const S es = S(8) * ab / (c.p1 * c.p1); // phi(e)^2 / (2 e) peaks at a_b, at e = e_s
+            // safety rows: the continuous rate gamma over one period, keep e^{-gamma Ts}; both
+            // curves have the slope gamma at the boundary (a double pole at -gamma, as an ECBF
+            // with p1 = gamma). Ts from the model: G_01 = sinh(sqrt(a) Ts) / sqrt(a).
+            const S sa0 = aC > S(0) ? std::sqrt(aC) : S(0);
+            const S ts = sa0 > S(0) ? std::log(sa0 * c.G(0, 1) + std::sqrt(S(1) + sa0 * sa0 * c.G(0, 1) * c.G(0, 1))) / sa0
+                                    : c.G(0, 1);
+            t.keepR = std::exp(-c.gamma * ts);
+            const S p1d = c.gamma;
+            t.p1 = p1d;
+            t.p1n = p1d;
+            // shaping curve phi_n(e) = gamma e / (1 + e / e_s): speed cap v_cap = gamma e_s, so that
+            // from rest the first sample's push is at most gamma_d v_cap / |H_1| = kOnsetStep
+            const S vcap = kOnsetStep * absS(c.H(1)) / c.gammaD;
+            const S es = vcap / p1d;
             t.ies = S(1) / es;
-            t.dk = S(1) + c.alphaMax * t.ies;
-            t.kp = t.keepc * c.p1;
-            t.h1 = c.H(1);
-            t.p1h0 = c.p1 * c.H(0);
-            // a1 = (G_1 - keep e_2 + H_1 rho e_3)'x, b1 = (G_0 - e_1 + H_0 rho e_3)'x (v-form)
+            t.h1a = absS(c.H(1));                         // |H_1|
+            t.ih1p = S(1) / (absS(c.H(1)) + p1d * absS(c.H(0))); // 1 / (|H_1| + p1 |H_0|)
+            t.p1h0a = t.p1n * absS(c.H(0));
+            // a1 = (G_1 + H_1 rho e_3)'x, b1 = (G_0 - e_1 + H_0 rho e_3)'x (v-form)
             t.qa0 = c.G(1, 0);
-            t.qa1 = c.G(1, 1) - t.keep;
+            t.qa1 = c.G(1, 1);
             t.qa2 = c.G(1, 2) + c.H(1) * rho;
-            t.qb0 = c.p1 * (c.G(0, 0) - S(1));
-            t.qb1 = c.p1 * c.G(0, 1);
-            t.qb2 = c.p1 * (c.G(0, 2) + c.H(0) * rho);
+            t.qb0 = c.G(0, 0) - S(1);
+            t.qb1 = c.G(0, 1);
+            t.qb2 = c.G(0, 2) + c.H(0) * rho;
             // a constant alpha_ddot error d over one period moves alpha_dot by d sinh(sqrt(a) Ts) /
             // sqrt(a) = d G_01 and alpha by d (cosh(sqrt(a) Ts) - 1) / a = d (G_00 - 1) / a; B1 by
-            // at most d (G_01 + p1 (G_00 - 1) / a) since 0 < phi' <= p1
+            // at most d (G_01 + p1 (G_00 - 1) / a) since 0 < phi' <= p1. An angle error moves
+            // alpha_dot_{k+1} by G_10 and e_{k+1} by G_00 of it.
             const S fa = (aC > S(0)) ? (c.G(0, 0) - S(1)) / aC : S(0);
-            const S fMax = c.G(0, 1) + c.p1 * absS(fa);
+            const S fMax = c.G(0, 1) + p1d * absS(fa);
             t.fma = fMax * mA;
             t.fmc = fMax * mC;
-            t.fmk = fMax * mK + angleSpread * (absS(c.G(1, 0)) + c.p1 * absS(c.G(0, 0) - S(1)));
+            t.fmk = fMax * mK + angleSpread * (absS(c.G(1, 0)) + p1d * absS(c.G(0, 0) - t.keepR));
             const Vec3<S> g0 = c.G.row(0).transpose();
             const Vec3<S> g1 = c.G.row(1).transpose();
-            t.pmean1 = c.robust ? c.p1 * (g0.dot(c.meanError) - c.meanError(0)) : S(0);
-            t.mean2 = c.robust ? g1.dot(c.meanError) - t.keep * c.meanError(1) : S(0);
+            t.mean1b = c.robust ? g0.dot(c.meanError) - c.meanError(0) : S(0);
+            t.mean2 = c.robust ? g1.dot(c.meanError) : S(0);
+            t.mean1 = c.robust ? c.meanError(1) : S(0);
             t.ihiR = S(1) / c.betaHi;
             t.iloR = S(1) / c.betaLo;
             t.betaNeg = true;
