@@ -167,47 +167,72 @@ TEST(Ecbf, BothSidesAtOnceAndNoSideSwitchAtAlphaZero) {
     }
 }
 
-TEST(Ecbf, DiscreteConditionHoldsOnTheLinearModelForEveryCornerInputGain) {
-    // The discrete rows: B1 = -s alpha_dot + phi(e) must not drop below (1 - gamma_d) of its
-    // value in one step of x_{k+1} = G x + H u_a; with the input gain scaled by the error range
-    // and the dead zone applied. phi is concave, so its tangent overestimates phi(e_{k+1}): the
-    // check uses phi itself and allows the curvature term (max |phi''| de^2 / 2).
+TEST(Ecbf, DiscreteSafetyConditionHoldsOnTheLinearModelForEveryCornerInputGain) {
+    // The discrete safety rows: B1s = gamma (alpha_max - s alpha) - s alpha_dot must not drop
+    // below e^{-gamma Ts} of its value in one step of x_{k+1} = G x + H u_a, with the input gain
+    // scaled over the error range and the dead zone applied, wherever the filter reports no
+    // fallback: the shaping rows (nominal model, gamma_d) never override them. Several seeds.
     FilterConfig<double> c = ecbfConfig(Mode::LqrDiscreteCbf);
     const SafetyController<double> ctrl(c);
-    std::mt19937 rng(5);
-    std::uniform_real_distribution<double> ua(-0.08, 0.08), uad(-0.6, 0.6), uth(-10.0, 10.0),
-        unom(-1.0, 1.0);
-    const double beta = std::fabs(c.A.row(0).dot(c.B));
-    const double aC = c.A(1, 0);
-    const double ab = 0.5 * (c.betaLo * beta * (c.uMax - c.deadZone) - (1.0 + c.aErr) * aC * c.alphaMax);
-    const double es = 8.0 * ab / (c.p1 * c.p1);
-    auto phi = [&](double e) { return e > 0 ? c.p1 * e / (1.0 + e / es) : c.p1 * e; };
+    const double ts = 0.02; // paperConfig's discrete model
+    const double kappa = std::exp(-c.gamma * ts);
+    const double rho = c.A(1, 2) / -c.A.row(0).dot(c.B);
     int checked = 0;
-    for (int i = 0; i < 3000; ++i) {
-        const Vec3<double> x(ua(rng), uad(rng), uth(rng));
-        const auto r = ctrl.filter(x, unom(rng));
-        if (r.fallback) {
-            continue;
-        }
-        for (const double lam : {c.betaLo, 1.0, c.betaHi}) {
-            // the input part of the step (H u_a) scaled by the gain ratio, the rest nominal
-            const double uaIn = deadZone(r.u, c.deadZone);
-            const Vec3<double> xn = c.G * x + lam * c.H * uaIn + (1.0 - lam) * c.H * (c.A(1, 2) / -c.A.row(0).dot(c.B)) * x(2);
-            for (const double s : {1.0, -1.0}) {
-                const double b0 = -s * x(1) + phi(c.alphaMax - s * x(0));
-                const double b1 = -s * xn(1) + phi(c.alphaMax - s * xn(0));
-                if (b0 < 0) {
-                    continue;
-                }
-                const double de = std::fabs(xn(0) - x(0));
-                const double curvature = c.p1 / es * de * de; // max |phi''| / 2 de^2
-                EXPECT_GE(b1 - (1.0 - c.gammaD) * b0, -curvature - 1e-9)
-                    << "x = " << x.transpose() << " u = " << r.u << " lambda = " << lam << " s = " << s;
+    for (const unsigned seed : {5U, 11U, 2026U}) {
+        std::mt19937 rng(seed);
+        std::uniform_real_distribution<double> ua(-0.087, 0.087), uad(-1.2, 1.2), uth(-15.0, 15.0),
+            unom(-1.0, 1.0);
+        for (int i = 0; i < 3000; ++i) {
+            const Vec3<double> x(ua(rng), uad(rng), uth(rng));
+            const auto r = ctrl.filter(x, unom(rng));
+            if (r.fallback) {
+                continue;
             }
+            const double uaIn = deadZone(r.u, c.deadZone);
+            for (const double lam : {c.betaLo, 1.0, c.betaHi}) {
+                // the input part of the step (H v, v = u_a - rho theta_dot) scaled by the gain ratio
+                const Vec3<double> xn = c.G * x + lam * c.H * (uaIn - rho * x(2)) + c.H * rho * x(2);
+                for (const double s : {1.0, -1.0}) {
+                    const double b0 = c.gamma * (c.alphaMax - s * x(0)) - s * x(1);
+                    const double b1 = c.gamma * (c.alphaMax - s * xn(0)) - s * xn(1);
+                    if (b0 < 0) {
+                        continue;
+                    }
+                    EXPECT_GE(b1 - kappa * b0, -1e-9)
+                        << "x = " << x.transpose() << " u = " << r.u << " lambda = " << lam << " s = " << s;
+                }
+            }
+            ++checked;
         }
-        ++checked;
     }
-    EXPECT_GT(checked, 1500);
+    EXPECT_GT(checked, 4500);
+}
+
+TEST(Ecbf, DiscreteOnsetFromRestIsBoundedAndTheFilterActsOnlyAboveOnePwmCount) {
+    // At rest at alpha = 0 a nominal input pushing as hard as it can gets at most the onset
+    // push of the shaping rows (docs/model.md: 1/6 duty after the dead zone), on both sides.
+    const FilterConfig<double> c = ecbfConfig(Mode::LqrDiscreteCbf);
+    const SafetyController<double> ctrl(c);
+    const Vec3<double> rest(0.0, 0.0, 0.0);
+    for (const double un : {-1.0, 1.0}) {
+        const auto r = ctrl.filter(rest, un);
+        EXPECT_TRUE(r.active);
+        EXPECT_FALSE(r.fallback);
+        EXPECT_LE(std::fabs(deadZone(r.u, c.deadZone)), 1.0 / 6.0 + 1e-9) << "u_nom " << un;
+        EXPECT_GT(r.u * un, 0.0) << "the rows still let it start";
+    }
+    // acting = moving u by at least one count of the 10-bit PWM from the nominal input
+    for (const Mode m : {Mode::LqrContinuousCbf, Mode::LqrDiscreteCbf}) {
+        const SafetyController<double> f(ecbfConfig(m));
+        const Vec3<double> x(0.07, 0.3, 2.0); // moving out, near the boundary: a lower bound
+        const double lo = f.filter(x, -1.0).u;
+        ASSERT_GT(lo, -0.99);
+        const double lsb = 1.0 / 1023.0;
+        EXPECT_FALSE(f.filter(x, lo - 0.5 * lsb).active) << "mode " << static_cast<int>(m);
+        EXPECT_TRUE(f.filter(x, lo - 2.0 * lsb).active) << "mode " << static_cast<int>(m);
+        EXPECT_NEAR(f.filter(x, lo - 0.5 * lsb).u, lo, 1e-12) << "the bound still holds";
+        EXPECT_FALSE(f.filter(x, lo + 0.1).active);
+    }
 }
 
 TEST(Ecbf, BeyondTheBrakingAuthorityTheOutputIsTheFullBrakeAndSaysSo) {

@@ -211,13 +211,10 @@ protected:
         EXPECT_LT(amax, alphaMax) << what;
         EXPECT_LT(amax, 0.25f * fallen) << what;
         EXPECT_GE(bmin, -1e-4f) << what << ": barrier violated";
-        // The step across the switch is between two control laws (K, K_d) and two barriers,
-        // whose admissible sets differ at the state of the switch. With the paper's barriers it
-        // stays below 0.3; the exponential CBF's continuous and discrete forms differ more near
-        // the limit (the discrete one keeps a larger distance, docs/model.md), and the switch
-        // then steps u by up to ~0.4: below the 0.5 that issue 21 counts as a large step.
-        const bool ecbf = m_app->params().get(proto::ParamId::CbfForm) >= 0.5f;
-        EXPECT_LT(worstJump, ecbf ? 0.5f : 0.3f) << what << ": |u| step across the switch";
+        // The step across the switch is between two control laws (K, K_d) and two barriers
+        // whose admissible sets differ at the state of the switch; in both forms it stays below
+        // 0.3 (exponential CBF: ~0.18 at most, the discrete form's onset push is capped).
+        EXPECT_LT(worstJump, 0.3f) << what << ": |u| step across the switch";
         std::printf("%s, %s (%s): |alpha| max %.4f rad, min barrier %.5f, max |u| step %.4f, "
                     "max alpha_dot error %.2e rad/s\n",
                     kalman() ? "kalman" : "backward_euler", what,
