@@ -346,40 +346,45 @@ public:
     /// Safety rows, for every model of the error ranges and every estimation error of the set:
     /// B1s = gamma e - v_a (a straight line: exact one step ahead), B1s_{k+1} >= e^{-gamma Ts} B1s_k.
     /// Shaping rows, nominal model: B1n = phi(e) - v_a with phi(e) = gamma e / (1 + e / e_s)
-    /// (speed cap gamma e_s), B1n_{k+1} >= (1 - gamma_d) B1n_k, phi tangent at e_f. The shaping
+    /// (speed cap gamma e_s), B1n_{k+1} >= (1 - gamma_d) B1n_k, phi tangent at e_k. The shaping
     /// bounds are applied first and the safety bounds win where they disagree (filterEcbf()).
-    /// With D = 1 + e / e_s, phi = gamma e / D and phi' = gamma / D^2: one division per side and
-    /// row kind (the safety row's divisor is a constant).
+    /// With D = 1 + e / e_s, phi = gamma e / D and phi' = gamma / D^2: one division per side
+    /// (the shaping row's, multiplied through by D^2; the safety row's divisor is a constant).
     [[nodiscard]] EcbfBounds ecbfBoundsDiscrete(const Vec3<S>& x) const {
         const EcbfTerms& t = m_ecbf;
         // one step of the ZOH model at v = 0 (v-form, the estimator's mean error included):
         // a1 = alpha_dot_{k+1}, b1 = alpha_{k+1} - alpha_k; the input adds H_1 v and H_0 v
-        const S a1 = t.qa0 * x(0) + t.qa1 * x(1) + t.qa2 * x(2) + t.mean2;
-        const S b1 = t.qb0 * x(0) + t.qb1 * x(1) + t.qb2 * x(2) + t.mean1b;
-        const S a1n = a1 - t.keep * (x(1) + t.mean1); // shaping row: minus keep alpha_dot_k
-        const S a1r = a1 - t.keepR * (x(1) + t.mean1); // safety row
+        // linear forms of the state (coefficients and the estimator's mean error fused by
+        // configure()):
+        //  y   = gamma b1 + a1 - kappa alpha_dot_k   (safety rows:
+        //        gamma (e_{k+1} - kappa e_k) - s (alpha_dot_{k+1} - kappa alpha_dot_k)
+        //        = gamma (1 - kappa) e_k - s y at v = 0)
+        //  a1n = a1 - keep alpha_dot_k, pb1 = gamma b1 (shaping rows)
+        // with a1 = alpha_dot_{k+1}, b1 = alpha_{k+1} - alpha_k at v = 0
+        const S a1n = t.qn0 * x(0) + t.qn1 * x(1) + t.qn2 * x(2) + t.cn;
+        const S pb1 = t.qp0 * x(0) + t.qp1 * x(1) + t.qp2 * x(2) + t.cp;
         // safety margins (acceleration error over the period, angle spread)
         const S m = t.fma * std::fabs(x(0)) + t.fmc * std::fabs(x(2)) + t.fmk;
+        const S xs = x(0) * t.ies;
         S vb[2];
         S vn[2];
+        const S zR = t.cRam - m;          // gamma (1 - kappa) alpha_max - m
+        // numR = zR -+ wR, wR = gamma (1 - kappa) alpha_k + y = pb1 + a1n + (keep - kappa) x1 + ...
+        const S wR = pb1 + a1n + (t.wy0 * x(0) + t.wy1 * x(1) + t.wyc);
+        const S kx = t.kpn * x(0);        // gamma_d gamma e_k = kam -+ kx
         for (int side = 0; side < 2; ++side) {
             const bool up = side == 0;
-            const S e = up ? t.alphaMax - x(0) : t.alphaMax + x(0); // e_k
-            const S ef = up ? e - b1 : e + b1;                       // e_{k+1} at v = 0
-            const S san = up ? a1n : -a1n;
-            // phi(e) = p1 e / D, phi'(e) = p1 / D^2 with D = 1 + e / e_s (e > 0), 1 (e <= 0)
-            const S Dk = signClear(e) ? S(1) + e * t.ies : S(1);
-            const S Df = signClear(ef) ? S(1) + ef * t.ies : S(1);
-            // safety row, every model: B1s_{k+1} >= 0 on the straight line phi_s(e) = p1 e
-            // (exact one step ahead: the line has no curvature)
-            const S numR = t.p1 * (ef - t.keepR * e) - ((up ? a1r : -a1r) + m);
-            vb[side] = numR * (signClear(numR) ? t.ihiR : t.iloR) * t.ih1p; // s sign(beta) v <= vb
-            // shaping row, nominal model: B1_{k+1} >= (1 - gamma_d) B1_k, phi tangent at e_f;
-            // multiplied through by Df^2 Dk
-            const S Df2 = Df * Df;
-            const S numN = t.p1n * (ef * Df * Dk - t.keep * e * Df2) - san * Df2 * Dk;
-            const S denN = (t.h1a * Df2 + t.p1h0a) * Dk;
-            vn[side] = numN / denN;
+            // safety row, every model (a straight line: exact one step ahead)
+            const S numR = up ? zR - wR : zR + wR;
+            vb[side] = numR * (signClear(numR) ? t.ihiR : t.iloR); // s sign(beta) v <= vb
+            // shaping row, nominal model, phi tangent at e_k, multiplied through by D^2:
+            //   gamma_d gamma e D - s (a1n D^2 + gamma b1) >= s (H_1 D^2 + gamma H_0) v
+            const bool inside = up ? lt(x(0), t.alphaMax) : lt(-t.alphaMax, x(0)); // e_k > 0
+            const S D = inside ? (up ? t.dk - xs : t.dk + xs) : S(1);            // 1 + e / e_s
+            const S D2 = D * D;
+            const S sy = a1n * D2 + pb1;
+            const S numN = (up ? t.kam - kx : t.kam + kx) * D - (up ? sy : -sy);
+            vn[side] = numN / (t.h1a * D2 + t.p1h0a);
         }
         // beta < 0: the upper side bounds v from below, the lower side from above
         const S rt = t.rho * x(2);
@@ -396,18 +401,18 @@ public:
     [[nodiscard]] EcbfBounds deadZoneBounds(S cLo, S cHi) const {
         const EcbfTerms& t = m_ecbf;
         EcbfBounds b;
-        if (t.dz > S(0)) {
+        if (t.hasDz) {
             // lo = cLo + dz clamp(1 + cLo idz, -1, 1), written as three pieces (one product)
             if (signClear(cLo)) {
                 b.lo = cLo + t.dz;
-            } else if (cLo <= t.negRamp) {
+            } else if (!lt(t.negRamp, cLo)) {
                 b.lo = cLo - t.dz;
             } else {
                 b.lo = cLo * t.rampSlope + t.dz;
             }
             if (!signClear(cHi)) {
                 b.hi = cHi - t.dz;
-            } else if (cHi >= -t.negRamp) {
+            } else if (!lt(cHi, -t.negRamp)) {
                 b.hi = cHi + t.dz;
             } else {
                 b.hi = cHi * t.rampSlope - t.dz;
@@ -470,17 +475,35 @@ private:
         S rho = S(0);
         S dz = S(0), idz = S(0);
         S rampSlope = S(1), negRamp = S(0); ///< dead-zone ramp: 1 + dz idz over [negRamp, 0]
+        bool hasDz = false;
         bool betaNeg = true;
         // discrete form (ecbfBoundsDiscrete)
         bool discrete = false;
         S alphaMax = S(0), p1 = S(0), p1n = S(0), keep = S(0), keepR = S(0), ies = S(0);
-        S qa0 = S(0), qa1 = S(0), qa2 = S(0), qb0 = S(0), qb1 = S(0), qb2 = S(0);
-        S fma = S(0), fmc = S(0), fmk = S(0), mean2 = S(0);
+        S fma = S(0), fmc = S(0), fmk = S(0);
         S ihiR = S(1), iloR = S(1);
-        S mean1 = S(0), mean1b = S(0), h1a = S(0), ih1p = S(0), p1h0a = S(0);
+        S h1a = S(0), p1h0a = S(0), cR = S(0), cRam = S(0), kpn = S(0), dk = S(0);
+        S wy0 = S(0), wy1 = S(0), wyc = S(0), kam = S(0), qn0 = S(0), qn1 = S(0), qn2 = S(0), cn = S(0);
+        S qp0 = S(0), qp1 = S(0), qp2 = S(0), cp = S(0);
     };
 
     static S absS(S v) { return v >= S(0) ? v : -v; }
+
+    /// a < b for finite a, b. On the soft-float MCU a float compare is a library call; the
+    /// IEEE bit patterns, mapped to a monotonic integer order, compare in two instructions.
+    static bool lt(S a, S b) {
+        if constexpr (std::is_same_v<S, float> && sizeof(float) == 4 && sizeof(std::int32_t) == 4) {
+            std::int32_t ia = 0;
+            std::int32_t ib = 0;
+            std::memcpy(&ia, &a, sizeof ia);
+            std::memcpy(&ib, &b, sizeof ib);
+            ia ^= (ia >> 31) & 0x7FFFFFFF;
+            ib ^= (ib >> 31) & 0x7FFFFFFF;
+            return ia < ib;
+        } else {
+            return a < b;
+        }
+    }
 
     /// Discrete Ecbf: the largest push (duty) the shaping rows allow in the first sample from
     /// rest at alpha = 0, gamma_d v_cap / |H_1| (docs/model.md "Discrete form"): 2/3 of the 0.25
@@ -502,7 +525,7 @@ private:
     /// Infeasible with fallback = true.
     [[nodiscard]] FilterResult<S> filterEcbf(const Vec3<S>& x, S uNom, FilterResult<S> r) const {
         const EcbfBounds b = ecbfBounds(x);
-        r.barrier = m_cfg.alphaMax - (x(0) >= S(0) ? x(0) : -x(0));
+        r.barrier = m_cfg.alphaMax - std::fabs(x(0));
         if (!isFinite(b.lo) || !isFinite(b.hi)) {
             r.u = S(0);
             r.barrier = isFinite(r.barrier) ? r.barrier : S(0);
@@ -512,28 +535,42 @@ private:
         }
         // shaping rows first (discrete form: the nominal model at the rate gamma_d), then the
         // safety rows, which win where the two disagree: a clamp of a clamp, continuous in x
+        // (comparisons by lt(): integer compares, the operands are finite here)
         S u = uNom;
-        if (b.shaped && b.loN <= b.hiN) {
-            u = u < b.loN ? b.loN : (u > b.hiN ? b.hiN : u);
+        bool moved = false;
+        if (b.shaped && !lt(b.hiN, b.loN)) {
+            if (lt(u, b.loN)) {
+                u = b.loN;
+                moved = true;
+            } else if (lt(b.hiN, u)) {
+                u = b.hiN;
+                moved = true;
+            }
         }
         bool infeasible = false;
-        if (b.lo > b.hi) {
+        if (lt(b.hi, b.lo)) {
             infeasible = true;
-            u = x(0) >= S(0) ? (m_ecbf.betaNeg ? b.lo : b.hi) : (m_ecbf.betaNeg ? b.hi : b.lo);
-        } else if (u < b.lo) {
+            moved = true;
+            u = signClear(x(0)) ? (m_ecbf.betaNeg ? b.lo : b.hi) : (m_ecbf.betaNeg ? b.hi : b.lo);
+        } else if (lt(u, b.lo)) {
             u = b.lo;
-        } else if (u > b.hi) {
+            moved = true;
+        } else if (lt(b.hi, u)) {
             u = b.hi;
+            moved = true;
         }
-        const S us = saturate(u, m_cfg.uMax);
-        if (us != u) {
-            r.saturated = true;
-        }
+        const S um = m_cfg.uMax;
+        const S us = lt(um, u) ? um : (lt(u, -um) ? -um : u);
+        r.saturated = us != u; // (bitwise: the clamp returns u itself or a bound)
         // acting: the filter moved the input by at least what the actuator resolves (below
         // kActingTolerance the motor gets the nominal's PWM count anyway)
-        r.active = infeasible || absS(us - saturate(uNom, m_cfg.uMax)) >= kActingTolerance;
+        if (moved && !infeasible) {
+            const S un = lt(um, uNom) ? um : (lt(uNom, -um) ? -um : uNom);
+            moved = !lt(std::fabs(us - un), kActingTolerance);
+        }
+        r.active = moved;
         // the safety rows want more than |u| <= u_max gives
-        infeasible = infeasible || b.lo > m_cfg.uMax || b.hi < -m_cfg.uMax;
+        infeasible = infeasible || lt(um, b.lo) || lt(b.hi, -um);
         r.u = us;
         r.iterations = r.active ? 1 : 0;
         r.status = infeasible ? QpStatus::Infeasible : QpStatus::Solved;
@@ -566,6 +603,7 @@ private:
         EcbfTerms& t = m_ecbf;
         t.rho = rho;
         t.dz = c.deadZone;
+        t.hasDz = c.deadZone > S(0);
         // dead-zone ramp over [-r, 0], idz = 2 / r: r = 8 dz (slope 1.25) continuous, 2 dz (slope
         // 2) discrete, whose band is narrower (a wide ramp would eat it)
         t.idz = c.deadZone > S(0) ? (discrete ? S(1) : S(0.25)) / c.deadZone : S(0);
@@ -612,15 +650,40 @@ private:
             const S es = vcap / p1d;
             t.ies = S(1) / es;
             t.h1a = absS(c.H(1));                         // |H_1|
-            t.ih1p = S(1) / (absS(c.H(1)) + p1d * absS(c.H(0))); // 1 / (|H_1| + p1 |H_0|)
+            t.dk = S(1) + c.alphaMax * t.ies;
+            t.kpn = c.gammaD * t.p1n;
+            t.cR = p1d * (S(1) - t.keepR);
+            const S ih1p = S(1) / (absS(c.H(1)) + p1d * absS(c.H(0))); // 1 / (|H_1| + gamma |H_0|)
             t.p1h0a = t.p1n * absS(c.H(0));
-            // a1 = (G_1 + H_1 rho e_3)'x, b1 = (G_0 - e_1 + H_0 rho e_3)'x (v-form)
-            t.qa0 = c.G(1, 0);
-            t.qa1 = c.G(1, 1);
-            t.qa2 = c.G(1, 2) + c.H(1) * rho;
-            t.qb0 = c.G(0, 0) - S(1);
-            t.qb1 = c.G(0, 1);
-            t.qb2 = c.G(0, 2) + c.H(0) * rho;
+            // a1 = (G_1 + H_1 rho e_3)'x, b1 = (G_0 - e_1 + H_0 rho e_3)'x (v-form), each with the
+            // estimator's mean error (x_true ~ x_hat + meanError); the linear forms of the tick:
+            // y = gamma b1 + a1 - kappa x1, a1n = a1 - keep x1, pb1 = gamma b1
+            {
+                const Vec3<S> me = c.robust ? c.meanError : Vec3<S>::Zero();
+                Vec3<S> qa;
+                qa << c.G(1, 0), c.G(1, 1), c.G(1, 2) + c.H(1) * rho;
+                Vec3<S> qb;
+                qb << c.G(0, 0) - S(1), c.G(0, 1), c.G(0, 2) + c.H(0) * rho;
+                const Vec3<S> g0 = c.G.row(0).transpose();
+                const Vec3<S> g1 = c.G.row(1).transpose();
+                const S ca = g1.dot(me);          // mean error's share of a1
+                const S cb = g0.dot(me) - me(0);  // ... of b1
+                t.qn0 = qa(0);
+                t.qn1 = qa(1) - t.keep;
+                t.qn2 = qa(2);
+                t.cn = ca - t.keep * me(1);
+                t.qp0 = t.p1n * qb(0);
+                t.qp1 = t.p1n * qb(1);
+                t.qp2 = t.p1n * qb(2);
+                t.cp = t.p1n * cb;
+                // y = gamma b1 + a1 - kappa x1 = pb1 + a1n + (keep - kappa) x1 + (gamma - p1n) b1
+                // (p1n = gamma), plus the mean error's: -kappa me1 + keep me1; wR = cR x0 + y
+                t.wy0 = t.cR;
+                t.wy1 = t.keep - t.keepR;
+                t.wyc = (t.keep - t.keepR) * me(1);
+            }
+            t.kam = t.kpn * c.alphaMax;
+            t.cRam = t.cR * c.alphaMax;
             // a constant alpha_ddot error d over one period moves alpha_dot by d sinh(sqrt(a) Ts) /
             // sqrt(a) = d G_01 and alpha by d (cosh(sqrt(a) Ts) - 1) / a = d (G_00 - 1) / a; B1 by
             // at most d (G_01 + p1 (G_00 - 1) / a) since 0 < phi' <= p1. An angle error moves
@@ -630,13 +693,8 @@ private:
             t.fma = fMax * mA;
             t.fmc = fMax * mC;
             t.fmk = fMax * mK + angleSpread * (absS(c.G(1, 0)) + p1d * absS(c.G(0, 0) - t.keepR));
-            const Vec3<S> g0 = c.G.row(0).transpose();
-            const Vec3<S> g1 = c.G.row(1).transpose();
-            t.mean1b = c.robust ? g0.dot(c.meanError) - c.meanError(0) : S(0);
-            t.mean2 = c.robust ? g1.dot(c.meanError) : S(0);
-            t.mean1 = c.robust ? c.meanError(1) : S(0);
-            t.ihiR = S(1) / c.betaHi;
-            t.iloR = S(1) / c.betaLo;
+            t.ihiR = ih1p / c.betaHi;
+            t.iloR = ih1p / c.betaLo;
             t.betaNeg = true;
             return;
         }
