@@ -27,6 +27,8 @@
 #include "core/control/saturation.hpp"
 #include "core/control/types.hpp"
 
+#include <cmath>
+
 namespace rwp::control {
 
 /// Parameters of the control law. All physical quantities in the units of eq. (9):
@@ -312,8 +314,11 @@ public:
     /// piecewise-linear, continuous functions of x (Lipschitz), so the projection of u_nom onto
     /// [lo, hi] is too. lo > hi: no input satisfies both sides.
     struct EcbfBounds {
-        S lo = S(0);
+        S lo = S(0);  ///< safety rows: every model of the error ranges, every estimation error
         S hi = S(0);
+        bool shaped = false; ///< discrete form: the shaping rows below apply (subordinate)
+        S loN = S(0); ///< shaping rows: the nominal model at the rate gamma_d
+        S hiN = S(0);
     };
     [[nodiscard]] EcbfBounds ecbfBounds(const Vec3<S>& x) const {
         const EcbfTerms& t = m_ecbf;
@@ -336,48 +341,59 @@ public:
         return deadZoneBounds(cLo, cHi);
     }
 
-    /// Discrete Ecbf (docs/model.md): for each side s, B1 = -s alpha_dot + phi(e), e = alpha_max -
-    /// s alpha, phi the braking curve p1 e / (1 + e / e_s) (slope p1 at the boundary; e_s =
-    /// 8 a_b / p1^2 keeps phi(e)^2 / (2 e) <= a_b, so a speed on the curve can be braked at a_b),
-    /// and B1(x_{k+1}) >= (1 - gamma_d) B1(x_k) with phi linearized at e_k. Per side:
-    ///   s (w_s'x + beta_s u_a) <= gamma_d phi(e_k),
-    ///   w_s = G_1 - (1 - gamma_d) e_2 + phi'(e_k) (G_0 - e_1),  beta_s = H_1 + phi'(e_k) H_0
-    /// (rows 0, 1 of G, H: alpha, alpha_dot), with the margins of the continuous form scaled by
-    /// the response of B1 to a constant acceleration error over one period (bounded with
-    /// phi' <= p1). With D = 1 + e / e_s, phi = p1 e / D and phi' = p1 / D^2, so each side's bound
-    /// is one division: multiplied through by D^2.
+    /// Discrete Ecbf (docs/model.md "Discrete form"): for each side s, e = alpha_max - s alpha,
+    /// v_a = s alpha_dot, evaluated one step ahead on the ZOH model (e_f, a1: the free response).
+    /// Safety rows, for every model of the error ranges and every estimation error of the set:
+    /// B1s = gamma e - v_a (a straight line: exact one step ahead), B1s_{k+1} >= e^{-gamma Ts} B1s_k.
+    /// Shaping rows, nominal model: B1n = phi(e) - v_a with phi(e) = gamma e / (1 + e / e_s)
+    /// (speed cap gamma e_s), B1n_{k+1} >= (1 - gamma_d) B1n_k, phi tangent at e_k. The shaping
+    /// bounds are applied first and the safety bounds win where they disagree (filterEcbf()).
+    /// With D = 1 + e / e_s, phi = gamma e / D and phi' = gamma / D^2: one division per side
+    /// (the shaping row's, multiplied through by D^2; the safety row's divisor is a constant).
     [[nodiscard]] EcbfBounds ecbfBoundsDiscrete(const Vec3<S>& x) const {
         const EcbfTerms& t = m_ecbf;
-        // w_s'x + beta_s rho theta_dot + w_s'mean = a1 + phi' b1 (v-form, mean included); the
-        // coefficients are fused by configure(): a1 = qa'x + mean2, p1 b1 = qb'x + p1 mean1
-        const S a1 = t.qa0 * x(0) + t.qa1 * x(1) + t.qa2 * x(2) + t.mean2;
-        const S pb1 = t.qb0 * x(0) + t.qb1 * x(1) + t.qb2 * x(2) + t.pmean1;
-        // margins (acceleration error over the period, angle spread), with phi' <= p1
+        // one step of the ZOH model at v = 0 (v-form, the estimator's mean error included):
+        // a1 = alpha_dot_{k+1}, b1 = alpha_{k+1} - alpha_k; the input adds H_1 v and H_0 v
+        // linear forms of the state (coefficients and the estimator's mean error fused by
+        // configure()):
+        //  y   = gamma b1 + a1 - kappa alpha_dot_k   (safety rows:
+        //        gamma (e_{k+1} - kappa e_k) - s (alpha_dot_{k+1} - kappa alpha_dot_k)
+        //        = gamma (1 - kappa) e_k - s y at v = 0)
+        //  a1n = a1 - keep alpha_dot_k, pb1 = gamma b1 (shaping rows)
+        // with a1 = alpha_dot_{k+1}, b1 = alpha_{k+1} - alpha_k at v = 0
+        const S a1n = t.qn0 * x(0) + t.qn1 * x(1) + t.qn2 * x(2) + t.cn;
+        const S pb1 = t.qp0 * x(0) + t.qp1 * x(1) + t.qp2 * x(2) + t.cp;
+        // safety margins (acceleration error over the period, angle spread)
         const S m = t.fma * std::fabs(x(0)) + t.fmc * std::fabs(x(2)) + t.fmk;
         const S xs = x(0) * t.ies;
         S vb[2];
+        S vn[2];
+        const S zR = t.cRam - m;          // gamma (1 - kappa) alpha_max - m
+        // numR = zR -+ wR, wR = gamma (1 - kappa) alpha_k + y = pb1 + a1n + (keep - kappa) x1 + ...
+        const S wR = pb1 + a1n + (t.wy0 * x(0) + t.wy1 * x(1) + t.wyc);
+        const S kx = t.kpn * x(0);        // gamma_d gamma e_k = kam -+ kx
         for (int side = 0; side < 2; ++side) {
             const bool up = side == 0;
-            const S e = up ? t.alphaMax - x(0) : t.alphaMax + x(0);
-            S num;
-            S den;
-            if (signClear(e)) {
-                const S D = up ? t.dk - xs : t.dk + xs; // 1 + e / e_s
-                const S D2 = D * D;
-                const S sy = a1 * D2 + pb1; // (a1 + phi' b1) D^2
-                num = t.kp * e * D - m * D2 - (up ? sy : -sy);
-                den = t.h1 * D2 + t.p1h0; // beta_s D^2 (< 0 on the rig)
-            } else { // outside: the linear continuation phi = p1 e
-                const S sy = a1 + pb1;
-                num = t.kp * e - m - (up ? sy : -sy);
-                den = t.h1 + t.p1h0;
-            }
-            den = std::fabs(den);
-            vb[side] = num * (signClear(num) ? t.ihiR : t.iloR) / den; // s sign(beta) v <= vb
+            // safety row, every model (a straight line: exact one step ahead)
+            const S numR = up ? zR - wR : zR + wR;
+            vb[side] = numR * (signClear(numR) ? t.ihiR : t.iloR); // s sign(beta) v <= vb
+            // shaping row, nominal model, phi tangent at e_k, multiplied through by D^2:
+            //   gamma_d gamma e D - s (a1n D^2 + gamma b1) >= s (H_1 D^2 + gamma H_0) v
+            const bool inside = up ? lt(x(0), t.alphaMax) : lt(-t.alphaMax, x(0)); // e_k > 0
+            const S D = inside ? (up ? t.dk - xs : t.dk + xs) : S(1);            // 1 + e / e_s
+            const S D2 = D * D;
+            const S sy = a1n * D2 + pb1;
+            const S numN = (up ? t.kam - kx : t.kam + kx) * D - (up ? sy : -sy);
+            vn[side] = numN / (t.h1a * D2 + t.p1h0a);
         }
         // beta < 0: the upper side bounds v from below, the lower side from above
         const S rt = t.rho * x(2);
-        return deadZoneBounds(rt - vb[0], rt + vb[1]);
+        EcbfBounds b = deadZoneBounds(rt - vb[0], rt + vb[1]);
+        const EcbfBounds n = deadZoneBounds(rt - vn[0], rt + vn[1]);
+        b.shaped = true;
+        b.loN = n.lo;
+        b.hiN = n.hi;
+        return b;
     }
 
     /// The duty bounds for bounds [cLo, cHi] on the duty that reaches the motor: a continuous
@@ -385,18 +401,18 @@ public:
     [[nodiscard]] EcbfBounds deadZoneBounds(S cLo, S cHi) const {
         const EcbfTerms& t = m_ecbf;
         EcbfBounds b;
-        if (t.dz > S(0)) {
+        if (t.hasDz) {
             // lo = cLo + dz clamp(1 + cLo idz, -1, 1), written as three pieces (one product)
             if (signClear(cLo)) {
                 b.lo = cLo + t.dz;
-            } else if (cLo <= t.negRamp) {
+            } else if (!lt(t.negRamp, cLo)) {
                 b.lo = cLo - t.dz;
             } else {
                 b.lo = cLo * t.rampSlope + t.dz;
             }
             if (!signClear(cHi)) {
                 b.hi = cHi - t.dz;
-            } else if (cHi >= -t.negRamp) {
+            } else if (!lt(cHi, -t.negRamp)) {
                 b.hi = cHi + t.dz;
             } else {
                 b.hi = cHi * t.rampSlope - t.dz;
@@ -459,17 +475,49 @@ private:
         S rho = S(0);
         S dz = S(0), idz = S(0);
         S rampSlope = S(1), negRamp = S(0); ///< dead-zone ramp: 1 + dz idz over [negRamp, 0]
+        bool hasDz = false;
         bool betaNeg = true;
         // discrete form (ecbfBoundsDiscrete)
         bool discrete = false;
-        S alphaMax = S(0), p1 = S(0), keep = S(0), keepc = S(0);
-        S ies = S(0), dk = S(0), kp = S(0), p1h0 = S(0), h1 = S(0);
-        S qa0 = S(0), qa1 = S(0), qa2 = S(0), qb0 = S(0), qb1 = S(0), qb2 = S(0);
-        S fma = S(0), fmc = S(0), fmk = S(0), mean2 = S(0), pmean1 = S(0);
+        S alphaMax = S(0), p1 = S(0), p1n = S(0), keep = S(0), keepR = S(0), ies = S(0);
+        S fma = S(0), fmc = S(0), fmk = S(0);
         S ihiR = S(1), iloR = S(1);
+        S h1a = S(0), p1h0a = S(0), cR = S(0), cRam = S(0), kpn = S(0), dk = S(0);
+        S wy0 = S(0), wy1 = S(0), wyc = S(0), kam = S(0), qn0 = S(0), qn1 = S(0), qn2 = S(0), cn = S(0);
+        S qp0 = S(0), qp1 = S(0), qp2 = S(0), cp = S(0);
     };
 
     static S absS(S v) { return v >= S(0) ? v : -v; }
+
+    /// a < b for finite a, b. On the soft-float MCU a float compare is a library call; the
+    /// IEEE bit patterns, mapped to a monotonic integer order, compare in two instructions.
+    static bool lt(S a, S b) {
+        if constexpr (std::is_same_v<S, float> && sizeof(float) == 4 && sizeof(std::int32_t) == 4) {
+            std::int32_t ia = 0;
+            std::int32_t ib = 0;
+            std::memcpy(&ia, &a, sizeof ia);
+            std::memcpy(&ib, &b, sizeof ib);
+            ia ^= (ia >> 31) & 0x7FFFFFFF;
+            ib ^= (ib >> 31) & 0x7FFFFFFF;
+            return ia < ib;
+        } else {
+            return a < b;
+        }
+    }
+
+    /// Discrete Ecbf: the largest push (duty) the shaping rows allow in the first sample from
+    /// rest at alpha = 0, gamma_d v_cap / |H_1| (docs/model.md "Discrete form"): 2/3 of the 0.25
+    /// per-sample step budget of issue 21, the rest for the dead-zone ramp and the estimate.
+    static constexpr S kOnsetStep = S(1) / S(6);
+
+public:
+    /// Ecbf form: the filter counts as acting (FilterResult::active, the firmware's
+    /// cbf_active flag, the u-step windows of the metrics) when it moves u by at least one count
+    /// of the Teensy's 10-bit motor PWM from the saturated nominal input [duty]. A smaller trim
+    /// does not reach the motor.
+    static constexpr S kActingTolerance = S(1) / S(1023);
+
+private:
 
     /// The Ecbf projection: u = clamp(u_nom, lo, hi), then |u| <= u_max. Where no input
     /// satisfies the barrier conditions (lo > hi, or the bound beyond u_max) the result is still
@@ -477,7 +525,7 @@ private:
     /// Infeasible with fallback = true.
     [[nodiscard]] FilterResult<S> filterEcbf(const Vec3<S>& x, S uNom, FilterResult<S> r) const {
         const EcbfBounds b = ecbfBounds(x);
-        r.barrier = m_cfg.alphaMax - (x(0) >= S(0) ? x(0) : -x(0));
+        r.barrier = m_cfg.alphaMax - std::fabs(x(0));
         if (!isFinite(b.lo) || !isFinite(b.hi)) {
             r.u = S(0);
             r.barrier = isFinite(r.barrier) ? r.barrier : S(0);
@@ -485,25 +533,44 @@ private:
             r.status = QpStatus::NonFinite;
             return r;
         }
+        // shaping rows first (discrete form: the nominal model at the rate gamma_d), then the
+        // safety rows, which win where the two disagree: a clamp of a clamp, continuous in x
+        // (comparisons by lt(): integer compares, the operands are finite here)
         S u = uNom;
+        bool moved = false;
+        if (b.shaped && !lt(b.hiN, b.loN)) {
+            if (lt(u, b.loN)) {
+                u = b.loN;
+                moved = true;
+            } else if (lt(b.hiN, u)) {
+                u = b.hiN;
+                moved = true;
+            }
+        }
         bool infeasible = false;
-        if (b.lo > b.hi) {
+        if (lt(b.hi, b.lo)) {
             infeasible = true;
-            u = x(0) >= S(0) ? (m_ecbf.betaNeg ? b.lo : b.hi) : (m_ecbf.betaNeg ? b.hi : b.lo);
-            r.active = true;
-        } else if (uNom < b.lo) {
+            moved = true;
+            u = signClear(x(0)) ? (m_ecbf.betaNeg ? b.lo : b.hi) : (m_ecbf.betaNeg ? b.hi : b.lo);
+        } else if (lt(u, b.lo)) {
             u = b.lo;
-            r.active = true;
-        } else if (uNom > b.hi) {
+            moved = true;
+        } else if (lt(b.hi, u)) {
             u = b.hi;
-            r.active = true;
+            moved = true;
         }
-        const S us = saturate(u, m_cfg.uMax);
-        if (us != u) {
-            r.saturated = true;
-            // the barrier wanted more than |u| <= u_max gives (or the nominal was clipped)
-            infeasible = infeasible || r.active;
+        const S um = m_cfg.uMax;
+        const S us = lt(um, u) ? um : (lt(u, -um) ? -um : u);
+        r.saturated = us != u; // (bitwise: the clamp returns u itself or a bound)
+        // acting: the filter moved the input by at least what the actuator resolves (below
+        // kActingTolerance the motor gets the nominal's PWM count anyway)
+        if (moved && !infeasible) {
+            const S un = lt(um, uNom) ? um : (lt(uNom, -um) ? -um : uNom);
+            moved = !lt(std::fabs(us - un), kActingTolerance);
         }
+        r.active = moved;
+        // the safety rows want more than |u| <= u_max gives
+        infeasible = infeasible || lt(um, b.lo) || lt(b.hi, -um);
         r.u = us;
         r.iterations = r.active ? 1 : 0;
         r.status = infeasible ? QpStatus::Infeasible : QpStatus::Solved;
@@ -536,6 +603,7 @@ private:
         EcbfTerms& t = m_ecbf;
         t.rho = rho;
         t.dz = c.deadZone;
+        t.hasDz = c.deadZone > S(0);
         // dead-zone ramp over [-r, 0], idz = 2 / r: r = 8 dz (slope 1.25) continuous, 2 dz (slope
         // 2) discrete, whose band is narrower (a wide ramp would eat it)
         t.idz = c.deadZone > S(0) ? (discrete ? S(1) : S(0.25)) / c.deadZone : S(0);
@@ -564,42 +632,69 @@ private:
         if (discrete) {
             t.discrete = true;
             t.alphaMax = c.alphaMax;
-            t.p1 = c.p1;
-            // outer rate: gamma_d per period, as in eq. (37)
+            // shaping rows: the paper's rate gamma_d per period on the nominal model
             t.keep = S(1) - c.gammaD;
-            t.keepc = c.gammaD;
-            // braking curve: half of what the weakest plant's motor can do at alpha_max beyond
-            // the strongest gravity, after the dead zone (never below 0.1 rad/s^2)
-            S ab = S(0.5) * (c.betaLo * absS(betaC) * (c.uMax - c.deadZone) - c.aErr * absS(aC) * c.alphaMax -
-                             absS(aC) * c.alphaMax);
-            ab = ab > S(0.1) ? ab : S(0.1);
-            const S es = S(8) * ab / (c.p1 * c.p1); // phi(e)^2 / (2 e) peaks at a_b, at e = e_s
+            // safety rows: the continuous rate gamma over one period, keep e^{-gamma Ts}; both
+            // curves have the slope gamma at the boundary (a double pole at -gamma, as an ECBF
+            // with p1 = gamma). Ts from the model: G_01 = sinh(sqrt(a) Ts) / sqrt(a).
+            const S sa0 = aC > S(0) ? std::sqrt(aC) : S(0);
+            const S ts = sa0 > S(0) ? std::log(sa0 * c.G(0, 1) + std::sqrt(S(1) + sa0 * sa0 * c.G(0, 1) * c.G(0, 1))) / sa0
+                                    : c.G(0, 1);
+            t.keepR = std::exp(-c.gamma * ts);
+            const S p1d = c.gamma;
+            t.p1 = p1d;
+            t.p1n = p1d;
+            // shaping curve phi_n(e) = gamma e / (1 + e / e_s): speed cap v_cap = gamma e_s, so that
+            // from rest the first sample's push is at most gamma_d v_cap / |H_1| = kOnsetStep
+            const S vcap = kOnsetStep * absS(c.H(1)) / c.gammaD;
+            const S es = vcap / p1d;
             t.ies = S(1) / es;
+            t.h1a = absS(c.H(1));                         // |H_1|
             t.dk = S(1) + c.alphaMax * t.ies;
-            t.kp = t.keepc * c.p1;
-            t.h1 = c.H(1);
-            t.p1h0 = c.p1 * c.H(0);
-            // a1 = (G_1 - keep e_2 + H_1 rho e_3)'x, b1 = (G_0 - e_1 + H_0 rho e_3)'x (v-form)
-            t.qa0 = c.G(1, 0);
-            t.qa1 = c.G(1, 1) - t.keep;
-            t.qa2 = c.G(1, 2) + c.H(1) * rho;
-            t.qb0 = c.p1 * (c.G(0, 0) - S(1));
-            t.qb1 = c.p1 * c.G(0, 1);
-            t.qb2 = c.p1 * (c.G(0, 2) + c.H(0) * rho);
+            t.kpn = c.gammaD * t.p1n;
+            t.cR = p1d * (S(1) - t.keepR);
+            const S ih1p = S(1) / (absS(c.H(1)) + p1d * absS(c.H(0))); // 1 / (|H_1| + gamma |H_0|)
+            t.p1h0a = t.p1n * absS(c.H(0));
+            // a1 = (G_1 + H_1 rho e_3)'x, b1 = (G_0 - e_1 + H_0 rho e_3)'x (v-form), each with the
+            // estimator's mean error (x_true ~ x_hat + meanError); the linear forms of the tick:
+            // y = gamma b1 + a1 - kappa x1, a1n = a1 - keep x1, pb1 = gamma b1
+            {
+                const Vec3<S> me = c.robust ? c.meanError : Vec3<S>::Zero();
+                Vec3<S> qa;
+                qa << c.G(1, 0), c.G(1, 1), c.G(1, 2) + c.H(1) * rho;
+                Vec3<S> qb;
+                qb << c.G(0, 0) - S(1), c.G(0, 1), c.G(0, 2) + c.H(0) * rho;
+                const Vec3<S> g0 = c.G.row(0).transpose();
+                const Vec3<S> g1 = c.G.row(1).transpose();
+                const S ca = g1.dot(me);          // mean error's share of a1
+                const S cb = g0.dot(me) - me(0);  // ... of b1
+                t.qn0 = qa(0);
+                t.qn1 = qa(1) - t.keep;
+                t.qn2 = qa(2);
+                t.cn = ca - t.keep * me(1);
+                t.qp0 = t.p1n * qb(0);
+                t.qp1 = t.p1n * qb(1);
+                t.qp2 = t.p1n * qb(2);
+                t.cp = t.p1n * cb;
+                // y = gamma b1 + a1 - kappa x1 = pb1 + a1n + (keep - kappa) x1 + (gamma - p1n) b1
+                // (p1n = gamma), plus the mean error's: -kappa me1 + keep me1; wR = cR x0 + y
+                t.wy0 = t.cR;
+                t.wy1 = t.keep - t.keepR;
+                t.wyc = (t.keep - t.keepR) * me(1);
+            }
+            t.kam = t.kpn * c.alphaMax;
+            t.cRam = t.cR * c.alphaMax;
             // a constant alpha_ddot error d over one period moves alpha_dot by d sinh(sqrt(a) Ts) /
             // sqrt(a) = d G_01 and alpha by d (cosh(sqrt(a) Ts) - 1) / a = d (G_00 - 1) / a; B1 by
-            // at most d (G_01 + p1 (G_00 - 1) / a) since 0 < phi' <= p1
+            // at most d (G_01 + p1 (G_00 - 1) / a) since 0 < phi' <= p1. An angle error moves
+            // alpha_dot_{k+1} by G_10 and e_{k+1} by G_00 of it.
             const S fa = (aC > S(0)) ? (c.G(0, 0) - S(1)) / aC : S(0);
-            const S fMax = c.G(0, 1) + c.p1 * absS(fa);
+            const S fMax = c.G(0, 1) + p1d * absS(fa);
             t.fma = fMax * mA;
             t.fmc = fMax * mC;
-            t.fmk = fMax * mK + angleSpread * (absS(c.G(1, 0)) + c.p1 * absS(c.G(0, 0) - S(1)));
-            const Vec3<S> g0 = c.G.row(0).transpose();
-            const Vec3<S> g1 = c.G.row(1).transpose();
-            t.pmean1 = c.robust ? c.p1 * (g0.dot(c.meanError) - c.meanError(0)) : S(0);
-            t.mean2 = c.robust ? g1.dot(c.meanError) - t.keep * c.meanError(1) : S(0);
-            t.ihiR = S(1) / c.betaHi;
-            t.iloR = S(1) / c.betaLo;
+            t.fmk = fMax * mK + angleSpread * (absS(c.G(1, 0)) + p1d * absS(c.G(0, 0) - t.keepR));
+            t.ihiR = ih1p / c.betaHi;
+            t.iloR = ih1p / c.betaLo;
             t.betaNeg = true;
             return;
         }
