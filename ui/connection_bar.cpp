@@ -1,5 +1,6 @@
 #include "ui/connection_bar.hpp"
 
+#include "ui/elided_label.hpp"
 #include "ui/pill.hpp"
 #include "ui/plain_words.hpp"
 #include "ui/start_page.hpp"
@@ -57,9 +58,12 @@ ConnectionBar::ConnectionBar(QWidget* parent) : QToolBar(tr("Connection"), paren
     m_statePill->setObjectName(QStringLiteral("linkState"));
     setPill(m_statePill, linkStateText(device::LinkState::Disconnected), PillKind::Idle);
     addWidget(m_statePill);
-    m_identity = new QLabel(tr("  no firmware"), this);
+    // both labels give way (elided, whole text in the tooltip) rather than push the recording's
+    // name off a 1280 px window (issue 23)
+    auto* identity = new ElidedLabel(tr("  no firmware"), this);
+    identity->setElideMode(Qt::ElideRight);
+    m_identity = identity;
     m_identity->setObjectName(QStringLiteral("identity"));
-    m_identity->setTextInteractionFlags(Qt::TextSelectableByMouse);
     addWidget(m_identity);
     auto* spacer = new QWidget(this);
     spacer->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Preferred);
@@ -70,9 +74,8 @@ ConnectionBar::ConnectionBar(QWidget* parent) : QToolBar(tr("Connection"), paren
     m_record->setToolTip(tr("Record to an automatic file name in the recording folder (Ctrl+R)"));
     addWidget(m_record);
     connect(m_record, &QPushButton::clicked, this, &ConnectionBar::recordClicked);
-    m_recordInfo = new QLabel(tr(" not recording "), this);
+    m_recordInfo = new ElidedLabel(tr(" not recording "), this);
     m_recordInfo->setObjectName(QStringLiteral("recordInfo"));
-    m_recordInfo->setMinimumWidth(150);
     addWidget(m_recordInfo);
     showRecording(false);
     showConnection(nullptr);

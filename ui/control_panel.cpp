@@ -1,5 +1,7 @@
 #include "ui/control_panel.hpp"
 
+#include "ui/elided_label.hpp"
+
 #include "core/design/pendulum_design.hpp"
 #include "core/model/paper.hpp"
 #include "ui/plain_words.hpp"
@@ -88,6 +90,21 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
     storeRow->addWidget(m_saveButton);
     storeRow->addWidget(m_restoreButton);
     layout->addLayout(storeRow);
+    // The reference program: Send and its state on the board, here at the top (issue 23); the
+    // editor itself is below the gains.
+    auto* refRow = new QHBoxLayout;
+    m_sendReferenceTop = new QPushButton(tr("Send reference"), this);
+    m_sendReferenceTop->setObjectName(QStringLiteral("sendReferenceTop"));
+    m_sendReferenceTop->setToolTip(
+        tr("Start the program of the Reference alpha_ref editor (below the gains) now"));
+    auto* refState = new ElidedLabel(QString(), this);
+    refState->setObjectName(QStringLiteral("referenceStateTop"));
+    refState->setElideMode(Qt::ElideRight);
+    refState->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+    m_referenceStateTop = refState;
+    refRow->addWidget(m_sendReferenceTop);
+    refRow->addWidget(m_referenceStateTop, 1);
+    layout->addLayout(refRow);
     connect(m_saveButton, &QPushButton::clicked, this, [this] { (void)saveToBoard(); });
     connect(m_restoreButton, &QPushButton::clicked, this, [this] { (void)restoreDefaults(); });
     updateStoreButtons();
@@ -168,6 +185,17 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
     // Reference.
     m_reference = new ReferenceEditor(this);
     layout->addWidget(m_reference);
+    connect(m_sendReferenceTop, &QPushButton::clicked, m_reference, [this] { (void)m_reference->send(); });
+    connect(m_reference, &ReferenceEditor::sendEnabledChanged, m_sendReferenceTop, &QPushButton::setEnabled);
+    m_sendReferenceTop->setEnabled(m_reference->sendButton()->isEnabled());
+    connect(m_reference, &ReferenceEditor::programEnded, this, [this](double, const QString& text) {
+        emit message(QStringLiteral("%1: %2").arg(m_reference->title(), text), false);
+    });
+    // the top line follows the editor's state line, whatever set it
+    connect(m_reference, &ReferenceEditor::messageChanged, this, [this](const QString& text, bool error) {
+        m_referenceStateTop->setText(text);
+        m_referenceStateTop->setStyleSheet(error ? QStringLiteral("color:#b71c1c;") : QString());
+    });
 
     // Timing.
     m_timing = new ParamGroupBox(tr("Timing"),

@@ -44,6 +44,10 @@ public:
     [[nodiscard]] ParamGroupBox* estimatorGroup() const { return m_estimator; }
     [[nodiscard]] ParamGroupBox* advancedGroup() const { return m_advanced; }
     [[nodiscard]] ReferenceEditor* referenceEditor() const { return m_reference; }
+    /// Send reference at the top of the dock (the editor's own Send is a long scroll down).
+    [[nodiscard]] QPushButton* sendReferenceTopButton() const { return m_sendReferenceTop; }
+    /// Beside it: what the board says of the program sent last (the editor's state line).
+    [[nodiscard]] QLabel* referenceStateTopLabel() const { return m_referenceStateTop; }
     [[nodiscard]] QRadioButton* modeButton(protocol::ControlMode m) const;
     [[nodiscard]] QLabel* modeLabel() const { return m_modeLabel; }
     [[nodiscard]] QComboBox* presetCombo() const { return m_presetCombo; }
@@ -125,6 +129,8 @@ private:
     QPushButton* m_applyAllButton = nullptr;
     QPushButton* m_saveButton = nullptr;
     QPushButton* m_restoreButton = nullptr;
+    QPushButton* m_sendReferenceTop = nullptr;
+    QLabel* m_referenceStateTop = nullptr;
     bool m_boardIdle = false;
     std::uint32_t m_storeRequest = 0; ///< SAVE_PARAMS / RESTORE_DEFAULTS in flight
 };

@@ -1,9 +1,11 @@
 #include "ui/main_window.hpp"
 
 #include "core/protocol/version.hpp"
+#include "device/replay_link.hpp"
 #include "device/simulated_link.hpp"
 #include "ui/connection_bar.hpp"
 #include "ui/control_panel.hpp"
+#include "ui/elided_label.hpp"
 #include "ui/help_browser.hpp"
 #include "ui/lab_tools.hpp"
 #include "ui/phase_portrait.hpp"
@@ -100,6 +102,18 @@ MainWindow::MainWindow(const AppOptions& options, QWidget* parent)
     m_exportFolder = m_session->recordingFolder();
     buildUi();
     buildMenus();
+    // the status message is a label that gives way to the figures on the right (elided, whole
+    // text in its tooltip and the log) instead of QStatusBar's own, which is cut (issue 23)
+    m_statusMessage = new ElidedLabel(QString(), statusBar());
+    m_statusMessage->setObjectName(QStringLiteral("statusMessage"));
+    m_statusMessage->setElideMode(Qt::ElideRight);
+    m_statusMessage->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+    statusBar()->addWidget(m_statusMessage, 1);
+    m_statusClear.setSingleShot(true);
+    connect(&m_statusClear, &QTimer::timeout, this, [this] {
+        m_statusMessage->clear();
+        m_statusMessage->setToolTip(QString());
+    });
     m_stats = new StatusStats(statusBar());
     connectSession();
     new LabTools(this); // the lab workflow hooks itself into the menus and the session
@@ -330,6 +344,12 @@ void MainWindow::onLinkChanged(device::Link* link) {
     m_startupDone = false;
     m_boardSeen = false;
     m_plots->setReplay(link != nullptr && link->kind() == device::LinkKind::Replay);
+    // a recording shorter than the window fills the plots on opening (issue 23, item 6)
+    if (const auto* replay = qobject_cast<const device::ReplayLink*>(link)) {
+        m_plots->setFitRange(replay->startTime(), replay->endTime());
+    } else {
+        m_plots->setFitRange(0.0, 0.0);
+    }
     m_plots->setLive(true);
     m_control->setLink(link);
     m_dockStack->setCurrentIndex(link != nullptr ? 1 : 0);
@@ -633,7 +653,9 @@ void MainWindow::showPhasePortrait(bool phase) {
 void MainWindow::log(const QString& text, bool error) {
     const QString line = QStringLiteral("%1  %2").arg(QTime::currentTime().toString(QStringLiteral("HH:mm:ss.zzz")), text);
     m_log->appendPlainText(line);
-    statusBar()->showMessage(text.section(QLatin1Char('\n'), 0, 0), error ? 10000 : 4000);
+    m_statusMessage->setText(text.section(QLatin1Char('\n'), 0, 0));
+    m_statusMessage->setToolTip(text.contains(QLatin1Char('\n')) ? text : QString());
+    m_statusClear.start(error ? 10000 : 4000);
 }
 
 // ------------------------------------------------------------------------------------------

@@ -32,6 +32,7 @@ class QTabWidget;
 namespace rwp::ui {
 
 class ConnectionBar;
+class ElidedLabel;
 class HelpBrowser;
 class ControlPanel;
 class PhasePortrait;
@@ -108,6 +109,9 @@ public:
     [[nodiscard]] QLabel* faultLabel() const;
     [[nodiscard]] QLabel* recordLabel() const;
     [[nodiscard]] QLabel* statusLabel(const QString& key) const;
+    /// The status bar's message (the first line of the latest log line, elided to the room it
+    /// has; the whole message in its tooltip and in the log).
+    [[nodiscard]] ElidedLabel* statusMessageLabel() const { return m_statusMessage; }
     [[nodiscard]] FrameStats& frameStats() { return m_frames; }
     [[nodiscard]] const device::Sample& latest() const { return m_session->latest(); }
     [[nodiscard]] protocol::SupervisorState supervisorState() const { return m_session->supervisor(); }
@@ -200,6 +204,8 @@ private:
     PhasePortrait* m_phase = nullptr;
     ControlPanel* m_control = nullptr;
     QPlainTextEdit* m_log = nullptr;
+    ElidedLabel* m_statusMessage = nullptr;
+    QTimer m_statusClear;
     HelpBrowser* m_help = nullptr;
 };
 

@@ -50,6 +50,20 @@ ReferenceEditor::ReferenceEditor(QWidget* parent) : QGroupBox(tr("Reference alph
     outer->setContentsMargins(8, 8, 8, 6);
     outer->setSpacing(4);
 
+    // Send and what the board says of the program, at the top of the group (issue 23: at its
+    // bottom they were a long scroll away); the dock's top row has a second Send.
+    auto* sendRow = new QHBoxLayout;
+    m_message = new QLabel(this);
+    m_message->setObjectName(QStringLiteral("referenceMessage"));
+    m_message->setWordWrap(true);
+    m_send = new QPushButton(tr("Send reference"), this);
+    m_send->setObjectName(QStringLiteral("sendReference"));
+    m_send->setToolTip(tr("Start this program now (t = 0 at the tick it takes effect)"));
+    sendRow->addWidget(m_send);
+    sendRow->addWidget(m_message, 1);
+    outer->addLayout(sendRow);
+    connect(m_send, &QPushButton::clicked, this, [this] { (void)send(); });
+
     auto* modes = new QHBoxLayout;
     m_listMode = new QRadioButton(tr("Pulse list"), this);
     m_listMode->setObjectName(QStringLiteral("referenceList"));
@@ -169,17 +183,6 @@ ReferenceEditor::ReferenceEditor(QWidget* parent) : QGroupBox(tr("Reference alph
     m_preview->axisRect()->setMargins(QMargins(0, 6, 8, 0));
     outer->addWidget(m_preview);
 
-    auto* sendRow = new QHBoxLayout;
-    m_message = new QLabel(this);
-    m_message->setObjectName(QStringLiteral("referenceMessage"));
-    m_message->setWordWrap(true);
-    m_send = new QPushButton(tr("Send reference"), this);
-    m_send->setObjectName(QStringLiteral("sendReference"));
-    m_send->setToolTip(tr("Start this program now (t = 0 at the tick it takes effect)"));
-    sendRow->addWidget(m_message, 1);
-    sendRow->addWidget(m_send);
-    outer->addLayout(sendRow);
-    connect(m_send, &QPushButton::clicked, this, [this] { (void)send(); });
 
     setProgram(device::ReferenceProgram::paperPeriodic());
     setAngleUnit(AngleUnit::Radian);
@@ -189,11 +192,21 @@ void ReferenceEditor::setLink(device::Link* link) {
     if (m_conn) {
         disconnect(m_conn);
     }
+    if (m_samplesConn) {
+        disconnect(m_samplesConn);
+    }
     m_link = link;
     m_request = 0;
+    m_run = Run::None;
+    m_runText.clear();
+    m_since = -1.0;
+    m_lastT = -1.0;
+    m_lastFlag = false;
+    setMessage(QString(), QString());
     if (link != nullptr) {
         m_conn = connect(link, &device::Link::commandFinished, this,
                          &ReferenceEditor::onCommandFinished);
+        m_samplesConn = connect(link, &device::Link::samplesReady, this, &ReferenceEditor::onSamples);
     }
     onEdited();
 }
@@ -343,12 +356,15 @@ void ReferenceEditor::onEdited() {
             markInvalid(e, !parseValue(e->text(), &v));
         }
     }
-    m_send->setEnabled(ok && !(m_link == nullptr) && m_request == 0);
+    const bool canSend = ok && !(m_link == nullptr) && m_link->kind() != device::LinkKind::Replay && m_request == 0;
+    if (canSend != m_send->isEnabled()) {
+        m_send->setEnabled(canSend);
+        emit sendEnabledChanged(canSend);
+    }
     if (!ok) {
-        m_message->setText(error);
-        m_message->setStyleSheet(QStringLiteral("color:#b71c1c;"));
+        setMessage(error, QStringLiteral("color:#b71c1c;"));
     } else if (m_request == 0) {
-        m_message->setText(QString());
+        showRunText();
     }
     updatePreview();
 }
@@ -383,36 +399,94 @@ bool ReferenceEditor::send() {
     device::ReferenceProgram p;
     QString error;
     if (!program(&p, &error)) {
-        m_message->setText(error);
+        setMessage(error, QStringLiteral("color:#b71c1c;"));
         return false;
     }
-    if ((m_link == nullptr)) {
-        m_message->setText(tr("not connected"));
+    if ((m_link == nullptr) || m_link->kind() == device::LinkKind::Replay) {
+        setMessage(m_link == nullptr ? tr("not connected") : tr("a recording takes no commands"),
+                   QStringLiteral("color:#b71c1c;"));
         return false;
     }
     m_request = m_link->setReference(p);
     m_send->setEnabled(false);
-    m_message->setStyleSheet(QString());
-    m_message->setText(tr("sent..."));
+    emit sendEnabledChanged(false);
+    setMessage(tr("sent..."), QString());
     return true;
 }
 
 void ReferenceEditor::onCommandFinished(std::uint32_t id, const device::CommandOutcome& o) {
+    if (o.command != device::Command::SetReference) {
+        return;
+    }
     if (id != m_request || m_request == 0) {
+        // a program sent by someone else (Apply all goes through send(); an experiment does
+        // not): it replaces the one this editor sent, and the state follows it
+        if (o.ok()) {
+            startWatching(o.at_s);
+            if (m_request == 0) {
+                showRunText();
+            }
+        }
         return;
     }
     m_request = 0;
     const bool ok = o.ok();
-    m_message->setStyleSheet(ok ? QStringLiteral("color:#2e7d32;") : QStringLiteral("color:#b71c1c;"));
-    m_message->setText(ok ? (o.at_s >= 0.0 ? tr("running since t = %1 s").arg(o.at_s, 0, 'f', 3)
-                                           : tr("running"))
-                          : tr("refused: %1").arg(o.message));
+    if (ok) {
+        startWatching(o.at_s);
+    }
     onEdited();
     if (ok) {
-        m_message->setText(o.at_s >= 0.0 ? tr("running since t = %1 s").arg(o.at_s, 0, 'f', 3)
-                                         : tr("running"));
+        showRunText();
+    } else {
+        setMessage(tr("refused: %1").arg(o.message), QStringLiteral("color:#b71c1c;"));
     }
     emit sent(ok, m_message->text());
+}
+
+void ReferenceEditor::startWatching(double at_s) {
+    m_since = at_s;
+    m_run = Run::Running;
+    m_runText = at_s >= 0.0 ? tr("running since t = %1 s").arg(at_s, 0, 'f', 3) : tr("running");
+    // samples from the program's first tick may have come before the ack did
+    if (at_s >= 0.0 && m_lastT > at_s && !m_lastFlag) {
+        m_run = Run::Ended;
+        m_runText = tr("ended by t = %1 s (started at t = %2 s)").arg(m_lastT, 0, 'f', 3).arg(at_s, 0, 'f', 3);
+    }
+}
+
+void ReferenceEditor::onSamples(const device::SampleBatch& batch) {
+    for (const device::Sample& s : batch) {
+        m_lastT = s.t_s;
+        m_lastFlag = s.referenceActive;
+        if (m_run != Run::Running || (m_since >= 0.0 && s.t_s < m_since)) {
+            continue; // before the program took effect the flag is the previous program's
+        }
+        if (!s.referenceActive) {
+            m_run = Run::Ended;
+            m_runText = m_since >= 0.0 ? tr("ended at t = %1 s (started at t = %2 s); Send runs it again")
+                                             .arg(s.t_s, 0, 'f', 3)
+                                             .arg(m_since, 0, 'f', 3)
+                                       : tr("ended at t = %1 s; Send runs it again").arg(s.t_s, 0, 'f', 3);
+            if (m_request == 0) {
+                showRunText();
+            }
+            emit programEnded(s.t_s, m_runText);
+        }
+    }
+}
+
+void ReferenceEditor::showRunText() {
+    // running: green; ended: the plain text colour (nothing is wrong, but nothing runs)
+    setMessage(m_runText, m_run == Run::Running ? QStringLiteral("color:#2e7d32;") : QString());
+}
+
+void ReferenceEditor::setMessage(const QString& text, const QString& styleSheet) {
+    if (text == m_message->text() && styleSheet == m_message->styleSheet()) {
+        return;
+    }
+    m_message->setText(text);
+    m_message->setStyleSheet(styleSheet);
+    emit messageChanged(text, styleSheet.contains(QStringLiteral("b71c1c")));
 }
 
 } // namespace rwp::ui

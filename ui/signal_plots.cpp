@@ -260,6 +260,12 @@ void SignalPlots::setWindowLength(double seconds) {
     m_dirty = true;
 }
 
+void SignalPlots::setFitRange(double t0, double t1) {
+    m_fitT0 = t0;
+    m_fitT1 = t1;
+    m_dirty = true;
+}
+
 void SignalPlots::setAngleUnit(AngleUnit u) {
     if (u == m_unit) {
         return;
@@ -465,7 +471,16 @@ bool SignalPlots::refresh(bool force) {
     m_lastPoints = 0;
     double t0 = viewStart();
     double t1 = viewEnd();
-    if (m_live) {
+    if (m_live && fitsRange()) {
+        // a recording shorter than the window: its whole span, filling as it plays
+        t0 = m_fitT0;
+        t1 = m_fitT1;
+        m_settingRange = true;
+        for (Rect& r : m_rects) {
+            r.rect->axis(QCPAxis::atBottom)->setRange(t0, t1);
+        }
+        m_settingRange = false;
+    } else if (m_live) {
         // fills from the left at the start, then scrolls with the newest sample
         t1 = m_history->empty() ? m_window
                                 : std::max(m_history->lastTime(), m_history->firstTime() + m_window);

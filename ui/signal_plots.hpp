@@ -52,6 +52,12 @@ public:
     /// Scrolling window length [s] (1 ... 720).
     void setWindowLength(double seconds);
     [[nodiscard]] double windowLength() const { return m_window; }
+    /// A recording's time span [t0, t1] [s] (t1 <= t0: none). While it is shorter than the
+    /// window, the live view shows exactly it (a 2.2 s file fills the plots, not a quarter of
+    /// a 10 s window); a longer one scrolls in the window as a board does.
+    void setFitRange(double t0, double t1);
+    /// The live view shows the fit range now.
+    [[nodiscard]] bool fitsRange() const { return m_fitT1 > m_fitT0 && m_fitT1 - m_fitT0 <= m_window; }
     void setAngleUnit(AngleUnit u);
     /// Barrier limit alpha_max [rad], saturation u_max [duty], supply voltage [V].
     void setLimits(double alphaMax, double uMax, double supplyVolts);
@@ -134,6 +140,8 @@ private:
     AngleUnit m_unit = AngleUnit::Radian;
     protocol::ControlMode m_barrierMode = protocol::ControlMode::LqrContinuousCbf;
     double m_window = 10.0;
+    double m_fitT0 = 0.0; ///< setFitRange [s]
+    double m_fitT1 = 0.0;
     double m_alphaMax = 0.087;
     double m_uMax = 1.0;
     double m_supply = model::paper::kSupplyVoltage;

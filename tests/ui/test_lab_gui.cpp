@@ -218,6 +218,68 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(!w.history().empty() && w.history().firstTime() < spec.t0 + 0.1, 2000);
     }
 
+    /// Issue 23, item 6: a recording shorter than the window fills the time axis as it opens
+    /// (no Ctrl+0 needed); a longer one keeps the window and scrolls.
+    void aShortReplayFillsTheTimeAxisALongOneKeepsTheWindow() {
+        FileSpec shortSpec;
+        shortSpec.t0 = 0.5;
+        shortSpec.duration = 2.2;
+        shortSpec.pulseAt = 1.0;
+        const QString shortFile = writeRecording(m_dir.filePath(QStringLiteral("short.csv")), shortSpec);
+        {
+            rwp::ui::MainWindow w(replayOptions(shortFile));
+            w.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&w));
+            QCOMPARE(w.signalPlots()->windowLength(), 10.0);
+            rwp::ui::LabTools* lab = labOf(w);
+            QTRY_VERIFY_WITH_TIMEOUT(lab->replayBar()->isVisible(), 3000);
+            // while it plays, the axis is already the file's span
+            QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 100, 3000);
+            w.refreshNow();
+            QVERIFY(w.signalPlots()->isLive());
+            QVERIFY2(std::fabs(w.signalPlots()->viewStart() - shortSpec.t0) < 1e-6 &&
+                         std::fabs(w.signalPlots()->viewEnd() - (shortSpec.t0 + shortSpec.duration)) < 1e-6,
+                     qPrintable(QStringLiteral("%1 .. %2").arg(w.signalPlots()->viewStart()).arg(w.signalPlots()->viewEnd())));
+            lab->replayBar()->setSpeed(8.0);
+            QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::device::LinkState::Disconnected, 5000);
+            w.refreshNow();
+            // played through: the file's first and last rows are the axis' ends
+            QCOMPARE(w.history().firstTime(), shortSpec.t0);
+            QVERIFY(std::fabs(w.signalPlots()->viewStart() - w.history().firstTime()) < 1e-6);
+            QVERIFY(std::fabs(w.signalPlots()->viewEnd() - w.history().lastTime()) < 1e-6);
+            // the alpha curve spans the plot's width (not a quarter of it)
+            QCPGraph* alpha = nullptr;
+            for (QCPGraph* g : w.signalPlots()->plot()->axisRect(0)->graphs()) {
+                if (g->name().startsWith(QStringLiteral("alpha ("))) {
+                    alpha = g;
+                }
+            }
+            QVERIFY(alpha != nullptr && alpha->dataCount() > 10);
+            const double drawn = alpha->data()->at(alpha->dataCount() - 1)->key - alpha->data()->at(0)->key;
+            QVERIFY2(drawn > 0.95 * (w.signalPlots()->viewEnd() - w.signalPlots()->viewStart()), qPrintable(QString::number(drawn)));
+            screenshot(&w, QStringLiteral("lab-replay-short.png"));
+            // a window the user picks shorter than the file scrolls as usual
+            w.setWindowLength(1.0);
+            w.refreshNow();
+            QVERIFY(std::fabs((w.signalPlots()->viewEnd() - w.signalPlots()->viewStart()) - 1.0) < 1e-6);
+        }
+        FileSpec longSpec;
+        longSpec.t0 = 0.5;
+        longSpec.duration = 14.0;
+        const QString longFile = writeRecording(m_dir.filePath(QStringLiteral("long.csv")), longSpec);
+        rwp::ui::MainWindow w(replayOptions(longFile));
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        rwp::ui::LabTools* lab = labOf(w);
+        QTRY_VERIFY_WITH_TIMEOUT(lab->replayBar()->isVisible(), 3000);
+        lab->replayBar()->setSpeed(16.0);
+        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::device::LinkState::Disconnected, 5000);
+        w.refreshNow();
+        // the 10 s window, at the file's end
+        QVERIFY(std::fabs((w.signalPlots()->viewEnd() - w.signalPlots()->viewStart()) - 10.0) < 1e-6);
+        QVERIFY(std::fabs(w.signalPlots()->viewEnd() - w.history().lastTime()) < 1e-6);
+    }
+
     void replayBarHiddenForALiveDemo() {
         rwp::ui::AppOptions o;
         o.noSettings = true;
@@ -257,7 +319,8 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(lab->measurementsDock()->isVisible(), 1000);
         w.refreshNow();
         const double xRange0 = plot->axisRect(0)->axis(QCPAxis::atBottom)->range().lower;
-        const double secPerPx = 10.0 / plot->axisRect(0)->width();
+        // (a 6 s file fills the 10 s window: the time axis is the file's span, issue 23)
+        const double secPerPx = plot->axisRect(0)->axis(QCPAxis::atBottom)->range().size() / plot->axisRect(0)->width();
         QTest::mouseClick(plot, Qt::LeftButton, Qt::NoModifier, pixelAt(plot, 1.5).toPoint());
         QTest::mouseClick(plot, Qt::LeftButton, Qt::ShiftModifier, pixelAt(plot, 4.0).toPoint());
         QVERIFY(cur->cursorTime(0) && cur->cursorTime(1));

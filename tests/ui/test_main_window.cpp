@@ -6,6 +6,7 @@
 #include "device/csv_format.hpp"
 #include "device/simulated_link.hpp"
 #include "ui/control_panel.hpp"
+#include "ui/elided_label.hpp"
 #include "ui/main_window.hpp"
 #include "ui/param_choice.hpp"
 #include "ui/param_field.hpp"
@@ -24,6 +25,8 @@
 #include <QFile>
 #include <QFileInfo>
 #include <QLabel>
+#include <QPlainTextEdit>
+#include <QScrollArea>
 #include <QProcess>
 #include <QPushButton>
 #include <QRadioButton>
@@ -143,6 +146,57 @@ void screenshot(QWidget* w, const QString& name) {
     if (w->grab().save(path)) {
         qInfo("screenshot: %s saved", qPrintable(path));
     }
+}
+
+/// Empty if label is drawn whole inside window, or elided with its whole text in its tooltip
+/// (issue 23, 1280x720); else what is wrong.
+QString fitProblem(const QWidget& window, const QLabel* label) {
+    if (!label->isVisible()) {
+        return QStringLiteral("%1 is not shown").arg(label->objectName());
+    }
+    const QRect r(label->mapTo(&window, QPoint(0, 0)), label->size());
+    if (r.left() < 0 || r.right() >= window.width()) {
+        return QStringLiteral("%1 is outside the window: x %2 ... %3 of %4")
+            .arg(label->objectName())
+            .arg(r.left())
+            .arg(r.right())
+            .arg(window.width());
+    }
+    const QString whole = label->text().trimmed();
+    if (label->fontMetrics().horizontalAdvance(whole) <= label->contentsRect().width()) {
+        return {};
+    }
+    const auto* e = qobject_cast<const rwp::ui::ElidedLabel*>(label);
+    if (e == nullptr || !e->isElided()) {
+        return QStringLiteral("%1 is cut: \"%2\" in %3 px").arg(label->objectName(), whole).arg(r.width());
+    }
+    if (!e->shownText().contains(QChar(0x2026)) || !e->fullToolTip().contains(whole)) {
+        return QStringLiteral("%1 elided without its whole text in the tooltip: \"%2\"")
+            .arg(label->objectName(), e->fullToolTip());
+    }
+    return {};
+}
+
+/// The status message ends before the figures on its right, and the log holds its whole text.
+QString statusProblem(const rwp::ui::MainWindow& w) {
+    const rwp::ui::ElidedLabel* m = w.statusMessageLabel();
+    if (m->text().isEmpty()) {
+        return QStringLiteral("no status message");
+    }
+    if (QString p = fitProblem(w, m); !p.isEmpty()) {
+        return p;
+    }
+    const QLabel* first = w.statusLabel(QStringLiteral("fps"));
+    const int mRight = m->mapTo(&w, QPoint(m->width(), 0)).x();
+    const int fLeft = first->mapTo(&w, QPoint(0, 0)).x();
+    if (first->isVisible() && mRight > fLeft) {
+        return QStringLiteral("the status message runs under the figures (%1 > %2)").arg(mRight).arg(fLeft);
+    }
+    const auto* log = w.findChild<QPlainTextEdit*>(QStringLiteral("log"));
+    if (log == nullptr || !log->toPlainText().contains(m->text())) {
+        return QStringLiteral("the log lacks \"%1\"").arg(m->text());
+    }
+    return {};
 }
 
 } // namespace
@@ -1129,6 +1183,7 @@ private slots:
         QVERIFY2(lostAt - killedAt <= 350, qPrintable(QStringLiteral("loss seen %1 ms after the kill").arg(lostAt - killedAt)));
         qInfo("link loss seen %lld ms after the kill; pill at that moment: %s", lostAt - killedAt, qPrintable(pillAtLoss));
         screenshot(&w, QStringLiteral("link-lost.png"));
+        QVERIFY2(fitProblem(w, w.recordLabel()).isEmpty(), qPrintable(fitProblem(w, w.recordLabel())));
         QVERIFY(w.isRecording());
         // another board behind the same path
         SilProcess fw2;
@@ -1139,6 +1194,12 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(w.recordLabel()->text().contains(QStringLiteral("ended at the link loss")), 2000);
         QTRY_COMPARE_WITH_TIMEOUT(w.supervisorLabel()->property("pillText").toString(), QStringLiteral("DISARMED"), 3000);
         screenshot(&w, QStringLiteral("link-lost-another-board.png"));
+        // at 1280x720 the recording's state at the top right and the status line fit (or give
+        // way, elided, with the whole text in the tooltip and the log)
+        QCOMPARE(w.size(), QSize(1280, 720));
+        QVERIFY2(fitProblem(w, w.recordLabel()).isEmpty(), qPrintable(fitProblem(w, w.recordLabel())));
+        QVERIFY2(fitProblem(w, w.identityLabel()).isEmpty(), qPrintable(fitProblem(w, w.identityLabel())));
+        QVERIFY2(statusProblem(w).isEmpty(), qPrintable(statusProblem(w)));
         for (const QString& r : reasons) {
             QVERIFY2(!r.contains(QStringLiteral("ermission")), qPrintable(r)); // the port vanished
         }
@@ -1276,6 +1337,115 @@ private slots:
                  qPrintable(w.faultLabel()->text()));
         QTest::qWait(300);
         screenshot(&w, QStringLiteral("link-lost-pt_BR.png"));
+        QVERIFY2(fitProblem(w, w.identityLabel()).isEmpty(), qPrintable(fitProblem(w, w.identityLabel())));
+        QVERIFY2(statusProblem(w).isEmpty(), qPrintable(statusProblem(w)));
+    }
+
+    /// Issue 23, item 12: at 1280x720, in both languages, a long recording name at the top right
+    /// and a long status line fit: drawn whole, or elided in the middle (the name) or at the end
+    /// (the status line) with the whole text in the tooltip, and the status line's in the log.
+    void recordingNameAndStatusLineFitAt1280x720() {
+        struct Back {
+            ~Back() { (void)rwp::ui::installLanguage(QStringLiteral("en")); }
+        } back;
+        for (const QString& lang : {QStringLiteral("en"), QStringLiteral("pt_BR")}) {
+            QVERIFY(rwp::ui::installLanguage(lang));
+            QTemporaryDir dir;
+            QVERIFY(dir.isValid());
+            rwp::ui::MainWindow w(demoOptions());
+            QVERIFY(showActive(w));
+            QCOMPARE(w.size(), QSize(1280, 720));
+            QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::device::LinkState::Connected, 5000);
+            const QString name = QStringLiteral("lab2-gamma-sweep-group-B-bench-3-session-of-25-december-2026.csv");
+            QVERIFY(w.startRecording(dir.filePath(name)));
+            QTRY_VERIFY_WITH_TIMEOUT(w.recordLabel()->text().contains(name), 3000);
+            QTest::qWait(1200); // the size and duration are in the label too
+            QVERIFY2(fitProblem(w, w.recordLabel()).isEmpty(), qPrintable(lang + QStringLiteral(": ") + fitProblem(w, w.recordLabel())));
+            QVERIFY2(fitProblem(w, w.identityLabel()).isEmpty(), qPrintable(lang + QStringLiteral(": ") + fitProblem(w, w.identityLabel())));
+            // the middle goes, the start of the name and the figures at the end stay
+            const auto* rec = qobject_cast<const rwp::ui::ElidedLabel*>(w.recordLabel());
+            QVERIFY(rec != nullptr);
+            if (rec->isElided()) {
+                QVERIFY2(rec->shownText().contains(QStringLiteral("lab2-")) && rec->shownText().trimmed().endsWith(QStringLiteral(" s")),
+                         qPrintable(rec->shownText()));
+            }
+            // a long status line: a recording that cannot be opened, named by its whole path
+            const QString missing = dir.filePath(QStringLiteral("a-recording-of-the-lab-that-is-not-there-at-all-%1.csv").arg(lang));
+            QVERIFY(!w.openReplay(missing));
+            QVERIFY2(w.statusMessageLabel()->text().contains(QStringLiteral("not-there-at-all")),
+                     qPrintable(w.statusMessageLabel()->text()));
+            QVERIFY2(statusProblem(w).isEmpty(), qPrintable(lang + QStringLiteral(": ") + statusProblem(w)));
+            QVERIFY2(w.statusMessageLabel()->isElided(), "the test's line should be longer than the room it has");
+            QVERIFY(w.stopRecording());
+        }
+    }
+
+    /// Issue 23, item 5: Send reference is at the top of the control dock (no scrolling at
+    /// 1280x720), and the reference's state line says when the program ended on the board
+    /// (TELEMETRY flag bit 2), not "running since" forever; an edit does not wipe it.
+    void referenceStateFollowsTheBoardAndSendIsAtTheTop() {
+        rwp::ui::MainWindow w(demoOptions());
+        QVERIFY(showActive(w));
+        rwp::ui::ControlPanel* c = w.controlPanel();
+        rwp::ui::ReferenceEditor* ed = c->referenceEditor();
+        QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::device::LinkState::Connected, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 100, 5000);
+        // the top Send is in the dock's visible part as the window opens
+        QPushButton* top = c->sendReferenceTopButton();
+        QVERIFY(top != nullptr);
+        auto* scroll = w.findChild<QScrollArea*>(QStringLiteral("controlScroll"));
+        QVERIFY(scroll != nullptr);
+        QCOMPARE(scroll->verticalScrollBar()->value(), 0);
+        const QRect inView(top->mapTo(scroll->viewport(), QPoint(0, 0)), top->size());
+        QVERIFY2(top->isVisible() && scroll->viewport()->rect().contains(inView),
+                 qPrintable(QStringLiteral("%1,%2 %3x%4").arg(inView.x()).arg(inView.y()).arg(inView.width()).arg(inView.height())));
+        // (the editor's own Send is below the fold: that is why the top one exists)
+        const QRect own(ed->sendButton()->mapTo(scroll->viewport(), QPoint(0, 0)), ed->sendButton()->size());
+        qInfo("editor's Send at y = %d of a %d px view", own.y(), scroll->viewport()->height());
+        QTRY_VERIFY_WITH_TIMEOUT(top->isEnabled(), 3000);
+
+        // one short pulse: 0.1 s after Send, 0.2 s wide, so the program ends 0.3 s after it started
+        rwp::device::ReferenceProgram p;
+        p.pulses.push_back(rwp::protocol::Pulse{0.1f, 0.2f, 0.02f});
+        ed->setProgram(p);
+        QSignalSpy ended(ed, &rwp::ui::ReferenceEditor::programEnded);
+        QTest::mouseClick(top, Qt::LeftButton);
+        QTRY_VERIFY_WITH_TIMEOUT(ed->messageLabel()->text().startsWith(QStringLiteral("running since t = ")) ||
+                                     !ended.isEmpty(), 3000);
+        QTRY_VERIFY_WITH_TIMEOUT(!ended.isEmpty(), 5000);
+        const QString text = ed->messageLabel()->text();
+        QVERIFY2(text.startsWith(QStringLiteral("ended at t = ")), qPrintable(text));
+        QCOMPARE(c->referenceStateTopLabel()->text(), text); // the top line says it too
+        // when: the first sample without flag bit 2, the program's end (start + 0.3 s)
+        const QRegularExpressionMatch m =
+            QRegularExpression(QStringLiteral("ended at t = ([0-9.]+) s \\(started at t = ([0-9.]+) s\\)")).match(text);
+        QVERIFY2(m.hasMatch(), qPrintable(text));
+        const double end = m.captured(1).toDouble();
+        const double since = m.captured(2).toDouble();
+        QVERIFY2(end >= since + 0.3 - 1e-6 && end <= since + 0.3 + 0.05,
+                 qPrintable(QStringLiteral("%1 .. %2").arg(since).arg(end)));
+        QCOMPARE(ended.front().at(0).toDouble(), end);
+        bool sawRunning = false;
+        bool clearAtEnd = false;
+        const auto& store = w.history().store();
+        for (std::uint64_t i = store.firstIndex(); i < store.endIndex(); ++i) {
+            const rwp::device::Sample& s = store.at(i);
+            sawRunning = sawRunning || (s.referenceActive && s.t_s >= since && s.t_s < end);
+            clearAtEnd = clearAtEnd || (std::fabs(s.t_s - end) < 1e-9 && !s.referenceActive);
+        }
+        QVERIFY(sawRunning);
+        QVERIFY(clearAtEnd);
+        // it is in the status line and the log too
+        QVERIFY2(w.statusMessageLabel()->text().contains(QStringLiteral("ended at t = ")), qPrintable(w.statusMessageLabel()->text()));
+        // an edit of the program keeps the board's state on show
+        p.pulses.push_back(rwp::protocol::Pulse{0.5f, 0.2f, -0.02f});
+        ed->setProgram(p);
+        QCOMPARE(ed->messageLabel()->text(), text);
+        // Send again: running, from the new ack
+        QTest::mouseClick(top, Qt::LeftButton);
+        QTRY_VERIFY_WITH_TIMEOUT(ended.size() == 2, 5000);
+        QVERIFY2(ed->messageLabel()->text().startsWith(QStringLiteral("ended at t = ")), qPrintable(ed->messageLabel()->text()));
+        QVERIFY(ended.back().at(0).toDouble() > end + 0.7 - 1e-6);
     }
 
     /// Issue 23: the wheel over the control dock scrolls the dock; a drop-down takes it only
