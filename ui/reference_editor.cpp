@@ -463,10 +463,10 @@ void ReferenceEditor::onSamples(const device::SampleBatch& batch) {
         }
         if (!s.referenceActive) {
             m_run = Run::Ended;
-            m_runText = m_since >= 0.0 ? tr("ended at t = %1 s (started at t = %2 s); Send runs it again")
+            m_runText = m_since >= 0.0 ? tr("ended at t = %1 s (started at t = %2 s); Send reference runs it again")
                                              .arg(s.t_s, 0, 'f', 3)
                                              .arg(m_since, 0, 'f', 3)
-                                       : tr("ended at t = %1 s; Send runs it again").arg(s.t_s, 0, 'f', 3);
+                                       : tr("ended at t = %1 s; Send reference runs it again").arg(s.t_s, 0, 'f', 3);
             if (m_request == 0) {
                 showRunText();
             }

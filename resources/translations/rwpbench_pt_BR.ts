@@ -747,6 +747,14 @@
         <source>Velocity estimator</source>
         <translation>Estimador de velocidade</translation>
     </message>
+    <message>
+        <source>Send reference</source>
+        <translation>Enviar referência</translation>
+    </message>
+    <message>
+        <source>Start the program of the Reference alpha_ref editor (below the gains) now</source>
+        <translation>Iniciar agora o programa do editor Referência alpha_ref (abaixo dos ganhos)</translation>
+    </message>
 </context>
 <context>
     <name>rwp::ui::ExperimentDialog</name>
@@ -2604,6 +2612,22 @@ fronteira: alpha² + c2·alpha_dot² = alpha_max²</translation>
     <message>
         <source>refused: %1</source>
         <translation>recusado: %1</translation>
+    </message>
+    <message>
+        <source>a recording takes no commands</source>
+        <translation>uma gravação não aceita comandos</translation>
+    </message>
+    <message>
+        <source>ended by t = %1 s (started at t = %2 s)</source>
+        <translation>já terminado em t = %1 s (iniciado em t = %2 s)</translation>
+    </message>
+    <message>
+        <source>ended at t = %1 s (started at t = %2 s); Send reference runs it again</source>
+        <translation>terminou em t = %1 s (iniciado em t = %2 s); Enviar referência o executa de novo</translation>
+    </message>
+    <message>
+        <source>ended at t = %1 s; Send reference runs it again</source>
+        <translation>terminou em t = %1 s; Enviar referência o executa de novo</translation>
     </message>
 </context>
 <context>
