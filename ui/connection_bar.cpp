@@ -74,8 +74,11 @@ ConnectionBar::ConnectionBar(QWidget* parent) : QToolBar(tr("Connection"), paren
     m_record->setToolTip(tr("Record to an automatic file name in the recording folder (Ctrl+R)"));
     addWidget(m_record);
     connect(m_record, &QPushButton::clicked, this, &ConnectionBar::recordClicked);
-    m_recordInfo = new ElidedLabel(tr(" not recording "), this);
-    m_recordInfo->setObjectName(QStringLiteral("recordInfo"));
+    auto* recordInfo = new ElidedLabel(tr(" not recording "), this);
+    recordInfo->setObjectName(QStringLiteral("recordInfo"));
+    // what is recorded matters more than the firmware's identity: a short line stays whole
+    recordInfo->setMinimumKeep(recordInfo->fontMetrics().horizontalAdvance(QLatin1Char('M')) * 26);
+    m_recordInfo = recordInfo;
     addWidget(m_recordInfo);
     showRecording(false);
     showConnection(nullptr);

@@ -32,6 +32,11 @@ int ElidedLabel::textWidth() const {
     return fontMetrics().horizontalAdvance(text()) + m.left() + m.right() + 2 * margin() + 4;
 }
 
+void ElidedLabel::setMinimumKeep(int px) {
+    m_keep = px;
+    updateGeometry();
+}
+
 QSize ElidedLabel::sizeHint() const {
     const QSize h = QLabel::sizeHint();
     const int w = m_preferred > 0 ? std::min(textWidth(), m_preferred) : textWidth();
@@ -40,7 +45,8 @@ QSize ElidedLabel::sizeHint() const {
 
 QSize ElidedLabel::minimumSizeHint() const {
     const QSize h = QLabel::minimumSizeHint();
-    return {std::min(textWidth(), fontMetrics().horizontalAdvance(QStringLiteral("M")) * 6), h.height()};
+    const int keep = m_keep >= 0 ? m_keep : fontMetrics().horizontalAdvance(QStringLiteral("M")) * 6;
+    return {std::min(textWidth(), keep), h.height()};
 }
 
 QString ElidedLabel::shownText() const {

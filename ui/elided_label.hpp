@@ -17,6 +17,10 @@ public:
     /// The width it asks for at most [px] (its size hint; it takes more if there is room and the
     /// text needs it). 0: the whole text's width.
     void setPreferredWidth(int px);
+    /// It gives way only below this width [px] (its minimum size hint, capped at the whole
+    /// text's width): a label that matters more than its neighbours keeps a short text whole.
+    /// Default: six characters.
+    void setMinimumKeep(int px);
     /// The text as drawn now (elided or whole).
     [[nodiscard]] QString shownText() const;
     [[nodiscard]] bool isElided() const { return shownText() != text(); }
@@ -34,6 +38,7 @@ private:
     [[nodiscard]] int textWidth() const;
     Qt::TextElideMode m_mode = Qt::ElideMiddle;
     int m_preferred = 0;
+    int m_keep = -1; ///< setMinimumKeep [px], -1: six characters
 };
 
 } // namespace rwp::ui
