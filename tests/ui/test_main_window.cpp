@@ -1435,8 +1435,10 @@ private slots:
         }
         QVERIFY(sawRunning);
         QVERIFY(clearAtEnd);
-        // it is in the status line and the log too
-        QVERIFY2(w.statusMessageLabel()->text().contains(QStringLiteral("ended at t = ")), qPrintable(w.statusMessageLabel()->text()));
+        // the log says it too (the status line shows it until the next message)
+        const auto* log = w.findChild<QPlainTextEdit*>(QStringLiteral("log"));
+        QVERIFY(log != nullptr);
+        QVERIFY2(log->toPlainText().contains(QStringLiteral("Reference alpha_ref: ") + text), qPrintable(log->toPlainText().right(400)));
         // an edit of the program keeps the board's state on show
         p.pulses.push_back(rwp::protocol::Pulse{0.5f, 0.2f, -0.02f});
         ed->setProgram(p);
