@@ -274,9 +274,13 @@ TEST_F(FirmwarePty, FailsafeFiresWithinTimeoutPlusOneTickAndStaysLatched) {
     };
     // The tick before the trip was still within the timeout and armed, the trip tick is the
     // first beyond it, and it is at most one tick (plus the tick's own scheduling) later.
+    // lastRxUs is the clock of the heartbeat's reply, read a little after the receipt time the
+    // firmware keeps (the same poll; on QEMU, whose clock follows the host's, up to tens of us
+    // later when the host preempts it): the measured gap may fall short of the true one by that.
+    constexpr std::uint32_t kReplyAfterReceiptUs = 100;
     EXPECT_LE(gapAt(trip - 1), kLinkTimeoutUs);
     EXPECT_EQ(tel[trip - 1].supervisorState, proto::SupervisorState::Armed);
-    EXPECT_GT(gapAt(trip), kLinkTimeoutUs);
+    EXPECT_GT(gapAt(trip) + kReplyAfterReceiptUs, kLinkTimeoutUs);
     EXPECT_LE(gapAt(trip), kLinkTimeoutUs + kTickUs + (tel[trip].timeUs - tel[trip - 1].timeUs > kTickUs
                                                         ? static_cast<std::uint32_t>(tel[trip].timeUs - tel[trip - 1].timeUs) - kTickUs
                                                         : 0U))
