@@ -76,7 +76,10 @@ else
 fi
 
 # 5. rwp-fw-sil from the package, and rwpctl --port against it.
-run "$bin/rwp-fw-sil" --quiet >"$work/sil.out" 2>"$work/sil.err" &
+# not through run(): a backgrounded function is a subshell of its own, and $! would be that
+# subshell, not the program (kill would leave rwp-fw-sil running); this subshell execs it
+(cd "$work/cwd" && exec env -i PATH=/usr/bin:/bin HOME="$work" "$bin/rwp-fw-sil" --quiet) \
+    >"$work/sil.out" 2>"$work/sil.err" &
 sil_pid=$!
 port=""
 for _ in $(seq 1 100); do
