@@ -381,13 +381,16 @@ CommandResult validateReferenceProgram(const ReferenceProgramMsg& m) {
     // Overlapping pulses add up: the limit holds for alpha_ref itself. The sum is piecewise
     // constant and changes only at pulse edges, so its extremes are at pulse starts; the edges
     // are compared in whole microseconds, exactly as ReferenceSchedule evaluates them.
+    std::array<std::uint32_t, kMaxPulses> startUs{};
+    std::array<std::uint32_t, kMaxPulses> endUs{};
     for (std::size_t i = 0; i < m.pulseCount; ++i) {
-        const std::uint32_t at = ReferenceSchedule::toMicros(m.pulses[i].start);
+        startUs[i] = ReferenceSchedule::toMicros(m.pulses[i].start);
+        endUs[i] = startUs[i] + ReferenceSchedule::toMicros(m.pulses[i].width);
+    }
+    for (std::size_t i = 0; i < m.pulseCount; ++i) {
         float sum = 0.0f;
         for (std::size_t j = 0; j < m.pulseCount; ++j) {
-            const std::uint32_t start = ReferenceSchedule::toMicros(m.pulses[j].start);
-            const std::uint32_t end = start + ReferenceSchedule::toMicros(m.pulses[j].width);
-            if (at >= start && at < end) {
+            if (startUs[i] >= startUs[j] && startUs[i] < endUs[j]) {
                 sum += m.pulses[j].amplitude;
             }
         }

@@ -32,6 +32,12 @@ POKE = sys.argv.pop(1) if len(sys.argv) > 1 else "build/bin/rwp_param_poke"
 MAX_RECORDINGS = 200  # device/experiment.hpp experiment_limits::kMaxRecordings (docs/experiments.md)
 
 
+def built_with_asan(path):
+    """The tool under test is the AddressSanitizer build (it carries the ASan runtime)."""
+    with open(path, "rb") as f:
+        return b"__asan_init" in f.read()
+
+
 def rwpctl(*args, timeout=120, **kw):
     return subprocess.run([RWPCTL, *args], capture_output=True, text=True, timeout=timeout, **kw)
 
@@ -135,10 +141,9 @@ class Limits(TestCase):
         return peak / 1024.0
 
     def test_memory_does_not_grow_with_the_number_of_recordings(self):
-        with open(RWPCTL, "rb") as f:
-            if b"__asan_init" in f.read():
-                self.skipTest("peak RSS is measured on the release build (AddressSanitizer's "
-                              "quarantine and shadow memory grow with every allocation)")
+        if built_with_asan(RWPCTL):
+            self.skipTest("peak RSS is measured on the release build (AddressSanitizer's "
+                          "quarantine and shadow memory grow with every allocation)")
         with tempfile.TemporaryDirectory() as tmp:
             small = self._peak_rss_mib(10, tmp)
             limit = self._peak_rss_mib(MAX_RECORDINGS, tmp)
@@ -166,8 +171,7 @@ class Limits(TestCase):
             self.assertEqual(p.returncode, 6, stdout + stderr)
             # a second on the release build; AddressSanitizer runs the same code 2-3x slower,
             # on a CI machine that runs two suites at once (it used to take 127 s)
-            with open(RWPCTL, "rb") as f:
-                bound = 3.0 if b"__asan_init" in f.read() else 1.0
+            bound = 3.0 if built_with_asan(RWPCTL) else 1.0
             self.assertLess(took, bound)
             self.assertIn("interrupted (SIGTERM)", stderr)
             self.assertFalse(os.path.exists(os.path.join(out, "report.html")), "no report")

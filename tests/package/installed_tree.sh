@@ -28,8 +28,9 @@ failed=0
 ok() { echo "ok   $*"; passed=$((passed + 1)); }
 bad() { echo "FAIL $*"; failed=$((failed + 1)); }
 # the tools run with a clean environment: nothing points at the build or the source tree
-run() { (cd "$work/cwd" && exec env -i PATH=/usr/bin:/bin HOME="$work" QT_QPA_PLATFORM="${QT_QPA_PLATFORM:-}" \
-    DISPLAY="${DISPLAY:-}" XAUTHORITY="${XAUTHORITY:-}" "$@"); }
+clean_env=(env -i PATH=/usr/bin:/bin HOME="$work" QT_QPA_PLATFORM="${QT_QPA_PLATFORM:-}"
+    DISPLAY="${DISPLAY:-}" XAUTHORITY="${XAUTHORITY:-}")
+run() { (cd "$work/cwd" && exec "${clean_env[@]}" "$@"); }
 
 # 1. Files the package must hold, named from the source tree.
 expect=(usr/bin/rwpbench usr/bin/rwpsim usr/bin/rwpctl usr/bin/rwp-fw-sil
@@ -78,8 +79,7 @@ fi
 # 5. rwp-fw-sil from the package, and rwpctl --port against it.
 # not through run(): a backgrounded function is a subshell of its own, and $! would be that
 # subshell, not the program (kill would leave rwp-fw-sil running); this subshell execs it
-(cd "$work/cwd" && exec env -i PATH=/usr/bin:/bin HOME="$work" "$bin/rwp-fw-sil" --quiet) \
-    >"$work/sil.out" 2>"$work/sil.err" &
+(cd "$work/cwd" && exec "${clean_env[@]}" "$bin/rwp-fw-sil" --quiet) >"$work/sil.out" 2>"$work/sil.err" &
 sil_pid=$!
 port=""
 for _ in $(seq 1 100); do
