@@ -11,7 +11,7 @@
 file(GLOB RWP_FW_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_library(rwp_fw_app STATIC ${RWP_FW_APP_SOURCES})
 target_include_directories(rwp_fw_app PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rwp_fw_app PUBLIC rwp_core_control rwp_core_protocol rwp_core_model)
+target_link_libraries(rwp_fw_app PUBLIC rwp_core_runtime rwp_core_control rwp_core_protocol rwp_core_model)
 rwp_set_warnings(rwp_fw_app)
 add_library(rwp::firmware ALIAS rwp_fw_app)
 

@@ -18,26 +18,15 @@ namespace fault = protocol::fault;
 
 namespace {
 
-constexpr float kTwoPi = 6.28318530717958647692f;
-
 [[nodiscard]] std::uint16_t saturateU16(std::uint32_t v) {
     return v > 0xFFFFU ? std::uint16_t{0xFFFF} : static_cast<std::uint16_t>(v);
-}
-
-/// Dead-zone compensation: push a non-zero command out of the actuator's dead zone.
-[[nodiscard]] float compensateDeadZone(float u, float comp, float uMax) {
-    if (!(comp > 0.0f) || u == 0.0f) {
-        return u;
-    }
-    const float v = u > 0.0f ? u + comp : u - comp;
-    return v > uMax ? uMax : (v < -uMax ? -uMax : v);
 }
 
 } // namespace
 
 FirmwareApp::FirmwareApp(Hal& hal, const FirmwareConfig& config)
-    : m_hal(hal), m_fwConfig(config), m_pendulumRadPerCount(kTwoPi / config.pendulumCountsPerRev),
-      m_wheelRadPerCount(kTwoPi / config.wheelCountsPerRev) {}
+    : m_hal(hal), m_fwConfig(config),
+      m_step(config.pendulumCountsPerRev, config.wheelCountsPerRev) {}
 
 void FirmwareApp::begin() {
     m_committed = protocol::ParamSet{};
@@ -48,7 +37,7 @@ void FirmwareApp::begin() {
         } else {
             protocol::ParamSet saved;
             m_bootParams = decodeParamRecord(m_record, saved);
-            RuntimeConfig check;
+            runtime::RuntimeConfig check;
             if (m_bootParams == protocol::BootParams::Loaded) {
                 // every value passed the host-write validation; the set must also build
                 if (m_builder.build(saved, check) == ParamStatus::Ok) {
@@ -64,11 +53,11 @@ void FirmwareApp::begin() {
     m_request.config = &m_cfgSlots[1];
     // The defaults of the parameter table always build; if they did not, the filter stays at
     // its (all-zero gains) default and the supervisor still holds the output at 0.
-    RuntimeConfig& cfg = *m_request.config;
+    runtime::RuntimeConfig& cfg = *m_request.config;
     if (m_builder.build(m_committed, cfg) == ParamStatus::Ok) {
         *m_cfgp = cfg;
     }
-    m_kf.setGains(m_cfgp->kalman);
+    m_step.setKalmanGains(m_cfgp->kalman);
     m_periodUs.store(m_cfgp->periodUs, std::memory_order_relaxed);
     m_prevIntervalUs = m_cfgp->periodUs;
     m_transitionFromUs = 0;
@@ -103,69 +92,16 @@ void FirmwareApp::tick() {
     }
     m_prevStartUs = startUs;
     ++m_tick;
-    if (m_referenceActive) {
-        m_refElapsedUs += intervalUs; // reference time runs on the nominal tick clock
-    }
+    m_step.advanceReference(intervalUs); // reference time runs on the nominal tick clock
     if (m_plantWasReset.exchange(false, std::memory_order_acq_rel)) {
-        m_havePrevSample = false; // the virtual plant jumped: no difference across the jump
-        m_kf.reset();
+        m_step.restartEstimation(); // the virtual plant jumped: no difference across the jump
     }
 
-    // 1. Sensors -> reduced state [alpha, alpha_dot, theta_dot] (backward Euler, Section V).
-    //    Differences are taken on the raw counts modulo 2^32, so the wheel angle never loses
-    //    precision however long it turns; theta itself is only reported.
-    //    Or (estimator = kalman) the Kalman filter: predict with the duty written last tick,
-    //    correct with both angles. It works on wheel-angle differences internally; theta in
-    //    float is exact to one count up to 2^24 counts (about 70,000 wheel turns), so this
-    //    path is count-exact for any realistic session.
-    const EncoderSample enc = m_hal.readEncoders();
+    // 1. Sensors -> state estimate (core/runtime/control_step.hpp).
     StepSnapshot s;
-    if (enc.valid) {
-        s.alpha = static_cast<float>(enc.pendulum) * m_pendulumRadPerCount;
-        s.theta = static_cast<float>(enc.wheel) * m_wheelRadPerCount;
-        if (m_havePrevSample && intervalUs > 0U) {
-            if (intervalUs != m_invDtForUs) { // one division per period change, not per tick
-                m_invDtForUs = intervalUs;
-                const float invDt = 1.0e6f / static_cast<float>(intervalUs);
-                m_pendulumRatePerCount = m_pendulumRadPerCount * invDt;
-                m_wheelRatePerCount = m_wheelRadPerCount * invDt;
-            }
-            const auto dw = static_cast<std::int32_t>(static_cast<std::uint32_t>(enc.wheel) -
-                                                      static_cast<std::uint32_t>(m_prevWheel));
-            s.thetaDot = static_cast<float>(dw) * m_wheelRatePerCount;
-            // The paper's estimate; the state unless the Kalman filter replaces it below, and
-            // reported as the measurement either way.
-            const auto dp = static_cast<std::int32_t>(static_cast<std::uint32_t>(enc.pendulum) -
-                                                      static_cast<std::uint32_t>(m_prevPendulum));
-            s.alphaDot = static_cast<float>(dp) * m_pendulumRatePerCount;
-        }
-        s.alphaMeasured = s.alpha;
-        s.alphaDotMeasured = s.alphaDot;
-        m_prevPendulum = enc.pendulum;
-        m_prevWheel = enc.wheel;
-        m_havePrevSample = true;
-    } else {
-        // Unreadable encoders: a non-finite state, which the filter and the supervisor reject.
-        // The next valid sample restarts the differences.
-        s.alpha = s.alphaDot = s.theta = s.thetaDot = __builtin_nanf("");
-        s.alphaMeasured = s.alphaDotMeasured = s.alpha;
-        m_havePrevSample = false;
-    }
-    // The supervisor judges the measurements (the angle, and the wheel speed as a count
-    // difference), never a model-based estimate that could lag or hide a fault.
-    float supAlpha = s.alpha;
-    float supThetaDot = s.thetaDot;
-    if (m_cfgp->estimator == control::Estimator::Kalman) {
-        const control::Vec3<float> xk = m_kf.update(s.alpha, s.theta); // NaN in: NaN out
-        s.alpha = xk(0);
-        s.alphaDot = xk(1);
-        s.thetaDot = xk(2);
-        if (!protocol::isFiniteFloat(s.alpha) || !protocol::isFiniteFloat(s.thetaDot)) {
-            supAlpha = __builtin_nanf(""); // reported as non_finite_state below
-        }
-    }
+    const runtime::Supervised sup = m_step.sense(m_hal.readEncoders(), intervalUs, *m_cfgp, s);
     const auto supervised = [&] {
-        return stateConditions(supAlpha, s.alphaDot, supThetaDot, m_cfgp->limits);
+        return stateConditions(sup.alpha, s.alphaDot, sup.thetaDot, m_cfgp->limits);
     };
     std::uint32_t conditions = supervised();
 
@@ -180,54 +116,19 @@ void FirmwareApp::tick() {
         conditions = supervised();
     }
 
-    // 4. Reference and CBF schedule.
-    if (m_referenceActive) {
-        s.alphaRef = m_reference.value(m_refElapsedUs);
-        if (m_reference.finished(m_refElapsedUs)) {
-            m_referenceActive = false; // a finite program is over: the flag clears
-        }
-    }
-    const bool cbfMode = m_cfgp->mode != ControlMode::LqrOnly;
-    const bool cbfOn = cbfMode && (!m_supervisor.armed() ||
-                                   m_timeUs - m_armedAtUs >= m_cfgp->cbfStartDelayUs);
-    if (cbfOn != m_cfgp->controller.config().cbfEnabled) {
-        m_cfgp->controller.setCbfEnabled(cbfOn);
-    }
-
-    // 5. Control law: nominal LQR + CBF-QP safety filter (core/control), float.
-    control::Vec3<float> x;
-    x << s.alpha, s.alphaDot, s.thetaDot;
-    if (cbfMode) {
-        s.result = m_cfgp->controller.step(x, s.alphaRef);
-    } else {
-        // LQR only: the nominal law and the saturation of core/control, without evaluating the
-        // (unused) barrier row, which costs as much as the LQR itself in soft float; the
-        // barrier value alone (a few products) is reported so a student sees h(x) go negative.
-        const bool finite = protocol::isFiniteFloat(s.alpha) && protocol::isFiniteFloat(s.alphaDot) &&
-                            protocol::isFiniteFloat(s.thetaDot) && protocol::isFiniteFloat(s.alphaRef);
-        s.result = control::FilterResult<float>{};
-        if (finite) {
-            s.result.uNom = m_cfgp->controller.nominal(x, s.alphaRef); // eq. (31)
-            s.result.u = control::saturate(s.result.uNom, m_cfgp->filter.uMax);
-            s.result.saturated = s.result.u != s.result.uNom;
-            const float h = m_cfgp->controller.barrier(x);
-            s.result.barrier = protocol::isFiniteFloat(h) ? h : 0.0f;
-        } else {
-            s.result.status = control::QpStatus::NonFinite;
-            s.result.fallback = true;
-        }
-    }
-    float command = s.result.u;
+    // 4-5. Reference, CBF schedule, control law (core/runtime/control_step.hpp).
+    const bool cbfOn = runtime::ControlStep::cbfScheduled(*m_cfgp, m_supervisor.armed(),
+                                                          m_timeUs - m_armedAtUs);
+    float command = m_step.control(*m_cfgp, cbfOn, s);
     if (s.result.status == control::QpStatus::NonFinite && conditions == 0U) {
         // finite state but the filter met non-finite data: treat as a bad command
         command = __builtin_nanf("");
     }
-    command = compensateDeadZone(command, m_cfgp->deadZoneComp, m_cfgp->filter.uMax);
 
     // 6. Supervisor, then the motor: exactly 0 unless armed and healthy.
     s.output = m_supervisor.gate(conditions, command, m_link.alive());
     m_hal.writeMotor(s.output);
-    m_kf.setAppliedInput(s.output); // what the motor gets until the next tick (0 unless armed)
+    m_step.applied(s.output); // what the motor gets until the next tick (0 unless armed)
 
     // 7. Loop time (sensor read to motor write).
     // Budget: the time to the next tick. Across a period change that is the shorter of the old
@@ -273,16 +174,16 @@ void FirmwareApp::applyRequest(Request& r, std::uint32_t conditions) {
     case RequestKind::Config: {
         // poll() built the new configuration in the other slot: swap the slots (no copy).
         const bool cbf = m_cfgp->controller.config().cbfEnabled;
-        RuntimeConfig* const previous = m_cfgp;
+        runtime::RuntimeConfig* const previous = m_cfgp;
         m_cfgp = r.config;
         r.config = previous; // poll() builds the next request there
         if (r.resetKalman) {
             if (r.keepKalmanState) {
                 // the same estimator on the same rig at another period: the estimate carries over
                 // (a restart at zero velocity would step u through the barrier rows, issue 21)
-                m_kf.changeGainsKeepingState(m_cfgp->kalman);
+                m_step.changeKalmanGainsKeepingState(m_cfgp->kalman);
             } else {
-                m_kf.setGains(m_cfgp->kalman); // estimator or gain source changed: start afresh
+                m_step.setKalmanGains(m_cfgp->kalman); // estimator or gain source changed: start afresh
             }
         }
         m_cfgp->controller.setCbfEnabled(cbf); // re-evaluated by the step below
@@ -305,7 +206,7 @@ void FirmwareApp::applyRequest(Request& r, std::uint32_t conditions) {
         r.result = m_supervisor.arm(m_link.healthy(), conditions);
         if (r.result == CommandResult::Ok) {
             m_armedAtUs = m_timeUs;
-            m_kf.reset(); // the estimate starts from this tick's sample
+            m_step.resetKalman(); // the estimate starts from this tick's sample
         }
         break;
     }
@@ -319,9 +220,7 @@ void FirmwareApp::applyRequest(Request& r, std::uint32_t conditions) {
         }
         break;
     case RequestKind::Reference:
-        m_reference = r.reference;
-        m_referenceActive = r.reference.kind() != ReferenceT::Kind::Zero;
-        m_refElapsedUs = 0; // t = 0 at this tick (COMMAND_ACK.tick)
+        m_step.startReference(r.reference); // t = 0 at this tick (COMMAND_ACK.tick)
         break;
     case RequestKind::PlantReset:
         break; // done by poll inside the critical section; the ack carries this tick
@@ -371,7 +270,7 @@ void FirmwareApp::postTelemetry(const StepSnapshot& s, std::uint16_t loopUs) {
     if (m_cfgp->controller.config().cbfEnabled && m_cfgp->mode != ControlMode::LqrOnly) {
         flags |= protocol::telemetry_flag::kCbfEnabled;
     }
-    if (m_referenceActive) {
+    if (m_step.referenceActive()) {
         flags |= protocol::telemetry_flag::kReferenceActive;
     }
     t.flags = flags;
@@ -819,8 +718,8 @@ void FirmwareApp::postRequest() {
     if (m_request.kind == RequestKind::Config) {
         // Compared here, in thread context: the configuration in force cannot change while
         // poll() runs without a request in flight.
-        const RuntimeConfig& n = *m_request.config;
-        const RuntimeConfig& o = *m_cfgp;
+        const runtime::RuntimeConfig& n = *m_request.config;
+        const runtime::RuntimeConfig& o = *m_cfgp;
         m_request.periodChanged = n.periodUs != o.periodUs;
         m_request.decimationChanged = n.telemetryDecimation != o.telemetryDecimation;
         m_request.resetKalman = m_request.periodChanged || n.kalmanSource != o.kalmanSource ||

@@ -30,7 +30,8 @@
 #include "core/protocol/params.hpp"
 #include "core/protocol/reference_schedule.hpp"
 #include "firmware/app/param_store.hpp"
-#include "firmware/app/runtime_config.hpp"
+#include "core/runtime/control_step.hpp"
+#include "core/runtime/runtime_config.hpp"
 #include "firmware/app/supervisor.hpp"
 #include "firmware/hal/hal.hpp"
 
@@ -51,15 +52,7 @@ struct FirmwareConfig {
 };
 
 /// Snapshot of the last control step (for tests, the benchmark and the SIL log).
-struct StepSnapshot {
-    float alpha = 0.0f, alphaDot = 0.0f, theta = 0.0f, thetaDot = 0.0f; ///< [rad, rad/s]
-    float alphaRef = 0.0f; ///< [rad]
-    float output = 0.0f;   ///< duty written to the HAL [duty]
-    /// The pendulum encoder's angle and its backward-Euler difference, whichever estimator
-    /// is in force (TELEMETRY alpha_measured / alpha_dot_measured) [rad, rad/s].
-    float alphaMeasured = 0.0f, alphaDotMeasured = 0.0f;
-    control::FilterResult<float> result{};
-};
+using StepSnapshot = runtime::StepRecord;
 
 class FirmwareApp {
 public:
@@ -100,7 +93,7 @@ public:
     [[nodiscard]] const protocol::DecoderStats& rxStats() const { return m_decoder.stats(); }
     /// Parameter values in force (poll's committed copy; thread context).
     [[nodiscard]] const protocol::ParamSet& params() const { return m_committed; }
-    [[nodiscard]] const RuntimeConfig& runtimeConfig() const { return *m_cfgp; }
+    [[nodiscard]] const runtime::RuntimeConfig& runtimeConfig() const { return *m_cfgp; }
     /// Where the boot parameter values came from (PARAM_HASH.boot_params).
     [[nodiscard]] protocol::BootParams bootParams() const { return m_bootParams; }
 
@@ -120,7 +113,7 @@ private:
         std::uint32_t mask = 0;
         /// Configuration built by poll(): the slot of m_cfgSlots that is not in force. The tick
         /// applies it by swapping the two slots (no copy in interrupt context).
-        RuntimeConfig* config = nullptr;
+        runtime::RuntimeConfig* config = nullptr;
         bool periodChanged = false;     ///< config vs the one in force (set by postRequest())
         bool resetKalman = false;       ///< new period, gain set or estimator
         bool keepKalmanState = false;   ///< ... but the same estimator and gain source: keep the estimate
@@ -167,16 +160,15 @@ private:
 
     Hal& m_hal;
     FirmwareConfig m_fwConfig;
-    float m_pendulumRadPerCount;
-    float m_wheelRadPerCount;
 
     // ---- tick-owned state ----
     /// The configuration in force (*m_cfgp) and the one poll() builds (*m_request.config).
-    RuntimeConfig m_cfgSlots[2]{};
-    RuntimeConfig* m_cfgp = &m_cfgSlots[0];
-    /// Kalman filter (estimator = kalman); gains of m_cfgp->kalman; reset on ARM, on a period or
-    /// gain-set change, on a plant reset and when the estimator is switched to it.
-    control::KalmanEstimator<float> m_kf{};
+    runtime::RuntimeConfig m_cfgSlots[2]{};
+    runtime::RuntimeConfig* m_cfgp = &m_cfgSlots[0];
+    /// The per-tick control step (estimator, reference, CBF schedule, control law, dead-zone
+    /// compensation); Kalman gains of m_cfgp->kalman, reset on ARM, on a period or gain-set
+    /// change, on a plant reset and when the estimator is switched to it.
+    runtime::ControlStep m_step;
     Supervisor m_supervisor{};
     LinkMonitor m_link{};
     StepSnapshot m_last{};
@@ -186,16 +178,7 @@ private:
     std::uint32_t m_prevIntervalUs = 0; ///< period in force when the previous tick ended [us]
     std::uint32_t m_transitionFromUs = 0; ///< period before a change, until the next tick [us]
     std::uint32_t m_prevStartUs = 0;      ///< micros() at the start of the previous tick
-    std::int32_t m_prevPendulum = 0;
-    std::int32_t m_prevWheel = 0;
-    bool m_havePrevSample = false;
-    std::uint32_t m_invDtForUs = 0; ///< interval the rate factors are for [us]
-    float m_pendulumRatePerCount = 0.0f; ///< rad/count / interval [rad/s per count]
-    float m_wheelRatePerCount = 0.0f;    ///< the same for the wheel
     std::uint64_t m_armedAtUs = 0;
-    ReferenceT m_reference{};
-    bool m_referenceActive = false;
-    std::uint64_t m_refElapsedUs = 0; ///< nominal time since the program took effect [us]
     std::uint32_t m_telemetryCountdown = 0;
     std::uint32_t m_loopMaxUs = 0;
     std::uint32_t m_loopOverruns = 0;
@@ -229,7 +212,7 @@ private:
     // ---- poll-owned state ----
     protocol::FrameDecoder m_decoder{};
     protocol::SeqTracker m_rxSeq{};
-    ConfigBuilder m_builder{};
+    runtime::ConfigBuilder m_builder{};
     protocol::ParamSet m_committed{};
     protocol::ParamSet m_proposed{};
     std::uint8_t m_rxBuf[64] = {};

@@ -16,18 +16,13 @@
 /// interrupt; inputs may be NaN.
 
 #include "core/protocol/faults.hpp"
+#include "core/runtime/runtime_config.hpp"
 
 #include <cstdint>
 
 namespace rwp::fw {
 
-/// Limits in force (from the parameter table).
-struct SupervisorLimits {
-    float fallenAlpha = 0.5f;           ///< [rad]
-    float wheelOverspeed = 300.0f;      ///< [rad/s]
-    std::uint32_t linkTimeoutUs = 200000;   ///< [us]
-    std::uint32_t linkHealthyUs = 500000;   ///< link age needed to arm [us]
-};
+using runtime::SupervisorLimits; // the limits a parameter set configures (core/runtime)
 
 /// Fault bits that force the output to zero and the supervisor to FaultLatched.
 inline constexpr std::uint32_t kTrippingFaults =

@@ -15,20 +15,15 @@
 /// this interface, and a virtual destructor would drag operator delete (and the heap) into the
 /// MCU images.
 
+#include "core/runtime/encoder_counts.hpp"
+
 #include <cstddef>
 #include <cstdint>
 
 namespace rwp::fw {
 
-/// Raw quadrature counts, wrapping modulo 2^32 (differences are taken modulo 2^32, so a wheel
-/// that turns for hours never overflows anything).
-struct EncoderSample {
-    std::int32_t pendulum = 0; ///< pendulum encoder [counts], 0 = upright
-    std::int32_t wheel = 0;    ///< wheel encoder relative to the pendulum [counts]
-    /// false if the HAL could not read the encoders (the application then treats the state as
-    /// non-finite and faults).
-    bool valid = true;
-};
+/// Raw quadrature counts (core/runtime/control_step.hpp).
+using EncoderSample = runtime::EncoderCounts;
 
 class Hal {
 public:

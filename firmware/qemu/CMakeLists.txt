@@ -25,7 +25,7 @@ find_path(RWP_EIGEN_INCLUDE Eigen/Core PATHS /usr/include/eigen3 /usr/local/incl
 # The portable application and the MCU-safe parts of core/ it needs (control and model are
 # header-only; protocol has sources). core/sim is used only through its header-only plant.
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${RWP_ROOT}/firmware/app/*.cpp)
-file(GLOB PROTOCOL_SOURCES CONFIGURE_DEPENDS ${RWP_ROOT}/core/protocol/*.cpp)
+file(GLOB PROTOCOL_SOURCES CONFIGURE_DEPENDS ${RWP_ROOT}/core/protocol/*.cpp ${RWP_ROOT}/core/runtime/*.cpp)
 
 function(rwp_mcu_flags target)
     target_include_directories(${target} PUBLIC ${RWP_ROOT})

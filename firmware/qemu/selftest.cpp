@@ -8,7 +8,7 @@
 #include "core/protocol/crc32.hpp"
 #include "core/protocol/version.hpp"
 #include "firmware/app/firmware_app.hpp"
-#include "firmware/app/zoh.hpp"
+#include "core/runtime/zoh.hpp"
 #include "firmware/hal/fake_hal.hpp"
 #include "firmware/qemu/semihosting.hpp"
 
@@ -55,8 +55,8 @@ void testCrcAndCobs() {
 
 void testZohMatchesPaper() {
     // eq. (33): ZOH of eq. (28) at Ts = 0.02 s; printed to 4 digits.
-    ConfigBuilder builder;
-    RuntimeConfig cfg;
+    runtime::ConfigBuilder builder;
+    runtime::RuntimeConfig cfg;
     proto::ParamSet p;
     check(p.set(proto::ParamId::Mode, 2.0f) == proto::ParamStatus::Ok, "mode 2 accepted");
     check(builder.build(p, cfg) == proto::ParamStatus::Ok, "build discrete config");

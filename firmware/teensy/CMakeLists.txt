@@ -104,6 +104,7 @@ target_compile_options(rwp_teensy31_core PUBLIC
 file(GLOB RWP_TEENSY_OWN_SOURCES CONFIGURE_DEPENDS
     ${PROJECT_SOURCE_DIR}/firmware/app/*.cpp
     ${PROJECT_SOURCE_DIR}/core/protocol/*.cpp
+    ${PROJECT_SOURCE_DIR}/core/runtime/*.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(rwp_teensy31_app OBJECT ${RWP_TEENSY_OWN_SOURCES})
 target_include_directories(rwp_teensy31_app PRIVATE ${PROJECT_SOURCE_DIR})

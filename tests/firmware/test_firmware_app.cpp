@@ -3,7 +3,7 @@
 
 #include "firmware/app/firmware_app.hpp"
 #include "firmware/app/supervisor.hpp"
-#include "firmware/app/zoh.hpp"
+#include "core/runtime/zoh.hpp"
 #include "firmware/hal/fake_hal.hpp"
 
 #include "core/control/paper_config.hpp"
@@ -539,7 +539,7 @@ TEST_F(App, GarbageOnTheLineIsSkippedAndCounted) {
 
 TEST(Zoh, MatchesPaperEq33) {
     const auto lm = rwp::model::linearize(rwp::model::PlantParams{});
-    const auto d = zohDiscretize<double>(lm.A, lm.B, 0.02);
+    const auto d = rwp::runtime::zohDiscretize<double>(lm.A, lm.B, 0.02);
     for (int i = 0; i < 3; ++i) {
         for (int j = 0; j < 3; ++j) {
             const double printed = rwp::control::paper::kG[i][j];

@@ -246,7 +246,7 @@ proto::ParamValueMsg lastValue(const std::vector<proto::ParamValueMsg>& v) {
 } // namespace
 
 TEST_F(Store, EstimatorDefaultsToKalmanWithTheBuiltInGainsOfThePeriodInForce) {
-    const RuntimeConfig& c = m_app->runtimeConfig();
+    const rwp::runtime::RuntimeConfig& c = m_app->runtimeConfig();
     EXPECT_EQ(c.estimator, rwp::control::Estimator::Kalman);
     EXPECT_EQ(c.kalmanSource, 1U) << "built-in gains";
     EXPECT_FLOAT_EQ(c.kalman.period, 0.001f);
@@ -323,7 +323,7 @@ TEST_F(Store, HostGainSetIsUsedAtItsPeriodWithTheFirmwaresOwnZohAndIsPersisted) 
     b.count = n;
     ASSERT_TRUE(m_hal.injectMessage(b));
     step(4);
-    const RuntimeConfig& c = m_app->runtimeConfig();
+    const rwp::runtime::RuntimeConfig& c = m_app->runtimeConfig();
     ASSERT_EQ(c.kalmanSource, 2U) << "the host's set is in force";
     for (int i = 0; i < 4; ++i) {
         EXPECT_NEAR(c.kalman.Gamma(i), kd::kGamma1ms[i], 1e-6 * std::fabs(kd::kGamma1ms[i]) + 1e-9);

@@ -12,7 +12,7 @@
 #include <cmath>
 #include <cstddef>
 
-namespace rwp::fw {
+namespace rwp::runtime {
 
 template <typename S> struct DiscreteModel3 {
     Eigen::Matrix<S, 3, 3> G;
@@ -146,4 +146,4 @@ template <typename S>
     return d;
 }
 
-} // namespace rwp::fw
+} // namespace rwp::runtime

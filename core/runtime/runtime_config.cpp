@@ -1,11 +1,11 @@
-#include "firmware/app/runtime_config.hpp"
+#include "core/runtime/runtime_config.hpp"
 
 #include "core/control/kalman_defaults.hpp"
 #include "core/control/model_error.hpp"
 #include "core/model/plant.hpp"
-#include "firmware/app/zoh.hpp"
+#include "core/runtime/zoh.hpp"
 
-namespace rwp::fw {
+namespace rwp::runtime {
 
 using protocol::ParamId;
 using protocol::ParamStatus;
@@ -226,4 +226,4 @@ ParamStatus ConfigBuilder::build(const protocol::ParamSet& p, RuntimeConfig& out
     return ParamStatus::Ok;
 }
 
-} // namespace rwp::fw
+} // namespace rwp::runtime

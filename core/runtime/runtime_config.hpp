@@ -7,11 +7,19 @@
 #include "core/control/model_error.hpp"
 #include "core/control/safety_filter.hpp"
 #include "core/protocol/params.hpp"
-#include "firmware/app/supervisor.hpp"
 
 #include <cstdint>
 
-namespace rwp::fw {
+namespace rwp::runtime {
+
+/// Limits in force (from the parameter table).
+struct SupervisorLimits {
+    float fallenAlpha = 0.5f;           ///< [rad]
+    float wheelOverspeed = 300.0f;      ///< [rad/s]
+    std::uint32_t linkTimeoutUs = 200000;   ///< [us]
+    std::uint32_t linkHealthyUs = 500000;   ///< link age needed to arm [us]
+};
+
 
 struct RuntimeConfig {
     control::FilterConfig<float> filter{};
@@ -77,4 +85,4 @@ private:
     control::Vec4<float> m_kfGamma;
 };
 
-} // namespace rwp::fw
+} // namespace rwp::runtime
