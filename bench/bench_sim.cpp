@@ -16,7 +16,7 @@ rwp::sim::Scenario fig6() {
 
 void BM_RunFig6(benchmark::State& state) {
     const rwp::sim::Scenario s = fig6();
-    const auto cfg = rwp::sim::buildFilterConfig(s);
+    const auto cfg = rwp::sim::buildRuntimeConfig(s);
     rwp::sim::RunOptions ro;
     ro.keepLog = state.range(0) != 0;
     for (auto _ : state) {
@@ -41,7 +41,7 @@ BENCHMARK(BM_DesignAndRunFig6)->Unit(benchmark::kMillisecond);
 
 void BM_MonteCarlo1000(benchmark::State& state) {
     const rwp::sim::Scenario base = fig6();
-    const auto cfg = rwp::sim::buildFilterConfig(base);
+    const auto cfg = rwp::sim::buildRuntimeConfig(base);
     const unsigned threads = std::max(1U, std::thread::hardware_concurrency());
     rwp::sim::RunOptions ro;
     ro.keepLog = false;

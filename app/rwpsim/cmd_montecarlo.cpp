@@ -105,7 +105,7 @@ int cmdMontecarlo(const Args& args) {
         alpha0Range = std::fabs(base.x0(0));
     }
     // The controller's design depends only on the nominal model: build it once.
-    const rwp::control::FilterConfig<double> cfg = rwp::sim::buildFilterConfig(base);
+    const rwp::runtime::RuntimeConfig cfg = rwp::sim::buildRuntimeConfig(base);
 
     const auto n = static_cast<std::size_t>(runs);
     std::vector<RunSummary> results(n);

@@ -85,6 +85,7 @@ public:
     /// filter starts again.
     void restartEstimation() {
         m_havePrevSample = false;
+        m_haveAngles = false;
         m_kf.reset();
     }
 
@@ -150,17 +151,30 @@ public:
             s.alphaMeasured = s.alphaDotMeasured = s.alpha;
             m_havePrevSample = false;
         }
-        Supervised sup{s.alpha, s.thetaDot};
-        if (cfg.estimator == control::Estimator::Kalman) {
-            const control::Vec3<float> xk = m_kf.update(s.alpha, s.theta); // NaN in: NaN out
-            s.alpha = xk(0);
-            s.alphaDot = xk(1);
-            s.thetaDot = xk(2);
-            if (!protocol::isFiniteFloat(s.alpha) || !protocol::isFiniteFloat(s.thetaDot)) {
-                sup.alpha = __builtin_nanf(""); // the supervisor reports non_finite_state
-            }
+        return estimate(cfg, s);
+    }
+
+    /// Step 2 on angles instead of counts, for a simulation's sensor models that do not
+    /// quantize (the paper's uniform noise, exact angles): the backward difference of the
+    /// angles over the interval, then the same estimator. A board never calls it.
+    Supervised senseAngles(float alpha, float theta, std::uint32_t intervalUs,
+                           const RuntimeConfig& cfg, StepRecord& s) {
+        s.alpha = alpha;
+        s.theta = theta;
+        const bool finite = protocol::isFiniteFloat(alpha) && protocol::isFiniteFloat(theta);
+        if (finite && m_haveAngles && intervalUs > 0U) {
+            const float invDt = 1.0e6f / static_cast<float>(intervalUs);
+            s.alphaDot = (alpha - m_prevAlpha) * invDt;
+            s.thetaDot = (theta - m_prevTheta) * invDt;
         }
-        return sup;
+        s.alphaMeasured = s.alpha;
+        s.alphaDotMeasured = s.alphaDot;
+        if (finite) {
+            m_prevAlpha = alpha;
+            m_prevTheta = theta;
+        }
+        m_haveAngles = finite;
+        return estimate(cfg, s);
     }
 
     /// Step 3: the reference, the CBF schedule and the control law on the estimate.
@@ -206,6 +220,21 @@ public:
     void applied(float output) { m_kf.setAppliedInput(output); }
 
 private:
+    /// The estimator in force on the measurement in s (backward Euler already there).
+    [[gnu::always_inline]] inline Supervised estimate(const RuntimeConfig& cfg, StepRecord& s) {
+        Supervised sup{s.alpha, s.thetaDot};
+        if (cfg.estimator == control::Estimator::Kalman) {
+            const control::Vec3<float> xk = m_kf.update(s.alpha, s.theta); // NaN in: NaN out
+            s.alpha = xk(0);
+            s.alphaDot = xk(1);
+            s.thetaDot = xk(2);
+            if (!protocol::isFiniteFloat(s.alpha) || !protocol::isFiniteFloat(s.thetaDot)) {
+                sup.alpha = __builtin_nanf(""); // the supervisor reports non_finite_state
+            }
+        }
+        return sup;
+    }
+
     float m_pendulumRadPerCount;
     float m_wheelRadPerCount;
     control::KalmanEstimator<float> m_kf{};
@@ -218,6 +247,9 @@ private:
     protocol::ReferenceSchedule m_reference{};
     bool m_referenceActive = false;
     std::uint64_t m_refElapsedUs = 0; ///< nominal time since the program took effect [us]
+    float m_prevAlpha = 0.0f; ///< senseAngles(): the previous finite angles [rad]
+    float m_prevTheta = 0.0f;
+    bool m_haveAngles = false;
 };
 
 } // namespace rwp::runtime

@@ -10,8 +10,8 @@ namespace rwp::runtime {
 using protocol::ParamId;
 using protocol::ParamStatus;
 
-ConfigBuilder::ConfigBuilder() {
-    const model::LinearModel lm = model::linearize(model::PlantParams{}); // eq. (9) / (28)
+ConfigBuilder::ConfigBuilder(const model::PlantParams& plant) : m_plant(plant) {
+    const model::LinearModel lm = model::linearize(m_plant); // eq. (9) / (28)
     m_A64 = lm.A;
     m_B64 = lm.B;
     m_A = m_A64.cast<float>();
@@ -196,7 +196,7 @@ ParamStatus ConfigBuilder::build(const protocol::ParamSet& p, RuntimeConfig& out
     f.deadZone = dzLeft > 0.0f ? dzLeft : 0.0f;
     const float modelError = p.get(ParamId::ModelError);
     if (modelError != m_cachedModelError) {
-        m_modelErrorRange = control::modelErrorRange(model::PlantParams{}, static_cast<double>(modelError));
+        m_modelErrorRange = control::modelErrorRange(m_plant, static_cast<double>(modelError));
         m_cachedModelError = modelError;
     }
     const control::ModelErrorRange& mer = m_modelErrorRange;

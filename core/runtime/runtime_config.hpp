@@ -6,6 +6,7 @@
 #include "core/control/kalman.hpp"
 #include "core/control/model_error.hpp"
 #include "core/control/safety_filter.hpp"
+#include "core/model/plant.hpp"
 #include "core/protocol/params.hpp"
 
 #include <cstdint>
@@ -43,12 +44,12 @@ struct RuntimeConfig {
     control::SafetyController<float> controller{};
 };
 
-/// Turns a validated ParamSet into a RuntimeConfig. Holds the linear model of eq. (9) (from
-/// core/model at the paper's plant parameters) and caches the ZOH model for the last Ts.
-/// Thread context only.
+/// Turns a validated ParamSet into a RuntimeConfig. Holds the linear model of eq. (9) of the
+/// controller's plant (the board: the paper's, Section V; a simulation: its model.* keys) and
+/// caches the ZOH model for the last Ts. Thread context only.
 class ConfigBuilder {
 public:
-    ConfigBuilder();
+    explicit ConfigBuilder(const model::PlantParams& plant = model::PlantParams{});
 
     /// Kalman gains for the period in force (the mode's control_period or Ts), in order:
     /// the host's set (kf_L*, error model kf_cov*, kf_bias*, kf_step_noise_var) when kf_period
@@ -71,6 +72,7 @@ public:
     [[nodiscard]] static std::uint32_t periodToUs(float seconds);
 
 private:
+    model::PlantParams m_plant;
     control::Mat3<float> m_A;
     control::Vec3<float> m_B;
     control::Mat3<double> m_A64; ///< the same model in double, for the discretizations

@@ -158,6 +158,20 @@ struct Encoder {
     return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
 }
 
+/// The raw count an incremental encoder zeroed at angle 0 reports for a true angle [rad]:
+/// floor(angle / resolution), wrapped modulo 2^32 like a hardware counter (a NaN angle reads 0).
+/// What the virtual rig's encoders give the firmware and the simulator's "quantize" sensors
+/// give the control step.
+[[nodiscard]] inline std::int32_t encoderCounts(double angle, double countsPerRev) {
+    const double c = std::floor(angle * countsPerRev / (2.0 * 3.14159265358979323846));
+    if (!(c == c)) {
+        return 0;
+    }
+    const double wrapped = c - 4294967296.0 * std::floor(c / 4294967296.0); // [0, 2^32)
+    const auto u = static_cast<std::uint32_t>(wrapped);
+    return static_cast<std::int32_t>(u);
+}
+
 /// Number of RK4 sub-steps per controller period so that the plant step is <= maxStep and
 /// divides the period exactly: ceil(period / maxStep), at least 1.
 [[nodiscard]] inline int substepsFor(double controllerPeriod, double maxStep = 1e-3) {

@@ -4,6 +4,7 @@
 #include "core/design/estimator_design.hpp"
 #include "core/design/pendulum_design.hpp"
 #include "core/model/paper.hpp"
+#include "core/sim/simulator.hpp"
 
 #include <cmath>
 #include <string>
@@ -14,6 +15,12 @@ namespace {
 
 using protocol::ParamId;
 
+bool samePlant(const model::PlantParams& a, const model::PlantParams& b) {
+    return a.m_p == b.m_p && a.m_r == b.m_r && a.J_p == b.J_p && a.J_r == b.J_r && a.l_p == b.l_p &&
+           a.l_cp == b.l_cp && a.g == b.g && a.K_m == b.K_m && a.K_e == b.K_e && a.R_m == b.R_m &&
+           a.V_supply == b.V_supply;
+}
+
 /// The firmware's built-in Kalman filter is the design of these inputs (kalman_defaults.hpp).
 bool builtInKalmanFits(const Scenario& s) {
     namespace kd = control::kalman_defaults;
@@ -23,7 +30,7 @@ bool builtInKalmanFits(const Scenario& s) {
            s.wheelCountsPerRev == model::paper::kWheelCountsPerRev &&
            s.kalmanInputNoiseDensity == kd::kInputNoiseDensity &&
            s.kalmanAccelNoise == kd::kAccelNoise && s.kalmanDeadZone && s.deadZone == kd::kDeadZone &&
-           s.uMax == 1.0;
+           s.uMax == 1.0 && samePlant(s.modelPlant, model::PlantParams{});
 }
 
 class Writer {
@@ -123,18 +130,7 @@ BoardSettings scenarioToParams(const Scenario& s) {
     w.add(ParamId::RobustCbf, s.cbfRobust ? 1.0 : 0.0, "cbf.robust");
     w.add(ParamId::RobustK, s.robustSigmas, "cbf.robust_k");
     if (kalman && !builtInKalmanFits(s)) {
-        const model::LinearModel lin = model::linearize(s.modelPlant); // eq. (9)
-        design::KalmanDesignInputs in;
-        in.A = lin.A;
-        in.B = lin.B;
-        in.Ts = s.controllerPeriodS;
-        in.pendulumCountsPerRev = s.pendulumCountsPerRev;
-        in.wheelCountsPerRev = s.wheelCountsPerRev;
-        in.inputNoiseDensity = s.kalmanInputNoiseDensity;
-        in.accelNoise = s.kalmanAccelNoise;
-        in.uMax = s.uMax;
-        in.deadZone = s.kalmanDeadZone ? s.deadZone : 0.0;
-        const design::KalmanDesign kd = design::designKalman(in);
+        const design::KalmanDesign kd = buildKalmanDesign(s);
         w.add(ParamId::KfPeriod, s.controllerPeriodS, "kalman");
         const ParamId ls[8] = {ParamId::KfL11, ParamId::KfL12, ParamId::KfL21, ParamId::KfL22,
                                ParamId::KfL31, ParamId::KfL32, ParamId::KfL41, ParamId::KfL42};

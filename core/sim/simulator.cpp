@@ -1,20 +1,14 @@
 #include "core/sim/simulator.hpp"
 
-#include "core/control/estimator.hpp"
-#include "core/control/kalman.hpp"
-#include "core/control/model_error.hpp"
-#include "core/control/reference.hpp"
-#include "core/design/pendulum_design.hpp"
-#include "core/model/paper.hpp"
+#include "core/design/estimator_design.hpp"
+#include "core/protocol/reference_schedule.hpp"
+#include "core/runtime/control_step.hpp"
+#include "core/sim/scenario_params.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace rwp::sim {
-
-namespace {
-using Real = rwp::Real;
-} // namespace
 
 design::KalmanDesign buildKalmanDesign(const Scenario& s) {
     const model::LinearModel lin = model::linearize(s.modelPlant); // eq. (9)
@@ -31,91 +25,23 @@ design::KalmanDesign buildKalmanDesign(const Scenario& s) {
     return design::designKalman(in);
 }
 
-control::FilterConfig<double> buildFilterConfig(const Scenario& s) {
-    design::PendulumDesignInputs in;
-    in.plant = s.modelPlant;
-    in.Ts = s.controllerPeriodS;
-    const design::PendulumDesign d = design::designPendulum(in);
-
-    control::FilterConfig<double> c;
-    c.mode = s.mode;
-    c.nominal = s.effectiveNominal();
-    c.cbfEnabled = s.mode != control::Mode::LqrOnly;
-    c.gamma = s.gamma;
-    c.c1 = s.c1;
-    c.c2 = s.c2;
-    c.alphaMax = s.alphaMax;
-    c.gammaD = s.gammaD;
-    c.uMax = s.uMax;
-    c.A = d.A;
-    c.B = d.B;
-    c.G = d.G;
-    c.H = d.H;
-    if (s.gains == GainSource::Paper) {
-        for (int i = 0; i < 3; ++i) {
-            c.K(i) = model::paper::kK[static_cast<std::size_t>(i)];
-            c.Kd(i) = model::paper::kKd[static_cast<std::size_t>(i)];
-        }
-        c.k1 = model::paper::kK1; // eq. (31)
-        c.kd1 = model::paper::kKd1; // eq. (36)
-    } else {
-        c.K = d.K.transpose();
-        c.Kd = d.Kd.transpose();
-        c.k1 = d.K(0);   // k_1 = K_1 (eq. 31)
-        c.kd1 = d.Kd(0); // k_d1 = K_d1 (eq. 36)
-    }
-    c.maxIterations = s.maxIterations;
-    c.tolerance = s.tolerance;
-    c.robust = s.cbfRobust;
-    c.robustK = s.robustSigmas;
-    // The error model of the estimator in use (what the robust margin bounds).
-    switch (s.velocity) {
-    case VelocitySource::Kalman: {
-        const design::KalmanDesign kd = buildKalmanDesign(s);
-        c.estCov = kd.errorCov;
-        c.estBias = kd.errorBias;
-        c.stepNoiseVar = kd.Qw(0, 0);
-        break;
-    }
-    case VelocitySource::BackwardEuler:
-        design::backwardEulerErrorModel(s.controllerPeriodS, s.pendulumCountsPerRev,
-                                        s.wheelCountsPerRev, c.estCov, c.estBias);
-        break;
-    case VelocitySource::Exact: {
-        // only alpha comes from the encoder
-        Eigen::Matrix3d cov;
-        Eigen::Vector3d bias;
-        design::backwardEulerErrorModel(s.controllerPeriodS, s.pendulumCountsPerRev,
-                                        s.wheelCountsPerRev, cov, bias);
-        c.estCov.setZero();
-        c.estCov(0, 0) = cov(0, 0);
-        c.estBias = bias;
-        break;
-    }
-    }
-    // The mean estimation error the Ecbf takes with its sign: a floor-quantizing encoder reads
-    // half a count low on average (estBias is the estimator's response to that); the uniform
-    // noise of Section V has zero mean.
-    c.meanError = s.sensor == SensorModel::Quantize ? c.estBias : Eigen::Vector3d::Zero();
-    if (s.sensor == SensorModel::Exact) {
-        c.estCov.setZero();
-        c.estBias.setZero();
-        c.stepNoiseVar = 0.0;
-    }
-    c.form = s.cbfForm;
-    c.p1 = s.cbfP1;
-    // The Ecbf rows allow for the identified dead zone (the actuator's; the Monte Carlo does not
-    // vary it) and for the model error range of cbf.model_error around the controller's model.
-    c.deadZone = s.deadZone;
-    const control::ModelErrorRange mer = control::modelErrorRange(s.modelPlant, s.cbfModelError);
-    c.aErr = std::max(mer.aHi - 1.0, 1.0 - mer.aLo);
-    c.betaLo = mer.betaLo;
-    c.betaHi = mer.betaHi;
-    c.rhoErr = mer.rhoErr;
-    if (const char* bad = c.firstInvalidField()) {
-        throw ScenarioError(std::string("filter configuration: invalid ") + bad);
+runtime::RuntimeConfig buildRuntimeConfig(const Scenario& s) {
+    const BoardSettings board = scenarioToParams(s);
+    runtime::ConfigBuilder builder(s.modelPlant);
+    runtime::RuntimeConfig c;
+    std::uint16_t culprit = 0;
+    const protocol::ParamStatus st = builder.build(board.params, c, &culprit);
+    if (st != protocol::ParamStatus::Ok) {
+        const protocol::ParamInfo* info = protocol::findParam(static_cast<protocol::ParamId>(culprit));
+        throw ScenarioError(std::string("the board refuses this configuration: ") +
+                            protocol::paramStatusName(st) + " (parameter " +
+                            (info != nullptr ? info->name : "?") + ")");
     }
     return c;
+}
+
+control::FilterConfig<double> buildFilterConfig(const Scenario& s) {
+    return castConfig<double>(buildRuntimeConfig(s).filter);
 }
 
 void summarizeSteps(std::vector<double>& steps, double large, double& mean, double& p99,
@@ -147,7 +73,7 @@ const char* csvHeader() {
            "u,u_nom,u_applied,barrier,barrier_hat,iterations,status,mode,cbf_on,active,fallback";
 }
 
-RunResult simulate(const Scenario& s, const control::FilterConfig<double>& cfg,
+RunResult simulate(const Scenario& s, const runtime::RuntimeConfig& boardConfig,
                    const RunOptions& opt) {
     RunResult out;
     Metrics& m = out.metrics;
@@ -155,39 +81,27 @@ RunResult simulate(const Scenario& s, const control::FilterConfig<double>& cfg,
     m.cbfStartS = s.cbfStartS;
     m.minBarrier = HUGE_VAL;
 
-    const double Ts = s.controllerPeriodS;
+    // The board's clock: the period in force in whole microseconds.
+    runtime::RuntimeConfig cfg = boardConfig;
+    const std::uint32_t periodUs = cfg.periodUs;
+    const double Ts = static_cast<double>(periodUs) * 1e-6;
     const auto nSteps = static_cast<long long>(std::llround(s.durationS / Ts));
     const int nSub = substepsFor(Ts, s.maxPlantStepS);
     const double h = Ts / static_cast<double>(nSub);
     const long long noiseHoldSteps =
         s.noiseHoldS > Ts ? static_cast<long long>(std::llround(s.noiseHoldS / Ts)) : 1;
 
-    // The real-time controller in the build's scalar; a double twin for the true barrier.
-    control::SafetyController<Real> ctrl(castConfig<Real>(cfg));
-    const control::SafetyController<double> truth(cfg);
-    control::BackwardEulerEstimator<Real> est(static_cast<Real>(Ts));
-    control::KalmanEstimator<Real> kf;
-    if (s.velocity == VelocitySource::Kalman) {
-        kf.setGains(buildKalmanDesign(s).gains().cast<Real>());
-    }
-
-    control::Reference<Real> ref;
-    if (s.referenceKind == ReferenceKind::Pulses) {
-        control::PulseTrain<Real> train;
-        for (const PulseSpec& p : s.pulses) {
-            (void)train.add(static_cast<Real>(p.startS), static_cast<Real>(p.widthS),
-                            static_cast<Real>(p.amplitudeRad));
+    // The firmware's control step; a double twin of its barrier for the truth.
+    runtime::ControlStep step(static_cast<float>(s.pendulumCountsPerRev),
+                              static_cast<float>(s.wheelCountsPerRev));
+    step.setKalmanGains(cfg.kalman);
+    step.resetKalman(); // ARM at t = 0
+    const control::SafetyController<double> truth(castConfig<double>(cfg.filter));
+    {
+        protocol::ReferenceSchedule program;
+        if (program.load(scenarioToParams(s).reference) == protocol::CommandResult::Ok) {
+            step.startReference(program); // t = 0 at the ARM tick
         }
-        ref.setTrain(train);
-    } else if (s.referenceKind == ReferenceKind::Periodic) {
-        control::PeriodicPulses<Real> pp;
-        pp.period = static_cast<Real>(s.periodic.periodS);
-        pp.width = static_cast<Real>(s.periodic.widthS);
-        pp.amplitude = static_cast<Real>(s.periodic.amplitudeRad);
-        pp.start = static_cast<Real>(s.periodic.startS);
-        pp.alternate = s.periodic.alternate;
-        pp.count = s.periodic.count;
-        ref.setPeriodic(pp);
     }
 
     VirtualPlant plant(s.plant, s.x0, s.seed);
@@ -236,27 +150,38 @@ RunResult simulate(const Scenario& s, const control::FilterConfig<double>& cfg,
         const double tk = static_cast<double>(k) * Ts;
         const model::FullState& x = plant.state();
 
-        // 1-2. measurement and state estimate
-        double alphaMeas = 0.0;
-        double thetaMeas = 0.0;
-        plant.measure(alphaMeas, thetaMeas, k % noiseHoldSteps == 0);
-        control::Vec3<Real> xhat;
-        if (s.velocity == VelocitySource::BackwardEuler) {
-            xhat = est.update(static_cast<Real>(alphaMeas), static_cast<Real>(thetaMeas));
-        } else if (s.velocity == VelocitySource::Kalman) {
-            xhat = kf.update(static_cast<Real>(alphaMeas), static_cast<Real>(thetaMeas));
+        // 1-2. reference clock, measurement and state estimate (the board's tick order)
+        if (k > 0) {
+            step.advanceReference(periodUs);
+        }
+        runtime::StepRecord rec;
+        if (s.sensor == SensorModel::Quantize) {
+            runtime::EncoderCounts enc;
+            enc.pendulum = encoderCounts(x(0), s.pendulumCountsPerRev);
+            enc.wheel = encoderCounts(x(2), s.wheelCountsPerRev);
+            (void)step.sense(enc, periodUs, cfg, rec);
         } else {
-            xhat << static_cast<Real>(alphaMeas), static_cast<Real>(x(1)), static_cast<Real>(x(3));
+            double alphaMeas = 0.0;
+            double thetaMeas = 0.0;
+            plant.measure(alphaMeas, thetaMeas, k % noiseHoldSteps == 0);
+            (void)step.senseAngles(static_cast<float>(alphaMeas), static_cast<float>(thetaMeas),
+                                   periodUs, cfg, rec);
+        }
+        if (s.velocity == VelocitySource::Exact) {
+            rec.alphaDot = static_cast<float>(x(1)); // a simulation's truth
+            rec.thetaDot = static_cast<float>(x(3));
         }
 
-        // 3-4. control law
-        const bool cbfOn = s.mode != control::Mode::LqrOnly && tk >= s.cbfStartS;
-        ctrl.setCbfEnabled(cbfOn);
-        const Real aref = ref.value(static_cast<Real>(tk));
-        const control::FilterResult<Real> r = ctrl.step(xhat, aref);
+        // 3. CBF schedule and control law (ARM at t = 0)
+        const auto sinceArmUs = static_cast<std::uint64_t>(k) * periodUs;
+        const bool cbfOn = runtime::ControlStep::cbfScheduled(cfg, true, sinceArmUs);
+        const float command = step.control(cfg, cbfOn, rec);
+        const control::FilterResult<float>& r = rec.result;
+        // the supervisor writes 0 for a non-finite command
+        const float output = std::isfinite(command) ? command : 0.0f;
+        step.applied(output);
 
-        const double u = static_cast<double>(r.u);
-        kf.setAppliedInput(r.u);
+        const double u = static_cast<double>(output);
         m.maxAbsU = std::fabs(u) > m.maxAbsU ? std::fabs(u) : m.maxAbsU;
         m.maxQpIterations = r.iterations > m.maxQpIterations ? r.iterations : m.maxQpIterations;
         if (r.fallback) {
@@ -276,10 +201,10 @@ RunResult simulate(const Scenario& s, const control::FilterConfig<double>& cfg,
         uPrev = u;
         activePrev = r.active;
 
-        smp.alphaHat = static_cast<double>(xhat(0));
-        smp.alphaDotHat = static_cast<double>(xhat(1));
-        smp.thetaDotHat = static_cast<double>(xhat(2));
-        smp.alphaRef = static_cast<double>(aref);
+        smp.alphaHat = static_cast<double>(rec.alpha);
+        smp.alphaDotHat = static_cast<double>(rec.alphaDot);
+        smp.thetaDotHat = static_cast<double>(rec.thetaDot);
+        smp.alphaRef = static_cast<double>(rec.alphaRef);
         smp.u = u;
         smp.uNom = static_cast<double>(r.uNom);
         smp.uApplied = plant.actuator.apply(u);
@@ -290,7 +215,7 @@ RunResult simulate(const Scenario& s, const control::FilterConfig<double>& cfg,
         smp.active = r.active;
         smp.fallback = r.fallback;
 
-        // 5. ZOH over the period, one sample per plant step
+        // 4. ZOH over the period, one sample per plant step
         for (int j = 0; j < nSub; ++j) {
             record(tk + static_cast<double>(j) * h, plant.state());
             (void)plant.advance(u, h, 1);
@@ -316,7 +241,7 @@ RunResult simulate(const Scenario& s, const control::FilterConfig<double>& cfg,
 
 RunResult simulate(const Scenario& s, const RunOptions& opt) {
     validate(s);
-    return simulate(s, buildFilterConfig(s), opt);
+    return simulate(s, buildRuntimeConfig(s), opt);
 }
 
 } // namespace rwp::sim

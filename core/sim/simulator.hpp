@@ -1,21 +1,29 @@
 #pragma once
 /// Batch simulator (host only): runs one Scenario closed loop and reports a sample log and the
-/// metrics of docs/scenarios.md. The controller is the real-time core/control code instantiated
-/// with rwp::Real (double on the host, float in the float preset); the plant is core/sim/plant.hpp.
+/// metrics of docs/scenarios.md. The controller is the firmware's own per-tick control step
+/// (core/runtime/control_step.hpp, float, as on the Teensy), configured through the one settings
+/// path: scenarioToParams() -> protocol::ParamSet -> runtime::ConfigBuilder (with the scenario's
+/// model.* plant) -> runtime::RuntimeConfig. The simulation adds only the plant
+/// (core/sim/plant.hpp), the sensor models, noise, the truth and the metrics.
 ///
-/// Loop, per controller period Ts (k = 0 .. N-1, N = round(duration / Ts)):
-///   1. read the encoders (sensor model; pendulum then wheel, one random draw each in
-///      uniform_noise mode, redrawn every sensors.noise_hold_s or every sample) at t_k = k Ts;
-///   2. state estimate: backward-Euler velocities (Section V), the exact state, or the
-///      steady-state Kalman filter (predicting with the previous tick's saturated command);
-///   3. the barrier constraint is enabled iff t_k >= cbf.start_s;
-///   4. result = SafetyController::step(x_hat, alpha_ref(t_k));
-///   5. the command is held (ZOH) for Ts; the actuator saturates it and applies the dead zone;
-///      the plant advances with n RK4 steps of h = Ts / n <= max_plant_step_s.
+/// Loop, per control period Ts (k = 0 .. N-1, N = round(duration / Ts), Ts = the period in
+/// force in whole microseconds, as on the board):
+///   1. the reference clock advances (the program starts at t = 0, the board's ARM tick);
+///   2. read the encoders at t_k = k Ts: "quantize" gives the control step raw counts (like the
+///      virtual rig's encoders), "uniform_noise" (one draw per encoder, redrawn every
+///      sensors.noise_hold_s or every sample) and "exact" give it angles; the step's estimator
+///      (parameter estimator: backward Euler or the Kalman filter) makes the state estimate;
+///      sensors.velocity = exact then replaces the velocities with the true ones;
+///   3. the CBF schedule of the board (cbf_start_delay after ARM, ARM at t = 0), the
+///      safety-filtered law and dead-zone compensation: ControlStep::control();
+///   4. the command (0 if non-finite, as the supervisor would) is held (ZOH) for Ts; the
+///      actuator saturates it and applies the dead zone; the plant advances with n RK4 steps of
+///      h = Ts / n <= max_plant_step_s; the Kalman filter is told the duty.
 /// One log sample is written per plant step (t = t_k + j h, j = 0..n-1) plus the final state at
 /// t = N Ts; the controller fields of a sample are those held at that time.
 
 #include "core/control/safety_filter.hpp"
+#include "core/runtime/runtime_config.hpp"
 #include "core/model/real.hpp"
 #include "core/sim/scenario.hpp"
 
@@ -94,10 +102,14 @@ struct RunOptions {
 void summarizeSteps(std::vector<double>& steps, double large, double& mean, double& p99,
                     double& max, long long& over);
 
-/// The filter configuration the scenario implies, in double: model A, B from linearizing
-/// modelPlant (eq. 9), G, H by ZOH at the controller period (eq. 21), gains as printed
-/// (eqs. 30, 35) or designed by LQR/DLQR from the paper's Q, R (eqs. 12-13, 24-25).
-/// Throws design::DesignError or ScenarioError.
+/// The board configuration the scenario implies: scenarioToParams() (the firmware's parameter
+/// table, defaults where the scenario says nothing) built by runtime::ConfigBuilder with the
+/// scenario's model plant (eq. 9 linearized, ZOH at Ts, eq. 21). Throws ScenarioError when the
+/// board would refuse the set (the reason and the parameter named) or design::DesignError.
+[[nodiscard]] runtime::RuntimeConfig buildRuntimeConfig(const Scenario& s);
+
+/// The safety filter's configuration of buildRuntimeConfig(), in double (for inspection and
+/// for the true barrier h(x) of the metrics).
 [[nodiscard]] control::FilterConfig<double> buildFilterConfig(const Scenario& s);
 
 /// The Kalman filter design the scenario implies (modelPlant linearized, the scenario's encoder
@@ -105,7 +117,8 @@ void summarizeSteps(std::vector<double>& steps, double large, double& mean, doub
 [[nodiscard]] design::KalmanDesign buildKalmanDesign(const Scenario& s);
 
 /// Cast a configuration to another scalar.
-template <typename T> [[nodiscard]] control::FilterConfig<T> castConfig(const control::FilterConfig<double>& c) {
+template <typename T, typename S>
+[[nodiscard]] control::FilterConfig<T> castConfig(const control::FilterConfig<S>& c) {
     control::FilterConfig<T> o;
     o.mode = c.mode;
     o.nominal = c.nominal;
@@ -116,20 +129,20 @@ template <typename T> [[nodiscard]] control::FilterConfig<T> castConfig(const co
     o.alphaMax = static_cast<T>(c.alphaMax);
     o.gammaD = static_cast<T>(c.gammaD);
     o.uMax = static_cast<T>(c.uMax);
-    o.K = c.K.cast<T>();
+    o.K = c.K.template cast<T>();
     o.k1 = static_cast<T>(c.k1);
-    o.Kd = c.Kd.cast<T>();
+    o.Kd = c.Kd.template cast<T>();
     o.kd1 = static_cast<T>(c.kd1);
-    o.A = c.A.cast<T>();
-    o.B = c.B.cast<T>();
-    o.G = c.G.cast<T>();
-    o.H = c.H.cast<T>();
+    o.A = c.A.template cast<T>();
+    o.B = c.B.template cast<T>();
+    o.G = c.G.template cast<T>();
+    o.H = c.H.template cast<T>();
     o.maxIterations = c.maxIterations;
     o.tolerance = static_cast<T>(c.tolerance);
     o.robust = c.robust;
     o.robustK = static_cast<T>(c.robustK);
-    o.estCov = c.estCov.cast<T>();
-    o.estBias = c.estBias.cast<T>();
+    o.estCov = c.estCov.template cast<T>();
+    o.estBias = c.estBias.template cast<T>();
     o.stepNoiseVar = static_cast<T>(c.stepNoiseVar);
     o.form = c.form;
     o.p1 = static_cast<T>(c.p1);
@@ -138,16 +151,17 @@ template <typename T> [[nodiscard]] control::FilterConfig<T> castConfig(const co
     o.betaLo = static_cast<T>(c.betaLo);
     o.betaHi = static_cast<T>(c.betaHi);
     o.rhoErr = static_cast<T>(c.rhoErr);
-    o.meanError = c.meanError.cast<T>();
+    o.meanError = c.meanError.template cast<T>();
     return o;
 }
 
-/// Run the scenario with a prepared configuration (validate(s) first). Deterministic: the same
+/// Run the scenario with a prepared board configuration (validate(s) first; the Monte Carlo
+/// builds it once for the nominal model and varies only the plant). Deterministic: the same
 /// scenario (including seed) gives bit-identical results.
-[[nodiscard]] RunResult simulate(const Scenario& s, const control::FilterConfig<double>& cfg,
+[[nodiscard]] RunResult simulate(const Scenario& s, const runtime::RuntimeConfig& cfg,
                                  const RunOptions& opt = {});
 
-/// validate(), buildFilterConfig() and simulate() in one call.
+/// validate(), buildRuntimeConfig() and simulate() in one call.
 [[nodiscard]] RunResult simulate(const Scenario& s, const RunOptions& opt = {});
 
 /// Names of the Sample fields, comma-separated (the CSV header).

@@ -77,8 +77,8 @@ public:
     /// Encoder counts of the present state (quantized like an incremental encoder zeroed at 0).
     [[nodiscard]] EncoderSample sample() const {
         EncoderSample s;
-        s.pendulum = toCounts(m_plant.state()(0), pendulumCountsPerRev());
-        s.wheel = toCounts(m_plant.state()(2), wheelCountsPerRev());
+        s.pendulum = sim::encoderCounts(m_plant.state()(0), pendulumCountsPerRev());
+        s.wheel = sim::encoderCounts(m_plant.state()(2), wheelCountsPerRev());
         s.valid = true;
         return s;
     }
@@ -102,17 +102,6 @@ private:
         x(0) = alpha0;
         return x;
     }
-    /// floor(angle / resolution), wrapped modulo 2^32 like a hardware counter.
-    static std::int32_t toCounts(double angle, double cpr) {
-        const double c = std::floor(angle * cpr / (2.0 * 3.14159265358979323846));
-        if (!(c == c)) {
-            return 0;
-        }
-        const double wrapped = c - 4294967296.0 * std::floor(c / 4294967296.0); // [0, 2^32)
-        const auto u = static_cast<std::uint32_t>(wrapped);
-        return static_cast<std::int32_t>(u);
-    }
-
     RigOptions m_options;
     sim::VirtualPlant m_plant;
     double m_duty = 0.0;

@@ -92,7 +92,7 @@ TEST(EcbfClosedLoop, SafeOnASampleOfPlantsWithinTheCoveredError) {
     for (const char* name : {"bench-fig6", "bench-fig10"}) {
         for (const char* sensors : {"uniform_noise", "quantize"}) {
             const Scenario base = bench(name, sensors, 1);
-            const auto cfg = rwp::sim::buildFilterConfig(base);
+            const auto cfg = rwp::sim::buildRuntimeConfig(base);
             rwp::sim::RunOptions ro;
             ro.keepLog = false;
             for (std::uint64_t i = 0; i < 12; ++i) {

@@ -129,7 +129,7 @@ TEST(Estimation, ErrorStaysInsideTheBoundTheMarginAssumes) {
         rwp::sim::setOption(s, "duration_s", "60");
         rwp::sim::setOption(s, "reference.type", "periodic");
         const auto cfg = rwp::sim::buildFilterConfig(s);
-        const RunResult r = rwp::sim::simulate(s, cfg);
+        const RunResult r = rwp::sim::simulate(s);
         const rwp::control::SafetyController<double> robust(cfg);
         auto nominalCfg = cfg;
         nominalCfg.robust = false;
