@@ -29,11 +29,10 @@ template <typename S> std::array<rwp::control::Vec3<S>, 1024> makeStates() {
 template <typename S> void stepBench(benchmark::State& state, Mode mode) {
     const rwp::control::SafetyController<S> ctrl(rwp::control::paperConfig<S>(mode));
     const auto xs = makeStates<S>();
-    const auto ref = rwp::control::paperPulseTrain<S>();
     std::size_t i = 0;
     long long active = 0;
     for (auto _ : state) {
-        const auto r = ctrl.step(xs[i & 1023U], ref.value(static_cast<S>(2.1)));
+        const auto r = ctrl.step(xs[i & 1023U], static_cast<S>(0.14)); // inside the paper's first pulse
         benchmark::DoNotOptimize(r);
         active += r.active ? 1 : 0;
         ++i;

@@ -35,7 +35,7 @@ endfunction()
 rwp_core_component(model)
 rwp_core_component(design DEPS rwp_core_model rwp_core_control)
 rwp_core_component(control DEPS rwp_core_model)
-rwp_core_component(protocol) # the wire layer needs no control law (control_bridge.hpp: see there)
+rwp_core_component(protocol) # the wire layer needs no control law
 rwp_core_component(runtime DEPS rwp_core_control rwp_core_protocol rwp_core_model) # MCU-safe: the firmware's control step and its configuration
 rwp_core_component(sim DEPS rwp_core_runtime rwp_core_control rwp_core_design rwp_core_protocol)
 rwp_core_component(metrics) # host only: per-pulse metrics (docs/metrics.md)

@@ -1,7 +1,6 @@
 #include "ui/reference_editor.hpp"
 
-#include "core/control/reference.hpp"
-#include "core/protocol/control_bridge.hpp"
+#include "core/protocol/reference_schedule.hpp"
 
 #include <QCheckBox>
 #include <QFormLayout>
@@ -335,11 +334,11 @@ double ReferenceEditor::preview(double t) const {
     if (!program(&p)) {
         return 0.0;
     }
-    control::Reference<double, protocol::kMaxPulses> ref;
-    if (protocol::toReference(p.toMessage(), ref) != protocol::CommandResult::Ok) {
+    protocol::ReferenceSchedule ref; // what the board evaluates
+    if (ref.load(p.toMessage()) != protocol::CommandResult::Ok || !(t >= 0.0)) {
         return 0.0;
     }
-    return ref.value(t);
+    return static_cast<double>(ref.value(static_cast<std::uint64_t>(std::llround(t * 1e6))));
 }
 
 void ReferenceEditor::onEdited() {
@@ -375,15 +374,15 @@ void ReferenceEditor::updatePreview() {
     QVector<double> v;
     const double f = angleFactor(m_unit);
     if (program(&p)) {
-        control::Reference<double, protocol::kMaxPulses> ref;
-        if (protocol::toReference(p.toMessage(), ref) == protocol::CommandResult::Ok) {
+        protocol::ReferenceSchedule ref; // what the board evaluates
+        if (ref.load(p.toMessage()) == protocol::CommandResult::Ok) {
             constexpr int kN = 1200;
             t.reserve(kN + 1);
             v.reserve(kN + 1);
             for (int i = 0; i <= kN; ++i) {
                 const double ti = kPreviewSeconds * static_cast<double>(i) / kN;
                 t.push_back(ti);
-                v.push_back(ref.value(ti) * f);
+                v.push_back(static_cast<double>(ref.value(static_cast<std::uint64_t>(std::llround(ti * 1e6)))) * f);
             }
         }
     }

@@ -19,7 +19,7 @@
 /// state's dynamics, so the shift is exact): the innovation is a difference of two readings, and
 /// the filter adds no precision loss of its own however far the wheel has turned.
 ///
-/// Contract with non-finite input (the same as BackwardEulerEstimator): a sample with a NaN/Inf
+/// Contract with non-finite input (the same as the backward-Euler path of core/runtime/control_step.hpp): a sample with a NaN/Inf
 /// angle is passed through (the returned alpha, resp. the velocities, are the non-finite value,
 /// so the safety filter reports NonFinite and falls back to u = 0) and is not used; the filter
 /// then only predicts. After kMaxPredictOnly consecutive bad samples (or if its state ever becomes

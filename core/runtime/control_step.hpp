@@ -79,8 +79,9 @@ public:
     void changeKalmanGainsKeepingState(const control::KalmanGains<float>& g) {
         m_kf.changeGainsKeepingState(g);
     }
-    /// The estimate starts from the next sample (ARM).
-    void resetKalman() { m_kf.reset(); }
+    /// ARM took effect at this tick (call between sense() and control()): the Kalman estimate
+    /// starts again from the next sample.
+    void arm() { m_kf.reset(); }
     /// The plant jumped (a virtual plant's reset): no difference across the jump, and the
     /// filter starts again.
     void restartEstimation() {

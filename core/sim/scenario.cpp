@@ -1,6 +1,6 @@
 #include "core/sim/scenario.hpp"
 
-#include "core/control/reference.hpp"
+#include "core/protocol/messages.hpp"
 #include "core/sim/json.hpp"
 
 #include <algorithm>
@@ -302,6 +302,7 @@ const std::vector<Option>& options() {
         {"initial_state.alpha_dot", RWP_NUM(x0(1))},
         {"initial_state.theta", RWP_NUM(x0(2))},
         {"initial_state.theta_dot", RWP_NUM(x0(3))},
+        {"initial_state.hold_s", RWP_NUM(holdS)},
         {"reference.type",
          [](Scenario& s, const std::string& k, const OptValue& v) {
              s.referenceKind = toEnum<ReferenceKind>(k, v,
@@ -470,9 +471,12 @@ void validate(const Scenario& s) {
             bad("initial_state", "must be finite");
         }
     }
-    if (s.pulses.size() > static_cast<std::size_t>(control::PulseTrain<double>::kCapacity)) {
+    if (!(s.holdS >= 0.0) || !(s.holdS <= 3600.0)) {
+        bad("initial_state.hold_s", "must be in [0, 3600] s");
+    }
+    if (s.pulses.size() > protocol::kMaxPulses) {
         bad("reference.pulses", "at most " +
-                                    std::to_string(control::PulseTrain<double>::kCapacity) +
+                                    std::to_string(protocol::kMaxPulses) +
                                     " pulses");
     }
     for (std::size_t i = 0; i < s.pulses.size(); ++i) {

@@ -86,6 +86,10 @@ struct Scenario {
     bool kalmanDeadZone = true;
     double kalmanAccelNoise = design::kDefaultAccelNoise; ///< kalman.accel_noise [rad/s^2/sqrt(Hz)]
 
+    /// initial_state.hold_s: the experimenter holds the pendulum still at the initial state this
+    /// long before ARM (as on the bench and the virtual rig), the board's control step running
+    /// disarmed (output 0): its estimator starts ARM from what it saw meanwhile [s].
+    double holdS = 0.0;
     /// Initial full state [alpha, alpha_dot, theta, theta_dot].
     model::FullState x0 = (model::FullState() << 0.069, 0.0, 0.0, 0.0).finished();
 

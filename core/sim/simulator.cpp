@@ -95,7 +95,6 @@ RunResult simulate(const Scenario& s, const runtime::RuntimeConfig& boardConfig,
     runtime::ControlStep step(static_cast<float>(s.pendulumCountsPerRev),
                               static_cast<float>(s.wheelCountsPerRev));
     step.setKalmanGains(cfg.kalman);
-    step.resetKalman(); // ARM at t = 0
     const control::SafetyController<double> truth(castConfig<double>(cfg.filter));
     {
         protocol::ReferenceSchedule program;
@@ -146,15 +145,9 @@ RunResult simulate(const Scenario& s, const runtime::RuntimeConfig& boardConfig,
         }
     };
 
-    for (long long k = 0; k < nSteps; ++k) {
-        const double tk = static_cast<double>(k) * Ts;
+    // the measurement of tick k and the estimate (the board's sensing)
+    const auto sense = [&](long long k, runtime::StepRecord& rec) {
         const model::FullState& x = plant.state();
-
-        // 1-2. reference clock, measurement and state estimate (the board's tick order)
-        if (k > 0) {
-            step.advanceReference(periodUs);
-        }
-        runtime::StepRecord rec;
         if (s.sensor == SensorModel::Quantize) {
             runtime::EncoderCounts enc;
             enc.pendulum = encoderCounts(x(0), s.pendulumCountsPerRev);
@@ -170,6 +163,30 @@ RunResult simulate(const Scenario& s, const runtime::RuntimeConfig& boardConfig,
         if (s.velocity == VelocitySource::Exact) {
             rec.alphaDot = static_cast<float>(x(1)); // a simulation's truth
             rec.thetaDot = static_cast<float>(x(3));
+        }
+    };
+
+    // initial_state.hold_s: the pendulum held still before ARM, the step running disarmed
+    const auto holdTicks = static_cast<long long>(std::llround(s.holdS / Ts));
+    for (long long k = -holdTicks; k < 0; ++k) {
+        runtime::StepRecord rec;
+        sense(k, rec);
+        (void)step.control(cfg, runtime::ControlStep::cbfScheduled(cfg, false, 0), rec);
+        step.applied(0.0f); // disarmed: the motor gets 0
+    }
+
+    for (long long k = 0; k < nSteps; ++k) {
+        const double tk = static_cast<double>(k) * Ts;
+
+        // 1-2. reference clock, measurement and state estimate (the board's tick order); ARM
+        // takes effect at tick 0 between sensing and the control law, as on the board
+        if (k > 0) {
+            step.advanceReference(periodUs);
+        }
+        runtime::StepRecord rec;
+        sense(k, rec);
+        if (k == 0) {
+            step.arm();
         }
 
         // 3. CBF schedule and control law (ARM at t = 0)

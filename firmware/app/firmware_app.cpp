@@ -206,7 +206,7 @@ void FirmwareApp::applyRequest(Request& r, std::uint32_t conditions) {
         r.result = m_supervisor.arm(m_link.healthy(), conditions);
         if (r.result == CommandResult::Ok) {
             m_armedAtUs = m_timeUs;
-            m_step.resetKalman(); // the estimate starts from this tick's sample
+            m_step.arm(); // the estimate starts again from the next sample
         }
         break;
     }
