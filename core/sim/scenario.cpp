@@ -15,6 +15,11 @@
 
 namespace rwp::sim {
 
+double boardDefault(protocol::ParamId id) {
+    const protocol::ParamInfo* info = protocol::findParam(id);
+    return info != nullptr ? static_cast<double>(info->defaultValue) : 0.0;
+}
+
 control::Nominal Scenario::effectiveNominal() const {
     if (!nominalAuto) {
         return nominal;

@@ -8,6 +8,7 @@
 #include "core/control/types.hpp"
 #include "core/design/estimator_design.hpp"
 #include "core/model/plant.hpp"
+#include "core/protocol/params.hpp"
 #include "core/sim/plant.hpp"
 
 #include <cstdint>
@@ -46,8 +47,12 @@ enum class GainSource : std::uint8_t { Paper, Designed };
 enum class VelocitySource : std::uint8_t { BackwardEuler, Exact, Kalman };
 enum class ReferenceKind : std::uint8_t { None, Pulses, Periodic };
 
-/// Everything one simulation run needs. Defaults are the common settings of the paper's
-/// simulations (Section V) with the continuous LQR.
+/// The firmware's default of a parameter (the table's default column), as a scenario default.
+[[nodiscard]] double boardDefault(protocol::ParamId id);
+
+/// Everything one simulation run needs. The controller keys default to the firmware's defaults
+/// (boardDefault(): what a board runs when nobody sets them; the paper's scenario files set the
+/// paper's values); the rest to the paper's simulations (Section V).
 struct Scenario {
     std::string name = "custom";
     std::string description;
@@ -61,23 +66,25 @@ struct Scenario {
     control::Nominal nominal = control::Nominal::Continuous;
     GainSource gains = GainSource::Paper;
 
-    double gamma = 55.0;
-    double c1 = 0.5;
-    double c2 = 0.001;
-    double alphaMax = 0.087; ///< [rad]
-    double gammaD = 0.25;
-    double uMax = 1.0;       ///< [duty]
-    double cbfStartS = 0.5;  ///< barrier constraint switched on at this time [s]
-    int maxIterations = 50;
-    double tolerance = 1e-6;
+    double gamma = boardDefault(protocol::ParamId::Gamma);
+    double c1 = boardDefault(protocol::ParamId::C1);
+    double c2 = boardDefault(protocol::ParamId::C2);
+    double alphaMax = boardDefault(protocol::ParamId::AlphaMax); ///< [rad]
+    double gammaD = boardDefault(protocol::ParamId::GammaD);
+    double uMax = boardDefault(protocol::ParamId::UMax); ///< [duty]
+    /// barrier constraint switched on this long after ARM (t = 0) [s]
+    double cbfStartS = boardDefault(protocol::ParamId::CbfStartDelay);
+    int maxIterations = static_cast<int>(boardDefault(protocol::ParamId::QpMaxIterations));
+    double tolerance = boardDefault(protocol::ParamId::QpTolerance);
     /// Measurement-robust barrier (docs/model.md, "Beyond the paper"): tighten eq. (32) / (37)
     /// by a margin from the velocity estimator's error model.
-    bool cbfRobust = false;
-    double robustSigmas = design::kDefaultRobustSigmas; ///< cbf.robust_k
+    bool cbfRobust = boardDefault(protocol::ParamId::RobustCbf) >= 0.5;
+    double robustSigmas = boardDefault(protocol::ParamId::RobustK); ///< cbf.robust_k
     /// cbf.form: the paper's barriers (eqs. 32, 37) or the exponential CBF of docs/model.md.
-    control::CbfForm cbfForm = control::CbfForm::Paper;
-    double cbfP1 = 24.0;        ///< cbf.p1: inner rate of the continuous ECBF [1/s]
-    double cbfModelError = 0.1; ///< cbf.model_error: relative plant-parameter error the ECBF covers
+    control::CbfForm cbfForm =
+        boardDefault(protocol::ParamId::CbfForm) >= 0.5 ? control::CbfForm::Ecbf : control::CbfForm::Paper;
+    double cbfP1 = boardDefault(protocol::ParamId::CbfP1); ///< cbf.p1: inner rate of the continuous ECBF [1/s]
+    double cbfModelError = boardDefault(protocol::ParamId::ModelError); ///< cbf.model_error: relative plant-parameter error the ECBF covers
 
     /// Kalman filter process noise (core/design/estimator_design.hpp).
     double kalmanInputNoiseDensity = design::kDefaultInputNoiseDensity; ///< kalman.input_noise_density [duty^2 s]
@@ -101,7 +108,8 @@ struct Scenario {
     SensorModel sensor = SensorModel::UniformNoise;
     double pendulumCountsPerRev = model::paper::kPendulumCountsPerRev;
     double wheelCountsPerRev = model::paper::kWheelCountsPerRev;
-    VelocitySource velocity = VelocitySource::BackwardEuler;
+    VelocitySource velocity = boardDefault(protocol::ParamId::Estimator) >= 0.5 ? VelocitySource::Kalman
+                                                                                 : VelocitySource::BackwardEuler;
     /// Noise held for this long before a new draw [s]; 0 = a new draw at every controller sample.
     /// (The paper does not say; Simulink's Uniform Random Number block has its own sample time.)
     double noiseHoldS = 0.0;

@@ -26,7 +26,9 @@ bool builtInKalmanFits(const Scenario& s) {
     namespace kd = control::kalman_defaults;
     const bool period = std::fabs(s.controllerPeriodS - kd::kPeriod1ms) < 0.5e-6 ||
                         std::fabs(s.controllerPeriodS - kd::kPeriod20ms) < 0.5e-6;
-    return period && s.pendulumCountsPerRev == model::paper::kPendulumCountsPerRev &&
+    // the built-in error model is that of floor-quantizing encoders (its bias is their mean error)
+    return period && s.sensor == SensorModel::Quantize &&
+           s.pendulumCountsPerRev == model::paper::kPendulumCountsPerRev &&
            s.wheelCountsPerRev == model::paper::kWheelCountsPerRev &&
            s.kalmanInputNoiseDensity == kd::kInputNoiseDensity &&
            s.kalmanAccelNoise == kd::kAccelNoise && s.kalmanDeadZone && s.deadZone == kd::kDeadZone &&
@@ -139,17 +141,29 @@ BoardSettings scenarioToParams(const Scenario& s) {
                 w.add(ls[2 * i + j], kd.L(i, j), "kalman");
             }
         }
-        const Eigen::Matrix3d& c = kd.errorCov;
+        // The error model the robust margin and the exponential CBF take: the design's for
+        // floor-quantizing encoders; zero-mean noise (uniform_noise) has no mean error; exact
+        // angles have none at all.
+        Eigen::Matrix3d c = kd.errorCov;
+        Eigen::Vector3d bias = kd.errorBias;
+        double stepNoise = kd.stepNoiseVar();
+        if (s.sensor != SensorModel::Quantize) {
+            bias.setZero();
+        }
+        if (s.sensor == SensorModel::Exact) {
+            c.setZero();
+            stepNoise = 0.0;
+        }
         w.add(ParamId::KfCov11, c(0, 0), "kalman");
         w.add(ParamId::KfCov12, c(0, 1), "kalman");
         w.add(ParamId::KfCov13, c(0, 2), "kalman");
         w.add(ParamId::KfCov22, c(1, 1), "kalman");
         w.add(ParamId::KfCov23, c(1, 2), "kalman");
         w.add(ParamId::KfCov33, c(2, 2), "kalman");
-        w.add(ParamId::KfBias1, kd.errorBias(0), "kalman");
-        w.add(ParamId::KfBias2, kd.errorBias(1), "kalman");
-        w.add(ParamId::KfBias3, kd.errorBias(2), "kalman");
-        w.add(ParamId::KfStepNoiseVar, kd.stepNoiseVar(), "kalman");
+        w.add(ParamId::KfBias1, bias(0), "kalman");
+        w.add(ParamId::KfBias2, bias(1), "kalman");
+        w.add(ParamId::KfBias3, bias(2), "kalman");
+        w.add(ParamId::KfStepNoiseVar, stepNoise, "kalman");
     }
     (void)out.params.set(ParamId::Mode, static_cast<float>(static_cast<std::uint8_t>(out.mode)));
 

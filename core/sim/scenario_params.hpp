@@ -16,9 +16,10 @@
 ///    u_max; sensors.velocity -> estimator (backward_euler 0, kalman 1; "exact" is a
 ///    simulation's truth and leaves the estimator at backward Euler).
 ///  - a Kalman filter designed for other inputs than the firmware's built-in one (another
-///    period than 1 ms / 20 ms, other encoders or noise densities, kalman.dead_zone off)
-///    travels as the host-designed gain set kf_period, kf_L*, kf_cov*, kf_bias*,
-///    kf_step_noise_var.
+///    period than 1 ms / 20 ms, other encoders or noise densities, kalman.dead_zone off, or
+///    sensors that do not floor-quantize like the board's encoders: uniform_noise has no mean
+///    error, so kf_bias* = 0; exact angles no error at all) travels as the host-designed gain
+///    set kf_period, kf_L*, kf_cov*, kf_bias*, kf_step_noise_var.
 /// Every other parameter keeps the firmware's default (the table's default column).
 
 #include "core/protocol/messages.hpp"
