@@ -22,8 +22,10 @@ namespace {
 const char* const kHelp =
     R"(usage: rwpsim run --scenario NAME|FILE [options]
 
-Runs one scenario closed loop (nonlinear plant, RK4, ZOH input, encoder noise, backward-Euler
-velocities, dead zone unless --ideal) with the real-time control law of core/control.
+Runs one scenario closed loop (nonlinear plant, RK4, ZOH input, encoder noise, dead zone unless
+--ideal) with the firmware's own per-tick control step (core/runtime, float, as on the Teensy),
+configured from the board's parameter table: keys a scenario does not set take the firmware's
+defaults (docs/scenarios.md, "Scenario key -> firmware parameter").
 
 options:
   --csv FILE          write the sample log in the recording format of rwpbench (docs/device.md
