@@ -7,7 +7,7 @@
 
 rwp_add_gtest(test_firmware_app
     SOURCES test_firmware_app.cpp test_firmware_mode_switch.cpp test_firmware_params_store.cpp
-        test_firmware_balance.cpp
+        test_firmware_balance.cpp test_firmware_parts.cpp
     LIBS rwp_fw_app
     LABELS firmware)
 
