@@ -168,9 +168,12 @@ bool HostServer::answerRetry(const FrameView& f, const Route* r) {
 // The mailbox, poll's half (mailbox.hpp)
 // =============================================================================================
 
-void HostServer::postRequest() {
+void HostServer::postRequest(RequestKind kind, MsgId replyTo, std::uint16_t token) {
     Request& r = m_loop.mailbox().slot();
-    if (r.kind == RequestKind::Config) {
+    r.kind = kind;
+    r.replyTo = replyTo;
+    r.token = token;
+    if (kind == RequestKind::Config) {
         r.describeChange(m_loop.config());
     }
     m_loop.mailbox().post();
@@ -245,17 +248,24 @@ void HostServer::sendParamValue(std::uint16_t id, std::uint16_t token, ParamStat
     sendFromPoll(v);
 }
 
-void HostServer::sendCommandAck(MsgId command, std::uint16_t token, CommandResult result,
-                                std::uint32_t tick) {
+void HostServer::answerCommand(MsgId command, std::uint16_t token, CommandResult result) {
     protocol::CommandAckMsg ack;
     ack.token = token;
     ack.command = command;
     ack.result = result;
     ack.faultFlags = m_loop.supervisor().faults();
-    ack.tick = tick;
+    ack.tick = m_loop.tickCount();
     ack.state = m_loop.supervisor().state();
     ack.mode = m_loop.config().mode;
     sendFromPoll(ack);
+}
+
+template <typename Msg> bool HostServer::decode(const FrameView& f, Msg& m) {
+    if (protocol::decodePayload(f.payload, f.length, m)) {
+        return true;
+    }
+    ++m_rxBadPayload; // STATS.rx_bad_payload
+    return false;
 }
 
 // =============================================================================================
@@ -264,8 +274,7 @@ void HostServer::sendCommandAck(MsgId command, std::uint16_t token, CommandResul
 
 void HostServer::onHello(HostServer& s, const FrameView& f) {
     protocol::HelloMsg m;
-    if (!protocol::decodePayload(f.payload, f.length, m)) {
-        s.badPayload();
+    if (!s.decode(f, m)) {
         return;
     }
     protocol::IdentityMsg id;
@@ -285,8 +294,7 @@ void HostServer::onHello(HostServer& s, const FrameView& f) {
 
 void HostServer::onHeartbeat(HostServer& s, const FrameView& f) {
     protocol::HeartbeatMsg m;
-    if (!protocol::decodePayload(f.payload, f.length, m)) {
-        s.badPayload();
+    if (!s.decode(f, m)) {
         return;
     }
     protocol::HeartbeatMsg reply;
@@ -297,8 +305,7 @@ void HostServer::onHeartbeat(HostServer& s, const FrameView& f) {
 
 void HostServer::onStatsRequest(HostServer& s, const FrameView& f) {
     protocol::StatsRequestMsg m;
-    if (!protocol::decodePayload(f.payload, f.length, m)) {
-        s.badPayload();
+    if (!s.decode(f, m)) {
         return;
     }
     const protocol::DecoderStats& d = s.m_decoder.stats();
@@ -328,8 +335,7 @@ void HostServer::onStatsRequest(HostServer& s, const FrameView& f) {
 
 void HostServer::onParamGet(HostServer& s, const FrameView& f) {
     protocol::ParamGetMsg m;
-    if (!protocol::decodePayload(f.payload, f.length, m)) {
-        s.badPayload();
+    if (!s.decode(f, m)) {
         return;
     }
     const bool known = protocol::findParam(m.id) != nullptr;
@@ -339,8 +345,7 @@ void HostServer::onParamGet(HostServer& s, const FrameView& f) {
 
 void HostServer::onParamSet(HostServer& s, const FrameView& f) {
     protocol::ParamSetMsg m;
-    if (!protocol::decodePayload(f.payload, f.length, m)) {
-        s.badPayload();
+    if (!s.decode(f, m)) {
         return;
     }
     Request& r = s.m_loop.mailbox().slot();
@@ -350,11 +355,8 @@ void HostServer::onParamSet(HostServer& s, const FrameView& f) {
         s.sendParamValue(m.id, m.token, v, s.m_loop.tickCount()); // refused: the old value
         return;
     }
-    r.kind = RequestKind::Config;
-    r.replyTo = MsgId::ParamSet;
-    r.token = m.token;
     r.paramId = m.id;
-    s.postRequest();
+    s.postRequest(RequestKind::Config, MsgId::ParamSet, m.token);
 }
 
 void HostServer::onParamBatch(HostServer& s, const FrameView& f) {
@@ -362,9 +364,8 @@ void HostServer::onParamBatch(HostServer& s, const FrameView& f) {
     protocol::ParamBatchAckMsg ack;
     ack.tick = s.m_loop.tickCount();
     ack.paramEpoch = s.m_loop.paramEpoch();
-    if (!protocol::decodePayload(f.payload, f.length, m)) {
+    if (!s.decode(f, m)) {
         // empty, or count and length disagree: answered (with the token) and counted
-        s.badPayload();
         ack.token = leadingToken(f);
         ack.status = ParamStatus::BadBatch;
         ack.paramHash = s.m_params.committed().hash();
@@ -383,16 +384,12 @@ void HostServer::onParamBatch(HostServer& s, const FrameView& f) {
         s.sendFromPoll(ack);
         return;
     }
-    r.kind = RequestKind::Config;
-    r.replyTo = MsgId::ParamBatch;
-    r.token = m.token;
-    s.postRequest();
+    s.postRequest(RequestKind::Config, MsgId::ParamBatch, m.token);
 }
 
 void HostServer::onParamHashRequest(HostServer& s, const FrameView& f) {
     protocol::ParamHashRequestMsg m;
-    if (!protocol::decodePayload(f.payload, f.length, m)) {
-        s.badPayload();
+    if (!s.decode(f, m)) {
         return;
     }
     protocol::ParamHashMsg h;
@@ -407,83 +404,62 @@ void HostServer::onParamHashRequest(HostServer& s, const FrameView& f) {
 
 void HostServer::onModeSet(HostServer& s, const FrameView& f) {
     protocol::ModeSetMsg m;
-    if (!protocol::decodePayload(f.payload, f.length, m)) {
+    if (!s.decode(f, m)) {
         // Token is the first field; a mode out of range fails the decode.
-        s.badPayload();
-        s.sendCommandAck(MsgId::ModeSet, leadingToken(f), CommandResult::InvalidArgument,
-                         s.m_loop.tickCount());
+        s.answerCommand(MsgId::ModeSet, leadingToken(f), CommandResult::InvalidArgument);
         return;
     }
     Request& r = s.m_loop.mailbox().slot();
     const CommandResult v = s.m_params.proposeMode(m.mode, s.m_loop.supervisor().state(), *r.config);
     if (v != CommandResult::Ok) {
-        s.sendCommandAck(MsgId::ModeSet, m.token, v, s.m_loop.tickCount());
+        s.answerCommand(MsgId::ModeSet, m.token, v);
         return;
     }
-    r.kind = RequestKind::Config;
-    r.replyTo = MsgId::ModeSet;
-    r.token = m.token;
-    s.postRequest();
+    s.postRequest(RequestKind::Config, MsgId::ModeSet, m.token);
 }
 
 void HostServer::onReferenceProgram(HostServer& s, const FrameView& f) {
     protocol::ReferenceProgramMsg m;
     const std::uint16_t token = leadingToken(f);
-    if (!protocol::decodePayload(f.payload, f.length, m)) {
-        s.badPayload();
-        s.sendCommandAck(MsgId::ReferenceProgram, token, CommandResult::InvalidArgument,
-                         s.m_loop.tickCount());
+    if (!s.decode(f, m)) {
+        s.answerCommand(MsgId::ReferenceProgram, token, CommandResult::InvalidArgument);
         return;
     }
     Request& r = s.m_loop.mailbox().slot();
     const CommandResult v = r.reference.load(m);
     if (v != CommandResult::Ok) {
-        s.sendCommandAck(MsgId::ReferenceProgram, token, v, s.m_loop.tickCount());
+        s.answerCommand(MsgId::ReferenceProgram, token, v);
         return;
     }
-    r.kind = RequestKind::Reference;
-    r.replyTo = MsgId::ReferenceProgram;
-    r.token = m.token;
-    s.postRequest();
+    s.postRequest(RequestKind::Reference, MsgId::ReferenceProgram, m.token);
 }
 
 void HostServer::onArmOrDisarm(HostServer& s, const FrameView& f) {
     if (f.length < 2U) { // ARM and DISARM: u16 token
-        s.badPayload();
+        ++s.m_rxBadPayload;
         return;
     }
-    Request& r = s.m_loop.mailbox().slot();
-    r.kind = f.id == MsgId::Arm ? RequestKind::Arm : RequestKind::Disarm;
-    r.replyTo = f.id;
-    r.token = leadingToken(f);
-    s.postRequest();
+    s.postRequest(f.id == MsgId::Arm ? RequestKind::Arm : RequestKind::Disarm, f.id, leadingToken(f));
 }
 
 void HostServer::onClearFault(HostServer& s, const FrameView& f) {
     protocol::ClearFaultMsg m;
-    if (!protocol::decodePayload(f.payload, f.length, m)) {
-        s.badPayload();
+    if (!s.decode(f, m)) {
         return;
     }
-    Request& r = s.m_loop.mailbox().slot();
-    r.kind = RequestKind::ClearFault;
-    r.replyTo = MsgId::ClearFault;
-    r.token = m.token;
-    r.mask = m.mask;
-    s.postRequest();
+    s.m_loop.mailbox().slot().mask = m.mask;
+    s.postRequest(RequestKind::ClearFault, MsgId::ClearFault, m.token);
 }
 
 void HostServer::onPlantReset(HostServer& s, const FrameView& f) {
     protocol::PlantResetMsg m;
-    if (!protocol::decodePayload(f.payload, f.length, m)) {
-        s.badPayload();
+    if (!s.decode(f, m)) {
         return;
     }
     // Armed changes only through the mailbox (ARM) or to FaultLatched, so a state seen
     // here as not Armed stays not Armed until we post an ARM.
     if (s.m_loop.supervisor().armed()) {
-        s.sendCommandAck(MsgId::PlantReset, m.token, CommandResult::NotAllowedInState,
-                         s.m_loop.tickCount());
+        s.answerCommand(MsgId::PlantReset, m.token, CommandResult::NotAllowedInState);
         return;
     }
     bool done = false;
@@ -495,50 +471,40 @@ void HostServer::onPlantReset(HostServer& s, const FrameView& f) {
         }
     }
     if (!done) {
-        s.sendCommandAck(MsgId::PlantReset, m.token, CommandResult::Unsupported, s.m_loop.tickCount());
+        s.answerCommand(MsgId::PlantReset, m.token, CommandResult::Unsupported);
         return;
     }
-    Request& r = s.m_loop.mailbox().slot();
-    r.kind = RequestKind::PlantReset;
-    r.replyTo = MsgId::PlantReset;
-    r.token = m.token;
-    s.postRequest();
+    s.postRequest(RequestKind::PlantReset, MsgId::PlantReset, m.token);
 }
 
 void HostServer::onSaveParams(HostServer& s, const FrameView& f) {
     protocol::SaveParamsMsg m;
-    if (!protocol::decodePayload(f.payload, f.length, m)) {
-        s.badPayload();
+    if (!s.decode(f, m)) {
         return;
     }
     // Refused while Armed: a flash-backed EEPROM write stalls the CPU for milliseconds. The
     // state cannot become Armed during the write: ARM goes through the (empty) mailbox.
     const CommandResult result =
         s.m_loop.supervisor().armed() ? CommandResult::NotAllowedInState : s.m_params.save();
-    s.sendCommandAck(MsgId::SaveParams, m.token, result, s.m_loop.tickCount());
+    s.answerCommand(MsgId::SaveParams, m.token, result);
 }
 
 void HostServer::onRestoreDefaults(HostServer& s, const FrameView& f) {
     protocol::RestoreDefaultsMsg m;
-    if (!protocol::decodePayload(f.payload, f.length, m)) {
-        s.badPayload();
+    if (!s.decode(f, m)) {
         return;
     }
     if (s.m_loop.supervisor().armed()) {
-        s.sendCommandAck(MsgId::RestoreDefaults, m.token, CommandResult::NotAllowedInState,
-                         s.m_loop.tickCount());
+        s.answerCommand(MsgId::RestoreDefaults, m.token, CommandResult::NotAllowedInState);
         return;
     }
     Request& r = s.m_loop.mailbox().slot();
     const CommandResult v = s.m_params.proposeDefaults(*r.config);
     if (v != CommandResult::Ok) {
-        s.sendCommandAck(MsgId::RestoreDefaults, m.token, v, s.m_loop.tickCount());
+        s.answerCommand(MsgId::RestoreDefaults, m.token, v);
         return;
     }
-    r.kind = RequestKind::Config;
-    r.replyTo = MsgId::RestoreDefaults;
-    r.token = m.token;
-    s.postRequest();
+    s.postRequest(RequestKind::Config, MsgId::RestoreDefaults, m.token);
 }
 
 } // namespace rwp::fw

@@ -57,10 +57,13 @@ private:
     /// Retry detection: true if f repeats the last answered request (same id, non-zero token,
     /// same payload); the cached answer has then been sent again.
     bool answerRetry(const protocol::FrameView& f, const Route* r);
-    void postRequest();
+    /// Post the request being filled in the mailbox slot (kind, the message to answer, token;
+    /// other fields set before), with the change flags of a configuration.
+    void postRequest(RequestKind kind, protocol::MsgId replyTo, std::uint16_t token);
+    /// The tick has applied the request: commit, answer.
     void finishRequest();
-    /// A frame that could not be decoded as its message: counted in STATS.rx_bad_payload.
-    void badPayload() { ++m_rxBadPayload; }
+    /// Decode f as Msg; a payload the message decoder refuses is counted (STATS.rx_bad_payload).
+    template <typename Msg> bool decode(const protocol::FrameView& f, Msg& m);
 
     // handlers (the dispatch table, host_server.cpp)
     static void onHello(HostServer& s, const protocol::FrameView& f);
@@ -82,8 +85,8 @@ private:
     // answers
     void sendParamValue(std::uint16_t id, std::uint16_t token, protocol::ParamStatus status,
                         std::uint32_t tick);
-    void sendCommandAck(protocol::MsgId command, std::uint16_t token,
-                        protocol::CommandResult result, std::uint32_t tick);
+    /// COMMAND_ACK now (tick, state, faults and mode as they are): refusals and poll's answers.
+    void answerCommand(protocol::MsgId command, std::uint16_t token, protocol::CommandResult result);
     /// Encode and queue from thread context (masks the tick while it holds the sequence).
     template <typename Msg> void sendFromPoll(const Msg& m);
     /// Encode a payload into a frame and queue it whole or count it as dropped.
