@@ -76,8 +76,16 @@ TEST(ScenarioToParams, KeysTheScenarioDoesNotDecideKeepTheFirmwareDefaults) {
 TEST(ScenarioToParams, AKalmanFilterForAnotherPeriodTravelsAsTheHostGainSet) {
     Scenario s = rwp::sim::loadScenario("paper-fig6", kDirs);
     rwp::sim::setOption(s, "sensors.velocity", "kalman");
+    rwp::sim::setOption(s, "sensors.model", "quantize"); // encoders like the board's
     const BoardSettings builtIn = scenarioToParams(s);
     EXPECT_EQ(builtIn.params.get(ParamId::KfPeriod), 0.0f); // the board's own 1 ms gains fit
+    // zero-mean sensor noise: the same filter with an error model without mean error
+    rwp::sim::setOption(s, "sensors.model", "uniform_noise");
+    const BoardSettings zeroMean = scenarioToParams(s);
+    EXPECT_FLOAT_EQ(zeroMean.params.get(ParamId::KfPeriod), 0.001f);
+    EXPECT_EQ(zeroMean.params.get(ParamId::KfBias1), 0.0f);
+    EXPECT_GT(zeroMean.params.get(ParamId::KfCov11), 0.0f);
+    rwp::sim::setOption(s, "sensors.model", "quantize");
     rwp::sim::setOption(s, "controller_period_s", "0.002");
     const BoardSettings own = scenarioToParams(s);
     EXPECT_FLOAT_EQ(own.params.get(ParamId::KfPeriod), 0.002f);
