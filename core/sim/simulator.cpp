@@ -12,16 +12,16 @@ namespace rwp::sim {
 
 design::KalmanDesign buildKalmanDesign(const Scenario& s) {
     const model::LinearModel lin = model::linearize(s.modelPlant); // eq. (9)
-    design::KalmanDesignInputs in;
-    in.A = lin.A;
-    in.B = lin.B;
-    in.Ts = s.controllerPeriodS;
-    in.pendulumCountsPerRev = s.pendulumCountsPerRev;
-    in.wheelCountsPerRev = s.wheelCountsPerRev;
-    in.inputNoiseDensity = s.kalmanInputNoiseDensity;
-    in.accelNoise = s.kalmanAccelNoise;
-    in.uMax = s.uMax;
-    in.deadZone = s.kalmanDeadZone ? s.deadZone : 0.0;
+    // in the order of KalmanDesignInputs: A, B, Ts, encoders, noise densities, u_max, dead zone
+    const design::KalmanDesignInputs in{lin.A,
+                                        lin.B,
+                                        s.controllerPeriodS,
+                                        s.pendulumCountsPerRev,
+                                        s.wheelCountsPerRev,
+                                        s.kalmanInputNoiseDensity,
+                                        s.kalmanAccelNoise,
+                                        s.uMax,
+                                        s.kalmanDeadZone ? s.deadZone : 0.0};
     return design::designKalman(in);
 }
 
