@@ -69,7 +69,7 @@ endif()
 # Layers: one target per layer, dependencies strictly downward
 #   rwp_core      core/      C++17 + Eigen, no Qt
 #   rwp_firmware  firmware/  portable firmware application (+ host SIL, QEMU image)
-#   rwp_device    device/    Qt Core + SerialPort
+#   rwp_recording, rwp_links, rwp_report, rwp_lab   device/   (device/CMakeLists.txt)
 #   rwp_ui        ui/        Qt Widgets + QCustomPlot
 #   rwpsim, rwpbench  app/
 # ---------------------------------------------------------------------------
@@ -82,9 +82,9 @@ file(GLOB RWP_HELP_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/resources/help/*.
 rwp_add_data(scenarios FILES ${RWP_SCENARIO_FILES})
 rwp_add_data(labs FILES ${RWP_LAB_FILES})
 rwp_add_data(help FILES ${RWP_HELP_FILES})
-# The Qt-free part of device/ (the recording format and metrics on recordings), built with or
-# without Qt: rwpsim writes and reads recordings with the same code as the recorder.
-include(${CMAKE_SOURCE_DIR}/device/recording_format.cmake)
+# device/recording (rwp_recording) is built with or without Qt: rwpsim writes and reads
+# recordings with the same code as the recorder (its Qt part only when RWP_BUILD_QT).
+add_subdirectory(device/recording)
 set(RWP_LAYERS firmware app)
 if(RWP_BUILD_QT)
     set(RWP_LAYERS firmware device ui app) # device/ and ui/ need Qt

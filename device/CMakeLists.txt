@@ -1,21 +1,12 @@
-# device/: the links (serial, simulated, replay), the protocol session, the recorder and the CSV
-# format. The simulated link runs the firmware application (rwp_fw_app) in-process.
-# Qt Core + Qt SerialPort only (never Widgets): ui -> device -> core.
-set(CMAKE_AUTOMOC ON)
-
-file(GLOB RWP_DEVICE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-file(GLOB RWP_DEVICE_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp)
-list(REMOVE_ITEM RWP_DEVICE_SOURCES ${RWP_RECORDING_SOURCES}) # in rwp_recording (Qt-free)
-add_library(rwp_device STATIC ${RWP_DEVICE_SOURCES} ${RWP_DEVICE_HEADERS})
-target_include_directories(rwp_device PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rwp_device PUBLIC Qt6::Core Qt6::SerialPort rwp_recording rwp_core_protocol rwp_core_platform rwp_core_control
-    rwp_core_sim rwp_core_model rwp_fw_app)
-target_compile_definitions(rwp_device PRIVATE RWP_APP_VERSION="${PROJECT_VERSION}")
-rwp_set_warnings(rwp_device)
-add_library(rwp::device ALIAS rwp_device)
-
-# the lab report (HTML + PDF): Qt Gui, no Widgets
+# device/: the host's side of the bench, one library per folder (folder = target = namespace):
+#   recording/  rwp_recording  rwp::recording  samples, the CSV format, the recorder (added by the
+#                                              top-level CMakeLists.txt: it builds without Qt too)
+#   links/      rwp_links      rwp::links      the Link interface, transports, protocol session,
+#                                              serial / simulated / replay links, the flasher
+#   report/     rwp_report     rwp::report     the lab report of recordings (HTML + PDF, Qt Gui)
+#   lab/        rwp_lab        rwp::lab        experiments: the file format, the runner, its report
+# Dependencies, strictly downward: lab -> links -> recording -> core; lab -> report -> recording.
+# Qt Core, SerialPort and Gui only (never Widgets): ui -> device -> core.
+add_subdirectory(links)
 add_subdirectory(report)
-
-# the lab report of an experiment run (rwpctl, the GUI)
-add_subdirectory(experiment_report)
+add_subdirectory(lab)

@@ -1,5 +1,5 @@
 # ui/: the rwpbench main window and its widgets (Qt Widgets + QCustomPlot).
-# Dependencies strictly downward: ui -> device -> core. Never QSerialPort here.
+# Dependencies strictly downward: ui -> device (links, recording, lab, report) -> core. Never QSerialPort here.
 set(CMAKE_AUTOMOC ON)
 set(CMAKE_AUTORCC ON)
 
@@ -15,7 +15,7 @@ foreach(n IN LISTS RWP_UI_CORE_NAMES)
 endforeach()
 add_library(rwp_ui_core STATIC ${RWP_UI_CORE_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/palette.hpp)
 target_include_directories(rwp_ui_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rwp_ui_core PUBLIC Qt6::Core Qt6::Gui rwp_device)
+target_link_libraries(rwp_ui_core PUBLIC Qt6::Core Qt6::Gui rwp_links rwp_recording)
 target_compile_definitions(rwp_ui_core PRIVATE RWP_APP_VERSION="${PROJECT_VERSION}")
 rwp_set_warnings(rwp_ui_core)
 add_library(rwp::ui_core ALIAS rwp_ui_core)
@@ -29,7 +29,7 @@ add_library(rwp_ui STATIC ${RWP_UI_SOURCES} ${RWP_UI_HEADERS}
     ${PROJECT_SOURCE_DIR}/resources/rwpbench.qrc)
 target_include_directories(rwp_ui PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rwp_ui PUBLIC rwp_ui_core Qt6::Widgets Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6
-    rwp_device rwp_core_design rwp_report rwp_experiment_report)
+    rwp_links rwp_lab rwp_core_design rwp_report)
 if(TARGET Qt6::Svg)
     target_link_libraries(rwp_ui PUBLIC Qt6::Svg)
     target_compile_definitions(rwp_ui PRIVATE RWP_HAVE_QT_SVG=1)

@@ -111,7 +111,7 @@ CursorReading AbCursors::reading(int which) const {
         return r;
     }
     r.t = *t;
-    const device::SampleStore& store = m_history->store();
+    const recording::SampleStore& store = m_history->store();
     if (*t < m_history->firstTime() || *t > m_history->lastTime()) {
         return r; // outside what the history holds: nothing to read
     }
@@ -122,7 +122,7 @@ CursorReading AbCursors::reading(int which) const {
     if (i > store.firstIndex() && std::fabs(store.at(i - 1).t_s - *t) < std::fabs(store.at(i).t_s - *t)) {
         --i; // the nearer neighbour
     }
-    const device::Sample& s = store.at(i);
+    const recording::Sample& s = store.at(i);
     r.valid = true;
     r.sampleT = s.t_s;
     for (std::size_t k = 0; k < kCursorChannels.size(); ++k) {

@@ -26,7 +26,7 @@ inline constexpr std::array<Channel, 7> kCursorChannels = {
     Channel::Alpha, Channel::AlphaRef, Channel::Barrier, Channel::U,
     Channel::UNom,  Channel::ThetaDot, Channel::CbfActive};
 
-/// What a cursor reads [SI, as device::Sample].
+/// What a cursor reads [SI, as recording::Sample].
 struct CursorReading {
     bool valid = false;  ///< the cursor is set and the history has a sample near it
     double t = 0.0;      ///< cursor time [s]

@@ -1,7 +1,7 @@
 #include "ui/compare_runs.hpp"
 
 #include "core/protocol/params.hpp"
-#include "device/recording_metrics.hpp"
+#include "device/recording/recording_metrics.hpp"
 #include "ui/palette.hpp"
 #include "ui/plain_words.hpp"
 
@@ -31,9 +31,9 @@ std::optional<double> firstPulseOf(const metrics::Report& r) {
 } // namespace
 
 bool loadCompareRun(const QString& path, CompareRun& out, QString* error) {
-    device::Recording rec;
-    device::CsvError err;
-    if (!device::parseRecordingFile(path.toStdString(), rec, err)) {
+    recording::Recording rec;
+    recording::CsvError err;
+    if (!recording::parseRecordingFile(path.toStdString(), rec, err)) {
         if (error != nullptr) {
             *error = QString::fromStdString(err.toString(path.toStdString()));
         }
@@ -46,7 +46,7 @@ bool loadCompareRun(const QString& path, CompareRun& out, QString* error) {
         return false;
     }
     out = CompareRun();
-    out.metrics = device::analyzeRecording(rec, device::metricsOptionsFor(rec));
+    out.metrics = recording::analyzeRecording(rec, recording::metricsOptionsFor(rec));
     out.path = path;
     out.name = QFileInfo(path).fileName();
     out.samples = std::move(rec.samples);
@@ -58,7 +58,7 @@ bool loadCompareRun(const QString& path, CompareRun& out, QString* error) {
     }
     // changes made before the experiment started (before the first pulse) are part of its set-up
     const double until = out.firstPulse.value_or(out.startTime());
-    for (const device::ParamEvent& e : rec.params) {
+    for (const recording::ParamEvent& e : rec.params) {
         if (e.t_s <= until) {
             out.params[e.name] = e.value;
         }
@@ -66,10 +66,10 @@ bool loadCompareRun(const QString& path, CompareRun& out, QString* error) {
     return true;
 }
 
-CompareRun liveCompareRun(const PlotHistory& history, const device::ParamTable& params) {
+CompareRun liveCompareRun(const PlotHistory& history, const recording::ParamTable& params) {
     CompareRun run;
     run.name = QCoreApplication::translate("rwp::ui::CompareRuns", "live session");
-    const device::SampleStore& store = history.store();
+    const recording::SampleStore& store = history.store();
     run.samples.reserve(store.size());
     for (std::uint64_t i = store.firstIndex(); i < store.endIndex(); ++i) {
         run.samples.push_back(store.at(i));
@@ -91,8 +91,8 @@ CompareRun liveCompareRun(const PlotHistory& history, const device::ParamTable& 
     }
     std::vector<metrics::Sample> ms;
     ms.reserve(run.samples.size());
-    for (const device::Sample& s : run.samples) {
-        ms.push_back(device::toMetricsSample(s));
+    for (const recording::Sample& s : run.samples) {
+        ms.push_back(recording::toMetricsSample(s));
     }
     run.metrics = metrics::analyze(ms, opt);
     run.firstPulse = firstPulseOf(run.metrics);

@@ -6,9 +6,9 @@
 /// pulses) and its metrics, so it can be aligned at t = 0 or at that pulse. Plain Qt Core (no widgets).
 
 #include "core/metrics/metrics.hpp"
-#include "device/csv_format.hpp"
-#include "device/link.hpp"
-#include "device/sample.hpp"
+#include "device/recording/csv_reader.hpp"
+#include "device/links/link.hpp"
+#include "device/recording/sample.hpp"
 #include "ui/plot_history.hpp"
 
 #include <QColor>
@@ -32,8 +32,8 @@ enum class CompareAlign {
 struct CompareRun {
     QString path;  ///< file, or empty for the live session
     QString name;  ///< file name ("live session" for the session)
-    std::vector<device::Sample> samples;
-    std::vector<device::GapEvent> gaps;
+    std::vector<recording::Sample> samples;
+    std::vector<recording::GapEvent> gaps;
     std::map<std::string, float> params; ///< name -> value in force at the start of the experiment
     std::string mode;                     ///< metadata "mode" (or the live mode), "" if unknown
     std::optional<double> firstPulse;     ///< time of the first reference pulse [s] (metrics' rule)
@@ -45,11 +45,11 @@ struct CompareRun {
     [[nodiscard]] double offset(CompareAlign align) const;
 };
 
-/// Reads a recording (device::parseRecordingFile) into a run. @return false with *error
+/// Reads a recording (recording::parseRecordingFile) into a run. @return false with *error
 /// ("FILE: line N: what")
 bool loadCompareRun(const QString& path, CompareRun& out, QString* error = nullptr);
 /// The live session as a run: what the plot history holds and the values in force.
-[[nodiscard]] CompareRun liveCompareRun(const PlotHistory& history, const device::ParamTable& params);
+[[nodiscard]] CompareRun liveCompareRun(const PlotHistory& history, const recording::ParamTable& params);
 
 
 /// Names of the parameters ("mode" among them) whose values are not the same in every run, in the

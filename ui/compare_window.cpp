@@ -239,7 +239,7 @@ void CompareWindow::rebuild() {
     if (includesLive()) {
         m_shown.push_back(liveCompareRun(m_live->history(), m_live->link() != nullptr
                                                                 ? m_live->link()->paramValues()
-                                                                : device::ParamTable()));
+                                                                : recording::ParamTable()));
     }
     m_differing = differingParams(m_shown);
     updateList();
@@ -312,14 +312,14 @@ void CompareWindow::rebuild() {
         const bool discrete = run.mode == "lqr-dcbf" ||
                               (run.params.count("mode") != 0 && std::lround(run.params.at("mode")) == 2);
         for (int k = 0; k < n; ++k) {
-            const device::Sample& s = run.samples[static_cast<std::size_t>(k)];
+            const recording::Sample& s = run.samples[static_cast<std::size_t>(k)];
             t[k] = s.t_s - off;
             a[k] = static_cast<double>(s.alpha) * fa;
             b[k] = static_cast<double>(s.barrier) * (discrete ? fa : 1.0);
             u[k] = static_cast<double>(s.u);
         }
         // a recorded gap draws no line across the hole
-        for (const device::GapEvent& g : run.gaps) {
+        for (const recording::GapEvent& g : run.gaps) {
             const auto at = static_cast<int>(g.beforeSample);
             if (at > 0 && at < n) {
                 a[at - 1] = b[at - 1] = u[at - 1] = std::numeric_limits<double>::quiet_NaN();

@@ -56,7 +56,7 @@ ConnectionBar::ConnectionBar(QWidget* parent) : QToolBar(tr("Connection"), paren
     addSeparator();
     m_statePill = new QLabel(this);
     m_statePill->setObjectName(QStringLiteral("linkState"));
-    setPill(m_statePill, linkStateText(device::LinkState::Disconnected), PillKind::Idle);
+    setPill(m_statePill, linkStateText(links::LinkState::Disconnected), PillKind::Idle);
     addWidget(m_statePill);
     // both labels give way (elided, whole text in the tooltip) rather than push the recording's
     // name off a 1280 px window (issue 23)
@@ -84,10 +84,10 @@ ConnectionBar::ConnectionBar(QWidget* parent) : QToolBar(tr("Connection"), paren
     showConnection(nullptr);
 }
 
-void ConnectionBar::setPorts(const QVector<device::PortInfo>& ports) {
+void ConnectionBar::setPorts(const QVector<links::PortInfo>& ports) {
     const QString current = m_portCombo->currentText();
     m_portCombo->clear();
-    for (const device::PortInfo& p : ports) {
+    for (const links::PortInfo& p : ports) {
         const QString label =
             p.description.isEmpty() ? p.path : QStringLiteral("%1  (%2)").arg(p.path, p.description);
         m_portCombo->addItem(label, p.path);
@@ -112,26 +112,26 @@ void ConnectionBar::setPortText(const QString& path) { m_portCombo->setEditText(
 
 QString ConnectionBar::portText() const { return m_portCombo->currentText(); }
 
-void ConnectionBar::showLinkState(device::LinkState state, const QString& reason) {
+void ConnectionBar::showLinkState(links::LinkState state, const QString& reason) {
     PillKind kind = PillKind::Idle;
     switch (state) {
-    case device::LinkState::Connected:
+    case links::LinkState::Connected:
         kind = PillKind::Good;
         break;
-    case device::LinkState::Connecting:
-    case device::LinkState::Handshaking:
+    case links::LinkState::Connecting:
+    case links::LinkState::Handshaking:
         kind = PillKind::Busy;
         break;
-    case device::LinkState::VersionMismatch:
-    case device::LinkState::Lost:
+    case links::LinkState::VersionMismatch:
+    case links::LinkState::Lost:
         kind = PillKind::Bad;
         break;
-    case device::LinkState::Disconnected:
+    case links::LinkState::Disconnected:
         break;
     }
     setPill(m_statePill, linkStateText(state), kind);
     m_statePill->setToolTip(reason);
-    if (state == device::LinkState::Lost || state == device::LinkState::Disconnected) {
+    if (state == links::LinkState::Lost || state == links::LinkState::Disconnected) {
         m_identity->setStyleSheet(QString());
     }
 }
@@ -147,11 +147,11 @@ void ConnectionBar::showMismatch(const QString& text) {
     m_identity->setStyleSheet(QStringLiteral("color:#b03c00; font-weight:bold;"));
 }
 
-void ConnectionBar::showConnection(const device::Link* link) {
-    const bool open = link != nullptr && link->state() != device::LinkState::Disconnected;
-    m_serialOpen = open && link->kind() == device::LinkKind::Serial;
-    m_demoOpen = open && link->kind() == device::LinkKind::Simulated;
-    const bool replayOpen = open && link->kind() == device::LinkKind::Replay;
+void ConnectionBar::showConnection(const links::Link* link) {
+    const bool open = link != nullptr && link->state() != links::LinkState::Disconnected;
+    m_serialOpen = open && link->kind() == links::LinkKind::Serial;
+    m_demoOpen = open && link->kind() == links::LinkKind::Simulated;
+    const bool replayOpen = open && link->kind() == links::LinkKind::Replay;
     m_connect->setText(m_serialOpen ? tr("Disconnect") : tr("Connect"));
     m_demo->setText(m_demoOpen ? tr("Stop demo") : tr("Demo"));
     // While the demo or a recording runs there is no port to pick: say so instead of offering one.

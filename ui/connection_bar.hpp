@@ -2,7 +2,7 @@
 /// The connection bar: port box, Connect / Demo, the link state, the firmware's identity, and
 /// the Record button with what is being recorded. It shows; the main window decides.
 
-#include "device/link.hpp"
+#include "device/links/link.hpp"
 
 #include <QToolBar>
 #include <QVector>
@@ -20,19 +20,19 @@ public:
     explicit ConnectionBar(QWidget* parent = nullptr);
 
     /// Fill the port box (Teensy first as discovered), keeping what was typed.
-    void setPorts(const QVector<device::PortInfo>& ports);
+    void setPorts(const QVector<links::PortInfo>& ports);
     /// The path chosen or typed.
     [[nodiscard]] QString portPath() const;
     void setPortText(const QString& path);
     [[nodiscard]] QString portText() const;
 
-    void showLinkState(device::LinkState state, const QString& reason);
+    void showLinkState(links::LinkState state, const QString& reason);
     /// The identity line: firmware summary, or the link description.
     void showIdentity(const QString& text, const QString& tooltip);
     /// The reason of a version mismatch, emphasized.
     void showMismatch(const QString& text);
     /// What is open: buttons say Disconnect / Stop demo; the port box is off in demo/replay.
-    void showConnection(const device::Link* link);
+    void showConnection(const links::Link* link);
     void showRecording(bool recording);
     void showRecordInfo(const QString& text, const QString& tooltip, bool recording);
 

@@ -352,7 +352,7 @@ bool ControlPanel::designGains() {
     return true;
 }
 
-void ControlPanel::setLink(device::Link* link) {
+void ControlPanel::setLink(links::Link* link) {
     for (const QMetaObject::Connection& c : m_conns) {
         disconnect(c);
     }
@@ -368,11 +368,11 @@ void ControlPanel::setLink(device::Link* link) {
     }
     m_reference->setLink(link);
     // a recording has no board to send anything to (issue 23): Apply all is off, not only inert
-    m_applyAllButton->setEnabled(link == nullptr || link->kind() != device::LinkKind::Replay);
+    m_applyAllButton->setEnabled(link == nullptr || link->kind() != links::LinkKind::Replay);
     if (link != nullptr) {
-        m_conns << connect(link, &device::Link::paramValueChanged, this, &ControlPanel::onParamValueChanged);
-        m_conns << connect(link, &device::Link::commandFinished, this, &ControlPanel::onCommandFinished);
-        const device::ParamTable t = link->paramValues();
+        m_conns << connect(link, &links::Link::paramValueChanged, this, &ControlPanel::onParamValueChanged);
+        m_conns << connect(link, &links::Link::commandFinished, this, &ControlPanel::onCommandFinished);
+        const recording::ParamTable t = link->paramValues();
         for (std::size_t i = 0; i < protocol::kParamCount; ++i) {
             if (t.known[i]) {
                 onParamValueChanged(static_cast<std::uint16_t>(protocol::kParamTable[i].id), t.values[i], -1.0);
@@ -538,11 +538,11 @@ bool ControlPanel::restoreDefaults() {
     return true;
 }
 
-void ControlPanel::onCommandFinished(std::uint32_t id, const device::CommandOutcome& o) {
+void ControlPanel::onCommandFinished(std::uint32_t id, const links::CommandOutcome& o) {
     if (id != 0 && id == m_storeRequest) {
         m_storeRequest = 0;
         updateStoreButtons();
-        const bool save = o.command == device::Command::SaveParams;
+        const bool save = o.command == links::Command::SaveParams;
         if (o.ok()) {
             emit message(save ? tr("saved to the board: it will start with these values")
                               : tr("defaults restored on the board (saved values erased); "

@@ -6,7 +6,7 @@
 /// per group with the firmware's readback deciding.
 
 #include "core/protocol/faults.hpp"
-#include "device/link.hpp"
+#include "device/links/link.hpp"
 #include "ui/param_field.hpp"
 #include "ui/param_group_box.hpp"
 #include "ui/presets.hpp"
@@ -34,7 +34,7 @@ class ControlPanel final : public QWidget {
 public:
     explicit ControlPanel(QWidget* parent = nullptr);
 
-    void setLink(device::Link* link);
+    void setLink(links::Link* link);
     void setAngleUnit(AngleUnit u);
 
     [[nodiscard]] ParamField* field(protocol::ParamId id) const;
@@ -96,13 +96,13 @@ signals:
 
 private:
     void onParamValueChanged(std::uint16_t id, float value, double t_s);
-    void onCommandFinished(std::uint32_t id, const device::CommandOutcome& o);
+    void onCommandFinished(std::uint32_t id, const links::CommandOutcome& o);
     void updateModeButtons();
     void updateStoreButtons();
     void updateInactiveFields();
     QWidget* buildGainDesigner();
 
-    device::Link* m_link = nullptr; ///< not owned (the main window owns it)
+    links::Link* m_link = nullptr; ///< not owned (the main window owns it)
     QVector<QMetaObject::Connection> m_conns;
     AngleUnit m_unit = AngleUnit::Radian;
     QComboBox* m_presetCombo = nullptr;

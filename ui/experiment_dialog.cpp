@@ -1,7 +1,7 @@
 #include "ui/experiment_dialog.hpp"
 
 #include "core/platform/platform.hpp"
-#include "device/experiment_report/experiment_report.hpp"
+#include "device/lab/experiment_report.hpp"
 #include "ui/palette.hpp"
 #include "ui/session.hpp"
 
@@ -163,9 +163,9 @@ bool ExperimentDialog::loadFile(const QString& path, QString* error) {
         }
         return false;
     }
-    device::Experiment e;
-    device::ExperimentError err;
-    if (!device::loadExperimentFile(path, e, err)) {
+    lab::Experiment e;
+    lab::ExperimentError err;
+    if (!lab::loadExperimentFile(path, e, err)) {
         const QString why = err.toString();
         m_status->setText(tr("Cannot use this experiment: %1").arg(why));
         if (error != nullptr) {
@@ -186,7 +186,7 @@ bool ExperimentDialog::loadFile(const QString& path, QString* error) {
                                .trimmed());
     m_steps->clear();
     for (int i = 0; i < e.steps.size(); ++i) {
-        const device::ExperimentStep& s = e.steps[i];
+        const lab::ExperimentStep& s = e.steps[i];
         const QString text = s.text(); // names the step's label already
         auto* item = new QListWidgetItem;
         item->setData(kBaseText, tr("%1. %2").arg(i + 1).arg(text));
@@ -225,18 +225,18 @@ bool ExperimentDialog::run(QString* error) {
     if (isRunning()) {
         return refuse(tr("it is running already"));
     }
-    device::Link* link = m_session != nullptr ? m_session->link() : nullptr;
-    if (link == nullptr || link->state() != device::LinkState::Connected) {
+    links::Link* link = m_session != nullptr ? m_session->link() : nullptr;
+    if (link == nullptr || link->state() != links::LinkState::Connected) {
         return refuse(tr("connect to a board or start the demo first"));
     }
-    if (link->kind() == device::LinkKind::Replay) {
+    if (link->kind() == links::LinkKind::Replay) {
         return refuse(tr("a replayed recording cannot run an experiment"));
     }
-    m_runner = std::make_unique<device::ExperimentRunner>(*link);
-    connect(m_runner.get(), &device::ExperimentRunner::stepStarted, this, [this](int i, const QString&) { highlight(i); });
-    connect(m_runner.get(), &device::ExperimentRunner::stepFinished, this,
+    m_runner = std::make_unique<lab::ExperimentRunner>(*link);
+    connect(m_runner.get(), &lab::ExperimentRunner::stepStarted, this, [this](int i, const QString&) { highlight(i); });
+    connect(m_runner.get(), &lab::ExperimentRunner::stepFinished, this,
             [this](int i, bool ok, const QString& text) { markStep(i, ok, text); });
-    connect(m_runner.get(), &device::ExperimentRunner::progress, this, [this](double f, double t) {
+    connect(m_runner.get(), &lab::ExperimentRunner::progress, this, [this](double f, double t) {
         m_progress->setValue(static_cast<int>(std::lround(std::clamp(f, 0.0, 1.0) * kProgressSteps)));
         if (m_highlight >= 0 && m_highlight < m_steps->count()) {
             m_status->setText(tr("Step %1 of %2: %3  (run time %4 s)")
@@ -246,12 +246,12 @@ bool ExperimentDialog::run(QString* error) {
                                   .arg(t, 0, 'f', 1));
         }
     });
-    connect(m_runner.get(), &device::ExperimentRunner::recordingStarted, this,
+    connect(m_runner.get(), &lab::ExperimentRunner::recordingStarted, this,
             [this](const QString& path) { emit message(tr("experiment: recording %1").arg(path), false); });
-    connect(m_runner.get(), &device::ExperimentRunner::aborting, this,
+    connect(m_runner.get(), &lab::ExperimentRunner::aborting, this,
             [this](const QString& why) { m_status->setText(tr("Stopping: %1. Disarming the board...").arg(why)); });
-    connect(m_runner.get(), &device::ExperimentRunner::finished, this, &ExperimentDialog::onFinished);
-    device::ExperimentRunnerOptions opt;
+    connect(m_runner.get(), &lab::ExperimentRunner::finished, this, &ExperimentDialog::onFinished);
+    lab::ExperimentRunnerOptions opt;
     opt.outputDir = outputDir();
     opt.appVersion = Session::appVersion();
     for (int i = 0; i < m_steps->count(); ++i) {
@@ -328,7 +328,7 @@ void ExperimentDialog::markStep(int index, bool ok, const QString& text) {
     }
 }
 
-void ExperimentDialog::onFinished(const device::ExperimentResult& r) {
+void ExperimentDialog::onFinished(const lab::ExperimentResult& r) {
     m_result = r;
     m_haveResult = true;
     highlight(-1);
@@ -339,7 +339,7 @@ void ExperimentDialog::onFinished(const device::ExperimentResult& r) {
         m_progress->setValue(kProgressSteps);
     }
     int complete = 0;
-    for (const device::ExperimentRecording& rec : r.recordings) {
+    for (const lab::ExperimentRecording& rec : r.recordings) {
         complete += rec.complete ? 1 : 0;
     }
     const QString board = r.disarmConfirmed ? tr("the board is disarmed")
@@ -371,19 +371,19 @@ bool ExperimentDialog::writeReport(QString* message) {
         return fail(tr("No run to report on yet."));
     }
     // the same report as rwpctl writes after an experiment (device/experiment_report)
-    device::ExperimentReportRequest req;
+    lab::ExperimentReportRequest req;
     req.outputDir = outputDir();
     req.experiment = m_experiment;
     req.result = m_result;
     req.studentName = m_student->text().trimmed();
     req.appVersion = Session::appVersion();
-    if (const device::Link* link = m_session != nullptr ? m_session->link() : nullptr) {
+    if (const links::Link* link = m_session != nullptr ? m_session->link() : nullptr) {
         req.identity = link->identity();
         req.linkDescription = link->description();
     }
     QStringList written;
     QString why;
-    if (!device::writeExperimentReport(req, &written, &why)) {
+    if (!lab::writeExperimentReport(req, &written, &why)) {
         return fail(tr("Report not written: %1").arg(why));
     }
     if (message != nullptr) {
@@ -414,9 +414,9 @@ void ExperimentDialog::chooseFolder() {
 
 void ExperimentDialog::updateButtons() {
     const bool running = isRunning();
-    const device::Link* link = m_session != nullptr ? m_session->link() : nullptr;
-    const bool canRun = m_loaded && !running && link != nullptr && link->kind() != device::LinkKind::Replay &&
-                        link->state() == device::LinkState::Connected;
+    const links::Link* link = m_session != nullptr ? m_session->link() : nullptr;
+    const bool canRun = m_loaded && !running && link != nullptr && link->kind() != links::LinkKind::Replay &&
+                        link->state() == links::LinkState::Connected;
     m_run->setEnabled(canRun);
     m_run->setToolTip(canRun ? tr("Start the steps on the board") : tr("Choose an experiment and connect a board (or the demo)"));
     m_stop->setEnabled(running);

@@ -1,11 +1,11 @@
 #pragma once
 /// ExperimentDialog (Experiment > Run...): pick an experiment file (docs/experiments.md), see its
-/// step list, run it on the link of the session with device::ExperimentRunner (a progress bar,
+/// step list, run it on the link of the session with lab::ExperimentRunner (a progress bar,
 /// the step in force highlighted, each finished step marked done or failed), STOP aborting it
 /// (the runner disarms and closes the recording), and after the run write the lab report
 /// (HTML + PDF, device/report) of its recordings. Not modal: the plots stay live behind it.
 
-#include "device/experiment.hpp"
+#include "device/lab/experiment.hpp"
 
 #include <QDialog>
 #include <QPointer>
@@ -42,8 +42,8 @@ public:
     /// @return false with *message in words
     bool writeReport(QString* message = nullptr);
 
-    [[nodiscard]] const device::Experiment& experiment() const { return m_experiment; }
-    [[nodiscard]] const device::ExperimentResult& lastResult() const { return m_result; }
+    [[nodiscard]] const lab::Experiment& experiment() const { return m_experiment; }
+    [[nodiscard]] const lab::ExperimentResult& lastResult() const { return m_result; }
     [[nodiscard]] bool haveResult() const { return m_haveResult; }
     // widgets for tests
     [[nodiscard]] QListWidget* stepList() const { return m_steps; }
@@ -57,7 +57,7 @@ public:
 
 signals:
     /// The run ended (completed, aborted or refused); the board is disarmed.
-    void runFinished(const rwp::device::ExperimentResult& result);
+    void runFinished(const rwp::lab::ExperimentResult& result);
     /// Something for the main window's log.
     void message(const QString& text, bool error);
 
@@ -70,16 +70,16 @@ private:
     void chooseFolder();
     void highlight(int index);
     void markStep(int index, bool ok, const QString& text);
-    void onFinished(const device::ExperimentResult& r);
+    void onFinished(const lab::ExperimentResult& r);
     void updateButtons();
     void dropRunner();
 
     Session* m_session = nullptr;
-    device::Experiment m_experiment;
+    lab::Experiment m_experiment;
     bool m_loaded = false;
-    device::ExperimentResult m_result;
+    lab::ExperimentResult m_result;
     bool m_haveResult = false;
-    std::unique_ptr<device::ExperimentRunner> m_runner;
+    std::unique_ptr<lab::ExperimentRunner> m_runner;
     int m_highlight = -1;
     QString m_automaticFolder; ///< the folder proposed for the loaded experiment
     QLabel* m_title = nullptr;

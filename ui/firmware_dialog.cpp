@@ -1,7 +1,7 @@
 #include "ui/firmware_dialog.hpp"
 
-#include "device/firmware_flasher.hpp"
-#include "device/firmware_image.hpp"
+#include "device/links/firmware_flasher.hpp"
+#include "device/links/firmware_image.hpp"
 #include "ui/palette.hpp"
 
 #include <QDialogButtonBox>
@@ -17,7 +17,7 @@
 
 namespace rwp::ui {
 
-using Stage = device::FirmwareFlasher::Stage;
+using Stage = links::FirmwareFlasher::Stage;
 
 FirmwareDialog::FirmwareDialog(const QString& port, QWidget* parent) : QDialog(parent), m_port(port) {
     setObjectName(QStringLiteral("firmwareDialog"));
@@ -69,8 +69,8 @@ FirmwareDialog::FirmwareDialog(const QString& port, QWidget* parent) : QDialog(p
     m_close = buttons->addButton(QDialogButtonBox::Close);
     layout->addWidget(buttons);
 
-    m_flasher = new device::FirmwareFlasher(this);
-    connect(m_flasher, &device::FirmwareFlasher::stageChanged, this, [this](Stage s, const QString& text) {
+    m_flasher = new links::FirmwareFlasher(this);
+    connect(m_flasher, &links::FirmwareFlasher::stageChanged, this, [this](Stage s, const QString& text) {
         QString words = text;
         if (s == Stage::WaitingForButton) {
             words = tr("Waiting for the Teensy's bootloader. If nothing happens within a few seconds, press the "
@@ -85,8 +85,8 @@ FirmwareDialog::FirmwareDialog(const QString& port, QWidget* parent) : QDialog(p
                                      : s == Stage::Done ? QStringLiteral("color: %1").arg(palette::good().name())
                                                         : QString());
     });
-    connect(m_flasher, &device::FirmwareFlasher::progress, m_progress, &QProgressBar::setValue);
-    connect(m_flasher, &device::FirmwareFlasher::finished, this, [this](bool ok, const QString& message) {
+    connect(m_flasher, &links::FirmwareFlasher::progress, m_progress, &QProgressBar::setValue);
+    connect(m_flasher, &links::FirmwareFlasher::finished, this, [this](bool ok, const QString& message) {
         m_succeeded = ok;
         m_update->setEnabled(!ok);
         m_image->setEnabled(true);
@@ -108,7 +108,7 @@ FirmwareDialog::FirmwareDialog(const QString& port, QWidget* parent) : QDialog(p
     connect(m_close, &QPushButton::clicked, this, &FirmwareDialog::reject);
 
     refreshLoader();
-    setImagePath(device::packagedTeensyImage());
+    setImagePath(links::packagedTeensyImage());
     resize(620, 340);
 }
 
@@ -126,7 +126,7 @@ void FirmwareDialog::setLoader(const QString& loader) {
 
 void FirmwareDialog::refreshLoader() {
     QString why;
-    const QString found = device::findTeensyLoader(m_loader, &why);
+    const QString found = links::findTeensyLoader(m_loader, &why);
     m_loaderOk = !found.isEmpty();
     m_loaderInfo->setText(m_loaderOk ? found : why);
     m_loaderInfo->setStyleSheet(m_loaderOk ? QString() : QStringLiteral("color: %1").arg(palette::bad().name()));
@@ -139,7 +139,7 @@ void FirmwareDialog::checkImage() {
         m_imageOk = false;
         m_imageInfo->setText(tr("No image: the packaged one is not installed; choose a .hex file."));
     } else {
-        const device::FirmwareImage img = device::readTeensy32Image(p);
+        const links::FirmwareImage img = links::readTeensy32Image(p);
         m_imageOk = img.ok;
         m_imageInfo->setText(img.ok ? tr("RWP Bench firmware %1, %2 bytes").arg(img.identity.summary()).arg(img.bytes)
                                     : tr("Refused: %1").arg(img.error));
@@ -161,7 +161,7 @@ void FirmwareDialog::startUpdate() {
     m_image->setEnabled(false);
     m_close->setText(tr("Cancel"));
     m_progress->setValue(0);
-    device::FlashOptions o;
+    links::FlashOptions o;
     o.image = imagePath();
     o.port = m_port;
     o.loader = m_loader;

@@ -1,6 +1,6 @@
 #pragma once
 /// Board > Update firmware...: writes a Teensy 3.2 image (the packaged one by default) with
-/// device::FirmwareFlasher and shows each step: the image checked as soon as it is chosen (a bad
+/// links::FirmwareFlasher and shows each step: the image checked as soon as it is chosen (a bad
 /// one is refused before anything is written, with its reason), the loader found or how to get
 /// it, when to press the button on the Teensy, the programming progress, and the identity of the
 /// board that comes back against the image's.
@@ -13,7 +13,7 @@ class QLineEdit;
 class QProgressBar;
 class QPushButton;
 
-namespace rwp::device {
+namespace rwp::links {
 class FirmwareFlasher;
 }
 
@@ -62,7 +62,7 @@ private:
     QProgressBar* m_progress = nullptr;
     QPushButton* m_update = nullptr;
     QPushButton* m_close = nullptr;
-    device::FirmwareFlasher* m_flasher = nullptr;
+    links::FirmwareFlasher* m_flasher = nullptr;
 };
 
 } // namespace rwp::ui

@@ -4,7 +4,7 @@
 #include "ui/compare_window.hpp"
 #include "ui/experiment_dialog.hpp"
 #include "ui/metrics_table.hpp"
-#include "device/recording_metrics.hpp"
+#include "device/recording/recording_metrics.hpp"
 #include "device/report/report.hpp"
 #include "ui/main_window.hpp"
 #include "ui/replay_bar.hpp"
@@ -211,7 +211,7 @@ void LabTools::hookMenus() {
     }
 }
 
-void LabTools::onLinkChanged(device::Link* link) {
+void LabTools::onLinkChanged(links::Link* link) {
     if (m_link != nullptr) {
         m_link->disconnect(this);
     }
@@ -220,9 +220,9 @@ void LabTools::onLinkChanged(device::Link* link) {
     m_cursors->clear();
     resetMetrics();
     if (link != nullptr) {
-        connect(link, &device::Link::samplesReady, this, &LabTools::onSamples);
-        connect(link, &device::Link::stateChanged, this, [this](device::LinkState st) {
-            if (st == device::LinkState::Disconnected && m_analyzer) {
+        connect(link, &links::Link::samplesReady, this, &LabTools::onSamples);
+        connect(link, &links::Link::stateChanged, this, [this](links::LinkState st) {
+            if (st == links::LinkState::Disconnected && m_analyzer) {
                 m_analyzer->finish(); // the end of a replay (or a closed link) ends the last pulse
                 m_metricsDirty = true;
             }
@@ -245,21 +245,21 @@ void LabTools::resetMetrics() {
     updateMetrics();
 }
 
-void LabTools::onSamples(const device::SampleBatch& batch) {
-    for (const device::Sample& s : batch) {
+void LabTools::onSamples(const recording::SampleBatch& batch) {
+    for (const recording::Sample& s : batch) {
         if (s.t_s < m_lastMetricsT) {
             m_analyzer.reset(); // the source's clock restarted: a new run
         }
         if (!m_analyzer) {
             metrics::Options o;
             if (m_link != nullptr) {
-                const device::ParamTable p = m_link->paramValues();
+                const recording::ParamTable p = m_link->paramValues();
                 o.alphaMax = static_cast<double>(p.value(protocol::ParamId::AlphaMax).value_or(static_cast<float>(o.alphaMax)));
                 o.saturation = static_cast<double>(p.value(protocol::ParamId::UMax).value_or(static_cast<float>(o.saturation)));
             }
             m_analyzer = std::make_unique<metrics::Analyzer>(o);
         }
-        m_analyzer->add(device::toMetricsSample(s));
+        m_analyzer->add(recording::toMetricsSample(s));
         m_lastMetricsT = s.t_s;
     }
     m_metricsDirty = true;
@@ -274,7 +274,7 @@ void LabTools::updateMetrics() {
         return;
     }
     metrics::PulseMetrics open;
-    if (m_link != nullptr && m_link->state() == device::LinkState::Disconnected && m_analyzer->current(open)) {
+    if (m_link != nullptr && m_link->state() == links::LinkState::Disconnected && m_analyzer->current(open)) {
         m_analyzer->finish(); // the end of a replay (or a closed link) ends the last pulse
     }
     const bool haveOpen = m_analyzer->current(open);

@@ -5,7 +5,7 @@
 /// session from outside (MainWindow only creates it), so the window's own code stays as it is.
 
 #include "core/metrics/metrics.hpp"
-#include "device/link.hpp"
+#include "device/links/link.hpp"
 #include "ui/units.hpp"
 
 #include <QObject>
@@ -21,9 +21,9 @@ class QMenu;
 class QTabWidget;
 class QTableWidget;
 
-namespace rwp::device {
+namespace rwp::links {
 class Link;
-} // namespace rwp::device
+} // namespace rwp::links
 
 namespace rwp::ui {
 
@@ -71,8 +71,8 @@ public:
 
 private:
     void hookMenus();
-    void onLinkChanged(device::Link* link);
-    void onSamples(const device::SampleBatch& batch);
+    void onLinkChanged(links::Link* link);
+    void onSamples(const recording::SampleBatch& batch);
     void reportDialog();
     [[nodiscard]] AngleUnit unit() const;
 
@@ -93,7 +93,7 @@ private:
     double m_lastMetricsT = -1e300; ///< newest sample fed to the analyzer [s]
     bool m_metricsDirty = false;
     QTimer m_metricsTimer;
-    QPointer<device::Link> m_link;
+    QPointer<links::Link> m_link;
 };
 
 } // namespace rwp::ui

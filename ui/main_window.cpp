@@ -1,8 +1,8 @@
 #include "ui/main_window.hpp"
 
 #include "core/protocol/version.hpp"
-#include "device/replay_link.hpp"
-#include "device/simulated_link.hpp"
+#include "device/links/replay_link.hpp"
+#include "device/links/simulated_link.hpp"
 #include "ui/connection_bar.hpp"
 #include "ui/control_panel.hpp"
 #include "ui/elided_label.hpp"
@@ -257,7 +257,7 @@ void MainWindow::buildUi() {
     // Limits from the table defaults until readbacks arrive.
     m_plots->setLimits(static_cast<double>(protocol::findParam(protocol::ParamId::AlphaMax)->defaultValue),
                        static_cast<double>(protocol::findParam(protocol::ParamId::UMax)->defaultValue),
-                       device::kDefaultSupplyVoltage);
+                       recording::kDefaultSupplyVoltage);
     m_phase->setBarrier(static_cast<double>(protocol::findParam(protocol::ParamId::AlphaMax)->defaultValue),
                         static_cast<double>(protocol::findParam(protocol::ParamId::C2)->defaultValue));
 }
@@ -333,19 +333,19 @@ void MainWindow::reportProblem(const QString& title, const QString& text) {
     }
 }
 
-void MainWindow::setLink(device::Link* link) { m_session->setLink(link); }
+void MainWindow::setLink(links::Link* link) { m_session->setLink(link); }
 
 void MainWindow::disconnectLink() {
     m_session->disconnectLink();
     updateConnection();
 }
 
-void MainWindow::onLinkChanged(device::Link* link) {
+void MainWindow::onLinkChanged(links::Link* link) {
     m_startupDone = false;
     m_boardSeen = false;
-    m_plots->setReplay(link != nullptr && link->kind() == device::LinkKind::Replay);
+    m_plots->setReplay(link != nullptr && link->kind() == links::LinkKind::Replay);
     // a recording shorter than the window fills the plots on opening (issue 23, item 6)
-    if (const auto* replay = qobject_cast<const device::ReplayLink*>(link)) {
+    if (const auto* replay = qobject_cast<const links::ReplayLink*>(link)) {
         m_plots->setFitRange(replay->startTime(), replay->endTime());
     } else {
         m_plots->setFitRange(0.0, 0.0);
@@ -361,7 +361,7 @@ void MainWindow::onLinkChanged(device::Link* link) {
 }
 
 void MainWindow::refreshPorts() {
-    const QVector<device::PortInfo> ports = device::discoverPorts();
+    const QVector<links::PortInfo> ports = links::discoverPorts();
     m_connBar->setPorts(ports);
     m_start->setPorts(ports);
 }
@@ -371,21 +371,21 @@ void MainWindow::updateConnection() {
     updateSupervisor();
 }
 
-void MainWindow::onLinkState(device::LinkState state, const QString& reason) {
-    if (state == device::LinkState::Connected) {
+void MainWindow::onLinkState(links::LinkState state, const QString& reason) {
+    if (state == links::LinkState::Connected) {
         m_boardSeen = true;
     }
     m_connBar->showLinkState(state, reason);
-    if (state == device::LinkState::VersionMismatch) {
+    if (state == links::LinkState::VersionMismatch) {
         m_connBar->showMismatch(
             tr("%1 (this program speaks protocol v%2)").arg(reason).arg(protocol::kProtocolVersion));
     }
     if (!reason.isEmpty()) {
         log(tr("link %1: %2").arg(linkStateText(state).toLower(), reason),
-            state == device::LinkState::Lost || state == device::LinkState::VersionMismatch);
+            state == links::LinkState::Lost || state == links::LinkState::VersionMismatch);
     }
-    device::Link* link = m_session->link();
-    if (state == device::LinkState::Connected && !m_startupDone && link != nullptr) {
+    links::Link* link = m_session->link();
+    if (state == links::LinkState::Connected && !m_startupDone && link != nullptr) {
         m_startupDone = true;
         link->refreshParams();
         if (m_options.mode) {
@@ -396,9 +396,9 @@ void MainWindow::onLinkState(device::LinkState state, const QString& reason) {
     updateConnection();
 }
 
-void MainWindow::onIdentity(const device::FirmwareIdentity& id) {
-    const device::Link* link = m_session->link();
-    if (link == nullptr || link->state() == device::LinkState::VersionMismatch) {
+void MainWindow::onIdentity(const links::FirmwareIdentity& id) {
+    const links::Link* link = m_session->link();
+    if (link == nullptr || link->state() == links::LinkState::VersionMismatch) {
         return; // the reason (both versions) stays on show
     }
     if (!id.valid) {
@@ -418,10 +418,10 @@ void MainWindow::onIdentity(const device::FirmwareIdentity& id) {
                                               .arg(link->description()));
 }
 
-void MainWindow::onCommandFinished(std::uint32_t /*id*/, const device::CommandOutcome& o) {
-    if (o.command == device::Command::Arm || o.command == device::Command::Disarm ||
-        o.command == device::Command::ClearFault) {
-        log(QStringLiteral("%1: %2").arg(QString::fromLatin1(device::toString(o.command)),
+void MainWindow::onCommandFinished(std::uint32_t /*id*/, const links::CommandOutcome& o) {
+    if (o.command == links::Command::Arm || o.command == links::Command::Disarm ||
+        o.command == links::Command::ClearFault) {
+        log(QStringLiteral("%1: %2").arg(QString::fromLatin1(links::toString(o.command)),
                                          o.ok() ? tr("ok") : o.message),
             !o.ok());
         updateSupervisor();
@@ -432,7 +432,7 @@ void MainWindow::onParamInForce(protocol::ParamId id, float /*value*/) {
     if (id == protocol::ParamId::AlphaMax || id == protocol::ParamId::UMax) {
         m_plots->setLimits(static_cast<double>(m_control->valueInForce(protocol::ParamId::AlphaMax)),
                            static_cast<double>(m_control->valueInForce(protocol::ParamId::UMax)),
-                           device::kDefaultSupplyVoltage);
+                           recording::kDefaultSupplyVoltage);
     }
     if (id == protocol::ParamId::AlphaMax || id == protocol::ParamId::C2) {
         m_phase->setBarrier(static_cast<double>(m_control->valueInForce(protocol::ParamId::AlphaMax)),
@@ -445,7 +445,7 @@ void MainWindow::onParamInForce(protocol::ParamId id, float /*value*/) {
 // ------------------------------------------------------------------------------------------
 
 void MainWindow::emergencyStop() {
-    device::Link* link = m_session->link();
+    links::Link* link = m_session->link();
     if (link == nullptr) {
         return;
     }
@@ -455,37 +455,37 @@ void MainWindow::emergencyStop() {
 }
 
 void MainWindow::arm() {
-    if (device::Link* link = m_session->link()) {
+    if (links::Link* link = m_session->link()) {
         (void)link->arm();
     }
 }
 
 void MainWindow::disarm() {
-    if (device::Link* link = m_session->link()) {
+    if (links::Link* link = m_session->link()) {
         (void)link->disarm();
     }
 }
 
 void MainWindow::clearFault() {
-    if (device::Link* link = m_session->link()) {
+    if (links::Link* link = m_session->link()) {
         (void)link->clearFault();
     }
 }
 
 void MainWindow::updateSupervisor() {
-    const device::Link* link = m_session->link();
-    if (link != nullptr && link->kind() == device::LinkKind::Replay) {
+    const links::Link* link = m_session->link();
+    if (link != nullptr && link->kind() == links::LinkKind::Replay) {
         m_safetyBar->showReplay(); // a file holds no board state (issue 23)
         m_control->setBoardIdle(false);
         return;
     }
-    if (link != nullptr && link->state() == device::LinkState::Disconnected) {
+    if (link != nullptr && link->state() == links::LinkState::Disconnected) {
         m_safetyBar->showNoTelemetry(false, false); // closed: no board state to show
         m_control->setBoardIdle(false);
         return;
     }
-    if (link != nullptr && link->state() != device::LinkState::Connected &&
-        link->state() != device::LinkState::VersionMismatch && m_boardSeen) {
+    if (link != nullptr && link->state() != links::LinkState::Connected &&
+        link->state() != links::LinkState::VersionMismatch && m_boardSeen) {
         // one source of truth: the board's state is what its telemetry says, and there is none
         m_safetyBar->showLinkLost(static_cast<double>(m_control->valueInForce(protocol::ParamId::LinkTimeout)));
         m_control->setBoardIdle(false);
@@ -565,9 +565,9 @@ void MainWindow::onPlotTick() {
 void MainWindow::onStatsTick() {
     updateRecordInfo();
     updateFilterNotice();
-    const device::Link* link = m_session->link();
+    const links::Link* link = m_session->link();
     const SecondAggregates second = m_session->takeSecond();
-    if (link == nullptr || link->state() == device::LinkState::Disconnected) {
+    if (link == nullptr || link->state() == links::LinkState::Disconnected) {
         m_stats->showNoLink();
         return;
     }
@@ -584,24 +584,24 @@ void MainWindow::onStatsTick() {
 /// reference is holding the pendulum away from it; the safety bar says so (1 Hz, last 2 s).
 void MainWindow::updateFilterNotice() {
     QString notice;
-    const device::Link* link = m_session->link();
-    const device::SampleStore& st = m_session->history().store();
-    if (link != nullptr && link->kind() != device::LinkKind::Replay && st.size() > 0) {
+    const links::Link* link = m_session->link();
+    const recording::SampleStore& st = m_session->history().store();
+    if (link != nullptr && link->kind() != links::LinkKind::Replay && st.size() > 0) {
         const double until = st.newest().t_s;
         std::uint64_t n = 0;
         std::uint64_t changed = 0;
         double err = 0.0;
         for (std::uint64_t i = st.endIndex(); i > st.firstIndex(); --i) {
-            const device::Sample& s = st.at(i - 1);
+            const recording::Sample& s = st.at(i - 1);
             if (s.t_s < until - 2.0) {
                 break;
             }
-            if (!device::filterCanAct(s)) {
+            if (!recording::filterCanAct(s)) {
                 n = 0;
                 break; // not armed in a CBF mode throughout: nothing to say
             }
             ++n;
-            changed += device::filterChangedU(s) ? 1U : 0U;
+            changed += recording::filterChangedU(s) ? 1U : 0U;
             err += static_cast<double>(s.alpha - s.alphaRef);
         }
         if (n > 100 && static_cast<double>(changed) > 0.9 * static_cast<double>(n) &&

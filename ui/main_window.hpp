@@ -5,10 +5,10 @@
 /// Data path (conventions 8-9): Link::samplesReady appends to the bounded PlotHistory (in the
 /// Session); a frame timer at the display's rate (at most 60 Hz) replots once from it, only
 /// when samples arrived or the view changed; the link's statistics are polled at 1 Hz. The
-/// window sees only device::Link, never a serial port. Scripted runs (--record, --quit-after,
+/// window sees only links::Link, never a serial port. Scripted runs (--record, --quit-after,
 /// --screenshot) are driven from app/rwpbench.
 
-#include "device/link.hpp"
+#include "device/links/link.hpp"
 #include "ui/app_options.hpp"
 #include "ui/plot_history.hpp"
 #include "ui/run_summary.hpp"
@@ -64,9 +64,9 @@ public:
     /// when dialogs are allowed) if it cannot be parsed
     bool openReplay(const QString& path, QString* error = nullptr);
     /// Use this link (takes ownership; tests inject configured SimulatedLinks).
-    void setLink(device::Link* link);
+    void setLink(links::Link* link);
     void disconnectLink();
-    [[nodiscard]] device::Link* link() const { return m_session->link(); }
+    [[nodiscard]] links::Link* link() const { return m_session->link(); }
     /// What went wrong with the link asked for on the command line ("" if nothing).
     [[nodiscard]] QString startupError() const { return m_startupError; }
     /// Show a problem prominently: log, status bar, start page, and a dialog if allowed.
@@ -113,7 +113,7 @@ public:
     /// has; the whole message in its tooltip and in the log).
     [[nodiscard]] ElidedLabel* statusMessageLabel() const { return m_statusMessage; }
     [[nodiscard]] FrameStats& frameStats() { return m_frames; }
-    [[nodiscard]] const device::Sample& latest() const { return m_session->latest(); }
+    [[nodiscard]] const recording::Sample& latest() const { return m_session->latest(); }
     [[nodiscard]] protocol::SupervisorState supervisorState() const { return m_session->supervisor(); }
     /// Plot frames per second the timer runs at [Hz] (the display's rate, at most 60).
     [[nodiscard]] double plotFrameRate() const { return m_frameRateHz; }
@@ -150,10 +150,10 @@ private:
     void buildLanguageMenu(QMenu* help);
     [[nodiscard]] static QString shortcutTable();
     void connectSession();
-    void onLinkChanged(device::Link* link);
-    void onLinkState(device::LinkState state, const QString& reason);
-    void onIdentity(const device::FirmwareIdentity& id);
-    void onCommandFinished(std::uint32_t id, const device::CommandOutcome& o);
+    void onLinkChanged(links::Link* link);
+    void onLinkState(links::LinkState state, const QString& reason);
+    void onIdentity(const links::FirmwareIdentity& id);
+    void onCommandFinished(std::uint32_t id, const links::CommandOutcome& o);
     void onRecordingStopped(const QString& path, bool ok);
     void onParamInForce(protocol::ParamId id, float value);
     void onPlotTick();

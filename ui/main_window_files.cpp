@@ -1,5 +1,5 @@
 // MainWindow: recording, export, saving plots, folders and settings (the file side of the
-// window; the writing itself is the Session's, through device::Recorder).
+// window; the writing itself is the Session's, through recording::Recorder).
 #include "ui/main_window.hpp"
 
 #include "ui/connection_bar.hpp"
@@ -57,7 +57,7 @@ void MainWindow::updateRecordInfo() {
     if (!isRecording()) {
         return;
     }
-    const device::Recorder& r = m_session->recorder();
+    const recording::Recorder& r = m_session->recorder();
     const QString name = QFileInfo(r.path()).fileName();
     m_connBar->showRecordInfo(QStringLiteral(" \u25CF %1  %2  %3 s ")
                                   .arg(name, humanBytes(r.bytesWritten()))
@@ -187,13 +187,13 @@ void MainWindow::saveSettings() {
     s.setValue(QStringLiteral("view/degrees"), m_unit == AngleUnit::Degree);
     s.setValue(QStringLiteral("view/window_s"), m_safetyBar->windowLength());
     s.setValue(QStringLiteral("view/tab"), m_tabs->currentIndex());
-    const device::Link* link = m_session->link();
-    if (link != nullptr && link->kind() == device::LinkKind::Serial) {
+    const links::Link* link = m_session->link();
+    if (link != nullptr && link->kind() == links::LinkKind::Serial) {
         s.setValue(QStringLiteral("link/last_port"), link->description());
     } else if (!m_connBar->portText().isEmpty()) {
         s.setValue(QStringLiteral("link/last_port"), m_connBar->portText());
     }
-    if (link != nullptr && link->kind() != device::LinkKind::Replay) {
+    if (link != nullptr && link->kind() != links::LinkKind::Replay) {
         m_control->saveSettings(s);
     }
 }

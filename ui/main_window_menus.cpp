@@ -2,8 +2,8 @@
 #include "ui/main_window.hpp"
 
 #include "core/protocol/version.hpp"
-#include "device/link.hpp"
-#include "device/playback.hpp"
+#include "device/links/link.hpp"
+#include "device/links/playback.hpp"
 #include "ui/connection_bar.hpp"
 #include "ui/control_panel.hpp"
 #include "ui/firmware_dialog.hpp"
@@ -78,8 +78,8 @@ void MainWindow::buildLanguageMenu(QMenu* help) {
 }
 
 void MainWindow::updateFirmware() {
-    device::Link* l = link();
-    const bool serial = l != nullptr && l->kind() == device::LinkKind::Serial;
+    links::Link* l = link();
+    const bool serial = l != nullptr && l->kind() == links::LinkKind::Serial;
     const QString port = serial ? m_connBar->portPath() : QString();
     if (serial) {
         if (m_session->supervisor() == protocol::SupervisorState::Armed) {
@@ -191,32 +191,32 @@ void MainWindow::buildMenus() {
 
     QMenu* sim = menuBar()->addMenu(tr("&Demo"));
     // Teaching controls: whatever the link offers (Link::playback(); a real board offers none).
-    auto playback = [this]() -> device::PlaybackControl* {
-        device::Link* l = m_session->link();
+    auto playback = [this]() -> links::PlaybackControl* {
+        links::Link* l = m_session->link();
         return l != nullptr ? l->playback() : nullptr;
     };
     sim->addAction(tr("Restart the pendulum at alpha0"), QKeySequence(QStringLiteral("Ctrl+Shift+R")), this,
                    [this, playback] {
-                       device::PlaybackControl* p = playback();
+                       links::PlaybackControl* p = playback();
                        if (p != nullptr && p->canResetPlant()) {
                            p->resetPlant();
                            log(tr("demo: pendulum restarted at alpha0"));
                        }
                    });
     sim->addAction(tr("Pause / resume"), QKeySequence(QStringLiteral("Ctrl+P")), this, [playback] {
-        if (device::PlaybackControl* p = playback()) {
+        if (links::PlaybackControl* p = playback()) {
             p->isPaused() ? p->resume() : p->pause();
         }
     });
     sim->addAction(tr("Single step (while paused)"), QKeySequence(QStringLiteral("Ctrl+.")), this, [playback] {
-        device::PlaybackControl* p = playback();
+        links::PlaybackControl* p = playback();
         if (p != nullptr && p->canStep() && p->isPaused()) {
             p->step(1);
         }
     });
     for (double f : {0.25, 0.5, 1.0, 2.0, 4.0}) {
         sim->addAction(tr("Speed %1x").arg(f), this, [playback, f] {
-            if (device::PlaybackControl* p = playback()) {
+            if (links::PlaybackControl* p = playback()) {
                 p->setSpeed(f);
             }
         });

@@ -203,7 +203,7 @@ void ParamField::markPending() {
     setState(State::Pending);
 }
 
-void ParamField::applyResult(const device::ParamResult& result) {
+void ParamField::applyResult(const links::ParamResult& result) {
     if (result.haveInForce) {
         m_inForce = result.inForce;
     }

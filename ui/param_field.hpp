@@ -7,7 +7,7 @@
 /// table's unit.
 
 #include "core/protocol/params.hpp"
-#include "device/link.hpp"
+#include "device/links/link.hpp"
 #include "ui/units.hpp"
 
 #include <QLineEdit>
@@ -57,7 +57,7 @@ public:
     /// The value went out in a write.
     void markPending();
     /// The write's outcome for this parameter.
-    void applyResult(const device::ParamResult& result);
+    void applyResult(const links::ParamResult& result);
     /// The write timed out: back to the edit, with a note.
     void markTimedOut(const QString& message);
     /// Last refusal reason ("" when none).

@@ -125,7 +125,7 @@ ParamField* ParamGroupBox::field(protocol::ParamId id) const {
     return nullptr;
 }
 
-void ParamGroupBox::setLink(device::Link* link) {
+void ParamGroupBox::setLink(links::Link* link) {
     if (m_conn) {
         disconnect(m_conn);
     }
@@ -133,7 +133,7 @@ void ParamGroupBox::setLink(device::Link* link) {
     m_request = 0;
     m_sent.clear();
     if (link != nullptr) {
-        m_conn = connect(link, &device::Link::paramWriteFinished, this,
+        m_conn = connect(link, &links::Link::paramWriteFinished, this,
                          &ParamGroupBox::onWriteFinished);
     }
     for (ParamField* f : m_fields) {
@@ -207,11 +207,11 @@ bool ParamGroupBox::apply() {
         }
         return false;
     }
-    device::ParamGroupWrite group;
+    links::ParamGroupWrite group;
     m_sent.clear();
     for (ParamField* f : m_fields) {
         if (f->hasEdit()) {
-            group.push_back(device::ParamWrite{f->id(), *f->typedValue()});
+            group.push_back(links::ParamWrite{f->id(), *f->typedValue()});
             m_sent.push_back(f);
         }
     }
@@ -235,7 +235,7 @@ void ParamGroupBox::revert() {
 }
 
 void ParamGroupBox::onWriteFinished(std::uint32_t requestId,
-                                    const device::ParamWriteResult& result) {
+                                    const links::ParamWriteResult& result) {
     if (requestId != m_request || m_request == 0) {
         return;
     }
@@ -251,7 +251,7 @@ void ParamGroupBox::onWriteFinished(std::uint32_t requestId,
         showMessage(msg, true);
     } else {
         QStringList refused;
-        for (const device::ParamResult& r : result.results) {
+        for (const links::ParamResult& r : result.results) {
             for (ParamField* f : sent) {
                 if (f->id() == r.id) {
                     f->applyResult(r);

@@ -1,9 +1,9 @@
 #pragma once
 /// A titled group of ParamFields with Apply and Revert. Apply sends every edited field of the
-/// group as one atomic write (device::Link::writeParams); each field turns "applied" only when
+/// group as one atomic write (links::Link::writeParams); each field turns "applied" only when
 /// the firmware's readback matches, or shows the firmware's reason and keeps the value in force.
 
-#include "device/link.hpp"
+#include "device/links/link.hpp"
 #include "ui/param_field.hpp"
 #include "ui/units.hpp"
 
@@ -37,7 +37,7 @@ public:
     /// The drop-down of a choice parameter (estimator, robust_cbf), or nullptr.
     [[nodiscard]] ParamChoice* choice(protocol::ParamId id) const;
 
-    void setLink(device::Link* link);
+    void setLink(links::Link* link);
     void setAngleUnit(AngleUnit u);
     /// True when at least one field holds a valid edit and none is invalid.
     [[nodiscard]] bool canApply() const;
@@ -62,7 +62,7 @@ signals:
     void helpRequested(const QString& anchor);
 
 private:
-    void onWriteFinished(std::uint32_t requestId, const device::ParamWriteResult& result);
+    void onWriteFinished(std::uint32_t requestId, const links::ParamWriteResult& result);
     void updateButtons();
     void showMessage(const QString& text, bool error);
 
@@ -76,7 +76,7 @@ private:
     QPushButton* m_revert = nullptr;
     QLabel* m_message = nullptr;
     QLabel* m_inactiveNote = nullptr;
-    device::Link* m_link = nullptr; ///< not owned (the main window owns it)
+    links::Link* m_link = nullptr; ///< not owned (the main window owns it)
     QMetaObject::Connection m_conn;
     std::uint32_t m_request = 0;
     QVector<ParamField*> m_sent;

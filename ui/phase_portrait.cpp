@@ -278,7 +278,7 @@ bool PhasePortrait::refresh(double tEnd, bool force) {
     QCPCurveData lastPoint;
     for (std::uint64_t i = first; i < end; i += stride) {
         const bool newest = i + stride >= end;
-        const device::Sample& s = m_history->store().at(newest ? end - 1 : i);
+        const recording::Sample& s = m_history->store().at(newest ? end - 1 : i);
         const double x = static_cast<double>(s.alpha) * f;
         const double y = static_cast<double>(s.alphaDot) * f;
         const double px = xa->coordToPixel(x);
@@ -341,11 +341,11 @@ bool PhasePortrait::refresh(double tEnd, bool force) {
     QVector<double> hy;
     m_arrow->setVisible(false);
     if (end > first) {
-        const device::Sample& s = m_history->store().at(end - 1);
+        const recording::Sample& s = m_history->store().at(end - 1);
         hx << static_cast<double>(s.alpha) * f;
         hy << static_cast<double>(s.alphaDot) * f;
         // the arrow points along the motion of the last ~50 samples (50 ms at 1 kHz)
-        const device::Sample& b = m_history->store().at(end - 1 - std::min<std::uint64_t>(n - 1, 50));
+        const recording::Sample& b = m_history->store().at(end - 1 - std::min<std::uint64_t>(n - 1, 50));
         const double bx = static_cast<double>(b.alpha) * f;
         const double by = static_cast<double>(b.alphaDot) * f;
         m_arrow->start->setCoords(bx, by);

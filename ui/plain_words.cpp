@@ -92,19 +92,19 @@ QString modeSlug(protocol::ControlMode m) {
     return QStringLiteral("mode");
 }
 
-QString linkStateText(device::LinkState s) {
+QString linkStateText(links::LinkState s) {
     switch (s) {
-    case device::LinkState::Disconnected:
+    case links::LinkState::Disconnected:
         return PlainWordsTr::tr("Disconnected");
-    case device::LinkState::Connecting:
+    case links::LinkState::Connecting:
         return PlainWordsTr::tr("Connecting");
-    case device::LinkState::Handshaking:
+    case links::LinkState::Handshaking:
         return PlainWordsTr::tr("Handshaking");
-    case device::LinkState::Connected:
+    case links::LinkState::Connected:
         return PlainWordsTr::tr("Connected");
-    case device::LinkState::VersionMismatch:
+    case links::LinkState::VersionMismatch:
         return PlainWordsTr::tr("Version mismatch");
-    case device::LinkState::Lost:
+    case links::LinkState::Lost:
         return PlainWordsTr::tr("Link lost");
     }
     return QStringLiteral("?");

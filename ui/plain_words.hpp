@@ -2,7 +2,7 @@
 /// Sentences for the user: fault flags, supervisor state, modes, link states.
 
 #include "core/protocol/faults.hpp"
-#include "device/link.hpp"
+#include "device/links/link.hpp"
 
 #include <QString>
 #include <QStringList>
@@ -29,7 +29,7 @@ struct FaultLimits {
 /// File-name friendly mode ("lqr", "lqr-ccbf", "lqr-dcbf").
 [[nodiscard]] QString modeSlug(protocol::ControlMode m);
 /// "Connected", "Version mismatch", ...
-[[nodiscard]] QString linkStateText(device::LinkState s);
+[[nodiscard]] QString linkStateText(links::LinkState s);
 /// Words for the QP status ("solved", "iteration limit", ...).
 [[nodiscard]] QString qpStatusText(protocol::QpStatus s);
 

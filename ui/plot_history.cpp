@@ -6,7 +6,7 @@
 
 namespace rwp::ui {
 
-float channelValue(const device::Sample& s, Channel c) {
+float channelValue(const recording::Sample& s, Channel c) {
     switch (c) {
     case Channel::Alpha:
         return s.alpha;
@@ -23,7 +23,7 @@ float channelValue(const device::Sample& s, Channel c) {
     case Channel::ThetaDot:
         return s.thetaDot;
     case Channel::CbfActive:
-        return device::filterChangedU(s) ? 1.0f : 0.0f;
+        return recording::filterChangedU(s) ? 1.0f : 0.0f;
     case Channel::Count:
         break;
     }
@@ -45,7 +45,7 @@ double PlotHistory::firstTime() const {
 
 double PlotHistory::lastTime() const { return empty() ? 0.0 : m_store.newest().t_s; }
 
-bool PlotHistory::append(const device::Sample& s) {
+bool PlotHistory::append(const recording::Sample& s) {
     bool restarted = false;
     if (!empty() && s.t_s < m_store.newest().t_s) {
         clear();
@@ -107,7 +107,7 @@ void PlotHistory::columnize(Channel c, std::uint64_t first, std::uint64_t end, d
     };
     auto addRaw = [&](std::uint64_t from, std::uint64_t to) {
         for (std::uint64_t i = from; i < to; ++i) {
-            const device::Sample& s = m_store.at(i);
+            const recording::Sample& s = m_store.at(i);
             const float v = channelValue(s, c);
             add(s.t_s, v, v);
         }
@@ -152,7 +152,7 @@ std::size_t PlotHistory::decimate(Channel c, double t0, double t1, int columns, 
     const std::uint64_t hi = end < m_store.endIndex() ? end + 1 : end;
     const std::uint64_t n = end - first;
     auto raw = [&](std::uint64_t i) {
-        const device::Sample& s = m_store.at(i);
+        const recording::Sample& s = m_store.at(i);
         out.push_back({s.t_s, static_cast<double>(channelValue(s, c)) * scale});
     };
     if (n <= static_cast<std::uint64_t>(2 * columns)) {
@@ -214,7 +214,7 @@ std::size_t PlotHistory::decimateFlag(Channel c, double t0, double t1, int colum
     };
     if (n <= static_cast<std::uint64_t>(2 * columns)) {
         for (std::uint64_t i = first; i < end; ++i) {
-            const device::Sample& s = m_store.at(i);
+            const recording::Sample& s = m_store.at(i);
             const double tNext = i + 1 < m_store.endIndex() ? m_store.at(i + 1).t_s : s.t_s;
             if (channelValue(s, c) > 0.5f) {
                 on(s.t_s, std::max(tNext, s.t_s + (t1 - t0) / static_cast<double>(columns)));

@@ -1,5 +1,5 @@
 #pragma once
-/// The GUI's bounded history (conventions 8): a device::SampleStore holding the full session
+/// The GUI's bounded history (conventions 8): a recording::SampleStore holding the full session
 /// (default 12 min at 1 kHz, so >= 10 min are always visible) plus a min/max pyramid of the
 /// plotted channels, updated incrementally as batches arrive. A 30-60 Hz timer asks for the
 /// visible window decimated to the plot's pixel columns: raw samples when there are few, else
@@ -7,8 +7,8 @@
 /// so the cost per frame is bounded by the pixel width, not by the history length.
 /// Plain C++ (no Qt), single-threaded (the GUI thread).
 
-#include "device/sample.hpp"
-#include "device/sample_store.hpp"
+#include "device/recording/sample.hpp"
+#include "device/recording/sample_store.hpp"
 
 #include <array>
 #include <cstddef>
@@ -17,7 +17,7 @@
 
 namespace rwp::ui {
 
-/// Channels that can be plotted (SI units as in device::Sample).
+/// Channels that can be plotted (SI units as in recording::Sample).
 enum class Channel : int {
     Alpha = 0,    ///< [rad]
     AlphaDot,     ///< [rad/s]
@@ -32,7 +32,7 @@ enum class Channel : int {
 inline constexpr int kChannelCount = static_cast<int>(Channel::Count);
 
 /// Value of a channel in a sample [SI].
-[[nodiscard]] float channelValue(const device::Sample& s, Channel c);
+[[nodiscard]] float channelValue(const recording::Sample& s, Channel c);
 
 /// A point of a decimated series (same layout as QCPGraphData: key, value).
 struct PlotPoint {
@@ -48,16 +48,16 @@ public:
     void clear();
     /// Appends samples (time-ordered; a sample older than the newest is a clock restart and
     /// clears the history first, returning true).
-    bool append(const device::Sample& s);
+    bool append(const recording::Sample& s);
     template <typename Container> bool appendAll(const Container& batch) {
         bool restarted = false;
-        for (const device::Sample& s : batch) {
+        for (const recording::Sample& s : batch) {
             restarted = append(s) || restarted;
         }
         return restarted;
     }
 
-    [[nodiscard]] const device::SampleStore& store() const { return m_store; }
+    [[nodiscard]] const recording::SampleStore& store() const { return m_store; }
     [[nodiscard]] bool empty() const { return m_store.size() == 0; }
     /// Oldest and newest time held [s] (0 when empty).
     [[nodiscard]] double firstTime() const;
@@ -98,7 +98,7 @@ private:
     void columnize(Channel c, std::uint64_t first, std::uint64_t end, double t0, double dt,
                    int columns) const;
 
-    device::SampleStore m_store;
+    recording::SampleStore m_store;
     // scratch of columnize (reused, never shrinks: no allocation per frame once warm)
     mutable std::vector<float> m_colLo;
     mutable std::vector<float> m_colHi;

@@ -70,7 +70,7 @@ QVector<Preset> paperPresets() {
         s.mode = protocol::ControlMode::LqrOnly;
         s.values = common();
         continuousGains(s.values);
-        s.reference = device::ReferenceProgram::paperPulses();
+        s.reference = links::ReferenceProgram::paperPulses();
         out.push_back(s);
     }
     {
@@ -80,7 +80,7 @@ QVector<Preset> paperPresets() {
         s.mode = protocol::ControlMode::LqrContinuousCbf;
         s.values = common();
         continuousGains(s.values);
-        s.reference = device::ReferenceProgram::paperPulses();
+        s.reference = links::ReferenceProgram::paperPulses();
         out.push_back(s);
     }
     {
@@ -95,7 +95,7 @@ QVector<Preset> paperPresets() {
         s.values.push_back({ParamId::K3, f(p::kKd[2])});
         s.values.push_back({ParamId::KRef, f(p::kKd1)});
         s.values.push_back({ParamId::ControlPeriod, f(p::kTs)});
-        s.reference = device::ReferenceProgram::paperPulses();
+        s.reference = links::ReferenceProgram::paperPulses();
         out.push_back(s);
     }
     {
@@ -105,7 +105,7 @@ QVector<Preset> paperPresets() {
         s.mode = protocol::ControlMode::LqrDiscreteCbf;
         s.values = common();
         continuousGains(s.values);
-        s.reference = device::ReferenceProgram::paperPulses();
+        s.reference = links::ReferenceProgram::paperPulses();
         out.push_back(s);
     }
     {
@@ -117,7 +117,7 @@ QVector<Preset> paperPresets() {
         s.values = common();
         continuousGains(s.values);
         benchDefaults(s.values);
-        s.reference = device::ReferenceProgram::paperPulses();
+        s.reference = links::ReferenceProgram::paperPulses();
         out.push_back(s);
     }
     {
@@ -129,7 +129,7 @@ QVector<Preset> paperPresets() {
         s.values = common();
         continuousGains(s.values);
         benchDefaults(s.values);
-        s.reference = device::ReferenceProgram::paperPulses();
+        s.reference = links::ReferenceProgram::paperPulses();
         out.push_back(s);
     }
     return out;

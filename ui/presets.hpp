@@ -4,7 +4,7 @@
 /// applied), a mode and a reference program.
 
 #include "core/protocol/params.hpp"
-#include "device/link.hpp"
+#include "device/links/link.hpp"
 
 #include <QString>
 #include <QVector>
@@ -18,7 +18,7 @@ struct Preset {
     QString description; ///< one line for the combo's tooltip
     protocol::ControlMode mode = protocol::ControlMode::LqrOnly;
     QVector<std::pair<protocol::ParamId, float>> values; ///< [table units]
-    device::ReferenceProgram reference;
+    links::ReferenceProgram reference;
 };
 
 /// paper-fig5 (LQR), paper-fig6 (LQR + continuous CBF, gamma 55), paper-fig9 (discrete LQR at

@@ -119,7 +119,7 @@ ReferenceEditor::ReferenceEditor(QWidget* parent) : QGroupBox(tr("Reference alph
         }
     });
     connect(paper, &QPushButton::clicked, this,
-            [this] { setProgram(device::ReferenceProgram::paperPulses()); });
+            [this] { setProgram(links::ReferenceProgram::paperPulses()); });
     connect(m_table, &QTableWidget::itemChanged, this, [this] {
         if (!m_updating) {
             onEdited();
@@ -184,11 +184,11 @@ ReferenceEditor::ReferenceEditor(QWidget* parent) : QGroupBox(tr("Reference alph
     outer->addWidget(m_preview);
 
 
-    setProgram(device::ReferenceProgram::paperPeriodic());
+    setProgram(links::ReferenceProgram::paperPeriodic());
     setAngleUnit(AngleUnit::Radian);
 }
 
-void ReferenceEditor::setLink(device::Link* link) {
+void ReferenceEditor::setLink(links::Link* link) {
     if (m_conn) {
         disconnect(m_conn);
     }
@@ -204,9 +204,9 @@ void ReferenceEditor::setLink(device::Link* link) {
     m_lastFlag = false;
     setMessage(QString(), QString());
     if (link != nullptr) {
-        m_conn = connect(link, &device::Link::commandFinished, this,
+        m_conn = connect(link, &links::Link::commandFinished, this,
                          &ReferenceEditor::onCommandFinished);
-        m_samplesConn = connect(link, &device::Link::samplesReady, this, &ReferenceEditor::onSamples);
+        m_samplesConn = connect(link, &links::Link::samplesReady, this, &ReferenceEditor::onSamples);
     }
     onEdited();
 }
@@ -226,7 +226,7 @@ void ReferenceEditor::addRow(double start, double width, double amplitudeRad) {
 }
 
 void ReferenceEditor::setAngleUnit(AngleUnit u) {
-    device::ReferenceProgram p;
+    links::ReferenceProgram p;
     const bool valid = program(&p);
     m_unit = u;
     m_table->setHorizontalHeaderLabels(
@@ -241,8 +241,8 @@ void ReferenceEditor::setAngleUnit(AngleUnit u) {
     }
 }
 
-bool ReferenceEditor::program(device::ReferenceProgram* out, QString* error) const {
-    device::ReferenceProgram p;
+bool ReferenceEditor::program(links::ReferenceProgram* out, QString* error) const {
+    links::ReferenceProgram p;
     const double f = angleFactor(m_unit);
     auto fail = [&](const QString& e) {
         if (error != nullptr) {
@@ -308,7 +308,7 @@ bool ReferenceEditor::program(device::ReferenceProgram* out, QString* error) con
     return true;
 }
 
-void ReferenceEditor::setProgram(const device::ReferenceProgram& p) {
+void ReferenceEditor::setProgram(const links::ReferenceProgram& p) {
     m_updating = true;
     m_table->setRowCount(0);
     for (const protocol::Pulse& q : p.pulses) {
@@ -316,8 +316,8 @@ void ReferenceEditor::setProgram(const device::ReferenceProgram& p) {
     }
     const double f = angleFactor(m_unit);
     const bool periodic = p.periodicEnabled;
-    const device::ReferenceProgram def = device::ReferenceProgram::paperPeriodic();
-    const device::ReferenceProgram& src = periodic ? p : def;
+    const links::ReferenceProgram def = links::ReferenceProgram::paperPeriodic();
+    const links::ReferenceProgram& src = periodic ? p : def;
     m_pStart->setText(formatValue(static_cast<double>(src.periodicStart)));
     m_pPeriod->setText(formatValue(static_cast<double>(src.periodicPeriod)));
     m_pWidth->setText(formatValue(static_cast<double>(src.periodicWidth)));
@@ -331,7 +331,7 @@ void ReferenceEditor::setProgram(const device::ReferenceProgram& p) {
 }
 
 double ReferenceEditor::preview(double t) const {
-    device::ReferenceProgram p;
+    links::ReferenceProgram p;
     if (!program(&p)) {
         return 0.0;
     }
@@ -356,7 +356,7 @@ void ReferenceEditor::onEdited() {
             markInvalid(e, !parseValue(e->text(), &v));
         }
     }
-    const bool canSend = ok && !(m_link == nullptr) && m_link->kind() != device::LinkKind::Replay && m_request == 0;
+    const bool canSend = ok && !(m_link == nullptr) && m_link->kind() != links::LinkKind::Replay && m_request == 0;
     if (canSend != m_send->isEnabled()) {
         m_send->setEnabled(canSend);
         emit sendEnabledChanged(canSend);
@@ -370,7 +370,7 @@ void ReferenceEditor::onEdited() {
 }
 
 void ReferenceEditor::updatePreview() {
-    device::ReferenceProgram p;
+    links::ReferenceProgram p;
     QVector<double> t;
     QVector<double> v;
     const double f = angleFactor(m_unit);
@@ -396,13 +396,13 @@ void ReferenceEditor::updatePreview() {
 }
 
 bool ReferenceEditor::send() {
-    device::ReferenceProgram p;
+    links::ReferenceProgram p;
     QString error;
     if (!program(&p, &error)) {
         setMessage(error, QStringLiteral("color:#b71c1c;"));
         return false;
     }
-    if ((m_link == nullptr) || m_link->kind() == device::LinkKind::Replay) {
+    if ((m_link == nullptr) || m_link->kind() == links::LinkKind::Replay) {
         setMessage(m_link == nullptr ? tr("not connected") : tr("a recording takes no commands"),
                    QStringLiteral("color:#b71c1c;"));
         return false;
@@ -414,8 +414,8 @@ bool ReferenceEditor::send() {
     return true;
 }
 
-void ReferenceEditor::onCommandFinished(std::uint32_t id, const device::CommandOutcome& o) {
-    if (o.command != device::Command::SetReference) {
+void ReferenceEditor::onCommandFinished(std::uint32_t id, const links::CommandOutcome& o) {
+    if (o.command != links::Command::SetReference) {
         return;
     }
     if (id != m_request || m_request == 0) {
@@ -454,8 +454,8 @@ void ReferenceEditor::startWatching(double at_s) {
     }
 }
 
-void ReferenceEditor::onSamples(const device::SampleBatch& batch) {
-    for (const device::Sample& s : batch) {
+void ReferenceEditor::onSamples(const recording::SampleBatch& batch) {
+    for (const recording::Sample& s : batch) {
         m_lastT = s.t_s;
         m_lastFlag = s.referenceActive;
         if (m_run != Run::Running || (m_since >= 0.0 && s.t_s < m_since)) {

@@ -1,10 +1,10 @@
 #pragma once
 /// Editor of the alpha_ref program: a table of pulses (start, width, amplitude) or the periodic
 /// form (start, period, width, amplitude, alternating sign, count), a preview of the resulting
-/// alpha_ref(t), and Send, which hands the program to the link (device::Link::setReference).
+/// alpha_ref(t), and Send, which hands the program to the link (links::Link::setReference).
 /// Times in seconds, amplitudes in the display angle unit.
 
-#include "device/link.hpp"
+#include "device/links/link.hpp"
 #include "ui/units.hpp"
 
 #include <QGroupBox>
@@ -28,12 +28,12 @@ class ReferenceEditor final : public QGroupBox {
 public:
     explicit ReferenceEditor(QWidget* parent = nullptr);
 
-    void setLink(device::Link* link);
+    void setLink(links::Link* link);
     void setAngleUnit(AngleUnit u);
 
     /// The program as edited [SI]. @return false (with *error) if a cell is invalid.
-    [[nodiscard]] bool program(device::ReferenceProgram* out, QString* error = nullptr) const;
-    void setProgram(const device::ReferenceProgram& p);
+    [[nodiscard]] bool program(links::ReferenceProgram* out, QString* error = nullptr) const;
+    void setProgram(const links::ReferenceProgram& p);
     /// alpha_ref of the edited program at t [s] -> [rad] (what the preview shows).
     [[nodiscard]] double preview(double t) const;
 
@@ -61,8 +61,8 @@ private:
     void addRow(double start, double width, double amplitudeRad);
     void onEdited();
     void updatePreview();
-    void onCommandFinished(std::uint32_t id, const device::CommandOutcome& o);
-    void onSamples(const device::SampleBatch& batch);
+    void onCommandFinished(std::uint32_t id, const links::CommandOutcome& o);
+    void onSamples(const recording::SampleBatch& batch);
     /// A program took effect at source time at_s (-1 if unknown): watch the flag from there.
     void startWatching(double at_s);
     void showRunText();
@@ -84,7 +84,7 @@ private:
     QCustomPlot* m_preview = nullptr;
     QPushButton* m_send = nullptr;
     QLabel* m_message = nullptr;
-    device::Link* m_link = nullptr; ///< not owned (the main window owns it)
+    links::Link* m_link = nullptr; ///< not owned (the main window owns it)
     QMetaObject::Connection m_conn;
     QMetaObject::Connection m_samplesConn;
     // the program in force, as the telemetry says (issue 23, item 5)

@@ -1,7 +1,7 @@
 #include "ui/replay_bar.hpp"
 
-#include "device/link.hpp"
-#include "device/playback.hpp"
+#include "device/links/link.hpp"
+#include "device/links/playback.hpp"
 
 #include <QAction>
 #include <QComboBox>
@@ -89,12 +89,12 @@ ReplayBar::ReplayBar(QWidget* parent) : QToolBar(parent) {
     setVisible(false);
 }
 
-void ReplayBar::setLink(device::Link* link) {
+void ReplayBar::setLink(links::Link* link) {
     if (m_link != nullptr) {
         m_link->disconnect(this);
     }
     m_link = nullptr;
-    device::PlaybackControl* p = link != nullptr ? link->playback() : nullptr;
+    links::PlaybackControl* p = link != nullptr ? link->playback() : nullptr;
     if (p == nullptr || !p->canSeek()) {
         m_poll.stop();
         setVisible(false);
@@ -125,7 +125,7 @@ void ReplayBar::setLink(device::Link* link) {
     setVisible(true);
 }
 
-device::PlaybackControl* ReplayBar::control() const {
+links::PlaybackControl* ReplayBar::control() const {
     return m_link != nullptr ? m_link->playback() : nullptr;
 }
 
@@ -136,10 +136,10 @@ void ReplayBar::seekTo(double t_s) {
     const double t = std::clamp(t_s, m_t0, m_t1);
     emit aboutToSeek(t);
     // after the end the replay has stopped: open it again (from the start), then seek
-    if (m_link->state() == device::LinkState::Disconnected) {
+    if (m_link->state() == links::LinkState::Disconnected) {
         m_link->open();
     }
-    if (device::PlaybackControl* p = control()) {
+    if (links::PlaybackControl* p = control()) {
         p->seek(t);
     }
     m_seekedTo = t;
@@ -153,12 +153,12 @@ void ReplayBar::setPlaying(bool play) {
     if (control() == nullptr) {
         return;
     }
-    if (play && m_link->state() == device::LinkState::Disconnected) {
+    if (play && m_link->state() == links::LinkState::Disconnected) {
         // at the end: play again from the start
         emit aboutToSeek(m_t0);
         m_link->open();
     }
-    if (device::PlaybackControl* p = control()) {
+    if (links::PlaybackControl* p = control()) {
         if (play) {
             p->resume();
         } else {
@@ -169,12 +169,12 @@ void ReplayBar::setPlaying(bool play) {
 }
 
 bool ReplayBar::isPlaying() const {
-    const device::PlaybackControl* p = control();
-    return p != nullptr && !p->isPaused() && m_link->state() != device::LinkState::Disconnected;
+    const links::PlaybackControl* p = control();
+    return p != nullptr && !p->isPaused() && m_link->state() != links::LinkState::Disconnected;
 }
 
 void ReplayBar::setSpeed(double factor) {
-    device::PlaybackControl* p = control();
+    links::PlaybackControl* p = control();
     if (p == nullptr || !(factor > 0.0)) {
         return;
     }
@@ -187,7 +187,7 @@ void ReplayBar::setSpeed(double factor) {
 }
 
 double ReplayBar::speed() const {
-    const device::PlaybackControl* p = control();
+    const links::PlaybackControl* p = control();
     return p != nullptr ? p->speed() : 1.0;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 /// ReplayBar: the transport of a replayed recording (or any link whose playback can seek):
 /// play/pause, speed 0.25x..8x, a seek bar over the file's duration and the current time.
-/// It sees only device::Link and its PlaybackControl capability (never a ReplayLink). The
+/// It sees only links::Link and its PlaybackControl capability (never a ReplayLink). The
 /// position shown is the newest sample time the link delivered (Link::lastSampleTime()),
 /// polled by a 10 Hz timer, never per sample.
 
@@ -13,10 +13,10 @@ class QComboBox;
 class QLabel;
 class QSlider;
 
-namespace rwp::device {
+namespace rwp::links {
 class Link;
 class PlaybackControl;
-} // namespace rwp::device
+} // namespace rwp::links
 
 namespace rwp::ui {
 
@@ -26,7 +26,7 @@ public:
     explicit ReplayBar(QWidget* parent = nullptr);
 
     /// Follow this link (nullptr or a link that cannot seek: the bar hides itself).
-    void setLink(device::Link* link);
+    void setLink(links::Link* link);
     /// The bar has a seekable link to control.
     [[nodiscard]] bool active() const { return m_link != nullptr; }
 
@@ -57,9 +57,9 @@ signals:
 
 private:
     void updatePlayText();
-    [[nodiscard]] device::PlaybackControl* control() const;
+    [[nodiscard]] links::PlaybackControl* control() const;
 
-    device::Link* m_link = nullptr;
+    links::Link* m_link = nullptr;
     double m_t0 = 0.0; ///< first sample of the file [s]
     double m_t1 = 0.0; ///< last sample [s]
     QAction* m_play = nullptr;

@@ -16,7 +16,7 @@ struct RunSummaryTr {
 
 void RunSummary::reset() { *this = RunSummary(); }
 
-void RunSummary::add(const device::Sample& s) {
+void RunSummary::add(const recording::Sample& s) {
     if (s.gap) {
         m_lastOutside = false;
         return;
@@ -30,7 +30,7 @@ void RunSummary::add(const device::Sample& s) {
     m_tLast = s.t_s;
     m_maxAbsAlpha = std::max(m_maxAbsAlpha, std::fabs(static_cast<double>(s.alpha)));
     m_lastOutside = s.barrier < 0.0f;
-    if (device::filterChangedU(s)) {
+    if (recording::filterChangedU(s)) {
         ++m_active;
     }
     m_iterSum += s.qpIterations;

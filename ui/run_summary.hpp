@@ -3,7 +3,7 @@
 /// spent outside the safe set (barrier < 0), the safety filter's activity (share of ticks it
 /// changed u, QP iterations, non-solved QPs) and the maximum control-loop time. Plain C++.
 
-#include "device/sample.hpp"
+#include "device/recording/sample.hpp"
 
 #include <QString>
 
@@ -14,9 +14,9 @@ namespace rwp::ui {
 class RunSummary {
 public:
     void reset();
-    void add(const device::Sample& s);
+    void add(const recording::Sample& s);
     template <typename Container> void addAll(const Container& c) {
-        for (const device::Sample& s : c) {
+        for (const recording::Sample& s : c) {
             add(s);
         }
     }

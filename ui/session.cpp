@@ -1,9 +1,10 @@
 #include "ui/session.hpp"
 
-#include "device/csv_format.hpp"
-#include "device/replay_link.hpp"
-#include "device/serial_link.hpp"
-#include "device/simulated_link.hpp"
+#include "device/recording/csv_reader.hpp"
+#include "device/links/link_recording.hpp"
+#include "device/links/replay_link.hpp"
+#include "device/links/serial_link.hpp"
+#include "device/links/simulated_link.hpp"
 #include "ui/plain_words.hpp"
 
 #include <QDateTime>
@@ -28,7 +29,7 @@ QString humanBytes(std::uint64_t b) {
 QString Session::appVersion() { return QStringLiteral("rwpbench %1").arg(QStringLiteral(RWP_APP_VERSION)); }
 
 Session::Session(QObject* parent) : QObject(parent) {
-    connect(&m_recorder, &device::Recorder::writeError, this,
+    connect(&m_recorder, &recording::Recorder::writeError, this,
             [this](const QString& m) { emit message(tr("recording: %1").arg(m), true); });
 }
 
@@ -47,12 +48,12 @@ Session::~Session() {
 // ------------------------------------------------------------------------------------------
 
 void Session::startDemo() {
-    device::SimulatedLinkOptions o;
+    links::SimulatedLinkOptions o;
     o.speed = m_demoSpeed;
     if (m_demoAlpha0) {
         o.alpha0 = *m_demoAlpha0;
     }
-    setLink(new device::SimulatedLink(o));
+    setLink(new links::SimulatedLink(o));
 }
 
 QString Session::connectPort(const QString& path) {
@@ -62,18 +63,18 @@ QString Session::connectPort(const QString& path) {
         return {};
     }
     // A discovered port reconnects by USB identity; any other path as is.
-    for (const device::PortInfo& info : device::discoverPorts()) {
+    for (const links::PortInfo& info : links::discoverPorts()) {
         if (info.path == p || QFileInfo(info.path).fileName() == p) {
-            setLink(new device::SerialLink(info));
+            setLink(new links::SerialLink(info));
             return info.path;
         }
     }
-    setLink(new device::SerialLink(p));
+    setLink(new links::SerialLink(p));
     return p;
 }
 
 bool Session::openReplay(const QString& path, QString* error) {
-    auto* r = new device::ReplayLink(path);
+    auto* r = new links::ReplayLink(path);
     QString why;
     if (!r->load(&why)) {
         delete r;
@@ -90,12 +91,12 @@ bool Session::openReplay(const QString& path, QString* error) {
     return true;
 }
 
-void Session::setLink(device::Link* link) {
+void Session::setLink(links::Link* link) {
     if (m_recorder.isRecording()) {
         (void)stopRecording();
     }
     if (m_link != nullptr) {
-        device::Link* old = m_link;
+        links::Link* old = m_link;
         m_recorder.detach();
         old->disconnect(this);
         old->close();
@@ -104,21 +105,21 @@ void Session::setLink(device::Link* link) {
     m_link = link;
     m_history.clear();
     m_haveSample = false;
-    m_latest = device::Sample{};
+    m_latest = recording::Sample{};
     m_faults = 0;
     m_second = SecondAggregates{};
     if (link == nullptr) {
         emit linkChanged(nullptr);
-        emit linkStateChanged(device::LinkState::Disconnected, tr("no link"));
+        emit linkStateChanged(links::LinkState::Disconnected, tr("no link"));
         return;
     }
     link->setParent(this);
-    connect(link, &device::Link::stateChanged, this, &Session::linkStateChanged);
-    connect(link, &device::Link::identityChanged, this, &Session::identityChanged);
-    connect(link, &device::Link::samplesReady, this, &Session::onSamples);
-    connect(link, &device::Link::commandFinished, this, &Session::onCommandFinished);
-    connect(link, &device::Link::boardReplaced, this, &Session::onBoardReplaced);
-    connect(link, &device::Link::logMessage, this, [this](int level, const QString& text) {
+    connect(link, &links::Link::stateChanged, this, &Session::linkStateChanged);
+    connect(link, &links::Link::identityChanged, this, &Session::identityChanged);
+    connect(link, &links::Link::samplesReady, this, &Session::onSamples);
+    connect(link, &links::Link::commandFinished, this, &Session::onCommandFinished);
+    connect(link, &links::Link::boardReplaced, this, &Session::onBoardReplaced);
+    connect(link, &links::Link::logMessage, this, [this](int level, const QString& text) {
         emit message(tr("firmware: %1").arg(text), level >= 2);
     });
     emit linkChanged(link);
@@ -138,15 +139,15 @@ void Session::disconnectLink() {
 }
 
 bool Session::canCommand() const {
-    return m_link != nullptr && m_link->kind() != device::LinkKind::Replay &&
-           m_link->state() == device::LinkState::Connected;
+    return m_link != nullptr && m_link->kind() != links::LinkKind::Replay &&
+           m_link->state() == links::LinkState::Connected;
 }
 
-bool Session::isOpen(device::LinkKind kind) const {
-    return m_link != nullptr && m_link->kind() == kind && m_link->state() != device::LinkState::Disconnected;
+bool Session::isOpen(links::LinkKind kind) const {
+    return m_link != nullptr && m_link->kind() == kind && m_link->state() != links::LinkState::Disconnected;
 }
 
-void Session::onSamples(const device::SampleBatch& batch) {
+void Session::onSamples(const recording::SampleBatch& batch) {
     if (batch.isEmpty()) {
         return;
     }
@@ -156,7 +157,7 @@ void Session::onSamples(const device::SampleBatch& batch) {
     if (m_recorder.isRecording()) {
         m_summary.addAll(batch);
     }
-    for (const device::Sample& s : batch) {
+    for (const recording::Sample& s : batch) {
         m_second.qpIterations += s.qpIterations;
         m_second.qpMax = std::max(m_second.qpMax, static_cast<int>(s.qpIterations));
         m_second.loopMaxUs = std::max(m_second.loopMaxUs, static_cast<int>(s.loopTimeUs));
@@ -166,9 +167,9 @@ void Session::onSamples(const device::SampleBatch& batch) {
     m_haveSample = true;
 }
 
-void Session::onCommandFinished(std::uint32_t id, const device::CommandOutcome& o) {
-    if ((o.command == device::Command::Arm || o.command == device::Command::Disarm ||
-         o.command == device::Command::ClearFault) &&
+void Session::onCommandFinished(std::uint32_t id, const links::CommandOutcome& o) {
+    if ((o.command == links::Command::Arm || o.command == links::Command::Disarm ||
+         o.command == links::Command::ClearFault) &&
         !o.timedOut) {
         m_supervisor = o.state;
         m_faults = o.faults;
@@ -256,9 +257,9 @@ bool Session::startRecording(const QString& requested, QString* error) {
     } else {
         (void)QDir().mkpath(QFileInfo(path).absolutePath());
     }
-    device::RecordingMetadata md = device::RecordingMetadata::fromLink(*m_link);
+    recording::RecordingMetadata md = links::recordingMetadata(*m_link);
     md.appVersion = appVersion();
-    m_recorder.attach(m_link);
+    links::followLink(m_recorder, *m_link);
     QString why;
     if (!m_recorder.start(path, md, &why)) {
         m_recorder.detach();
@@ -281,9 +282,9 @@ bool Session::stopRecording(QString* error) {
     m_lastSummary = m_summary;
     if (m_recorder.summary().writeFailed) {
         // a write error: the run summary describes the file as it is on disk (issue 24)
-        device::Recording onDisk;
-        device::CsvError ce;
-        if (device::parseRecordingFile(QFile::encodeName(path).toStdString(), onDisk, ce, true)) {
+        recording::Recording onDisk;
+        recording::CsvError ce;
+        if (recording::parseRecordingFile(QFile::encodeName(path).toStdString(), onDisk, ce, true)) {
             m_lastSummary.reset();
             m_lastSummary.addAll(onDisk.samples);
         }
@@ -322,13 +323,13 @@ bool Session::exportCsv(const QString& path, double t0, double t1, const QString
     m_history.indexRange(t0, t1, &first, &end);
     // The recorder is the one writer of the format: a private one, queue large enough that
     // nothing is dropped, no hold-back (no parameter readbacks can arrive late here).
-    device::RecorderOptions ro;
+    recording::RecorderOptions ro;
     ro.holdbackMs = 0;
     ro.queueCapacity = static_cast<std::size_t>(end - first) + 16;
-    device::Recorder rec(ro);
-    device::RecordingMetadata md;
+    recording::Recorder rec(ro);
+    recording::RecordingMetadata md;
     if (m_link != nullptr) {
-        md = device::RecordingMetadata::fromLink(*m_link);
+        md = links::recordingMetadata(*m_link);
     }
     md.appVersion = appVersion();
     md.extra.push_back({QStringLiteral("export"), what});
@@ -338,7 +339,7 @@ bool Session::exportCsv(const QString& path, double t0, double t1, const QString
     if (!rec.start(path, md, &why)) {
         return fail(why);
     }
-    const device::SampleStore& store = m_history.store();
+    const recording::SampleStore& store = m_history.store();
     for (std::uint64_t i = first; i < end; ++i) {
         rec.append(store.at(i));
     }

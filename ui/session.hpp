@@ -3,11 +3,11 @@
 /// It owns the link (created from a description: demo, port path, recording), the recorder,
 /// the plot history and the run summary, follows the link's signals and keeps the newest
 /// sample, the supervisor state and per-second telemetry aggregates. Every CSV it writes goes
-/// through device::Recorder (the one writer of the recording format), exports included.
+/// through recording::Recorder (the one writer of the recording format), exports included.
 /// Qt Core only (library rwp_ui_core): the main window shows it, tests drive it directly.
 
-#include "device/link.hpp"
-#include "device/recorder.hpp"
+#include "device/links/link.hpp"
+#include "device/recording/recorder.hpp"
 #include "ui/plot_history.hpp"
 #include "ui/run_summary.hpp"
 
@@ -49,21 +49,21 @@ public:
     /// Open a recording. @return false with *error ("FILE: line N: what") if it does not parse
     bool openReplay(const QString& path, QString* error = nullptr);
     /// Use this link (takes ownership; nullptr = none).
-    void setLink(device::Link* link);
+    void setLink(links::Link* link);
     /// Close the link (it stays, disconnected).
     void disconnectLink();
-    [[nodiscard]] device::Link* link() const { return m_link; }
+    [[nodiscard]] links::Link* link() const { return m_link; }
     /// The link can take commands (connected and not a replay).
     [[nodiscard]] bool canCommand() const;
     /// The link is of this kind and not disconnected.
-    [[nodiscard]] bool isOpen(device::LinkKind kind) const;
+    [[nodiscard]] bool isOpen(links::LinkKind kind) const;
 
     // --- what has been seen ---
     [[nodiscard]] PlotHistory& history() { return m_history; }
     [[nodiscard]] const PlotHistory& history() const { return m_history; }
     [[nodiscard]] bool haveSample() const { return m_haveSample; }
     /// The newest sample (default-constructed before any).
-    [[nodiscard]] const device::Sample& latest() const { return m_latest; }
+    [[nodiscard]] const recording::Sample& latest() const { return m_latest; }
     [[nodiscard]] protocol::SupervisorState supervisor() const { return m_supervisor; }
     [[nodiscard]] std::uint32_t faults() const { return m_faults; }
     /// Take the newest sample's supervisor state and faults. @return true if they changed
@@ -78,7 +78,7 @@ public:
     /// Stop, rename .part -> .csv, keep the run summary. @return false with *error
     bool stopRecording(QString* error = nullptr);
     [[nodiscard]] bool isRecording() const { return m_recorder.isRecording(); }
-    [[nodiscard]] const device::Recorder& recorder() const { return m_recorder; }
+    [[nodiscard]] const recording::Recorder& recorder() const { return m_recorder; }
     /// Summary of the running recording.
     [[nodiscard]] const RunSummary& summary() const { return m_summary; }
     [[nodiscard]] const RunSummary& lastRunSummary() const { return m_lastSummary; }
@@ -97,10 +97,10 @@ public:
 
 signals:
     /// A new link (or nullptr) was set; emitted before it is opened.
-    void linkChanged(device::Link* link);
-    void linkStateChanged(device::LinkState state, const QString& reason);
-    void identityChanged(const device::FirmwareIdentity& id);
-    void commandFinished(std::uint32_t id, const device::CommandOutcome& outcome);
+    void linkChanged(links::Link* link);
+    void linkStateChanged(links::LinkState state, const QString& reason);
+    void identityChanged(const links::FirmwareIdentity& id);
+    void commandFinished(std::uint32_t id, const links::CommandOutcome& outcome);
     /// Something for the log (error = shown as such).
     void message(const QString& text, bool error);
     void recordingStarted(const QString& path);
@@ -111,20 +111,20 @@ signals:
     void boardReplaced(const QString& why, const QString& endedRecording);
 
 private:
-    void onSamples(const device::SampleBatch& batch);
-    void onCommandFinished(std::uint32_t id, const device::CommandOutcome& o);
+    void onSamples(const recording::SampleBatch& batch);
+    void onCommandFinished(std::uint32_t id, const links::CommandOutcome& o);
     void onBoardReplaced(const QString& why);
 
     PlotHistory m_history;
-    device::Link* m_link = nullptr; ///< owned (child of this session)
-    device::Recorder m_recorder;
+    links::Link* m_link = nullptr; ///< owned (child of this session)
+    recording::Recorder m_recorder;
     RunSummary m_summary;
     RunSummary m_lastSummary;
     QString m_lastRecordingPath;
     QString m_recordFolder;
     double m_demoSpeed = 1.0;
     std::optional<double> m_demoAlpha0;
-    device::Sample m_latest;
+    recording::Sample m_latest;
     bool m_haveSample = false;
     protocol::SupervisorState m_supervisor = protocol::SupervisorState::Disarmed;
     std::uint32_t m_faults = 0;

@@ -9,7 +9,7 @@
 
 namespace rwp::ui {
 
-int preferredPort(const QVector<device::PortInfo>& ports) {
+int preferredPort(const QVector<links::PortInfo>& ports) {
     for (int i = 0; i < ports.size(); ++i) {
         if (ports[i].isTeensy) {
             return i;
@@ -86,9 +86,9 @@ StartPage::StartPage(QWidget* parent) : QWidget(parent) {
     connect(replayB, &QPushButton::clicked, this, &StartPage::openRecordingRequested);
 }
 
-void StartPage::setPorts(const QVector<device::PortInfo>& ports) {
+void StartPage::setPorts(const QVector<links::PortInfo>& ports) {
     m_ports->clear();
-    for (const device::PortInfo& p : ports) {
+    for (const links::PortInfo& p : ports) {
         const QString label =
             p.description.isEmpty() ? p.path : QStringLiteral("%1  (%2)").arg(p.path, p.description);
         auto* item = new QListWidgetItem(p.isTeensy ? QStringLiteral("\u2605 %1").arg(label) : label, m_ports);

@@ -2,7 +2,7 @@
 /// The start page: what rwpbench can connect to (the ports found, a typed path), the offline
 /// demo and opening a recording; and, after a failed start, what failed.
 
-#include "device/link.hpp"
+#include "device/links/link.hpp"
 
 #include <QVector>
 #include <QWidget>
@@ -20,7 +20,7 @@ public:
 
     /// List the ports; a Teensy (or another USB ACM port) is pre-selected, never a plain
     /// on-board serial port such as /dev/ttyS0.
-    void setPorts(const QVector<device::PortInfo>& ports);
+    void setPorts(const QVector<links::PortInfo>& ports);
     /// The path that Connect would use ("" if none chosen).
     [[nodiscard]] QString chosenPath() const;
     /// Show why the last attempt failed (empty: hide).
@@ -40,6 +40,6 @@ private:
 };
 
 /// Index of the port to pre-select: the first Teensy, else the first /dev/ttyACM*, else -1.
-[[nodiscard]] int preferredPort(const QVector<device::PortInfo>& ports);
+[[nodiscard]] int preferredPort(const QVector<links::PortInfo>& ports);
 
 } // namespace rwp::ui

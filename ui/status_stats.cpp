@@ -78,7 +78,7 @@ void StatusStats::showNoLink() {
     }
 }
 
-void StatusStats::show(const device::LinkStats& s, const SecondAggregates& second, const device::Sample& latest,
+void StatusStats::show(const links::LinkStats& s, const SecondAggregates& second, const recording::Sample& latest,
                        double historySeconds, double controlPeriodS) {
     QString fps = tr("%1 frames/s").arg(s.framesPerSecond, 0, 'f', 0);
     if (controlPeriodS > 0.0015) { // a slower controller: say why the rate is lower

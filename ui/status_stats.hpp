@@ -2,7 +2,7 @@
 /// The link statistics in the status bar: one label per figure, each with a tooltip saying in
 /// plain words what it counts and what is normal. Updated once a second, never per frame.
 
-#include "device/link.hpp"
+#include "device/links/link.hpp"
 #include "ui/session.hpp"
 
 #include <QObject>
@@ -24,7 +24,7 @@ public:
     /// Nothing connected: the figures are blank (not "unknown" or zero).
     void showNoLink();
     /// The figures of one second. controlPeriodS: the controller's period in force [s].
-    void show(const device::LinkStats& s, const SecondAggregates& second, const device::Sample& latest,
+    void show(const links::LinkStats& s, const SecondAggregates& second, const recording::Sample& latest,
               double historySeconds, double controlPeriodS);
 
     /// The label of a figure: fps, bad, lost, fwdrop, qp, loop, rtt, history.

@@ -35,20 +35,20 @@ ScriptedRun::ScriptedRun(ui::MainWindow& window, const ui::AppOptions& options)
                 }
                 const ui::AngleUnit u = window.angleUnit();
                 // the recorder's numbers describe the file on disk (rows, times, what it lacks)
-                const device::RecordingSummary file = session->recorder().summary();
+                const recording::RecordingSummary file = session->recorder().summary();
                 std::printf("recorded: %s (%llu samples)\nfile: %s\nrun summary:\n%s\n", qPrintable(path),
                             static_cast<unsigned long long>(file.samples), file.toText().c_str(),
                             qPrintable(session->lastRunSummary().text(ui::angleFactor(u), ui::angleName(u))));
                 std::fflush(stdout);
             });
     const bool linkAsked = m_options.demo || !m_options.port.isEmpty() || !m_options.replay.isEmpty();
-    connect(session, &ui::Session::linkStateChanged, this, [this, linkAsked](device::LinkState s, const QString& why) {
-        if (m_connected && s != device::LinkState::Connected && !m_linkLost &&
+    connect(session, &ui::Session::linkStateChanged, this, [this, linkAsked](links::LinkState s, const QString& why) {
+        if (m_connected && s != links::LinkState::Connected && !m_linkLost &&
             m_window.isRecording()) {
             // the board died (or the cable): say so now; the recording marks the cut
             // ('# link_lost') and the exit code will say it (7)
             m_linkLost = true;
-            const device::Link* link = m_window.link();
+            const links::Link* link = m_window.link();
             m_lostWhy = QStringLiteral("the link to %1 was lost at t = %2 s: %3")
                             .arg(link != nullptr ? link->description() : QString())
                             .arg(link != nullptr ? link->lastSampleTime() : -1.0, 0, 'f', 3)
@@ -57,17 +57,17 @@ ScriptedRun::ScriptedRun(ui::MainWindow& window, const ui::AppOptions& options)
                          qPrintable(m_lostWhy));
             std::fflush(stderr);
         }
-        if (s == device::LinkState::Connected) {
+        if (s == links::LinkState::Connected) {
             if (!m_connected) {
                 m_connected = true;
                 onConnected();
             }
         } else if (linkAsked && !m_connected &&
-                   (s == device::LinkState::Lost || s == device::LinkState::VersionMismatch)) {
+                   (s == links::LinkState::Lost || s == links::LinkState::VersionMismatch)) {
             onStartupFailure(why);
         }
     });
-    if (session->link() != nullptr && session->link()->state() == device::LinkState::Connected) {
+    if (session->link() != nullptr && session->link()->state() == links::LinkState::Connected) {
         m_connected = true;
         QTimer::singleShot(0, this, &ScriptedRun::onConnected);
     }
@@ -76,7 +76,7 @@ ScriptedRun::ScriptedRun(ui::MainWindow& window, const ui::AppOptions& options)
         const double limit = std::max(m_options.quitAfter, m_options.screenshotAfter) + 20.0;
         QTimer::singleShot(static_cast<int>(limit * 1000.0), this, [this] {
             if (!m_connected) {
-                const device::Link* link = m_window.link();
+                const links::Link* link = m_window.link();
                 std::fprintf(stderr, "rwpbench: never connected: %s\n",
                              link == nullptr ? "no link" : qPrintable(link->stateReason()));
                 QApplication::exit(6);
@@ -90,7 +90,7 @@ void ScriptedRun::onStartupFailure(const QString& what) {
         return;
     }
     m_reported = true;
-    const device::Link* link = m_window.link();
+    const links::Link* link = m_window.link();
     const QString text = QStringLiteral("%1: %2").arg(link != nullptr ? link->description() : QString(), what);
     std::fprintf(stderr, "rwpbench: %s\n", qPrintable(text));
     if (!m_unattended) {
@@ -113,7 +113,7 @@ void ScriptedRun::onConnected() {
     if (!m_options.record.isEmpty()) {
         // the file's '# param_initial' lines are the board's readback: wait for it (at most 3 s;
         // what is still unknown then is left out and params_read_back says how many are in)
-        const device::Link* link = m_window.link();
+        const links::Link* link = m_window.link();
         if (link != nullptr && !link->paramValues().complete() && m_readbackWaitMs < 3000) {
             m_readbackWaitMs += 20;
             QTimer::singleShot(20, this, &ScriptedRun::onConnected);

@@ -2,13 +2,14 @@
 
 #include "core/platform/platform.hpp"
 #include "core/protocol/params.hpp"
-#include "device/csv_format.hpp"
-#include "device/experiment.hpp"
-#include "device/experiment_report/experiment_report.hpp"
-#include "device/recorder.hpp"
-#include "device/serial_link.hpp"
-#include "device/serial_transport.hpp"
-#include "device/simulated_link.hpp"
+#include "device/recording/csv_writer.hpp"
+#include "device/links/link_recording.hpp"
+#include "device/lab/experiment.hpp"
+#include "device/lab/experiment_report.hpp"
+#include "device/recording/recorder.hpp"
+#include "device/links/serial_link.hpp"
+#include "device/links/serial_transport.hpp"
+#include "device/links/simulated_link.hpp"
 
 #include <QCoreApplication>
 #include <QDir>
@@ -37,8 +38,8 @@ namespace rwp::ctl {
 
 namespace {
 
-using device::Link;
-using device::LinkState;
+using links::Link;
+using links::LinkState;
 
 // ---------------------------------------------------------------------------------------------
 // Signals (core/platform): SIGINT / SIGTERM / SIGHUP set a flag and wake the event loop.
@@ -67,7 +68,7 @@ bool waitFor(const std::function<bool()>& pred, int timeoutMs, bool stopOnSignal
 // Output.
 
 /// Shortest decimal text of a float that reads back to it.
-QString fnum(float v) { return QString::fromStdString(device::formatCsvNumber(v)); }
+QString fnum(float v) { return QString::fromStdString(recording::formatCsvNumber(v)); }
 double jnum(float v) { return fnum(v).toDouble(); }
 
 QString paramName(std::uint16_t id) {
@@ -293,19 +294,19 @@ Options parseArgs(const QStringList& argv) {
 
 std::unique_ptr<Link> makeLink(const Options& o) {
     if (o.demo) {
-        device::SimulatedLinkOptions s;
+        links::SimulatedLinkOptions s;
         s.applyScenario = false; // a freshly booted board: defaults, disarmed, nothing queued
         s.autoArm = false;
         s.speed = o.speed;
-        return std::make_unique<device::SimulatedLink>(s);
+        return std::make_unique<links::SimulatedLink>(s);
     }
-    return std::make_unique<device::SerialLink>(o.port);
+    return std::make_unique<links::SerialLink>(o.port);
 }
 
 /// Board state from the telemetry.
 struct BoardWatch {
     explicit BoardWatch(Link& link) {
-        QObject::connect(&link, &Link::samplesReady, [this](const device::SampleBatch& b) {
+        QObject::connect(&link, &Link::samplesReady, [this](const recording::SampleBatch& b) {
             if (!b.isEmpty()) {
                 last = b.back();
                 have = true;
@@ -313,7 +314,7 @@ struct BoardWatch {
             }
         });
     }
-    device::Sample last;
+    recording::Sample last;
     bool have = false;
     std::uint64_t samples = 0;
 };
@@ -332,7 +333,7 @@ int connectLink(Link& link, const BoardWatch& watch, const Options& o, Output& o
     if (link.state() != LinkState::Connected) {
         out.error(QStringLiteral("cannot connect to %1: %2 (%3)")
                       .arg(link.description(), link.stateReason(),
-                           QString::fromLatin1(device::toString(link.state()))));
+                           QString::fromLatin1(links::toString(link.state()))));
         return kExitLink;
     }
     // the session reads every parameter back after the handshake; wait for them and a sample
@@ -348,10 +349,10 @@ int connectLink(Link& link, const BoardWatch& watch, const Options& o, Output& o
 }
 
 /// Waits for a command's outcome; nullopt on a lost link / signal / timeout.
-std::optional<device::CommandOutcome> waitCommand(Link& link, std::uint32_t id, int ms) {
-    std::optional<device::CommandOutcome> result;
+std::optional<links::CommandOutcome> waitCommand(Link& link, std::uint32_t id, int ms) {
+    std::optional<links::CommandOutcome> result;
     const QMetaObject::Connection c = QObject::connect(
-        &link, &Link::commandFinished, [&](std::uint32_t rid, const device::CommandOutcome& oc) {
+        &link, &Link::commandFinished, [&](std::uint32_t rid, const links::CommandOutcome& oc) {
             if (rid == id) {
                 result = oc;
             }
@@ -361,7 +362,7 @@ std::optional<device::CommandOutcome> waitCommand(Link& link, std::uint32_t id, 
     return result;
 }
 
-int commandExit(const std::optional<device::CommandOutcome>& oc) {
+int commandExit(const std::optional<links::CommandOutcome>& oc) {
     if (!oc || oc->timedOut) {
         return kExitLink;
     }
@@ -373,7 +374,7 @@ QStringList lockedFromInstructor(const Options& o, Output& out, int& code) {
     code = kExitOk;
     if (!o.instructor.isEmpty()) {
         QString why;
-        if (!device::loadInstructorFile(o.instructor, locked, &why)) {
+        if (!lab::loadInstructorFile(o.instructor, locked, &why)) {
             out.error(why);
             code = kExitUsage;
         }
@@ -387,16 +388,16 @@ QStringList lockedFromInstructor(const Options& o, Output& out, int& code) {
 int cmdInfo(Link& link, const BoardWatch& w, Output& out) {
     // the session publishes its counters every 100 ms of its clock
     waitFor([&] { return link.stats().framesReceived > 0; }, 1000);
-    const device::FirmwareIdentity id = link.identity();
-    const device::LinkStats st = link.stats();
-    const device::ParamTable params = link.paramValues();
+    const links::FirmwareIdentity id = link.identity();
+    const links::LinkStats st = link.stats();
+    const recording::ParamTable params = link.paramValues();
     const auto mode = params.value(protocol::ParamId::Mode);
     out.line(QStringLiteral("firmware: %1").arg(id.summary()));
     out.line(QStringLiteral("target: %1").arg(id.targetName()));
     out.line(QStringLiteral("version: %1").arg(id.versionString()));
     out.line(QStringLiteral("protocol: v%1, schema 0x%2").arg(id.protocolVersion).arg(id.schemaHash, 8, 16, QLatin1Char('0')));
     out.line(QStringLiteral("params: %1, hash 0x%2, at boot: %3").arg(id.paramCount).arg(params.hash(), 8, 16, QLatin1Char('0')).arg(id.bootParamsText()));
-    out.line(QStringLiteral("link: %1 (%2)").arg(link.description(), QString::fromLatin1(device::toString(link.state()))));
+    out.line(QStringLiteral("link: %1 (%2)").arg(link.description(), QString::fromLatin1(links::toString(link.state()))));
     out.line(QStringLiteral("state: %1").arg(stateName(w.last.supervisor)));
     out.line(QStringLiteral("mode: %1").arg(modeName(static_cast<protocol::ControlMode>(static_cast<int>(mode.value_or(0.0f))))));
     out.line(QStringLiteral("faults: %1").arg(faultList(w.last.faults)));
@@ -415,7 +416,7 @@ int cmdInfo(Link& link, const BoardWatch& w, Output& out) {
     fw.insert(QStringLiteral("summary"), id.summary());
     out.obj.insert(QStringLiteral("firmware"), fw);
     out.obj.insert(QStringLiteral("link"), link.description());
-    out.obj.insert(QStringLiteral("link_state"), QString::fromLatin1(device::toString(link.state())));
+    out.obj.insert(QStringLiteral("link_state"), QString::fromLatin1(links::toString(link.state())));
     out.obj.insert(QStringLiteral("state"), stateName(w.last.supervisor));
     out.obj.insert(QStringLiteral("mode"), modeName(static_cast<protocol::ControlMode>(static_cast<int>(mode.value_or(0.0f)))));
     out.obj.insert(QStringLiteral("faults"), faultArray(w.last.faults));
@@ -429,7 +430,7 @@ int cmdInfo(Link& link, const BoardWatch& w, Output& out) {
     // the firmware's own counters (STATS): what the board received from us, first thing to read
     // when a cable is bad
     waitFor([&] { return link.stats().haveFirmwareStats; }, 1500);
-    const device::LinkStats fst = link.stats();
+    const links::LinkStats fst = link.stats();
     if (fst.haveFirmwareStats) {
         const protocol::StatsMsg& f = fst.firmware;
         const std::pair<const char*, std::uint32_t> counters[] = {
@@ -473,7 +474,7 @@ int cmdGet(Link& link, const Options& o, Output& out) {
             which.push_back(&p);
         }
     }
-    const device::ParamTable t = link.paramValues();
+    const recording::ParamTable t = link.paramValues();
     QJsonObject params;
     for (const protocol::ParamInfo* p : which) {
         const auto v = t.value(p->id);
@@ -489,7 +490,7 @@ int cmdGet(Link& link, const Options& o, Output& out) {
 }
 
 int cmdSet(Link& link, const Options& o, Output& out) {
-    device::ParamGroupWrite group;
+    links::ParamGroupWrite group;
     int code = kExitOk;
     const QStringList locked = lockedFromInstructor(o, out, code);
     if (code != kExitOk) {
@@ -513,7 +514,7 @@ int cmdSet(Link& link, const Options& o, Output& out) {
             out.error(QStringLiteral("%1: '%2' is not a number").arg(name, a.mid(eq + 1)));
             return kExitUsage;
         }
-        for (const device::ParamWrite& w : group) {
+        for (const links::ParamWrite& w : group) {
             if (w.id == static_cast<std::uint16_t>(info->id)) {
                 out.error(QStringLiteral("%1 given twice").arg(name));
                 return kExitUsage;
@@ -529,9 +530,9 @@ int cmdSet(Link& link, const Options& o, Output& out) {
         out.error(QStringLiteral("at most %1 parameters at once").arg(protocol::kMaxBatchEntries));
         return kExitUsage;
     }
-    std::optional<device::ParamWriteResult> result;
+    std::optional<links::ParamWriteResult> result;
     const std::uint32_t id = link.writeParams(group);
-    QObject::connect(&link, &Link::paramWriteFinished, [&](std::uint32_t rid, const device::ParamWriteResult& r) {
+    QObject::connect(&link, &Link::paramWriteFinished, [&](std::uint32_t rid, const links::ParamWriteResult& r) {
         if (rid == id) {
             result = r;
         }
@@ -543,7 +544,7 @@ int cmdSet(Link& link, const Options& o, Output& out) {
         return interrupted() ? kExitAborted : kExitLink;
     }
     QJsonObject params;
-    for (const device::ParamResult& p : result->results) {
+    for (const links::ParamResult& p : result->results) {
         const QString n = paramName(p.id);
         if (p.haveInForce) {
             out.line(QStringLiteral("%1=%2%3").arg(n, fnum(p.inForce),
@@ -567,7 +568,7 @@ int cmdSet(Link& link, const Options& o, Output& out) {
     return kExitOk;
 }
 
-int reportOutcome(const std::optional<device::CommandOutcome>& oc, Output& out, const QString& what) {
+int reportOutcome(const std::optional<links::CommandOutcome>& oc, Output& out, const QString& what) {
     if (!oc) {
         out.error(interrupted() ? QStringLiteral("interrupted (%1)").arg(signalName())
                                 : QStringLiteral("%1: no answer (link lost)").arg(what));
@@ -625,7 +626,7 @@ int cmdClearFault(Link& link, const BoardWatch& w, const Options& o, Output& out
     if (o.args.isEmpty()) {
         mask = protocol::fault::kAllDefined;
     }
-    const std::optional<device::CommandOutcome> oc = waitCommand(link, link.clearFault(mask), 10000);
+    const std::optional<links::CommandOutcome> oc = waitCommand(link, link.clearFault(mask), 10000);
     if (oc && oc->result == protocol::CommandResult::FaultActive) {
         // the firmware names the conditions still present in the answer's fault flags
         out.obj.insert(QStringLiteral("still_present"), faultArray(oc->faults));
@@ -641,7 +642,7 @@ int cmdDisarm(Link& link, Output& out) {
 int cmdArm(Link& link, const BoardWatch& w, const Options& o, Output& out) {
     QElapsedTimer t;
     t.start();
-    std::optional<device::CommandOutcome> oc;
+    std::optional<links::CommandOutcome> oc;
     for (;;) {
         oc = waitCommand(link, link.arm(), 10000);
         if (!oc || oc->result != protocol::CommandResult::LinkNotHealthy || t.elapsed() > 3000 || interrupted()) {
@@ -675,7 +676,7 @@ int cmdArm(Link& link, const BoardWatch& w, const Options& o, Output& out) {
 }
 
 /// The link's own counters over the command (frames received, lost by sequence gap, rejected).
-QJsonObject statsJson(const device::LinkStats& st) {
+QJsonObject statsJson(const links::LinkStats& st) {
     QJsonObject js;
     js.insert(QStringLiteral("frames_received"), static_cast<double>(st.framesReceived));
     js.insert(QStringLiteral("samples"), static_cast<double>(st.samples));
@@ -685,7 +686,7 @@ QJsonObject statsJson(const device::LinkStats& st) {
 }
 
 /// "telemetry: 9000 frames received, 1000 lost, 990 rejected" (counts of this command).
-QString statsLine(const device::LinkStats& a, const device::LinkStats& b) {
+QString statsLine(const links::LinkStats& a, const links::LinkStats& b) {
     return QStringLiteral("telemetry: %1 frames received, %2 lost by sequence gap, %3 rejected")
         .arg(b.framesReceived - a.framesReceived)
         .arg(b.lostBySeqGap - a.lostBySeqGap)
@@ -693,7 +694,7 @@ QString statsLine(const device::LinkStats& a, const device::LinkStats& b) {
 }
 
 /// A recording's summary (the recorder's: what the file holds and misses).
-QJsonObject summaryJson(const device::RecordingSummary& s) {
+QJsonObject summaryJson(const recording::RecordingSummary& s) {
     QJsonObject j;
     j.insert(QStringLiteral("samples"), static_cast<double>(s.samples));
     j.insert(QStringLiteral("frames_received"), static_cast<double>(s.framesReceived));
@@ -712,8 +713,8 @@ QJsonObject summaryJson(const device::RecordingSummary& s) {
     return j;
 }
 
-device::LinkStats diffStats(const device::LinkStats& a, const device::LinkStats& b) {
-    device::LinkStats d = b;
+links::LinkStats diffStats(const links::LinkStats& a, const links::LinkStats& b) {
+    links::LinkStats d = b;
     d.framesReceived = b.framesReceived - a.framesReceived;
     d.samples = b.samples - a.samples;
     d.lostBySeqGap = b.lostBySeqGap - a.lostBySeqGap;
@@ -765,13 +766,13 @@ int cmdRecord(Link& link, const BoardWatch& w, const Options& o, Output& out) {
         out.error(QStringLiteral("the recording's name must end in .csv: %1").arg(path));
         return kExitUsage;
     }
-    device::Recorder rec;
+    recording::Recorder rec;
     QString writeError;
-    QObject::connect(&rec, &device::Recorder::writeError, [&](const QString& m) { writeError = m; });
-    rec.attach(&link);
-    const device::LinkStats before = link.stats();
+    QObject::connect(&rec, &recording::Recorder::writeError, [&](const QString& m) { writeError = m; });
+    links::followLink(rec, link);
+    const links::LinkStats before = link.stats();
     QString why;
-    if (!rec.start(path, device::RecordingMetadata::fromLink(link), &why)) {
+    if (!rec.start(path, links::recordingMetadata(link), &why)) {
         out.error(why);
         return kExitIo;
     }
@@ -785,8 +786,8 @@ int cmdRecord(Link& link, const BoardWatch& w, const Options& o, Output& out) {
                                       : QString();
     const bool stopped = cut.isEmpty() ? rec.stop(&why) : rec.stopAborted(cut, &why);
     rec.detach();
-    const device::LinkStats after = link.stats();
-    const device::RecordingSummary sum = rec.summary();
+    const links::LinkStats after = link.stats();
+    const recording::RecordingSummary sum = rec.summary();
     out.line(QStringLiteral("recorded %1: %2").arg(path, QString::fromStdString(sum.toText())));
     out.obj.insert(QStringLiteral("file"), path);
     out.obj.insert(QStringLiteral("rows"), static_cast<double>(rec.samplesWritten()));
@@ -816,10 +817,10 @@ QJsonObject variablesJson(const QVector<QPair<QString, double>>& vars) {
     return o;
 }
 
-int cmdExperiment(Link& link, const Options& o, Output& out, const device::Experiment& exp,
+int cmdExperiment(Link& link, const Options& o, Output& out, const lab::Experiment& exp,
                   const QStringList& locked, ResultFile& resultFile) {
-    device::ExperimentRunner runner(link);
-    device::ExperimentRunnerOptions ro;
+    lab::ExperimentRunner runner(link);
+    lab::ExperimentRunnerOptions ro;
     ro.outputDir = o.out;
     ro.locked = locked;
     ro.appVersion = QCoreApplication::applicationVersion();
@@ -834,10 +835,10 @@ int cmdExperiment(Link& link, const Options& o, Output& out, const device::Exper
         steps.append(s);
     }
     const int n = static_cast<int>(exp.steps.size());
-    QObject::connect(&runner, &device::ExperimentRunner::stepStarted, [&](int i, const QString& text) {
+    QObject::connect(&runner, &lab::ExperimentRunner::stepStarted, [&](int i, const QString& text) {
         out.line(QStringLiteral("[%1/%2] %3").arg(i + 1).arg(n).arg(text));
     });
-    QObject::connect(&runner, &device::ExperimentRunner::stepFinished, [&](int i, bool ok, const QString& msg) {
+    QObject::connect(&runner, &lab::ExperimentRunner::stepFinished, [&](int i, bool ok, const QString& msg) {
         out.line(QStringLiteral("        %1 %2").arg(ok ? QStringLiteral("ok:") : QStringLiteral("FAILED:"),
                                                     withoutReconnecting(msg)));
         if (i >= 0 && i < steps.size()) {
@@ -848,12 +849,12 @@ int cmdExperiment(Link& link, const Options& o, Output& out, const device::Exper
             steps[i] = s;
         }
     });
-    QObject::connect(&runner, &device::ExperimentRunner::aborting, [&](const QString& why) {
+    QObject::connect(&runner, &lab::ExperimentRunner::aborting, [&](const QString& why) {
         out.line(QStringLiteral("ABORTING: %1 (disarming)").arg(withoutReconnecting(why)));
     });
     bool done = false;
-    QObject::connect(&runner, &device::ExperimentRunner::finished, [&](const device::ExperimentResult&) { done = true; });
-    const device::LinkStats before = link.stats();
+    QObject::connect(&runner, &lab::ExperimentRunner::finished, [&](const lab::ExperimentResult&) { done = true; });
+    const links::LinkStats before = link.stats();
     QString why;
     if (!runner.start(exp, ro, &why)) {
         out.error(why);
@@ -869,11 +870,11 @@ int cmdExperiment(Link& link, const Options& o, Output& out, const device::Exper
         }
         return done;
     }, -1, false);
-    const device::ExperimentResult& r = runner.result();
-    const device::LinkStats after = link.stats();
+    const lab::ExperimentResult& r = runner.result();
+    const links::LinkStats after = link.stats();
 
     QJsonArray recs;
-    for (const device::ExperimentRecording& rec : r.recordings) {
+    for (const lab::ExperimentRecording& rec : r.recordings) {
         out.line(QStringLiteral("recording %1 (%2): %3").arg(rec.path,
                      rec.complete ? QStringLiteral("complete")
                                   : QStringLiteral("closed by the abort with its rows so far"),
@@ -917,7 +918,7 @@ int cmdExperiment(Link& link, const Options& o, Output& out, const device::Exper
     int code = kExitOk;
     // the report, from what was recorded (also after an abort: the rows so far), one run at a
     // time; never after a signal (SIGINT / SIGTERM / SIGHUP end the run at once)
-    device::ExperimentReportRequest req;
+    lab::ExperimentReportRequest req;
     req.outputDir = o.out;
     req.experiment = exp;
     req.result = r;
@@ -933,7 +934,7 @@ int cmdExperiment(Link& link, const Options& o, Output& out, const device::Exper
         reportNote = QStringLiteral("none (interrupted by %1)").arg(signalName());
     } else if (r.recordings.isEmpty()) {
         reportNote = QStringLiteral("none (nothing was recorded)");
-    } else if (!device::writeExperimentReport(req, &written, &reportWhy)) {
+    } else if (!lab::writeExperimentReport(req, &written, &reportWhy)) {
         if (interrupted()) {
             reportNote = QStringLiteral("none (interrupted by %1)").arg(signalName());
         } else {
@@ -964,7 +965,7 @@ int cmdExperiment(Link& link, const Options& o, Output& out, const device::Exper
     }
     if (r.aborted) {
         out.error(QStringLiteral("experiment aborted: %1").arg(withoutReconnecting(r.message)));
-        for (const device::ExperimentRecording& rec : r.recordings) {
+        for (const lab::ExperimentRecording& rec : r.recordings) {
             if (!rec.writeOk) {
                 return kExitIo; // the abort came from a write error (disk full, file-size limit)
             }
@@ -995,11 +996,11 @@ int run(const QStringList& argv) {
     out.obj.insert(QStringLiteral("command"), o.command);
 
     // everything that can be refused without a board is checked before connecting
-    device::Experiment exp;
+    lab::Experiment exp;
     QStringList locked;
     if (o.command == QStringLiteral("experiment")) {
-        device::ExperimentError err;
-        if (!device::loadExperimentFile(o.args.front(), exp, err)) {
+        lab::ExperimentError err;
+        if (!lab::loadExperimentFile(o.args.front(), exp, err)) {
             out.error(err.toString());
             return out.finish(kExitUsage);
         }
@@ -1010,7 +1011,7 @@ int run(const QStringList& argv) {
         }
         QStringList all = exp.locked;
         all << locked;
-        const QStringList v = device::lockedViolations(exp, all);
+        const QStringList v = lab::lockedViolations(exp, all);
         if (!v.isEmpty()) {
             out.error(QStringLiteral("refused, nothing sent: ") + v.join(QStringLiteral("; ")));
             return out.finish(kExitRefused);
@@ -1041,8 +1042,8 @@ int run(const QStringList& argv) {
 
     // one client per port (docs/device.md "A second client"): refused at once, in words
     QString holder;
-    if (!o.port.isEmpty() && device::serialPortInUse(o.port, &holder)) {
-        out.error(QStringLiteral("cannot connect to %1: %2, by %3").arg(o.port, QString::fromLatin1(device::kPortInUse), holder));
+    if (!o.port.isEmpty() && links::serialPortInUse(o.port, &holder)) {
+        out.error(QStringLiteral("cannot connect to %1: %2, by %3").arg(o.port, QString::fromLatin1(links::kPortInUse), holder));
         return out.finish(kExitLink);
     }
     std::unique_ptr<Link> link = makeLink(o);

@@ -1,7 +1,7 @@
 #include "app/rwpctl/flash.hpp"
 
 #include "app/rwpctl/ctl.hpp"
-#include "device/firmware_flasher.hpp"
+#include "device/links/firmware_flasher.hpp"
 
 #include <QCoreApplication>
 #include <QFileInfo>
@@ -45,7 +45,7 @@ bool isFlashCommand(const QStringList& argv) {
 }
 
 int runFlash(const QStringList& argv) {
-    device::FlashOptions o;
+    links::FlashOptions o;
     bool json = false;
     QStringList files;
     bool seenCommand = false;
@@ -91,7 +91,7 @@ int runFlash(const QStringList& argv) {
         std::fprintf(stderr, "rwpctl: flash takes one image, got %lld\n%s", static_cast<long long>(files.size()), kFlashUsage);
         return kExitUsage;
     }
-    o.image = files.isEmpty() ? device::packagedTeensyImage() : files.front();
+    o.image = files.isEmpty() ? links::packagedTeensyImage() : files.front();
     if (o.image.isEmpty()) {
         std::fprintf(stderr, "rwpctl: no image given and the packaged one (firmware/rwp-fw-teensy31.hex in the data "
                              "folder) is not installed: give FILE.hex\n");
@@ -102,21 +102,21 @@ int runFlash(const QStringList& argv) {
         return kExitIo;
     }
 
-    device::FirmwareFlasher flasher;
+    links::FirmwareFlasher flasher;
     QJsonArray stages;
     int lastPercent = -1;
-    QObject::connect(&flasher, &device::FirmwareFlasher::stageChanged,
-                     [&](device::FirmwareFlasher::Stage s, const QString& text) {
+    QObject::connect(&flasher, &links::FirmwareFlasher::stageChanged,
+                     [&](links::FirmwareFlasher::Stage s, const QString& text) {
                          QJsonObject st;
-                         st.insert(QStringLiteral("stage"), QString::fromLatin1(device::toString(s)));
+                         st.insert(QStringLiteral("stage"), QString::fromLatin1(links::toString(s)));
                          st.insert(QStringLiteral("text"), text);
                          stages.append(st);
-                         if (!json && s != device::FirmwareFlasher::Stage::Failed && s != device::FirmwareFlasher::Stage::Done) {
-                             std::fprintf(stdout, "%s: %s\n", device::toString(s), qPrintable(text));
+                         if (!json && s != links::FirmwareFlasher::Stage::Failed && s != links::FirmwareFlasher::Stage::Done) {
+                             std::fprintf(stdout, "%s: %s\n", links::toString(s), qPrintable(text));
                              std::fflush(stdout);
                          }
                      });
-    QObject::connect(&flasher, &device::FirmwareFlasher::progress, [&](int p) {
+    QObject::connect(&flasher, &links::FirmwareFlasher::progress, [&](int p) {
         if (!json && p / 10 != lastPercent / 10) {
             std::fprintf(stderr, "programming: %d %%\n", p);
         }
@@ -124,15 +124,15 @@ int runFlash(const QStringList& argv) {
     });
     bool ok = false;
     QString message;
-    device::FirmwareFlasher::Stage failedAt = device::FirmwareFlasher::Stage::Checking;
-    device::FirmwareFlasher::Stage current = device::FirmwareFlasher::Stage::Checking;
-    QObject::connect(&flasher, &device::FirmwareFlasher::stageChanged,
-                     [&](device::FirmwareFlasher::Stage s, const QString&) {
-                         if (s != device::FirmwareFlasher::Stage::Failed) {
+    links::FirmwareFlasher::Stage failedAt = links::FirmwareFlasher::Stage::Checking;
+    links::FirmwareFlasher::Stage current = links::FirmwareFlasher::Stage::Checking;
+    QObject::connect(&flasher, &links::FirmwareFlasher::stageChanged,
+                     [&](links::FirmwareFlasher::Stage s, const QString&) {
+                         if (s != links::FirmwareFlasher::Stage::Failed) {
                              current = s;
                          }
                      });
-    QObject::connect(&flasher, &device::FirmwareFlasher::finished, [&](bool good, const QString& msg) {
+    QObject::connect(&flasher, &links::FirmwareFlasher::finished, [&](bool good, const QString& msg) {
         ok = good;
         message = msg;
         failedAt = current;
@@ -143,7 +143,7 @@ int runFlash(const QStringList& argv) {
         QCoreApplication::exec();
     }
 
-    using S = device::FirmwareFlasher::Stage;
+    using S = links::FirmwareFlasher::Stage;
     int code = kExitOk;
     if (!ok) {
         switch (failedAt) {

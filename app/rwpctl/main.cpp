@@ -1,6 +1,6 @@
 /// rwpctl: the board from a shell, Python or MATLAB (docs/rwpctl.md). Qt Core (+ Gui for the
 /// report's PDF, offscreen; no Widgets): a
-/// device::Link (SerialLink on --port, SimulatedLink for --demo), one command, the board's
+/// links::Link (SerialLink on --port, SimulatedLink for --demo), one command, the board's
 /// readback printed (text or --json), a documented exit code.
 ///
 ///   rwpctl (--port P | --demo) [--json] info | get [NAME...] | set NAME=VALUE... |

@@ -4,7 +4,7 @@
 #include "app/rwpsim/cli.hpp"
 #include "app/rwpsim/commands.hpp"
 #include "app/rwpsim/sim_common.hpp"
-#include "device/recording_metrics.hpp"
+#include "device/recording/recording_metrics.hpp"
 
 #include <cstdio>
 #include <fstream>
@@ -90,18 +90,18 @@ int cmdMetrics(const Args& args) {
     if (file.empty()) {
         throw UsageError("rwpsim metrics needs a recording FILE.csv (see rwpsim metrics --help)");
     }
-    rwp::device::Recording rec;
-    rwp::device::CsvError err;
-    if (!rwp::device::parseRecordingFile(file, rec, err, true)) {
+    rwp::recording::Recording rec;
+    rwp::recording::CsvError err;
+    if (!rwp::recording::parseRecordingFile(file, rec, err, true)) {
         std::cerr << "rwpsim metrics: " << err.toString(file) << "\n";
         return 1;
     }
-    rwp::metrics::Options opt = rwp::device::metricsOptionsFor(rec, base);
+    rwp::metrics::Options opt = rwp::recording::metricsOptionsFor(rec, base);
     if (alphaMaxOverride > 0.0) {
         opt.alphaMax = alphaMaxOverride;
     }
-    const rwp::metrics::Report r = rwp::device::analyzeRecording(rec, opt);
-    const rwp::device::RecordingSummary sum = rec.summary();
+    const rwp::metrics::Report r = rwp::recording::analyzeRecording(rec, opt);
+    const rwp::recording::RecordingSummary sum = rec.summary();
     if (!csv.empty()) {
         std::ofstream out(csv, std::ios::binary);
         out << rwp::metrics::reportToCsv(r);

@@ -6,7 +6,7 @@
 #include "app/rwpsim/sim_common.hpp"
 
 #include "core/protocol/version.hpp"
-#include "device/csv_format.hpp"
+#include "device/recording/csv_writer.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -48,7 +48,7 @@ void paramLine(std::string& head, const char* name, double v) {
     head += "# param_initial ";
     head += name;
     head += '=';
-    head += rwp::device::formatCsvNumber(v);
+    head += rwp::recording::formatCsvNumber(v);
     head += '\n';
 }
 
@@ -73,7 +73,7 @@ void writeCsv(const std::string& path, const rwp::sim::Scenario& sc, bool ideal,
     }
     const rwp::control::FilterConfig<double> cfg = rwp::sim::buildFilterConfig(sc);
     std::string buf;
-    buf += rwp::device::kCsvMagic;
+    buf += rwp::recording::kCsvMagic;
     buf += '\n';
     metaLine(buf, "app", "rwpsim");
     metaLine(buf, "app_version", RWP_VERSION_STRING);
@@ -96,7 +96,7 @@ void writeCsv(const std::string& path, const rwp::sim::Scenario& sc, bool ideal,
     metaLine(buf, "sensors", rwp::sim::toString(sc.sensor));
     metaLine(buf, "velocity", rwp::sim::toString(sc.velocity));
     metaLine(buf, "seed", std::to_string(sc.seed));
-    metaLine(buf, "supply_voltage_V", rwp::device::formatCsvNumber(sc.plant.V_supply));
+    metaLine(buf, "supply_voltage_V", rwp::recording::formatCsvNumber(sc.plant.V_supply));
     // firmware parameter names where the firmware has the parameter ...
     paramLine(buf, "mode", static_cast<double>(static_cast<int>(sc.mode)));
     paramLine(buf, "K1", cfg.K(0));
@@ -153,7 +153,7 @@ void writeCsv(const std::string& path, const rwp::sim::Scenario& sc, bool ideal,
         paramLine(buf, (k + ".width_s").c_str(), sc.pulses[i].widthS);
         paramLine(buf, (k + ".amplitude").c_str(), sc.pulses[i].amplitudeRad);
     }
-    buf += rwp::device::kCsvHeader;
+    buf += rwp::recording::kCsvHeader;
     buf += ',';
     buf += kExtraColumns;
     buf += '\n';
@@ -164,7 +164,7 @@ void writeCsv(const std::string& path, const rwp::sim::Scenario& sc, bool ideal,
     };
     std::uint32_t tick = 0;
     for (const rwp::sim::Sample& x : r.log) {
-        rwp::device::Sample d;
+        rwp::recording::Sample d;
         d.t_s = x.t;
         d.tick = tick++;
         d.alpha = static_cast<float>(x.alphaHat);
@@ -182,7 +182,7 @@ void writeCsv(const std::string& path, const rwp::sim::Scenario& sc, bool ideal,
         const double extra[kExtraCount] = {x.alpha,   x.alphaDot,   x.theta,
                                            x.thetaDot, x.barrier,   x.uApplied,
                                            x.cbfOn ? 1.0 : 0.0, x.fallback ? 1.0 : 0.0};
-        rwp::device::appendCsvRow(buf, d, sc.plant.V_supply, extra, kExtraCount);
+        rwp::recording::appendCsvRow(buf, d, sc.plant.V_supply, extra, kExtraCount);
         if (buf.size() > (1u << 16)) {
             flush();
         }

@@ -1,7 +1,7 @@
 #include "device/report/report.hpp"
 
 #include "core/platform/platform.hpp"
-#include "device/recording_metrics.hpp"
+#include "device/recording/recording_metrics.hpp"
 
 #include <QAbstractTextDocumentLayout>
 #include <QDateTime>
@@ -202,7 +202,7 @@ Figure runFigure(const ReportRun& run) {
     }
     const double alphaMax = run.recording.initialParam("alpha_max", run.metrics.options.alphaMax);
     for (std::size_t i = 0; i < samples.size(); ++i) {
-        const device::Sample& s = samples[i];
+        const recording::Sample& s = samples[i];
         if ((s.gap || s.lostBefore > 0) && i > 0) { // break the lines at a hole
             for (Series* se : {&alpha, &ref, &barrier, &u, &uNom}) {
                 se->t.push_back(s.t_s);
@@ -507,7 +507,7 @@ QString runHtml(const ReportRun& r, int figNo, bool forPdf) {
     // whole to the next page if it does not fit)
     o += QStringLiteral("<h2>Run %1: %2</h2>\n").arg(figNo).arg(esc(runLabel(r)));
     {
-        const device::Recording& rec = r.recording;
+        const recording::Recording& rec = r.recording;
         auto m = [&rec](const char* k) { return esc(QString::fromStdString(rec.meta(k))); };
         o += QStringLiteral("<table cellpadding=\"2\">\n");
         const std::pair<QString, QString> rows[] = {
@@ -676,19 +676,19 @@ private:
 
 bool loadReportRun(const QString& csvPath, const metrics::Options& base, ReportRun& out,
                    QString* error) {
-    device::CsvError err;
+    recording::CsvError err;
     out = ReportRun{};
     out.path = csvPath;
     out.label = QFileInfo(csvPath).completeBaseName();
-    if (!device::parseRecordingFile(QFile::encodeName(csvPath).toStdString(), out.recording, err,
+    if (!recording::parseRecordingFile(QFile::encodeName(csvPath).toStdString(), out.recording, err,
                                     true)) {
         if (error != nullptr) {
             *error = QString::fromStdString(err.toString(QFile::encodeName(csvPath).toStdString()));
         }
         return false;
     }
-    out.metrics = device::analyzeRecording(out.recording,
-                                           device::metricsOptionsFor(out.recording, base));
+    out.metrics = recording::analyzeRecording(out.recording,
+                                           recording::metricsOptionsFor(out.recording, base));
     return true;
 }
 

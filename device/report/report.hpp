@@ -18,7 +18,7 @@
 ///   if (!r.ok()) { print r.message; exit non-zero }
 
 #include "core/metrics/metrics.hpp"
-#include "device/csv_format.hpp"
+#include "device/recording/csv_reader.hpp"
 
 #include <QString>
 #include <QVector>
@@ -33,7 +33,7 @@ namespace rwp::report {
 struct ReportRun {
     QString label;                   ///< legend / table heading (default: the file name)
     QString path;                    ///< where it came from
-    device::Recording recording;
+    recording::Recording recording;
     metrics::Report metrics;
 };
 

@@ -20,7 +20,7 @@
     </message>
 </context>
 <context>
-    <name>rwp::device::Experiment</name>
+    <name>rwp::lab::Experiment</name>
     <message>
         <source>periodic %1 rad, %2 s every %3 s from %4 s%5</source>
         <translation>periódica %1 rad, %2 s a cada %3 s a partir de %4 s%5</translation>
@@ -96,7 +96,7 @@
     </message>
 </context>
 <context>
-    <name>rwp::device::Texts</name>
+    <name>rwp::links::Texts</name>
     <message>
         <source>ok</source>
         <translation>ok</translation>

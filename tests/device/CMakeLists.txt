@@ -7,48 +7,48 @@ set(RWP_DEVICE_TEST_MAIN ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp)
 
 rwp_add_gtest(rwp_device_tests
     SOURCES ${RWP_DEVICE_TEST_MAIN} test_csv_recorder.cpp test_simulated_link.cpp test_replay.cpp
-    LIBS rwp_device)
+    LIBS rwp_links)
 
 rwp_add_gtest(rwp_device_serial_tests
     SOURCES ${RWP_DEVICE_TEST_MAIN} test_serial_sil.cpp test_trajectory.cpp test_param_store_sil.cpp
-    LIBS rwp_device)
+    LIBS rwp_links)
 
 # the Link conformance suite: simulated board and rwp-fw-sil here, rwp-fw-qemu in the qemu group
 rwp_add_gtest(rwp_device_conformance_tests
     SOURCES ${RWP_DEVICE_TEST_MAIN} test_conformance.cpp test_bit_identical.cpp
-    LIBS rwp_device)
+    LIBS rwp_links)
 
 rwp_add_gtest(rwp_device_conformance_qemu_tests
     SOURCES ${RWP_DEVICE_TEST_MAIN} test_conformance_qemu.cpp
-    LIBS rwp_device LABELS qemu TIMEOUT 300)
+    LIBS rwp_links LABELS qemu TIMEOUT 300)
 
 rwp_add_gtest(rwp_device_serial_slow_tests
     SOURCES ${RWP_DEVICE_TEST_MAIN} test_serial_sil_slow.cpp
-    LIBS rwp_device LABELS slow TIMEOUT 120)
+    LIBS rwp_links LABELS slow TIMEOUT 120)
 
 rwp_add_gtest(rwp_device_qemu_tests
     SOURCES ${RWP_DEVICE_TEST_MAIN} test_serial_qemu.cpp
-    LIBS rwp_device LABELS qemu TIMEOUT 180)
+    LIBS rwp_links LABELS qemu TIMEOUT 180)
 
 # the recording process that the kill -9 test kills
 add_executable(rwp_device_record_tool record_tool.cpp)
-target_link_libraries(rwp_device_record_tool PRIVATE rwp_device)
+target_link_libraries(rwp_device_record_tool PRIVATE rwp_links)
 rwp_set_warnings(rwp_device_record_tool)
 
 rwp_add_gtest(rwp_device_kill9_tests
     SOURCES ${RWP_DEVICE_TEST_MAIN} test_kill9.cpp
-    LIBS rwp_device TIMEOUT 240)
+    LIBS rwp_links TIMEOUT 240)
 add_dependencies(rwp_device_kill9_tests rwp_device_record_tool)
 
 rwp_add_gtest(rwp_device_bench
     SOURCES ${RWP_DEVICE_TEST_MAIN} bench_device.cpp
-    LIBS rwp_device LABELS bench TIMEOUT 300)
+    LIBS rwp_links LABELS bench TIMEOUT 300)
 
 # experiments as files and the runner on the simulated board (tests/app/test_rwpctl.py runs the
 # same runner against rwp-fw-sil through rwpctl)
 rwp_add_gtest(rwp_device_experiment_tests
     SOURCES ${RWP_DEVICE_TEST_MAIN} test_experiment.cpp
-    LIBS rwp_device TIMEOUT 120)
+    LIBS rwp_lab TIMEOUT 120)
 
 # a second client that ignores the one-client-per-port lock (issue 24: changes under a recording)
 add_executable(rwp_param_poke param_poke.cpp)

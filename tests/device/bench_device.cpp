@@ -7,8 +7,8 @@
 //     thread at speed factor 1 (1 kHz telemetry), and a 10 s scenario free-running.
 #include "core/protocol/protocol.hpp"
 
-#include "device/sample_store.hpp"
-#include "device/simulated_link.hpp"
+#include "device/recording/sample_store.hpp"
+#include "device/links/simulated_link.hpp"
 #include "serial_test_common.hpp"
 
 #include <algorithm>
@@ -19,8 +19,9 @@
 
 #include <QDir>
 
-using namespace rwp::device;
-using namespace rwp::device::test;
+using namespace rwp::links;
+using namespace rwp::recording;
+using namespace rwp::test;
 namespace proto = rwp::protocol;
 
 TEST(Bench, DecodeAndStoreThroughput) {

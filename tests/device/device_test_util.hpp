@@ -22,7 +22,7 @@
 
 extern char** environ;
 
-namespace rwp::device::test {
+namespace rwp::test {
 
 /// Runs the event loop until pred() or timeoutMs. @return pred() at the end
 inline bool waitUntil(const std::function<bool()>& pred, int timeoutMs) {
@@ -210,4 +210,4 @@ private:
     QElapsedTimer m_spawn;
 };
 
-} // namespace rwp::device::test
+} // namespace rwp::test

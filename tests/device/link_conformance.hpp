@@ -5,7 +5,7 @@
 // where it can, breakLink()/restoreLink() (silence the line) and corrupt() (bytes in the pipe).
 // Instantiated in test_conformance.cpp (simulated, SIL) and test_conformance_qemu.cpp (qemu).
 #include "core/protocol/version.hpp"
-#include "device/simulated_link.hpp"
+#include "device/links/simulated_link.hpp"
 #include "serial_test_common.hpp"
 
 #include <gtest/gtest.h>
@@ -13,7 +13,7 @@
 #include <csignal>
 #include <memory>
 
-namespace rwp::device::test {
+namespace rwp::test {
 
 namespace proto = rwp::protocol;
 
@@ -22,16 +22,16 @@ struct SimulatedTarget {
     static constexpr proto::FirmwareTarget kTarget = proto::FirmwareTarget::Simulated;
     static constexpr int kStopLatencyMs = 60;
     bool start(QString* /*why*/) { return true; }
-    std::unique_ptr<Link> makeLink() {
-        SimulatedLinkOptions o;
+    std::unique_ptr<links::Link> makeLink() {
+        links::SimulatedLinkOptions o;
         o.applyScenario = false; // a fresh board, like a process just started
         o.autoArm = false;
-        auto link = std::make_unique<SimulatedLink>(o);
+        auto link = std::make_unique<links::SimulatedLink>(o);
         m_link = link.get();
         return link;
     }
     bool breakLink() {
-        FaultInjection f;
+        links::FaultInjection f;
         f.stallProbability = 1e6; // certain at the next frame
         f.stallMs = 600;
         m_link->setFaultInjection(f);
@@ -39,13 +39,13 @@ struct SimulatedTarget {
     }
     void restoreLink() { m_link->setFaultInjection({}); }
     bool corrupt(double probability, std::uint64_t seed) {
-        FaultInjection f;
+        links::FaultInjection f;
         f.corruptProbability = probability;
         f.seed = seed;
         m_link->setFaultInjection(f);
         return true;
     }
-    SimulatedLink* m_link = nullptr;
+    links::SimulatedLink* m_link = nullptr;
 };
 
 /// A firmware process over its PTY (SIL or QEMU).
@@ -63,11 +63,11 @@ template <typename Self> struct ProcessTarget {
     }
     /// Lenient host timeouts: the contract is checked, not the timeouts (a loaded or
     /// sanitized host can be late by more than the 250 ms default).
-    std::unique_ptr<Link> makeLink() {
-        SerialLinkOptions o;
+    std::unique_ptr<links::Link> makeLink() {
+        links::SerialLinkOptions o;
         o.livenessTimeoutMs = 1500;
         o.requestTimeoutMs = 1500;
-        return std::make_unique<SerialLink>(m_fw.path(), o);
+        return std::make_unique<links::SerialLink>(m_fw.path(), o);
     }
     bool corrupt(double /*probability*/, std::uint64_t /*seed*/) { return false; }
     FirmwareProcess m_fw{binaryPath(Self::binary())};
@@ -120,7 +120,7 @@ protected:
         m_link = m_target.makeLink();
         m_probe = std::make_unique<LinkProbe>(*m_link);
         m_link->open();
-        ASSERT_TRUE(waitUntil([&] { return m_link->state() == LinkState::Connected; }, 15000))
+        ASSERT_TRUE(waitUntil([&] { return m_link->state() == links::LinkState::Connected; }, 15000))
             << m_link->stateReason().toStdString();
     }
     void TearDown() override {
@@ -128,18 +128,18 @@ protected:
             m_link->close();
         }
     }
-    Link& link() { return *m_link; }
+    links::Link& link() { return *m_link; }
     LinkProbe& probe() { return *m_probe; }
     /// Mode and ARM (retried until the firmware's healthy-link rule allows it).
     void armIn(proto::ControlMode mode) {
-        const CommandOutcome m = probe().waitCommand(link().setMode(mode), 10000);
+        const links::CommandOutcome m = probe().waitCommand(link().setMode(mode), 10000);
         ASSERT_TRUE(m.ok()) << m.message.toStdString();
-        const CommandOutcome a = probe().armWhenHealthy(link(), 10000);
+        const links::CommandOutcome a = probe().armWhenHealthy(link(), 10000);
         ASSERT_TRUE(a.ok()) << a.message.toStdString();
         ASSERT_EQ(a.state, proto::SupervisorState::Armed);
     }
     /// Waits for a sample newer than those seen so far that satisfies pred.
-    bool waitSample(const std::function<bool(const Sample&)>& pred, int ms,
+    bool waitSample(const std::function<bool(const recording::Sample&)>& pred, int ms,
                     std::size_t from = 0) {
         return waitUntil([&] {
             for (std::size_t i = from; i < probe().samples.size(); ++i) {
@@ -152,14 +152,14 @@ protected:
     }
 
     T m_target;
-    std::unique_ptr<Link> m_link;
+    std::unique_ptr<links::Link> m_link;
     std::unique_ptr<LinkProbe> m_probe;
 };
 
 TYPED_TEST_SUITE_P(LinkConformance);
 
 TYPED_TEST_P(LinkConformance, HandshakeAndIdentity) {
-    const FirmwareIdentity id = this->link().identity();
+    const links::FirmwareIdentity id = this->link().identity();
     EXPECT_TRUE(id.valid);
     EXPECT_EQ(id.target, TypeParam::kTarget);
     EXPECT_EQ(id.protocolVersion, proto::kProtocolVersion);
@@ -187,29 +187,29 @@ TYPED_TEST_P(LinkConformance, EveryParameterIsReadBack) {
         // The default Kalman estimator has gains for 1 ms and 20 ms only (docs/firmware.md): any
         // other control period goes with backward Euler (or a host gain set) in the same batch.
         const bool period = p.id == proto::ParamId::ControlPeriod;
-        ParamGroupWrite write{{pid(p.id), v}};
-        ParamGroupWrite restore{{pid(p.id), p.defaultValue}};
+        links::ParamGroupWrite write{{pid(p.id), v}};
+        links::ParamGroupWrite restore{{pid(p.id), p.defaultValue}};
         if (period) {
             write.prepend({pid(proto::ParamId::Estimator), 0.0f});
             restore.append({pid(proto::ParamId::Estimator),
                             proto::findParam(proto::ParamId::Estimator)->defaultValue});
         }
-        const ParamWriteResult r = this->probe().waitWrite(this->link().writeParams(write), 10000);
+        const links::ParamWriteResult r = this->probe().waitWrite(this->link().writeParams(write), 10000);
         EXPECT_TRUE(r.ok) << p.name << "=" << v << ": " << r.message.toStdString();
         ASSERT_EQ(r.results.size(), write.size());
         const auto& mine = r.results[write.size() - 1];
         EXPECT_TRUE(mine.haveInForce) << p.name;
         EXPECT_EQ(mine.inForce, v) << p.name;
         EXPECT_EQ(this->link().paramValues().value(p.id).value_or(-1e9f), v) << p.name;
-        const ParamWriteResult back = this->probe().waitWrite(this->link().writeParams(restore), 10000);
+        const links::ParamWriteResult back = this->probe().waitWrite(this->link().writeParams(restore), 10000);
         EXPECT_TRUE(back.ok) << p.name << ": " << back.message.toStdString();
     }
 }
 
 TYPED_TEST_P(LinkConformance, RefusalsComeBackWithReasonsAndChangeNothing) {
-    Link& link = this->link();
+    links::Link& link = this->link();
     LinkProbe& probe = this->probe();
-    ParamWriteResult r = probe.waitWrite(link.writeParams({{pid(proto::ParamId::Gamma), -5.0f}}), 10000);
+    links::ParamWriteResult r = probe.waitWrite(link.writeParams({{pid(proto::ParamId::Gamma), -5.0f}}), 10000);
     EXPECT_FALSE(r.ok);
     EXPECT_FALSE(r.timedOut);
     EXPECT_EQ(r.results.value(0).status, proto::ParamStatus::OutOfRange);
@@ -241,13 +241,13 @@ TYPED_TEST_P(LinkConformance, RefusalsComeBackWithReasonsAndChangeNothing) {
 }
 
 TYPED_TEST_P(LinkConformance, ArmRules) {
-    Link& link = this->link();
+    links::Link& link = this->link();
     LinkProbe& probe = this->probe();
     // the pendulum rests at alpha0 = 0.069 rad: a fallen limit of 0.05 rad is a present fault
-    ParamWriteResult r = probe.waitWrite(link.writeParams({{pid(proto::ParamId::FallenAlpha), 0.05f}}), 10000);
+    links::ParamWriteResult r = probe.waitWrite(link.writeParams({{pid(proto::ParamId::FallenAlpha), 0.05f}}), 10000);
     ASSERT_TRUE(r.ok) << r.message.toStdString();
     // past the healthy-link time, so the refusal is about the fault
-    CommandOutcome a = probe.armWhenHealthy(link, 10000);
+    links::CommandOutcome a = probe.armWhenHealthy(link, 10000);
     EXPECT_EQ(a.result, proto::CommandResult::FaultActive) << a.message.toStdString();
     EXPECT_FALSE(a.message.isEmpty());
     EXPECT_EQ(a.state, proto::SupervisorState::Disarmed);
@@ -265,7 +265,7 @@ TYPED_TEST_P(LinkConformance, ArmRules) {
 
 TYPED_TEST_P(LinkConformance, StopActsWithinALatencyBound) {
     this->armIn(proto::ControlMode::LqrContinuousCbf);
-    ASSERT_TRUE(this->waitSample([](const Sample& s) {
+    ASSERT_TRUE(this->waitSample([](const recording::Sample& s) {
         return s.supervisor == proto::SupervisorState::Armed;
     }, 3000));
     spin(300);
@@ -273,7 +273,7 @@ TYPED_TEST_P(LinkConformance, StopActsWithinALatencyBound) {
     QElapsedTimer clock;
     clock.start();
     const std::uint32_t id = this->link().disarm();
-    ASSERT_TRUE(this->waitSample([](const Sample& s) {
+    ASSERT_TRUE(this->waitSample([](const recording::Sample& s) {
         return s.supervisor == proto::SupervisorState::Disarmed;
     }, 2000, from));
     const qint64 latency = clock.elapsed();
@@ -281,12 +281,12 @@ TYPED_TEST_P(LinkConformance, StopActsWithinALatencyBound) {
     std::printf("[ STOP ] %s: first disarmed sample after %lld ms\n",
                 ::testing::UnitTest::GetInstance()->current_test_info()->type_param(),
                 static_cast<long long>(latency));
-    const CommandOutcome o = this->probe().waitCommand(id);
+    const links::CommandOutcome o = this->probe().waitCommand(id);
     EXPECT_TRUE(o.ok());
     spin(100);
     bool disarmed = false;
     for (std::size_t i = from; i < this->probe().samples.size(); ++i) {
-        const Sample& s = this->probe().samples[i];
+        const recording::Sample& s = this->probe().samples[i];
         disarmed = disarmed || s.supervisor == proto::SupervisorState::Disarmed;
         if (disarmed) {
             EXPECT_EQ(s.supervisor, proto::SupervisorState::Disarmed) << "stays disarmed";
@@ -296,14 +296,14 @@ TYPED_TEST_P(LinkConformance, StopActsWithinALatencyBound) {
 }
 
 TYPED_TEST_P(LinkConformance, ModeSwitchChangesThePeriodWhileArmed) {
-    Link& link = this->link();
+    links::Link& link = this->link();
     LinkProbe& probe = this->probe();
     this->armIn(proto::ControlMode::LqrContinuousCbf);
     spin(300);
     const float ts = link.paramValues().value(proto::ParamId::Ts).value_or(0.0f);
     ASSERT_GT(ts, 0.001f);
     // continuous 1 kHz -> discrete Ts, armed: one MODE_SET, applied at a tick
-    CommandOutcome o = probe.waitCommand(link.setMode(proto::ControlMode::LqrDiscreteCbf), 10000);
+    links::CommandOutcome o = probe.waitCommand(link.setMode(proto::ControlMode::LqrDiscreteCbf), 10000);
     ASSERT_TRUE(o.ok()) << o.message.toStdString();
     EXPECT_EQ(o.state, proto::SupervisorState::Armed);
     EXPECT_EQ(o.mode, proto::ControlMode::LqrDiscreteCbf);
@@ -374,26 +374,26 @@ TYPED_TEST_P(LinkConformance, ModeSwitchChangesThePeriodWhileArmed) {
 }
 
 TYPED_TEST_P(LinkConformance, FaultsLatchZeroTheOutputAndNeedAClear) {
-    Link& link = this->link();
+    links::Link& link = this->link();
     LinkProbe& probe = this->probe();
     this->armIn(proto::ControlMode::LqrOnly);
     const std::size_t from = probe.samples.size();
     // |alpha| is still about 0.069 rad right after arming: a 0.05 rad limit trips at once
     ASSERT_TRUE(probe.waitWrite(link.writeParams({{pid(proto::ParamId::FallenAlpha), 0.05f}}), 10000).ok);
-    ASSERT_TRUE(this->waitSample([](const Sample& x) {
+    ASSERT_TRUE(this->waitSample([](const recording::Sample& x) {
         return x.supervisor == proto::SupervisorState::FaultLatched;
     }, 3000, from));
     spin(100);
-    const Sample& last = probe.samples.back();
+    const recording::Sample& last = probe.samples.back();
     EXPECT_EQ(last.supervisor, proto::SupervisorState::FaultLatched);
     EXPECT_NE(last.faults & proto::fault::kPendulumFallen, 0u);
     EXPECT_EQ(last.u, 0.0f) << "output exactly 0 when a fault is latched";
-    CommandOutcome a = probe.waitCommand(link.arm(), 10000);
+    links::CommandOutcome a = probe.waitCommand(link.arm(), 10000);
     EXPECT_EQ(a.result, proto::CommandResult::FaultLatched);
     EXPECT_NE(a.faults & proto::fault::kPendulumFallen, 0u);
     // a lax limit again, then the clear decides on the present condition
     ASSERT_TRUE(probe.waitWrite(link.writeParams({{pid(proto::ParamId::FallenAlpha), 1.5f}}), 10000).ok);
-    const CommandOutcome c = probe.waitCommand(link.clearFault(), 10000);
+    const links::CommandOutcome c = probe.waitCommand(link.clearFault(), 10000);
     if (c.ok()) {
         EXPECT_EQ(c.state, proto::SupervisorState::Disarmed);
         EXPECT_EQ(c.faults & proto::fault::kPendulumFallen, 0u);
@@ -406,14 +406,14 @@ TYPED_TEST_P(LinkConformance, LinkLossIsSeenAndTheLinkComesBack) {
     if (!this->m_target.breakLink()) {
         GTEST_SKIP() << "this target's line cannot be silenced from the test";
     }
-    Link& link = this->link();
-    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Lost; }, 3000))
+    links::Link& link = this->link();
+    ASSERT_TRUE(waitUntil([&] { return link.state() == links::LinkState::Lost; }, 3000))
         << link.stateReason().toStdString();
     const std::uint32_t lastTick = this->probe().samples.empty() ? 0 : this->probe().samples.back().tick;
     const std::size_t from = this->probe().samples.size();
     spin(200);
     this->m_target.restoreLink();
-    ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Connected; }, 5000))
+    ASSERT_TRUE(waitUntil([&] { return link.state() == links::LinkState::Connected; }, 5000))
         << link.stateReason().toStdString();
     ASSERT_TRUE(waitUntil([&] { return this->probe().samples.size() > from + 50; }, 3000));
     EXPECT_GT(this->probe().samples[from].tick, lastTick) << "the same board goes on";
@@ -427,18 +427,18 @@ TYPED_TEST_P(LinkConformance, CorruptedBytesInThePipeAreBadFrames) {
     if (!this->m_target.corrupt(0.1, 11)) {
         GTEST_SKIP() << "no in-process pipe on this target (covered by tests/protocol)";
     }
-    Link& link = this->link();
+    links::Link& link = this->link();
     spin(400);
-    const LinkStats before = link.stats();
+    const links::LinkStats before = link.stats();
     spin(1500);
-    const LinkStats after = link.stats();
+    const links::LinkStats after = link.stats();
     // 10 % of about 1500 frames: each one reaches the decoder and is rejected by its CRC/COBS
     EXPECT_GT(after.badFrames - before.badFrames, 60u);
     EXPECT_LT(after.badFrames - before.badFrames, 300u);
-    EXPECT_EQ(link.state(), LinkState::Connected);
+    EXPECT_EQ(link.state(), links::LinkState::Connected);
     this->m_target.corrupt(0.0, 11);
     // nothing corrupt is delivered: every sample is a plausible tick of the board
-    for (const Sample& s : this->probe().samples) {
+    for (const recording::Sample& s : this->probe().samples) {
         ASSERT_EQ(s.supervisor, proto::SupervisorState::Disarmed);
         ASSERT_TRUE(std::isfinite(s.alpha));
     }
@@ -451,4 +451,4 @@ REGISTER_TYPED_TEST_SUITE_P(LinkConformance, HandshakeAndIdentity, EveryParamete
                             LinkLossIsSeenAndTheLinkComesBack,
                             CorruptedBytesInThePipeAreBadFrames);
 
-} // namespace rwp::device::test
+} // namespace rwp::test

@@ -2,9 +2,10 @@
 // --seconds S, then stops cleanly). Prints "recording <path>" once the first samples are queued.
 // Used by the kill -9 test and the file-size-limit test (exit 3 with the error in words when a
 // write failed; the run summary on stdout).
-#include "device/recorder.hpp"
-#include "device/serial_link.hpp"
-#include "device/simulated_link.hpp"
+#include "device/recording/recorder.hpp"
+#include "device/links/link_recording.hpp"
+#include "device/links/serial_link.hpp"
+#include "device/links/simulated_link.hpp"
 
 #include <QCoreApplication>
 #include <QTimer>
@@ -27,25 +28,25 @@ int main(int argc, char** argv) {
     }
     // --port PTY: a firmware process (rwp-fw-sil) over SerialLink; else the simulated board
     const qsizetype pi = args.indexOf(QStringLiteral("--port"));
-    std::unique_ptr<rwp::device::Link> owned;
+    std::unique_ptr<rwp::links::Link> owned;
     if (pi > 0 && pi + 1 < args.size()) {
-        owned = std::make_unique<rwp::device::SerialLink>(args.at(pi + 1));
+        owned = std::make_unique<rwp::links::SerialLink>(args.at(pi + 1));
     } else {
-        rwp::device::SimulatedLinkOptions options;
+        rwp::links::SimulatedLinkOptions options;
         options.ideal = args.contains(QStringLiteral("--ideal"));
-        owned = std::make_unique<rwp::device::SimulatedLink>(options);
+        owned = std::make_unique<rwp::links::SimulatedLink>(options);
     }
-    rwp::device::Link& link = *owned;
-    rwp::device::Recorder rec;
+    rwp::links::Link& link = *owned;
+    rwp::recording::Recorder rec;
     link.open();
     QString err;
-    if (!rec.start(path, rwp::device::RecordingMetadata::fromLink(link), &err)) {
+    if (!rec.start(path, rwp::links::recordingMetadata(link), &err)) {
         std::fprintf(stderr, "record_tool: %s\n", qPrintable(err));
         return 1;
     }
-    rec.attach(&link);
+    rwp::links::followLink(rec, link);
     bool announced = false;
-    QObject::connect(&link, &rwp::device::Link::samplesReady, [&](const rwp::device::SampleBatch& b) {
+    QObject::connect(&link, &rwp::links::Link::samplesReady, [&](const rwp::recording::SampleBatch& b) {
         if (!announced && !b.isEmpty()) {
             announced = true;
             std::printf("recording %s t0=%.6f\n", qPrintable(path), b.front().t_s);
@@ -57,7 +58,7 @@ int main(int argc, char** argv) {
         link.close();
         QString stopError;
         const bool ok = rec.stop(&stopError);
-        const rwp::device::RecordingSummary sum = rec.summary();
+        const rwp::recording::RecordingSummary sum = rec.summary();
         std::printf("summary: %s\n", sum.toText().c_str());
         // the same numbers for a script (they describe the file on disk)
         std::printf("counts: samples=%llu first_t=%.17g last_t=%.17g gap_rows=%llu\n",
@@ -72,7 +73,7 @@ int main(int argc, char** argv) {
         app.quit();
     };
     // a write error ends the recording at once (the rows so far stay in the file)
-    QObject::connect(&rec, &rwp::device::Recorder::writeError, &app,
+    QObject::connect(&rec, &rwp::recording::Recorder::writeError, &app,
                      [&](const QString&) { finish(); });
     if (seconds > 0.0) {
         QTimer::singleShot(static_cast<int>(seconds * 1000.0), &app, [&] {

@@ -1,7 +1,7 @@
 #pragma once
 // Shared pieces of the link tests (SerialLink against real firmware processes over real PTYs,
 // the SimulatedLink, the conformance suite).
-#include "device/serial_link.hpp"
+#include "device/links/serial_link.hpp"
 #include "device_test_util.hpp"
 
 #include <gtest/gtest.h>
@@ -10,39 +10,39 @@
 #include <map>
 #include <vector>
 
-namespace rwp::device::test {
+namespace rwp::test {
 
 /// Records what a link emits.
 struct LinkProbe {
-    explicit LinkProbe(Link& link) {
-        QObject::connect(&link, &Link::samplesReady, [this](const SampleBatch& b) {
+    explicit LinkProbe(links::Link& link) {
+        QObject::connect(&link, &links::Link::samplesReady, [this](const recording::SampleBatch& b) {
             samples.insert(samples.end(), b.begin(), b.end());
             ++batches;
         });
-        QObject::connect(&link, &Link::paramWriteFinished,
-                         [this](std::uint32_t id, const ParamWriteResult& r) { writes[id] = r; });
-        QObject::connect(&link, &Link::commandFinished,
-                         [this](std::uint32_t id, const CommandOutcome& o) { commands[id] = o; });
-        QObject::connect(&link, &Link::stateChanged, [this](LinkState s, const QString& why) {
+        QObject::connect(&link, &links::Link::paramWriteFinished,
+                         [this](std::uint32_t id, const links::ParamWriteResult& r) { writes[id] = r; });
+        QObject::connect(&link, &links::Link::commandFinished,
+                         [this](std::uint32_t id, const links::CommandOutcome& o) { commands[id] = o; });
+        QObject::connect(&link, &links::Link::stateChanged, [this](links::LinkState s, const QString& why) {
             states.emplace_back(s, why);
             stateClock.emplace_back(clock.elapsed());
         });
         clock.start();
     }
-    ParamWriteResult waitWrite(std::uint32_t id, int ms = 5000) {
+    links::ParamWriteResult waitWrite(std::uint32_t id, int ms = 5000) {
         EXPECT_TRUE(waitUntil([&] { return writes.count(id) != 0; }, ms)) << "no result " << id;
-        return writes.count(id) != 0 ? writes[id] : ParamWriteResult{};
+        return writes.count(id) != 0 ? writes[id] : links::ParamWriteResult{};
     }
-    CommandOutcome waitCommand(std::uint32_t id, int ms = 5000) {
+    links::CommandOutcome waitCommand(std::uint32_t id, int ms = 5000) {
         EXPECT_TRUE(waitUntil([&] { return commands.count(id) != 0; }, ms)) << "no ack " << id;
-        return commands.count(id) != 0 ? commands[id] : CommandOutcome{};
+        return commands.count(id) != 0 ? commands[id] : links::CommandOutcome{};
     }
     /// ARM, repeated while the firmware says the link has not been healthy for 500 ms yet (its
     /// rule; a loaded host can delay heartbeats past the firmware's link timeout).
-    CommandOutcome armWhenHealthy(Link& link, int ms = 5000) {
+    links::CommandOutcome armWhenHealthy(links::Link& link, int ms = 5000) {
         QElapsedTimer t;
         t.start();
-        CommandOutcome o;
+        links::CommandOutcome o;
         do {
             o = waitCommand(link.arm());
             if (o.result != protocol::CommandResult::LinkNotHealthy) {
@@ -52,11 +52,11 @@ struct LinkProbe {
         } while (t.elapsed() < ms);
         return o;
     }
-    std::vector<Sample> samples;
+    std::vector<recording::Sample> samples;
     int batches = 0;
-    std::map<std::uint32_t, ParamWriteResult> writes;
-    std::map<std::uint32_t, CommandOutcome> commands;
-    std::vector<std::pair<LinkState, QString>> states;
+    std::map<std::uint32_t, links::ParamWriteResult> writes;
+    std::map<std::uint32_t, links::CommandOutcome> commands;
+    std::vector<std::pair<links::LinkState, QString>> states;
     std::vector<qint64> stateClock;
     QElapsedTimer clock;
 };
@@ -91,4 +91,4 @@ inline float otherValue(const protocol::ParamInfo& p) {
         }                                                                                          \
     } while (0)
 
-} // namespace rwp::device::test
+} // namespace rwp::test

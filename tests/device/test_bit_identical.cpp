@@ -4,7 +4,7 @@
 // discrete Ts -> continuous, armed) and a parameter change. The SIL runs first on its own
 // (wall-clock paced) and reports the tick at which each request took effect; the simulated
 // link is then single-stepped so that the same requests reach its board before the same ticks.
-#include "device/simulated_link.hpp"
+#include "device/links/simulated_link.hpp"
 #include "serial_test_common.hpp"
 
 #include <gtest/gtest.h>
@@ -13,8 +13,9 @@
 #include <functional>
 #include <map>
 
-using namespace rwp::device;
-using namespace rwp::device::test;
+using namespace rwp::links;
+using namespace rwp::recording;
+using namespace rwp::test;
 namespace proto = rwp::protocol;
 
 namespace {

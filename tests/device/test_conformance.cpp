@@ -1,54 +1,55 @@
 // The Link conformance suite (link_conformance.hpp) over the simulated board and rwp-fw-sil.
 #include "link_conformance.hpp"
 
-namespace rwp::device::test {
+namespace rwp::test {
 using ConformanceTargets = ::testing::Types<SimulatedTarget, SilTarget>;
 INSTANTIATE_TYPED_TEST_SUITE_P(Conformance, LinkConformance, ConformanceTargets, TargetName);
-} // namespace rwp::device::test
+} // namespace rwp::test
 
 // --- the parts of the contract that apply to a replay ----------------------------------------
-#include "device/recorder.hpp"
-#include "device/replay_link.hpp"
+#include "device/recording/recorder.hpp"
+#include "device/links/link_recording.hpp"
+#include "device/links/replay_link.hpp"
 
 #include <QTemporaryDir>
 
-namespace rwp::device::test {
+namespace rwp::test {
 
 TEST(ReplayLinkConformance, IdentityPlaybackAndEveryRequestRefusedWithAReason) {
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("run.csv"));
     {
-        SimulatedLinkOptions o;
+        links::SimulatedLinkOptions o;
         o.freeRun = true;
-        SimulatedLink live(o);
-        Recorder rec;
+        links::SimulatedLink live(o);
+        recording::Recorder rec;
         live.open();
         ASSERT_TRUE(waitUntil([&] { return live.paramValues().complete(); }, 5000));
-        ASSERT_TRUE(rec.start(path, RecordingMetadata::fromLink(live)));
-        rec.attach(&live);
+        ASSERT_TRUE(rec.start(path, rwp::links::recordingMetadata(live)));
+        rwp::links::followLink(rec, live);
         ASSERT_TRUE(waitUntil([&] { return live.lastSampleTime() > 2.0; }, 10000));
         rec.detach();
         live.close();
         ASSERT_TRUE(rec.stop());
     }
-    ReplayLink replay(path);
+    links::ReplayLink replay(path);
     LinkProbe probe(replay);
     replay.open();
-    ASSERT_EQ(replay.state(), LinkState::Connected) << replay.stateReason().toStdString();
+    ASSERT_EQ(replay.state(), links::LinkState::Connected) << replay.stateReason().toStdString();
     EXPECT_TRUE(replay.paramValues().complete()) << "every parameter known from the file";
-    PlaybackControl* p = replay.playback();
+    links::PlaybackControl* p = replay.playback();
     ASSERT_NE(p, nullptr);
     EXPECT_TRUE(p->canSeek());
     EXPECT_FALSE(p->canStep());
     EXPECT_FALSE(p->canResetPlant());
     // a recording is read-only: every request finishes, refused, with a reason
-    const ParamWriteResult w = probe.waitWrite(replay.writeParams({{pid(proto::ParamId::Gamma), 20.0f}}));
+    const links::ParamWriteResult w = probe.waitWrite(replay.writeParams({{pid(proto::ParamId::Gamma), 20.0f}}));
     EXPECT_FALSE(w.ok);
     EXPECT_FALSE(w.message.isEmpty());
     for (std::uint32_t id : {replay.arm(), replay.disarm(), replay.clearFault(),
                              replay.setMode(proto::ControlMode::LqrOnly),
-                             replay.setReference(ReferenceProgram::paperPulses())}) {
-        const CommandOutcome o = probe.waitCommand(id);
+                             replay.setReference(links::ReferenceProgram::paperPulses())}) {
+        const links::CommandOutcome o = probe.waitCommand(id);
         EXPECT_FALSE(o.ok());
         EXPECT_FALSE(o.message.isEmpty());
     }
@@ -60,4 +61,4 @@ TEST(ReplayLinkConformance, IdentityPlaybackAndEveryRequestRefusedWithAReason) {
     replay.close();
 }
 
-} // namespace rwp::device::test
+} // namespace rwp::test

@@ -1,7 +1,8 @@
 // CSV format, parser refusals and the Recorder (file life cycle, param lines, gap rows, pandas).
-#include "device/csv_format.hpp"
-#include "device/recorder.hpp"
-#include "device/recording_metrics.hpp"
+#include "device/recording/csv_reader.hpp"
+#include "device/recording/csv_writer.hpp"
+#include "device/recording/recorder.hpp"
+#include "device/recording/recording_metrics.hpp"
 #include "device_test_util.hpp"
 
 #include <QDir>
@@ -20,7 +21,7 @@
 
 #include <sys/wait.h>
 
-using namespace rwp::device;
+using namespace rwp::recording;
 
 namespace {
 

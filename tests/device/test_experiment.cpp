@@ -1,9 +1,9 @@
 // Experiments as files: the parser (plan, errors with line and step, locked parameters) and the
 // ExperimentRunner on the simulated board (a sweep, STOP, a fault, a lost link, locked limits).
 // The same runner against rwp-fw-sil is exercised through rwpctl in tests/app/test_rwpctl.py.
-#include "device/csv_format.hpp"
-#include "device/experiment.hpp"
-#include "device/simulated_link.hpp"
+#include "device/recording/csv_reader.hpp"
+#include "device/lab/experiment.hpp"
+#include "device/links/simulated_link.hpp"
 #include "device_test_util.hpp"
 
 #include <QDir>
@@ -19,9 +19,11 @@
 #include <set>
 #include <map>
 
-using namespace rwp::device;
-using rwp::device::test::spin;
-using rwp::device::test::waitUntil;
+using namespace rwp::links;
+using namespace rwp::recording;
+using namespace rwp::lab;
+using rwp::test::spin;
+using rwp::test::waitUntil;
 namespace proto = rwp::protocol;
 
 namespace {

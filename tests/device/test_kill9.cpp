@@ -1,6 +1,6 @@
 // kill -9 of a recording process at random moments: every file left behind parses with pandas,
 // has its header, lacks at most the last second and has at most its final line cut.
-#include "device/csv_format.hpp"
+#include "device/recording/csv_reader.hpp"
 #include "device_test_util.hpp"
 
 #include <QElapsedTimer>
@@ -13,7 +13,7 @@
 #include <random>
 #include <string>
 
-using rwp::device::test::binaryPath;
+using rwp::test::binaryPath;
 
 TEST(RecorderKill9, EveryLeftFileIsReadableAndLacksAtMostTheLastSecond) {
     const QString tool = binaryPath("rwp_device_record_tool");
@@ -24,7 +24,7 @@ TEST(RecorderKill9, EveryLeftFileIsReadableAndLacksAtMostTheLastSecond) {
     constexpr int kRuns = 12;
     for (int run = 0; run < kRuns; ++run) {
         const QString path = dir.filePath(QStringLiteral("kill%1.csv").arg(run));
-        rwp::device::test::ChildProcess p;
+        rwp::test::ChildProcess p;
         ASSERT_TRUE(p.start(tool, {path}));
         std::string line;
         ASSERT_TRUE(p.readLine(line, 10000)) << "record_tool did not start";
@@ -40,9 +40,9 @@ TEST(RecorderKill9, EveryLeftFileIsReadableAndLacksAtMostTheLastSecond) {
         const QString part = path + QStringLiteral(".part");
         ASSERT_TRUE(QFile::exists(part)) << "run " << run;
         // our own parser: only the final line may be cut
-        rwp::device::Recording rec;
-        rwp::device::CsvError err;
-        ASSERT_TRUE(rwp::device::parseRecordingFile(part.toStdString(), rec, err, true))
+        rwp::recording::Recording rec;
+        rwp::recording::CsvError err;
+        ASSERT_TRUE(rwp::recording::parseRecordingFile(part.toStdString(), rec, err, true))
             << "run " << run << ": " << err.toString();
         ASSERT_FALSE(rec.samples.empty()) << "run " << run;
         const double have = rec.samples.back().t_s - rec.samples.front().t_s;

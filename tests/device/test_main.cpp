@@ -1,5 +1,5 @@
 // googletest main with a QCoreApplication (links, timers and QSerialPort need an event loop).
-#include "device/link.hpp"
+#include "device/links/link.hpp"
 
 #include <QCoreApplication>
 
@@ -18,7 +18,7 @@ extern "C" const char* __tsan_default_suppressions() {
 
 int main(int argc, char** argv) {
     QCoreApplication app(argc, argv);
-    rwp::device::registerMetaTypes();
+    rwp::links::registerMetaTypes();
     ::testing::InitGoogleTest(&argc, argv);
     return RUN_ALL_TESTS();
 }

@@ -8,8 +8,9 @@
 
 #include <memory>
 
-using namespace rwp::device;
-using namespace rwp::device::test;
+using namespace rwp::links;
+using namespace rwp::recording;
+using namespace rwp::test;
 namespace proto = rwp::protocol;
 
 namespace {

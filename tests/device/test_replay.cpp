@@ -1,7 +1,8 @@
 // ReplayLink: a recording of the SimulatedLink plays back through the Link interface.
-#include "device/recorder.hpp"
-#include "device/replay_link.hpp"
-#include "device/simulated_link.hpp"
+#include "device/recording/recorder.hpp"
+#include "device/links/link_recording.hpp"
+#include "device/links/replay_link.hpp"
+#include "device/links/simulated_link.hpp"
 #include "device_test_util.hpp"
 
 #include <QFile>
@@ -9,9 +10,10 @@
 
 #include <gtest/gtest.h>
 
-using namespace rwp::device;
-using rwp::device::test::spin;
-using rwp::device::test::waitUntil;
+using namespace rwp::links;
+using namespace rwp::recording;
+using rwp::test::spin;
+using rwp::test::waitUntil;
 
 namespace {
 
@@ -29,8 +31,8 @@ std::vector<Sample> recordDemo(const QString& path) {
         return link.paramValues().complete() && !seen.empty() &&
                seen.back().supervisor == rwp::protocol::SupervisorState::Armed;
     }, 5000));
-    EXPECT_TRUE(rec.start(path, RecordingMetadata::fromLink(link)));
-    rec.attach(&link);
+    EXPECT_TRUE(rec.start(path, rwp::links::recordingMetadata(link)));
+    rwp::links::followLink(rec, link);
     spin(600);
     (void)link.writeParams({{static_cast<std::uint16_t>(rwp::protocol::ParamId::Gamma), 20.0f}});
     spin(600);

@@ -2,7 +2,7 @@
 // identity, date and name; a PDF of the same content (read back with pdftotext).
 #include "device/report/report.hpp"
 
-#include "device/csv_format.hpp"
+#include "device/recording/csv_writer.hpp"
 
 #include <QFile>
 #include <QGuiApplication>
@@ -25,22 +25,22 @@ namespace {
 
 /// A recording with two reference pulses and a first-order response; gamma as given.
 QString writeRecording(const QTemporaryDir& dir, const QString& name, float gamma) {
-    std::string f = std::string(device::kCsvMagic) + "\n# firmware=rwp-fw 0.1.0 (test board)\n"
+    std::string f = std::string(recording::kCsvMagic) + "\n# firmware=rwp-fw 0.1.0 (test board)\n"
                     "# app_version=0.1.0\n# protocol_version=1\n# mode=lqr+ccbf\n";
-    f += "# param_initial gamma=" + device::formatCsvNumber(gamma) + "\n";
+    f += "# param_initial gamma=" + recording::formatCsvNumber(gamma) + "\n";
     f += "# param_initial alpha_max=0.087\n# param_initial u_max=1\n";
-    f += device::kCsvHeader;
+    f += recording::kCsvHeader;
     f += '\n';
     double alpha = 0.0;
     for (int k = 0; k <= 4000; ++k) {
-        device::Sample s;
+        recording::Sample s;
         s.t_s = 0.001 * k;
         s.alphaRef = (k >= 1000 && k < 1500) ? 0.05f : (k >= 2500 && k < 3000) ? -0.05f : 0.0f;
         s.alpha = static_cast<float>(alpha);
         s.barrier = static_cast<float>(0.087 * 0.087 - alpha * alpha);
         s.u = static_cast<float>(0.5 * (static_cast<double>(s.alphaRef) - alpha));
         s.uNom = s.u;
-        device::appendCsvRow(f, s, 12.0);
+        recording::appendCsvRow(f, s, 12.0);
         alpha += (static_cast<double>(s.alphaRef) - alpha) * 0.02;
     }
     const QString path = dir.filePath(name);

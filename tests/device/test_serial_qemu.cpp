@@ -2,8 +2,9 @@
 #include "core/protocol/version.hpp"
 #include "serial_test_common.hpp"
 
-using namespace rwp::device;
-using namespace rwp::device::test;
+using namespace rwp::links;
+using namespace rwp::recording;
+using namespace rwp::test;
 namespace proto = rwp::protocol;
 
 TEST(SerialLinkQemu, HandshakeTelemetryAndParameterReadback) {

@@ -1,7 +1,8 @@
 // SerialLink with the real QSerialPort over a real PTY against rwp-fw-sil.
 #include "core/protocol/version.hpp"
-#include "device/csv_format.hpp"
-#include "device/recorder.hpp"
+#include "device/recording/csv_reader.hpp"
+#include "device/links/link_recording.hpp"
+#include "device/recording/recorder.hpp"
 #include "serial_test_common.hpp"
 
 #include <QFile>
@@ -9,8 +10,9 @@
 
 #include <cmath>
 
-using namespace rwp::device;
-using namespace rwp::device::test;
+using namespace rwp::links;
+using namespace rwp::recording;
+using namespace rwp::test;
 namespace proto = rwp::protocol;
 
 
@@ -176,8 +178,8 @@ TEST(SerialLinkSil, KilledFirmwareIsLostQuicklyAndARestartedBoardEndsTheRecordin
     link.open();
     ASSERT_TRUE(waitUntil([&] { return link.state() == LinkState::Connected; }, 3000));
     const QString csv = dir.filePath(QStringLiteral("across.csv"));
-    ASSERT_TRUE(rec.start(csv, RecordingMetadata::fromLink(link)));
-    rec.attach(&link);
+    ASSERT_TRUE(rec.start(csv, rwp::links::recordingMetadata(link)));
+    rwp::links::followLink(rec, link);
     spin(500);
     // a change of ours before the board dies: the restarted board boots on its defaults, and
     // the recording must say so (issue 24: whoever changes a parameter, a reboot included)

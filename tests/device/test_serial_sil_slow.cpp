@@ -1,8 +1,9 @@
 // 30 s of 1 kHz telemetry from rwp-fw-sil over a real PTY: zero sequence gaps (label slow).
 #include "serial_test_common.hpp"
 
-using namespace rwp::device;
-using namespace rwp::device::test;
+using namespace rwp::links;
+using namespace rwp::recording;
+using namespace rwp::test;
 
 TEST(SerialLinkSilSlow, ThirtySecondsAt1kHzWithZeroGaps) {
     FirmwareProcess fw(binaryPath("rwp-fw-sil"));

@@ -1,8 +1,8 @@
 // SimulatedLink: the demo (the real firmware on the simulated board), teaching controls, faults
 // in the pipe. What every link must do is in test_link_conformance.cpp.
 #include "core/protocol/version.hpp"
-#include "device/recording_metrics.hpp"
-#include "device/simulated_link.hpp"
+#include "device/recording/recording_metrics.hpp"
+#include "device/links/simulated_link.hpp"
 #include "device_test_util.hpp"
 
 #include <gtest/gtest.h>
@@ -10,9 +10,10 @@
 #include <algorithm>
 #include <cmath>
 
-using namespace rwp::device;
-using rwp::device::test::spin;
-using rwp::device::test::waitUntil;
+using namespace rwp::links;
+using namespace rwp::recording;
+using rwp::test::spin;
+using rwp::test::waitUntil;
 namespace proto = rwp::protocol;
 
 namespace {

@@ -1,13 +1,14 @@
 // SimulatedLink and SerialLink + rwp-fw-sil run the same core code: for the same ideal scenario
 // (ideal plant, alpha0 = 0.069 rad, held until the first drive, mode LQR + continuous CBF, no
 // reference) they give the same trajectory.
-#include "device/simulated_link.hpp"
+#include "device/links/simulated_link.hpp"
 #include "serial_test_common.hpp"
 
 #include <cmath>
 
-using namespace rwp::device;
-using namespace rwp::device::test;
+using namespace rwp::links;
+using namespace rwp::recording;
+using namespace rwp::test;
 namespace proto = rwp::protocol;
 
 namespace {

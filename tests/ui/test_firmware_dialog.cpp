@@ -4,7 +4,7 @@
 /// (tests/common/stand_in_teensy_loader.py) and rwp-fw-sil as the board that comes back: the
 /// stages appear in order, the progress bar reaches 100 and the verdict names the image.
 
-#include "device/firmware_flasher.hpp"
+#include "device/links/firmware_flasher.hpp"
 #include "ui/firmware_dialog.hpp"
 
 #include <QFile>
@@ -92,18 +92,18 @@ void FirmwareDialogTest::flashesTheTeensyImageAndVerifiesTheBoard() {
     QVERIFY2(d.updateButton()->isEnabled(), qPrintable(d.imageLabel()->text()));
     QVERIFY(d.imageLabel()->text().contains(QStringLiteral("RWP Bench firmware")));
 
-    auto* flasher = d.findChild<rwp::device::FirmwareFlasher*>();
+    auto* flasher = d.findChild<rwp::links::FirmwareFlasher*>();
     QVERIFY(flasher != nullptr);
-    QList<rwp::device::FirmwareFlasher::Stage> stages;
-    connect(flasher, &rwp::device::FirmwareFlasher::stageChanged,
-            [&](rwp::device::FirmwareFlasher::Stage s, const QString&) { stages << s; });
+    QList<rwp::links::FirmwareFlasher::Stage> stages;
+    connect(flasher, &rwp::links::FirmwareFlasher::stageChanged,
+            [&](rwp::links::FirmwareFlasher::Stage s, const QString&) { stages << s; });
     QSignalSpy done(&d, &rwp::ui::FirmwareDialog::updateFinished);
     QTest::mouseClick(d.updateButton(), Qt::LeftButton);
     QVERIFY(done.wait(30000));
     QVERIFY2(done.front().at(0).toBool(), qPrintable(done.front().at(1).toString()));
     QVERIFY(d.succeeded());
     QCOMPARE(d.progressBar()->value(), 100);
-    using S = rwp::device::FirmwareFlasher::Stage;
+    using S = rwp::links::FirmwareFlasher::Stage;
     QVERIFY(stages.indexOf(S::Programming) < stages.indexOf(S::Reconnecting));
     QVERIFY(stages.indexOf(S::Reconnecting) < stages.indexOf(S::Done));
     QVERIFY(d.instructionLabel()->text().contains(QStringLiteral("runs")));

@@ -3,7 +3,8 @@
 // The recordings are written here from known functions, so what the GUI reads back can be
 // checked against the function, not against the GUI's own numbers.
 // With RWP_LAB_SCREENSHOTS=DIR the tests also save what they show (tools/screenshots-lab.sh).
-#include "device/csv_format.hpp"
+#include "device/recording/csv_reader.hpp"
+#include "device/recording/csv_writer.hpp"
 #include "ui/ab_cursors.hpp"
 #include "ui/compare_window.hpp"
 #include "core/metrics/metrics.hpp"
@@ -67,17 +68,17 @@ struct FileSpec {
 
 /// Writes a recording in the device format: metadata, initial parameters, rows.
 QString writeRecording(const QString& path, const FileSpec& f) {
-    std::string out = std::string(rwp::device::kCsvMagic) + "\n";
+    std::string out = std::string(rwp::recording::kCsvMagic) + "\n";
     out += "# app=test_lab_gui\n# firmware=rwp-fw-sim 0.1.0 (simulated), protocol v2\n# firmware_version=0.1.0\n";
     out += "# protocol_version=2\n# mode=lqr-ccbf\n# link_kind=simulated\n# supply_voltage_V=12\n";
     out += "# param_initial mode=1\n";
-    out += "# param_initial gamma=" + rwp::device::formatCsvNumber(f.gamma) + "\n";
+    out += "# param_initial gamma=" + rwp::recording::formatCsvNumber(f.gamma) + "\n";
     out += "# param_initial alpha_max=0.087\n";
-    out += "# param_initial u_max=" + rwp::device::formatCsvNumber(f.uMax) + "\n";
-    out += std::string(rwp::device::kCsvHeader) + "\n";
+    out += "# param_initial u_max=" + rwp::recording::formatCsvNumber(f.uMax) + "\n";
+    out += std::string(rwp::recording::kCsvHeader) + "\n";
     const int n = static_cast<int>(std::lround(f.duration / kDt)) + 1;
     for (int i = 0; i < n; ++i) {
-        rwp::device::Sample s;
+        rwp::recording::Sample s;
         s.t_s = f.t0 + i * kDt;
         s.tick = static_cast<std::uint32_t>(i);
         s.alpha = static_cast<float>(alphaOf(s.t_s));
@@ -93,7 +94,7 @@ QString writeRecording(const QString& path, const FileSpec& f) {
         s.barrier = static_cast<float>(0.087 * 0.087 - alphaOf(s.t_s) * alphaOf(s.t_s));
         s.mode = rwp::protocol::ControlMode::LqrContinuousCbf;
         s.supervisor = rwp::protocol::SupervisorState::Armed;
-        rwp::device::appendCsvRow(out, s, 12.0);
+        rwp::recording::appendCsvRow(out, s, 12.0);
     }
     QFile file(path);
     if (!file.open(QIODevice::WriteOnly)) {
@@ -179,7 +180,7 @@ private slots:
         const double target = w.history().firstTime();
         QVERIFY2(target < spec.t0 + 7.0, qPrintable(QString::number(target)));
         // what is replayed there is the file's own data at those times
-        const rwp::device::Sample& s = w.history().store().at(w.history().store().firstIndex());
+        const rwp::recording::Sample& s = w.history().store().at(w.history().store().firstIndex());
         QVERIFY(std::fabs(static_cast<double>(s.alpha) - alphaOf(s.t_s)) < 1e-6);
         QTRY_VERIFY_WITH_TIMEOUT(bar->seekSlider()->value() >= static_cast<int>((target - spec.t0) * 1000.0), 2000);
 
@@ -211,10 +212,10 @@ private slots:
         QVERIFY(std::fabs(w.history().firstTime() - (spec.t0 + 1.0)) < 0.01);
 
         // to the end at 8x, then play again from the start
-        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::device::LinkState::Disconnected, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::links::LinkState::Disconnected, 5000);
         QTRY_VERIFY_WITH_TIMEOUT(!bar->isPlaying(), 1000);
         bar->playAction()->trigger();
-        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::device::LinkState::Connected, 2000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::links::LinkState::Connected, 2000);
         QTRY_VERIFY_WITH_TIMEOUT(!w.history().empty() && w.history().firstTime() < spec.t0 + 0.1, 2000);
     }
 
@@ -241,7 +242,7 @@ private slots:
                          std::fabs(w.signalPlots()->viewEnd() - (shortSpec.t0 + shortSpec.duration)) < 1e-6,
                      qPrintable(QStringLiteral("%1 .. %2").arg(w.signalPlots()->viewStart()).arg(w.signalPlots()->viewEnd())));
             lab->replayBar()->setSpeed(8.0);
-            QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::device::LinkState::Disconnected, 5000);
+            QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::links::LinkState::Disconnected, 5000);
             w.refreshNow();
             // played through: the file's first and last rows are the axis' ends
             QCOMPARE(w.history().firstTime(), shortSpec.t0);
@@ -273,7 +274,7 @@ private slots:
         rwp::ui::LabTools* lab = labOf(w);
         QTRY_VERIFY_WITH_TIMEOUT(lab->replayBar()->isVisible(), 3000);
         lab->replayBar()->setSpeed(16.0);
-        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::device::LinkState::Disconnected, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::links::LinkState::Disconnected, 5000);
         w.refreshNow();
         // the 10 s window, at the file's end
         QVERIFY(std::fabs((w.signalPlots()->viewEnd() - w.signalPlots()->viewStart()) - 10.0) < 1e-6);
@@ -303,7 +304,7 @@ private slots:
         rwp::ui::LabTools* lab = labOf(w);
         QTRY_VERIFY_WITH_TIMEOUT(lab->replayBar()->isVisible(), 3000);
         lab->replayBar()->setSpeed(8.0);
-        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::device::LinkState::Disconnected, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::links::LinkState::Disconnected, 5000);
         w.setWindowLength(10.0);
         w.refreshNow();
         QCustomPlot* plot = w.signalPlots()->plot();
@@ -597,7 +598,7 @@ private slots:
         QVERIFY(lab->cursorTable()->item(0, 0)->text() != QStringLiteral("–"));
         lab->cursors()->setEnabled(false);
         lab->replayBar()->setPlaying(true);
-        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::device::LinkState::Disconnected, 10000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::links::LinkState::Disconnected, 10000);
         lab->measurementsDock()->findChild<QTabWidget*>()->setCurrentIndex(0);
         lab->updateMetrics();
         const rwp::metrics::Report& batch = cw.runs()[2].metrics;
@@ -651,8 +652,8 @@ private slots:
             lab->measurementsDock()->findChild<QTabWidget*>()->setCurrentIndex(0);
             rwp::ui::MetricsTable* table = lab->metricsTable();
             QTRY_VERIFY_WITH_TIMEOUT((lab->updateMetrics(), table->pulseRows() >= 11 ||
-                                      w.link()->state() == rwp::device::LinkState::Disconnected), 20000);
-            QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::device::LinkState::Disconnected, 20000);
+                                      w.link()->state() == rwp::links::LinkState::Disconnected), 20000);
+            QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::links::LinkState::Disconnected, 20000);
             lab->updateMetrics();
             QCOMPARE(table->pulseRows(), 11);
             // the table followed its new rows: the newest pulse is (at least partly) in view, the
@@ -693,7 +694,7 @@ private slots:
         QCOMPARE(table->item(0, table->column(QStringLiteral("t_on")))->text(), QStringLiteral("1.000"));
         lab->replayBar()->setSpeed(8.0);
         lab->replayBar()->setPlaying(true);
-        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::device::LinkState::Disconnected, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::links::LinkState::Disconnected, 5000);
         lab->updateMetrics();
         // the end of the replay closes the last pulse: three pulses at 1, 3, 5 s of +0.04 rad
         QCOMPARE(table->pulseRows(), 3);
@@ -759,7 +760,7 @@ private slots:
         rwp::ui::MainWindow w(o);
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
-        QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::device::LinkState::Connected, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::links::LinkState::Connected, 5000);
         rwp::ui::LabTools* lab = labOf(w);
         QAction* act = w.findChild<QAction*>(QStringLiteral("experimentRunAction"));
         QVERIFY(act != nullptr);
@@ -789,7 +790,7 @@ private slots:
             QVERIFY(pd.runButton()->text() != d->runButton()->text());
             QCOMPARE(pd.stepList()->count(), d->stepList()->count());
             // issue 23: the lab file's own text in the window's language (title_pt_BR, label_pt_BR)
-            QCOMPARE(rwp::device::textLanguage(), QStringLiteral("pt_BR"));
+            QCOMPARE(rwp::lab::textLanguage(), QStringLiteral("pt_BR"));
             QVERIFY2(pd.findChild<QLabel*>(QStringLiteral("experimentTitle"))->text().contains(QStringLiteral("Laboratório 2")),
                      qPrintable(pd.findChild<QLabel*>(QStringLiteral("experimentTitle"))->text()));
             bool ptLabel = false;
@@ -829,7 +830,7 @@ private slots:
         QVERIFY(d->stopButton()->isEnabled());
         // the step in force is highlighted (bold, marked) while it runs; the wait is the long one
         QTRY_VERIFY_WITH_TIMEOUT(d->highlightedStep() >= 0 &&
-                                     d->experiment().steps[d->highlightedStep()].kind == rwp::device::ExperimentStepKind::Wait,
+                                     d->experiment().steps[d->highlightedStep()].kind == rwp::lab::ExperimentStepKind::Wait,
                                  5000);
         QListWidgetItem* current = d->stepList()->item(d->highlightedStep());
         QVERIFY(current->font().bold());
@@ -837,7 +838,7 @@ private slots:
         QVERIFY(d->progressBar()->value() > 0 && d->progressBar()->value() < d->progressBar()->maximum());
         screenshot(d, QStringLiteral("lab-experiment-running.png"));
         QTRY_COMPARE_WITH_TIMEOUT(done.count(), 1, 20000);
-        const rwp::device::ExperimentResult r = d->lastResult();
+        const rwp::lab::ExperimentResult r = d->lastResult();
         if (!r.ok) {
             for (int i = 0; i < d->stepList()->count(); ++i) {
                 qInfo("%s | %s", qPrintable(d->stepList()->item(i)->text()), qPrintable(d->stepList()->item(i)->toolTip()));
@@ -889,7 +890,7 @@ private slots:
         QTest::qWait(300);
         QTest::mouseClick(d->stopButton(), Qt::LeftButton);
         QTRY_COMPARE_WITH_TIMEOUT(done.count(), 2, 5000);
-        const rwp::device::ExperimentResult a = d->lastResult();
+        const rwp::lab::ExperimentResult a = d->lastResult();
         QVERIFY(a.aborted);
         QVERIFY(a.disarmConfirmed);
         QCOMPARE(a.failedStep, 3);
@@ -900,9 +901,9 @@ private slots:
         QTRY_COMPARE_WITH_TIMEOUT(w.latest().supervisor, rwp::protocol::SupervisorState::Disarmed, 2000);
         QCOMPARE(a.recordings.size(), qsizetype{1});
         QVERIFY(a.recordings[0].samples > 100);
-        rwp::device::Recording rec;
-        rwp::device::CsvError err;
-        QVERIFY(rwp::device::parseRecordingFile(a.recordings[0].path.toStdString(), rec, err));
+        rwp::recording::Recording rec;
+        rwp::recording::CsvError err;
+        QVERIFY(rwp::recording::parseRecordingFile(a.recordings[0].path.toStdString(), rec, err));
         QCOMPARE(static_cast<std::uint64_t>(rec.samples.size()), a.recordings[0].samples);
         QVERIFY(!d->stopButton()->isEnabled());
         QVERIFY(d->runButton()->isEnabled());

@@ -3,8 +3,8 @@
 // recording, export, units, version mismatch, and the firmware SIL over its PTY.
 #include "core/protocol/params.hpp"
 #include "core/protocol/version.hpp"
-#include "device/csv_format.hpp"
-#include "device/simulated_link.hpp"
+#include "device/recording/csv_reader.hpp"
+#include "device/links/simulated_link.hpp"
 #include "ui/control_panel.hpp"
 #include "ui/elided_label.hpp"
 #include "ui/main_window.hpp"
@@ -45,7 +45,7 @@
 #include <QHeaderView>
 #include <QDockWidget>
 #include "ui/language.hpp"
-#include "device/texts.hpp"
+#include "device/links/texts.hpp"
 #include <QAbstractButton>
 #include <QAction>
 #include <QGroupBox>
@@ -214,7 +214,7 @@ private slots:
         rwp::ui::MainWindow w(demoOptions());
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
-        QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::device::LinkState::Connected, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::links::LinkState::Connected, 5000);
         QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 3000, 10000);
         // the frame timer (60 Hz) drew the signals by itself
         QTRY_VERIFY_WITH_TIMEOUT(w.frameStats().frames > 20, 5000);
@@ -239,7 +239,7 @@ private slots:
         showMeasured->click();
         QTRY_VERIFY_WITH_TIMEOUT(w.phasePortrait()->measuredPointCount() > 100, 3000);
         {
-            const rwp::device::Sample& last = w.history().store().at(w.history().store().size() - 1);
+            const rwp::recording::Sample& last = w.history().store().at(w.history().store().size() - 1);
             QVERIFY(std::isfinite(last.alphaMeasured) && std::isfinite(last.alphaDotMeasured));
         }
         // status bar: frames per second polled from the link
@@ -402,7 +402,7 @@ private slots:
         QTRY_COMPARE_WITH_TIMEOUT(w.supervisorLabel()->property("pillText").toString(), QStringLiteral("DISARMED"), 1000);
         QCOMPARE(w.latest().u, 0.0f); // output exactly 0
         // put the fallen pendulum back up, arm again, then the STOP button
-        rwp::device::PlaybackControl* sim = w.link()->playback();
+        rwp::links::PlaybackControl* sim = w.link()->playback();
         QVERIFY(sim != nullptr && sim->canResetPlant());
         sim->resetPlant();
         QTest::mouseClick(w.findChild<QPushButton*>(QStringLiteral("clearFaultButton")), Qt::LeftButton);
@@ -491,9 +491,9 @@ private slots:
         QCOMPARE(QFileInfo(path).absolutePath(), QDir(dir.path()).absolutePath());
         QVERIFY(QFileInfo::exists(path));
         QVERIFY(!QFileInfo::exists(path + QStringLiteral(".part")));
-        rwp::device::Recording rec;
-        rwp::device::CsvError err;
-        QVERIFY2(rwp::device::parseRecordingFile(path.toStdString(), rec, err, false),
+        rwp::recording::Recording rec;
+        rwp::recording::CsvError err;
+        QVERIFY2(rwp::recording::parseRecordingFile(path.toStdString(), rec, err, false),
                  err.toString(path.toStdString()).c_str());
         QVERIFY(rec.samples.size() > 3000);
         QVERIFY(rec.samples.size() < 4500);
@@ -501,7 +501,7 @@ private slots:
             QVERIFY(rec.samples[i].t_s > rec.samples[i - 1].t_s);
         }
         bool sawGamma = false;
-        for (const rwp::device::ParamEvent& e : rec.params) {
+        for (const rwp::recording::ParamEvent& e : rec.params) {
             sawGamma = sawGamma || (e.name == "gamma" && e.value == 20.0f);
         }
         QVERIFY(sawGamma);
@@ -520,10 +520,10 @@ private slots:
         QString error;
         QVERIFY2(w.exportCsv(vis, true, &error), qPrintable(error));
         QVERIFY2(w.exportCsv(all, false, &error), qPrintable(error));
-        rwp::device::Recording rv;
-        rwp::device::Recording ra;
-        QVERIFY2(rwp::device::parseRecordingFile(vis.toStdString(), rv, err, false), err.toString().c_str());
-        QVERIFY2(rwp::device::parseRecordingFile(all.toStdString(), ra, err, false), err.toString().c_str());
+        rwp::recording::Recording rv;
+        rwp::recording::Recording ra;
+        QVERIFY2(rwp::recording::parseRecordingFile(vis.toStdString(), rv, err, false), err.toString().c_str());
+        QVERIFY2(rwp::recording::parseRecordingFile(all.toStdString(), ra, err, false), err.toString().c_str());
         QVERIFY(rv.samples.size() > 1800 && rv.samples.size() < 2100);
         QVERIFY2(ra.samples.size() + 5 >= w.history().store().size() && ra.samples.size() > rv.samples.size() + 1000,
                  qPrintable(QStringLiteral("all %1 visible %2 history %3").arg(ra.samples.size()).arg(rv.samples.size()).arg(w.history().store().size())));
@@ -580,9 +580,9 @@ private slots:
         o.demo = false;
         rwp::ui::MainWindow w(o);
         w.show();
-        rwp::device::SimulatedLinkOptions so;
+        rwp::links::SimulatedLinkOptions so;
         so.protocolVersion = 99;
-        w.setLink(new rwp::device::SimulatedLink(so));
+        w.setLink(new rwp::links::SimulatedLink(so));
         QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->property("pillText").toString(), QStringLiteral("Version mismatch"), 5000);
         const QString t = w.identityLabel()->text();
         QVERIFY2(t.contains(QStringLiteral("99")) && t.contains(QStringLiteral("v%1").arg(rwp::protocol::kProtocolVersion)), qPrintable(t));
@@ -602,7 +602,7 @@ private slots:
         QVERIFY(w.findChild<QWidget*>(QStringLiteral("controlNoLink"))->isVisible());
         QVERIFY(!w.controlPanel()->isVisible());
         QTest::mouseClick(demo, Qt::LeftButton);
-        QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::device::LinkState::Connected, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::links::LinkState::Connected, 5000);
         QVERIFY(w.signalPlots()->isVisible());
         QTRY_VERIFY_WITH_TIMEOUT(w.controlPanel()->isVisible(), 2000);
     }
@@ -626,7 +626,7 @@ private slots:
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
         QVERIFY(w.link() != nullptr);
-        QCOMPARE(w.link()->kind(), rwp::device::LinkKind::Replay);
+        QCOMPARE(w.link()->kind(), rwp::links::LinkKind::Replay);
         QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 500, 5000);
         QTRY_VERIFY_WITH_TIMEOUT(w.signalPlots()->graphPointCount(0) > 100, 2000);
         // a recording is read-only: no arming
@@ -638,7 +638,7 @@ private slots:
         f.write("t_s,alpha_rad\n1,2\n");
         f.close();
         QVERIFY(!w.openReplay(bad));
-        QCOMPARE(w.link()->kind(), rwp::device::LinkKind::Replay); // the good one stays
+        QCOMPARE(w.link()->kind(), rwp::links::LinkKind::Replay); // the good one stays
     }
 
     void settingsPersist() {
@@ -751,13 +751,13 @@ private slots:
             QTRY_VERIFY_WITH_TIMEOUT(said(messages, QStringLiteral("saved to the board")), 5000);
             QTRY_VERIFY_WITH_TIMEOUT(save->isEnabled(), 2000);
             // armed: both buttons are off (ARM is refused until the link was healthy for 500 ms)
-            QSignalSpy acks(w.link(), &rwp::device::Link::commandFinished);
-            rwp::device::CommandOutcome armed;
+            QSignalSpy acks(w.link(), &rwp::links::Link::commandFinished);
+            rwp::links::CommandOutcome armed;
             for (int i = 0; i < 20; ++i) {
                 const std::uint32_t id = w.link()->arm();
                 QTRY_VERIFY_WITH_TIMEOUT(!acks.isEmpty() &&
                                              acks.back().at(0).value<std::uint32_t>() == id, 3000);
-                armed = acks.back().at(1).value<rwp::device::CommandOutcome>();
+                armed = acks.back().at(1).value<rwp::links::CommandOutcome>();
                 if (armed.result != rwp::protocol::CommandResult::LinkNotHealthy) {
                     break;
                 }
@@ -826,7 +826,7 @@ private slots:
         rwp::ui::MainWindow w(demoOptions());
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
-        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::device::LinkState::Connected, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::links::LinkState::Connected, 5000);
         rwp::ui::ConnectionBar* bar = w.connectionBar();
         QVERIFY(!bar->portCombo()->isEnabled());
         QVERIFY(!bar->connectButton()->isEnabled());
@@ -851,7 +851,7 @@ private slots:
     }
 
     void startPagePrefersTeensyOverOnboardPorts() {
-        QVector<rwp::device::PortInfo> ports(3);
+        QVector<rwp::links::PortInfo> ports(3);
         ports[0].path = QStringLiteral("/dev/ttyS0");
         ports[1].path = QStringLiteral("/dev/ttyS1");
         ports[2].path = QStringLiteral("/dev/ttyACM0");
@@ -988,7 +988,7 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(w.faultLabel()->text().contains(QStringLiteral("Armado")) ||
                                      w.faultLabel()->text().contains(QStringLiteral("Desarmado")),
                                  5000);
-        QVERIFY(rwp::device::commandResultText(rwp::protocol::CommandResult::FaultLatched).startsWith(QStringLiteral("recusado")));
+        QVERIFY(rwp::links::commandResultText(rwp::protocol::CommandResult::FaultLatched).startsWith(QStringLiteral("recusado")));
         // where the boot parameters came from (device/texts.cpp), e.g. "nenhum parâmetro salvo: valores padrão"
         QTRY_VERIFY_WITH_TIMEOUT(w.identityLabel()->text().contains(QStringLiteral("parâmetro")) ||
                                      w.identityLabel()->text().contains(QStringLiteral("placa")),
@@ -1138,12 +1138,12 @@ private slots:
         QVERIFY(QTest::qWaitForWindowExposed(&w));
         QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->property("pillText").toString(), QStringLiteral("Connected"), 5000);
         // arm (refused until the link was healthy for 500 ms)
-        QSignalSpy acks(w.link(), &rwp::device::Link::commandFinished);
-        rwp::device::CommandOutcome armed;
+        QSignalSpy acks(w.link(), &rwp::links::Link::commandFinished);
+        rwp::links::CommandOutcome armed;
         for (int i = 0; i < 30; ++i) {
             const std::uint32_t id = w.link()->arm();
             QTRY_VERIFY_WITH_TIMEOUT(!acks.isEmpty() && acks.back().at(0).value<std::uint32_t>() == id, 3000);
-            armed = acks.back().at(1).value<rwp::device::CommandOutcome>();
+            armed = acks.back().at(1).value<rwp::links::CommandOutcome>();
             if (armed.result != rwp::protocol::CommandResult::LinkNotHealthy) {
                 break;
             }
@@ -1162,10 +1162,10 @@ private slots:
         QString pillAtLoss;
         QStringList reasons;
         QObject watcher; // destroyed before the variables above (and before the window)
-        QObject::connect(w.link(), &rwp::device::Link::stateChanged, &watcher,
-                         [&](rwp::device::LinkState st, const QString& why) {
+        QObject::connect(w.link(), &rwp::links::Link::stateChanged, &watcher,
+                         [&](rwp::links::LinkState st, const QString& why) {
                              reasons << why;
-                             if (st != rwp::device::LinkState::Connected && lostAt < 0 && killedAt >= 0) {
+                             if (st != rwp::links::LinkState::Connected && lostAt < 0 && killedAt >= 0) {
                                  lostAt = clock.elapsed();
                                  pillAtLoss = w.supervisorLabel()->property("pillText").toString();
                              }
@@ -1256,12 +1256,12 @@ private slots:
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
         QTRY_COMPARE_WITH_TIMEOUT(w.linkStateLabel()->property("pillText").toString(), QStringLiteral("Connected"), 5000);
-        QSignalSpy acks(w.link(), &rwp::device::Link::commandFinished);
-        rwp::device::CommandOutcome armed;
+        QSignalSpy acks(w.link(), &rwp::links::Link::commandFinished);
+        rwp::links::CommandOutcome armed;
         for (int i = 0; i < 30; ++i) {
             const std::uint32_t id = w.link()->arm();
             QTRY_VERIFY_WITH_TIMEOUT(!acks.isEmpty() && acks.back().at(0).value<std::uint32_t>() == id, 3000);
-            armed = acks.back().at(1).value<rwp::device::CommandOutcome>();
+            armed = acks.back().at(1).value<rwp::links::CommandOutcome>();
             if (armed.result != rwp::protocol::CommandResult::LinkNotHealthy) {
                 break;
             }
@@ -1273,10 +1273,10 @@ private slots:
         const double before = w.history().lastTime();
         QThread::msleep(1500); // the GUI thread does nothing else for 1.5 s
         QTest::qWait(500);
-        const rwp::device::SampleStore& st = w.history().store();
+        const rwp::recording::SampleStore& st = w.history().store();
         std::size_t after = 0;
         for (std::uint64_t i = st.firstIndex(); i < st.endIndex(); ++i) {
-            const rwp::device::Sample& smp = st.at(i);
+            const rwp::recording::Sample& smp = st.at(i);
             if (smp.t_s <= before) {
                 continue;
             }
@@ -1288,7 +1288,7 @@ private slots:
                                     .arg(smp.faults, 0, 16)));
         }
         QVERIFY2(after > 1500, qPrintable(QStringLiteral("%1 samples after the block").arg(after)));
-        QCOMPARE(w.link()->state(), rwp::device::LinkState::Connected);
+        QCOMPARE(w.link()->state(), rwp::links::LinkState::Connected);
         qInfo("heartbeat with the GUI thread blocked 1.5 s: rtt max %.1f ms", w.link()->stats().rttMaxMs);
     }
 
@@ -1315,13 +1315,13 @@ private slots:
         rwp::ui::MainWindow w(o);
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
-        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::device::LinkState::Connected, 5000);
-        QSignalSpy acks(w.link(), &rwp::device::Link::commandFinished);
-        rwp::device::CommandOutcome armed;
+        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::links::LinkState::Connected, 5000);
+        QSignalSpy acks(w.link(), &rwp::links::Link::commandFinished);
+        rwp::links::CommandOutcome armed;
         for (int i = 0; i < 30; ++i) {
             const std::uint32_t id = w.link()->arm();
             QTRY_VERIFY_WITH_TIMEOUT(!acks.isEmpty() && acks.back().at(0).value<std::uint32_t>() == id, 3000);
-            armed = acks.back().at(1).value<rwp::device::CommandOutcome>();
+            armed = acks.back().at(1).value<rwp::links::CommandOutcome>();
             if (armed.result != rwp::protocol::CommandResult::LinkNotHealthy) {
                 break;
             }
@@ -1355,7 +1355,7 @@ private slots:
             rwp::ui::MainWindow w(demoOptions());
             QVERIFY(showActive(w));
             QCOMPARE(w.size(), QSize(1280, 720));
-            QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::device::LinkState::Connected, 5000);
+            QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::links::LinkState::Connected, 5000);
             const QString name = QStringLiteral("lab2-gamma-sweep-group-B-bench-3-session-of-25-december-2026.csv");
             QVERIFY(w.startRecording(dir.filePath(name)));
             QTRY_VERIFY_WITH_TIMEOUT(w.recordLabel()->text().contains(name), 3000);
@@ -1388,7 +1388,7 @@ private slots:
         QVERIFY(showActive(w));
         rwp::ui::ControlPanel* c = w.controlPanel();
         rwp::ui::ReferenceEditor* ed = c->referenceEditor();
-        QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::device::LinkState::Connected, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::links::LinkState::Connected, 5000);
         QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 100, 5000);
         // the top Send is in the dock's visible part as the window opens
         QPushButton* top = c->sendReferenceTopButton();
@@ -1405,7 +1405,7 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(top->isEnabled(), 3000);
 
         // one short pulse: 0.1 s after Send, 0.2 s wide, so the program ends 0.3 s after it started
-        rwp::device::ReferenceProgram p;
+        rwp::links::ReferenceProgram p;
         p.pulses.push_back(rwp::protocol::Pulse{0.1f, 0.2f, 0.02f});
         ed->setProgram(p);
         QSignalSpy ended(ed, &rwp::ui::ReferenceEditor::programEnded);
@@ -1429,7 +1429,7 @@ private slots:
         bool clearAtEnd = false;
         const auto& store = w.history().store();
         for (std::uint64_t i = store.firstIndex(); i < store.endIndex(); ++i) {
-            const rwp::device::Sample& s = store.at(i);
+            const rwp::recording::Sample& s = store.at(i);
             sawRunning = sawRunning || (s.referenceActive && s.t_s >= since && s.t_s < end);
             clearAtEnd = clearAtEnd || (std::fabs(s.t_s - end) < 1e-9 && !s.referenceActive);
         }
@@ -1456,7 +1456,7 @@ private slots:
         rwp::ui::MainWindow w(demoOptions());
         QVERIFY(showActive(w));
         rwp::ui::ControlPanel* c = w.controlPanel();
-        QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::device::LinkState::Connected, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.link() != nullptr && w.link()->state() == rwp::links::LinkState::Connected, 5000);
         QComboBox* combo = nullptr;
         for (QComboBox* cb : c->findChildren<QComboBox*>()) {
             if (cb->isVisible() && cb->isEnabled() && cb->count() > 1 && cb != c->presetCombo()) {

@@ -9,9 +9,9 @@
 //    pulses as with 100;
 //  - nothing is redrawn while nothing changes: the view paused with the telemetry running,
 //    a replay paused, a replay at its end.
-#include "device/csv_format.hpp"
-#include "device/playback.hpp"
-#include "device/sample.hpp"
+#include "device/recording/csv_writer.hpp"
+#include "device/links/playback.hpp"
+#include "device/recording/sample.hpp"
 #include "ui/main_window.hpp"
 #include "ui/metrics_table.hpp"
 #include "ui/phase_portrait.hpp"
@@ -40,8 +40,8 @@ namespace {
 constexpr double kDt = 0.001; // 1 kHz telemetry
 
 /// A sample of a pendulum swinging under pulses (as the bench's history), at time t [s].
-rwp::device::Sample swing(double t) {
-    rwp::device::Sample s;
+rwp::recording::Sample swing(double t) {
+    rwp::recording::Sample s;
     s.t_s = t;
     s.mode = rwp::protocol::ControlMode::LqrContinuousCbf;
     s.supervisor = rwp::protocol::SupervisorState::Armed;
@@ -203,15 +203,15 @@ public:
 
 /// A recording in the device format with `seconds` of the swing.
 QString writeRecording(const QString& path, double seconds) {
-    std::string out = std::string(rwp::device::kCsvMagic) + "\n";
+    std::string out = std::string(rwp::recording::kCsvMagic) + "\n";
     out += "# app=test_plot_frames\n# firmware=rwp-fw-sim 0.1.0 (simulated), protocol v2\n# firmware_version=0.1.0\n";
     out += "# protocol_version=2\n# mode=lqr-ccbf\n# link_kind=simulated\n# supply_voltage_V=12\n";
-    out += std::string(rwp::device::kCsvHeader) + "\n";
+    out += std::string(rwp::recording::kCsvHeader) + "\n";
     const auto n = static_cast<int>(std::lround(seconds / kDt));
     for (int i = 0; i < n; ++i) {
-        rwp::device::Sample s = swing(static_cast<double>(i) * kDt);
+        rwp::recording::Sample s = swing(static_cast<double>(i) * kDt);
         s.tick = static_cast<std::uint32_t>(i);
-        rwp::device::appendCsvRow(out, s, 12.0);
+        rwp::recording::appendCsvRow(out, s, 12.0);
     }
     QFile file(path);
     if (!file.open(QIODevice::WriteOnly)) {
@@ -466,7 +466,7 @@ private slots:
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
         QTRY_VERIFY_WITH_TIMEOUT(w.history().store().size() > 500, 10000);
-        rwp::device::PlaybackControl* play = w.link()->playback();
+        rwp::links::PlaybackControl* play = w.link()->playback();
         QVERIFY(play != nullptr);
         const QList<QCustomPlot*> plots = {w.signalPlots()->plot(), w.phasePortrait()->plot()};
         QVERIFY(replotsDuring(plots, 400) > 0); // playing: drawing
@@ -480,7 +480,7 @@ private slots:
         // played to its end: at rest again
         play->setSpeed(8.0);
         play->resume();
-        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::device::LinkState::Disconnected, 10000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.link()->state() == rwp::links::LinkState::Disconnected, 10000);
         QTest::qWait(100);
         QCOMPARE(replotsDuring(plots, 1000), 0);
     }

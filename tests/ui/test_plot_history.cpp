@@ -10,7 +10,7 @@
 
 namespace {
 
-using rwp::device::Sample;
+using rwp::recording::Sample;
 using rwp::ui::Channel;
 using rwp::ui::PlotHistory;
 using rwp::ui::PlotPoint;

@@ -1,7 +1,7 @@
-// Session (rwp_ui_core, no Qt Widgets): exports are recordings written by device::Recorder
+// Session (rwp_ui_core, no Qt Widgets): exports are recordings written by recording::Recorder
 // (they read back with the recording parser, header once, the chosen samples exactly), and a
 // recording that does not parse is refused with the file, the line and the reason.
-#include "device/csv_format.hpp"
+#include "device/recording/csv_reader.hpp"
 #include "ui/session.hpp"
 
 #include <gtest/gtest.h>
@@ -13,12 +13,12 @@
 #include <cmath>
 #include <string>
 
-using rwp::device::Sample;
+using rwp::recording::Sample;
 
 namespace {
 
-rwp::device::SampleBatch ramp(int n, double dt) {
-    rwp::device::SampleBatch b;
+rwp::recording::SampleBatch ramp(int n, double dt) {
+    rwp::recording::SampleBatch b;
     for (int i = 0; i < n; ++i) {
         Sample s;
         s.t_s = static_cast<double>(i) * dt;
@@ -43,9 +43,9 @@ TEST(Session, ExportIsARecordingOfTheChosenSamples) {
     ASSERT_TRUE(session.exportCsv(path, 1.0, 2.0, QStringLiteral("visible window"), &error, &written))
         << error.toStdString();
     EXPECT_FALSE(QFile::exists(path + QStringLiteral(".part")));
-    rwp::device::Recording rec;
-    rwp::device::CsvError err;
-    ASSERT_TRUE(rwp::device::parseRecordingFile(path.toStdString(), rec, err, false)) << err.toString();
+    rwp::recording::Recording rec;
+    rwp::recording::CsvError err;
+    ASSERT_TRUE(rwp::recording::parseRecordingFile(path.toStdString(), rec, err, false)) << err.toString();
     ASSERT_FALSE(rec.samples.empty());
     EXPECT_EQ(rec.samples.size(), written);
     EXPECT_GE(rec.samples.front().t_s, 1.0 - 1e-9);
@@ -58,8 +58,8 @@ TEST(Session, ExportIsARecordingOfTheChosenSamples) {
     ASSERT_TRUE(f.open(QIODevice::ReadOnly));
     const std::string text = f.readAll().toStdString();
     std::size_t count = 0;
-    for (std::size_t p = text.find(rwp::device::kCsvHeader); p != std::string::npos;
-         p = text.find(rwp::device::kCsvHeader, p + 1)) {
+    for (std::size_t p = text.find(rwp::recording::kCsvHeader); p != std::string::npos;
+         p = text.find(rwp::recording::kCsvHeader, p + 1)) {
         ++count;
     }
     EXPECT_EQ(count, 1u);
