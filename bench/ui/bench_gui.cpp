@@ -14,10 +14,10 @@
 // checks that ratio, never an absolute time).
 // Telemetry source: rwp-fw-sil over its PTY (SerialLink, the real path) when available, else
 // the in-process SimulatedLink (--source demo).
-#include "device/link.hpp"
-#include "device/playback.hpp"
-#include "device/sample.hpp"
-#include "device/simulated_link.hpp"
+#include "device/links/link.hpp"
+#include "device/links/playback.hpp"
+#include "device/recording/sample.hpp"
+#include "device/links/simulated_link.hpp"
 #include "ui/ab_cursors.hpp"
 #include "ui/app_options.hpp"
 #include "ui/lab_tools.hpp"
@@ -67,9 +67,9 @@ double percentile(std::vector<double> v, double p) {
     return v[i];
 }
 
-std::uint64_t linkLoss(const rwp::device::Link* link) {
+std::uint64_t linkLoss(const rwp::links::Link* link) {
     if (link == nullptr) return 0;
-    const rwp::device::LinkStats s = link->stats();
+    const rwp::links::LinkStats s = link->stats();
     return s.badFrames + s.lostBySeqGap + s.readOverflows + s.firmwareTxDropped;
 }
 
@@ -114,8 +114,8 @@ void measure(rwp::ui::MainWindow& w, double seconds, Measure& m, bool phase) {
         m.busyMs = std::max(m.busyMs, busy);
         m.gaps50 += g > 50.0 ? 1 : 0;
         m.gaps100 += g > 100.0 ? 1 : 0;
-        const rwp::device::Link* l = w.link();
-        const bool off = l == nullptr || l->state() != rwp::device::LinkState::Connected;
+        const rwp::links::Link* l = w.link();
+        const bool off = l == nullptr || l->state() != rwp::links::LinkState::Connected;
         dropped = dropped || off;
         m.notConnectedMs += off ? g + 5.0 : 0.0;
         gap.restart();
@@ -279,7 +279,7 @@ int main(int argc, char** argv) {
         constexpr int kN = 600000;
         const double tLive = w.history().lastTime();
         w.history().clear();
-        rwp::device::Sample s;
+        rwp::recording::Sample s;
         s.mode = rwp::protocol::ControlMode::LqrContinuousCbf;
         s.supervisor = rwp::protocol::SupervisorState::Armed;
         for (int i = 0; i < kN; ++i) {
@@ -367,7 +367,7 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "replay failed: %s\n", qPrintable(why));
             return 2;
         }
-        rwp::device::PlaybackControl* play = w.link() != nullptr ? w.link()->playback() : nullptr;
+        rwp::links::PlaybackControl* play = w.link() != nullptr ? w.link()->playback() : nullptr;
         if (play == nullptr || !waitFor([&] { return !w.history().empty(); }, 10000)) {
             std::fprintf(stderr, "replay did not start\n");
             return 2;

@@ -2,7 +2,7 @@
 /// Per-pulse and whole-run metrics of a recorded or simulated run (docs/metrics.md).
 /// Plain C++17, no Qt, no Eigen; host only (it allocates: one entry per finished pulse).
 ///
-/// Input: a time series of metrics::Sample (device::Sample and the simulator's log map onto it).
+/// Input: a time series of metrics::Sample (recording::Sample and the simulator's log map onto it).
 /// Pulse rule: the reference "rests" at Options::restingReference. A pulse is a maximal run of
 /// consecutive samples whose |alpha_ref - rest| > Options::referenceTolerance; its amplitude is
 /// the signed alpha_ref - rest of largest magnitude within that run. A pulse is *evaluated* over
