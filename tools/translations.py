@@ -6,8 +6,8 @@
         sources (lupdate into a temporary copy finds a string the .ts lacks, or the .ts keeps
         one the sources no longer have) or holds an unfinished / empty translation
 
-The sources are every .cpp/.hpp under ui/ and app/rwpbench/, and device/texts.cpp and
-device/experiment.cpp (the device layer's words shown in the window). Line numbers are not stored, so moving code does not make
+The sources are every .cpp/.hpp under ui/ and app/rwpbench/, and device/links/texts.cpp and
+device/lab/experiment.cpp (the device layer's words shown in the window). Line numbers are not stored, so moving code does not make
 the .ts out of date; only a changed, added or removed string does.
 """
 import argparse
@@ -19,7 +19,7 @@ import tempfile
 import xml.etree.ElementTree as ET
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SOURCES = ["ui", "app/rwpbench", "device/texts.cpp", "device/experiment.cpp"]
+SOURCES = ["ui", "app/rwpbench", "device/links/texts.cpp", "device/lab/experiment.cpp"]
 TS_DIR = os.path.join(ROOT, "resources", "translations")
 
 

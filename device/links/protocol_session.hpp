@@ -123,6 +123,9 @@ private:
     void dropConnection(LinkState next, const QString& reason, bool reconnect);
     void sendHello();
     template <typename Msg> bool send(const Msg& m);
+    /// Writes one encoded frame (numbered m_txSeq.peek()); the sequence advances only if the
+    /// transport took it.
+    bool writeFrame(const std::uint8_t* frame, std::size_t n);
     void flushBatch();
     [[nodiscard]] double tickToTime(std::uint32_t tick) const;
     void handleFrame(const protocol::FrameView& f);
@@ -204,5 +207,14 @@ private:
     std::uint64_t m_rateCount = 0;
     std::deque<std::pair<std::uint64_t, std::uint64_t>> m_rateWindow;
 };
+
+template <typename Msg> bool ProtocolSession::send(const Msg& m) {
+    if (!m_open) {
+        return false;
+    }
+    std::uint8_t buf[protocol::kMaxWireFrame];
+    const std::size_t n = protocol::encodeMessage(m, m_txSeq.peek(), buf, sizeof(buf));
+    return n != 0 && writeFrame(buf, n);
+}
 
 } // namespace rwp::links
