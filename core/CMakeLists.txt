@@ -3,6 +3,7 @@
 #   model/     MCU-safe, header-only        -> rwp_core_model
 #   control/   MCU-safe (no heap/exceptions) -> rwp_core_control
 #   protocol/  MCU-safe                      -> rwp_core_protocol
+#   json/      host-only: the JSON reader (scenarios, experiments) -> rwp_core_json
 #   sim/       plant is MCU-safe; simulator, scenarios are host-only -> rwp_core_sim
 #   design/    host-only, may allocate       -> rwp_core_design
 #   metrics/   host-only, no Eigen needed    -> rwp_core_metrics
@@ -35,11 +36,12 @@ rwp_core_component(model)
 rwp_core_component(design DEPS rwp_core_model rwp_core_control)
 rwp_core_component(control DEPS rwp_core_model)
 rwp_core_component(protocol) # the wire layer needs no control law (control_bridge.hpp: see there)
-rwp_core_component(sim DEPS rwp_core_control rwp_core_design)
+rwp_core_component(json) # host only: the JSON reader of scenarios, experiments and lab files
+rwp_core_component(sim DEPS rwp_core_control rwp_core_design rwp_core_json)
 rwp_core_component(metrics) # host only: per-pulse metrics (docs/metrics.md)
 rwp_core_component(platform) # host only: where the program and its data files are
 
 add_library(rwp_core INTERFACE)
 target_link_libraries(rwp_core INTERFACE rwp_core_model rwp_core_design rwp_core_control
-    rwp_core_protocol rwp_core_sim rwp_core_metrics rwp_core_platform)
+    rwp_core_protocol rwp_core_json rwp_core_sim rwp_core_metrics rwp_core_platform)
 add_library(rwp::core ALIAS rwp_core)

@@ -1,7 +1,7 @@
 #include "core/sim/scenario.hpp"
 
 #include "core/control/reference.hpp"
-#include "core/sim/json.hpp"
+#include "core/json/json.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -14,6 +14,9 @@
 #include <system_error>
 
 namespace rwp::sim {
+
+using json::JsonValue;
+using json::parseJson;
 
 control::Nominal Scenario::effectiveNominal() const {
     if (!nominalAuto) {

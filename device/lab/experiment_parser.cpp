@@ -6,7 +6,7 @@
 
 #include "core/model/paper.hpp"
 #include "core/platform/platform.hpp"
-#include "core/sim/json.hpp"
+#include "core/json/json.hpp"
 #include "core/sim/scenario.hpp"
 
 #include <QDir>
@@ -479,10 +479,10 @@ bool parseExperiment(const QString& text, const QString& sourceName, const QStri
     err = ExperimentError{};
     err.source = sourceName;
     try {
-        const JsonValue root = sim::parseJson(text.toStdString(), sourceName.toStdString());
+        const JsonValue root = json::parseJson(text.toStdString(), sourceName.toStdString());
         Parser parser(scenarioDirs, out);
         parser.parseTop(root);
-    } catch (const sim::JsonError& e) {
+    } catch (const json::JsonError& e) {
         // "<source>:<line>:<column>: <message>"
         const QString what = QString::fromUtf8(e.what());
         static const QRegularExpression re(QStringLiteral("^.*?:(\\d+):(\\d+): (.*)$"));
@@ -535,7 +535,7 @@ bool loadInstructorFile(const QString& path, QStringList& locked, QString* error
         return failWith(QStringLiteral("%1: cannot read: %2").arg(path, f.errorString()));
     }
     try {
-        const JsonValue root = sim::parseJson(f.readAll().toStdString(), path.toStdString());
+        const JsonValue root = json::parseJson(f.readAll().toStdString(), path.toStdString());
         if (root.type != JsonValue::Type::Object) {
             return failWith(QStringLiteral("%1:%2: expected {\"locked\": [...]}").arg(path).arg(root.line));
         }
@@ -550,7 +550,7 @@ bool loadInstructorFile(const QString& path, QStringList& locked, QString* error
             return failWith(QStringLiteral("%1: no \"locked\" list").arg(path));
         }
         locked = paramNames(*l, QStringLiteral("locked"));
-    } catch (const sim::JsonError& e) {
+    } catch (const json::JsonError& e) {
         return failWith(QString::fromUtf8(e.what()));
     } catch (const ParseFailure& p) {
         return failWith(QStringLiteral("%1:%2: %3: %4").arg(path).arg(p.line).arg(p.where, p.message));

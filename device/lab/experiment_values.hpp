@@ -4,7 +4,7 @@
 // value or throws ParseFailure naming the value's line, its JSON path and what was wrong.
 
 #include "core/protocol/params.hpp"
-#include "core/sim/json.hpp"
+#include "core/json/json.hpp"
 #include "device/links/link.hpp"
 
 #include <QString>
@@ -16,7 +16,7 @@
 
 namespace rwp::lab::detail {
 
-using sim::JsonValue;
+using json::JsonValue;
 
 /// A parse error at a value.
 struct ParseFailure {

@@ -1,6 +1,6 @@
-# core/sim: virtual plant, JSON reader, scenarios, closed-loop simulator.
+# core/sim: virtual plant, scenarios, closed-loop simulator (the JSON reader: tests/json).
 rwp_add_gtest(test_sim
-    SOURCES test_plant.cpp test_json.cpp test_scenario.cpp test_simulator.cpp test_estimation.cpp
+    SOURCES test_plant.cpp test_scenario.cpp test_simulator.cpp test_estimation.cpp
         test_ecbf_closed_loop.cpp
     LIBS rwp_core_sim
     LABELS sim)

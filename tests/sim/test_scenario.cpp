@@ -1,4 +1,4 @@
-#include "core/sim/json.hpp"
+#include "core/json/json.hpp"
 #include "core/sim/scenario.hpp"
 
 #include <gtest/gtest.h>
@@ -17,7 +17,7 @@ std::string errorOf(const std::string& text) {
         (void)rwp::sim::parseScenario(text, "s.json");
     } catch (const ScenarioError& e) {
         return e.what();
-    } catch (const rwp::sim::JsonError& e) {
+    } catch (const rwp::json::JsonError& e) {
         return e.what();
     }
     return "no error";

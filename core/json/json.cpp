@@ -1,10 +1,10 @@
-#include "core/sim/json.hpp"
+#include "core/json/json.hpp"
 
 #include <charconv>
 #include <cstdint>
 #include <system_error>
 
-namespace rwp::sim {
+namespace rwp::json {
 
 const JsonValue* JsonValue::find(const std::string& key) const {
     for (const auto& kv : object) {
@@ -368,4 +368,4 @@ JsonValue parseJson(const std::string& text, const std::string& sourceName) {
     return p.parseDocument();
 }
 
-} // namespace rwp::sim
+} // namespace rwp::json

@@ -1,12 +1,12 @@
-#include "core/sim/json.hpp"
+#include "core/json/json.hpp"
 
 #include <gtest/gtest.h>
 
 #include <string>
 
-using rwp::sim::JsonError;
-using rwp::sim::JsonValue;
-using rwp::sim::parseJson;
+using rwp::json::JsonError;
+using rwp::json::JsonValue;
+using rwp::json::parseJson;
 
 TEST(Json, ParsesAllTypesWithPositions) {
     const std::string text = "{\n  \"a\": 1.5e2,\n  \"b\": [true, false, null],\n"

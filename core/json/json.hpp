@@ -1,5 +1,6 @@
 #pragma once
-/// Minimal JSON reader for scenario files (host only; allocates and throws).
+/// Minimal JSON reader for the project's files: scenarios (core/sim), experiments and lab
+/// settings (device/lab), rwpsim's inputs. Host only; allocates and throws.
 /// RFC 8259 grammar: objects, arrays, strings (with \uXXXX escapes, UTF-8 output), numbers,
 /// true/false/null. Every value remembers the line and column where it starts, so that scenario
 /// errors can name the key and its line. Duplicate keys in one object are rejected.
@@ -10,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-namespace rwp::sim {
+namespace rwp::json {
 
 /// Syntax error; what() is "<source>:<line>:<column>: <message>".
 class JsonError : public std::runtime_error {
@@ -40,4 +41,4 @@ struct JsonValue {
 /// @param sourceName used as the prefix of error messages (a file name)
 [[nodiscard]] JsonValue parseJson(const std::string& text, const std::string& sourceName);
 
-} // namespace rwp::sim
+} // namespace rwp::json
