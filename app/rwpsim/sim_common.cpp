@@ -3,7 +3,7 @@
 #include "app/rwpsim/cli.hpp"
 #include "core/design/design.hpp"
 #include "core/platform/platform.hpp"
-#include "core/sim/json.hpp"
+#include "core/json/json.hpp"
 
 #include <atomic>
 #include <chrono>
@@ -93,7 +93,7 @@ rwp::sim::Scenario ScenarioOptions::load() const {
         s = rwp::sim::loadScenario(scenario, scenarioSearchDirs());
     } catch (const rwp::sim::ScenarioError& e) {
         throw UsageError(std::string("option --scenario: ") + e.what());
-    } catch (const rwp::sim::JsonError& e) {
+    } catch (const rwp::json::JsonError& e) {
         throw UsageError(std::string("option --scenario: ") + e.what());
     }
     if (ideal) {
