@@ -6,6 +6,7 @@
 //    where the paper's barrier of eq. (32) is not (its L_g h vanishes at alpha_dot = 0);
 //  - no input satisfies the rows only where the design says so (beyond the braking authority).
 #include "core/control/model_error.hpp"
+#include "core/model/paper.hpp"
 #include "core/control/paper_config.hpp"
 #include "core/control/safety_filter.hpp"
 #include "core/model/plant.hpp"
@@ -23,7 +24,7 @@ using rwp::control::Vec3;
 
 namespace {
 
-constexpr double kDeadZone = 0.13;
+constexpr double kDeadZone = rwp::model::paper::kDeadZone;
 
 /// Model (nominal linearization) and the filter configured for the exponential CBF with the
 /// +-10 % error range and the rig's dead zone, no estimation margin.

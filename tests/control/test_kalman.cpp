@@ -1,6 +1,7 @@
 // Properties of the steady-state Kalman filter (core/control/kalman.hpp) with the firmware's
 // default gains (kalman_defaults.hpp), and of the measurement-robust barrier margin.
 #include "core/control/kalman.hpp"
+#include "core/model/paper.hpp"
 #include "core/control/kalman_defaults.hpp"
 #include "core/control/paper_config.hpp"
 
@@ -162,8 +163,8 @@ TEST(Kalman, FloatMatchesDoubleOnALongQuantizedRun) {
     // tolerance: float within 5e-5 rad on alpha, 5e-3 rad/s on alpha_dot and 5e-2 rad/s on
     // theta_dot of double, i.e. a few times below the filter's own error standard deviation
     // (kErrorCov1ms: about 3e-4 rad, 0.035 rad/s, 0.19 rad/s).
-    const double resP = 2.0 * 3.14159265358979323846 / 2048.0;
-    const double resW = 2.0 * 3.14159265358979323846 / 237.6;
+    const double resP = 2.0 * 3.14159265358979323846 / rwp::model::paper::kPendulumCountsPerRev;
+    const double resW = 2.0 * 3.14159265358979323846 / rwp::model::paper::kWheelCountsPerRev;
     KalmanGains<double> g = kd::defaultGains<double>(0.001);
     g.deadZone = 0.0;
     LinearPlant plant{g, Vec4<double>(0.01, 0.0, 1.2e4, 5.0)};

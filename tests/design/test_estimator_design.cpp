@@ -20,6 +20,8 @@ using rwp::design::KalmanDesignInputs;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kCountsP = rwp::model::paper::kPendulumCountsPerRev; // 2048 counts/rev
+constexpr double kCountsW = rwp::model::paper::kWheelCountsPerRev;    // kCountsW counts/rev
 
 KalmanDesignInputs nominalInputs(double Ts) {
     const rwp::model::LinearModel lm = rwp::model::linearize(rwp::model::PlantParams{});
@@ -56,8 +58,8 @@ TEST(KalmanDesign, PriorCovarianceSolvesTheFilterRiccatiEquation) {
         // the gain is the Kalman gain of that covariance
         EXPECT_LT(maxAbs(d.L - P * C.transpose() * S.inverse()), 1e-9 * maxAbs(d.L));
         // the measurement noise is one count's uniform quantization variance
-        const double resP = 2.0 * kPi / 2048.0;
-        const double resW = 2.0 * kPi / 237.6;
+        const double resP = 2.0 * kPi / kCountsP;
+        const double resW = 2.0 * kPi / kCountsW;
         EXPECT_DOUBLE_EQ(d.Rv(0, 0), resP * resP / 12.0);
         EXPECT_DOUBLE_EQ(d.Rv(1, 1), resW * resW / 12.0);
         // the error dynamics are stable and the update never increases the uncertainty
@@ -92,7 +94,7 @@ TEST(KalmanDesign, ErrorBiasIsTheSteadyStateErrorOfAHalfCountOffset) {
         in.deadZone = 0.0;
         const KalmanDesign d = rwp::design::designKalman(in);
         rwp::control::KalmanEstimator<double> kf(d.gains());
-        const double half = 0.5 * 2.0 * kPi / 2048.0;
+        const double half = 0.5 * 2.0 * kPi / kCountsP;
         Eigen::Vector4d z = Eigen::Vector4d::Zero(); // at rest upright: an equilibrium
         for (int k = 0; k < 20000; ++k) {
             kf.setAppliedInput(0.0);
@@ -182,11 +184,11 @@ TEST(KalmanDefaults, CheckedInHeaderIsTheGeneratedText) {
 TEST(BackwardEulerErrorModel, VarianceOfADifferenceOfTwoReadings) {
     Eigen::Matrix3d cov;
     Eigen::Vector3d bias;
-    rwp::design::backwardEulerErrorModel(0.001, 2048.0, 237.6, cov, bias);
-    const double sp2 = std::pow(2.0 * kPi / 2048.0, 2) / 12.0;
+    rwp::design::backwardEulerErrorModel(0.001, kCountsP, kCountsW, cov, bias);
+    const double sp2 = std::pow(2.0 * kPi / kCountsP, 2) / 12.0;
     EXPECT_NEAR(cov(1, 1), 2.0 * sp2 / 1e-6, 1e-9 * cov(1, 1));
     EXPECT_GT(cov(2, 2), cov(1, 1)); // the wheel encoder is coarser
-    EXPECT_DOUBLE_EQ(bias(0), 0.5 * 2.0 * kPi / 2048.0);
-    EXPECT_THROW(rwp::design::backwardEulerErrorModel(0.0, 2048.0, 237.6, cov, bias),
+    EXPECT_DOUBLE_EQ(bias(0), 0.5 * 2.0 * kPi / kCountsP);
+    EXPECT_THROW(rwp::design::backwardEulerErrorModel(0.0, kCountsP, kCountsW, cov, bias),
                  rwp::design::DesignError);
 }

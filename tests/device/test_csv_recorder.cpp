@@ -52,7 +52,7 @@ std::string validFile(int rows) {
     f += kCsvHeader;
     f += '\n';
     for (int k = 0; k < rows; ++k) {
-        appendCsvRow(f, makeSample(k), 12.0);
+        appendCsvRow(f, makeSample(k), kDefaultSupplyVoltage);
     }
     return f;
 }
@@ -161,8 +161,8 @@ TEST(CsvFormat, OnlyACutFinalLineIsTolerated) {
 TEST(CsvFormat, SourceRestartKeepsTimeIncreasing) {
     std::string f = validFile(5);
     f += "# source_restart previous_t_s=0.004\n";
-    appendCsvRow(f, makeSample(0), 12.0);
-    appendCsvRow(f, makeSample(1), 12.0);
+    appendCsvRow(f, makeSample(0), kDefaultSupplyVoltage);
+    appendCsvRow(f, makeSample(1), kDefaultSupplyVoltage);
     Recording rec;
     CsvError err;
     ASSERT_TRUE(parseRecording(f, rec, err)) << err.toString();
@@ -355,10 +355,10 @@ TEST(CsvFormat, AFileWithoutTheMeasuredColumnsReadsWithNaNThere) {
     std::string f = std::string(kCsvMagic) + "\n" + kCsvHeader + "," + kCsvMeasuredHeader + "\n";
     Sample unknown = makeSample(1);
     unknown.alphaMeasured = std::numeric_limits<float>::quiet_NaN();
-    appendCsvRowMeasured(f, makeSample(0), 12.0);
-    appendCsvRowMeasured(f, unknown, 12.0);
+    appendCsvRowMeasured(f, makeSample(0), kDefaultSupplyVoltage);
+    appendCsvRowMeasured(f, unknown, kDefaultSupplyVoltage);
     appendCsvLinkGap(f, 0.001, 0.005, 3, kCsvMeasuredColumns);
-    appendCsvRowMeasured(f, makeSample(5), 12.0);
+    appendCsvRowMeasured(f, makeSample(5), kDefaultSupplyVoltage);
     ASSERT_TRUE(parseRecording(f, r, ce, false)) << ce.toString();
     ASSERT_EQ(r.samples.size(), 3u) << "the marker row under the gap line is a hole, not a sample";
     EXPECT_EQ(r.samples[0].alphaMeasured, makeSample(0).alphaMeasured);
@@ -372,8 +372,8 @@ TEST(CsvFormat, ExtraColumnsAfterTheStandardOnesAreKeptByName) {
     f += kCsvHeader;
     f += ",alpha_true_rad,u_applied_duty\n";
     const double extra[2] = {0.0691, std::numeric_limits<double>::quiet_NaN()};
-    appendCsvRow(f, makeSample(1), 12.0, extra, 2);
-    appendCsvRow(f, makeSample(2), 12.0, extra, 2);
+    appendCsvRow(f, makeSample(1), kDefaultSupplyVoltage, extra, 2);
+    appendCsvRow(f, makeSample(2), kDefaultSupplyVoltage, extra, 2);
     Recording r;
     CsvError err;
     ASSERT_TRUE(parseRecording(f, r, err, false)) << err.toString();
@@ -386,7 +386,7 @@ TEST(CsvFormat, ExtraColumnsAfterTheStandardOnesAreKeptByName) {
     EXPECT_FLOAT_EQ(r.samples[1].alpha, makeSample(2).alpha);
     // a row without its extra columns is an error naming the line
     std::string g = f;
-    appendCsvRow(g, makeSample(3), 12.0);
+    appendCsvRow(g, makeSample(3), kDefaultSupplyVoltage);
     EXPECT_FALSE(parseRecording(g, r, err, false));
     EXPECT_EQ(err.line, 5u);
 }
@@ -394,7 +394,7 @@ TEST(CsvFormat, ExtraColumnsAfterTheStandardOnesAreKeptByName) {
 TEST(CsvFormat, OlderGapLinesWithoutAReasonStillRead) {
     std::string f = validFile(3);
     f += "# gap t_s=0.01 dropped=4\n0.01,,,,,,,,,,,,,,\n";
-    appendCsvRow(f, makeSample(20), 12.0);
+    appendCsvRow(f, makeSample(20), kDefaultSupplyVoltage);
     Recording r;
     CsvError err;
     ASSERT_TRUE(parseRecording(f, r, err, false)) << err.toString();
@@ -420,7 +420,7 @@ TEST(RecordingMetrics, OptionsComeFromTheFileAndHolesCountAsGaps) {
             s.lostBefore = 3;
             appendCsvLinkGap(f, makeSample(699).t_s, s.t_s, 3);
         }
-        appendCsvRow(f, s, 12.0);
+        appendCsvRow(f, s, kDefaultSupplyVoltage);
     }
     Recording r;
     CsvError err;

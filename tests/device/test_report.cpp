@@ -40,7 +40,7 @@ QString writeRecording(const QTemporaryDir& dir, const QString& name, float gamm
         s.barrier = static_cast<float>(0.087 * 0.087 - alpha * alpha);
         s.u = static_cast<float>(0.5 * (static_cast<double>(s.alphaRef) - alpha));
         s.uNom = s.u;
-        recording::appendCsvRow(f, s, 12.0);
+        recording::appendCsvRow(f, s, recording::kDefaultSupplyVoltage);
         alpha += (static_cast<double>(s.alphaRef) - alpha) * 0.02;
     }
     const QString path = dir.filePath(name);

@@ -1,5 +1,7 @@
 #include "core/sim/plant.hpp"
 
+#include "core/model/paper.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -47,13 +49,14 @@ TEST(Rng, Uniform01IsInRangeWithTheRightMoments) {
 
 TEST(DeadZone, SimulinkConvention) {
     using rwp::sim::deadZone;
-    EXPECT_EQ(deadZone(0.1, 0.13), 0.0);
-    EXPECT_EQ(deadZone(-0.13, 0.13), 0.0);
-    EXPECT_EQ(deadZone(0.13, 0.13), 0.0);
-    EXPECT_NEAR(deadZone(0.5, 0.13), 0.37, 1e-15);
-    EXPECT_NEAR(deadZone(-0.5, 0.13), -0.37, 1e-15);
+    constexpr double kDz = rwp::model::paper::kDeadZone; // the rig's 0.13 duty
+    EXPECT_EQ(deadZone(0.1, kDz), 0.0);
+    EXPECT_EQ(deadZone(-kDz, kDz), 0.0);
+    EXPECT_EQ(deadZone(kDz, kDz), 0.0);
+    EXPECT_NEAR(deadZone(0.5, kDz), 0.5 - kDz, 1e-15);
+    EXPECT_NEAR(deadZone(-0.5, kDz), -(0.5 - kDz), 1e-15);
     EXPECT_EQ(deadZone(0.5, 0.0), 0.5);
-    const rwp::sim::Actuator act{1.0, 0.13};
+    const rwp::sim::Actuator act{1.0, rwp::model::paper::kDeadZone};
     EXPECT_NEAR(act.apply(2.0), 0.87, 1e-15); // saturated first, then the dead zone
     EXPECT_EQ(act.apply(std::nan("")), 0.0);
 }
