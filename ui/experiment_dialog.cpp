@@ -370,7 +370,7 @@ bool ExperimentDialog::writeReport(QString* message) {
     if (!m_haveResult) {
         return fail(tr("No run to report on yet."));
     }
-    // the same report as rwpctl writes after an experiment (device/experiment_report)
+    // the same report as rwpctl writes after an experiment (device/lab/experiment_report)
     lab::ExperimentReportRequest req;
     req.outputDir = outputDir();
     req.experiment = m_experiment;

@@ -1,6 +1,6 @@
 #pragma once
 /// rwpctl flash: writes a firmware image to the Teensy 3.2 and checks the board that comes back
-/// (device/firmware_flasher; docs/rwpctl.md "flash").
+/// (device/links/firmware_flasher; docs/rwpctl.md "flash").
 ///
 ///   rwpctl [--port P] [--loader PATH] [--json] flash [FILE.hex]
 ///

@@ -3,8 +3,7 @@
 /// written by the lab report writer (device/report: rwp::report::writeReport) from the run's
 /// recordings (each labelled by its repeat values, "gamma = 5"), with the experiment's
 /// description, its result (and which file an abort closed), the firmware identity and versions.
-/// Library rwp_experiment_report (Qt Gui through rwp_report; never Widgets): rwpctl uses it, and
-/// the GUI can.
+/// Part of rwp_lab (Qt Gui through rwp_report; never Widgets): rwpctl uses it, and the GUI can.
 
 #include "device/lab/experiment.hpp"
 #include "device/links/link.hpp"

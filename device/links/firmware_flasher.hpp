@@ -1,7 +1,7 @@
 #pragma once
 /// Writes a firmware image to a Teensy 3.2 and checks that the board which comes back runs it
 /// (rwpctl flash, Board > Update firmware...). Steps, each reported as it starts:
-///   1. check the image (device/firmware_image: refused before anything is written);
+///   1. check the image (device/links/firmware_image: refused before anything is written);
 ///   2. find the loader: teensy_loader_cli (Debian package teensy-loader-cli), or the one given;
 ///   3. ask the running firmware to reboot into the bootloader (the Teensyduino USB serial
 ///      reboots into HalfKay when its port is set to 134 baud), then let the loader wait for it:

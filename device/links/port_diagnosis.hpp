@@ -13,7 +13,7 @@
 
 namespace rwp::links {
 
-/// USB product ids of the Teensy (vendor kTeensyVendorId, device/link.hpp): the firmware's serial
+/// USB product ids of the Teensy (vendor kTeensyVendorId, device/links/link.hpp): the firmware's serial
 /// port and the HalfKay bootloader.
 inline constexpr std::uint16_t kTeensySerialProductId = 0x0483;
 inline constexpr std::uint16_t kTeensyBootloaderProductId = 0x0478;

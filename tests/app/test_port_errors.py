@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Serial-port failures in plain words (device/port_diagnosis): rwpctl against a port that is not
+"""Serial-port failures in plain words (device/links/port_diagnosis): rwpctl against a port that is not
 there, and, as root, against rwp-fw-sil's real pseudo-terminal opened by an unprivileged user
 (setpriv): a device only its owner may open, a device of the group 'dialout' the user is not in
 (the message names the group and the fixes), and the same device once the user is in the group

@@ -29,7 +29,7 @@ import pandas as pd
 RWPCTL = sys.argv.pop(1) if len(sys.argv) > 1 else "build/bin/rwpctl"
 SIL = sys.argv.pop(1) if len(sys.argv) > 1 else "build/bin/rwp-fw-sil"
 POKE = sys.argv.pop(1) if len(sys.argv) > 1 else "build/bin/rwp_param_poke"
-MAX_RECORDINGS = 200  # device/experiment.hpp experiment_limits::kMaxRecordings (docs/experiments.md)
+MAX_RECORDINGS = 200  # device/lab/experiment.hpp experiment_limits::kMaxRecordings (docs/experiments.md)
 
 
 def built_with_asan(path):

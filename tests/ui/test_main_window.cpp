@@ -989,7 +989,7 @@ private slots:
                                      w.faultLabel()->text().contains(QStringLiteral("Desarmado")),
                                  5000);
         QVERIFY(rwp::links::commandResultText(rwp::protocol::CommandResult::FaultLatched).startsWith(QStringLiteral("recusado")));
-        // where the boot parameters came from (device/texts.cpp), e.g. "nenhum parâmetro salvo: valores padrão"
+        // where the boot parameters came from (device/links/texts.cpp), e.g. "nenhum parâmetro salvo: valores padrão"
         QTRY_VERIFY_WITH_TIMEOUT(w.identityLabel()->text().contains(QStringLiteral("parâmetro")) ||
                                      w.identityLabel()->text().contains(QStringLiteral("placa")),
                                  5000);
