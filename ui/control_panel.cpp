@@ -1,6 +1,7 @@
 #include "ui/control_panel.hpp"
 
 #include "ui/elided_label.hpp"
+#include "ui/language.hpp"
 
 #include "core/design/pendulum_design.hpp"
 #include "core/model/paper.hpp"
@@ -49,7 +50,7 @@ ControlPanel::ControlPanel(QWidget* parent) : QWidget(parent) {
     presetRow->addWidget(new QLabel(tr("Preset"), this));
     m_presetCombo = new QComboBox(this);
     m_presetCombo->setObjectName(QStringLiteral("presetCombo"));
-    m_presets = paperPresets();
+    m_presets = scenarioPresets(currentLanguage());
     for (int i = 0; i < m_presets.size(); ++i) {
         m_presetCombo->addItem(m_presets[i].name);
         m_presetCombo->setItemData(i, m_presets[i].description, Qt::ToolTipRole);

@@ -151,7 +151,7 @@ void MainWindow::buildMenus() {
         }
     });
     QMenu* presets = control->addMenu(tr("Load preset"));
-    for (const Preset& p : paperPresets()) {
+    for (const Preset& p : scenarioPresets(currentLanguage())) {
         const QString name = p.name;
         QAction* a = presets->addAction(QStringLiteral("%1: %2").arg(p.name, p.description), this,
                                         [this, name] { (void)m_control->loadPreset(name); });

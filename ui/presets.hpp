@@ -1,7 +1,8 @@
 #pragma once
-/// The paper's four simulation scenarios as control-panel presets (resources/scenarios/*.json
-/// hold the same numbers for rwpsim). A preset proposes parameter values (shown as edits until
-/// applied), a mode and a reference program.
+/// Control-panel presets: the scenarios of the data folder (resources/scenarios/*.json, the same
+/// files rwpsim runs), each turned into the firmware's parameters, mode and reference by
+/// sim::scenarioToParams. A preset proposes parameter values (shown as edits until applied), a
+/// mode and a reference program. No scenario number is written here.
 
 #include "core/protocol/params.hpp"
 #include "device/links/link.hpp"
@@ -14,15 +15,17 @@
 namespace rwp::ui {
 
 struct Preset {
-    QString name;        ///< "paper-fig6"
-    QString description; ///< one line for the combo's tooltip
+    QString name;        ///< the scenario's name, "paper-fig6"
+    QString description; ///< its description (in the GUI's language if the file has one)
     protocol::ControlMode mode = protocol::ControlMode::LqrOnly;
     QVector<std::pair<protocol::ParamId, float>> values; ///< [table units]
     links::ReferenceProgram reference;
 };
 
-/// paper-fig5 (LQR), paper-fig6 (LQR + continuous CBF, gamma 55), paper-fig9 (discrete LQR at
-/// Ts = 20 ms), paper-fig10 (LQR + discrete CBF, gamma_d 0.25).
-[[nodiscard]] QVector<Preset> paperPresets();
+/// Every scenario of the data folder's scenarios/ (platform::findData), paper-* first, then by
+/// name with numbers in order (paper-fig5 before paper-fig10). A file that does not load or that
+/// the parameter table refuses is left out (with a warning on stderr).
+/// @param language the GUI's language ("en", "pt_BR"): description_<language> if the file has it
+[[nodiscard]] QVector<Preset> scenarioPresets(const QString& language);
 
 } // namespace rwp::ui

@@ -4,6 +4,7 @@
 #include "core/json/json.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -387,6 +388,19 @@ void apply(Scenario& s, const std::string& key, const OptValue& v) {
             o.set(s, key, v);
             return;
         }
+    }
+    // description_<lang>: a translation of the description (lang as in the .ts files: pt_BR)
+    static const std::string kDescriptionTr = "description_";
+    if (key.compare(0, kDescriptionTr.size(), kDescriptionTr) == 0) {
+        const std::string lang = key.substr(kDescriptionTr.size());
+        const bool word = !lang.empty() && std::all_of(lang.begin(), lang.end(), [](char c) {
+            return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_';
+        });
+        if (!word) {
+            bad(key, "expected description_<language>, e.g. description_pt_BR");
+        }
+        s.descriptionTr[lang] = toText(key, v);
+        return;
     }
     bad(key, "unknown key (see docs/scenarios.md)");
 }

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <stdexcept>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,9 @@ enum class ReferenceKind : std::uint8_t { None, Pulses, Periodic };
 struct Scenario {
     std::string name = "custom";
     std::string description;
+    /// The description in other languages: key description_<lang> (e.g. description_pt_BR),
+    /// by <lang> (the GUI shows the one of its language, else `description`).
+    std::map<std::string, std::string> descriptionTr;
 
     double durationS = 10.0;          ///< [s]
     double controllerPeriodS = 0.001; ///< [s] (continuous-time designs: 1 kHz)

@@ -4,10 +4,10 @@
 
 #include "device/lab/experiment_values.hpp"
 
-#include "core/model/paper.hpp"
 #include "core/platform/platform.hpp"
 #include "core/json/json.hpp"
 #include "core/sim/scenario.hpp"
+#include "core/sim/scenario_params.hpp"
 
 #include <QDir>
 #include <QFile>
@@ -24,6 +24,21 @@ namespace rwp::lab {
 namespace {
 
 using namespace detail; // the value readers and ParseFailure (experiment_values.hpp)
+
+/// What a scenario step leaves to the board: the bench's limits (u_max, fallen_alpha, ...: the
+/// instructor locks them) and its estimator with the margin built on it (estimator,
+/// robust_cbf, robust_k, the kf_* gain set). A scenario's saturation and sensors describe a
+/// simulation; on a board the step sets the controller: gains, barrier, QP, period.
+bool leftToTheBoard(protocol::ParamId id) {
+    using protocol::ParamId;
+    if (id == ParamId::UMax || id == ParamId::FallenAlpha || id == ParamId::WheelOverspeed ||
+        id == ParamId::LinkTimeout || id == ParamId::Estimator || id == ParamId::RobustCbf ||
+        id == ParamId::RobustK) {
+        return true;
+    }
+    const protocol::ParamInfo* info = protocol::findParam(id);
+    return info != nullptr && std::string(info->name).rfind("kf_", 0) == 0;
+}
 
 class Parser {
 public:
@@ -388,72 +403,40 @@ public:
             fail(arg, where, QStringLiteral("scenario '%1' designs its own gains: on a board use the "
                                             "paper gains or set K1..k1 explicitly").arg(qs(arg.text)));
         }
+        // The scenario's controller settings as the firmware's parameters, mode and reference:
+        // sim::scenarioToParams, the one mapping (the simulator and the GUI presets use it too).
+        sim::BoardSettings board;
+        try {
+            board = sim::scenarioToParams(sc);
+        } catch (const std::exception& e) {
+            fail(arg, where, QStringLiteral("scenario '%1': %2").arg(qs(arg.text), QString::fromUtf8(e.what())));
+        }
         const QString lab = label.isEmpty() ? QStringLiteral("scenario ") + qs(arg.text) : label;
-        namespace p = model::paper;
-        using protocol::ParamId;
+        // one group write (at most a PARAM_BATCH: more would go into a second step)
         ExperimentStep set;
         set.kind = ExperimentStepKind::SetParams;
-        auto add = [&](ParamId id, double value) {
+        for (const auto& [id, value] : board.values) {
+            if (leftToTheBoard(id)) {
+                continue;
+            }
+            if (set.params.size() == protocol::kMaxBatchEntries) {
+                push(std::move(set), arg, where, lab, vars, iteration);
+                set = ExperimentStep{};
+                set.kind = ExperimentStepKind::SetParams;
+            }
             const protocol::ParamInfo* info = protocol::findParam(id);
             set.params.push_back(checkedWrite(arg, where, QString::fromLatin1(info->name), value));
-        };
-        // gains: the continuous modes use K at control_period; the discrete CBF mode uses Kd at
-        // Ts; a discrete nominal without the discrete CBF (Fig. 9) runs Kd as the LQR gains at
-        // control_period = the scenario's period.
-        const bool dcbf = sc.mode == control::Mode::LqrDiscreteCbf;
-        const bool discreteLqr = !dcbf && sc.effectiveNominal() == control::Nominal::Discrete;
-        const double* k = discreteLqr ? p::kKd : p::kK;
-        add(ParamId::K1, k[0]);
-        add(ParamId::K2, k[1]);
-        add(ParamId::K3, k[2]);
-        add(ParamId::KRef, discreteLqr ? p::kKd1 : p::kK1);
-        add(ParamId::Kd1, p::kKd[0]);
-        add(ParamId::Kd2, p::kKd[1]);
-        add(ParamId::Kd3, p::kKd[2]);
-        add(ParamId::KdRef, p::kKd1);
-        add(ParamId::Gamma, sc.gamma);
-        add(ParamId::C1, sc.c1);
-        add(ParamId::C2, sc.c2);
-        add(ParamId::AlphaMax, sc.alphaMax);
-        add(ParamId::GammaD, sc.gammaD);
-        add(ParamId::CbfStartDelay, sc.cbfStartS);
-        add(ParamId::QpMaxIterations, sc.maxIterations);
-        add(ParamId::QpTolerance, sc.tolerance);
-        // the scenario's barrier (a paper scenario runs eq. (32) / (37), whatever the board's
-        // default form is)
-        add(ParamId::CbfForm, sc.cbfForm == control::CbfForm::Ecbf ? 1.0 : 0.0);
-        add(ParamId::CbfP1, sc.cbfP1);
-        add(ParamId::ModelError, sc.cbfModelError);
-        if (dcbf) {
-            add(ParamId::Ts, sc.controllerPeriodS);
-        } else {
-            add(ParamId::ControlPeriod, sc.controllerPeriodS);
         }
         push(std::move(set), arg, where, lab, vars, iteration);
 
         ExperimentStep mode;
         mode.kind = ExperimentStepKind::SetMode;
-        mode.mode = static_cast<protocol::ControlMode>(static_cast<std::uint8_t>(sc.mode));
+        mode.mode = board.mode;
         push(std::move(mode), arg, where, lab, vars, iteration);
 
         ExperimentStep ref;
         ref.kind = ExperimentStepKind::SetReference;
-        if (sc.referenceKind == sim::ReferenceKind::Pulses) {
-            for (const sim::PulseSpec& ps : sc.pulses) {
-                protocol::Pulse pulse;
-                pulse.start = static_cast<float>(ps.startS);
-                pulse.width = static_cast<float>(ps.widthS);
-                pulse.amplitude = static_cast<float>(ps.amplitudeRad);
-                ref.reference.pulses.push_back(pulse);
-            }
-        } else if (sc.referenceKind == sim::ReferenceKind::Periodic) {
-            const sim::PeriodicSpec& q = sc.periodic;
-            ref.reference = links::ReferenceProgram::paperPeriodic(
-                static_cast<float>(q.amplitudeRad), static_cast<float>(q.periodS),
-                static_cast<float>(q.widthS), static_cast<float>(q.startS));
-            ref.reference.periodicAlternate = q.alternate;
-            ref.reference.periodicCount = static_cast<std::uint16_t>(q.count);
-        }
+        ref.reference = links::ReferenceProgram::fromMessage(board.reference);
         push(std::move(ref), arg, where, lab, vars, iteration);
     }
 

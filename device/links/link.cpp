@@ -121,6 +121,24 @@ protocol::ReferenceProgramMsg ReferenceProgram::toMessage() const {
     return m;
 }
 
+ReferenceProgram ReferenceProgram::fromMessage(const protocol::ReferenceProgramMsg& m) {
+    ReferenceProgram p;
+    const std::size_t n = std::min<std::size_t>(m.pulseCount, protocol::kMaxPulses);
+    for (std::size_t i = 0; i < n; ++i) {
+        p.pulses.push_back(m.pulses[i]);
+    }
+    p.periodicEnabled = (m.flags & protocol::reference_flag::kPeriodic) != 0;
+    if (p.periodicEnabled) {
+        p.periodicAlternate = (m.flags & protocol::reference_flag::kAlternate) != 0;
+        p.periodicCount = m.periodicCount;
+        p.periodicStart = m.periodicStart;
+        p.periodicPeriod = m.periodicPeriod;
+        p.periodicWidth = m.periodicWidth;
+        p.periodicAmplitude = m.periodicAmplitude;
+    }
+    return p;
+}
+
 ReferenceProgram ReferenceProgram::paperPeriodic(float amplitude, float period, float width,
                                                  float start) {
     ReferenceProgram p;

@@ -179,6 +179,8 @@ struct ReferenceProgram {
     float periodicAmplitude = 0.0f; ///< [rad]
     /// The wire message (token left 0). Pulses beyond kMaxPulses are cut.
     [[nodiscard]] protocol::ReferenceProgramMsg toMessage() const;
+    /// The program a wire message describes (the inverse of toMessage(); the token is dropped).
+    [[nodiscard]] static ReferenceProgram fromMessage(const protocol::ReferenceProgramMsg& m);
     /// The paper's reference: periodic pulses of +-amplitude (alternating), width wide, every
     /// period from start, unbounded. The default demo reference (+-0.14 rad, 0.2 s, every 2 s).
     [[nodiscard]] static ReferenceProgram paperPeriodic(float amplitude = 0.14f,

@@ -2429,33 +2429,6 @@ fronteira: alpha² + c2·alpha_dot² = alpha_max²</translation>
     </message>
 </context>
 <context>
-    <name>rwp::ui::Presets</name>
-    <message>
-        <source>LQR only, printed gains, 1 kHz (Fig. 5)</source>
-        <translation>Só LQR, ganhos do artigo, 1 kHz (Fig. 5)</translation>
-    </message>
-    <message>
-        <source>LQR + continuous CBF, gamma = 55, c1 = 0.5, c2 = 0.001, alpha_max = 0.087 rad (Fig. 6)</source>
-        <translation>LQR + CBF contínua, gamma = 55, c1 = 0.5, c2 = 0.001, alpha_max = 0.087 rad (Fig. 6)</translation>
-    </message>
-    <message>
-        <source>discrete LQR without CBF: the printed K_d as the LQR gains, control period = Ts = 20 ms (Fig. 9)</source>
-        <translation>LQR discreto sem CBF: o K_d do artigo como ganhos LQR, período de controle = Ts = 20 ms (Fig. 9)</translation>
-    </message>
-    <message>
-        <source>LQR + discrete CBF, gamma_d = 0.25, Ts = 20 ms (Fig. 10)</source>
-        <translation>LQR + CBF discreta, gamma_d = 0.25, Ts = 20 ms (Fig. 10)</translation>
-    </message>
-    <message>
-        <source>the Fig. 6 pulses with the firmware&apos;s defaults: exponential CBF, gamma = 55, Kalman filter, robust margin</source>
-        <translation>os pulsos da Fig. 6 com os padrões do firmware: CBF exponencial, gamma = 55, filtro de Kalman, margem robusta</translation>
-    </message>
-    <message>
-        <source>the Fig. 10 pulses with the firmware&apos;s defaults: exponential CBF, gamma_d = 0.25, Ts = 20 ms, Kalman filter, robust margin</source>
-        <translation>os pulsos da Fig. 10 com os padrões do firmware: CBF exponencial, gamma_d = 0,25, Ts = 20 ms, filtro de Kalman, margem robusta</translation>
-    </message>
-</context>
-<context>
     <name>rwp::ui::ReferenceEditor</name>
     <message>
         <source>Reference alpha_ref</source>

@@ -138,3 +138,19 @@ TEST(Scenario, RangeErrorsNameTheLineOfTheirKey) {
     EXPECT_NE(errorOf(deadZone).find("s.json:3: key 'actuator.dead_zone'"), std::string::npos)
         << errorOf(deadZone);
 }
+
+TEST(Scenario, DescriptionsInOtherLanguagesAreKeptByLanguage) {
+    const Scenario s = rwp::sim::parseScenario(
+        R"({"name": "x", "description": "english", "description_pt_BR": "português"})", "s.json");
+    EXPECT_EQ(s.description, "english");
+    ASSERT_EQ(s.descriptionTr.count("pt_BR"), 1U);
+    EXPECT_EQ(s.descriptionTr.at("pt_BR"), "português");
+    EXPECT_NE(errorOf(R"({"description_": "?"})").find("description_<language>"), std::string::npos);
+    EXPECT_NE(errorOf(R"({"description_pt-BR": "?"})").find("description_<language>"), std::string::npos);
+    // every shipped scenario says what it is in the shipped translation too (the GUI presets)
+    for (const std::string& n : rwp::sim::listScenarios(kDirs)) {
+        const Scenario f = rwp::sim::loadScenario(n, kDirs);
+        EXPECT_FALSE(f.description.empty()) << n;
+        EXPECT_EQ(f.descriptionTr.count("pt_BR"), 1U) << n;
+    }
+}
