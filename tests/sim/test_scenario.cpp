@@ -1,4 +1,4 @@
-#include "core/sim/json.hpp"
+#include "core/json/json.hpp"
 #include "core/sim/scenario.hpp"
 
 #include <gtest/gtest.h>
@@ -17,7 +17,7 @@ std::string errorOf(const std::string& text) {
         (void)rwp::sim::parseScenario(text, "s.json");
     } catch (const ScenarioError& e) {
         return e.what();
-    } catch (const rwp::sim::JsonError& e) {
+    } catch (const rwp::json::JsonError& e) {
         return e.what();
     }
     return "no error";
@@ -137,4 +137,20 @@ TEST(Scenario, RangeErrorsNameTheLineOfTheirKey) {
     const std::string deadZone = "{\n \"u_max\": 0.1,\n \"actuator\": {\"dead_zone\": 0.2}\n}";
     EXPECT_NE(errorOf(deadZone).find("s.json:3: key 'actuator.dead_zone'"), std::string::npos)
         << errorOf(deadZone);
+}
+
+TEST(Scenario, DescriptionsInOtherLanguagesAreKeptByLanguage) {
+    const Scenario s = rwp::sim::parseScenario(
+        R"({"name": "x", "description": "english", "description_pt_BR": "português"})", "s.json");
+    EXPECT_EQ(s.description, "english");
+    ASSERT_EQ(s.descriptionTr.count("pt_BR"), 1U);
+    EXPECT_EQ(s.descriptionTr.at("pt_BR"), "português");
+    EXPECT_NE(errorOf(R"({"description_": "?"})").find("description_<language>"), std::string::npos);
+    EXPECT_NE(errorOf(R"({"description_pt-BR": "?"})").find("description_<language>"), std::string::npos);
+    // every shipped scenario says what it is in the shipped translation too (the GUI presets)
+    for (const std::string& n : rwp::sim::listScenarios(kDirs)) {
+        const Scenario f = rwp::sim::loadScenario(n, kDirs);
+        EXPECT_FALSE(f.description.empty()) << n;
+        EXPECT_EQ(f.descriptionTr.count("pt_BR"), 1U) << n;
+    }
 }
