@@ -64,7 +64,7 @@ void metaLine(std::string& head, const std::string& key, const std::string& valu
     head += "# " + key + "=" + clean + "\n";
 }
 
-/// The recording format of device/csv_format (docs/device.md "CSV recordings"): the standard
+/// The recording format of device/recording/csv_writer (docs/device.md "CSV recordings"): the standard
 /// columns hold what the controller saw (the estimate, like a bench recording), the extra
 /// columns the simulated truth.
 void writeCsv(const std::string& path, const rwp::sim::Scenario& sc, bool ideal,

@@ -1,6 +1,6 @@
 #pragma once
 /// The identity record of a firmware image: a fixed 32-byte block in the image's flash that says
-/// what the image is before it is written to a board. The host's flasher (device/firmware_image)
+/// what the image is before it is written to a board. The host's flasher (device/links/firmware_image)
 /// finds it in the .hex by its magic and refuses an image that has none; after flashing it
 /// compares the board's IDENTITY answer with it (firmware version, protocol, schema hash).
 ///
