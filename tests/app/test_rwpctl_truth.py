@@ -79,6 +79,8 @@ class Sil:
         assert line.startswith("serial: "), line
         self.port = line[len("serial: "):]
         r = rwpctl("--port", self.port, "set", "link_timeout=1", timeout=30)
+        if r.returncode != 0:
+            self.kill()  # a board left running would keep ctest waiting for its output
         assert r.returncode == 0, r.stderr
 
     def kill(self, sig=signal.SIGKILL):
