@@ -64,6 +64,40 @@ private:
 
 } // namespace
 
+protocol::ReferenceProgramMsg referenceProgram(const Scenario& s) {
+    protocol::ReferenceProgramMsg r;
+    if (s.referenceKind == ReferenceKind::Pulses) {
+        std::size_t n = 0;
+        for (const PulseSpec& ps : s.pulses) {
+            if (n >= r.pulses.size()) {
+                throw ScenarioError("key 'reference.pulses': a board takes at most " +
+                                    std::to_string(r.pulses.size()) + " pulses");
+            }
+            protocol::Pulse& p = r.pulses[n++];
+            p.start = static_cast<float>(ps.startS);
+            p.width = static_cast<float>(ps.widthS);
+            p.amplitude = static_cast<float>(ps.amplitudeRad);
+        }
+        r.pulseCount = static_cast<std::uint8_t>(n);
+    } else if (s.referenceKind == ReferenceKind::Periodic) {
+        const PeriodicSpec& q = s.periodic;
+        r.flags = protocol::reference_flag::kPeriodic;
+        if (q.alternate) {
+            r.flags |= protocol::reference_flag::kAlternate;
+        }
+        r.periodicCount = static_cast<std::uint16_t>(q.count);
+        r.periodicStart = static_cast<float>(q.startS);
+        r.periodicPeriod = static_cast<float>(q.periodS);
+        r.periodicWidth = static_cast<float>(q.widthS);
+        r.periodicAmplitude = static_cast<float>(q.amplitudeRad);
+    }
+    if (protocol::validateReferenceProgram(r) != protocol::CommandResult::Ok) {
+        throw ScenarioError("key 'reference': the board refuses this program (docs/protocol.md "
+                            "REFERENCE_PROGRAM: times in [0, 3600] s, |alpha_ref| <= 0.5 rad)");
+    }
+    return r;
+}
+
 BoardSettings scenarioToParams(const Scenario& s) {
     BoardSettings out;
     Writer w(out);
@@ -167,37 +201,7 @@ BoardSettings scenarioToParams(const Scenario& s) {
     }
     (void)out.params.set(ParamId::Mode, static_cast<float>(static_cast<std::uint8_t>(out.mode)));
 
-    // reference
-    protocol::ReferenceProgramMsg& r = out.reference;
-    if (s.referenceKind == ReferenceKind::Pulses) {
-        std::size_t n = 0;
-        for (const PulseSpec& ps : s.pulses) {
-            if (n >= r.pulses.size()) {
-                throw ScenarioError("key 'reference.pulses': a board takes at most " +
-                                    std::to_string(r.pulses.size()) + " pulses");
-            }
-            protocol::Pulse& p = r.pulses[n++];
-            p.start = static_cast<float>(ps.startS);
-            p.width = static_cast<float>(ps.widthS);
-            p.amplitude = static_cast<float>(ps.amplitudeRad);
-        }
-        r.pulseCount = static_cast<std::uint8_t>(n);
-    } else if (s.referenceKind == ReferenceKind::Periodic) {
-        const PeriodicSpec& q = s.periodic;
-        r.flags = protocol::reference_flag::kPeriodic;
-        if (q.alternate) {
-            r.flags |= protocol::reference_flag::kAlternate;
-        }
-        r.periodicCount = static_cast<std::uint16_t>(q.count);
-        r.periodicStart = static_cast<float>(q.startS);
-        r.periodicPeriod = static_cast<float>(q.periodS);
-        r.periodicWidth = static_cast<float>(q.widthS);
-        r.periodicAmplitude = static_cast<float>(q.amplitudeRad);
-    }
-    if (protocol::validateReferenceProgram(r) != protocol::CommandResult::Ok) {
-        throw ScenarioError("key 'reference': the board refuses this program (docs/protocol.md "
-                            "REFERENCE_PROGRAM: times in [0, 3600] s, |alpha_ref| <= 0.5 rad)");
-    }
+    out.reference = referenceProgram(s);
     return out;
 }
 

@@ -43,6 +43,11 @@ struct BoardSettings {
     protocol::ReferenceProgramMsg reference{};
 };
 
+/// The scenario's reference as a REFERENCE_PROGRAM (BoardSettings::reference), without the
+/// rest of the settings (no gain or Kalman design). Throws ScenarioError if the board would
+/// refuse it.
+[[nodiscard]] protocol::ReferenceProgramMsg referenceProgram(const Scenario& s);
+
 /// The board settings of a (validated) scenario. Throws ScenarioError naming the scenario key
 /// whose value the parameter table refuses (e.g. a period out of the table's range).
 [[nodiscard]] BoardSettings scenarioToParams(const Scenario& s);

@@ -98,7 +98,9 @@ RunResult simulate(const Scenario& s, const runtime::RuntimeConfig& boardConfig,
     const control::SafetyController<double> truth(castConfig<double>(cfg.filter));
     {
         protocol::ReferenceSchedule program;
-        if (program.load(scenarioToParams(s).reference) == protocol::CommandResult::Ok) {
+        // the reference alone: simulate() runs once per Monte Carlo plant, and the rest of
+        // scenarioToParams() (gain and Kalman designs) is already in boardConfig
+        if (program.load(referenceProgram(s)) == protocol::CommandResult::Ok) {
             step.startReference(program); // t = 0 at the ARM tick
         }
     }
